@@ -1,0 +1,270 @@
+//! Command-line interface (clap): `airlube steady | …`. Thin: it parses arguments, loads the study,
+//! calls the library and prints. Exit codes: 0 success, 2 bad input (arguments, study or profile
+//! file), 3 the computation failed (e.g. a point that does not converge), 1 output errors.
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::model::assist::AssistLaw;
+use crate::plant::Ship;
+use crate::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
+use crate::study;
+use crate::units::kn_to_mps;
+
+/// Exit code for bad input (arguments, study or profile files).
+pub const EXIT_INPUT: u8 = 2;
+/// Exit code for a computation that failed (non-converged point, integrator stop).
+pub const EXIT_COMPUTE: u8 = 3;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "airlube",
+    version,
+    about = "Air lubrication system trade studies for ships whose ALS air comes from the main engine's turbocharger"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum LawArg {
+    None,
+    Droop,
+    Astatic,
+}
+
+impl From<LawArg> for AssistLaw {
+    fn from(a: LawArg) -> Self {
+        match a {
+            LawArg::None => AssistLaw::None,
+            LawArg::Droop => AssistLaw::Droop,
+            LawArg::Astatic => AssistLaw::Astatic,
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve one steady operating point of the plant (MODEL.md §1.12).
+    Steady {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Loading condition defined in the study (e.g. laden, ballast).
+        #[arg(long)]
+        condition: String,
+        /// Ship speed [kn] (mode V).
+        #[arg(
+            long,
+            conflicts_with = "engine_rpm",
+            required_unless_present = "engine_rpm"
+        )]
+        speed_kn: Option<f64>,
+        /// Engine speed [1/min] (mode N).
+        #[arg(long)]
+        engine_rpm: Option<f64>,
+        /// Bleed fraction β of the nominal engine air flow G_nom [-].
+        #[arg(long, default_value_t = 0.0)]
+        bleed_fraction: f64,
+        /// Assist law.
+        #[arg(long, value_enum, default_value = "droop")]
+        assist: LawArg,
+        /// Print one JSON object (MODEL.md §4.1 field names) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Runs the CLI on `args` and returns the process exit code.
+pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { EXIT_INPUT } else { 0 });
+        }
+    };
+    match cli.command {
+        Command::Steady {
+            study,
+            condition,
+            speed_kn,
+            engine_rpm,
+            bleed_fraction,
+            assist,
+            json,
+        } => steady(
+            &study,
+            &condition,
+            speed_kn,
+            engine_rpm,
+            bleed_fraction,
+            assist.into(),
+            json,
+        ),
+    }
+}
+
+fn input_error(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("airlube: {msg}");
+    ExitCode::from(EXIT_INPUT)
+}
+
+fn steady(
+    path: &std::path::Path,
+    condition: &str,
+    speed_kn: Option<f64>,
+    engine_rpm: Option<f64>,
+    beta: f64,
+    law: AssistLaw,
+    json: bool,
+) -> ExitCode {
+    let study = match study::load(path) {
+        Ok(s) => s,
+        Err(e) => return input_error(e),
+    };
+    let ship = match Ship::new(&study.plant, condition) {
+        Ok(s) => s,
+        Err(e) => return input_error(format!("--condition: {e}")),
+    };
+    let mode = match (speed_kn, engine_rpm) {
+        (Some(v), _) if v.is_finite() && v > 0.0 => Mode::ShipSpeed(kn_to_mps(v)),
+        (Some(v), _) => return input_error(format!("--speed-kn {v}: allowed: > 0 kn")),
+        (None, Some(r)) if r.is_finite() && r > 0.0 => Mode::EngineSpeed(r / 60.0),
+        (None, Some(r)) => return input_error(format!("--engine-rpm {r}: allowed: > 0 1/min")),
+        (None, None) => return input_error("give --speed-kn or --engine-rpm"),
+    };
+    if !(beta.is_finite() && (0.0..1.0).contains(&beta)) {
+        return input_error(format!("--bleed-fraction {beta}: allowed: 0 ≤ β < 1"));
+    }
+    let req = PointRequest { mode, beta, law };
+    let validity = Validity { j_max: study.j_max };
+    match solve_pair(&ship, &req, None, &validity) {
+        Ok(pair) => {
+            if json {
+                match serde_json::to_string(&pair.point) {
+                    Ok(s) => println!("{s}"),
+                    Err(e) => {
+                        eprintln!("airlube: {e}");
+                        return ExitCode::from(1);
+                    }
+                }
+            } else {
+                print!("{}", steady_table(&pair.point));
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            if json {
+                let obj = serde_json::json!({
+                    "cond": condition,
+                    "mode": mode.label(),
+                    "assist": law.name(),
+                    "beta": beta,
+                    "feasible": false,
+                    "violated": ["converged"],
+                    "status": e.to_string(),
+                });
+                println!("{obj}");
+            } else {
+                eprintln!("airlube: point not solved: {e}");
+            }
+            ExitCode::from(EXIT_COMPUTE)
+        }
+    }
+}
+
+/// A readable table of one steady point, with units.
+pub fn steady_table(p: &SteadyPoint) -> String {
+    let fmt_u = |u: Option<f64>| {
+        u.map_or("none (no opening passes the flow)".to_string(), |u| {
+            format!("{u:.4}")
+        })
+    };
+    let rows: Vec<(&str, String, &str)> = vec![
+        ("condition", p.cond.clone(), ""),
+        ("mode / assist", format!("{} / {}", p.mode, p.assist), ""),
+        ("status", p.status.clone(), ""),
+        ("bleed fraction β", format!("{:.4}", p.beta), "-"),
+        ("ALS air flow G_als", format!("{:.4}", p.G_als), "kg/s"),
+        ("ship speed", format!("{:.4}", p.V_kn), "kn"),
+        ("engine speed", format!("{:.3}", p.rpm), "1/min"),
+        ("advance ratio J", format!("{:.5}", p.J), "-"),
+        ("K_T / K_Q", format!("{:.6} / {:.7}", p.K_T, p.K_Q), "-"),
+        ("thrust T_p", format!("{:.1}", p.T_p / 1e3), "kN"),
+        ("resistance R_t", format!("{:.1}", p.R_t / 1e3), "kN"),
+        ("resistance ratio C_r", format!("{:.6}", p.C_r), "-"),
+        ("air layer t_a", format!("{:.3}", p.t_a * 1e3), "mm"),
+        ("engine torque Q_e", format!("{:.1}", p.Q_e / 1e3), "kN m"),
+        ("brake power P_B", format!("{:.2}", p.P_B / 1e3), "kW"),
+        ("load P_B/P_MCR", format!("{:.2}", p.load * 100.0), "%"),
+        ("fuel rack F_p", format!("{:.6}", p.F_p), "-"),
+        (
+            "scavenge pressure P_s",
+            format!("{:.4}", p.P_s / 1e5),
+            "bar",
+        ),
+        (
+            "compressor outlet P_c",
+            format!("{:.4}", p.P_c / 1e5),
+            "bar",
+        ),
+        (
+            "exhaust receiver P_exh",
+            format!("{:.4}", p.P_exh / 1e5),
+            "bar",
+        ),
+        ("exhaust temperature T_exh", format!("{:.2}", p.T_exh), "K"),
+        (
+            "air flow G_a / G_c",
+            format!("{:.4} / {:.4}", p.G_a, p.G_c),
+            "kg/s",
+        ),
+        ("fuel flow G_f", format!("{:.5}", p.G_f), "kg/s"),
+        ("air-fuel ratio AFR", format!("{:.3}", p.AFR), "-"),
+        (
+            "turbine / compressor power",
+            format!("{:.1} / {:.1}", p.W_T / 1e3, p.W_c / 1e3),
+            "kW",
+        ),
+        (
+            "assist power W_as (el.)",
+            format!("{:.1} ({:.1})", p.W_as / 1e3, p.W_el / 1e3),
+            "kW",
+        ),
+        ("SFOC", format!("{:.3}", p.SFOC), "g/kWh"),
+        ("genset fuel G_gen", format!("{:.5}", p.G_gen), "kg/s"),
+        ("total fuel FOC", format!("{:.5}", p.FOC_total), "kg/s"),
+        ("valve outlet P_bp", format!("{:.4}", p.P_bp / 1e5), "bar"),
+        ("pipe outlet P_N", format!("{:.4}", p.P_N / 1e5), "bar"),
+        ("valve opening u_v", fmt_u(p.u_v), "-"),
+        (
+            "pipe outlet velocity",
+            format!("{:.2}", p.u_pipe_max),
+            "m/s",
+        ),
+        (
+            "net fuel saving",
+            format!("{:.3}", p.net_saving * 100.0),
+            "%",
+        ),
+        ("feasible", p.feasible.to_string(), ""),
+        (
+            "violated",
+            if p.violated.is_empty() {
+                "-".into()
+            } else {
+                p.violated.join(", ")
+            },
+            "",
+        ),
+    ];
+    let mut out = String::new();
+    for (name, value, unit) in rows {
+        out.push_str(&format!("{name:<28} {value:>22} {unit}\n"));
+    }
+    out
+}

@@ -1,0 +1,238 @@
+//! Hull resistance, its regression (P19) and the air-layer drag reduction (P6, P9), MODEL.md §1.4.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use nalgebra::{DMatrix, DVector};
+
+use crate::model::gas::AIR;
+use crate::model::injector::outlet_pressure;
+use crate::params::{AlsDrag, Environment, Hull, LoadingCondition};
+use crate::units::kn_to_mps;
+
+/// Displacement volume ∇ = C_b L_pp B T [m³] (§1.4.1).
+pub fn displacement_volume(hull: &Hull, cond: &LoadingCondition) -> f64 {
+    cond.c_b * hull.l_pp * hull.beam * cond.draft
+}
+
+/// Displacement mass Δ = ρ_w ∇ [kg] (P8).
+pub fn displacement_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f64 {
+    env.rho_w * displacement_volume(hull, cond)
+}
+
+/// Surge inertia M_t = Δ (1 + m_add) [kg] (P8).
+pub fn surge_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f64 {
+    displacement_mass(env, hull, cond) * (1.0 + hull.m_add)
+}
+
+/// Mumford wetted surface S = 1.7 L_pp T + ∇/T [m²] (§1.4.1).
+pub fn wetted_surface(hull: &Hull, cond: &LoadingCondition) -> f64 {
+    1.7 * hull.l_pp * cond.draft + displacement_volume(hull, cond) / cond.draft
+}
+
+/// ITTC-1957 friction line C_F = 0.075/(log10 Re − 2)² with Re = V L_pp/ν_w (§1.4.1).
+pub fn friction_coefficient(env: &Environment, hull: &Hull, speed: f64) -> f64 {
+    let re = speed * hull.l_pp / env.nu_w;
+    0.075 / (re.log10() - 2.0).powi(2)
+}
+
+/// Components of the documented resistance method at one speed (§1.4.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MethodResistance {
+    /// ITTC-1957 friction coefficient C_F [-].
+    pub c_f: f64,
+    /// Flat-plate friction resistance of the whole hull R_F [N].
+    pub r_f: f64,
+    /// Total resistance of the method R_method [N] (friction with form factor, correlation,
+    /// wave and wind).
+    pub r_method: f64,
+}
+
+/// The resistance method of §1.4.1 at ship speed `speed` [m/s] (> 0).
+pub fn method_resistance(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+    speed: f64,
+) -> MethodResistance {
+    let s = wetted_surface(hull, cond);
+    let c_f = friction_coefficient(env, hull, speed);
+    let froude = speed / (env.g * hull.l_pp).sqrt();
+    let c_w = cond.c_w_ref * (froude / hull.fn_ref).powi(4);
+    let dyn_pressure = 0.5 * env.rho_w * s * speed * speed;
+    let r_wind = 0.5 * env.rho_air_amb * hull.c_da * cond.a_t * speed * speed;
+    MethodResistance {
+        c_f,
+        r_f: dyn_pressure * c_f,
+        r_method: dyn_pressure * ((1.0 + cond.form_k) * c_f + hull.c_a + c_w) + r_wind,
+    }
+}
+
+/// Regression resistance R_t(V) = k1 V + k2 V² + k3 V³ [N] (P19).
+pub fn regression_resistance(k: &[f64; 3], speed: f64) -> f64 {
+    speed * (k[0] + speed * (k[1] + speed * k[2]))
+}
+
+/// Derivative dR_t/dV of the regression (P19) [N s/m].
+pub fn regression_resistance_slope(k: &[f64; 3], speed: f64) -> f64 {
+    k[0] + speed * (2.0 * k[1] + 3.0 * speed * k[2])
+}
+
+/// The speeds of the reference regression: 5.0, 5.5, …, 16.0 kn, in m/s (§1.4.2).
+pub fn regression_speeds() -> Vec<f64> {
+    (0..23).map(|i| kn_to_mps(5.0 + 0.5 * i as f64)).collect()
+}
+
+/// Why a resistance regression could not be fitted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Fewer than three usable points, or non-finite data.
+    #[error("resistance data unusable: {0}")]
+    BadData(String),
+    /// The QP solver did not reach a solution.
+    #[error("non-negative least-squares fit failed: solver status {0}")]
+    Solver(String),
+}
+
+/// Fits (P19) to resistance data by least squares with k_i ≥ 0 (§1.4.2).
+///
+/// Solved as the convex QP min ½‖A k − R‖² s.t. k ≥ 0 with clarabel, on columns scaled to unit norm
+/// and a unit-norm right-hand side so that the interior-point tolerances are relative. Clarabel's
+/// answer identifies the active set; the coefficients are then polished by an exact least-squares
+/// solve (QR) on the free columns, and the KKT sign condition of the fixed ones is checked. The
+/// polish makes the unconstrained case (every k_i > 0, the reference ship) reproduce the plain
+/// least-squares solution to rounding, and a user's data that would give a negative coefficient
+/// still yields a physical (non-negative) curve.
+pub fn fit_nonnegative_cubic(speeds: &[f64], resistances: &[f64]) -> Result<[f64; 3], FitError> {
+    if speeds.len() != resistances.len() || speeds.len() < 3 {
+        return Err(FitError::BadData(format!(
+            "{} speeds and {} resistances (need at least 3 pairs)",
+            speeds.len(),
+            resistances.len()
+        )));
+    }
+    if speeds
+        .iter()
+        .chain(resistances)
+        .any(|x| !x.is_finite() || *x < 0.0)
+    {
+        return Err(FitError::BadData(
+            "speeds and resistances must be finite and non-negative".into(),
+        ));
+    }
+    let m = speeds.len();
+    let a = DMatrix::from_fn(m, 3, |i, j| speeds[i].powi(j as i32 + 1));
+    let col_norm: Vec<f64> = (0..3).map(|j| a.column(j).norm()).collect();
+    if col_norm.contains(&0.0) {
+        return Err(FitError::BadData("all speeds are zero".into()));
+    }
+    let b = DVector::from_column_slice(resistances);
+    let b_norm = b.norm().max(f64::MIN_POSITIVE);
+    let a_s = DMatrix::from_fn(m, 3, |i, j| a[(i, j)] / col_norm[j]);
+    let b_s = &b / b_norm;
+    let p = a_s.transpose() * &a_s;
+    let q: Vec<f64> = (-(a_s.transpose() * &b_s)).iter().copied().collect();
+    // Upper triangle of P, as clarabel expects.
+    let p_rows: Vec<[f64; 3]> = (0..3)
+        .map(|i| [0, 1, 2].map(|j| if j >= i { p[(i, j)] } else { 0.0 }))
+        .collect();
+    let p_csc = CscMatrix::from(&[p_rows[0], p_rows[1], p_rows[2]]);
+    let a_csc = CscMatrix::from(&[[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]]);
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-12)
+        .tol_gap_rel(1e-12)
+        .tol_feas(1e-12)
+        .build()
+        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
+    let cones = [NonnegativeConeT(3)];
+    let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &[0.0; 3], &cones, settings)
+        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
+    solver.solve();
+    let status = solver.solution.status;
+    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return Err(FitError::Solver(format!("{status:?}")));
+    }
+    let z_ipm: Vec<f64> = solver.solution.x.clone();
+    let z = polish_active_set(&a_s, &b_s, &z_ipm).unwrap_or(z_ipm);
+    Ok([0, 1, 2].map(|j| (z[j].max(0.0)) * b_norm / col_norm[j]))
+}
+
+/// Exact least squares on the columns the interior-point solution leaves free (z_j > 1e-7 on the
+/// unit-scaled problem); `None` if the result breaks feasibility or the KKT sign condition.
+fn polish_active_set(a: &DMatrix<f64>, b: &DVector<f64>, z_ipm: &[f64]) -> Option<Vec<f64>> {
+    let free: Vec<usize> = (0..3).filter(|&j| z_ipm[j] > 1e-7).collect();
+    let mut z = vec![0.0; 3];
+    if !free.is_empty() {
+        let sub = DMatrix::from_fn(a.nrows(), free.len(), |i, k| a[(i, free[k])]);
+        // QR of the rectangular block (not the normal equations, which square the condition).
+        let qr = sub.qr();
+        let qtb = qr.q().transpose() * b;
+        let zf = qr.r().solve_upper_triangular(&qtb)?;
+        for (k, &j) in free.iter().enumerate() {
+            if zf[k] < 0.0 {
+                return None;
+            }
+            z[j] = zf[k];
+        }
+    }
+    let zv = DVector::from_column_slice(&z);
+    let grad = a.transpose() * (a * &zv - b);
+    let kkt_ok = (0..3)
+        .filter(|j| !free.contains(j))
+        .all(|j| grad[j] >= -1e-9);
+    kkt_ok.then_some(z)
+}
+
+/// The regression coefficients of one condition: (P19) fitted to the method of §1.4.1 at the
+/// speeds of [`regression_speeds`].
+pub fn fit_condition(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+) -> Result<[f64; 3], FitError> {
+    let speeds = regression_speeds();
+    let r: Vec<f64> = speeds
+        .iter()
+        .map(|&v| method_resistance(env, hull, cond, v).r_method)
+        .collect();
+    fit_nonnegative_cubic(&speeds, &r)
+}
+
+/// Air-layer thickness t_a = Q_air/(B max(V_s, 0.1)), Q_air = G_inj R_a T_w/P_out [m] (P6, fixed
+/// to volumetric flow, §1.4.3). Negative injection flow counts as zero.
+pub fn air_layer_thickness(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+    g_inj: f64,
+    speed: f64,
+) -> f64 {
+    let q_air = g_inj.max(0.0) * AIR.r * env.t_w / outlet_pressure(env, cond);
+    q_air / (hull.beam * speed.max(0.1))
+}
+
+/// Local friction reduction DR(t_a) = DR_max (1 − exp(−t_a/t_0)) [-] (§1.4.3 closure).
+pub fn drag_reduction(als: &AlsDrag, t_a: f64) -> f64 {
+    als.dr_max * (1.0 - (-t_a / als.t_0).exp())
+}
+
+/// Resistance ratio C_r = 1 − DR(t_a) (A_cov/S) R_F(V)/R_t(V) (P9): only the flat-plate friction
+/// of the covered bottom is reduced.
+pub fn resistance_ratio(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+    als: &AlsDrag,
+    t_a: f64,
+    speed: f64,
+) -> f64 {
+    if t_a <= 0.0 {
+        return 1.0;
+    }
+    let v = speed.max(0.1);
+    let a_cov = als.a_cov / wetted_surface(hull, cond);
+    let r_f = method_resistance(env, hull, cond, v).r_f;
+    1.0 - drag_reduction(als, t_a) * a_cov * r_f / regression_resistance(&cond.k, v)
+}

@@ -1,0 +1,568 @@
+//! Steady-state solve of the integrated plant (MODEL.md §1.12) and its feasibility (§4.3).
+//!
+//! The residuals are the plant's own rates from [`Ship::core`] set to zero — shaft (P7), scavenge
+//! receiver (P10), exhaust receiver (P11) — plus the steady form of the assist law (the droop law
+//! itself, or the astatic integrator's rate K_ia e_p = 0). T_exh = T_eo and W_c = W_T + W_as make the
+//! exhaust-temperature and turbocharger-lag rates vanish identically. The propeller–hull balance
+//! (P8 = 0) is solved first by a bracketed scalar solve, then the valve and pipe are sized for the
+//! flow (they decide feasibility only).
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::model::assist::{droop_command, electrical_power, genset_fuel, AssistLaw};
+use crate::model::engine;
+use crate::model::gas::AIR;
+use crate::model::injector::last_node_pressure;
+use crate::model::pipe::{outlet_velocity, steady_inlet_pressure};
+use crate::model::valve::{required_opening, ValveLimit};
+use crate::plant::{CoreInputs, CoreSignals, CoreState, Ship};
+use crate::solve::newton::{self, NewtonOptions};
+use crate::solve::scalar::brent;
+use crate::units::{kg_per_j_to_g_per_kwh, mps_to_kn};
+
+/// Which speed is given (§1.12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// Mode V: ship speed V_s [m/s] given, engine speed solved.
+    ShipSpeed(f64),
+    /// Mode N: engine speed n [rev/s] given, ship speed solved.
+    EngineSpeed(f64),
+}
+
+impl Mode {
+    /// "V" or "N", as in outputs.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::ShipSpeed(_) => "V",
+            Mode::EngineSpeed(_) => "N",
+        }
+    }
+}
+
+/// Bracket of the engine speed in mode V [rev/s] (§1.12 step 1).
+pub const N_BRACKET: (f64, f64) = (0.2, 4.0);
+/// Bracket of the ship speed in mode N [m/s] (§1.12 step 1).
+pub const V_BRACKET: (f64, f64) = (0.5, 12.0);
+
+/// The engine-side unknowns x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] of §1.12 step 2, in SI; also
+/// the warm start of a neighbouring point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineState {
+    /// Fuel rack F_p [-].
+    pub f_p: f64,
+    /// Scavenge pressure P_s [Pa].
+    pub p_s: f64,
+    /// Exhaust receiver pressure P_exh [Pa].
+    pub p_exh: f64,
+    /// Assist power W_as [W].
+    pub w_as: f64,
+}
+
+/// A point that could not be solved: the reason, in words a user can act on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SteadyError {
+    /// Propeller and hull do not balance inside the bracket.
+    #[error("no propeller–hull balance: {0}")]
+    NoBalance(String),
+    /// The engine balance did not converge.
+    #[error("engine balance did not converge: {0}")]
+    NotConverged(String),
+    /// The inputs are outside what the model accepts.
+    #[error("invalid input: {0}")]
+    Input(String),
+}
+
+/// One steady operating point with every field of MODEL.md §4.1 (SI; `V_kn`, `rpm`, `SFOC` in kn,
+/// 1/min, g/kWh as named there). Serialised with exactly the §4.1 names.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteadyPoint {
+    /// Loading condition.
+    pub cond: String,
+    /// "V" (ship speed given) or "N" (engine speed given).
+    pub mode: String,
+    /// Assist law.
+    pub assist: String,
+    /// Bleed fraction β of G_nom [-].
+    pub beta: f64,
+    /// ALS air flow G_als = β G_nom [kg/s].
+    pub G_als: f64,
+    /// Ship speed [m/s].
+    pub V_s: f64,
+    /// Ship speed [kn].
+    pub V_kn: f64,
+    /// Engine speed [rev/s].
+    pub n_e: f64,
+    /// Engine speed [1/min].
+    pub rpm: f64,
+    /// Advance ratio [-].
+    pub J: f64,
+    /// Thrust coefficient [-].
+    pub K_T: f64,
+    /// Torque coefficient [-].
+    pub K_Q: f64,
+    /// Thrust [N].
+    pub T_p: f64,
+    /// Propeller torque [N m].
+    pub Q_p: f64,
+    /// Resistance (P19) [N].
+    pub R_t: f64,
+    /// Resistance ratio (P9) [-].
+    pub C_r: f64,
+    /// Air-layer thickness (P6) [m].
+    pub t_a: f64,
+    /// Engine torque [N m].
+    pub Q_e: f64,
+    /// Brake power [W].
+    pub P_B: f64,
+    /// P_B/P_MCR [-].
+    pub load: f64,
+    /// Fuel rack [-].
+    pub F_p: f64,
+    /// Scavenge receiver pressure [Pa].
+    pub P_s: f64,
+    /// Compressor outlet pressure [Pa].
+    pub P_c: f64,
+    /// Exhaust receiver pressure [Pa].
+    pub P_exh: f64,
+    /// Exhaust receiver temperature [K].
+    pub T_exh: f64,
+    /// Cylinder air flow [kg/s].
+    pub G_a: f64,
+    /// Compressor flow [kg/s].
+    pub G_c: f64,
+    /// Fuel flow [kg/s].
+    pub G_f: f64,
+    /// Turbine flow [kg/s].
+    pub G_exh: f64,
+    /// Air–fuel ratio [-].
+    pub AFR: f64,
+    /// Relative thermal efficiency [-].
+    pub eta_c: f64,
+    /// Indicated mean effective pressure [Pa].
+    pub IMEP: f64,
+    /// Friction mean effective pressure [Pa].
+    pub FMEP: f64,
+    /// Turbine power [W].
+    pub W_T: f64,
+    /// Compressor power [W].
+    pub W_c: f64,
+    /// Assist power, mechanical [W].
+    pub W_as: f64,
+    /// Assist power, electrical [W].
+    pub W_el: f64,
+    /// Main-engine SFOC [g/kWh].
+    pub SFOC: f64,
+    /// Genset fuel [kg/s].
+    pub G_gen: f64,
+    /// G_f + G_gen [kg/s].
+    pub FOC_total: f64,
+    /// Hydrostatic back pressure [Pa].
+    pub P_out: f64,
+    /// Pipe outlet node pressure [Pa].
+    pub P_N: f64,
+    /// Valve outlet (first pipe node) pressure [Pa].
+    pub P_bp: f64,
+    /// Required valve opening [-]; `None` (JSON null, "∞" in §4.1) when no opening can pass the
+    /// flow; above 1 when the valve is too small.
+    pub u_v: Option<f64>,
+    /// Air velocity at the pipe outlet [m/s].
+    pub u_pipe_max: f64,
+    /// Net fuel saving against the β = 0 baseline (§4.2; per distance in mode N) [-].
+    pub net_saving: f64,
+    /// Reference scavenge pressure of the assist law (baseline P_s) [Pa].
+    pub P_ref: f64,
+    /// All §4.3 constraints hold.
+    pub feasible: bool,
+    /// Names of the violated §4.3 constraints.
+    pub violated: Vec<String>,
+    /// "converged", or why the point is outside the model's validity.
+    pub status: String,
+    /// Newton iterations of the engine balance.
+    #[serde(skip)]
+    pub iterations: usize,
+    /// The engine unknowns, for warm starts.
+    #[serde(skip)]
+    pub engine_state: EngineState,
+}
+
+/// The §4.3 constraint names, in the order they are checked.
+pub const CONSTRAINTS: [&str; 14] = [
+    "afr_min",
+    "t_exh_max",
+    "scavenge_deficit",
+    "torque_limit",
+    "power_limit",
+    "overspeed",
+    "valve_pressure",
+    "valve_opening",
+    "pipe_velocity",
+    "bleed_limit",
+    "assist_negative",
+    "assist_rating",
+    "converged",
+    "advance_ratio",
+];
+
+/// What to solve for one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointRequest {
+    /// Given speed.
+    pub mode: Mode,
+    /// Bleed fraction β ≥ 0 of G_nom.
+    pub beta: f64,
+    /// Assist law (ignored at β = 0, where W_as = 0).
+    pub law: AssistLaw,
+}
+
+/// Upper end of the advance-ratio validity [-] (§1.5: 0 ≤ J ≤ 0.75 for the reference screw); the
+/// study may set its own through [`Ship`]'s condition-independent data — callers pass it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Validity {
+    /// Largest advance ratio the open-water data cover.
+    pub j_max: f64,
+}
+
+/// Solves the propeller–hull balance (§1.12 step 1): returns (n, V_s).
+///
+/// The bracket of §1.12 is intersected with the advance ratios where the open-water polynomials
+/// are physical, 0 ≤ J ≤ J(K_T = 0): beyond it the B-series cubic turns up again and would give
+/// spurious roots. An empty intersection is reported as no balance.
+pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f64), SteadyError> {
+    let j0 = ship.screw.j_zero_thrust();
+    let ratio = (1.0 - ship.cond.wake) / ship.plant.propeller.diameter; // J = ratio V/n
+    let (lo, hi, what) = match mode {
+        Mode::ShipSpeed(v) => (N_BRACKET.0.max(ratio * v / j0), N_BRACKET.1, "engine speed"),
+        Mode::EngineSpeed(n) => (V_BRACKET.0, V_BRACKET.1.min(j0 * n / ratio), "ship speed"),
+    };
+    if lo >= hi {
+        return Err(SteadyError::NoBalance(format!(
+            "{what} bracket [{lo:.4}, {hi:.4}] is empty inside the B-series range J ≤ {j0:.4}"
+        )));
+    }
+    let surge = |x: f64| match mode {
+        Mode::ShipSpeed(v) => ship.hull_propeller(x, v, g_als).surge_force,
+        Mode::EngineSpeed(n) => ship.hull_propeller(n, x, g_als).surge_force,
+    };
+    let x = brent(surge, lo, hi, 1e-13).map_err(|e| {
+        let unit = if matches!(mode, Mode::ShipSpeed(_)) {
+            "rev/s"
+        } else {
+            "m/s"
+        };
+        SteadyError::NoBalance(format!("{what} in [{lo:.4}, {hi:.4}] {unit}: {e}"))
+    })?;
+    Ok(match mode {
+        Mode::ShipSpeed(v) => (x, v),
+        Mode::EngineSpeed(n) => (n, x),
+    })
+}
+
+/// Steady core state and signals for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
+/// m_er from the ideal gas law.
+fn steady_core(
+    ship: &Ship,
+    n: f64,
+    v_s: f64,
+    g_als: f64,
+    x: &EngineState,
+) -> (CoreState, CoreInputs) {
+    let e = &ship.plant.engine;
+    // T_exh follows from the cylinder balance, which itself needs no exhaust temperature.
+    let (_, cyl, _, _) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, e.t_s);
+    let t_exh = cyl.t_eo;
+    let (_, _, _, w_t) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, t_exh);
+    let state = CoreState {
+        n,
+        v_s,
+        p_s: x.p_s,
+        m_er: engine::exhaust_mass(e, x.p_exh, t_exh),
+        t_exh,
+        w_c: w_t + x.w_as,
+    };
+    let inputs = CoreInputs {
+        f_p: x.f_p,
+        w_as: x.w_as,
+        g_bp: g_als,
+        g_inj: g_als,
+    };
+    (state, inputs)
+}
+
+/// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates.
+fn residuals(
+    ship: &Ship,
+    n: f64,
+    v_s: f64,
+    g_als: f64,
+    law: AssistLaw,
+    p_ref: f64,
+    x: &EngineState,
+) -> [f64; 4] {
+    let pl = ship.plant;
+    let e = &pl.engine;
+    let (state, inputs) = steady_core(ship, n, v_s, g_als, x);
+    let (rates, _) = ship.core(&state, &inputs);
+    let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
+    let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
+    let r3 = rates.m_er / e.g_nom;
+    let r4 = match (law, g_als > 0.0) {
+        (AssistLaw::Droop, true) => (x.w_as - droop_command(&pl.assist, p_ref, x.p_s)) / 1e5,
+        (AssistLaw::Astatic, true) => (x.p_s - p_ref) / 1e5,
+        _ => x.w_as / 1e5,
+    };
+    [r1, r2, r3, r4]
+}
+
+/// Initial guess of §1.12 with L = Q_req/Q_MCR.
+fn cold_guess(ship: &Ship, q_p: f64) -> EngineState {
+    let l = (q_p / ship.plant.propeller.eta_s / ship.q_mcr).max(0.05);
+    EngineState {
+        f_p: l,
+        p_s: 1e5 * (1.0 + 2.8 * l.powf(1.3)),
+        p_exh: 1e5 * (0.95 + 2.55 * l.powf(1.3)),
+        w_as: 0.0,
+    }
+}
+
+/// Solves one steady point (§1.12). `p_ref` is the baseline scavenge pressure the assist law refers
+/// to (ignored at β = 0); `warm` an optional starting point (a neighbour's or the baseline's
+/// engine state). Checks feasibility against `validity` and the plant limits (§4.3).
+pub fn solve_point(
+    ship: &Ship,
+    req: &PointRequest,
+    p_ref: Option<f64>,
+    warm: Option<&EngineState>,
+    validity: &Validity,
+) -> Result<SteadyPoint, SteadyError> {
+    let pl = ship.plant;
+    let e = &pl.engine;
+    if !(req.beta.is_finite() && req.beta >= 0.0) {
+        return Err(SteadyError::Input(format!(
+            "bleed fraction {} (allowed: ≥ 0)",
+            req.beta
+        )));
+    }
+    let g_als = req.beta * e.g_nom;
+    let law = if g_als > 0.0 {
+        req.law
+    } else {
+        AssistLaw::None
+    };
+    let p_ref = match (law, p_ref) {
+        (AssistLaw::None, _) => f64::NAN,
+        (_, Some(p)) => p,
+        (_, None) => {
+            return Err(SteadyError::Input(
+                "assist law needs the baseline scavenge pressure P_ref".into(),
+            ))
+        }
+    };
+    let (n, v_s) = propeller_balance(ship, req.mode, g_als)?;
+    let hp = ship.hull_propeller(n, v_s, g_als);
+    let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
+    let to_vec =
+        |x: &EngineState| DVector::from_vec(vec![x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5]);
+    let from_vec = |v: &DVector<f64>| EngineState {
+        f_p: v[0],
+        p_s: v[1] * 1e5,
+        p_exh: v[2] * 1e5,
+        w_as: v[3] * 1e5,
+    };
+    let p_ref_law = if p_ref.is_nan() { 0.0 } else { p_ref };
+    let sol = newton::solve(
+        |v| {
+            let r = residuals(ship, n, v_s, g_als, law, p_ref_law, &from_vec(v));
+            DVector::from_vec(r.to_vec())
+        },
+        to_vec(&x0),
+        &NewtonOptions::default(),
+    )
+    .map_err(|err| SteadyError::NotConverged(err.to_string()))?;
+    let x = from_vec(&sol.x);
+    let (state, inputs) = steady_core(ship, n, v_s, g_als, &x);
+    let (_, sig) = ship.core(&state, &inputs);
+    let mut point = record(ship, req, law, g_als, &state, &x, &sig, p_ref);
+    point.iterations = sol.iterations;
+    check_feasibility(ship, &mut point, validity);
+    Ok(point)
+}
+
+/// Assembles the §4.1 record from a solved state.
+#[allow(clippy::too_many_arguments)]
+fn record(
+    ship: &Ship,
+    req: &PointRequest,
+    law: AssistLaw,
+    g_als: f64,
+    state: &CoreState,
+    x: &EngineState,
+    sig: &CoreSignals,
+    p_ref: f64,
+) -> SteadyPoint {
+    let pl = ship.plant;
+    let e = &pl.engine;
+    let air = &pl.air;
+    let p_n = last_node_pressure(air, ship.p_out, e.t_s, g_als);
+    let p_bp = steady_inlet_pressure(air, e.t_s, p_n, g_als);
+    let u_v = match required_opening(air, e.t_s, g_als, x.p_s, p_bp) {
+        Ok(u) => Some(u),
+        Err(ValveLimit::TooSmall(ratio)) if ratio <= 2.0 => {
+            Some(2.0 / std::f64::consts::PI * (1.0 - ratio).acos())
+        }
+        Err(_) => None,
+    };
+    let w_el = electrical_power(&pl.assist, x.w_as);
+    let g_gen = genset_fuel(&pl.assist, x.w_as);
+    let cyl = &sig.cyl;
+    SteadyPoint {
+        cond: ship.cond.name.clone(),
+        mode: req.mode.label().to_string(),
+        assist: law.name().to_string(),
+        beta: req.beta,
+        G_als: g_als,
+        V_s: state.v_s,
+        V_kn: mps_to_kn(state.v_s),
+        n_e: state.n,
+        rpm: state.n * 60.0,
+        J: sig.hp.j,
+        K_T: sig.hp.k_t,
+        K_Q: sig.hp.k_q,
+        T_p: sig.hp.thrust,
+        Q_p: sig.hp.q_p,
+        R_t: sig.hp.r_t,
+        C_r: sig.hp.c_r,
+        t_a: sig.hp.t_a,
+        Q_e: cyl.q_e,
+        P_B: cyl.p_b,
+        load: cyl.p_b / e.p_mcr,
+        F_p: x.f_p,
+        P_s: x.p_s,
+        P_c: sig.p_c,
+        P_exh: sig.p_exh,
+        T_exh: state.t_exh,
+        G_a: sig.g_a,
+        G_c: sig.g_c,
+        G_f: cyl.g_f,
+        G_exh: sig.g_exh,
+        AFR: cyl.afr,
+        eta_c: cyl.eta_c,
+        IMEP: cyl.imep,
+        FMEP: cyl.fmep,
+        W_T: sig.w_t,
+        W_c: state.w_c,
+        W_as: x.w_as,
+        W_el: w_el,
+        SFOC: kg_per_j_to_g_per_kwh(cyl.g_f / cyl.p_b),
+        G_gen: g_gen,
+        FOC_total: cyl.g_f + g_gen,
+        P_out: ship.p_out,
+        P_N: p_n,
+        P_bp: p_bp,
+        u_v,
+        u_pipe_max: outlet_velocity(air, e.t_s, p_n, g_als),
+        net_saving: 0.0,
+        P_ref: if p_ref.is_nan() { x.p_s } else { p_ref },
+        feasible: true,
+        violated: Vec::new(),
+        status: "converged".into(),
+        iterations: 0,
+        engine_state: *x,
+    }
+}
+
+/// Evaluates the §4.3 constraints and fills `feasible`, `violated` and, when the point leaves the
+/// model's validity range, `status`.
+pub fn check_feasibility(ship: &Ship, p: &mut SteadyPoint, validity: &Validity) {
+    let pl = ship.plant;
+    let e = &pl.engine;
+    let lim = &pl.limits;
+    let q_limit = ship.q_mcr * (p.n_e / e.n_mcr).min(1.0);
+    let valve_pressure_ok = p.G_als <= 0.0 || p.P_bp < p.P_s;
+    let checks: [(&str, bool); 14] = [
+        ("afr_min", p.AFR >= lim.afr_min),
+        ("t_exh_max", p.T_exh <= lim.t_exh_max),
+        ("scavenge_deficit", p.P_s >= p.P_ref - lim.dps_max),
+        ("torque_limit", p.Q_e <= q_limit * (1.0 + 1e-12)),
+        ("power_limit", p.P_B <= e.p_mcr * (1.0 + 1e-12)),
+        ("overspeed", p.n_e <= pl.controllers.n_max),
+        ("valve_pressure", valve_pressure_ok),
+        (
+            "valve_opening",
+            p.G_als <= 0.0 || p.u_v.is_some_and(|u| u <= 1.0),
+        ),
+        ("pipe_velocity", p.u_pipe_max <= lim.u_pipe_max),
+        ("bleed_limit", p.beta <= lim.beta_lim + 1e-12),
+        ("assist_negative", p.W_as >= -1e-6),
+        (
+            "assist_rating",
+            p.W_as <= pl.assist.w_as_max * (1.0 + 1e-12) + 1e-6,
+        ),
+        ("converged", true),
+        ("advance_ratio", p.J >= 0.0 && p.J <= validity.j_max),
+    ];
+    debug_assert!(checks.iter().zip(CONSTRAINTS).all(|((a, _), b)| *a == b));
+    p.violated = checks
+        .iter()
+        .filter(|(_, ok)| !ok)
+        .map(|(name, _)| name.to_string())
+        .collect();
+    p.feasible = p.violated.is_empty();
+    if !(p.J >= 0.0 && p.J <= validity.j_max) {
+        p.status = format!(
+            "outside validity: J = {:.4} not in [0, {}] (B-series range)",
+            p.J, validity.j_max
+        );
+    }
+}
+
+/// Net fuel saving of an ALS point against its baseline (§4.2): mode V s = 1 − FOC_ALS/G_f,base;
+/// mode N per distance s_d = 1 − (FOC/V)_ALS/(G_f/V)_base.
+pub fn net_saving(base: &SteadyPoint, als: &SteadyPoint) -> f64 {
+    if base.mode == "N" {
+        1.0 - (als.FOC_total / als.V_s) / (base.G_f / base.V_s)
+    } else {
+        1.0 - als.FOC_total / base.G_f
+    }
+}
+
+/// A baseline (β = 0) point and, for β > 0, the ALS point referred to it (P_ref = baseline P_s,
+/// warm-started from the baseline), with `net_saving` filled in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointPair {
+    /// β = 0 point at the same ship speed (mode V) or engine speed (mode N).
+    pub baseline: SteadyPoint,
+    /// The requested point (equal to the baseline when β = 0).
+    pub point: SteadyPoint,
+}
+
+/// Solves the baseline and the requested point (§1.9.4 P_ref, §4.2 saving).
+pub fn solve_pair(
+    ship: &Ship,
+    req: &PointRequest,
+    warm: Option<&EngineState>,
+    validity: &Validity,
+) -> Result<PointPair, SteadyError> {
+    let base_req = PointRequest {
+        mode: req.mode,
+        beta: 0.0,
+        law: AssistLaw::None,
+    };
+    let baseline = solve_point(ship, &base_req, None, warm, validity)?;
+    if req.beta == 0.0 {
+        return Ok(PointPair {
+            point: baseline.clone(),
+            baseline,
+        });
+    }
+    let mut point = solve_point(
+        ship,
+        req,
+        Some(baseline.P_s),
+        Some(&baseline.engine_state),
+        validity,
+    )?;
+    point.net_saving = net_saving(&baseline, &point);
+    Ok(PointPair { baseline, point })
+}

@@ -1,0 +1,254 @@
+//! Phase one of a study file: serde structs that mirror the TOML layout key for key (MODEL.md §3,
+//! regrouped). Unknown keys are refused everywhere; every leaf keeps its byte span so that
+//! validation (phase two, `validate.rs`) can report the line of a value it refuses. Values are in
+//! the units of their key names, not yet SI.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A number with its span in the file.
+pub(super) type Num = Spanned<f64>;
+/// A string with its span in the file.
+pub(super) type Text = Spanned<String>;
+
+/// The whole study file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawStudy {
+    pub study: RawHeader,
+    pub environment: RawEnvironment,
+    pub hull: RawHull,
+    pub condition: Spanned<BTreeMap<Text, RawCondition>>,
+    pub als_drag: RawAlsDrag,
+    pub propeller: RawPropeller,
+    pub engine: RawEngine,
+    pub air_distribution: RawAirDistribution,
+    pub assist: RawAssist,
+    pub controllers: RawControllers,
+    pub limits: RawLimits,
+    pub fuel: RawFuel,
+    pub design: RawDesign,
+    #[serde(default)]
+    pub scenario: Vec<RawScenario>,
+}
+
+/// The top-level table names, for messages.
+pub(super) const TABLES: &str = "study, environment, hull, condition, als_drag, propeller, \
+    engine, air_distribution, assist, controllers, limits, fuel, design, scenario";
+
+/// `[study]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawHeader {
+    pub name: Text,
+    #[serde(default)]
+    pub description: Option<Text>,
+    #[serde(default)]
+    pub profile: Option<Text>,
+}
+
+/// `[environment]` (MODEL.md §1.1).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawEnvironment {
+    pub ambient_pressure_pa: Num,
+    pub ambient_temperature_k: Num,
+    pub sea_water_temperature_k: Num,
+    pub gravity_m_per_s2: Num,
+    pub sea_water_density_kg_per_m3: Num,
+    pub sea_water_viscosity_m2_per_s: Num,
+    pub air_density_kg_per_m3: Num,
+}
+
+/// `[hull]` (MODEL.md §1.4.1).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawHull {
+    pub length_pp_m: Num,
+    pub beam_m: Num,
+    pub correlation_allowance: Num,
+    pub froude_ref: Num,
+    pub wind_drag_coefficient: Num,
+    pub added_mass_fraction: Num,
+}
+
+/// `[condition.<name>]` (MODEL.md §3, `_laden` / `_ballast` keys).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawCondition {
+    pub draft_m: Num,
+    pub block_coefficient: Num,
+    pub form_factor: Num,
+    pub wave_coefficient_ref: Num,
+    pub transverse_area_m2: Num,
+    pub wake_fraction: Num,
+    pub thrust_deduction: Num,
+}
+
+/// `[als_drag]` (MODEL.md §1.4.3).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAlsDrag {
+    pub covered_area_m2: Num,
+    pub max_drag_reduction: Num,
+    pub saturation_thickness_m: Num,
+}
+
+/// `[propeller]` (MODEL.md §1.2, §1.5).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPropeller {
+    pub diameter_m: Num,
+    pub blades: Num,
+    pub expanded_area_ratio: Num,
+    pub pitch_ratio: Num,
+    pub relative_rotative_efficiency: Num,
+    pub shaft_efficiency: Num,
+    pub rotating_inertia_kg_m2: Num,
+}
+
+/// `[engine]` (MODEL.md §1.7).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawEngine {
+    pub cylinders: Num,
+    pub bore_m: Num,
+    pub stroke_m: Num,
+    pub mcr_speed_rpm: Num,
+    pub mcr_power_kw: Num,
+    pub imep_mcr_bar: Num,
+    pub fuel_lhv_mj_per_kg: Num,
+    pub indicated_efficiency: Num,
+    pub fmep_constant_bar: Num,
+    pub fmep_speed_bar: Num,
+    pub fmep_rack_bar: Num,
+    pub afr_zero: Num,
+    pub afr_scale: Num,
+    pub min_relative_efficiency: Num,
+    pub heat_loss_fraction: Num,
+    pub reference_temperature_k: Num,
+    pub scavenge_temperature_k: Num,
+    pub scavenge_receiver_volume_m3: Num,
+    pub exhaust_receiver_volume_m3: Num,
+    pub cylinder_flow_area_m2: Num,
+    pub turbine_flow_area_m2: Num,
+    pub compressor_efficiency: Num,
+    pub turbine_efficiency: Num,
+    pub cooler_pressure_drop_mcr_pa: Num,
+    pub turbocharger_time_constant_s: Num,
+    pub max_fuel_rack: Num,
+    pub nominal_air_flow_kg_per_s: Num,
+}
+
+/// `[air_distribution]` (MODEL.md §1.8); the pipe diameter is a design variable.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAirDistribution {
+    pub pipe_length_m: Num,
+    pub pipe_roughness_m: Num,
+    pub pipe_nodes: Num,
+    pub valve_discharge_coefficient: Num,
+    pub valve_discharge_slope: Num,
+    pub valve_time_constant_s: Num,
+    pub injector_effective_area_m2: Num,
+}
+
+/// `[assist]` (MODEL.md §1.9.4, §1.10); rating and droop gain are design variables.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAssist {
+    pub motor_efficiency: Num,
+    pub genset_sfoc_g_per_kwh: Num,
+    pub astatic_kp_w_per_pa: Num,
+    pub astatic_ki_w_per_pa_s: Num,
+}
+
+/// `[controllers]` (MODEL.md §1.9).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawControllers {
+    pub governor_kp: Num,
+    pub governor_ki_per_s: Num,
+    pub governor_kd_s: Num,
+    pub derivative_filter_s: Num,
+    pub anti_windup_s: Num,
+    pub valve_kp: Num,
+    pub valve_ki_per_s: Num,
+    pub speed_kp: Num,
+    pub speed_ki_per_s: Num,
+    pub min_speed_rpm: Num,
+    pub max_speed_rpm: Num,
+    pub scavenge_limiter: bool,
+}
+
+/// `[limits]` (MODEL.md §4.3, §4.5); the bleed limit is a design variable.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLimits {
+    pub min_afr: Num,
+    pub max_exhaust_temperature_k: Num,
+    pub max_scavenge_deficit_pa: Num,
+    pub max_pipe_velocity_m_per_s: Num,
+    pub max_advance_ratio: Num,
+    pub min_afr_transient: Num,
+    pub max_scavenge_dip_transient_pa: Num,
+    pub max_speed_deviation_transient: Num,
+    pub max_settling_time_s: Num,
+}
+
+/// `[fuel]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFuel {
+    pub name: Text,
+    pub carbon_factor_t_co2_per_t: Num,
+}
+
+/// `[design]`: the optimiser variables.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDesign {
+    pub d_pipe_m: RawVar,
+    pub bleed_limit: RawVar,
+    pub assist_rating_kw: RawVar,
+    pub droop_gain_w_per_pa: RawVar,
+    pub assist_law: RawLaw,
+}
+
+/// One continuous design variable `{ start, min, max, fixed }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawVar {
+    pub start: Num,
+    pub min: Num,
+    pub max: Num,
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// The discrete design variable `assist_law = { start, choices }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLaw {
+    pub start: Text,
+    pub choices: Spanned<Vec<Text>>,
+}
+
+/// One `[[scenario]]` (MODEL.md §4.5).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScenario {
+    pub name: Text,
+    pub kind: Text,
+    pub mode: Text,
+    pub assist: Text,
+    pub condition: Text,
+    pub speed_kn: Num,
+    pub bleed_fraction: Num,
+    pub t_on_s: Num,
+    #[serde(default)]
+    pub t_off_s: Option<Num>,
+    pub t_end_s: Num,
+}
