@@ -11,9 +11,15 @@
 //! * [`params`] — validated SI parameters.
 
 pub mod cli;
+pub mod design;
+pub mod dynamics;
+pub mod evaluate;
 pub mod model;
 pub mod params;
 pub mod plant;
+pub mod report;
+pub mod profile;
 pub mod solve;
 pub mod study;
+pub mod transient;
 pub mod units;

@@ -150,6 +150,12 @@ impl<'a> Ship<'a> {
                     .collect::<Vec<_>>()
                     .join(", "),
             })?;
+        Self::with_condition(plant, cond)
+    }
+
+    /// Sets up the plant in a loading condition given directly (e.g. a voyage profile's condition,
+    /// or one with a resistance margin applied).
+    pub fn with_condition(plant: &'a Plant, cond: &'a LoadingCondition) -> Result<Self, ShipError> {
         let p = &plant.propeller;
         let screw = BSeries::new(p.blades, p.ear, p.pitch_ratio)
             .map_err(|e| ShipError::Propeller(e.to_string()))?;

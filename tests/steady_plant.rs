@@ -250,7 +250,8 @@ fn engine_closures() {
     let env = &s.plant.env;
     assert!(rel(engine::compressor_flow(e, env, 2.3e6, 3.6e5), 14.31398) < 1e-6);
     assert!(rel(engine::compressor_flow(e, env, 1.2e6, 2.6e5), 10.55344) < 1e-6);
-    assert!(rel(engine::swept_volume(e), 0.3926991) < 1e-7);
+    // V_c = (π/4) 0.5² · 2.0 = π/8 = 0.3926991 m³ (MODEL.md §3).
+    assert!(rel(engine::swept_volume(e), std::f64::consts::FRAC_PI_8) < 1e-15);
     // m_fc is printed to 6 significant digits (half a unit of the last digit is 1.6e-6 relative).
     assert!(rel(engine::fuel_per_cycle(e), 0.0307703) < 2e-6);
     assert!(rel(engine::cooler_loss(e), 14.38755) < 1e-6);

@@ -242,9 +242,9 @@ fn shipped_scenarios_are_the_six_of_model_md_4_5() {
         );
         assert_eq!(sc.t_off, off.then_some(320.0));
         let mode = if sc.name.contains("_n_") {
-            ControlMode::N
+            ControlMode::EngineSpeed
         } else {
-            ControlMode::V
+            ControlMode::ShipSpeed
         };
         assert_eq!(sc.mode, mode);
         let law = if sc.name.ends_with("astatic") {

@@ -367,6 +367,17 @@ pub enum ControlMode {
     ShipSpeed,
 }
 
+impl ControlMode {
+    /// The name used in study files and outputs: `n` (constant engine speed) or `v` (constant ship
+    /// speed).
+    pub fn name(self) -> &'static str {
+        match self {
+            ControlMode::EngineSpeed => "n",
+            ControlMode::ShipSpeed => "v",
+        }
+    }
+}
+
 /// Output of the ship-speed loop [`speed_loop`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedOutput {

@@ -1,5 +1,7 @@
-//! Numerical solvers: bracketed scalar roots, damped Newton and the steady-state plant solve.
+//! Numerical solvers: bracketed scalar roots, damped Newton, the steady-state plant solve and the
+//! stiff integrator.
 
 pub mod newton;
+pub mod ode;
 pub mod scalar;
 pub mod steady;

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub use input::InputError;
 
 use crate::model::assist::AssistLaw;
+pub use crate::model::control::ControlMode;
 use crate::params::Plant;
 
 /// A validated study: the plant at the design start point, the design space around it, the
@@ -109,25 +110,6 @@ impl ScenarioKind {
         match self {
             ScenarioKind::SwitchOn => "switch-on",
             ScenarioKind::SwitchOff => "switch-off",
-        }
-    }
-}
-
-/// Which speed the plant holds (MODEL.md §1.9.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ControlMode {
-    /// Constant engine speed: n_ref = n_ref0.
-    N,
-    /// Constant ship speed: the outer loop moves n_ref.
-    V,
-}
-
-impl ControlMode {
-    /// The name used in study files and outputs.
-    pub fn name(self) -> &'static str {
-        match self {
-            ControlMode::N => "n",
-            ControlMode::V => "v",
         }
     }
 }

@@ -915,7 +915,7 @@ fn scenarios(
         }
         let kinds = [ScenarioKind::SwitchOn, ScenarioKind::SwitchOff].map(|k| (k.name(), k));
         let kind = c.choice("kind", &r.kind, &kinds, "scenario kind")?;
-        let modes = [ControlMode::N, ControlMode::V].map(|m| (m.name(), m));
+        let modes = [ControlMode::EngineSpeed, ControlMode::ShipSpeed].map(|m| (m.name(), m));
         let mode = c.choice(
             "mode",
             &r.mode,

@@ -1,0 +1,295 @@
+//! The dynamic plant (MODEL.md §1.11): state vector, right-hand side and initial state.
+//!
+//! The right-hand side evaluates, in the order of §1.11, the controllers ([`crate::model::control`]),
+//! the valve ([`crate::model::valve`]), the pipe's method of lines ([`crate::model::pipe`]) and the
+//! plant core ([`Ship::core`]) — the very functions whose rates the steady solver sets to zero.
+//!
+//! State layout (SI): `[n, V_s, P_s, m_er, T_exh, W_c, I_n, I_V, I_v, u_v, I_a, P_1..P_{N−1},
+//! Q_1..Q_{N−1}]`, 11 + 2(N − 1) states (49 for N = 20).
+
+use crate::model::assist::AssistLaw;
+use crate::model::control::{
+    assist_controller, governor, speed_loop, valve_loop, ControlMode, PidState,
+};
+use crate::model::engine;
+use crate::model::pipe::mol_rates;
+use crate::model::valve::valve_flow;
+use crate::plant::{CoreInputs, CoreState, Ship};
+use crate::solve::ode::{JacobianPattern, ModelFault, OdeSystem};
+use crate::solve::steady::SteadyPoint;
+
+/// Index of the first pipe state (P_1) in the state vector.
+pub const PIPE_START: usize = 11;
+
+/// Indices of the lumped states.
+pub mod idx {
+    /// Engine speed n [rev/s].
+    pub const N: usize = 0;
+    /// Ship speed V_s [m/s].
+    pub const V_S: usize = 1;
+    /// Scavenge pressure P_s [Pa].
+    pub const P_S: usize = 2;
+    /// Exhaust receiver mass m_er [kg].
+    pub const M_ER: usize = 3;
+    /// Exhaust temperature T_exh [K].
+    pub const T_EXH: usize = 4;
+    /// Compressor power W_c [W].
+    pub const W_C: usize = 5;
+    /// Governor integral I_n [-].
+    pub const I_N: usize = 6;
+    /// Ship-speed loop integral I_V [-].
+    pub const I_V: usize = 7;
+    /// Valve PI integral I_v [-].
+    pub const I_VALVE: usize = 8;
+    /// Valve opening u_v [-].
+    pub const U_V: usize = 9;
+    /// Astatic assist integral I_a [W].
+    pub const I_A: usize = 10;
+}
+
+/// Set points and references of a run, fixed within one integration segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SetPoints {
+    /// Control mode (constant engine speed or constant ship speed).
+    pub mode: ControlMode,
+    /// Assist law.
+    pub law: AssistLaw,
+    /// Engine speed reference of the governor at t = 0, n_ref0 [rev/s].
+    pub n_ref0: f64,
+    /// Ship speed set point V_set [m/s].
+    pub v_set: f64,
+    /// Scavenge pressure reference of the assist P_ref = P_s(0) [Pa].
+    pub p_ref: f64,
+    /// ALS flow set point G_set [kg/s] (β G_nom on, 0 off).
+    pub g_set: f64,
+}
+
+/// All algebraic signals of the plant at one instant, for outputs and key figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Signals {
+    /// Engine speed reference n_ref [rev/s].
+    pub n_ref: f64,
+    /// Fuel rack F_p [-].
+    pub f_p: f64,
+    /// Assist power W_as [W].
+    pub w_as: f64,
+    /// Valve flow G_bp [kg/s].
+    pub g_bp: f64,
+    /// Air into the sea G_inj [kg/s].
+    pub g_inj: f64,
+    /// Core signals.
+    pub core: crate::plant::CoreSignals,
+}
+
+/// The plant as an ODE system for one segment of constant set points.
+#[derive(Debug, Clone)]
+pub struct DynamicPlant<'a> {
+    /// The plant in its loading condition.
+    pub ship: &'a Ship<'a>,
+    /// Set points of this segment.
+    pub set: SetPoints,
+    pattern: JacobianPattern,
+}
+
+impl<'a> DynamicPlant<'a> {
+    /// The dynamic plant with the Jacobian sparsity of the staggered pipe.
+    pub fn new(ship: &'a Ship<'a>, set: SetPoints) -> Self {
+        let dim = state_dim(ship);
+        DynamicPlant {
+            ship,
+            set,
+            pattern: sparsity(ship, dim),
+        }
+    }
+
+    /// Evaluates the right-hand side and the signals (§1.11 steps 1–6).
+    pub fn evaluate(&self, y: &[f64], dydt: &mut [f64]) -> Signals {
+        let pl = self.ship.plant;
+        let e = &pl.engine;
+        let ctrl = &pl.controllers;
+        let set = &self.set;
+        let m = pl.air.nodes - 1;
+        let x = CoreState {
+            n: y[idx::N],
+            v_s: y[idx::V_S],
+            p_s: y[idx::P_S],
+            m_er: y[idx::M_ER],
+            t_exh: y[idx::T_EXH],
+            w_c: y[idx::W_C],
+        };
+        // 1. Speed reference and governor.
+        let speed = speed_loop(ctrl, e, set.mode, set.v_set, x.v_s, set.n_ref0, y[idx::I_V]);
+        let gov = governor(
+            ctrl,
+            e,
+            &pl.env,
+            speed.n_ref,
+            x.n,
+            x.p_s,
+            PidState {
+                integral: y[idx::I_N],
+                filter: 0.0,
+            },
+        );
+        // 3. Assist.
+        let assist = assist_controller(
+            set.law,
+            &pl.assist,
+            ctrl.t_aw,
+            set.p_ref,
+            x.p_s,
+            y[idx::I_A],
+        );
+        // 4. Valve, its PI and the pipe.
+        let pipe = &y[PIPE_START..PIPE_START + 2 * m];
+        let p_1 = pipe[0];
+        let g_bp = valve_flow(&pl.air, e.t_s, y[idx::U_V], x.p_s, p_1);
+        let valve = valve_loop(
+            ctrl,
+            e,
+            &pl.air,
+            set.g_set,
+            g_bp,
+            y[idx::I_VALVE],
+            y[idx::U_V],
+        );
+        let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
+        mol_rates(
+            &pl.air,
+            e.t_s,
+            self.ship.p_out,
+            g_bp,
+            pipe,
+            &mut pipe_rates[..2 * m],
+        );
+        let g_inj = pipe[2 * m - 1].max(0.0);
+        // 2, 5. Core: engine, turbocharger, receivers, propeller and hull.
+        let (rates, core) = self.ship.core(
+            &x,
+            &CoreInputs {
+                f_p: gov.u,
+                w_as: assist.w_as,
+                g_bp,
+                g_inj,
+            },
+        );
+        // 6. Derivatives.
+        lumped[idx::N] = rates.n;
+        lumped[idx::V_S] = rates.v_s;
+        lumped[idx::P_S] = rates.p_s;
+        lumped[idx::M_ER] = rates.m_er;
+        lumped[idx::T_EXH] = rates.t_exh;
+        lumped[idx::W_C] = rates.w_c;
+        lumped[idx::I_N] = gov.d_integral;
+        lumped[idx::I_V] = speed.d_integral;
+        lumped[idx::I_VALVE] = valve.d_integral;
+        lumped[idx::U_V] = valve.d_u_v;
+        lumped[idx::I_A] = assist.d_integral;
+        Signals {
+            n_ref: speed.n_ref,
+            f_p: gov.u,
+            w_as: assist.w_as,
+            g_bp,
+            g_inj,
+            core,
+        }
+    }
+}
+
+/// Number of states 11 + 2(N − 1).
+pub fn state_dim(ship: &Ship) -> usize {
+    PIPE_START + 2 * (ship.plant.air.nodes - 1)
+}
+
+/// Structural non-zeros of ∂f/∂y: the lumped block is dense; it sees the pipe through P_1 (valve)
+/// and Q_{N−1} (air layer); pipe node i couples to its neighbouring segments, segment j to its two
+/// nodes (the last one through the injector), node 1 to the valve's P_s and u_v.
+fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
+    let m = ship.plant.air.nodes - 1;
+    let p = |i: usize| PIPE_START + i;
+    let q = |j: usize| PIPE_START + m + j;
+    let mut nz = Vec::new();
+    for r in 0..PIPE_START {
+        for c in 0..PIPE_START {
+            nz.push((r, c));
+        }
+        nz.push((r, p(0)));
+        nz.push((r, q(m - 1)));
+    }
+    nz.extend([
+        (p(0), idx::P_S),
+        (p(0), idx::U_V),
+        (p(0), p(0)),
+        (p(0), q(0)),
+    ]);
+    for i in 1..m {
+        nz.extend([(p(i), q(i - 1)), (p(i), q(i))]);
+    }
+    for j in 0..m {
+        nz.extend([(q(j), p(j)), (q(j), q(j))]);
+        if j + 1 < m {
+            nz.push((q(j), p(j + 1)));
+        }
+    }
+    JacobianPattern::new(dim, nz).expect("pattern indices are inside the state vector")
+}
+
+impl OdeSystem for DynamicPlant<'_> {
+    fn dim(&self) -> usize {
+        state_dim(self.ship)
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), ModelFault> {
+        let m = self.ship.plant.air.nodes - 1;
+        if y[idx::N] <= 0.0 {
+            return Err(ModelFault::new(format!(
+                "engine stopped (n = {:.4} rev/s)",
+                y[idx::N]
+            )));
+        }
+        if y[idx::M_ER] <= 0.0 || y[idx::T_EXH] <= 0.0 || y[idx::P_S] <= 0.0 {
+            return Err(ModelFault::new(
+                "receiver state left the physical range (≤ 0)",
+            ));
+        }
+        if y[PIPE_START..PIPE_START + m].iter().any(|&p| p <= 0.0) {
+            return Err(ModelFault::new("pipe pressure ≤ 0"));
+        }
+        self.evaluate(y, dydt);
+        Ok(())
+    }
+
+    fn jacobian_pattern(&self) -> Option<&JacobianPattern> {
+        Some(&self.pattern)
+    }
+}
+
+/// Initial state at a β = 0 steady point (§1.11): m_er from P_exh, W_c = W_T, I_n = F_p, I_V = 0,
+/// I_v = 0, u_v = 0, I_a = 0, pipe at rest at P_out with no flow.
+pub fn initial_state(ship: &Ship, base: &SteadyPoint) -> Vec<f64> {
+    let e = &ship.plant.engine;
+    let m = ship.plant.air.nodes - 1;
+    let mut y = vec![0.0; state_dim(ship)];
+    y[idx::N] = base.n_e;
+    y[idx::V_S] = base.V_s;
+    y[idx::P_S] = base.P_s;
+    y[idx::M_ER] = engine::exhaust_mass(e, base.P_exh, base.T_exh);
+    y[idx::T_EXH] = base.T_exh;
+    y[idx::W_C] = base.W_T;
+    y[idx::I_N] = base.F_p;
+    for p in &mut y[PIPE_START..PIPE_START + m] {
+        *p = ship.p_out;
+    }
+    y
+}
+
+/// Absolute tolerances of §1.11 for this state layout.
+pub fn absolute_tolerances(ship: &Ship) -> Vec<f64> {
+    let m = ship.plant.air.nodes - 1;
+    let mut atol = vec![
+        1e-6, 1e-6, 1.0, 1e-4, 1e-3, 10.0, 1e-7, 1e-7, 1e-7, 1e-7, 0.1,
+    ];
+    atol.extend(std::iter::repeat_n(1.0, m));
+    atol.extend(std::iter::repeat_n(1e-5, m));
+    atol
+}

@@ -1,0 +1,322 @@
+//! Quasi-steady evaluation of one design over a voyage operating profile (MODEL.md §4.4).
+//!
+//! Every profile bin (condition, speed, hours, resistance margin) gets its β = 0 baseline point and
+//! its ALS point (mode V, the design's assist law). The operating policy decides whether the ALS
+//! runs in the bin; the time-weighted totals give the annual fuel and the net saving. Bins are
+//! independent and solved in parallel (rayon) from deterministic starting points, so the numbers do
+//! not depend on the thread count; a bin whose cold start fails is retried by continuation from its
+//! nearest converged neighbour along the speed axis (a sequential, ordered pass).
+
+pub mod aggregate;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::design::Design;
+use crate::model::assist::AssistLaw;
+use crate::params::{LoadingCondition, Plant};
+use crate::plant::Ship;
+use crate::profile::Profile;
+use crate::solve::steady::{
+    net_saving, solve_point, EngineState, Mode, PointRequest, SteadyError, SteadyPoint, Validity,
+};
+
+/// How the ALS is run in a bin (MODEL.md §4.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Policy {
+    /// Reference policy: ALS at β = β_lim, ON iff that point is feasible and saves fuel.
+    #[serde(rename = "reference")]
+    Reference,
+    /// Richer policy: the largest feasible β ≤ β_lim per bin (bounded 1-D search), ON iff it saves.
+    #[serde(rename = "best-bleed")]
+    BestBleed,
+}
+
+impl Policy {
+    /// The label used in every output.
+    pub fn label(self) -> &'static str {
+        match self {
+            Policy::Reference => "reference",
+            Policy::BestBleed => "best-bleed",
+        }
+    }
+}
+
+/// The result of one profile bin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BinResult {
+    /// Profile condition name.
+    pub condition: String,
+    /// Ship speed [kn].
+    pub speed_kn: f64,
+    /// Hours per year [h].
+    pub hours: f64,
+    /// Resistance margin of the bin [-].
+    pub resistance_margin: f64,
+    /// β = 0 point, or why it could not be solved.
+    pub baseline: Result<SteadyPoint, SteadyError>,
+    /// The ALS point at the policy's bleed fraction, or why none; `None` when the design has no
+    /// bleed (β_lim = 0) or the baseline failed.
+    pub als: Option<Result<SteadyPoint, SteadyError>>,
+    /// Whether the policy runs the ALS in this bin.
+    pub als_on: bool,
+    /// Bleed fraction of the ALS point [-].
+    pub beta: f64,
+}
+
+impl BinResult {
+    /// Net fuel saving of the bin as operated (0 when the ALS is off) [-].
+    pub fn net_saving(&self) -> f64 {
+        match (&self.als, self.als_on) {
+            (Some(Ok(p)), true) => p.net_saving,
+            _ => 0.0,
+        }
+    }
+
+    /// Net saving the ALS point would give if switched on, whether or not the policy runs it.
+    pub fn als_saving(&self) -> Option<f64> {
+        match &self.als {
+            Some(Ok(p)) => Some(p.net_saving),
+            _ => None,
+        }
+    }
+
+    /// "converged" if both points were solved, else the first failure's reason.
+    pub fn status(&self) -> String {
+        match (&self.baseline, &self.als) {
+            (Err(e), _) => format!("baseline: {e}"),
+            (Ok(_), Some(Err(e))) => format!("ALS point: {e}"),
+            (Ok(_), Some(Ok(a))) if a.status != "converged" => a.status.clone(),
+            (Ok(b), _) => b.status.clone(),
+        }
+    }
+
+    /// Violated constraint names of the ALS point (or "converged" if it failed).
+    pub fn violated(&self) -> Vec<String> {
+        match &self.als {
+            Some(Ok(p)) => p.violated.clone(),
+            Some(Err(_)) => vec!["converged".into()],
+            None => Vec::new(),
+        }
+    }
+
+    /// Main-engine fuel flow as operated [kg/s] (baseline when OFF); `None` if not solved.
+    pub fn engine_fuel(&self) -> Option<f64> {
+        let base = self.baseline.as_ref().ok()?;
+        Some(match (&self.als, self.als_on) {
+            (Some(Ok(p)), true) => p.G_f,
+            _ => base.G_f,
+        })
+    }
+
+    /// Genset fuel flow as operated [kg/s].
+    pub fn genset_fuel(&self) -> f64 {
+        match (&self.als, self.als_on) {
+            (Some(Ok(p)), true) => p.G_gen,
+            _ => 0.0,
+        }
+    }
+}
+
+/// One design evaluated over one profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Operating policy used.
+    pub policy: Policy,
+    /// The design.
+    pub design: Design,
+    /// Per-bin results, in profile order.
+    pub bins: Vec<BinResult>,
+}
+
+/// A bin to solve: its condition (with the margin applied to the resistance) and speed.
+struct BinTask<'p> {
+    condition: &'p str,
+    cond: LoadingCondition,
+    speed_kn: f64,
+    speed: f64,
+    hours: f64,
+    margin: f64,
+}
+
+/// The loading condition of a bin: calm-water resistance increased by the margin (the weather and
+/// fouling addition is not reduced by the air layer: R_F stays that of the calm-water hull).
+fn with_margin(cond: &LoadingCondition, margin: f64) -> LoadingCondition {
+    let mut c = cond.clone();
+    c.k = cond.k.map(|k| k * (1.0 + margin));
+    c
+}
+
+/// Largest bleed fraction ≤ β_lim whose point is feasible, by bisection on [0, β_lim] to
+/// 1e-4 β_lim (feasibility is taken as monotone in β: more bleed, less margin everywhere).
+fn best_bleed(
+    ship: &Ship,
+    speed: f64,
+    law: AssistLaw,
+    base: &SteadyPoint,
+    validity: &Validity,
+) -> (f64, Result<SteadyPoint, SteadyError>) {
+    let beta_lim = ship.plant.limits.beta_lim;
+    let solve = |beta: f64| {
+        let req = PointRequest {
+            mode: Mode::ShipSpeed(speed),
+            beta,
+            law,
+        };
+        solve_point(
+            ship,
+            &req,
+            Some(base.P_s),
+            Some(&base.engine_state),
+            validity,
+        )
+        .map(|mut p| {
+            p.net_saving = net_saving(base, &p);
+            p
+        })
+    };
+    let top = solve(beta_lim);
+    if matches!(&top, Ok(p) if p.feasible) {
+        return (beta_lim, top);
+    }
+    let (mut lo, mut hi) = (0.0, beta_lim);
+    let mut best: Option<(f64, SteadyPoint)> = None;
+    while hi - lo > 1e-4 * beta_lim {
+        let mid = 0.5 * (lo + hi);
+        match solve(mid) {
+            Ok(p) if p.feasible => {
+                lo = mid;
+                best = Some((mid, p));
+            }
+            _ => hi = mid,
+        }
+    }
+    match best {
+        Some((b, p)) => (b, Ok(p)),
+        None => (beta_lim, top),
+    }
+}
+
+fn solve_bin(
+    task: &BinTask,
+    plant: &Plant,
+    design: &Design,
+    policy: Policy,
+    validity: &Validity,
+    warm: Option<&EngineState>,
+) -> BinResult {
+    let mut result = BinResult {
+        condition: task.condition.to_string(),
+        speed_kn: task.speed_kn,
+        hours: task.hours,
+        resistance_margin: task.margin,
+        baseline: Err(SteadyError::Input("not solved".into())),
+        als: None,
+        als_on: false,
+        beta: 0.0,
+    };
+    let ship = match Ship::with_condition(plant, &task.cond) {
+        Ok(s) => s,
+        Err(e) => {
+            result.baseline = Err(SteadyError::Input(e.to_string()));
+            return result;
+        }
+    };
+    let base_req = PointRequest {
+        mode: Mode::ShipSpeed(task.speed),
+        beta: 0.0,
+        law: AssistLaw::None,
+    };
+    let base = match solve_point(&ship, &base_req, None, warm, validity) {
+        Ok(b) => b,
+        Err(e) => {
+            result.baseline = Err(e);
+            return result;
+        }
+    };
+    if design.bleed_limit > 0.0 {
+        let (beta, als) = match policy {
+            Policy::Reference => {
+                let req = PointRequest {
+                    mode: Mode::ShipSpeed(task.speed),
+                    beta: design.bleed_limit,
+                    law: design.assist_law,
+                };
+                let p = solve_point(
+                    &ship,
+                    &req,
+                    Some(base.P_s),
+                    Some(&base.engine_state),
+                    validity,
+                )
+                .map(|mut p| {
+                    p.net_saving = net_saving(&base, &p);
+                    p
+                });
+                (design.bleed_limit, p)
+            }
+            Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, &base, validity),
+        };
+        result.als_on = matches!(&als, Ok(p) if p.feasible && p.net_saving > 0.0);
+        result.beta = beta;
+        result.als = Some(als);
+    }
+    result.baseline = Ok(base);
+    result
+}
+
+/// Evaluates `design` over `profile` with `policy` (MODEL.md §4.4).
+pub fn evaluate(
+    plant: &Plant,
+    profile: &Profile,
+    design: &Design,
+    policy: Policy,
+    validity: &Validity,
+) -> Evaluation {
+    let plant = design.apply(plant);
+    let tasks: Vec<BinTask> = profile
+        .conditions
+        .iter()
+        .flat_map(|pc| {
+            pc.bins.iter().map(move |b| BinTask {
+                condition: &pc.name,
+                cond: with_margin(&pc.condition, b.resistance_margin),
+                speed_kn: b.speed_kn,
+                speed: b.speed,
+                hours: b.hours,
+                margin: b.resistance_margin,
+            })
+        })
+        .collect();
+    let mut bins: Vec<BinResult> = tasks
+        .par_iter()
+        .map(|t| solve_bin(t, &plant, design, policy, validity, None))
+        .collect();
+    // Continuation pass, in profile order: retry failed bins from the nearest converged bin of
+    // the same condition (closest speed; the lower speed on ties).
+    for i in 0..bins.len() {
+        if bins[i].baseline.is_ok() {
+            continue;
+        }
+        let donor = (0..bins.len())
+            .filter(|&j| j != i && tasks[j].condition == tasks[i].condition)
+            .filter_map(|j| bins[j].baseline.as_ref().ok().map(|p| (j, p.engine_state)))
+            .min_by(|(a, _), (b, _)| {
+                let da = (tasks[*a].speed - tasks[i].speed).abs();
+                let db = (tasks[*b].speed - tasks[i].speed).abs();
+                da.total_cmp(&db)
+                    .then(tasks[*a].speed.total_cmp(&tasks[*b].speed))
+            });
+        if let Some((_, warm)) = donor {
+            let retry = solve_bin(&tasks[i], &plant, design, policy, validity, Some(&warm));
+            if retry.baseline.is_ok() {
+                bins[i] = retry;
+            }
+        }
+    }
+    Evaluation {
+        policy,
+        design: *design,
+        bins,
+    }
+}

@@ -1,0 +1,252 @@
+//! Atomic file output and the output-directory check made before any work starts.
+//!
+//! Every report file is written to a temporary file in the target's own directory (so the final
+//! `rename` never crosses a file system), flushed to disk, then renamed over the target: a reader
+//! sees either the old file or the complete new one, never a partial write, and a crash leaves at
+//! worst a hidden `.name.tmp-…` file behind.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A report output that could not be produced: the path concerned and what is wrong, in one line.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The output directory does not exist and neither does its parent (only the last component
+    /// is ever created).
+    #[error("output directory {}: parent directory {} does not exist (only the last component is created)", .path.display(), .parent.display())]
+    MissingParent {
+        /// The requested output directory.
+        path: PathBuf,
+        /// Its missing parent.
+        parent: PathBuf,
+    },
+    /// The path exists but is not a directory.
+    #[error("output directory {}: exists and is not a directory", .path.display())]
+    NotADirectory {
+        /// The offending path.
+        path: PathBuf,
+    },
+    /// A probe file could not be created in the output directory.
+    #[error("output directory {}: not writable: {source}", .path.display())]
+    NotWritable {
+        /// The output directory.
+        path: PathBuf,
+        /// Why the probe file could not be created.
+        source: io::Error,
+    },
+    /// Reading, creating or writing a file or directory failed.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The file or directory concerned.
+        path: PathBuf,
+        /// The underlying failure.
+        source: io::Error,
+    },
+    /// The data handed over cannot be written as asked (mismatched lengths, a bad file stem, …).
+    #[error("{}: {message}", .path.display())]
+    InvalidData {
+        /// The output (directory joined with the stem) the data was meant for.
+        path: PathBuf,
+        /// What is wrong with the data.
+        message: String,
+    },
+    /// A table could not be assembled (columns of different lengths, duplicate names, …).
+    #[error("table: {message}")]
+    Frame {
+        /// What is wrong, as one line.
+        message: String,
+    },
+    /// polars failed to serialise a table.
+    #[error("{}: cannot serialise table: {message}", .path.display())]
+    Serialise {
+        /// The file being produced.
+        path: PathBuf,
+        /// polars' message, as one line.
+        message: String,
+    },
+    /// plotters failed while drawing a figure.
+    #[error("{}: cannot draw figure: {message}", .path.display())]
+    Draw {
+        /// The file being produced.
+        path: PathBuf,
+        /// plotters' message, as one line.
+        message: String,
+    },
+    /// The embedded fonts could not be registered with plotters.
+    #[error("fonts: {message}")]
+    Font {
+        /// What failed.
+        message: String,
+    },
+}
+
+/// Collapses a possibly multi-line message (polars and plotters produce some) into one line.
+pub(crate) fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Distinguishes temporary and probe files made by concurrent writers in one process.
+static SEQUENCE: AtomicU64 = AtomicU64::new(0);
+
+/// `.name.tmp-<pid>-<n><suffix>` beside `path`. `suffix` lets a caller keep an extension that an
+/// encoder looks at (the PNG encoder picks its format from the extension).
+pub(crate) fn temp_path(path: &Path, suffix: &str) -> io::Result<PathBuf> {
+    let name = path.file_name().ok_or_else(|| {
+        io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "path has no file name to write to",
+        )
+    })?;
+    let n = SEQUENCE.fetch_add(1, Ordering::Relaxed);
+    let tmp = format!(
+        ".{}.tmp-{}-{n}{suffix}",
+        name.to_string_lossy(),
+        std::process::id()
+    );
+    Ok(path.with_file_name(tmp))
+}
+
+/// Flushes the finished temporary file `tmp` to disk and renames it over `path`.
+pub(crate) fn commit(tmp: &Path, path: &Path) -> io::Result<()> {
+    File::open(tmp)?.sync_all()?;
+    fs::rename(tmp, path)?;
+    // Make the rename itself durable. Opening a directory for syncing is not supported on every
+    // platform and file system; the rename has already happened, so a failure here is not an
+    // error of the write.
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Runs `produce` on a fresh temporary path beside `path`, then commits it over `path`; on any
+/// failure the temporary file is removed and `path` is left untouched. `io_error` turns a failure
+/// of the temporary-file handling itself into the caller's error type.
+pub(crate) fn replace_with<E>(
+    path: &Path,
+    suffix: &str,
+    io_error: impl Fn(io::Error) -> E,
+    produce: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    let tmp = temp_path(path, suffix).map_err(&io_error)?;
+    let result = produce(&tmp).and_then(|()| commit(&tmp, path).map_err(&io_error));
+    if result.is_err() {
+        // The temporary file may not exist (the failure came first); nothing to report then.
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file `.name.tmp-<pid>-<n>` in the same
+/// directory is written, fsynced and renamed over `path`. On failure `path` keeps its old
+/// contents (or stays absent) and the temporary file is removed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    replace_with(path, "", |e| e, |tmp| {
+        let mut f = OpenOptions::new().write(true).create_new(true).open(tmp)?;
+        f.write_all(bytes)
+    })
+}
+
+/// `dir/stem.ext`, refusing a stem that is empty or is not a plain file name.
+pub(crate) fn output_path(dir: &Path, stem: &str, ext: &str) -> Result<PathBuf, OutputError> {
+    let plain = !stem.is_empty()
+        && stem != "."
+        && stem != ".."
+        && !stem.contains(['/', '\\'])
+        && !stem.contains('\0');
+    if !plain {
+        return Err(OutputError::InvalidData {
+            path: dir.join(stem),
+            message: format!("file stem {stem:?} is not a plain file name"),
+        });
+    }
+    Ok(dir.join(format!("{stem}.{ext}")))
+}
+
+/// Makes sure `dir` can take the report's files, before any work starts: creates `dir` itself if
+/// it is missing (but never its parents: a missing parent is refused, since it usually means a
+/// mistyped path), refuses a path that exists and is not a directory, and checks writability by
+/// creating and removing a probe file.
+pub fn prepare_out_dir(dir: &Path) -> Result<(), OutputError> {
+    match fs::metadata(dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => {
+            return Err(OutputError::NotADirectory {
+                path: dir.to_path_buf(),
+            })
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => create_last_component(dir)?,
+        Err(source) => {
+            return Err(OutputError::Io {
+                path: dir.to_path_buf(),
+                source,
+            })
+        }
+    }
+    let probe = dir.join(format!(
+        ".airlube-probe-{}-{}",
+        std::process::id(),
+        SEQUENCE.fetch_add(1, Ordering::Relaxed)
+    ));
+    OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .and_then(|mut f| f.write_all(b"probe"))
+        .map_err(|source| OutputError::NotWritable {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+    fs::remove_file(&probe).map_err(|source| OutputError::NotWritable {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Creates the missing directory `dir` after checking that its parent is an existing directory.
+fn create_last_component(dir: &Path) -> Result<(), OutputError> {
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match fs::metadata(parent) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => {
+            return Err(OutputError::NotADirectory {
+                path: parent.to_path_buf(),
+            })
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            return Err(OutputError::MissingParent {
+                path: dir.to_path_buf(),
+                parent: parent.to_path_buf(),
+            })
+        }
+        Err(source) => {
+            return Err(OutputError::Io {
+                path: parent.to_path_buf(),
+                source,
+            })
+        }
+    }
+    match fs::create_dir(dir) {
+        Ok(()) => Ok(()),
+        // Another process made it meanwhile: fine if it is a directory.
+        Err(e) if e.kind() == io::ErrorKind::AlreadyExists && dir.is_dir() => Ok(()),
+        Err(source) => Err(OutputError::Io {
+            path: dir.to_path_buf(),
+            source,
+        }),
+    }
+}

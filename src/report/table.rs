@@ -1,0 +1,103 @@
+//! Report tables: building a polars [`DataFrame`] from named columns, and writing it as CSV and
+//! Parquet, each file atomically.
+
+use std::path::Path;
+
+use polars::prelude::{Column as PlColumn, CsvWriter, DataFrame, ParquetWriter, SerWriter};
+
+use super::atomic::{one_line, output_path, write_atomic, OutputError};
+
+/// One named column of a report table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Floating-point values (SI or the unit named in the column name, e.g. `"speed_kn"`).
+    F64(String, Vec<f64>),
+    /// Text values.
+    Str(String, Vec<String>),
+    /// Flags.
+    Bool(String, Vec<bool>),
+}
+
+impl Column {
+    /// The column's name.
+    fn name(&self) -> &str {
+        match self {
+            Column::F64(n, _) | Column::Str(n, _) | Column::Bool(n, _) => n,
+        }
+    }
+
+    /// The number of rows.
+    fn len(&self) -> usize {
+        match self {
+            Column::F64(_, v) => v.len(),
+            Column::Str(_, v) => v.len(),
+            Column::Bool(_, v) => v.len(),
+        }
+    }
+
+    /// The polars column.
+    fn into_polars(self) -> PlColumn {
+        match self {
+            Column::F64(n, v) => PlColumn::new(n.into(), v),
+            Column::Str(n, v) => PlColumn::new(n.into(), v),
+            Column::Bool(n, v) => PlColumn::new(n.into(), v),
+        }
+    }
+}
+
+/// Builds a [`DataFrame`] from `cols`, in order. All columns must have the same number of rows
+/// and distinct names; no columns gives an empty table.
+pub fn frame(cols: Vec<Column>) -> Result<DataFrame, OutputError> {
+    let height = cols.first().map_or(0, Column::len);
+    if let Some(bad) = cols.iter().find(|c| c.len() != height) {
+        return Err(OutputError::Frame {
+            message: format!(
+                "column {:?} has {} rows but column {:?} has {height}",
+                bad.name(),
+                bad.len(),
+                cols[0].name()
+            ),
+        });
+    }
+    for (i, c) in cols.iter().enumerate() {
+        if cols[..i].iter().any(|d| d.name() == c.name()) {
+            return Err(OutputError::Frame {
+                message: format!("column name {:?} appears twice", c.name()),
+            });
+        }
+    }
+    let columns = cols.into_iter().map(Column::into_polars).collect();
+    // polars 0.55: `DataFrame::new` takes the height explicitly.
+    DataFrame::new(height, columns).map_err(|e| OutputError::Frame {
+        message: one_line(&e.to_string()),
+    })
+}
+
+/// Writes `df` as `dir/stem.csv` (with a header row) and `dir/stem.parquet` (zstd). Both are
+/// serialised in memory first, so a serialisation failure writes nothing; each file is then
+/// replaced atomically.
+pub fn write_table(df: &mut DataFrame, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    let csv_path = output_path(dir, stem, "csv")?;
+    let parquet_path = output_path(dir, stem, "parquet")?;
+
+    let mut csv = Vec::new();
+    CsvWriter::new(&mut csv)
+        .include_header(true)
+        .finish(df)
+        .map_err(|e| OutputError::Serialise {
+            path: csv_path.clone(),
+            message: one_line(&e.to_string()),
+        })?;
+    let mut parquet = Vec::new();
+    ParquetWriter::new(&mut parquet)
+        .finish(df)
+        .map_err(|e| OutputError::Serialise {
+            path: parquet_path.clone(),
+            message: one_line(&e.to_string()),
+        })?;
+
+    for (path, bytes) in [(csv_path, csv), (parquet_path, parquet)] {
+        write_atomic(&path, &bytes).map_err(|source| OutputError::Io { path, source })?;
+    }
+    Ok(())
+}

@@ -1,0 +1,359 @@
+//! Transient scenarios as constraint checks (MODEL.md §4.5): switch the ALS on (and off) from the
+//! β = 0 steady state and measure what the engine goes through.
+//!
+//! The run is integrated in segments of constant set points, restarting the integrator at every
+//! set-point discontinuity (t_on, t_off) as §0.4 asks; output is sampled on a uniform 0.1 s grid,
+//! on which every key figure is evaluated.
+
+use serde::Serialize;
+
+use crate::dynamics::{absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints};
+use crate::model::assist::AssistLaw;
+use crate::model::control::ControlMode;
+use crate::plant::Ship;
+use crate::solve::ode::{integrate, IntegrationError, Options, Stats};
+use crate::solve::steady::{solve_point, Mode, PointRequest, SteadyError, Validity};
+use crate::units::mps_to_kn;
+
+/// Output sampling interval [s] (§0.4).
+pub const OUTPUT_DT: f64 = 0.1;
+/// Relative tolerance of the integration (§0.4: ≤ 1e-6).
+pub const RTOL: f64 = 1e-6;
+
+/// What to simulate (a study's `[[scenario]]`, or one built by the optimiser).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioSpec {
+    /// Name used in outputs.
+    pub name: String,
+    /// Control mode.
+    pub mode: ControlMode,
+    /// Assist law.
+    pub law: AssistLaw,
+    /// Ship speed of the initial steady state [m/s].
+    pub speed: f64,
+    /// Bleed fraction β while the ALS is on [-].
+    pub beta: f64,
+    /// Switch-on time t_on [s].
+    pub t_on: f64,
+    /// Switch-off time t_off [s], if the scenario switches off again.
+    pub t_off: Option<f64>,
+    /// End time [s].
+    pub t_end: f64,
+}
+
+/// Sampled time series of a run (one entry per 0.1 s).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Engine speed [rev/s].
+    pub n: Vec<f64>,
+    /// Engine speed reference [rev/s].
+    pub n_ref: Vec<f64>,
+    /// Ship speed [m/s].
+    pub v_s: Vec<f64>,
+    /// Scavenge pressure [Pa].
+    pub p_s: Vec<f64>,
+    /// Exhaust receiver pressure [Pa].
+    pub p_exh: Vec<f64>,
+    /// Exhaust receiver temperature [K].
+    pub t_exh: Vec<f64>,
+    /// Compressor power [W].
+    pub w_c: Vec<f64>,
+    /// Turbine power [W].
+    pub w_t: Vec<f64>,
+    /// Assist power [W].
+    pub w_as: Vec<f64>,
+    /// Fuel rack [-].
+    pub f_p: Vec<f64>,
+    /// Fuel flow [kg/s].
+    pub g_f: Vec<f64>,
+    /// Cylinder air flow [kg/s].
+    pub g_a: Vec<f64>,
+    /// Air–fuel ratio [-].
+    pub afr: Vec<f64>,
+    /// Valve opening [-].
+    pub u_v: Vec<f64>,
+    /// Valve flow G_bp [kg/s].
+    pub g_bp: Vec<f64>,
+    /// ALS flow set point [kg/s].
+    pub g_set: Vec<f64>,
+    /// Air into the sea [kg/s].
+    pub g_inj: Vec<f64>,
+    /// Air-layer thickness [m].
+    pub t_a: Vec<f64>,
+    /// Brake power [W].
+    pub p_b: Vec<f64>,
+}
+
+/// A transient limit, its value, margin and verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitCheck {
+    /// Limit name.
+    pub name: String,
+    /// Value reached.
+    pub value: f64,
+    /// The limit.
+    pub limit: f64,
+    /// Distance to the limit, positive when it holds.
+    pub margin: f64,
+    /// Whether it holds.
+    pub passed: bool,
+}
+
+/// The key figures of §4.5 for one run (JSON keys as the CLI prints them).
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KeyFigures {
+    /// Scenario name.
+    pub scenario: String,
+    /// Lowest scavenge pressure on the evaluation window [Pa].
+    pub P_s_min: f64,
+    /// Highest scavenge pressure on the evaluation window [Pa] (meaningful for switch-off).
+    pub P_s_max: f64,
+    /// P_ref − P_s,min [Pa].
+    pub P_s_dip: f64,
+    /// Lowest air–fuel ratio [-].
+    pub AFR_min: f64,
+    /// Peak assist power [W].
+    pub W_as_peak: f64,
+    /// V_s(t_end) − V_s(0) [kn].
+    pub dV_final_kn: f64,
+    /// n(t_end) − n(0) [rev/s].
+    pub dn_final: f64,
+    /// (n(t_end) − n(0))/n_MCR [-].
+    pub dn_final_rel: f64,
+    /// max |n − n_ref|/n_MCR [-].
+    pub max_dn_rel: f64,
+    /// Settling time after the last set-point change [s]; `None` if never settled.
+    pub t_settle: Option<f64>,
+    /// Right-hand-side evaluations (integrator + finite-difference Jacobians).
+    pub n_rhs: usize,
+    /// Jacobian evaluations.
+    pub n_jac: usize,
+    /// Every limit held.
+    pub passed: bool,
+    /// Names of the limits broken.
+    pub violated: Vec<String>,
+    /// Each limit with value and margin.
+    pub limits: Vec<LimitCheck>,
+}
+
+/// Why a transient run did not complete.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TransientError {
+    /// The initial steady state could not be solved.
+    #[error("initial steady state: {0}")]
+    Initial(#[from] SteadyError),
+    /// The integrator stopped.
+    #[error("integration stopped: {0}")]
+    Integration(#[from] IntegrationError),
+}
+
+/// A completed run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The scenario.
+    pub spec: ScenarioSpec,
+    /// Sampled series.
+    pub series: Series,
+    /// Key figures.
+    pub figures: KeyFigures,
+    /// State at t_end.
+    pub y_final: Vec<f64>,
+    /// Work counters summed over the segments.
+    pub stats: Stats,
+}
+
+fn add_stats(total: &mut Stats, s: &Stats) {
+    total.n_rhs += s.n_rhs;
+    total.n_rhs_jac += s.n_rhs_jac;
+    total.n_jac += s.n_jac;
+    total.n_lu += s.n_lu;
+    total.n_steps += s.n_steps;
+    total.n_accepted += s.n_accepted;
+    total.n_rejected += s.n_rejected;
+}
+
+/// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
+/// [t_off, t_end], sampled every 0.1 s.
+pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run, TransientError> {
+    let pl = ship.plant;
+    let base = solve_point(
+        ship,
+        &PointRequest {
+            mode: Mode::ShipSpeed(spec.speed),
+            beta: 0.0,
+            law: AssistLaw::None,
+        },
+        None,
+        None,
+        validity,
+    )?;
+    let g_on = spec.beta * pl.engine.g_nom;
+    let mut set = SetPoints {
+        mode: spec.mode,
+        law: spec.law,
+        n_ref0: base.n_e,
+        v_set: base.V_s,
+        p_ref: base.P_s,
+        g_set: 0.0,
+    };
+    let mut bounds = vec![
+        (0.0, spec.t_on, 0.0),
+        (spec.t_on, spec.t_off.unwrap_or(spec.t_end), g_on),
+    ];
+    if let Some(t_off) = spec.t_off {
+        bounds.push((t_off, spec.t_end, 0.0));
+    }
+    let steps = (spec.t_end / OUTPUT_DT).round() as usize;
+    let grid: Vec<f64> = (0..=steps).map(|k| k as f64 * OUTPUT_DT).collect();
+    let mut options = Options::new(RTOL, absolute_tolerances(ship));
+    options.h_max = 10.0;
+    let mut y = initial_state(ship, &base);
+    let mut stats = Stats::default();
+    let mut series = Series::default();
+    let mut scratch = vec![0.0; y.len()];
+    for (seg, &(t0, t1, g_set)) in bounds.iter().enumerate() {
+        set.g_set = g_set;
+        let plant = DynamicPlant::new(ship, set);
+        let times: Vec<f64> = grid
+            .iter()
+            .copied()
+            .filter(|&t| t <= t1 + 1e-9 && (seg == 0 || t > t0 + 1e-9))
+            .map(|t| t.min(t1))
+            .collect();
+        let sol = integrate(&plant, &options, t0, &y, t1, &times)?;
+        add_stats(&mut stats, &sol.stats);
+        for (t, state) in sol.times.iter().zip(&sol.states) {
+            let sig = plant.evaluate(state, &mut scratch);
+            series.t.push(*t);
+            series.n.push(state[idx::N]);
+            series.n_ref.push(sig.n_ref);
+            series.v_s.push(state[idx::V_S]);
+            series.p_s.push(state[idx::P_S]);
+            series.p_exh.push(sig.core.p_exh);
+            series.t_exh.push(state[idx::T_EXH]);
+            series.w_c.push(state[idx::W_C]);
+            series.w_t.push(sig.core.w_t);
+            series.w_as.push(sig.w_as);
+            series.f_p.push(sig.f_p);
+            series.g_f.push(sig.core.cyl.g_f);
+            series.g_a.push(sig.core.g_a);
+            series.afr.push(sig.core.cyl.afr);
+            series.u_v.push(state[idx::U_V]);
+            series.g_bp.push(sig.g_bp);
+            series.g_set.push(g_set);
+            series.g_inj.push(sig.g_inj);
+            series.t_a.push(sig.core.hp.t_a);
+            series.p_b.push(sig.core.cyl.p_b);
+        }
+        y = sol.y_final;
+    }
+    let figures = key_figures(ship, spec, &series, base.P_s, g_on, &stats);
+    Ok(Run {
+        spec: spec.clone(),
+        series,
+        figures,
+        y_final: y,
+        stats,
+    })
+}
+
+/// Key figures of §4.5 on the 0.1 s grid. The window is t ≥ t_on (t ≥ t_off for a switch-off).
+/// Settling: the first sample after the last one violating |P_s − P_s(t_end)| ≤ 0.01 P_s(t_end)
+/// and |G_bp − G_set| ≤ 0.02 G_set, minus the last set-point change. After a switch-off G_set = 0,
+/// where 0.02 G_set would demand exactly zero flow; the flow band is then 2 % of the switched-on
+/// set point β G_nom (a propulsion engineer's reading of "within 2 % of the set point").
+fn key_figures(
+    ship: &Ship,
+    spec: &ScenarioSpec,
+    s: &Series,
+    p_ref: f64,
+    g_on: f64,
+    stats: &Stats,
+) -> KeyFigures {
+    let pl = ship.plant;
+    let lim = &pl.limits;
+    let n_mcr = pl.engine.n_mcr;
+    let t_change = spec.t_off.unwrap_or(spec.t_on);
+    let window: Vec<usize> = (0..s.t.len())
+        .filter(|&k| s.t[k] >= t_change - 1e-9)
+        .collect();
+    let fold =
+        |v: &[f64], init: f64, f: fn(f64, f64) -> f64| window.iter().fold(init, |a, &k| f(a, v[k]));
+    let p_min = fold(&s.p_s, f64::INFINITY, f64::min);
+    let p_max = fold(&s.p_s, f64::NEG_INFINITY, f64::max);
+    let afr_min = fold(&s.afr, f64::INFINITY, f64::min);
+    let w_peak = fold(&s.w_as, 0.0, f64::max);
+    let max_dn = window
+        .iter()
+        .map(|&k| (s.n[k] - s.n_ref[k]).abs() / n_mcr)
+        .fold(0.0, f64::max);
+    let last = s.t.len() - 1;
+    let p_end = s.p_s[last];
+    let flow_band = 0.02 * g_on;
+    let violates = |k: usize| {
+        (s.p_s[k] - p_end).abs() > 0.01 * p_end || (s.g_bp[k] - s.g_set[k]).abs() > flow_band
+    };
+    let last_bad = window.iter().rev().find(|&&k| violates(k)).copied();
+    let t_settle = match last_bad {
+        None => Some(0.0),
+        Some(k) if k < last => Some(s.t[k + 1] - t_change),
+        Some(_) => None,
+    };
+    let dip = p_ref - p_min;
+    // Never settled: the value is the whole window (a lower bound), and the check fails.
+    let mut settle = check(
+        "settling_time",
+        t_settle.unwrap_or(spec.t_end - t_change),
+        lim.t_settle_max,
+        false,
+    );
+    settle.passed &= t_settle.is_some();
+    let limits = vec![
+        check("scavenge_dip", dip, lim.dps_max_tr, false),
+        check("afr_min_transient", afr_min, lim.afr_min_tr, true),
+        check("speed_deviation", max_dn, lim.dn_max_tr, false),
+        settle,
+    ];
+    let violated: Vec<String> = limits
+        .iter()
+        .filter(|l| !l.passed)
+        .map(|l| l.name.clone())
+        .collect();
+    KeyFigures {
+        scenario: spec.name.clone(),
+        P_s_min: p_min,
+        P_s_max: p_max,
+        P_s_dip: dip,
+        AFR_min: afr_min,
+        W_as_peak: w_peak,
+        dV_final_kn: mps_to_kn(s.v_s[last] - s.v_s[0]),
+        dn_final: s.n[last] - s.n[0],
+        dn_final_rel: (s.n[last] - s.n[0]) / n_mcr,
+        max_dn_rel: max_dn,
+        t_settle,
+        n_rhs: stats.n_rhs + stats.n_rhs_jac,
+        n_jac: stats.n_jac,
+        passed: violated.is_empty(),
+        violated,
+        limits,
+    }
+}
+
+/// A limit check: `at_least` limits hold when value ≥ limit, the others when value ≤ limit.
+fn check(name: &str, value: f64, limit: f64, at_least: bool) -> LimitCheck {
+    let margin = if at_least {
+        value - limit
+    } else {
+        limit - value
+    };
+    LimitCheck {
+        name: name.into(),
+        value,
+        limit,
+        margin,
+        passed: margin >= 0.0,
+    }
+}

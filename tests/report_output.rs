@@ -1,0 +1,534 @@
+//! Report output: atomic writes, the output-directory check, tables and figures on disk.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use airlube::report::{
+    frame, prepare_out_dir, render, render_bars, render_heatmap, write_atomic, write_table,
+    BarChart, BarGroup, Colour, Column, Draw, Figure, Heatmap, OutputError, Panel, Series,
+    SeriesStyle,
+};
+
+/// A fresh, empty directory under the system temp dir, unique per test and process.
+fn scratch(name: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "airlube-report-{name}-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Names of the entries of `dir`, sorted.
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn write_atomic_overwrites_and_leaves_no_temp_files() {
+    let dir = scratch("atomic");
+    let path = dir.join("out.txt");
+    write_atomic(&path, b"first version, longer than the second").unwrap();
+    assert_eq!(
+        fs::read(&path).unwrap(),
+        b"first version, longer than the second"
+    );
+    write_atomic(&path, b"second").unwrap();
+    assert_eq!(fs::read(&path).unwrap(), b"second");
+    assert_eq!(entries(&dir), vec!["out.txt"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn write_atomic_failure_keeps_old_file_and_cleans_up() {
+    let dir = scratch("atomic-fail");
+    // A directory cannot be replaced by a file: the rename fails after the temp file is written.
+    let target = dir.join("taken");
+    fs::create_dir(&target).unwrap();
+    fs::write(target.join("keep"), b"x").unwrap();
+    assert!(write_atomic(&target, b"data").is_err());
+    assert_eq!(entries(&dir), vec!["taken"]);
+    assert_eq!(fs::read(target.join("keep")).unwrap(), b"x");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn prepare_out_dir_creates_only_the_last_component() {
+    let dir = scratch("prepare");
+    let out = dir.join("new");
+    prepare_out_dir(&out).unwrap();
+    assert!(out.is_dir());
+    assert!(entries(&out).is_empty(), "the probe file must be removed");
+    // An existing directory is accepted as is.
+    prepare_out_dir(&out).unwrap();
+
+    let deep = dir.join("missing").join("new");
+    let err = prepare_out_dir(&deep).unwrap_err();
+    assert!(matches!(err, OutputError::MissingParent { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(msg.contains("missing") && !msg.contains('\n'), "{msg}");
+    assert!(!dir.join("missing").exists());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn prepare_out_dir_refuses_a_file() {
+    let dir = scratch("prepare-file");
+    let file = dir.join("plain.txt");
+    fs::write(&file, b"not a directory").unwrap();
+    let err = prepare_out_dir(&file).unwrap_err();
+    assert!(matches!(err, OutputError::NotADirectory { .. }), "{err}");
+    assert!(err.to_string().contains("plain.txt"), "{err}");
+    // A file in the parent position is refused too.
+    let under = file.join("out");
+    assert!(prepare_out_dir(&under).is_err());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn prepare_out_dir_refuses_a_read_only_dir() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("prepare-ro");
+    let ro = dir.join("ro");
+    fs::create_dir(&ro).unwrap();
+    fs::set_permissions(&ro, fs::Permissions::from_mode(0o555)).unwrap();
+    // Root (as in CI here) may write into a read-only directory regardless of its mode: detect
+    // that by trying, and skip the check then, since nothing can be refused.
+    let probe = ro.join("can-i-write");
+    let writable_anyway = fs::write(&probe, b"x").is_ok();
+    let _ = fs::remove_file(&probe);
+    if !writable_anyway {
+        let err = prepare_out_dir(&ro).unwrap_err();
+        assert!(matches!(err, OutputError::NotWritable { .. }), "{err}");
+        assert!(err.to_string().contains("not writable"), "{err}");
+    }
+    fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn frame_refuses_ragged_and_duplicate_columns() {
+    let ragged = frame(vec![
+        Column::F64("a".into(), vec![1.0, 2.0]),
+        Column::F64("b".into(), vec![1.0]),
+    ]);
+    let err = ragged.unwrap_err().to_string();
+    assert!(err.contains("\"b\"") && err.contains('1') && err.contains('2'), "{err}");
+    let dup = frame(vec![
+        Column::F64("a".into(), vec![1.0]),
+        Column::Bool("a".into(), vec![true]),
+    ]);
+    assert!(dup.unwrap_err().to_string().contains("twice"));
+}
+
+#[test]
+fn write_table_writes_csv_and_parquet_with_the_same_numbers() {
+    let dir = scratch("table");
+    let speed = vec![10.0, 12.5, 14.0, 1.0 / 3.0];
+    let saving = vec![0.1, -2.5e-7, 123_456.789, 6.02e23];
+    let mut df = frame(vec![
+        Column::F64("speed_kn".into(), speed.clone()),
+        Column::F64("saving".into(), saving.clone()),
+        Column::Str(
+            "binding".into(),
+            vec!["none".into(), "surge".into(), "power".into(), "none".into()],
+        ),
+        Column::Bool("feasible".into(), vec![true, false, false, true]),
+    ])
+    .unwrap();
+    write_table(&mut df, &dir, "sweep").unwrap();
+    assert_eq!(entries(&dir), vec!["sweep.csv", "sweep.parquet"]);
+
+    let parquet = fs::read(dir.join("sweep.parquet")).unwrap();
+    assert!(parquet.len() > 8);
+    assert_eq!(&parquet[..4], b"PAR1");
+    assert_eq!(&parquet[parquet.len() - 4..], b"PAR1");
+
+    let csv = fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("speed_kn,saving,binding,feasible"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row[0].parse::<f64>().unwrap(), speed[i], "row {i}: {row:?}");
+        assert_eq!(row[1].parse::<f64>().unwrap(), saving[i], "row {i}: {row:?}");
+    }
+    assert_eq!(rows[1][2], "surge");
+    assert_eq!(rows[1][3], "false");
+
+    // Rewriting replaces both files and leaves nothing else behind.
+    write_table(&mut df, &dir, "sweep").unwrap();
+    assert_eq!(entries(&dir), vec!["sweep.csv", "sweep.parquet"]);
+    assert!(write_table(&mut df, &dir, "../escape").is_err());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A 1 × 2 figure with a NaN in one series and a fixed range in the second panel.
+fn sample_figure() -> Figure {
+    let x: Vec<f64> = (0..21).map(|i| 8.0 + 0.5 * f64::from(i)).collect();
+    let power: Vec<f64> = x.iter().map(|v| 0.01 * v * v * v).collect();
+    let mut with_gap = power.iter().map(|p| 0.9 * p).collect::<Vec<_>>();
+    with_gap[5] = f64::NAN;
+    with_gap[6] = f64::INFINITY;
+    Figure {
+        title: "Test figure title".into(),
+        panels: vec![
+            Panel {
+                title: "Shaft power".into(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "shaft power [MW]".into(),
+                series: vec![
+                    Series {
+                        label: "baseline".into(),
+                        x: x.clone(),
+                        y: power,
+                        style: SeriesStyle {
+                            draw: Draw::Line,
+                            colour: Colour::Palette(0),
+                        },
+                    },
+                    Series {
+                        label: "with ALS".into(),
+                        x: x.clone(),
+                        y: with_gap,
+                        style: SeriesStyle {
+                            draw: Draw::LineAndPoints,
+                            colour: Colour::Palette(1),
+                        },
+                    },
+                ],
+                y_range: None,
+            },
+            Panel {
+                title: "All NaN".into(),
+                x_label: "bleed fraction [-]".into(),
+                y_label: "saving [%]".into(),
+                series: vec![Series {
+                    label: String::new(),
+                    x: vec![f64::NAN; 3],
+                    y: vec![1.0, 2.0, 3.0],
+                    style: SeriesStyle {
+                        draw: Draw::Points,
+                        colour: Colour::Rgb(10, 20, 30),
+                    },
+                }],
+                y_range: Some((-1.0, 1.0)),
+            },
+        ],
+        layout: (1, 2),
+        size: (1200, 800),
+    }
+}
+
+const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+
+#[test]
+fn render_writes_png_and_svg() {
+    let dir = scratch("render");
+    render(&sample_figure(), &dir, "fig").unwrap();
+    assert_eq!(entries(&dir), vec!["fig.png", "fig.svg"]);
+    let png = fs::read(dir.join("fig.png")).unwrap();
+    assert_eq!(png[..8], PNG_SIGNATURE);
+    let svg = fs::read_to_string(dir.join("fig.svg")).unwrap();
+    for text in [
+        "Test figure title",
+        "Shaft power",
+        "ship speed [kn]",
+        "shaft power [MW]",
+        "bleed fraction [-]",
+        "baseline",
+        "with ALS",
+        "no finite data",
+    ] {
+        assert!(svg.contains(text), "SVG lacks {text:?}");
+    }
+    // Rendering again replaces the files without leaving temporary files.
+    render(&sample_figure(), &dir, "fig").unwrap();
+    assert_eq!(entries(&dir), vec!["fig.png", "fig.svg"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn render_refuses_bad_shapes() {
+    let dir = scratch("render-bad");
+    let mut fig = sample_figure();
+    fig.panels[0].series[0].y.pop();
+    let err = render(&fig, &dir, "bad").unwrap_err();
+    assert!(matches!(err, OutputError::InvalidData { .. }), "{err}");
+    let mut fig = sample_figure();
+    fig.layout = (1, 1);
+    assert!(render(&fig, &dir, "bad").is_err());
+    assert!(entries(&dir).is_empty());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bar_chart_renders() {
+    let dir = scratch("bars");
+    let chart = BarChart {
+        title: "Fuel breakdown".into(),
+        x_label: "consumer".into(),
+        y_label: "fuel [t/day]".into(),
+        categories: vec!["main engine".into(), "aux engines".into(), "boiler".into()],
+        groups: vec![
+            BarGroup {
+                label: "baseline".into(),
+                values: vec![40.0, 6.0, 1.5],
+                colour: Colour::Palette(0),
+            },
+            BarGroup {
+                label: "ALS".into(),
+                values: vec![37.0, 6.4, f64::NAN],
+                colour: Colour::Palette(1),
+            },
+        ],
+        size: (1200, 800),
+    };
+    render_bars(&chart, &dir, "bars").unwrap();
+    assert_eq!(fs::read(dir.join("bars.png")).unwrap()[..8], PNG_SIGNATURE);
+    let svg = fs::read_to_string(dir.join("bars.svg")).unwrap();
+    assert!(svg.contains("Fuel breakdown") && svg.contains("aux engines"));
+    let mut bad = chart.clone();
+    bad.groups[1].values.pop();
+    assert!(render_bars(&bad, &dir, "bad").is_err());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn heatmap_renders() {
+    let dir = scratch("heat");
+    let x = vec![10.0, 12.0, 14.0, 16.0];
+    let y = vec![0.0, 0.05, 0.1];
+    let values = vec![
+        vec![Some(1.0), Some(2.0), Some(3.0), None],
+        vec![Some(1.5), Some(f64::NAN), Some(3.5), None],
+        vec![Some(-1.0), Some(0.0), None, None],
+    ];
+    let labels = vec![
+        vec![String::new(), "2.0".into(), String::new(), "compressor surge".into()],
+        vec![String::new(); 4],
+        vec![String::new(), String::new(), "power".into(), "power limit".into()],
+    ];
+    let map = Heatmap {
+        title: "Feasibility".into(),
+        x_label: "ship speed [kn]".into(),
+        y_label: "bleed fraction [-]".into(),
+        value_label: "net saving [%]".into(),
+        x,
+        y,
+        values,
+        labels: Some(labels),
+        missing_label: "infeasible".into(),
+        size: (1200, 800),
+    };
+    render_heatmap(&map, &dir, "map").unwrap();
+    assert_eq!(fs::read(dir.join("map.png")).unwrap()[..8], PNG_SIGNATURE);
+    let svg = fs::read_to_string(dir.join("map.svg")).unwrap();
+    for text in ["Feasibility", "net saving [%]", "surge", "infeasible"] {
+        assert!(svg.contains(text), "SVG lacks {text:?}");
+    }
+    let mut bad = map.clone();
+    bad.y = vec![0.0, 0.1, 0.05];
+    assert!(render_heatmap(&bad, &dir, "bad").is_err());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Renders one realistic example of each kind into `$AIRLUBE_REPORT_DEMO` (default
+/// `/tmp/report_demo`) for looking at: `cargo test --release --test report_output -- --ignored`.
+#[test]
+#[ignore = "writes example figures for visual inspection"]
+fn demo_figures() {
+    let dir = PathBuf::from(
+        std::env::var("AIRLUBE_REPORT_DEMO").unwrap_or_else(|_| "/tmp/report_demo".into()),
+    );
+    prepare_out_dir(&dir).unwrap();
+
+    let speed: Vec<f64> = (0..=24).map(|i| 8.0 + 0.5 * f64::from(i)).collect();
+    let base: Vec<f64> = speed.iter().map(|v| 0.0042 * v.powi(3)).collect();
+    let als: Vec<f64> = base
+        .iter()
+        .zip(&speed)
+        .map(|(p, v)| p * (1.0 - 0.06 + 0.002 * (v - 8.0)) + 0.35)
+        .collect();
+    let saving: Vec<f64> = base
+        .iter()
+        .zip(&als)
+        .map(|(b, a)| 100.0 * (b - a) / b)
+        .collect();
+    let mut surge_margin: Vec<f64> = speed.iter().map(|v| 0.25 - 0.012 * (v - 8.0)).collect();
+    surge_margin[7] = f64::NAN;
+    let bleed: Vec<f64> = (0..=10).map(|i| 0.02 * f64::from(i)).collect();
+    let style = |draw, i| SeriesStyle {
+        draw,
+        colour: Colour::Palette(i),
+    };
+    let fig = Figure {
+        title: "Air lubrication: power and saving vs ship speed".into(),
+        panels: vec![
+            Panel {
+                title: "Shaft power".into(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "shaft power [MW]".into(),
+                series: vec![
+                    Series {
+                        label: "baseline".into(),
+                        x: speed.clone(),
+                        y: base.clone(),
+                        style: style(Draw::Line, 0),
+                    },
+                    Series {
+                        label: "with ALS (incl. compressor)".into(),
+                        x: speed.clone(),
+                        y: als.clone(),
+                        style: style(Draw::LineAndPoints, 1),
+                    },
+                ],
+                y_range: None,
+            },
+            Panel {
+                title: "Net saving".into(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "net saving [%]".into(),
+                series: vec![Series {
+                    label: "net saving".into(),
+                    x: speed.clone(),
+                    y: saving,
+                    style: style(Draw::Points, 2),
+                }],
+                y_range: None,
+            },
+            Panel {
+                title: "Compressor surge margin (NaN at 11.5 kn)".into(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "surge margin [-]".into(),
+                series: vec![Series {
+                    label: "margin".into(),
+                    x: speed.clone(),
+                    y: surge_margin,
+                    style: style(Draw::LineAndPoints, 3),
+                }],
+                y_range: Some((0.0, 0.2)),
+            },
+            Panel {
+                title: "Bleed sweep".into(),
+                x_label: "bleed fraction [-]".into(),
+                y_label: "turbine inlet temperature [K]".into(),
+                series: (0..8)
+                    .map(|k| Series {
+                        label: format!("{} kn", 10 + 2 * k),
+                        x: bleed.clone(),
+                        y: bleed
+                            .iter()
+                            .map(|b| 720.0 + 10.0 * f64::from(k) + 900.0 * b * b)
+                            .collect(),
+                        style: style(Draw::Line, k as usize),
+                    })
+                    .collect(),
+                y_range: None,
+            },
+        ],
+        layout: (2, 2),
+        size: (1200, 800),
+    };
+    render(&fig, &dir, "lines").unwrap();
+
+    render_bars(
+        &BarChart {
+            title: "Fuel breakdown, baseline vs ALS".into(),
+            x_label: "consumer".into(),
+            y_label: "fuel consumption [t/day]".into(),
+            categories: vec![
+                "main engine".into(),
+                "auxiliary engines".into(),
+                "boiler".into(),
+                "ALS compressor".into(),
+            ],
+            groups: vec![
+                BarGroup {
+                    label: "baseline".into(),
+                    values: vec![42.0, 5.8, 1.2, 0.0],
+                    colour: Colour::Palette(0),
+                },
+                BarGroup {
+                    label: "with ALS".into(),
+                    values: vec![38.9, 5.8, 1.2, 0.9],
+                    colour: Colour::Palette(1),
+                },
+            ],
+            size: (1200, 800),
+        },
+        &dir,
+        "bars",
+    )
+    .unwrap();
+
+    let bins: Vec<String> = (10..20).map(|v| format!("{v}–{} kn", v + 1)).collect();
+    render_bars(
+        &BarChart {
+            title: "Operating profile".into(),
+            x_label: "ship speed bin".into(),
+            y_label: "time at speed [h/year]".into(),
+            categories: bins,
+            groups: vec![BarGroup {
+                label: String::new(),
+                values: vec![120.0, 340.0, 610.0, 980.0, 1450.0, 1720.0, 1300.0, 640.0, 210.0, 60.0],
+                colour: Colour::Palette(0),
+            }],
+            size: (1200, 800),
+        },
+        &dir,
+        "hours",
+    )
+    .unwrap();
+
+    let speeds: Vec<f64> = (10..=20).map(f64::from).collect();
+    let bleeds: Vec<f64> = (0..=8).map(|i| 0.025 * f64::from(i)).collect();
+    let mut values = Vec::new();
+    let mut labels = Vec::new();
+    for &b in &bleeds {
+        let mut row = Vec::new();
+        let mut lrow = Vec::new();
+        for &v in &speeds {
+            if b > 0.15 && v > 16.0 {
+                row.push(None);
+                lrow.push("turbine inlet temp".to_string());
+            } else if v < 11.5 && b > 0.05 {
+                row.push(None);
+                lrow.push("compressor surge".to_string());
+            } else {
+                let s = 8.0 * b / 0.2 - 0.02 * (v - 15.0).powi(2) - 40.0 * (b - 0.1).powi(2);
+                row.push(Some(s));
+                lrow.push(format!("{s:.1}"));
+            }
+        }
+        values.push(row);
+        labels.push(lrow);
+    }
+    render_heatmap(
+        &Heatmap {
+            title: "Feasibility map: net saving over speed × bleed fraction".into(),
+            x_label: "ship speed [kn]".into(),
+            y_label: "bleed fraction [-]".into(),
+            value_label: "net saving [%]".into(),
+            x: speeds,
+            y: bleeds,
+            values,
+            labels: Some(labels),
+            missing_label: "infeasible".into(),
+            size: (1200, 800),
+        },
+        &dir,
+        "heatmap",
+    )
+    .unwrap();
+}
