@@ -3,13 +3,16 @@
 //! file), 3 the computation failed (e.g. a point that does not converge), 1 output errors.
 
 use std::ffi::OsString;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::design::Design;
+use crate::evaluate::{evaluate, Policy};
 use crate::model::assist::AssistLaw;
 use crate::plant::Ship;
+use crate::report::evaluation::{summary_json, write_evaluation};
 use crate::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
 use crate::study;
 use crate::units::kn_to_mps;
@@ -47,8 +50,57 @@ impl From<LawArg> for AssistLaw {
     }
 }
 
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum PolicyArg {
+    Reference,
+    BestBleed,
+}
+
+impl From<PolicyArg> for Policy {
+    fn from(p: PolicyArg) -> Self {
+        match p {
+            PolicyArg::Reference => Policy::Reference,
+            PolicyArg::BestBleed => Policy::BestBleed,
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
+    Simulate {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Scenario name (a `[[scenario]]` of the study).
+        #[arg(long, conflicts_with = "all", required_unless_present = "all")]
+        scenario: Option<String>,
+        /// Run every scenario of the study.
+        #[arg(long)]
+        all: bool,
+        /// Output directory for time series, key figures and figures.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the key figures as JSON (one object; an array with --all).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Evaluate the study's start design over a voyage operating profile (MODEL.md §4.4).
+    Evaluate {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Profile file overriding the study's `[study] profile`.
+        #[arg(long)]
+        profile: Option<PathBuf>,
+        /// Operating policy.
+        #[arg(long, value_enum, default_value = "reference")]
+        policy: PolicyArg,
+        /// Output directory for tables and figures.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print a JSON summary on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Solve one steady operating point of the plant (MODEL.md §1.12).
     Steady {
         /// Study file (TOML).
@@ -88,6 +140,26 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         }
     };
     match cli.command {
+        Command::Simulate {
+            study,
+            scenario,
+            all,
+            out,
+            json,
+        } => simulate_cmd(&study, scenario.as_deref(), all, out.as_deref(), json),
+        Command::Evaluate {
+            study,
+            profile,
+            policy,
+            out,
+            json,
+        } => evaluate_cmd(
+            &study,
+            profile.as_deref(),
+            policy.into(),
+            out.as_deref(),
+            json,
+        ),
         Command::Steady {
             study,
             condition,
@@ -267,4 +339,168 @@ pub fn steady_table(p: &SteadyPoint) -> String {
         out.push_str(&format!("{name:<28} {value:>22} {unit}\n"));
     }
     out
+}
+
+/// Loads the study and its profile (the `--profile` override first).
+fn load_study_and_profile(
+    path: &Path,
+    profile: Option<&Path>,
+) -> Result<(study::Study, crate::profile::Profile), ExitCode> {
+    let study = study::load(path).map_err(input_error)?;
+    let profile_path = match (profile, &study.profile) {
+        (Some(p), _) => p.to_path_buf(),
+        (None, Some(p)) => p.clone(),
+        (None, None) => {
+            return Err(input_error(format!(
+                "{}: the study names no profile ([study] profile); give --profile FILE",
+                path.display()
+            )))
+        }
+    };
+    let prof = crate::profile::load(&profile_path, &study.plant).map_err(input_error)?;
+    Ok((study, prof))
+}
+
+fn evaluate_cmd(
+    path: &Path,
+    profile: Option<&Path>,
+    policy: Policy,
+    out: Option<&Path>,
+    json: bool,
+) -> ExitCode {
+    if let Some(dir) = out {
+        if let Err(e) = crate::report::atomic::prepare_out_dir(dir) {
+            return input_error(e);
+        }
+    }
+    let (study, prof) = match load_study_and_profile(path, profile) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    let design = Design::start(&study);
+    let validity = Validity { j_max: study.j_max };
+    let eval = evaluate(&study.plant, &prof, &design, policy, &validity);
+    if let Some(dir) = out {
+        if let Err(e) = write_evaluation(&study, &prof, &eval, &validity, dir) {
+            eprintln!("airlube: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    let summary = summary_json(&study, &prof, &eval);
+    if json {
+        println!("{summary}");
+    } else {
+        print!(
+            "{}",
+            crate::report::evaluation::summary_text(&study, &prof, &eval)
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+fn simulate_cmd(
+    path: &Path,
+    scenario: Option<&str>,
+    all: bool,
+    out: Option<&Path>,
+    json: bool,
+) -> ExitCode {
+    use rayon::prelude::*;
+    if let Some(dir) = out {
+        if let Err(e) = crate::report::atomic::prepare_out_dir(dir) {
+            return input_error(e);
+        }
+    }
+    let study = match study::load(path) {
+        Ok(s) => s,
+        Err(e) => return input_error(e),
+    };
+    let chosen: Vec<&study::Scenario> = if all {
+        study.scenarios.iter().collect()
+    } else {
+        let name = scenario.unwrap_or_default();
+        match study.scenarios.iter().find(|s| s.name == name) {
+            Some(s) => vec![s],
+            None => {
+                let known: Vec<&str> = study.scenarios.iter().map(|s| s.name.as_str()).collect();
+                return input_error(format!(
+                    "--scenario {name}: not in {} (defined: {})",
+                    path.display(),
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ));
+            }
+        }
+    };
+    if chosen.is_empty() {
+        return input_error(format!(
+            "{}: the study defines no [[scenario]]",
+            path.display()
+        ));
+    }
+    let validity = Validity { j_max: study.j_max };
+    let results: Vec<Result<crate::transient::Run, String>> = chosen
+        .par_iter()
+        .map(|sc| {
+            let ship = Ship::new(&study.plant, &sc.condition).map_err(|e| e.to_string())?;
+            crate::transient::run(
+                &ship,
+                &crate::transient::ScenarioSpec::from_study(sc),
+                &validity,
+            )
+            .map_err(|e| format!("{}: {e}", sc.name))
+        })
+        .collect();
+    let mut failed = false;
+    let mut figures = Vec::new();
+    let mut runs = Vec::new();
+    for r in results {
+        match r {
+            Ok(run) => {
+                figures.push(serde_json::to_value(&run.figures).unwrap_or_default());
+                runs.push(run);
+            }
+            Err(e) => {
+                eprintln!("airlube: scenario {e}");
+                failed = true;
+            }
+        }
+    }
+    if let Some(dir) = out {
+        for run in &runs {
+            if let Err(e) = crate::report::transient_report::write_run(run, dir) {
+                eprintln!("airlube: {e}");
+                return ExitCode::from(1);
+            }
+        }
+        let on: Vec<&crate::transient::Run> =
+            runs.iter().filter(|r| r.spec.t_off.is_none()).collect();
+        let onoff: Vec<&crate::transient::Run> =
+            runs.iter().filter(|r| r.spec.t_off.is_some()).collect();
+        for (set, prefix) in [(on, "switch_on"), (onoff, "switch_off")] {
+            if let Err(e) = crate::report::transient_report::write_figures(&set, prefix, dir) {
+                eprintln!("airlube: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    if json {
+        if all {
+            println!("{}", serde_json::Value::Array(figures));
+        } else if let Some(f) = figures.into_iter().next() {
+            println!("{f}");
+        }
+    } else {
+        for run in &runs {
+            print!("{}", crate::transient::figures_text(&run.figures));
+        }
+    }
+    if failed {
+        ExitCode::from(EXIT_COMPUTE)
+    } else {
+        ExitCode::SUCCESS
+    }
 }

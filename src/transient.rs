@@ -41,6 +41,22 @@ pub struct ScenarioSpec {
     pub t_end: f64,
 }
 
+impl ScenarioSpec {
+    /// The spec of a study's `[[scenario]]`.
+    pub fn from_study(sc: &crate::study::Scenario) -> Self {
+        ScenarioSpec {
+            name: sc.name.clone(),
+            mode: sc.mode,
+            law: sc.assist,
+            speed: sc.speed,
+            beta: sc.bleed_fraction,
+            t_on: sc.t_on,
+            t_off: sc.t_off,
+            t_end: sc.t_end,
+        }
+    }
+}
+
 /// Sampled time series of a run (one entry per 0.1 s).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Series {
@@ -356,4 +372,48 @@ fn check(name: &str, value: f64, limit: f64, at_least: bool) -> LimitCheck {
         margin,
         passed: margin >= 0.0,
     }
+}
+
+/// The key figures as a readable block for the terminal.
+pub fn figures_text(f: &KeyFigures) -> String {
+    let mut s = format!(
+        "scenario {}: {}\n",
+        f.scenario,
+        if f.passed {
+            "passed".to_string()
+        } else {
+            format!("FAILED ({})", f.violated.join(", "))
+        }
+    );
+    s.push_str(&format!(
+        "  P_s min {:.4} bar (dip {:.4} bar), P_s max {:.4} bar, AFR min {:.2}, W_as peak {:.1} kW\n",
+        f.P_s_min / 1e5,
+        f.P_s_dip / 1e5,
+        f.P_s_max / 1e5,
+        f.AFR_min,
+        f.W_as_peak / 1e3
+    ));
+    s.push_str(&format!(
+        "  dV final {:+.4} kn, dn final {:+.5} rev/s ({:+.3} % n_MCR), max |n - n_ref| {:.3} % n_MCR, settling {}\n",
+        f.dV_final_kn,
+        f.dn_final,
+        100.0 * f.dn_final_rel,
+        100.0 * f.max_dn_rel,
+        f.t_settle.map_or("not settled".to_string(), |t| format!("{t:.1} s"))
+    ));
+    for l in &f.limits {
+        s.push_str(&format!(
+            "  {:<20} value {:>12.5} limit {:>12.5} margin {:>12.5} {}\n",
+            l.name,
+            l.value,
+            l.limit,
+            l.margin,
+            if l.passed { "ok" } else { "VIOLATED" }
+        ));
+    }
+    s.push_str(&format!(
+        "  work: {} RHS evaluations, {} Jacobians\n",
+        f.n_rhs, f.n_jac
+    ));
+    s
 }

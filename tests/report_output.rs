@@ -123,7 +123,10 @@ fn frame_refuses_ragged_and_duplicate_columns() {
         Column::F64("b".into(), vec![1.0]),
     ]);
     let err = ragged.unwrap_err().to_string();
-    assert!(err.contains("\"b\"") && err.contains('1') && err.contains('2'), "{err}");
+    assert!(
+        err.contains("\"b\"") && err.contains('1') && err.contains('2'),
+        "{err}"
+    );
     let dup = frame(vec![
         Column::F64("a".into(), vec![1.0]),
         Column::Bool("a".into(), vec![true]),
@@ -161,7 +164,11 @@ fn write_table_writes_csv_and_parquet_with_the_same_numbers() {
     assert_eq!(rows.len(), 4);
     for (i, row) in rows.iter().enumerate() {
         assert_eq!(row[0].parse::<f64>().unwrap(), speed[i], "row {i}: {row:?}");
-        assert_eq!(row[1].parse::<f64>().unwrap(), saving[i], "row {i}: {row:?}");
+        assert_eq!(
+            row[1].parse::<f64>().unwrap(),
+            saving[i],
+            "row {i}: {row:?}"
+        );
     }
     assert_eq!(rows[1][2], "surge");
     assert_eq!(rows[1][3], "false");
@@ -315,9 +322,19 @@ fn heatmap_renders() {
         vec![Some(-1.0), Some(0.0), None, None],
     ];
     let labels = vec![
-        vec![String::new(), "2.0".into(), String::new(), "compressor surge".into()],
+        vec![
+            String::new(),
+            "2.0".into(),
+            String::new(),
+            "compressor surge".into(),
+        ],
         vec![String::new(); 4],
-        vec![String::new(), String::new(), "power".into(), "power limit".into()],
+        vec![
+            String::new(),
+            String::new(),
+            "power".into(),
+            "power limit".into(),
+        ],
     ];
     let map = Heatmap {
         title: "Feasibility".into(),
@@ -481,7 +498,9 @@ fn demo_figures() {
             categories: bins,
             groups: vec![BarGroup {
                 label: String::new(),
-                values: vec![120.0, 340.0, 610.0, 980.0, 1450.0, 1720.0, 1300.0, 640.0, 210.0, 60.0],
+                values: vec![
+                    120.0, 340.0, 610.0, 980.0, 1450.0, 1720.0, 1300.0, 640.0, 210.0, 60.0,
+                ],
                 colour: Colour::Palette(0),
             }],
             size: (1200, 800),

@@ -320,3 +320,64 @@ pub fn evaluate(
         bins,
     }
 }
+
+/// One cell of a feasibility map: the ALS point at (speed, β).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapCell {
+    /// Ship speed [kn].
+    pub speed_kn: f64,
+    /// Bleed fraction [-].
+    pub beta: f64,
+    /// Net saving of the point if it is feasible [-].
+    pub net_saving: Option<f64>,
+    /// The binding constraint of an infeasible point (the first violated, in §4.3 order), or the
+    /// failure reason.
+    pub binding: Option<String>,
+}
+
+/// Feasibility map of one profile condition over speed × bleed fraction (MODEL.md §4.3, §4.4):
+/// every cell is an ALS point of the design's assist law at that β, against its own baseline.
+/// Cells are independent and solved in parallel; rows are bleed fractions, columns speeds.
+pub fn feasibility_map(
+    plant: &Plant,
+    cond: &LoadingCondition,
+    design: &Design,
+    speeds_kn: &[f64],
+    betas: &[f64],
+    validity: &Validity,
+) -> Vec<Vec<MapCell>> {
+    let plant = design.apply(plant);
+    let cells: Vec<(f64, f64)> = betas
+        .iter()
+        .flat_map(|&b| speeds_kn.iter().map(move |&v| (v, b)))
+        .collect();
+    let solved: Vec<MapCell> = cells
+        .par_iter()
+        .map(|&(v_kn, beta)| {
+            let cell = |net_saving, binding| MapCell {
+                speed_kn: v_kn,
+                beta,
+                net_saving,
+                binding,
+            };
+            let ship = match Ship::with_condition(&plant, cond) {
+                Ok(s) => s,
+                Err(e) => return cell(None, Some(e.to_string())),
+            };
+            let req = PointRequest {
+                mode: Mode::ShipSpeed(crate::units::kn_to_mps(v_kn)),
+                beta,
+                law: design.assist_law,
+            };
+            match crate::solve::steady::solve_pair(&ship, &req, None, validity) {
+                Ok(pair) if pair.point.feasible => cell(Some(pair.point.net_saving), None),
+                Ok(pair) => cell(None, pair.point.violated.first().cloned()),
+                Err(_) => cell(None, Some("converged".into())),
+            }
+        })
+        .collect();
+    solved
+        .chunks(speeds_kn.len().max(1))
+        .map(|row| row.to_vec())
+        .collect()
+}

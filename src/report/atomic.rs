@@ -152,10 +152,15 @@ pub(crate) fn replace_with<E>(
 /// directory is written, fsynced and renamed over `path`. On failure `path` keeps its old
 /// contents (or stays absent) and the temporary file is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    replace_with(path, "", |e| e, |tmp| {
-        let mut f = OpenOptions::new().write(true).create_new(true).open(tmp)?;
-        f.write_all(bytes)
-    })
+    replace_with(
+        path,
+        "",
+        |e| e,
+        |tmp| {
+            let mut f = OpenOptions::new().write(true).create_new(true).open(tmp)?;
+            f.write_all(bytes)
+        },
+    )
 }
 
 /// `dir/stem.ext`, refusing a stem that is empty or is not a plain file name.

@@ -12,13 +12,18 @@
 //! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
 //!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
 //!   data outside it is clipped.
-//! * Legends sit in the corner of the plot that hides the fewest data; when every corner would
-//!   hide some, the automatic value axis is extended upwards to make room (white box, black
-//!   border).
-//! * Text is sized for a 1200 × 800 figure (titles 26 px, panel titles 22 px, axis labels 18 px,
-//!   tick labels and legends 16 px) and scaled with the figure's size.
-//! * PNG text is rasterised from the embedded DejaVu Sans; SVG text is drawn by the viewer's own
-//!   sans-serif font, so its widths can differ slightly.
+//! * Legends (white box, black border) go where they hide no data: a free corner of the plot;
+//!   else, for an automatic value axis, a corner freed by extending the axis upwards (if the
+//!   legend takes at most 40 % of the height); else right of the plot; else (a plot too narrow
+//!   for that) the corner hiding least.
+//! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
+//!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75
+//!   to ×3).
+//! * PNG text is rasterised from the embedded DejaVu Sans (registered once as "sans-serif");
+//!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
+//! * PNG files are encoded by plotters' bitmap encoder from an in-memory RGB buffer into a
+//!   temporary `.png` file beside the target, then renamed over it; SVG is built in memory and
+//!   written with [`write_atomic`].
 
 use std::ops::Range;
 use std::path::Path;
@@ -27,7 +32,6 @@ use std::sync::OnceLock;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
-use plotters::chart::SeriesAnno;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontDesc, FontFamily, FontStyle};
@@ -227,8 +231,33 @@ trait Plot {
     fn size(&self) -> (u32, u32);
     /// Checks the data's shape; the message says what is wrong.
     fn check(&self) -> Result<(), String>;
-    /// Draws onto `root` (the whole image).
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+    /// Draws onto `root` (the whole image), nudging text by `nudge`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult;
+}
+
+/// Vertical correction of text drawn by plotters 0.3.7's `ab_glyph` rasteriser (PNG): it puts
+/// glyphs about a fifth of the font size higher than their anchor asks, where an SVG viewer
+/// puts them right. Text drawn here is moved down by this fraction of its size; tick labels of
+/// vertical axes too (plotters' label offset); horizontal-axis tick labels and the rotated axis
+/// labels cannot be moved, and end up a few pixels closer to their axis, which is harmless.
+#[derive(Debug, Clone, Copy)]
+struct Nudge(f64);
+
+impl Nudge {
+    /// For the bitmap (PNG) backend.
+    const PNG: Nudge = Nudge(0.2);
+    /// For the SVG backend.
+    const SVG: Nudge = Nudge(0.0);
+
+    /// Pixels to move text of `size` pixels anchored at `v` down.
+    fn dy(self, size: f64, v: VPos) -> i32 {
+        let f = match v {
+            VPos::Top => 0.75,
+            VPos::Center => 1.0,
+            VPos::Bottom => 0.35,
+        };
+        (self.0 * f * size).round() as i32
+    }
 }
 
 /// Result of drawing code; the error is plotters' message.
@@ -265,7 +294,7 @@ fn write_png_svg<P: Plot>(plot: &P, dir: &Path, stem: &str) -> Result<(), Output
     let mut rgb = vec![0u8; 3 * w as usize * h as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        plot.draw(&root)
+        plot.draw(&root, Nudge::PNG)
             .and_then(|()| root.present().map_err(de))
             .map_err(|message| OutputError::Draw {
                 path: png_path.clone(),
@@ -275,7 +304,7 @@ fn write_png_svg<P: Plot>(plot: &P, dir: &Path, stem: &str) -> Result<(), Output
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        plot.draw(&root)
+        plot.draw(&root, Nudge::SVG)
             .and_then(|()| root.present().map_err(de))
             .map_err(|message| OutputError::Draw {
                 path: svg_path.clone(),
@@ -359,21 +388,19 @@ fn text_size<DB: DrawingBackend>(
     Ok((w as i32, h as i32))
 }
 
-/// The largest size from `size` down to `min` (1 px steps) at which `text` is at most `max_w`
-/// wide; `min` if none is.
-fn fit_width<DB: DrawingBackend>(
+/// The largest font size from `size` down to `min` (1 px steps) at which `text` is at most
+/// `max_w` wide; `min` if none is.
+fn fit_size<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
-    size: f64,
-    min: f64,
+    (size, min): (f64, f64),
     bold: bool,
     max_w: i32,
-) -> DrawResult<TextStyle<'static>> {
-    let mut size = size;
+) -> DrawResult<f64> {
+    let mut size = size.max(min);
     loop {
-        let style = font(size, bold);
-        if size <= min || text_size(area, text, &style)?.0 <= max_w {
-            return Ok(style);
+        if size <= min || text_size(area, text, &font(size, bold))?.0 <= max_w {
+            return Ok(size);
         }
         size = (size - 1.0).max(min);
     }
@@ -386,16 +413,17 @@ fn titled<DB: DrawingBackend>(
     text: &str,
     size: f64,
     pad: i32,
+    nudge: Nudge,
 ) -> DrawResult<DrawingArea<DB, Shift>> {
     if text.is_empty() {
         return Ok(area.clone());
     }
     let (aw, _) = area.dim_in_pixel();
-    let style = fit_width(area, text, size, 0.6 * size, true, aw as i32 - 2 * pad)?;
+    let fitted = fit_size(area, text, (size, 0.6 * size), true, aw as i32 - 2 * pad)?;
     area.draw_text(
         text,
-        &style.pos(Pos::new(HPos::Center, VPos::Top)),
-        (aw as i32 / 2, pad),
+        &font(fitted, true).pos(Pos::new(HPos::Center, VPos::Top)),
+        (aw as i32 / 2, pad + nudge.dy(fitted, VPos::Top)),
     )
     .map_err(de)?;
     Ok(area.split_vertically(size.round() as i32 + 2 * pad).1)
@@ -587,8 +615,12 @@ type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
 struct Frame<'t> {
     /// Text scale.
     s: f64,
-    /// Tick label font.
-    tick: TextStyle<'static>,
+    /// Text correction of the backend.
+    nudge: Nudge,
+    /// Tick label size of the horizontal axis, in pixels.
+    x_tick_size: f64,
+    /// Tick label size of the vertical axis, in pixels.
+    y_tick_size: f64,
     /// Axis label font.
     desc: TextStyle<'static>,
     /// Horizontal axis label.
@@ -597,13 +629,21 @@ struct Frame<'t> {
     y_desc: &'t str,
 }
 
+/// Tick label size at scale 1, in pixels.
+const TICK_PX: f64 = 16.0;
+
+/// Axis label size at scale 1, in pixels.
+const DESC_PX: f64 = 19.0;
+
 impl<'t> Frame<'t> {
     /// Fonts at scale `s` for the given axis labels.
-    fn new(s: f64, x_desc: &'t str, y_desc: &'t str) -> Self {
+    fn new(s: f64, nudge: Nudge, x_desc: &'t str, y_desc: &'t str) -> Self {
         Frame {
             s,
-            tick: font(16.0 * s, false),
-            desc: font(18.0 * s, false),
+            nudge,
+            x_tick_size: TICK_PX * s,
+            y_tick_size: TICK_PX * s,
+            desc: font(DESC_PX * s, false),
             x_desc,
             y_desc,
         }
@@ -615,30 +655,31 @@ impl<'t> Frame<'t> {
     }
 
     /// Height of the label area under the plot: ticks, tick labels, axis label.
-    fn x_area(&self, x_desc: &str) -> i32 {
-        let desc = if x_desc.is_empty() {
+    fn x_area(&self) -> i32 {
+        let desc = if self.x_desc.is_empty() {
             0
         } else {
-            px(self.s, 8.0 + 18.0 * 1.15)
+            px(self.s, 8.0 + DESC_PX * 1.15)
         };
-        2 * self.tick_len() + px(self.s, 16.0 * 1.15) + desc + px(self.s, 4.0)
+        2 * self.tick_len() + (self.x_tick_size * 1.15).round() as i32 + desc + px(self.s, 4.0)
     }
 
-    /// Width of the label area beside the plot for these tick labels and axis label.
+    /// Width of a vertical axis' label area for these tick labels and axis label.
     fn y_area<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         labels: &[String],
         y_desc: &str,
     ) -> DrawResult<i32> {
+        let style = font(self.y_tick_size, false);
         let mut widest = 0;
         for l in labels {
-            widest = widest.max(text_size(area, l, &self.tick)?.0);
+            widest = widest.max(text_size(area, l, &style)?.0);
         }
         let desc = if y_desc.is_empty() {
             0
         } else {
-            px(self.s, 10.0 + 18.0 * 1.15)
+            px(self.s, 10.0 + DESC_PX * 1.15)
         };
         Ok(2 * self.tick_len() + widest + desc + px(self.s, 4.0))
     }
@@ -653,12 +694,14 @@ impl<'t> Frame<'t> {
         )
     }
 
-    /// Lays out a chart on `area` (draws nothing).
+    /// Lays out a chart on `area` (draws nothing), with `extra_right` more pixels of margin on
+    /// the right (room for a legend).
     fn build<'a, DB: DrawingBackend>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
         x: Axis,
         y: Axis,
+        extra_right: i32,
     ) -> DrawResult<Chart<'a, DB>> {
         let (top, bottom, left, right) = self.margins();
         let y_area = self.y_area(area, &y.labels, self.y_desc)?;
@@ -666,8 +709,8 @@ impl<'t> Frame<'t> {
             .margin_top(top)
             .margin_bottom(bottom)
             .margin_left(left)
-            .margin_right(right)
-            .x_label_area_size(self.x_area(self.x_desc))
+            .margin_right(right.max(extra_right))
+            .x_label_area_size(self.x_area())
             .y_label_area_size(y_area)
             .build_cartesian_2d(x, y)
             .map_err(de)
@@ -691,7 +734,9 @@ impl<'t> Frame<'t> {
             .max_light_lines(0)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
-            .label_style(self.tick.clone())
+            .x_label_style(font(self.x_tick_size, false))
+            .y_label_style(font(self.y_tick_size, false))
+            .y_label_offset(self.nudge.dy(self.y_tick_size, VPos::Center))
             .axis_desc_style(self.desc.clone())
             .set_all_tick_mark_size(self.tick_len())
             .bold_line_style(GRID_GREY)
@@ -740,70 +785,112 @@ fn overlap(a: PixRect, b: PixRect) -> i64 {
     w * h
 }
 
-/// Legend box geometry, in pixels, as plotters lays it out.
+/// The sample drawn left of a legend entry's text.
+#[derive(Debug, Clone, Copy)]
+enum Sample {
+    /// A series: line, markers or both, in its styles.
+    Series(Draw, ShapeStyle, ShapeStyle, i32),
+    /// A filled swatch (bar groups).
+    Swatch(RGBColor),
+}
+
+/// Where a legend goes.
+#[derive(Debug, Clone, Copy)]
+enum Placement {
+    /// Inside the plot at a corner.
+    Corner(Corner),
+    /// Right of the plot, top-aligned (the chart was laid out with room for it).
+    Outside,
+}
+
+/// A corner of the plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Corner {
+    /// Top right.
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+/// Corners tried for the legend, in order of preference.
+const CORNERS: [Corner; 4] = [
+    Corner::UpperRight,
+    Corner::UpperLeft,
+    Corner::LowerRight,
+    Corner::LowerLeft,
+];
+
+/// A legend: entries and box geometry in pixels.
 struct Legend {
+    /// Entries: text and sample.
+    entries: Vec<(String, Sample)>,
     /// Label font.
     font: TextStyle<'static>,
+    /// Label font size in pixels.
+    size: f64,
     /// Box width.
     w: i32,
     /// Box height.
     h: i32,
-    /// Width reserved for the sample (line, marker, swatch) left of the text.
+    /// Width of the sample column.
     sample: i32,
     /// Inner margin.
     margin: i32,
+    /// Height of one entry.
+    row: i32,
+    /// Distance kept from the plot's edges and from data.
+    gap: i32,
 }
 
-/// Corners tried for the legend, in order of preference.
-const CORNERS: [SeriesLabelPosition; 4] = [
-    SeriesLabelPosition::UpperRight,
-    SeriesLabelPosition::UpperLeft,
-    SeriesLabelPosition::LowerRight,
-    SeriesLabelPosition::LowerLeft,
-];
-
 impl Legend {
-    /// The legend for these labels (empty labels have no entry); `None` if there is no entry.
+    /// The legend for these entries (entries with empty text are dropped); `None` if none is
+    /// left.
     fn measure<DB: DrawingBackend>(
         area: &DrawingArea<DB, Shift>,
-        labels: &[&str],
+        entries: Vec<(String, Sample)>,
         s: f64,
     ) -> DrawResult<Option<Self>> {
-        let labels: Vec<&str> = labels.iter().copied().filter(|l| !l.is_empty()).collect();
-        if labels.is_empty() {
+        let entries: Vec<(String, Sample)> =
+            entries.into_iter().filter(|(t, _)| !t.is_empty()).collect();
+        if entries.is_empty() {
             return Ok(None);
         }
-        let font = font(16.0 * s, false);
+        let size = 16.0 * s;
+        let font = font(size, false);
         let mut widest = 0;
-        let mut last_h = 0;
-        for l in &labels {
-            let (w, h) = text_size(area, l, &font)?;
-            widest = widest.max(w);
-            last_h = h;
+        for (t, _) in &entries {
+            widest = widest.max(text_size(area, t, &font)?.0);
         }
-        // plotters' multi-line text: lines 1.25 × font size apart.
-        let text_h = ((labels.len() - 1) as f64 * 1.25 * 16.0 * s).round() as i32 + last_h;
-        let sample = px(s, 34.0);
+        let sample = px(s, 30.0);
         let margin = px(s, 8.0);
+        let row = (1.4 * size).round() as i32;
         Ok(Some(Legend {
+            w: 2 * margin + sample + px(s, 8.0) + widest,
+            h: 2 * margin + row * entries.len() as i32,
+            entries,
             font,
-            w: widest + sample + 2 * margin,
-            h: text_h + 2 * margin,
+            size,
             sample,
             margin,
+            row,
+            gap: px(s, 6.0),
         }))
     }
 
-    /// The box at `corner` of a plotting area of `dims` (plotters' placement).
-    fn rect(&self, corner: &SeriesLabelPosition, (aw, ah): (u32, u32)) -> PixRect {
+    /// The box at `corner` of a plotting area of `dims`, relative to the plotting area.
+    fn rect(&self, corner: Corner, (aw, ah): (u32, u32)) -> PixRect {
         let (aw, ah) = (aw as i32, ah as i32);
         let x = match corner {
-            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerLeft => 5,
-            _ => aw - self.w - 5,
+            Corner::UpperLeft | Corner::LowerLeft => self.gap,
+            Corner::UpperRight | Corner::LowerRight => aw - self.w - self.gap,
         };
         let y = match corner {
-            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => 5,
-            _ => ah - self.h - 5,
+            Corner::UpperLeft | Corner::UpperRight => self.gap,
+            Corner::LowerLeft | Corner::LowerRight => ah - self.h - self.gap,
         };
         (x, y, x + self.w, y + self.h)
     }
@@ -813,48 +900,128 @@ impl Legend {
         &self,
         chart: &Chart<'_, DB>,
         obstacles: &[PixRect],
-    ) -> (SeriesLabelPosition, i64) {
+    ) -> (Corner, i64) {
         let dims = chart.plotting_area().dim_in_pixel();
+        let g = self.gap;
         CORNERS
             .into_iter()
             .map(|c| {
-                let r = self.rect(&c, dims);
-                let cost = obstacles.iter().map(|&o| overlap(o, r)).sum();
-                (c, cost)
+                let r = self.rect(c, dims);
+                let r = (r.0 - g, r.1 - g, r.2 + g, r.3 + g);
+                (c, obstacles.iter().map(|&o| overlap(o, r)).sum())
             })
-            .min_by_key(|(_, cost)| *cost)
+            .min_by_key(|&(_, cost)| cost)
             .expect("four corners")
     }
 
     /// The high end of a value axis over `lo..` that leaves room for the legend above `top` (the
-    /// highest datum), or `None` if the legend would need more than 60 % of the height.
-    fn headroom<DB: DrawingBackend>(&self, chart: &Chart<'_, DB>, lo: f64, top: f64) -> Option<f64> {
+    /// highest datum), or `None` if the legend would take more than 40 % of the plot's height.
+    fn headroom<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        lo: f64,
+        top: f64,
+    ) -> Option<f64> {
         let (_, ah) = chart.plotting_area().dim_in_pixel();
-        let f = f64::from(self.h + 5 + LEGEND_GAP) / f64::from(ah.max(1));
-        (f < 0.6 && top > lo).then(|| (top - f * lo) / (1.0 - f))
+        let f = f64::from(self.h + 3 * self.gap) / f64::from(ah.max(1));
+        (f < 0.4 && top > lo).then(|| (top - f * lo) / (1.0 - f))
     }
 
-    /// Draws the legend of `chart`'s labelled series at `corner`.
-    fn draw<'a, DB: DrawingBackend + 'a>(
+    /// Lays out a chart so that the legend hides no data: in a free corner; else, for an
+    /// automatic value axis (`auto_top` is the highest datum), with the axis extended upwards;
+    /// else right of the plot if the plot keeps at least half its width; else in the corner
+    /// hiding least. `build(y_range, extra_right_margin)` lays out the chart.
+    fn fit<'a, DB, B, O>(
         &self,
-        chart: &mut Chart<'a, DB>,
-        corner: SeriesLabelPosition,
+        yr: (f64, f64),
+        auto_top: Option<f64>,
+        build: B,
+        obstacles: O,
+    ) -> DrawResult<(Chart<'a, DB>, (f64, f64), Placement)>
+    where
+        DB: DrawingBackend + 'a,
+        B: Fn((f64, f64), i32) -> DrawResult<Chart<'a, DB>>,
+        O: Fn(&Chart<'a, DB>) -> Vec<PixRect>,
+    {
+        let chart = build(yr, 0)?;
+        let (corner, hidden) = self.best(&chart, &obstacles(&chart));
+        if hidden == 0 {
+            return Ok((chart, yr, Placement::Corner(corner)));
+        }
+        if let Some(hi) = auto_top.and_then(|top| self.headroom(&chart, yr.0, top)) {
+            let taller = build((yr.0, hi), 0)?;
+            let (c, hidden) = self.best(&taller, &obstacles(&taller));
+            if hidden == 0 {
+                return Ok((taller, (yr.0, hi), Placement::Corner(c)));
+            }
+        }
+        let extra = self.w + 2 * self.gap;
+        if 2 * extra <= chart.plotting_area().dim_in_pixel().0 as i32 {
+            return Ok((build(yr, extra)?, yr, Placement::Outside));
+        }
+        Ok((chart, yr, Placement::Corner(corner)))
+    }
+
+    /// Draws the legend of `chart` (laid out on `area`) at `place`.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        chart: &Chart<'_, DB>,
+        place: Placement,
+        nudge: Nudge,
     ) -> DrawResult {
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .legend_area_size(self.sample)
-            .margin(self.margin)
-            .label_font(self.font.clone())
-            .background_style(WHITE.filled())
-            .border_style(BLACK)
-            .draw()
-            .map_err(de)
+        let base = area.get_base_pixel();
+        let plot = chart.plotting_area().get_base_pixel();
+        let (pw, _) = chart.plotting_area().dim_in_pixel();
+        let (dx, dy) = (plot.0 - base.0, plot.1 - base.1);
+        let (x0, y0, x1, y1) = match place {
+            Placement::Corner(c) => {
+                let r = self.rect(c, chart.plotting_area().dim_in_pixel());
+                (r.0 + dx, r.1 + dy, r.2 + dx, r.3 + dy)
+            }
+            Placement::Outside => {
+                let x = dx + pw as i32 + 2 * self.gap;
+                (x, dy, x + self.w, dy + self.h)
+            }
+        };
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
+            .map_err(de)?;
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
+            .map_err(de)?;
+        let text = self.font.pos(Pos::new(HPos::Left, VPos::Center));
+        let sx = x0 + self.margin;
+        for (i, (label, sample)) in self.entries.iter().enumerate() {
+            let cy = y0 + self.margin + self.row * i as i32 + self.row / 2;
+            match *sample {
+                Sample::Series(draw, line, marker, radius) => {
+                    if draw.line() {
+                        area.draw(&PathElement::new(
+                            vec![(sx, cy), (sx + self.sample, cy)],
+                            line,
+                        ))
+                        .map_err(de)?;
+                    }
+                    if draw.points() {
+                        area.draw(&Circle::new((sx + self.sample / 2, cy), radius, marker))
+                            .map_err(de)?;
+                    }
+                }
+                Sample::Swatch(colour) => {
+                    let half = self.row / 3;
+                    area.draw(&Rectangle::new(
+                        [(sx, cy - half), (sx + self.sample, cy + half)],
+                        colour.filled(),
+                    ))
+                    .map_err(de)?;
+                }
+            }
+            let tx = sx + self.sample + self.margin;
+            area.draw_text(label, &text, (tx, cy + nudge.dy(self.size, VPos::Center)))
+                .map_err(de)?;
+        }
+        Ok(())
     }
 }
-
-/// Gap kept between the legend and the data below it when making headroom, in pixels.
-const LEGEND_GAP: i32 = 10;
 
 // ---------------------------------------------------------------------------------------------
 // Line / point figures
@@ -894,13 +1061,13 @@ impl Plot for Figure {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
         let s = scale(self.size);
         root.fill(&WHITE).map_err(de)?;
-        let body = titled(root, &self.title, 26.0 * s, px(s, 10.0))?;
+        let body = titled(root, &self.title, 28.0 * s, px(s, 10.0), nudge)?;
         let cells = body.split_evenly(self.layout);
         for (panel, cell) in self.panels.iter().zip(&cells) {
-            draw_panel(cell, panel, s)?;
+            draw_panel(cell, panel, s, nudge)?;
         }
         Ok(())
     }
@@ -1026,43 +1193,16 @@ fn series_obstacles<DB: DrawingBackend>(
     out
 }
 
-/// Labels a drawn series and gives it its legend sample: a line, a marker, or both, `len`
-/// pixels wide.
-fn label_series<'a, DB: DrawingBackend + 'a>(
-    anno: &mut SeriesAnno<'a, DB>,
-    label: &str,
-    draw: Draw,
-    (line, marker): (ShapeStyle, ShapeStyle),
-    radius: i32,
-    len: i32,
-) {
-    let anno = anno.label(label);
-    match draw {
-        Draw::Line => {
-            anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], line));
-        }
-        Draw::Points => {
-            anno.legend(move |(x, y)| Circle::new((x + len / 2, y), radius, marker));
-        }
-        Draw::LineAndPoints => {
-            anno.legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (len, 0)], line)
-                    + Circle::new((len / 2, 0), radius, marker)
-            });
-        }
-    }
-}
-
 /// Draws one panel into `cell`.
 fn draw_panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
     panel: &Panel,
     s: f64,
+    nudge: Nudge,
 ) -> DrawResult {
     let pad = px(s, 8.0);
     let area = cell.margin(pad, pad, pad, pad);
-    let body = titled(&area, &panel.title, 22.0 * s, px(s, 4.0))?;
+    let body = titled(&area, &panel.title, 24.0 * s, px(s, 4.0), nudge)?;
     let runs: Vec<Vec<Vec<(f64, f64)>>> = panel
         .series
         .iter()
@@ -1072,58 +1212,64 @@ fn draw_panel<DB: DrawingBackend>(
     let x_data = extent(points().map(|p| p.0));
     let y_data = extent(points().map(|p| p.1));
     let xr = padded(x_data);
-    let mut yr = panel.y_range.unwrap_or_else(|| padded(y_data));
+    let yr = panel.y_range.unwrap_or_else(|| padded(y_data));
     drawable_range("x", xr)?;
     drawable_range("y", yr)?;
 
-    let frame = Frame::new(s, &panel.x_label, &panel.y_label);
+    let frame = Frame::new(s, nudge, &panel.x_label, &panel.y_label);
     let (bw, bh) = body.dim_in_pixel();
-    let nx = tick_count(bw, 110.0, s);
-    let ny = tick_count(bh, 55.0, s);
-    let labels: Vec<&str> = panel.series.iter().map(|se| se.label.as_str()).collect();
-    let legend = Legend::measure(&body, &labels, s)?;
-
-    let mut chart = frame.build(
-        &body,
-        Axis::numeric(xr.0, xr.1, nx),
-        Axis::numeric(yr.0, yr.1, ny),
-    )?;
-    if let (Some(lg), None, Some((_, top))) = (&legend, panel.y_range, y_data) {
-        let hidden = lg.best(&chart, &series_obstacles(&chart, &runs, xr, yr)).1;
-        if hidden > 0 {
-            if let Some(hi) = lg.headroom(&chart, yr.0, top) {
-                yr.1 = hi;
-                chart = frame.build(
-                    &body,
-                    Axis::numeric(xr.0, xr.1, nx),
-                    Axis::numeric(yr.0, yr.1, ny),
-                )?;
-            }
-        }
-    }
-    frame.mesh(&mut chart, true, true)?;
-
+    let ny = tick_count(bh, 42.0, s);
     let width = px(s, 2.0).max(1) as u32;
     let radius = px(s, 4.0).max(2);
-    for (se, runs) in panel.series.iter().zip(&runs) {
-        let colour = se.style.colour.rgb();
-        let line = colour.stroke_width(width);
-        let marker = colour.filled();
-        let sample = legend.as_ref().map_or(0, |lg| lg.sample - px(s, 6.0));
-        // Lines first, markers on top; the legend entry goes with whichever is drawn first.
-        let mut labelled = se.label.is_empty();
+    let styles: Vec<(ShapeStyle, ShapeStyle)> = panel
+        .series
+        .iter()
+        .map(|se| {
+            let c = se.style.colour.rgb();
+            (c.stroke_width(width), c.filled())
+        })
+        .collect();
+    let entries = panel
+        .series
+        .iter()
+        .zip(&styles)
+        .map(|(se, &(line, marker))| {
+            (
+                se.label.clone(),
+                Sample::Series(se.style.draw, line, marker, radius),
+            )
+        })
+        .collect();
+    let legend = Legend::measure(&body, entries, s)?;
+
+    let build = |yr: (f64, f64), extra: i32| {
+        let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 80.0, s);
+        frame.build(
+            &body,
+            Axis::numeric(xr.0, xr.1, nx),
+            Axis::numeric(yr.0, yr.1, ny),
+            extra,
+        )
+    };
+    let (mut chart, yr, place) = match &legend {
+        None => (build(yr, 0)?, yr, None),
+        Some(lg) => {
+            let auto_top = y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
+            let obstacles = |c: &Chart<'_, DB>| series_obstacles(c, &runs, xr, yr);
+            let (chart, yr, place) = lg.fit(yr, auto_top, build, obstacles)?;
+            (chart, yr, Some(place))
+        }
+    };
+    frame.mesh(&mut chart, true, true)?;
+
+    for ((se, runs), &(line, marker)) in panel.series.iter().zip(&runs).zip(&styles) {
+        // Lines first, markers on top.
         if se.style.draw.line() {
-            let lines: Vec<Vec<(f64, f64)>> = runs
-                .iter()
-                .flat_map(|r| clip_polyline(r, xr, yr))
-                .collect();
-            let anno = chart
+            let lines: Vec<Vec<(f64, f64)>> =
+                runs.iter().flat_map(|r| clip_polyline(r, xr, yr)).collect();
+            chart
                 .draw_series(lines.into_iter().map(|l| PathElement::new(l, line)))
                 .map_err(de)?;
-            if !labelled {
-                label_series(anno, &se.label, se.style.draw, (line, marker), radius, sample);
-                labelled = true;
-            }
         }
         if se.style.draw.points() {
             let dots: Vec<(f64, f64)> = runs
@@ -1132,30 +1278,22 @@ fn draw_panel<DB: DrawingBackend>(
                 .copied()
                 .filter(|p| inside(*p, xr, yr))
                 .collect();
-            let anno = chart
+            chart
                 .draw_series(dots.into_iter().map(|p| Circle::new(p, radius, marker)))
                 .map_err(de)?;
-            if !labelled {
-                label_series(anno, &se.label, se.style.draw, (line, marker), radius, sample);
-            }
         }
     }
 
     if y_data.is_none() {
-        let centre = ((xr.0 + xr.1) / 2.0, (yr.0 + yr.1) / 2.0);
-        let style = frame
-            .desc
-            .clone()
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        chart
-            .plotting_area()
-            .draw(&Text::new("no finite data", centre, style))
+        let (x, y) = chart.backend_coord(&((xr.0 + xr.1) / 2.0, (yr.0 + yr.1) / 2.0));
+        let base = body.get_base_pixel();
+        let style = frame.desc.pos(Pos::new(HPos::Center, VPos::Center));
+        let dy = nudge.dy(19.0 * s, VPos::Center);
+        body.draw_text("no finite data", &style, (x - base.0, y - base.1 + dy))
             .map_err(de)?;
     }
-    if let Some(lg) = legend {
-        let obstacles = series_obstacles(&chart, &runs, xr, yr);
-        let (corner, _) = lg.best(&chart, &obstacles);
-        lg.draw(&mut chart, corner)?;
+    if let (Some(lg), Some(place)) = (legend, place) {
+        lg.draw(&body, &chart, place, nudge)?;
     }
     Ok(())
 }
@@ -1188,12 +1326,12 @@ impl Plot for BarChart {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
         let s = scale(self.size);
         root.fill(&WHITE).map_err(de)?;
         let pad = px(s, 10.0);
         let area = root.margin(pad, pad, pad, pad);
-        let body = titled(&area, &self.title, 26.0 * s, px(s, 4.0))?;
+        let body = titled(&area, &self.title, 28.0 * s, px(s, 4.0), nudge)?;
 
         let n = self.categories.len();
         let finite = || {
@@ -1206,26 +1344,31 @@ impl Plot for BarChart {
         let (lo, hi) = (vmin.min(0.0), vmax.max(0.0));
         let (lo, hi) = if hi > lo { (lo, hi) } else { (0.0, 1.0) };
         let m = 0.05 * (hi - lo);
-        let lo = if lo < 0.0 { lo - m } else { lo };
-        let mut yr = (lo, if hi > 0.0 { hi + m } else { hi });
+        let yr = (
+            if lo < 0.0 { lo - m } else { lo },
+            if hi > 0.0 { hi + m } else { hi },
+        );
         drawable_range("value", yr)?;
 
-        let mut frame = Frame::new(s, &self.x_label, &self.y_label);
+        let mut frame = Frame::new(s, nudge, &self.x_label, &self.y_label);
         // Category names shrink (to 10 px at scale 1) to fit their slot.
         let (bw, bh) = body.dim_in_pixel();
-        let slot = (0.9 * f64::from(bw) / n as f64) as i32;
-        let widest = self
-            .categories
+        let slot = (0.85 * f64::from(bw) / n as f64) as i32;
+        let tick = font(frame.x_tick_size, false);
+        let mut widest = (0, "");
+        for c in &self.categories {
+            widest = widest.max((text_size(&body, c, &tick)?.0, c.as_str()));
+        }
+        frame.x_tick_size = fit_size(&body, widest.1, (TICK_PX * s, 10.0 * s), false, slot)?;
+        let ny = tick_count(bh, 42.0, s);
+        let entries = self
+            .groups
             .iter()
-            .max_by_key(|c| c.chars().count())
-            .map_or("", String::as_str);
-        frame.tick = fit_width(&body, widest, 16.0 * s, 10.0 * s, false, slot)?;
-        let ny = tick_count(bh, 55.0, s);
-        let labels: Vec<&str> = self.groups.iter().map(|g| g.label.as_str()).collect();
-        let legend = Legend::measure(&body, &labels, s)?;
+            .map(|g| (g.label.clone(), Sample::Swatch(g.colour.rgb())))
+            .collect();
+        let legend = Legend::measure(&body, entries, s)?;
 
         let xa = Axis::categories(&self.categories);
-        let mut chart = frame.build(&body, xa.clone(), Axis::numeric(yr.0, yr.1, ny))?;
         let gw = 0.8 / self.groups.len() as f64;
         let bar = |i: usize, g: usize, v: f64| {
             let x0 = i as f64 - 0.4 + g as f64 * gw;
@@ -1245,19 +1388,21 @@ impl Plot for BarChart {
                 .map(|[a, b]| pix_rect(chart, a, b))
                 .collect()
         };
-        if let Some(lg) = &legend {
-            if lg.best(&chart, &bars(&chart)).1 > 0 {
-                if let Some(new_hi) = lg.headroom(&chart, yr.0, hi) {
-                    yr.1 = new_hi;
-                    chart = frame.build(&body, xa, Axis::numeric(yr.0, yr.1, ny))?;
-                }
+        let build = |yr: (f64, f64), extra: i32| {
+            frame.build(&body, xa.clone(), Axis::numeric(yr.0, yr.1, ny), extra)
+        };
+        let (mut chart, yr, place) = match &legend {
+            None => (build(yr, 0)?, yr, None),
+            Some(lg) => {
+                let (chart, yr, place) = lg.fit(yr, Some(hi), build, bars)?;
+                (chart, yr, Some(place))
             }
-        }
+        };
         frame.mesh(&mut chart, false, true)?;
 
         for (g, grp) in self.groups.iter().enumerate() {
             let colour = grp.colour.rgb();
-            let anno = chart
+            chart
                 .draw_series(
                     grp.values
                         .iter()
@@ -1266,15 +1411,6 @@ impl Plot for BarChart {
                         .map(|(i, &v)| Rectangle::new(bar(i, g, v), colour.filled())),
                 )
                 .map_err(de)?;
-            if !grp.label.is_empty() {
-                let (len, half) = (
-                    legend.as_ref().map_or(0, |lg| lg.sample - px(s, 8.0)),
-                    px(s, 6.0),
-                );
-                anno.label(grp.label.as_str()).legend(move |(x, y)| {
-                    Rectangle::new([(x, y - half), (x + len, y + half)], colour.filled())
-                });
-            }
         }
         if yr.0 < 0.0 {
             chart
@@ -1284,9 +1420,8 @@ impl Plot for BarChart {
                 )))
                 .map_err(de)?;
         }
-        if let Some(lg) = legend {
-            let (corner, _) = lg.best(&chart, &bars(&chart));
-            lg.draw(&mut chart, corner)?;
+        if let (Some(lg), Some(place)) = (legend, place) {
+            lg.draw(&body, &chart, place, nudge)?;
         }
         Ok(())
     }
@@ -1421,16 +1556,23 @@ impl Plot for Heatmap {
         drawable_range("y", (ey[0], ey[ey.len() - 1]))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
         let s = scale(self.size);
         root.fill(&WHITE).map_err(de)?;
         let pad = px(s, 10.0);
         let area = root.margin(pad, pad, pad, pad);
-        let body = titled(&area, &self.title, 26.0 * s, px(s, 4.0))?;
+        let body = titled(&area, &self.title, 28.0 * s, px(s, 4.0), nudge)?;
         let (bw, bh) = body.dim_in_pixel();
 
         let value = |ix: usize, iy: usize| self.values[iy][ix].filter(|v| v.is_finite());
-        let (vlo, vhi) = match extent(self.values.iter().flatten().flatten().copied().filter(|v| v.is_finite())) {
+        let (vlo, vhi) = match extent(
+            self.values
+                .iter()
+                .flatten()
+                .flatten()
+                .copied()
+                .filter(|v| v.is_finite()),
+        ) {
             Some((a, b)) if b > a => (a, b),
             other => padded(other),
         };
@@ -1438,21 +1580,32 @@ impl Plot for Heatmap {
         let colour = |v: f64| viridis((v - vlo) / (vhi - vlo));
 
         // Colour bar on the right: gap, bar, ticks, tick labels, value label.
-        let frame = Frame::new(s, &self.x_label, &self.y_label);
-        let ny = tick_count(bh, 55.0, s);
+        let frame = Frame::new(s, nudge, &self.x_label, &self.y_label);
+        let ny = tick_count(bh, 42.0, s);
         let bar_axis = Axis::numeric(vlo, vhi, ny);
         let bar_w = px(s, 28.0);
         let gap = px(s, 24.0);
         let bar_labels = frame.y_area(&body, &bar_axis.labels, &self.value_label)?;
-        let side_w = gap + bar_w + bar_labels + px(s, 8.0);
+        // The grey swatch's legend goes under the bar: make room for its text.
+        let swatch = px(s, 16.0);
+        let missing_legend = !self.missing_label.is_empty() && cells_missing(self);
+        let missing_w = if missing_legend {
+            let w = text_size(&body, &self.missing_label, &font(TICK_PX * s, false))?.0;
+            gap + swatch + px(s, 6.0) + w + px(s, 8.0)
+        } else {
+            0
+        };
+        let side_w = (gap + bar_w + bar_labels + px(s, 8.0))
+            .max(missing_w)
+            .min(bw as i32 / 3);
         let (main, side) = body.split_horizontally(bw as i32 - side_w);
 
         let ex = cell_edges(&self.x);
         let ey = cell_edges(&self.y);
         let (mw, _) = main.dim_in_pixel();
-        let xa = Axis::centres(ex[0], ex[ex.len() - 1], &self.x, tick_count(mw, 90.0, s));
+        let xa = Axis::centres(ex[0], ex[ex.len() - 1], &self.x, tick_count(mw, 80.0, s));
         let ya = Axis::centres(ey[0], ey[ey.len() - 1], &self.y, ny);
-        let mut chart = frame.build(&main, xa, ya)?;
+        let mut chart = frame.build(&main, xa, ya, 0)?;
 
         let cells = (0..self.y.len()).flat_map(|iy| (0..self.x.len()).map(move |ix| (ix, iy)));
         let fill = |ix: usize, iy: usize| value(ix, iy).map_or(MISSING_GREY, colour);
@@ -1492,13 +1645,11 @@ impl Plot for Heatmap {
                     (cw - px(s, 6.0), ch - px(s, 4.0)),
                 )?;
                 let ink = text_colour(fill(ix, iy));
-                let style = style
-                    .color(&ink)
-                    .pos(Pos::new(HPos::Center, VPos::Center));
+                let style = style.color(&ink).pos(Pos::new(HPos::Center, VPos::Center));
                 let step = 1.15 * size;
                 let y0 = f64::from(r.1 + r.3) / 2.0 - step * (lines.len() as f64 - 1.0) / 2.0;
                 for (k, line) in lines.iter().enumerate() {
-                    let y = (y0 + k as f64 * step).round() as i32;
+                    let y = (y0 + k as f64 * step).round() as i32 + nudge.dy(size, VPos::Center);
                     plot.draw_text(line, &style, ((r.0 + r.2) / 2, y))
                         .map_err(de)?;
                 }
@@ -1515,7 +1666,7 @@ impl Plot for Heatmap {
             .margin_left(gap)
             .margin_top(top)
             .margin_bottom(bottom)
-            .margin_right(px(s, 8.0))
+            .margin_right((side_w - gap - bar_w - bar_labels).max(0))
             .right_y_label_area_size(bar_labels)
             .build_cartesian_2d(
                 Axis {
@@ -1546,7 +1697,8 @@ impl Plot for Heatmap {
             .disable_x_axis()
             .y_labels(bar_ticks)
             .y_label_formatter(&y_fmt)
-            .label_style(frame.tick.clone())
+            .y_label_style(font(frame.y_tick_size, false))
+            .y_label_offset(nudge.dy(frame.y_tick_size, VPos::Center))
             .axis_desc_style(frame.desc.clone())
             .set_all_tick_mark_size(frame.tick_len())
             .axis_style(BLACK);
@@ -1556,11 +1708,10 @@ impl Plot for Heatmap {
         mesh.draw().map_err(de)?;
 
         // Grey swatch and its meaning under the colour bar, if any cell is grey.
-        let any_missing = cells_missing(self);
-        if any_missing && !self.missing_label.is_empty() {
-            let sw = px(s, 16.0);
+        if missing_legend {
+            let sw = swatch;
             let x0 = gap;
-            let y0 = plot_y.end - side_top + frame.x_area("") / 2 - sw / 2;
+            let y0 = plot_y.end - side_top + 2 * frame.tick_len();
             side.draw(&Rectangle::new(
                 [(x0, y0), (x0 + sw, y0 + sw)],
                 MISSING_GREY.filled(),
@@ -1573,14 +1724,17 @@ impl Plot for Heatmap {
             .map_err(de)?;
             let (side_w, _) = side.dim_in_pixel();
             let room = side_w as i32 - x0 - sw - px(s, 6.0) - px(s, 4.0);
-            let style = fit_width(&side, &self.missing_label, 16.0 * s, 10.0 * s, false, room)?
-                .pos(Pos::new(HPos::Left, VPos::Center));
-            side.draw_text(
+            let size = fit_size(
+                &side,
                 &self.missing_label,
-                &style,
-                (x0 + sw + px(s, 6.0), y0 + sw / 2),
-            )
-            .map_err(de)?;
+                (TICK_PX * s, 10.0 * s),
+                false,
+                room,
+            )?;
+            let style = font(size, false).pos(Pos::new(HPos::Left, VPos::Center));
+            let y = y0 + sw / 2 + nudge.dy(size, VPos::Center);
+            side.draw_text(&self.missing_label, &style, (x0 + sw + px(s, 6.0), y))
+                .map_err(de)?;
         }
         Ok(())
     }

@@ -5,12 +5,14 @@
 //! [`render_bars`] / [`render_heatmap`] for each output.
 
 pub mod atomic;
+pub mod evaluation;
 pub mod figure;
 pub mod table;
+pub mod transient_report;
 
 pub use atomic::{prepare_out_dir, write_atomic, OutputError};
 pub use figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap,
-    Panel, Series, SeriesStyle,
+    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
+    Series, SeriesStyle,
 };
 pub use table::{frame, write_table, Column};

@@ -16,13 +16,17 @@ pub enum Column {
     Str(String, Vec<String>),
     /// Flags.
     Bool(String, Vec<bool>),
+    /// A nullable `f64` column: `None` is written as an empty CSV field / a Parquet null, so a
+    /// value that does not exist (e.g. the opening of a valve that cannot pass the flow) is never
+    /// a NaN or a silent zero.
+    OptF64(String, Vec<Option<f64>>),
 }
 
 impl Column {
     /// The column's name.
     fn name(&self) -> &str {
         match self {
-            Column::F64(n, _) | Column::Str(n, _) | Column::Bool(n, _) => n,
+            Column::F64(n, _) | Column::Str(n, _) | Column::Bool(n, _) | Column::OptF64(n, _) => n,
         }
     }
 
@@ -32,6 +36,7 @@ impl Column {
             Column::F64(_, v) => v.len(),
             Column::Str(_, v) => v.len(),
             Column::Bool(_, v) => v.len(),
+            Column::OptF64(_, v) => v.len(),
         }
     }
 
@@ -41,6 +46,7 @@ impl Column {
             Column::F64(n, v) => PlColumn::new(n.into(), v),
             Column::Str(n, v) => PlColumn::new(n.into(), v),
             Column::Bool(n, v) => PlColumn::new(n.into(), v),
+            Column::OptF64(n, v) => PlColumn::new(n.into(), v),
         }
     }
 }

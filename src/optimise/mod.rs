@@ -1,0 +1,3 @@
+//! Design optimisation.
+
+pub mod search;

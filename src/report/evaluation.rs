@@ -1,0 +1,538 @@
+//! Outputs of a profile evaluation (MODEL.md §4.4): the per-bin table with every §4.1 field of the
+//! baseline and ALS points, per-condition and total aggregates (polars `group_by`), the JSON
+//! summary and the figures.
+
+use std::path::Path;
+
+use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
+use serde_json::{json, Value};
+
+use super::atomic::{write_atomic, OutputError};
+use super::figure::{
+    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
+    Series, SeriesStyle,
+};
+use super::table::{frame, write_table, Column};
+use crate::design::Design;
+use crate::evaluate::aggregate::{per_condition, totals, Totals};
+use crate::evaluate::{feasibility_map, BinResult, Evaluation};
+use crate::profile::Profile;
+use crate::solve::steady::{SteadyPoint, Validity};
+use crate::study::Study;
+use crate::units::S_PER_H;
+
+/// Columns of §4.1 fields for a list of points, prefixed (`base_`, `als_`); a missing point gives
+/// nulls. The field list and order come from the point record itself.
+fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Vec<Column> {
+    let values: Vec<Option<serde_json::Map<String, Value>>> = points
+        .iter()
+        .map(|p| {
+            p.and_then(|p| match serde_json::to_value(p) {
+                Ok(Value::Object(m)) => Some(m),
+                _ => None,
+            })
+        })
+        .collect();
+    let Some(template) = values.iter().flatten().next().cloned() else {
+        return Vec::new();
+    };
+    template
+        .iter()
+        .map(|(key, sample)| {
+            let name = format!("{prefix}{key}");
+            match sample {
+                Value::Number(_) | Value::Null => Column::OptF64(
+                    name,
+                    values
+                        .iter()
+                        .map(|m| m.as_ref().and_then(|m| m.get(key)).and_then(Value::as_f64))
+                        .collect(),
+                ),
+                _ => Column::Str(
+                    name,
+                    values
+                        .iter()
+                        .map(|m| match m.as_ref().and_then(|m| m.get(key)) {
+                            Some(Value::String(s)) => s.clone(),
+                            Some(Value::Array(a)) => a
+                                .iter()
+                                .filter_map(Value::as_str)
+                                .collect::<Vec<_>>()
+                                .join(";"),
+                            Some(other) => other.to_string(),
+                            None => String::new(),
+                        })
+                        .collect(),
+                ),
+            }
+        })
+        .collect()
+}
+
+/// Per-bin fuel as operated [t/yr]: (baseline, with ALS, genset part); zeros for unsolved bins.
+fn bin_fuel(b: &BinResult) -> (f64, f64, f64) {
+    let sec = b.hours * S_PER_H;
+    match (&b.baseline, b.engine_fuel()) {
+        (Ok(base), Some(engine)) => (
+            sec * base.G_f / 1e3,
+            sec * (engine + b.genset_fuel()) / 1e3,
+            sec * b.genset_fuel() / 1e3,
+        ),
+        _ => (0.0, 0.0, 0.0),
+    }
+}
+
+/// The per-bin table: profile data, policy outcome, fuel as operated, and every §4.1 field of the
+/// baseline (`base_…`) and ALS (`als_…`) points.
+pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
+    let bins = &eval.bins;
+    let fuel: Vec<(f64, f64, f64)> = bins.iter().map(bin_fuel).collect();
+    let mut cols = vec![
+        Column::Str(
+            "condition".into(),
+            bins.iter().map(|b| b.condition.clone()).collect(),
+        ),
+        Column::F64("V_kn".into(), bins.iter().map(|b| b.speed_kn).collect()),
+        Column::F64("hours_h".into(), bins.iter().map(|b| b.hours).collect()),
+        Column::F64(
+            "resistance_margin".into(),
+            bins.iter().map(|b| b.resistance_margin).collect(),
+        ),
+        Column::Str(
+            "policy".into(),
+            bins.iter()
+                .map(|_| eval.policy.label().to_string())
+                .collect(),
+        ),
+        Column::F64("beta".into(), bins.iter().map(|b| b.beta).collect()),
+        Column::Bool("als_on".into(), bins.iter().map(|b| b.als_on).collect()),
+        Column::F64(
+            "net_saving".into(),
+            bins.iter().map(BinResult::net_saving).collect(),
+        ),
+        Column::OptF64(
+            "als_saving".into(),
+            bins.iter().map(BinResult::als_saving).collect(),
+        ),
+        Column::F64("fuel_base_t".into(), fuel.iter().map(|f| f.0).collect()),
+        Column::F64("fuel_als_t".into(), fuel.iter().map(|f| f.1).collect()),
+        Column::F64("genset_fuel_t".into(), fuel.iter().map(|f| f.2).collect()),
+        Column::F64(
+            "als_on_hours_h".into(),
+            bins.iter()
+                .map(|b| if b.als_on { b.hours } else { 0.0 })
+                .collect(),
+        ),
+        Column::Str(
+            "status".into(),
+            bins.iter().map(BinResult::status).collect(),
+        ),
+        Column::Str(
+            "violated".into(),
+            bins.iter().map(|b| b.violated().join(";")).collect(),
+        ),
+    ];
+    let base: Vec<Option<&SteadyPoint>> = bins.iter().map(|b| b.baseline.as_ref().ok()).collect();
+    let als: Vec<Option<&SteadyPoint>> = bins
+        .iter()
+        .map(|b| b.als.as_ref().and_then(|a| a.as_ref().ok()))
+        .collect();
+    cols.extend(point_columns("base_", &base));
+    cols.extend(point_columns("als_", &als));
+    frame(cols)
+}
+
+/// Per-condition sums of the bin table with polars `group_by`, and the derived net saving; the
+/// last row (`condition` = "total") sums all conditions. Rows in first-appearance order.
+pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
+    let err = |e: polars::error::PolarsError| OutputError::Frame {
+        message: e.to_string().replace('\n', " "),
+    };
+    let sums = [
+        "hours_h",
+        "fuel_base_t",
+        "fuel_als_t",
+        "genset_fuel_t",
+        "als_on_hours_h",
+    ];
+    // Eager group_by: polars without its `lazy` feature (kept out for build time, DEPS.md) marks
+    // it deprecated; it is the documented eager aggregation of this version.
+    #[allow(deprecated)]
+    let grouped = bins
+        .group_by_stable(["condition"])
+        .map_err(err)?
+        .select(sums)
+        .sum()
+        .map_err(err)?;
+    let mut out = grouped;
+    for name in sums {
+        out.rename(&format!("{name}_sum"), name.into())
+            .map_err(err)?;
+    }
+    let mut total_cols: Vec<polars::prelude::Column> =
+        vec![PlSeries::new("condition".into(), ["total"]).into()];
+    for name in sums {
+        let col = bins.column(name).map_err(err)?.f64().map_err(err)?;
+        let s: f64 = (0..col.len()).filter_map(|i| col.get(i)).sum();
+        total_cols.push(PlSeries::new(name.into(), [s]).into());
+    }
+    let total = DataFrame::new(1, total_cols).map_err(err)?;
+    let mut out = out.vstack(&total).map_err(err)?;
+    let base = out
+        .column("fuel_base_t")
+        .map_err(err)?
+        .f64()
+        .map_err(err)?
+        .clone();
+    let als = out
+        .column("fuel_als_t")
+        .map_err(err)?
+        .f64()
+        .map_err(err)?
+        .clone();
+    let saving: Vec<f64> = (0..base.len())
+        .map(|i| match (base.get(i), als.get(i)) {
+            (Some(b), Some(a)) if b > 0.0 => 1.0 - a / b,
+            _ => 0.0,
+        })
+        .collect();
+    out.with_column(polars::prelude::Column::new("net_saving".into(), saving))
+        .map_err(err)?;
+    Ok(out)
+}
+
+fn totals_json(t: &Totals) -> Value {
+    serde_json::to_value(t).unwrap_or(Value::Null)
+}
+
+/// The JSON summary of an evaluation (the `--json` output and `summary.json`).
+pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
+    let cf = study.fuel.carbon_factor;
+    let t = totals(eval, cf);
+    let per: serde_json::Map<String, Value> = per_condition(eval, cf)
+        .into_iter()
+        .map(|(n, t)| (n, totals_json(&t)))
+        .collect();
+    let bins: Vec<Value> = eval
+        .bins
+        .iter()
+        .map(|b| {
+            json!({
+                "condition": b.condition,
+                "V_kn": b.speed_kn,
+                "hours": b.hours,
+                "beta": b.beta,
+                "als_on": b.als_on,
+                "net_saving": b.net_saving(),
+                "als_saving": b.als_saving(),
+                "status": b.status(),
+                "violated": b.violated(),
+            })
+        })
+        .collect();
+    json!({
+        "study": study.name,
+        "profile": prof.name,
+        "policy": eval.policy.label(),
+        "assist": eval.design.assist_law.name(),
+        "design": design_json(&eval.design),
+        "net_saving": t.net_saving,
+        "fuel_base_t": t.fuel_base_t,
+        "fuel_als_t": t.fuel_als_t,
+        "engine_fuel_als_t": t.engine_fuel_als_t,
+        "genset_fuel_t": t.genset_fuel_t,
+        "fuel_saved_t": t.fuel_saved_t,
+        "co2_saved_t": t.co2_saved_t,
+        "als_on_hours": t.als_on_hours,
+        "total_hours": t.total_hours,
+        "unsolved_hours": t.unsolved_hours,
+        "per_condition": per,
+        "bins": bins,
+    })
+}
+
+/// A design with file-boundary units (kW for the rating).
+pub fn design_json(d: &Design) -> Value {
+    json!({
+        "d_pipe_m": d.d_pipe_m,
+        "bleed_limit": d.bleed_limit,
+        "assist_rating_kw": d.assist_rating_w / 1e3,
+        "droop_gain_w_per_pa": d.droop_gain_w_per_pa,
+        "assist_law": d.assist_law.name(),
+    })
+}
+
+/// A short readable summary for the terminal.
+pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String {
+    let cf = study.fuel.carbon_factor;
+    let t = totals(eval, cf);
+    let d = &eval.design;
+    let mut s = format!(
+        "study {} on profile {} ({} bins, {:.0} h/yr), policy {}\n\
+         design: d_pipe {:.3} m, bleed limit {:.3}, assist {:.0} kW ({}), K_d {:.1} W/Pa\n\n",
+        study.name,
+        prof.name,
+        eval.bins.len(),
+        t.total_hours,
+        eval.policy.label(),
+        d.d_pipe_m,
+        d.bleed_limit,
+        d.assist_rating_w / 1e3,
+        d.assist_law.name(),
+        d.droop_gain_w_per_pa
+    );
+    s.push_str(&format!(
+        "{:<10} {:>7} {:>8} {:>7} {:>9} {:>9}  {}\n",
+        "condition", "V [kn]", "hours", "ALS", "saving", "beta", "status / violated"
+    ));
+    for b in &eval.bins {
+        let v = b.violated();
+        s.push_str(&format!(
+            "{:<10} {:>7.1} {:>8.0} {:>7} {:>8.2}% {:>9.4}  {}{}\n",
+            b.condition,
+            b.speed_kn,
+            b.hours,
+            if b.als_on { "on" } else { "off" },
+            100.0 * b.als_saving().unwrap_or(0.0),
+            b.beta,
+            b.status(),
+            if v.is_empty() {
+                String::new()
+            } else {
+                format!(" [{}]", v.join(", "))
+            }
+        ));
+    }
+    for (name, ct) in per_condition(eval, cf) {
+        s.push_str(&format!(
+            "\n{name}: fuel {:.1} t/yr baseline, {:.1} t/yr with ALS ({:.1} t genset), saving {:.2} %, ALS on {:.0} of {:.0} h",
+            ct.fuel_base_t, ct.fuel_als_t, ct.genset_fuel_t, 100.0 * ct.net_saving, ct.als_on_hours, ct.total_hours
+        ));
+    }
+    s.push_str(&format!(
+        "\n\nprofile: fuel {:.1} t/yr baseline, {:.1} t/yr with ALS (main engine {:.1} t, gensets {:.1} t)\n\
+         net saving {:.2} % = {:.1} t/yr fuel, {:.1} t/yr CO2; ALS on {:.0} of {:.0} h\n",
+        t.fuel_base_t,
+        t.fuel_als_t,
+        t.engine_fuel_als_t,
+        t.genset_fuel_t,
+        100.0 * t.net_saving,
+        t.fuel_saved_t,
+        t.co2_saved_t,
+        t.als_on_hours,
+        t.total_hours
+    ));
+    if t.unsolved_hours > 0.0 {
+        s.push_str(&format!(
+            "{:.0} h of bins could not be solved and are not in the totals\n",
+            t.unsolved_hours
+        ));
+    }
+    s
+}
+
+/// Short label of a binding constraint for a map cell.
+fn short(name: &str) -> &str {
+    match name {
+        "afr_min" => "AFR",
+        "t_exh_max" => "T exh",
+        "scavenge_deficit" => "dPs",
+        "torque_limit" => "torque",
+        "power_limit" => "power",
+        "overspeed" => "n max",
+        "valve_pressure" => "valve dp",
+        "valve_opening" => "valve",
+        "pipe_velocity" => "u pipe",
+        "bleed_limit" => "beta lim",
+        "assist_negative" => "W_as<0",
+        "assist_rating" => "W_as max",
+        "advance_ratio" => "J",
+        _ => "fail",
+    }
+}
+
+/// Writes tables (CSV + Parquet), `summary.json` and the figures into `dir` (which must exist;
+/// see [`super::atomic::prepare_out_dir`]). Every file is replaced atomically.
+pub fn write_evaluation(
+    study: &Study,
+    prof: &Profile,
+    eval: &Evaluation,
+    validity: &Validity,
+    dir: &Path,
+) -> Result<(), OutputError> {
+    let mut bins = bin_table(eval)?;
+    let mut conds = condition_table(&bins)?;
+    write_table(&mut bins, dir, "bins")?;
+    write_table(&mut conds, dir, "conditions")?;
+    let summary = summary_json(study, prof, eval);
+    let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
+    write_atomic(&dir.join("summary.json"), text.as_bytes()).map_err(|source| OutputError::Io {
+        path: dir.join("summary.json"),
+        source,
+    })?;
+    let label = eval.policy.label();
+    // Profile histogram per condition.
+    let mut speeds: Vec<f64> = eval.bins.iter().map(|b| b.speed_kn).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let cond_names: Vec<String> = prof.conditions.iter().map(|c| c.name.clone()).collect();
+    let groups: Vec<BarGroup> = cond_names
+        .iter()
+        .enumerate()
+        .map(|(i, c)| BarGroup {
+            label: c.clone(),
+            values: speeds
+                .iter()
+                .map(|v| {
+                    eval.bins
+                        .iter()
+                        .filter(|b| &b.condition == c && b.speed_kn == *v)
+                        .map(|b| b.hours)
+                        .sum()
+                })
+                .collect(),
+            colour: Colour::Palette(i),
+        })
+        .collect();
+    render_bars(
+        &BarChart {
+            title: format!("Operating profile {}: hours at sea per year", prof.name),
+            x_label: "ship speed [kn]".into(),
+            y_label: "time at sea [h/yr]".into(),
+            categories: speeds.iter().map(|v| format!("{v:.1}")).collect(),
+            groups,
+            size: (1200, 700),
+        },
+        dir,
+        "profile_hours",
+    )?;
+    // Net saving vs speed, ALS-on bins marked.
+    let mut series = Vec::new();
+    for (i, c) in cond_names.iter().enumerate() {
+        let pts: Vec<&BinResult> = eval.bins.iter().filter(|b| &b.condition == c).collect();
+        let with: Vec<(f64, f64)> = pts
+            .iter()
+            .filter_map(|b| b.als_saving().map(|s| (b.speed_kn, 100.0 * s)))
+            .collect();
+        series.push(Series {
+            label: format!("{c}: ALS point (any feasibility)"),
+            x: with.iter().map(|p| p.0).collect(),
+            y: with.iter().map(|p| p.1).collect(),
+            style: SeriesStyle {
+                draw: Draw::Line,
+                colour: Colour::Palette(i),
+            },
+        });
+        let on: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|b| b.als_on)
+            .map(|b| (b.speed_kn, 100.0 * b.net_saving()))
+            .collect();
+        series.push(Series {
+            label: format!("{c}: ALS on (feasible, saves)"),
+            x: on.iter().map(|p| p.0).collect(),
+            y: on.iter().map(|p| p.1).collect(),
+            style: SeriesStyle {
+                draw: Draw::Points,
+                colour: Colour::Palette(i),
+            },
+        });
+    }
+    render(
+        &Figure {
+            title: format!("Net fuel saving of the ALS point vs speed ({label} policy)"),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "net fuel saving [%]".into(),
+                series,
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size: (1200, 750),
+        },
+        dir,
+        "saving_vs_speed",
+    )?;
+    // Feasibility map per condition over speed × bleed fraction.
+    let betas: Vec<f64> = (1..=12).map(|k| 0.025 * k as f64).collect();
+    for pc in &prof.conditions {
+        let sp: Vec<f64> = pc.bins.iter().map(|b| b.speed_kn).collect();
+        let map = feasibility_map(
+            &study.plant,
+            &pc.condition,
+            &eval.design,
+            &sp,
+            &betas,
+            validity,
+        );
+        render_heatmap(
+            &Heatmap {
+                title: format!(
+                    "{}: net saving over speed × bleed fraction ({} assist, {:.0} kW); grey cells name the binding constraint",
+                    pc.name,
+                    eval.design.assist_law.name(),
+                    eval.design.assist_rating_w / 1e3
+                ),
+                x_label: "ship speed [kn]".into(),
+                y_label: "bleed fraction β [-]".into(),
+                value_label: "net saving [%]".into(),
+                x: sp.clone(),
+                y: betas.clone(),
+                values: map
+                    .iter()
+                    .map(|row| row.iter().map(|c| c.net_saving.map(|s| 100.0 * s)).collect())
+                    .collect(),
+                labels: Some(
+                    map.iter()
+                        .map(|row| {
+                            row.iter()
+                                .map(|c| c.binding.as_deref().map(short).unwrap_or("").to_string())
+                                .collect()
+                        })
+                        .collect(),
+                ),
+                missing_label: "infeasible".into(),
+                size: (1300, 800),
+            },
+            dir,
+            &format!("feasibility_{}", pc.name),
+        )?;
+    }
+    // Fuel breakdown, baseline vs ALS.
+    let t = totals(eval, study.fuel.carbon_factor);
+    render_bars(
+        &BarChart {
+            title: format!(
+                "Annual fuel: {:.0} t/yr baseline, {:.0} t/yr with ALS (net saving {:.2} %, {label} policy)",
+                t.fuel_base_t,
+                t.fuel_als_t,
+                100.0 * t.net_saving
+            ),
+            x_label: "operation".into(),
+            y_label: "fuel [t/yr]".into(),
+            categories: vec!["baseline (no ALS)".into(), "with ALS".into()],
+            groups: vec![
+                BarGroup {
+                    label: "main engine".into(),
+                    values: vec![t.fuel_base_t, t.engine_fuel_als_t],
+                    colour: Colour::Palette(0),
+                },
+                BarGroup {
+                    label: "gensets (assist)".into(),
+                    values: vec![0.0, t.genset_fuel_t],
+                    colour: Colour::Palette(1),
+                },
+                BarGroup {
+                    label: "total".into(),
+                    values: vec![t.fuel_base_t, t.fuel_als_t],
+                    colour: Colour::Palette(7),
+                },
+            ],
+            size: (1100, 700),
+        },
+        dir,
+        "fuel_breakdown",
+    )?;
+    Ok(())
+}
