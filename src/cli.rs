@@ -67,6 +67,30 @@ impl From<PolicyArg> for Policy {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Find the ALS design with the highest net fuel saving (or NPV) over the profile, subject to
+    /// the transient checks, and write the report.
+    Optimise {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Profile file overriding the study's `[study] profile`.
+        #[arg(long)]
+        profile: Option<PathBuf>,
+        /// Report directory (default `reports/<study name>`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print a JSON summary on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Random seed of the searches (overrides `[optimiser] seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
         /// Study file (TOML).
@@ -140,6 +164,31 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         }
     };
     match cli.command {
+        Command::Optimise {
+            study,
+            profile,
+            out,
+            json,
+            threads,
+            seed,
+            quiet,
+        } => {
+            let opts = OptimiseArgs {
+                profile,
+                out,
+                json,
+                seed,
+                quiet,
+            };
+            match threads {
+                Some(0) => input_error("--threads 0: allowed: ≥ 1"),
+                Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+                    Ok(pool) => pool.install(|| optimise_cmd(&study, &opts)),
+                    Err(e) => input_error(format!("--threads {n}: {e}")),
+                },
+                None => optimise_cmd(&study, &opts),
+            }
+        }
         Command::Simulate {
             study,
             scenario,
@@ -503,4 +552,153 @@ fn simulate_cmd(
     } else {
         ExitCode::SUCCESS
     }
+}
+
+struct OptimiseArgs {
+    profile: Option<PathBuf>,
+    out: Option<PathBuf>,
+    json: bool,
+    seed: Option<u64>,
+    quiet: bool,
+}
+
+fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
+    use std::io::IsTerminal;
+
+    use crate::optimise::{explore, problem};
+    use crate::report::optimise_report::{summary_json, write_report, Exploration};
+
+    let (mut study, prof) = match load_study_and_profile(path, args.profile.as_deref()) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    if let Some(seed) = args.seed {
+        study.optimiser.seed = seed;
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports").join(&study.name));
+    // The report replaces `out` as a whole; its parent must exist and be writable.
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    if out.is_file() {
+        return input_error(format!("--out {}: exists and is not a directory", out.display()));
+    }
+    if let Err(e) = crate::report::atomic::prepare_out_dir(&parent) {
+        return input_error(format!("--out {}: {e}", out.display()));
+    }
+    let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
+    let bar = if show {
+        indicatif::ProgressBar::new_spinner()
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    let progress = |msg: &str| bar.set_message(msg.to_string());
+    let outcome = match crate::optimise::optimise(&study, &prof, &progress) {
+        Ok(o) => o,
+        Err(e) => {
+            bar.finish_and_clear();
+            eprintln!("airlube: {e}");
+            return ExitCode::from(EXIT_COMPUTE);
+        }
+    };
+    bar.set_message("exploring around the optimum (maps, Pareto front, sensitivity)");
+    let map = problem::DesignMap::new(&study, outcome.best.design.assist_law);
+    let best = outcome.best.design;
+    let validity = Validity { j_max: study.j_max };
+    let points = study.optimiser.map_points;
+    let maps = explore::design_maps(&study, &prof, &map, &best, points);
+    let rating_sweep = explore::rating_sweep(&study, &prof, &map, &best, 2 * points);
+    let mut candidates = outcome.evaluated.clone();
+    candidates.extend(rating_sweep.iter().cloned());
+    let pareto = explore::pareto_front(&candidates);
+    let sensitivity = explore::sensitivity(&study, &prof, &map, &best);
+    bar.set_message("transient checks of the optimum");
+    let bin = problem::demanding_bin(&outcome.best_eval, &prof);
+    let (transient_runs, checks) = match bin {
+        Some(b) => {
+            let runs: Vec<crate::transient::Run> =
+                problem::transient_runs(&study, &prof, &best, b, &validity)
+                    .into_iter()
+                    .filter_map(Result::ok)
+                    .collect();
+            let checks = problem::transient_checks(&study, &prof, &best, b, &validity);
+            (runs, Some(checks))
+        }
+        None => (Vec::new(), None),
+    };
+    let ex = Exploration {
+        maps,
+        rating_sweep,
+        pareto,
+        sensitivity,
+        transient_runs,
+        checks,
+    };
+    bar.set_message(format!("writing the report to {}", out.display()));
+    if let Err(e) = write_report(&study, &prof, &outcome, &ex, &out) {
+        bar.finish_and_clear();
+        eprintln!("airlube: {e}");
+        return ExitCode::from(1);
+    }
+    bar.finish_and_clear();
+    let summary = summary_json(&study, &prof, &outcome, ex.checks.as_ref());
+    if args.json {
+        println!("{summary}");
+    } else {
+        let b = &outcome.best;
+        let d = &b.design;
+        println!(
+            "optimum ({} objective, {} policy) over {} ({:.0} h/yr):",
+            study.optimiser.objective.name(),
+            study.optimiser.policy.label(),
+            prof.name,
+            prof.total_hours()
+        );
+        println!(
+            "  assist law {}, pipe diameter {:.3} m, bleed limit {:.4}, assist rating {:.1} kW, droop gain {:.2} W/Pa",
+            d.assist_law.name(),
+            d.d_pipe_m,
+            d.bleed_limit,
+            d.assist_rating_w / 1e3,
+            d.droop_gain_w_per_pa
+        );
+        println!(
+            "  net fuel saving {:.3} % = {:.1} t/yr (start design: {:.3} % = {:.1} t/yr); ALS on {:.0} h/yr",
+            100.0 * b.net_saving,
+            b.fuel_saved_t,
+            100.0 * outcome.start.net_saving,
+            outcome.start.fuel_saved_t,
+            b.als_on_hours
+        );
+        println!(
+            "  capital {:.0} USD, NPV {:.0} USD, payback {}",
+            b.capital_usd,
+            b.npv_usd,
+            b.payback_yr.map_or("never".to_string(), |p| format!("{p:.2} yr"))
+        );
+        if !outcome.bound_active.is_empty() {
+            println!("  on a bound: {}", outcome.bound_active.join(", "));
+        }
+        match &ex.checks {
+            Some(c) if c.passed => println!(
+                "  transient checks at {} {:.1} kn: all limits hold",
+                c.condition, c.speed_kn
+            ),
+            Some(c) => println!("  transient checks: violated {}", c.violated.join(", ")),
+            None => println!("  the ALS never runs: no transient to check"),
+        }
+        println!(
+            "  {} designs evaluated in {:.1} s; report in {}",
+            outcome.evaluations,
+            outcome.wall_s,
+            out.display()
+        );
+    }
+    ExitCode::SUCCESS
 }

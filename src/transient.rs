@@ -173,8 +173,10 @@ pub struct Run {
     pub spec: ScenarioSpec,
     /// Sampled series.
     pub series: Series,
-    /// Key figures.
+    /// Key figures of the last set-point change (t ≥ t_off for a switch-off, t ≥ t_on otherwise).
     pub figures: KeyFigures,
+    /// For a switch-off scenario, the key figures of its switch-on part (t_on ≤ t < t_off).
+    pub switch_on: Option<KeyFigures>,
     /// State at t_end.
     pub y_final: Vec<f64>,
     /// Work counters summed over the segments.
@@ -266,17 +268,30 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
         }
         y = sol.y_final;
     }
-    let figures = key_figures(ship, spec, &series, base.P_s, g_on, &stats);
+    let last = series.t.len() - 1;
+    let t_change = spec.t_off.unwrap_or(spec.t_on);
+    let figures = key_figures(ship, spec, &series, (t_change, last), base.P_s, g_on, &stats);
+    // The switch-on part of a switch-off scenario: window [t_on, t_off), judged against the state
+    // just before the switch-off.
+    let switch_on = spec.t_off.map(|t_off| {
+        let end = series.t.iter().rposition(|&t| t < t_off - 1e-9).unwrap_or(0);
+        let mut f = key_figures(ship, spec, &series, (spec.t_on, end), base.P_s, g_on, &stats);
+        f.scenario = format!("{}/switch-on", spec.name);
+        f
+    });
     Ok(Run {
         spec: spec.clone(),
         series,
         figures,
+        switch_on,
         y_final: y,
         stats,
     })
 }
 
-/// Key figures of §4.5 on the 0.1 s grid. The window is t ≥ t_on (t ≥ t_off for a switch-off).
+/// Key figures of §4.5 on the 0.1 s grid, on the window from `window.0` [s] to the sample index
+/// `window.1` (the last sample for the last set-point change). "Final" values and the settling
+/// target are taken at the window's last sample.
 /// Settling: the first sample after the last one violating |P_s − P_s(t_end)| ≤ 0.01 P_s(t_end)
 /// and |G_bp − G_set| ≤ 0.02 G_set, minus the last set-point change. After a switch-off G_set = 0,
 /// where 0.02 G_set would demand exactly zero flow; the flow band is then 2 % of the switched-on
@@ -285,6 +300,7 @@ fn key_figures(
     ship: &Ship,
     spec: &ScenarioSpec,
     s: &Series,
+    window: (f64, usize),
     p_ref: f64,
     g_on: f64,
     stats: &Stats,
@@ -292,10 +308,8 @@ fn key_figures(
     let pl = ship.plant;
     let lim = &pl.limits;
     let n_mcr = pl.engine.n_mcr;
-    let t_change = spec.t_off.unwrap_or(spec.t_on);
-    let window: Vec<usize> = (0..s.t.len())
-        .filter(|&k| s.t[k] >= t_change - 1e-9)
-        .collect();
+    let (t_change, last) = window;
+    let window: Vec<usize> = (0..=last).filter(|&k| s.t[k] >= t_change - 1e-9).collect();
     let fold =
         |v: &[f64], init: f64, f: fn(f64, f64) -> f64| window.iter().fold(init, |a, &k| f(a, v[k]));
     let p_min = fold(&s.p_s, f64::INFINITY, f64::min);
@@ -306,7 +320,6 @@ fn key_figures(
         .iter()
         .map(|&k| (s.n[k] - s.n_ref[k]).abs() / n_mcr)
         .fold(0.0, f64::max);
-    let last = s.t.len() - 1;
     let p_end = s.p_s[last];
     let flow_band = 0.02 * g_on;
     let violates = |k: usize| {
@@ -322,7 +335,7 @@ fn key_figures(
     // Never settled: the value is the whole window (a lower bound), and the check fails.
     let mut settle = check(
         "settling_time",
-        t_settle.unwrap_or(spec.t_end - t_change),
+        t_settle.unwrap_or(s.t[last] - t_change),
         lim.t_settle_max,
         false,
     );

@@ -3,8 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
+use airlube::evaluate::Policy;
 use airlube::model::assist::AssistLaw;
-use airlube::study::{load, parse, ControlMode, InputError, ScenarioKind, Study};
+use airlube::study::{
+    load, parse, ControlMode, Economics, InputError, Objective, OptimiserSettings, ScenarioKind,
+    Study,
+};
 
 /// The shipped reference study.
 fn shipped_path() -> PathBuf {
@@ -254,6 +258,108 @@ fn shipped_scenarios_are_the_six_of_model_md_4_5() {
         };
         assert_eq!(sc.assist, law);
     }
+}
+
+#[test]
+fn shipped_economics_and_optimiser_settings() {
+    let s = shipped();
+    let e = &s.economics;
+    close("fuel price", e.fuel_price_per_t, 650.0, EXACT);
+    close("fixed cost", e.fixed_cost, 600000.0, EXACT);
+    for (i, c) in [300.0, 2000.0, 8000.0].into_iter().enumerate() {
+        close(&format!("pipe cost c{i}"), e.pipe_cost_per_m[i], c, EXACT);
+    }
+    close("assist cost per W", e.assist_cost_per_w, 0.35, EXACT);
+    close("discount rate", e.discount_rate, 0.08, EXACT);
+    close("life", e.life_yr, 15.0, EXACT);
+    assert_eq!(
+        s.optimiser,
+        OptimiserSettings {
+            objective: Objective::FuelSaving,
+            policy: Policy::Reference,
+            seed: 42,
+            particles: 12,
+            iterations: 12,
+            nelder_mead_iterations: 60,
+            surrogate_iterations: 15,
+            map_points: 7,
+        }
+    );
+    assert_eq!(s.optimiser.objective.name(), "fuel");
+    assert_eq!(Objective::NetPresentValue.name(), "npv");
+}
+
+#[test]
+fn npv_and_payback_of_the_shipped_economics_by_hand() {
+    let e = shipped().economics;
+    // Σ_{y=1..15} 1.08^-y = (1 - 1.08^-15) / 0.08.
+    close("annuity factor", e.annuity_factor(), 8.559478, 1e-7);
+    close(
+        "annuity factor, closed form",
+        e.annuity_factor(),
+        (1.0 - 1.08f64.powi(-15)) / 0.08,
+        1e-13,
+    );
+    // 600000 + 160 (300 + 2000·0.3 + 8000·0.09) + 0.35·800e3 = 600000 + 160·1620 + 280000.
+    let capital = e.capital_cost(160.0, 0.30, 800.0e3);
+    close("capital", capital, 1_139_200.0, 1e-14);
+    // 100 t/yr at 650 USD/t = 65000 USD/yr.
+    let payback = e
+        .payback_yr(capital, 100.0)
+        .expect("a positive saving pays back");
+    close("payback", payback, 1_139_200.0 / 65_000.0, 1e-14);
+    close("payback, years", payback, 17.526154, 1e-7);
+    close(
+        "NPV",
+        e.npv(capital, 100.0),
+        -1_139_200.0 + 65_000.0 * 8.559478687926,
+        1e-12,
+    );
+    close("NPV, USD", e.npv(capital, 100.0), -582_833.885, 1e-9);
+    assert_eq!(e.payback_yr(capital, 0.0), None);
+    assert_eq!(e.payback_yr(capital, -5.0), None);
+}
+
+#[test]
+fn undiscounted_annuity_factor_is_the_life() {
+    let e = Economics {
+        discount_rate: 0.0,
+        ..shipped().economics
+    };
+    assert_eq!(e.annuity_factor(), 15.0);
+    close(
+        "NPV at r = 0",
+        e.npv(1.0e6, 100.0),
+        -1.0e6 + 65_000.0 * 15.0,
+        1e-14,
+    );
+    let small = Economics {
+        discount_rate: 1e-12,
+        ..e.clone()
+    };
+    close(
+        "annuity factor at r -> 0",
+        small.annuity_factor(),
+        15.0,
+        1e-9,
+    );
+}
+
+#[test]
+fn npv_objective_and_best_bleed_policy_are_read() {
+    let text = edit(
+        &shipped_text(),
+        "objective = \"fuel\"",
+        "objective = \"npv\"",
+    );
+    let text = edit(&text, "policy = \"reference\"", "policy = \"best-bleed\"");
+    let text = edit(&text, "seed = 42", "seed = 0");
+    let o = parse(&text, Path::new("studies/npv.toml"))
+        .expect("variant is valid")
+        .optimiser;
+    assert_eq!(o.objective, Objective::NetPresentValue);
+    assert_eq!(o.policy, Policy::BestBleed);
+    assert_eq!(o.seed, 0);
 }
 
 #[test]
@@ -908,5 +1014,156 @@ fn at_least_one_loading_condition() {
         Some("condition"),
         None,
         "at least one loading condition [condition.<name>]",
+    );
+}
+
+#[test]
+fn unknown_objective_lists_the_allowed_names() {
+    refuse_edit(
+        "objective = \"fuel\"",
+        "objective = \"cost\"",
+        "optimiser.objective",
+        "\"cost\"",
+        "one of \"fuel\", \"npv\" (fuel: annual net fuel saving, npv: net present value)",
+    );
+    refuse_edit(
+        "policy = \"reference\"",
+        "policy = \"greedy\"",
+        "optimiser.policy",
+        "\"greedy\"",
+        "one of \"reference\", \"best-bleed\" (operating policy of the profile evaluation)",
+    );
+}
+
+#[test]
+fn discount_rate_of_150_percent() {
+    let text = edit(
+        &shipped_text(),
+        "discount_rate = 0.08",
+        "discount_rate = 1.5",
+    );
+    let e = refuse(&text);
+    let line = line_with(&text, "discount_rate = 1.5");
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "studies/bad.toml:{line}: economics.discount_rate = 1.5: allowed: in [0, 1) \
+             (discount rate per year)"
+        )
+    );
+    check(
+        &e,
+        Some(line),
+        Some("economics.discount_rate"),
+        Some("1.5"),
+        "in [0, 1) (discount rate per year)",
+    );
+}
+
+#[test]
+fn too_few_particles() {
+    refuse_edit(
+        "particles = 12",
+        "particles = 2",
+        "optimiser.particles",
+        "2",
+        "an integer in [4, 200] (particles of the particle swarm)",
+    );
+}
+
+#[test]
+fn optimiser_counts_must_be_whole_and_in_range() {
+    refuse_edit(
+        "iterations = 12",
+        "iterations = 12.5",
+        "optimiser.iterations",
+        "12.5",
+        "an integer in [1, 500] (particle-swarm generations)",
+    );
+    refuse_edit(
+        "map_points = 7",
+        "map_points = 41",
+        "optimiser.map_points",
+        "41",
+        "an integer in [3, 40] (grid points per axis of the design maps)",
+    );
+    refuse_edit(
+        "seed = 42",
+        "seed = -1",
+        "optimiser.seed",
+        "-1",
+        "an integer in [0, 1000000000000000] (random seed of the search methods)",
+    );
+}
+
+#[test]
+fn zero_economic_life() {
+    refuse_edit(
+        "life_yr = 15.0",
+        "life_yr = 0",
+        "economics.life_yr",
+        "0",
+        "an integer in [1, 60] (economic life in whole years)",
+    );
+    refuse_edit(
+        "life_yr = 15.0",
+        "life_yr = 12.5",
+        "economics.life_yr",
+        "12.5",
+        "an integer in [1, 60]",
+    );
+}
+
+#[test]
+fn negative_pipe_cost_coefficient() {
+    refuse_edit(
+        "per_m_diameter = 2000.0,",
+        "per_m_diameter = -2000.0,",
+        "economics.pipe_cost_usd_per_m.per_m_diameter",
+        "-2000.0",
+        ">= 0 USD/m2 (pipe cost per metre, term per m of diameter)",
+    );
+}
+
+#[test]
+fn unknown_key_in_the_optimiser_table() {
+    let text = edit(
+        &shipped_text(),
+        "particles = 12",
+        "particles = 12\nswarm_size = 24",
+    );
+    let e = refuse(&text);
+    check(
+        &e,
+        Some(line_with(&text, "swarm_size")),
+        Some("optimiser.swarm_size"),
+        Some("24"),
+        "a key of [optimiser]: objective, policy, seed, particles, iterations, \
+         nelder_mead_iterations, surrogate_iterations, map_points",
+    );
+}
+
+#[test]
+fn missing_economics_key_and_table() {
+    let text = drop_line(&shipped_text(), "fixed_cost_usd = ");
+    let e = refuse(&text);
+    check(
+        &e,
+        Some(line_with(&text, "[economics]")),
+        Some("economics.fixed_cost_usd"),
+        None,
+        "required key, missing from [economics]",
+    );
+    let text = shipped_text();
+    let start = text.find("\n[economics]").expect("[economics]");
+    let end = text.find("\n[optimiser]").expect("[optimiser]");
+    let text = format!("{}{}", &text[..start], &text[end..]);
+    let e = refuse(&text);
+    check(
+        &e,
+        None,
+        Some("economics"),
+        None,
+        "required key, missing from the top level",
     );
 }

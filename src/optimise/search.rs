@@ -1,1 +1,563 @@
-//! (in progress)
+//! Plant-agnostic maximisation of an expensive, possibly infeasible objective over the unit box.
+//!
+//! The caller (the plant optimiser) maps the free design variables to the unit box
+//! `x ∈ [0, 1]^d` and supplies an [`Objective`] that evaluates *batches* of points, so that it can
+//! evaluate them in parallel and cache them. Every search here maximises; every point handed to
+//! [`Objective::evaluate_batch`] lies in `[0, 1]^d` (each method's bound handling is described on
+//! the method); an infeasible point is never reported as the optimum.
+//!
+//! # Methods
+//! * [`particle_swarm`] — a global, population-based search; one batch per generation;
+//! * [`nelder_mead`] — argmin's Nelder–Mead simplex in an unbounded variable `z` mapped onto the
+//!   box by `x = (1 + sin z) / 2`;
+//! * [`surrogate_trust_region`] — a local, model-based refinement: a least-squares quadratic
+//!   surrogate maximised by a clarabel QP inside a trust region;
+//! * [`optimise`] — the three in sequence (global search, then two local polishes).
+//!
+//! # Infeasibility
+//! [`Eval::Infeasible`] and a [`Eval::Feasible`] value that is not finite are both treated as
+//! infeasible. The swarm ranks any feasible point above any infeasible one; Nelder–Mead minimises
+//! the cost `−f` with the constant [`INFEASIBLE_COST`] for infeasible points; the surrogate is
+//! fitted to feasible points only and shrinks its trust region when a step is infeasible. The
+//! reported best is the best *feasible evaluated* point, tracked by this module independently of
+//! any solver's notion of "best"; with no feasible point the result is
+//! [`SearchError::NoFeasiblePoint`].
+//!
+//! # Determinism
+//! Every method is a deterministic function of its inputs and seed. The swarm and the surrogate's
+//! design of experiments draw random numbers from a private xoshiro256** generator seeded by
+//! SplitMix64 from their `u64` seed (Nelder–Mead uses none); all of the search's own arithmetic
+//! runs sequentially on the calling thread; ties are broken by evaluation order. The objective's
+//! values are read back in batch order, so evaluating a batch in parallel (rayon) or sequentially
+//! gives bit-identical results.
+//!
+//! # Evaluation count and memo
+//! A search remembers every point it has evaluated, keyed by the exact bit pattern of `x`; a point
+//! that comes up again (a swarm particle parked on a box corner, a trust-region step onto a known
+//! point, the start of one phase being the best of the previous) is answered from that memo and is
+//! neither sent to the objective again nor counted in [`SearchResult::evaluations`].
+
+use std::collections::{HashMap, HashSet};
+
+use serde::{Deserialize, Serialize};
+
+mod nelder_mead;
+mod pso;
+mod rng;
+mod surrogate;
+
+/// Cost given to an infeasible point inside Nelder–Mead, which minimises `−f`.
+///
+/// A single constant (independent of how far the point is from feasibility, which the objective
+/// does not report) larger than the cost `−f` of any feasible point with `f > −1e30`: a plant
+/// figure of merit is many orders of magnitude smaller. The simplex therefore contracts away from
+/// infeasible vertices; whatever the costs, the reported optimum is chosen among feasible points
+/// only.
+pub const INFEASIBLE_COST: f64 = 1e30;
+
+/// Outcome of one objective evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Eval {
+    /// The design is feasible; the value is to be **maximised**. A non-finite value is treated as
+    /// infeasible.
+    Feasible(f64),
+    /// The design is infeasible (a constraint is violated or the model did not converge).
+    Infeasible {
+        /// Human-readable cause, for the caller's diagnostics.
+        reason: String,
+    },
+}
+
+/// An objective on the unit box `[0, 1]^d`, evaluated a batch at a time.
+///
+/// Implementations must be deterministic (the same `x` always gives the same [`Eval`]) and must
+/// return exactly one [`Eval`] per point, in the order of `xs`; they may evaluate the points in
+/// parallel. A batch of the wrong length is reported as [`SearchError::BatchLength`].
+pub trait Objective: Sync {
+    /// Number of free variables `d` (at least 1).
+    fn dim(&self) -> usize;
+    /// Evaluates every point of `xs` (each of length [`Objective::dim`], inside `[0, 1]^d`).
+    fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Eval>;
+}
+
+/// Best-so-far record after one batch sent to the objective (for a convergence plot).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HistoryEntry {
+    /// Cumulative number of objective evaluations when the batch finished.
+    pub evaluation: usize,
+    /// Best feasible value found so far (entries start once a feasible point is known).
+    pub best_value: f64,
+    /// Phase that sent the batch: `"pso"`, `"nelder-mead"` or `"surrogate"`.
+    pub phase: &'static str,
+}
+
+/// Result of a search: the best feasible evaluated point and how it was reached.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchResult {
+    /// Best feasible point found, in `[0, 1]^d`.
+    pub best_x: Vec<f64>,
+    /// Objective value at [`SearchResult::best_x`].
+    pub best_value: f64,
+    /// Number of points sent to the objective (memo hits and caller-supplied points excluded).
+    pub evaluations: usize,
+    /// Best-so-far value after each batch, in order.
+    pub history: Vec<HistoryEntry>,
+}
+
+/// Why a search returned no result.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SearchError {
+    /// Every evaluated point was infeasible.
+    #[error("no feasible point found in {evaluations} evaluations")]
+    NoFeasiblePoint {
+        /// Number of points evaluated.
+        evaluations: usize,
+    },
+    /// A setting, the start point, a supplied evaluated point or the objective's dimension is
+    /// invalid.
+    #[error("invalid search input: {0}")]
+    InvalidInput(String),
+    /// The objective returned the wrong number of results for a batch.
+    #[error("objective returned {got} results for a batch of {expected} points")]
+    BatchLength {
+        /// Points in the batch.
+        expected: usize,
+        /// Results returned.
+        got: usize,
+    },
+    /// The Nelder–Mead backend (argmin) reported an error.
+    #[error("Nelder–Mead solver failed: {0}")]
+    Backend(String),
+}
+
+/// Settings of [`particle_swarm`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PsoSettings {
+    /// Swarm size (at least 1); also the size of every batch.
+    pub particles: usize,
+    /// Generations after the initial swarm; the search evaluates at most
+    /// `particles × (iterations + 1)` points.
+    pub iterations: usize,
+    /// Seed of the random numbers (initial Latin-hypercube swarm and velocity updates).
+    pub seed: u64,
+}
+
+impl Default for PsoSettings {
+    /// 24 particles, 40 generations, seed 0.
+    fn default() -> Self {
+        Self {
+            particles: 24,
+            iterations: 40,
+            seed: 0,
+        }
+    }
+}
+
+/// Settings of [`nelder_mead`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NmSettings {
+    /// Maximum number of simplex iterations (each evaluates 1, 2 or, on a shrink, `d + 2` points).
+    pub max_iter: usize,
+    /// Edge of the initial simplex in the transformed variable `z` (radians, > 0). With
+    /// `x = (1 + sin z) / 2`, `dx/dz = cos(z) / 2 ≤ 1/2`: a step of `0.2` moves `x` by at most `0.1`.
+    pub initial_step: f64,
+    /// Convergence tolerance (≥ 0) on the sample standard deviation of the cost `−f` over the
+    /// simplex vertices.
+    pub tol: f64,
+}
+
+impl Default for NmSettings {
+    /// 400 iterations, initial step 0.1, tolerance 1e-10.
+    fn default() -> Self {
+        Self {
+            max_iter: 400,
+            initial_step: 0.1,
+            tol: 1e-10,
+        }
+    }
+}
+
+/// Settings of [`surrogate_trust_region`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurrogateSettings {
+    /// Initial trust-region half-width in the ∞-norm, in `(0, 1]`.
+    pub initial_radius: f64,
+    /// The search stops when the radius falls below this value (≥ 0; radii below `1e-12`, a few
+    /// thousand ulps of 1, are never used whatever this value).
+    pub min_radius: f64,
+    /// Maximum number of trust-region iterations (each evaluates one step point or one design).
+    pub max_iter: usize,
+    /// Seed of the design of experiments' orientation: along every axis with room on both sides,
+    /// whether the first step is `+h` or `−h` (and so which quadrant the diagonal steps sample).
+    pub seed: u64,
+}
+
+impl Default for SurrogateSettings {
+    /// Initial radius 0.05, minimum radius 1e-4, 100 iterations, seed 0.
+    fn default() -> Self {
+        Self {
+            initial_radius: 0.05,
+            min_radius: 1e-4,
+            max_iter: 100,
+            seed: 0,
+        }
+    }
+}
+
+/// Settings of [`optimise`]: one block per phase.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SearchSettings {
+    /// Global phase.
+    pub pso: PsoSettings,
+    /// First local phase, from the swarm's best point.
+    pub nelder_mead: NmSettings,
+    /// Final local phase, from the simplex's best point, using every point evaluated so far.
+    pub surrogate: SurrogateSettings,
+}
+
+/// Maximises `objective` over `[0, 1]^d` with a particle swarm.
+///
+/// Standard PSO 2011 (Zambrano-Bigiarini et al., 2013) with a global-best topology and the
+/// coefficients argmin's `ParticleSwarm` uses: inertia `1/(2 ln 2)`, cognitive and social
+/// acceleration `1/2 + ln 2`. The initial swarm is a Latin hypercube; `start`, if given, replaces
+/// its first particle. Initial velocities are `U(0, 1) − x`. A particle that leaves the box is put
+/// back on the face it crossed and that velocity component is reversed and halved, so positions
+/// are always inside `[0, 1]^d` and optima on a bound are reached exactly. Any feasible point ranks
+/// above any infeasible one; a particle with no feasible point yet keeps its initial position as
+/// its personal best.
+///
+/// The initial swarm is one batch and every generation is one batch. argmin 0.11's
+/// `ParticleSwarm` is not used because its random-number generator can only be seeded with a
+/// `rand 0.9` generator, which this crate does not depend on; without a seed it would not be
+/// deterministic. Deterministic for a given `settings.seed` (see the module documentation).
+///
+/// # Errors
+/// [`SearchError::InvalidInput`] for `particles == 0`, `d == 0` or a start of the wrong length
+/// or outside the box; [`SearchError::NoFeasiblePoint`] if every evaluated point was infeasible;
+/// [`SearchError::BatchLength`] if the objective breaks its contract.
+pub fn particle_swarm<O: Objective + ?Sized>(
+    objective: &O,
+    settings: PsoSettings,
+    start: Option<&[f64]>,
+) -> Result<SearchResult, SearchError> {
+    let mut recorder = Recorder::new(objective)?;
+    settings.validate()?;
+    if let Some(x) = start {
+        recorder.check_point(x, "start point")?;
+    }
+    pso::run(&mut recorder, &settings, start)?;
+    recorder.finish()
+}
+
+/// Maximises `objective` from `start` with argmin's Nelder–Mead simplex.
+///
+/// argmin has no bounded simplex, so the simplex lives in an unbounded variable `z` and every
+/// vertex is mapped onto the box by `x = (1 + sin z) / 2`. Unlike a logistic map, which reaches a
+/// bound only as `z → ±∞` where the objective becomes flat in `z`, the sine reaches `x = 0` and
+/// `x = 1` at finite `z = ∓π/2`, and near a bound `x` is quadratic in `z`, so an optimum on a
+/// bound is a smooth interior optimum in `z` and is reached to full precision. The start is mapped
+/// back by `z = asin(2x − 1)`; the initial simplex is `z₀` and `z₀ + initial_step·eᵢ`, evaluated
+/// as one batch; afterwards argmin requests one point at a time. argmin minimises the cost `−f`,
+/// or [`INFEASIBLE_COST`] at an infeasible point. Stops after `max_iter` iterations or when the
+/// standard deviation of the vertex costs drops below `tol`. Deterministic (no random numbers).
+///
+/// # Errors
+/// [`SearchError::InvalidInput`] for invalid settings, `d == 0` or an invalid start;
+/// [`SearchError::NoFeasiblePoint`] if every evaluated point was infeasible;
+/// [`SearchError::BatchLength`] if the objective breaks its contract; [`SearchError::Backend`]
+/// if argmin fails.
+pub fn nelder_mead<O: Objective + ?Sized>(
+    objective: &O,
+    settings: NmSettings,
+    start: &[f64],
+) -> Result<SearchResult, SearchError> {
+    let mut recorder = Recorder::new(objective)?;
+    settings.validate()?;
+    recorder.check_point(start, "start point")?;
+    nelder_mead::run(&mut recorder, &settings, start)?;
+    recorder.finish()
+}
+
+/// Refines the best known point with a quadratic surrogate in a trust region.
+///
+/// `evaluated` holds feasible points the caller has already evaluated, with their values; they
+/// are used for the model and count as candidates for the optimum but not as evaluations. `start`
+/// is evaluated (unless it is among `evaluated`); the incumbent is the best feasible point known.
+/// Each iteration:
+/// 1. selects, nearest first, up to `2p` known feasible points within ∞-distance `2r` of the
+///    incumbent (`r` the trust-region radius, `p = (d+1)(d+2)/2` the number of coefficients),
+///    skipping any point closer than `r/10` to one already selected, so that a cluster (such as
+///    a converged simplex) does not make the fit degenerate;
+/// 2. fits `q(u) = c + gᵀu + ½uᵀHu`, `u = (x − x_inc)/r`, by least squares (SVD). If fewer than
+///    `p` points were selected or they are nearly degenerate (smallest singular value below
+///    `1e-5` of the largest), a design of `p − 1` points around the incumbent is evaluated as one
+///    batch and the iteration ends: two steps of size `h = min(r, 1/2)` along every axis (`±h`,
+///    first sign drawn from `settings.seed`; `h/2` and `h` inwards where one side would leave the
+///    box) and one diagonal step per pair of axes (the sum of the pair's first steps), which with
+///    the incumbent determines a full quadratic. If a design at the same incumbent and radius was
+///    already evaluated, the minimum-norm least-squares fit is used instead;
+/// 3. maximises `q` over the intersection of the box and the trust region `|x − x_inc|∞ ≤ r` as a
+///    QP solved by clarabel: clarabel needs a convex objective, so `−H` is projected onto the
+///    positive semidefinite cone by clipping its negative eigenvalues to zero (nalgebra's
+///    `SymmetricEigen`), which keeps the model's ascent directions and makes it linear along
+///    directions of positive curvature, where the trust region bounds the step;
+/// 4. evaluates the QP's solution (clamped into the box) and applies the ratio test
+///    `ρ = (f_new − f_inc)/(q(u*) − q(0))`: the radius doubles (to at most 1) if `ρ > 0.75` and
+///    halves if `ρ < 0.25` or the point is infeasible; a better point becomes the incumbent. If
+///    the model predicts no improvement the radius is divided by 10 without an evaluation.
+///
+/// Stops when `r < min_radius` (or `r < 1e-12`) or after `max_iter` iterations (an iteration that
+/// evaluates a design evaluates no step). Every evaluated point is inside the
+/// box; infeasible points never become the incumbent. Deterministic for a given `settings.seed`.
+///
+/// # Errors
+/// [`SearchError::InvalidInput`] for invalid settings, `d == 0`, an invalid start or an
+/// `evaluated` entry of the wrong length, outside the box or with a non-finite value;
+/// [`SearchError::NoFeasiblePoint`] if neither `start` nor any of `evaluated` is feasible;
+/// [`SearchError::BatchLength`] if the objective breaks its contract.
+pub fn surrogate_trust_region<O: Objective + ?Sized>(
+    objective: &O,
+    settings: SurrogateSettings,
+    evaluated: &[(Vec<f64>, f64)],
+    start: &[f64],
+) -> Result<SearchResult, SearchError> {
+    let mut recorder = Recorder::new(objective)?;
+    settings.validate()?;
+    recorder.check_point(start, "start point")?;
+    for (x, value) in evaluated {
+        recorder.check_point(x, "evaluated point")?;
+        if !value.is_finite() {
+            return Err(SearchError::InvalidInput(format!(
+                "evaluated point has a non-finite value {value}"
+            )));
+        }
+        recorder.add_known(x, *value);
+    }
+    surrogate::run(&mut recorder, &settings, start)?;
+    recorder.finish()
+}
+
+/// Global search then two local polishes: [`particle_swarm`] (from `start` if given), then
+/// [`nelder_mead`] from the swarm's best point, then [`surrogate_trust_region`] from the simplex's
+/// best point, fed with every feasible point evaluated by the first two phases.
+///
+/// The phases share one evaluation memo and one best-point record, so the result is the best
+/// feasible point of all phases, `evaluations` counts all of them and the history is the
+/// concatenation of the phases' histories (labels `"pso"`, `"nelder-mead"`, `"surrogate"`), with
+/// a cumulative evaluation count and the overall best so far. Deterministic for given
+/// `settings.pso.seed` and `settings.surrogate.seed`.
+///
+/// # Errors
+/// As for the individual phases; every setting and the start are checked before any evaluation.
+pub fn optimise<O: Objective + ?Sized>(
+    objective: &O,
+    settings: SearchSettings,
+    start: Option<&[f64]>,
+) -> Result<SearchResult, SearchError> {
+    let mut recorder = Recorder::new(objective)?;
+    settings.pso.validate()?;
+    settings.nelder_mead.validate()?;
+    settings.surrogate.validate()?;
+    if let Some(x) = start {
+        recorder.check_point(x, "start point")?;
+    }
+    pso::run(&mut recorder, &settings.pso, start)?;
+    let swarm_best = recorder.best_x()?;
+    nelder_mead::run(&mut recorder, &settings.nelder_mead, &swarm_best)?;
+    let simplex_best = recorder.best_x()?;
+    surrogate::run(&mut recorder, &settings.surrogate, &simplex_best)?;
+    recorder.finish()
+}
+
+impl PsoSettings {
+    fn validate(&self) -> Result<(), SearchError> {
+        if self.particles == 0 {
+            return Err(SearchError::InvalidInput(
+                "the swarm needs at least one particle".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl NmSettings {
+    fn validate(&self) -> Result<(), SearchError> {
+        if !(self.initial_step.is_finite() && self.initial_step > 0.0) {
+            return Err(SearchError::InvalidInput(format!(
+                "Nelder–Mead initial step must be finite and > 0, got {}",
+                self.initial_step
+            )));
+        }
+        if !(self.tol.is_finite() && self.tol >= 0.0) {
+            return Err(SearchError::InvalidInput(format!(
+                "Nelder–Mead tolerance must be finite and >= 0, got {}",
+                self.tol
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl SurrogateSettings {
+    fn validate(&self) -> Result<(), SearchError> {
+        if !(self.initial_radius > 0.0 && self.initial_radius <= 1.0) {
+            return Err(SearchError::InvalidInput(format!(
+                "surrogate initial radius must be in (0, 1], got {}",
+                self.initial_radius
+            )));
+        }
+        if !(self.min_radius.is_finite() && self.min_radius >= 0.0) {
+            return Err(SearchError::InvalidInput(format!(
+                "surrogate minimum radius must be finite and >= 0, got {}",
+                self.min_radius
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Memo key of a point: the bit patterns of its coordinates (`−0.0` folded onto `+0.0`).
+fn point_key(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| (v + 0.0).to_bits()).collect()
+}
+
+/// Shared bookkeeping of one search: evaluation memo, feasible points, best point, history.
+struct Recorder<'a, O: ?Sized> {
+    objective: &'a O,
+    dim: usize,
+    evaluations: usize,
+    /// Every point seen (evaluated or supplied), with its value or `None` if infeasible.
+    memo: HashMap<Vec<u64>, Option<f64>>,
+    /// Feasible points in the order they became known.
+    feasible: Vec<(Vec<f64>, f64)>,
+    /// Best feasible point; ties keep the earlier point.
+    best: Option<(Vec<f64>, f64)>,
+    history: Vec<HistoryEntry>,
+}
+
+impl<'a, O: Objective + ?Sized> Recorder<'a, O> {
+    fn new(objective: &'a O) -> Result<Self, SearchError> {
+        let dim = objective.dim();
+        if dim == 0 {
+            return Err(SearchError::InvalidInput(
+                "the objective has no free variable".into(),
+            ));
+        }
+        Ok(Self {
+            objective,
+            dim,
+            evaluations: 0,
+            memo: HashMap::new(),
+            feasible: Vec::new(),
+            best: None,
+            history: Vec::new(),
+        })
+    }
+
+    /// Checks that `x` is a point of `[0, 1]^d`.
+    fn check_point(&self, x: &[f64], what: &str) -> Result<(), SearchError> {
+        if x.len() != self.dim {
+            return Err(SearchError::InvalidInput(format!(
+                "{what} has {} coordinates, the objective has {}",
+                x.len(),
+                self.dim
+            )));
+        }
+        if let Some(v) = x.iter().find(|v| !(0.0..=1.0).contains(*v)) {
+            return Err(SearchError::InvalidInput(format!(
+                "{what} has coordinate {v} outside [0, 1]"
+            )));
+        }
+        Ok(())
+    }
+
+    fn record_feasible(&mut self, x: Vec<f64>, value: f64) {
+        let improves = self.best.as_ref().is_none_or(|(_, best)| value > *best);
+        if improves {
+            self.best = Some((x.clone(), value));
+        }
+        self.feasible.push((x, value));
+    }
+
+    /// Adds a feasible point evaluated by the caller (not counted as an evaluation).
+    fn add_known(&mut self, x: &[f64], value: f64) {
+        if let std::collections::hash_map::Entry::Vacant(slot) = self.memo.entry(point_key(x)) {
+            slot.insert(Some(value));
+            self.record_feasible(x.to_vec(), value);
+        }
+    }
+
+    /// Values of `xs` (`None` = infeasible); the points not in the memo go to the objective as one
+    /// batch (duplicates within `xs` once), followed by one history entry.
+    fn evaluate(
+        &mut self,
+        xs: &[Vec<f64>],
+        phase: &'static str,
+    ) -> Result<Vec<Option<f64>>, SearchError> {
+        let mut fresh: Vec<Vec<f64>> = Vec::new();
+        let mut fresh_keys: Vec<Vec<u64>> = Vec::new();
+        let mut in_batch: HashSet<Vec<u64>> = HashSet::new();
+        for x in xs {
+            let key = point_key(x);
+            if !self.memo.contains_key(&key) && in_batch.insert(key.clone()) {
+                fresh.push(x.clone());
+                fresh_keys.push(key);
+            }
+        }
+        if !fresh.is_empty() {
+            let evals = self.objective.evaluate_batch(&fresh);
+            if evals.len() != fresh.len() {
+                return Err(SearchError::BatchLength {
+                    expected: fresh.len(),
+                    got: evals.len(),
+                });
+            }
+            self.evaluations += fresh.len();
+            for ((x, key), eval) in fresh.into_iter().zip(fresh_keys).zip(evals) {
+                let value = match eval {
+                    Eval::Feasible(v) if v.is_finite() => Some(v),
+                    _ => None,
+                };
+                self.memo.insert(key, value);
+                if let Some(v) = value {
+                    self.record_feasible(x, v);
+                }
+            }
+            if let Some((_, best_value)) = &self.best {
+                self.history.push(HistoryEntry {
+                    evaluation: self.evaluations,
+                    best_value: *best_value,
+                    phase,
+                });
+            }
+        }
+        Ok(xs
+            .iter()
+            .map(|x| self.memo.get(&point_key(x)).copied().flatten())
+            .collect())
+    }
+
+    /// The best feasible point so far.
+    fn best_x(&self) -> Result<Vec<f64>, SearchError> {
+        self.best
+            .as_ref()
+            .map(|(x, _)| x.clone())
+            .ok_or(SearchError::NoFeasiblePoint {
+                evaluations: self.evaluations,
+            })
+    }
+
+    fn finish(self) -> Result<SearchResult, SearchError> {
+        match self.best {
+            Some((best_x, best_value)) => Ok(SearchResult {
+                best_x,
+                best_value,
+                evaluations: self.evaluations,
+                history: self.history,
+            }),
+            None => Err(SearchError::NoFeasiblePoint {
+                evaluations: self.evaluations,
+            }),
+        }
+    }
+}

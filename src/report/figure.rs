@@ -172,7 +172,8 @@ pub struct BarChart {
     pub x_label: String,
     /// Value axis label, with its unit, e.g. `"fuel [t/day]"`.
     pub y_label: String,
-    /// Category names along the horizontal axis.
+    /// Category names along the horizontal axis; they shrink (down to 10 px) to fit their
+    /// slot, so keep them short when there are many.
     pub categories: Vec<String>,
     /// The groups.
     pub groups: Vec<BarGroup>,
@@ -269,7 +270,7 @@ fn de<E: std::fmt::Display>(e: E) -> String {
 }
 
 /// Largest image side accepted, in pixels.
-const MAX_SIDE: u32 = 16_384;
+const MAX_SIDE: u32 = 8_192;
 
 /// Smallest image side accepted, in pixels.
 const MIN_SIDE: u32 = 100;

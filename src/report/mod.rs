@@ -7,6 +7,7 @@
 pub mod atomic;
 pub mod evaluation;
 pub mod figure;
+pub mod optimise_report;
 pub mod table;
 pub mod transient_report;
 

@@ -1,5 +1,6 @@
 //! Study files: the reference vessel data sheet of MODEL.md §3 (regrouped, units in the key names),
-//! the optimiser's design space and the transient scenarios of MODEL.md §4.5.
+//! the optimiser's design space, economics and settings, and the transient scenarios of
+//! MODEL.md §4.5.
 //!
 //! Two phases, ripgrep-style: the TOML text is deserialized into raw serde structs that mirror the
 //! file (`raw.rs`, unknown keys refused, every value with its byte span), then validated once into
@@ -7,7 +8,8 @@
 //! refusal is an [`InputError`] naming file, line, key, value and the allowed range.
 //!
 //! Conversions at this boundary (MODEL.md §0.1): rpm → rev/s (÷ 60), kW → W (× 1e3),
-//! bar → Pa (× 1e5), MJ/kg → J/kg (× 1e6), g/kWh → kg/J (÷ 3.6e9), kn → m/s (× 1852/3600).
+//! bar → Pa (× 1e5), MJ/kg → J/kg (× 1e6), g/kWh → kg/J (÷ 3.6e9), kn → m/s (× 1852/3600),
+//! USD/kW → USD/W (÷ 1e3). Prices stay in USD and fuel masses in t.
 
 pub mod input;
 mod raw;
@@ -17,12 +19,14 @@ use std::path::{Path, PathBuf};
 
 pub use input::InputError;
 
+use crate::evaluate::Policy;
 use crate::model::assist::AssistLaw;
 pub use crate::model::control::ControlMode;
 use crate::params::Plant;
 
 /// A validated study: the plant at the design start point, the design space around it, the
-/// operating profile to evaluate and the transient scenarios (MODEL.md §3, §4.4, §4.5).
+/// economics and settings of the optimiser, the operating profile to evaluate and the transient
+/// scenarios (MODEL.md §3, §4.4, §4.5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
     /// Study name (`[study] name`).
@@ -41,6 +45,10 @@ pub struct Study {
     pub profile: Option<PathBuf>,
     /// The fuel burnt by the main engine and the gensets.
     pub fuel: Fuel,
+    /// Prices and cost model of the economic objective (`[economics]`).
+    pub economics: Economics,
+    /// Objective, operating policy and search budgets of the optimiser (`[optimiser]`).
+    pub optimiser: OptimiserSettings,
     /// Transient scenarios (MODEL.md §4.5), in file order.
     pub scenarios: Vec<Scenario>,
     /// Highest propeller advance ratio J in scope of the B-series model (MODEL.md §1.5, §4.3 item
@@ -93,6 +101,105 @@ pub struct Fuel {
     pub name: String,
     /// CO₂ emitted per mass of fuel burnt C_F [t CO₂/t fuel = kg/kg].
     pub carbon_factor: f64,
+}
+
+/// The economic model of the optimiser (`[economics]`): capital cost of the installation, and the
+/// value of the fuel it saves over its life. Prices in USD, fuel masses in t, SI otherwise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Economics {
+    /// Fuel price [USD/t], > 0.
+    pub fuel_price_per_t: f64,
+    /// Fixed capital cost of injectors, valve, controls and installation [USD], ≥ 0.
+    pub fixed_cost: f64,
+    /// Installed pipe cost per metre of pipe, c(d) = c₀ + c₁ d + c₂ d² with d in m: the
+    /// coefficients [c₀ USD/m, c₁ USD/m², c₂ USD/m³], each ≥ 0.
+    pub pipe_cost_per_m: [f64; 3],
+    /// Cost of assist motor and converter per W of rating [USD/W], ≥ 0 (the file's USD/kW ÷ 1e3).
+    pub assist_cost_per_w: f64,
+    /// Discount rate r per year [-], in [0, 1).
+    pub discount_rate: f64,
+    /// Economic life n [yr], a whole number in [1, 60].
+    pub life_yr: f64,
+}
+
+impl Economics {
+    /// Capital cost [USD] of a design with pipe length L = `pipe_length_m` [m], pipe diameter
+    /// d = `d_pipe_m` [m] and assist rating W = `assist_rating_w` [W]:
+    /// C = C_fixed + L (c₀ + c₁ d + c₂ d²) + c_as W.
+    pub fn capital_cost(&self, pipe_length_m: f64, d_pipe_m: f64, assist_rating_w: f64) -> f64 {
+        let [c0, c1, c2] = self.pipe_cost_per_m;
+        let pipe_per_m = c0 + d_pipe_m * (c1 + d_pipe_m * c2);
+        self.fixed_cost + pipe_length_m * pipe_per_m + self.assist_cost_per_w * assist_rating_w
+    }
+
+    /// Annuity (present-value) factor [yr] of a saving paid at the end of each year of the life n
+    /// at the discount rate r: a = Σ_{y=1..n} (1 + r)^−y = (1 − (1 + r)^−n) / r, and a = n for
+    /// r = 0. Evaluated as −expm1(−n ln(1 + r)) / r, accurate for small r.
+    pub fn annuity_factor(&self) -> f64 {
+        let r = self.discount_rate;
+        if r == 0.0 {
+            self.life_yr
+        } else {
+            -(-self.life_yr * r.ln_1p()).exp_m1() / r
+        }
+    }
+
+    /// Net present value [USD] of a design of capital cost C = `capital` [USD] that saves
+    /// ΔF = `fuel_saved_t_per_yr` [t/yr] of fuel: NPV = −C + p_F ΔF a, with the fuel price p_F
+    /// and the [`annuity factor`](Economics::annuity_factor) a.
+    pub fn npv(&self, capital: f64, fuel_saved_t_per_yr: f64) -> f64 {
+        -capital + self.fuel_price_per_t * fuel_saved_t_per_yr * self.annuity_factor()
+    }
+
+    /// Simple (undiscounted) payback time [yr] of a design of capital cost C = `capital` [USD]
+    /// that saves ΔF = `fuel_saved_t_per_yr` [t/yr]: C / (p_F ΔF); `None` when the annual saving
+    /// p_F ΔF is not positive (the design never pays back).
+    pub fn payback_yr(&self, capital: f64, fuel_saved_t_per_yr: f64) -> Option<f64> {
+        let annual = self.fuel_price_per_t * fuel_saved_t_per_yr;
+        (annual > 0.0).then(|| capital / annual)
+    }
+}
+
+/// What the optimiser maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Objective {
+    /// Annual net fuel saving over the operating profile [t/yr].
+    FuelSaving,
+    /// Net present value of the installation [USD] ([`Economics::npv`]).
+    NetPresentValue,
+}
+
+impl Objective {
+    /// The name used in study files and outputs: `fuel` or `npv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::FuelSaving => "fuel",
+            Objective::NetPresentValue => "npv",
+        }
+    }
+}
+
+/// Settings of the optimiser (`[optimiser]`): objective, operating policy of the profile
+/// evaluation, random seed and the budgets of the search methods.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OptimiserSettings {
+    /// What the optimiser maximises.
+    pub objective: Objective,
+    /// Operating policy of the profile evaluation (MODEL.md §4.4).
+    pub policy: Policy,
+    /// Seed of the random numbers of the search methods; the search is deterministic for a given
+    /// seed. At most 10¹⁵, so that the file's number is exact.
+    pub seed: u64,
+    /// Particles of the particle swarm, in [4, 200].
+    pub particles: usize,
+    /// Generations of the particle swarm, in [1, 500].
+    pub iterations: usize,
+    /// Iterations of the Nelder–Mead polish, in [0, 2000] (0: no polish).
+    pub nelder_mead_iterations: usize,
+    /// Iterations of the surrogate trust-region refinement, in [0, 500] (0: none).
+    pub surrogate_iterations: usize,
+    /// Grid points per axis of the design maps, in [3, 40].
+    pub map_points: usize,
 }
 
 /// What a transient scenario does to the ALS set point (MODEL.md §4.5).

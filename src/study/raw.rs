@@ -30,13 +30,15 @@ pub(super) struct RawStudy {
     pub limits: RawLimits,
     pub fuel: RawFuel,
     pub design: RawDesign,
+    pub economics: RawEconomics,
+    pub optimiser: RawOptimiser,
     #[serde(default)]
     pub scenario: Vec<RawScenario>,
 }
 
 /// The top-level table names, for messages.
 pub(super) const TABLES: &str = "study, environment, hull, condition, als_drag, propeller, \
-    engine, air_distribution, assist, controllers, limits, fuel, design, scenario";
+    engine, air_distribution, assist, controllers, limits, fuel, design, economics, optimiser, scenario";
 
 /// `[study]`.
 #[derive(Debug, Deserialize)]
@@ -234,6 +236,43 @@ pub(super) struct RawVar {
 pub(super) struct RawLaw {
     pub start: Text,
     pub choices: Spanned<Vec<Text>>,
+}
+
+/// `[economics]`: the economic objective of the optimiser, prices in USD.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawEconomics {
+    pub fuel_price_usd_per_t: Num,
+    pub fixed_cost_usd: Num,
+    pub pipe_cost_usd_per_m: RawPipeCost,
+    pub assist_cost_usd_per_kw: Num,
+    pub discount_rate: Num,
+    pub life_yr: Num,
+}
+
+/// The installed pipe cost per metre of pipe
+/// `pipe_cost_usd_per_m = { constant, per_m_diameter, per_m2_diameter }`, a quadratic in the
+/// pipe diameter in m.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPipeCost {
+    pub constant: Num,
+    pub per_m_diameter: Num,
+    pub per_m2_diameter: Num,
+}
+
+/// `[optimiser]`: objective, operating policy and the budgets of the search methods.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawOptimiser {
+    pub objective: Text,
+    pub policy: Text,
+    pub seed: Num,
+    pub particles: Num,
+    pub iterations: Num,
+    pub nelder_mead_iterations: Num,
+    pub surrogate_iterations: Num,
+    pub map_points: Num,
 }
 
 /// One `[[scenario]]` (MODEL.md §4.5).

@@ -8,11 +8,15 @@ use toml::Spanned;
 
 use super::input::{format_number, Bound, Checker, InputError, Interval};
 use super::raw::{
-    RawAirDistribution, RawAlsDrag, RawAssist, RawCondition, RawControllers, RawDesign, RawEngine,
-    RawEnvironment, RawFuel, RawHull, RawLaw, RawLimits, RawPropeller, RawScenario, RawStudy,
-    RawVar, Text,
+    RawAirDistribution, RawAlsDrag, RawAssist, RawCondition, RawControllers, RawDesign,
+    RawEconomics, RawEngine, RawEnvironment, RawFuel, RawHull, RawLaw, RawLimits, RawOptimiser,
+    RawPropeller, RawScenario, RawStudy, RawVar, Text,
 };
-use super::{ControlMode, DesignSpace, DesignVar, Fuel, LawChoice, Scenario, ScenarioKind, Study};
+use super::{
+    ControlMode, DesignSpace, DesignVar, Economics, Fuel, LawChoice, Objective, OptimiserSettings,
+    Scenario, ScenarioKind, Study,
+};
+use crate::evaluate::Policy;
 use crate::model::assist::AssistLaw;
 use crate::model::hull::{fit_condition, wetted_surface};
 use crate::model::propeller::{EAR_RANGE, PD_RANGE, Z_RANGE};
@@ -43,6 +47,20 @@ const MAX_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.1;
 const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
 /// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4).
 const PIPE_NODES: (f64, f64) = (3.0, 500.0);
+/// Range of the economic life [yr], whole years.
+const LIFE_YR: (f64, f64) = (1.0, 60.0);
+/// Largest optimiser seed: below 2⁵³, so every accepted seed is exact as a TOML number.
+const MAX_SEED: f64 = 1e15;
+/// Range of the number of particles of the particle swarm.
+const PARTICLES: (f64, f64) = (4.0, 200.0);
+/// Range of the number of particle-swarm generations.
+const ITERATIONS: (f64, f64) = (1.0, 500.0);
+/// Range of the number of Nelder–Mead iterations.
+const NELDER_MEAD_ITERATIONS: (f64, f64) = (0.0, 2000.0);
+/// Range of the number of surrogate trust-region iterations.
+const SURROGATE_ITERATIONS: (f64, f64) = (0.0, 500.0);
+/// Range of the number of grid points per axis of the design maps.
+const MAP_POINTS: (f64, f64) = (3.0, 40.0);
 
 /// The whole study.
 pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study, InputError> {
@@ -77,6 +95,8 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let controllers = controllers(&raw.controllers, &c.table("controllers"), &engine)?;
     let (limits, j_max) = limits(&raw.limits, &c.table("limits"), &design)?;
     let fuel = fuel(&raw.fuel, &c.table("fuel"))?;
+    let economics = economics(&raw.economics, &c.table("economics"))?;
+    let optimiser = optimiser(&raw.optimiser, &c.table("optimiser"))?;
     let scenarios = scenarios(&raw.scenario, c, &conditions)?;
 
     Ok(Study {
@@ -98,6 +118,8 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
         design,
         profile,
         fuel,
+        economics,
+        optimiser,
         scenarios,
         j_max,
     })
@@ -784,6 +806,130 @@ fn fuel(r: &RawFuel, c: &Checker<'_>) -> Result<Fuel, InputError> {
             },
             "t CO2/t",
             "fuel carbon factor; at most 44/12 (pure carbon)",
+        )?,
+    })
+}
+
+/// `[economics]`: prices and cost coefficients in USD, assist cost converted to USD/W.
+fn economics(r: &RawEconomics, c: &Checker<'_>) -> Result<Economics, InputError> {
+    let pipe = c.table("pipe_cost_usd_per_m");
+    let p = &r.pipe_cost_usd_per_m;
+    Ok(Economics {
+        fuel_price_per_t: c.positive(
+            "fuel_price_usd_per_t",
+            &r.fuel_price_usd_per_t,
+            "USD/t",
+            "fuel price",
+        )?,
+        fixed_cost: c.at_least(
+            "fixed_cost_usd",
+            &r.fixed_cost_usd,
+            0.0,
+            "USD",
+            "fixed cost of injectors, valve, controls and installation",
+        )?,
+        pipe_cost_per_m: [
+            pipe.at_least(
+                "constant",
+                &p.constant,
+                0.0,
+                "USD/m",
+                "pipe cost per metre, constant term",
+            )?,
+            pipe.at_least(
+                "per_m_diameter",
+                &p.per_m_diameter,
+                0.0,
+                "USD/m2",
+                "pipe cost per metre, term per m of diameter",
+            )?,
+            pipe.at_least(
+                "per_m2_diameter",
+                &p.per_m2_diameter,
+                0.0,
+                "USD/m3",
+                "pipe cost per metre, term per m2 of diameter",
+            )?,
+        ],
+        assist_cost_per_w: c.at_least(
+            "assist_cost_usd_per_kw",
+            &r.assist_cost_usd_per_kw,
+            0.0,
+            "USD/kW",
+            "assist motor and converter cost per kW of rating",
+        )? / W_PER_KW,
+        discount_rate: c.fraction_closed_open(
+            "discount_rate",
+            &r.discount_rate,
+            "discount rate per year",
+        )?,
+        life_yr: c.integer(
+            "life_yr",
+            &r.life_yr,
+            Interval::closed(LIFE_YR.0, LIFE_YR.1),
+            "economic life in whole years",
+        )?,
+    })
+}
+
+/// `[optimiser]`: objective and policy by name, whole-number seed and budgets.
+fn optimiser(r: &RawOptimiser, c: &Checker<'_>) -> Result<OptimiserSettings, InputError> {
+    let objectives = [Objective::FuelSaving, Objective::NetPresentValue].map(|o| (o.name(), o));
+    let policies = [Policy::Reference, Policy::BestBleed].map(|p| (p.label(), p));
+    // Every count below is a whole number within a small closed range (the seed within
+    // [0, 1e15]), so the conversions from f64 are exact.
+    let count = |key: &str, value: &Spanned<f64>, (lo, hi): (f64, f64), what: &str| {
+        c.integer(key, value, Interval::closed(lo, hi), what)
+            .map(|n| n as usize)
+    };
+    Ok(OptimiserSettings {
+        objective: c.choice(
+            "objective",
+            &r.objective,
+            &objectives,
+            "fuel: annual net fuel saving, npv: net present value",
+        )?,
+        policy: c.choice(
+            "policy",
+            &r.policy,
+            &policies,
+            "operating policy of the profile evaluation",
+        )?,
+        seed: c.integer(
+            "seed",
+            &r.seed,
+            Interval::closed(0.0, MAX_SEED),
+            "random seed of the search methods",
+        )? as u64,
+        particles: count(
+            "particles",
+            &r.particles,
+            PARTICLES,
+            "particles of the particle swarm",
+        )?,
+        iterations: count(
+            "iterations",
+            &r.iterations,
+            ITERATIONS,
+            "particle-swarm generations",
+        )?,
+        nelder_mead_iterations: count(
+            "nelder_mead_iterations",
+            &r.nelder_mead_iterations,
+            NELDER_MEAD_ITERATIONS,
+            "Nelder-Mead iterations; 0: no polish",
+        )?,
+        surrogate_iterations: count(
+            "surrogate_iterations",
+            &r.surrogate_iterations,
+            SURROGATE_ITERATIONS,
+            "surrogate trust-region iterations; 0: none",
+        )?,
+        map_points: count(
+            "map_points",
+            &r.map_points,
+            MAP_POINTS,
+            "grid points per axis of the design maps",
         )?,
     })
 }

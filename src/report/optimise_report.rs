@@ -1,0 +1,568 @@
+//! The optimisation report (`reports/<study>/`): `index.html` (self-contained, SVG figures
+//! inline), `summary.md`, `summary.json`, tables (CSV + Parquet) and figures (PNG + SVG).
+//!
+//! The report is built in a temporary sibling directory and swapped in by renames only when it
+//! is complete, so a failed or interrupted run leaves the previous report intact.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use serde_json::{json, Value};
+
+use super::atomic::{write_atomic, OutputError};
+use super::evaluation::{bin_table, design_json};
+use super::figure::{
+    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
+    Series, SeriesStyle,
+};
+use super::table::{frame, write_table, Column};
+use super::transient_report::write_figures;
+use crate::optimise::explore::{
+    objective_label, DesignGrid, Sensitivity, LABELS,
+};
+use crate::optimise::problem::{DesignKpis, TransientChecks, VARIABLES};
+use crate::optimise::Outcome;
+use crate::profile::Profile;
+use crate::study::Study;
+use crate::transient::Run;
+
+/// Exploration results that go into the report.
+#[derive(Debug, Clone)]
+pub struct Exploration {
+    /// Design maps.
+    pub maps: Vec<DesignGrid>,
+    /// Assist-rating sweep at the optimum.
+    pub rating_sweep: Vec<DesignKpis>,
+    /// Pareto front of fuel saved vs assist rating.
+    pub pareto: Vec<DesignKpis>,
+    /// Sensitivity table.
+    pub sensitivity: Vec<Sensitivity>,
+    /// Transient runs of the optimum at its most demanding ALS-on bin.
+    pub transient_runs: Vec<Run>,
+    /// The optimum's transient checks (key figures).
+    pub checks: Option<TransientChecks>,
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Builds a report in a temporary sibling of `dir` with `build`, then replaces `dir` by it
+/// (subdirectories of the old `dir` that the new report lacks are carried over). The parent of
+/// `dir` must exist. On failure the temporary directory is removed and `dir` is untouched.
+pub fn write_report_atomically(
+    dir: &Path,
+    build: impl FnOnce(&Path) -> Result<(), OutputError>,
+) -> Result<(), OutputError> {
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "report".into());
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    if tmp.exists() {
+        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
+    }
+    fs::create_dir(&tmp).map_err(io_err(&tmp))?;
+    if let Err(e) = build(&tmp) {
+        let _ = fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    if dir.exists() {
+        // Subdirectories of the previous report that this report does not write (the outputs of
+        // `evaluate --out DIR/profile` or `simulate --out DIR/transients`) move to the new one.
+        for entry in fs::read_dir(dir).map_err(io_err(dir))?.flatten() {
+            let target = tmp.join(entry.file_name());
+            if entry.path().is_dir() && !target.exists() {
+                fs::rename(entry.path(), &target).map_err(io_err(&entry.path()))?;
+            }
+        }
+        fs::rename(dir, &old).map_err(io_err(dir))?;
+    }
+    if let Err(e) = fs::rename(&tmp, dir) {
+        // Put the previous report back.
+        let _ = fs::rename(&old, dir);
+        return Err(io_err(dir)(e));
+    }
+    if old.exists() {
+        fs::remove_dir_all(&old).map_err(io_err(&old))?;
+    }
+    Ok(())
+}
+
+fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, OutputError> {
+    let d = &outcome.evaluated;
+    frame(vec![
+        Column::Str(
+            "assist_law".into(),
+            d.iter().map(|k| k.design.assist_law.name().to_string()).collect(),
+        ),
+        Column::F64("d_pipe_m".into(), d.iter().map(|k| k.design.d_pipe_m).collect()),
+        Column::F64("bleed_limit".into(), d.iter().map(|k| k.design.bleed_limit).collect()),
+        Column::F64(
+            "assist_rating_kw".into(),
+            d.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+        ),
+        Column::F64(
+            "droop_gain_w_per_pa".into(),
+            d.iter().map(|k| k.design.droop_gain_w_per_pa).collect(),
+        ),
+        Column::F64("fuel_saved_t_per_yr".into(), d.iter().map(|k| k.fuel_saved_t).collect()),
+        Column::F64("net_saving".into(), d.iter().map(|k| k.net_saving).collect()),
+        Column::F64("als_on_hours_h".into(), d.iter().map(|k| k.als_on_hours).collect()),
+        Column::F64("capital_usd".into(), d.iter().map(|k| k.capital_usd).collect()),
+        Column::F64("npv_usd".into(), d.iter().map(|k| k.npv_usd).collect()),
+        Column::OptF64("payback_yr".into(), d.iter().map(|k| k.payback_yr).collect()),
+        Column::Bool(
+            "transient_checked".into(),
+            d.iter().map(|k| k.transient.is_some()).collect(),
+        ),
+        Column::Str("status".into(), d.iter().map(|k| k.status.clone()).collect()),
+    ])
+}
+
+/// The `--json` summary and `summary.json`.
+pub fn summary_json(study: &Study, profile: &Profile, outcome: &Outcome, checks: Option<&TransientChecks>) -> Value {
+    let b = &outcome.best;
+    json!({
+        "study": study.name,
+        "profile": profile.name,
+        "design": design_json(&b.design),
+        "objective": study.optimiser.objective.name(),
+        "policy": study.optimiser.policy.label(),
+        "net_saving": b.net_saving,
+        "fuel_saved_t_per_yr": b.fuel_saved_t,
+        "npv": b.npv_usd,
+        "payback_yr": b.payback_yr,
+        "capital_usd": b.capital_usd,
+        "als_on_hours": b.als_on_hours,
+        "bound_active": outcome.bound_active,
+        "transient_checks": checks.map(|c| json!({
+            "condition": c.condition,
+            "V_kn": c.speed_kn,
+            "passed": c.passed,
+            "violated": c.violated,
+            "runs": c.runs,
+        })),
+        "start": {
+            "design": design_json(&outcome.start.design),
+            "net_saving": outcome.start.net_saving,
+            "fuel_saved_t_per_yr": outcome.start.fuel_saved_t,
+            "npv": outcome.start.npv_usd,
+        },
+        "searches": outcome.searches.iter().map(|s| json!({
+            "assist_law": s.law.name(),
+            "free": s.free,
+            "evaluations": s.evaluations,
+            "best_fuel_saved_t_per_yr": s.best.as_ref().map(|b| b.fuel_saved_t),
+            "failure": s.failure,
+        })).collect::<Vec<_>>(),
+        "evaluations": outcome.evaluations,
+        "wall_s": outcome.wall_s,
+    })
+}
+
+fn series(label: &str, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: usize) -> Series {
+    Series {
+        label: label.into(),
+        x,
+        y,
+        style: SeriesStyle {
+            draw,
+            colour: Colour::Palette(colour),
+        },
+    }
+}
+
+fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Result<Vec<(String, String)>, OutputError> {
+    let goal = study.optimiser.objective;
+    let ylab = objective_label(goal);
+    let mut list: Vec<(String, String)> = Vec::new();
+    // Convergence history per law.
+    let conv: Vec<Series> = outcome
+        .searches
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            series(
+                &format!("{} law", s.law.name()),
+                s.history.iter().map(|h| h.evaluation as f64).collect(),
+                s.history.iter().map(|h| h.best_value).collect(),
+                Draw::LineAndPoints,
+                i,
+            )
+        })
+        .collect();
+    render(
+        &Figure {
+            title: "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)".into(),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: "designs evaluated over the profile [-]".into(),
+                y_label: ylab.into(),
+                series: conv,
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size: (1200, 700),
+        },
+        dir,
+        "convergence",
+    )?;
+    list.push(("convergence".into(), "Convergence history of the searches".into()));
+    // Design maps.
+    for g in &ex.maps {
+        let stem = format!("map_{}_{}", VARIABLES[g.x_var], VARIABLES[g.y_var]);
+        render_heatmap(
+            &Heatmap {
+                title: format!(
+                    "Design map ({} law), other variables at the optimum; steady evaluation",
+                    outcome.best.design.assist_law.name()
+                ),
+                x_label: LABELS[g.x_var].into(),
+                y_label: LABELS[g.y_var].into(),
+                value_label: ylab.into(),
+                x: g.x.clone(),
+                y: g.y.clone(),
+                values: g.values.iter().map(|r| r.iter().map(|v| Some(*v)).collect()).collect(),
+                labels: None,
+                missing_label: String::new(),
+                size: (1200, 850),
+            },
+            dir,
+            &stem,
+        )?;
+        list.push((stem, format!("Design map: {} × {}", LABELS[g.x_var], LABELS[g.y_var])));
+    }
+    // Pareto front.
+    let failed_check = |k: &&DesignKpis| k.transient.as_ref().is_some_and(|t| !t.passed);
+    let failed: Vec<&DesignKpis> = outcome.evaluated.iter().filter(failed_check).collect();
+    let passed: Vec<&DesignKpis> = outcome
+        .evaluated
+        .iter()
+        .filter(|k| !failed_check(k))
+        .collect();
+    render(
+        &Figure {
+            title: "Fuel saving vs assist rating: evaluated designs and Pareto front".into(),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: "assist rating W_as,max [kW]".into(),
+                y_label: "annual fuel saved [t/yr]".into(),
+                series: vec![
+                    series(
+                        "evaluated designs",
+                        passed.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        passed.iter().map(|k| k.fuel_saved_t).collect(),
+                        Draw::Points,
+                        7,
+                    ),
+                    series(
+                        "failed a transient check",
+                        failed.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        failed.iter().map(|k| k.fuel_saved_t).collect(),
+                        Draw::Points,
+                        5,
+                    ),
+                    series(
+                        "rating sweep at the optimum",
+                        ex.rating_sweep.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
+                        Draw::Line,
+                        1,
+                    ),
+                    series(
+                        "Pareto front (transient-failed designs excluded)",
+                        ex.pareto.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        ex.pareto.iter().map(|k| k.fuel_saved_t).collect(),
+                        Draw::LineAndPoints,
+                        0,
+                    ),
+                    series(
+                        "optimum",
+                        vec![outcome.best.design.assist_rating_w / 1e3],
+                        vec![outcome.best.fuel_saved_t],
+                        Draw::Points,
+                        3,
+                    ),
+                ],
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size: (1200, 750),
+        },
+        dir,
+        "pareto",
+    )?;
+    list.push(("pareto".into(), "Pareto front of fuel saving vs assist rating".into()));
+    // Saving vs speed, optimum vs start design.
+    let mut sv = Vec::new();
+    let conds: Vec<String> = {
+        let mut c: Vec<String> = Vec::new();
+        for b in &outcome.best_eval.bins {
+            if !c.contains(&b.condition) {
+                c.push(b.condition.clone());
+            }
+        }
+        c
+    };
+    for (i, c) in conds.iter().enumerate() {
+        for (eval, what, draw) in [
+            (&outcome.best_eval, "optimum", Draw::LineAndPoints),
+            (&outcome.start_eval, "start design", Draw::Line),
+        ] {
+            let pts: Vec<(f64, f64)> = eval
+                .bins
+                .iter()
+                .filter(|b| &b.condition == c)
+                .map(|b| (b.speed_kn, 100.0 * b.net_saving()))
+                .collect();
+            sv.push(series(
+                &format!("{c}: {what}"),
+                pts.iter().map(|p| p.0).collect(),
+                pts.iter().map(|p| p.1).collect(),
+                draw,
+                2 * i + usize::from(what != "optimum"),
+            ));
+        }
+    }
+    render(
+        &Figure {
+            title: "Net fuel saving per speed bin as operated (0 where the ALS is off)".into(),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: "ship speed [kn]".into(),
+                y_label: "net fuel saving [%]".into(),
+                series: sv,
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size: (1200, 750),
+        },
+        dir,
+        "saving_vs_speed",
+    )?;
+    list.push(("saving_vs_speed".into(), "Saving vs speed: optimum vs start design".into()));
+    // Sensitivity tornado.
+    let base = outcome.best.fuel_saved_t;
+    render_bars(
+        &BarChart {
+            title: format!("Sensitivity of the optimum's fuel saving ({base:.1} t/yr) to ±20 %"),
+            x_label: "parameter".into(),
+            y_label: "change of fuel saved [t/yr]".into(),
+            categories: ex.sensitivity.iter().map(|s| s.parameter.clone()).collect(),
+            groups: vec![
+                BarGroup {
+                    label: "−20 %".into(),
+                    values: ex.sensitivity.iter().map(|s| s.fuel_saved_low_t - base).collect(),
+                    colour: Colour::Palette(0),
+                },
+                BarGroup {
+                    label: "+20 %".into(),
+                    values: ex.sensitivity.iter().map(|s| s.fuel_saved_high_t - base).collect(),
+                    colour: Colour::Palette(1),
+                },
+            ],
+            size: (1100, 700),
+        },
+        dir,
+        "sensitivity",
+    )?;
+    list.push(("sensitivity".into(), "Sensitivity (tornado) of the optimum's saving".into()));
+    // Transient checks of the optimum.
+    let runs: Vec<&Run> = ex.transient_runs.iter().collect();
+    write_figures(&runs, "optimum_transient", dir)?;
+    for (stem, what) in [
+        ("speed_airlayer", "ship speed and air layer"),
+        ("valve_assist", "valve and assist"),
+        ("engine", "engine speed, rack and fuel"),
+        ("turbocharger", "turbocharger and scavenge pressure"),
+    ] {
+        if !runs.is_empty() {
+            list.push((format!("optimum_transient_{stem}"), format!("Optimum's transient check: {what}")));
+        }
+    }
+    Ok(list)
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".into(), |x| format!("{x:.digits$}"))
+}
+
+fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Exploration) -> String {
+    let b = &outcome.best;
+    let s = &outcome.start;
+    let d = &b.design;
+    let mut m = format!(
+        "# ALS design optimisation: {}\n\n{}\n\nProfile **{}** ({:.0} h/yr), policy **{}**, objective **{}**.\n\n",
+        study.name,
+        study.description,
+        profile.name,
+        profile.total_hours(),
+        study.optimiser.policy.label(),
+        objective_label(study.optimiser.objective)
+    );
+    m.push_str("## Optimum\n\n| | optimum | start design |\n|---|---|---|\n");
+    let rows = [
+        ("assist law", d.assist_law.name().to_string(), s.design.assist_law.name().to_string()),
+        ("pipe diameter d_p [m]", format!("{:.3}", d.d_pipe_m), format!("{:.3}", s.design.d_pipe_m)),
+        ("bleed limit β_lim [-]", format!("{:.4}", d.bleed_limit), format!("{:.4}", s.design.bleed_limit)),
+        ("assist rating [kW]", format!("{:.1}", d.assist_rating_w / 1e3), format!("{:.1}", s.design.assist_rating_w / 1e3)),
+        ("droop gain K_d [W/Pa]", format!("{:.2}", d.droop_gain_w_per_pa), format!("{:.2}", s.design.droop_gain_w_per_pa)),
+        ("net fuel saving [%]", format!("{:.3}", 100.0 * b.net_saving), format!("{:.3}", 100.0 * s.net_saving)),
+        ("fuel saved [t/yr]", format!("{:.1}", b.fuel_saved_t), format!("{:.1}", s.fuel_saved_t)),
+        ("ALS on [h/yr]", format!("{:.0}", b.als_on_hours), format!("{:.0}", s.als_on_hours)),
+        ("capital cost [USD]", format!("{:.0}", b.capital_usd), format!("{:.0}", s.capital_usd)),
+        ("NPV [USD]", format!("{:.0}", b.npv_usd), format!("{:.0}", s.npv_usd)),
+        ("simple payback [yr]", fmt_opt(b.payback_yr, 2), fmt_opt(s.payback_yr, 2)),
+    ];
+    for (k, a, c) in rows {
+        m.push_str(&format!("| {k} | {a} | {c} |\n"));
+    }
+    m.push_str(&format!("\nStart design: {}.\n", s.status));
+    m.push_str(&format!(
+        "\nVariables on a bound: {}.\n",
+        if outcome.bound_active.is_empty() { "none".to_string() } else { outcome.bound_active.join(", ") }
+    ));
+    if outcome.bound_active.iter().any(|b| b.starts_with("d_pipe_m (upper)")) {
+        m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
+    }
+    m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
+    match &ex.checks {
+        Some(c) => {
+            m.push_str(&format!(
+                "At the most demanding ALS-on bin ({} {:.1} kn): {}.\n\n| run | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|\n",
+                c.condition,
+                c.speed_kn,
+                if c.passed { "all limits hold".to_string() } else { format!("violated: {}", c.violated.join(", ")) }
+            ));
+            for f in &c.runs {
+                m.push_str(&format!(
+                    "| {} | {:.4} | {:.2} | {:.3} | {} | {} |\n",
+                    f.scenario,
+                    f.P_s_dip / 1e5,
+                    f.AFR_min,
+                    100.0 * f.max_dn_rel,
+                    fmt_opt(f.t_settle, 1),
+                    f.passed
+                ));
+            }
+        }
+        None => m.push_str("The optimum never runs the ALS, so there is no transient to check.\n"),
+    }
+    m.push_str("\n## Searches\n\n| assist law | free variables | designs evaluated | best fuel saved [t/yr] | note |\n|---|---|---|---|---|\n");
+    for s in &outcome.searches {
+        m.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            s.law.name(),
+            s.free.join(", "),
+            s.evaluations,
+            fmt_opt(s.best.as_ref().map(|b| b.fuel_saved_t), 1),
+            s.failure.clone().unwrap_or_default()
+        ));
+    }
+    m.push_str(&format!("\n{} designs evaluated over the profile in {:.1} s.\n", outcome.evaluations, outcome.wall_s));
+    m.push_str("\n## Sensitivity of the optimum (±20 %, one at a time)\n\n| parameter | fuel saved −20 % [t/yr] | +20 % [t/yr] | NPV −20 % [USD] | NPV +20 % [USD] |\n|---|---|---|---|---|\n");
+    for s in &ex.sensitivity {
+        m.push_str(&format!(
+            "| {} | {:.1} | {:.1} | {:.0} | {:.0} |\n",
+            s.parameter, s.fuel_saved_low_t, s.fuel_saved_high_t, s.npv_low_usd, s.npv_high_usd
+        ));
+    }
+    m
+}
+
+fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
+    let mut h = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>airlube report</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}</style></head><body>\n");
+    // Minimal Markdown: headings, tables, paragraphs.
+    let mut in_table = false;
+    for line in md.lines() {
+        let esc = line.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let esc = esc.replace("**", "");
+        if let Some(t) = esc.strip_prefix("# ") {
+            h.push_str(&format!("<h1>{t}</h1>\n"));
+        } else if let Some(t) = esc.strip_prefix("## ") {
+            h.push_str(&format!("<h2>{t}</h2>\n"));
+        } else if esc.starts_with('|') {
+            if esc.starts_with("|---") {
+                continue;
+            }
+            if !in_table {
+                h.push_str("<table>\n");
+                in_table = true;
+            }
+            let cells: Vec<&str> = esc.trim_matches('|').split('|').map(str::trim).collect();
+            h.push_str("<tr>");
+            for c in cells {
+                h.push_str(&format!("<td>{c}</td>"));
+            }
+            h.push_str("</tr>\n");
+        } else {
+            if in_table {
+                h.push_str("</table>\n");
+                in_table = false;
+            }
+            if !esc.trim().is_empty() {
+                h.push_str(&format!("<p>{esc}</p>\n"));
+            }
+        }
+    }
+    if in_table {
+        h.push_str("</table>\n");
+    }
+    h.push_str("<h2>Figures</h2>\n");
+    for (stem, caption) in figures {
+        let svg = fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap_or_default();
+        let svg = svg.trim_start_matches(|c| c != '<');
+        let svg = match svg.find("<svg") {
+            Some(i) => &svg[i..],
+            None => svg,
+        };
+        h.push_str(&format!("<figure>{svg}<figcaption>{caption}</figcaption></figure>\n"));
+    }
+    h.push_str("</body></html>\n");
+    h
+}
+
+/// Writes the whole report into `dir` (replaced as a unit).
+pub fn write_report(
+    study: &Study,
+    profile: &Profile,
+    outcome: &Outcome,
+    ex: &Exploration,
+    dir: &Path,
+) -> Result<(), OutputError> {
+    write_report_atomically(dir, |tmp| {
+        let mut designs = designs_table(outcome)?;
+        write_table(&mut designs, tmp, "designs")?;
+        let mut bins = bin_table(&outcome.best_eval)?;
+        write_table(&mut bins, tmp, "optimum_bins")?;
+        let s = &ex.sensitivity;
+        let mut sens = frame(vec![
+            Column::Str("parameter".into(), s.iter().map(|r| r.parameter.clone()).collect()),
+            Column::F64("fuel_saved_low_t_per_yr".into(), s.iter().map(|r| r.fuel_saved_low_t).collect()),
+            Column::F64("fuel_saved_high_t_per_yr".into(), s.iter().map(|r| r.fuel_saved_high_t).collect()),
+            Column::F64("npv_low_usd".into(), s.iter().map(|r| r.npv_low_usd).collect()),
+            Column::F64("npv_high_usd".into(), s.iter().map(|r| r.npv_high_usd).collect()),
+        ])?;
+        write_table(&mut sens, tmp, "sensitivity")?;
+        let figs = figures(study, outcome, ex, tmp)?;
+        let md = summary_md(study, profile, outcome, ex);
+        let write = |name: &str, bytes: &[u8]| {
+            let p: PathBuf = tmp.join(name);
+            write_atomic(&p, bytes).map_err(io_err(&p))
+        };
+        write("summary.md", md.as_bytes())?;
+        write("index.html", html(&md, &figs, tmp).as_bytes())?;
+        let json = summary_json(study, profile, outcome, ex.checks.as_ref());
+        write("summary.json", serde_json::to_string_pretty(&json).unwrap_or_default().as_bytes())?;
+        Ok(())
+    })
+}
