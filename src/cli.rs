@@ -586,7 +586,10 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         .unwrap_or(Path::new("."))
         .to_path_buf();
     if out.is_file() {
-        return input_error(format!("--out {}: exists and is not a directory", out.display()));
+        return input_error(format!(
+            "--out {}: exists and is not a directory",
+            out.display()
+        ));
     }
     if let Err(e) = crate::report::atomic::prepare_out_dir(&parent) {
         return input_error(format!("--out {}: {e}", out.display()));
@@ -680,8 +683,10 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
             "  capital {:.0} USD, NPV {:.0} USD, payback {}",
             b.capital_usd,
             b.npv_usd,
-            b.payback_yr.map_or("never".to_string(), |p| format!("{p:.2} yr"))
+            b.payback_yr
+                .map_or("never".to_string(), |p| format!("{p:.2} yr"))
         );
+        println!("  start design: {}", outcome.start.status);
         if !outcome.bound_active.is_empty() {
             println!("  on a bound: {}", outcome.bound_active.join(", "));
         }

@@ -270,12 +270,32 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
     }
     let last = series.t.len() - 1;
     let t_change = spec.t_off.unwrap_or(spec.t_on);
-    let figures = key_figures(ship, spec, &series, (t_change, last), base.P_s, g_on, &stats);
+    let figures = key_figures(
+        ship,
+        spec,
+        &series,
+        (t_change, last),
+        base.P_s,
+        g_on,
+        &stats,
+    );
     // The switch-on part of a switch-off scenario: window [t_on, t_off), judged against the state
     // just before the switch-off.
     let switch_on = spec.t_off.map(|t_off| {
-        let end = series.t.iter().rposition(|&t| t < t_off - 1e-9).unwrap_or(0);
-        let mut f = key_figures(ship, spec, &series, (spec.t_on, end), base.P_s, g_on, &stats);
+        let end = series
+            .t
+            .iter()
+            .rposition(|&t| t < t_off - 1e-9)
+            .unwrap_or(0);
+        let mut f = key_figures(
+            ship,
+            spec,
+            &series,
+            (spec.t_on, end),
+            base.P_s,
+            g_on,
+            &stats,
+        );
         f.scenario = format!("{}/switch-on", spec.name);
         f
     });

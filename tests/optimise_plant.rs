@@ -18,7 +18,10 @@ fn study_with(edit: &[(&str, &str)]) -> Study {
     let mut edits: Vec<(&str, &str)> = vec![
         ("particles = 12 ", "particles = 6 "),
         ("iterations = 12 ", "iterations = 3 "),
-        ("nelder_mead_iterations = 60 ", "nelder_mead_iterations = 15 "),
+        (
+            "nelder_mead_iterations = 60 ",
+            "nelder_mead_iterations = 15 ",
+        ),
         ("surrogate_iterations = 15 ", "surrogate_iterations = 3 "),
     ];
     edits.extend_from_slice(edit);
@@ -48,12 +51,19 @@ fn respects_bounds_fixed_variables_and_transient_limits() {
         let x = &k.design;
         assert!(x.d_pipe_m >= d.d_pipe.min && x.d_pipe_m <= d.d_pipe.max);
         assert_eq!(x.bleed_limit, 0.15);
-        assert!(x.assist_rating_w >= d.assist_rating.min && x.assist_rating_w <= d.assist_rating.max);
-        assert!(x.droop_gain_w_per_pa >= d.droop_gain.min && x.droop_gain_w_per_pa <= d.droop_gain.max);
+        assert!(
+            x.assist_rating_w >= d.assist_rating.min && x.assist_rating_w <= d.assist_rating.max
+        );
+        assert!(
+            x.droop_gain_w_per_pa >= d.droop_gain.min && x.droop_gain_w_per_pa <= d.droop_gain.max
+        );
     }
     let best = &o.best;
     assert_eq!(best.design.bleed_limit, 0.15);
-    let checks = best.transient.as_ref().expect("the optimum was checked in transients");
+    let checks = best
+        .transient
+        .as_ref()
+        .expect("the optimum was checked in transients");
     assert!(checks.passed, "{:?}", checks.violated);
     // No design that passed its transient checks saves more than the optimum.
     for k in &o.evaluated {
@@ -88,7 +98,10 @@ fn transient_failure_is_never_the_optimum() {
         .iter()
         .filter(|k| k.transient.as_ref().is_some_and(|t| !t.passed))
         .collect();
-    assert!(!failed.is_empty(), "the small rating should break a transient limit somewhere");
+    assert!(
+        !failed.is_empty(),
+        "the small rating should break a transient limit somewhere"
+    );
     let best = &o.best;
     assert!(best.transient.as_ref().is_none_or(|t| t.passed));
     assert!(!failed.iter().any(|k| k.design == best.design));
@@ -104,9 +117,16 @@ fn transient_failure_is_never_the_optimum() {
 #[test]
 fn deterministic_across_thread_counts() {
     let s = study_with(&[]);
-    let p = profile::load(Path::new(&root().join("profiles/bulker60k_sample.toml")), &s.plant).unwrap();
+    let p = profile::load(
+        Path::new(&root().join("profiles/bulker60k_sample.toml")),
+        &s.plant,
+    )
+    .unwrap();
     let at = |n: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
         pool.install(|| optimise(&s, &p, &|_| {}).unwrap())
     };
     let (a, b) = (at(1), at(2));

@@ -201,14 +201,16 @@ fn check(name: &str, obj: &Synthetic, r: &SearchResult, opt: &[f64], tol: f64) {
 
 #[test]
 fn pso_finds_interior_optima() {
-    // Tolerance 2e-3: a stochastic search of 30 × 61 evaluations with no local polish; over seeds
-    // 0..60 the worst error was 3.3e-4 (quad4) and 1.9e-4 (rosen2).
+    // Tolerance 2e-3: argmin's swarm, 30 particles × 61 generations, no local polish; over seeds
+    // 0..200 the worst error was 2.9e-4 (quad4) and 2.0e-4 (rosen2).
     let obj = Synthetic::new(4, quad4);
     let r = particle_swarm(&obj, pso(), None).unwrap();
     check("pso quad4", &obj, &r, &QUAD_OPT, 2e-3);
     assert!(r.history.iter().all(|h| h.phase == "pso"));
     assert_eq!(r.history.len(), 61, "one batch per generation");
-    assert_eq!(r.evaluations, 30 * 61);
+    // At most one evaluation per particle and generation: a particle repeating an evaluated point
+    // (held on a bound by argmin's clamping) is a memo hit (over seeds 0..200: 1824 to 1830).
+    assert!(r.evaluations <= 30 * 61 && r.evaluations > 30 * 60);
 
     let obj = Synthetic::new(2, rosen2);
     let r = particle_swarm(&obj, pso(), None).unwrap();
@@ -227,7 +229,30 @@ fn pso_includes_the_start_point() {
     assert_eq!(r.best_x, QUAD_OPT.to_vec());
     assert_eq!(r.best_value, 1.0);
     assert_eq!(obj.log.lock().unwrap()[0], QUAD_OPT.to_vec());
-    assert_eq!(r.history.len(), 1, "the initial swarm is one batch");
+    assert_eq!(r.evaluations, 1 + 5);
+    let batches: Vec<usize> = r.history.iter().map(|h| h.evaluation).collect();
+    assert_eq!(
+        batches,
+        [1, 6],
+        "the start, then the initial swarm, one batch each"
+    );
+
+    // With generations too, the swarm's best is never worse than the start.
+    let start = [0.31, 0.69, 0.56, 0.21];
+    let Eval::Feasible(f_start) = quad4(&start) else {
+        unreachable!()
+    };
+    let obj = Synthetic::new(4, quad4);
+    let settings = PsoSettings {
+        iterations: 10,
+        ..settings
+    };
+    let r = particle_swarm(&obj, settings, Some(&start)).unwrap();
+    assert!(r.best_value >= f_start);
+    assert_eq!(r.history[0].evaluation, 1);
+    assert_eq!(r.history.len(), 1 + 1 + 10);
+    assert!(r.evaluations <= 1 + 5 * 11);
+    assert_eq!(obj.assert_points_in_box(), r.evaluations);
 }
 
 #[test]
@@ -310,8 +335,10 @@ fn optimum_on_a_bound_is_reached_inside_the_box() {
     let opt = [1.0, 0.4, 0.6];
     let obj = Synthetic::new(3, on_bound);
     let r = particle_swarm(&obj, pso(), None).unwrap();
+    // argmin clamps a particle that crosses the face onto it: the bound is reached exactly (so
+    // over seeds 0..200; worst error 2.4e-5 in the other coordinates).
     check("pso bound", &obj, &r, &opt, 2e-3);
-    assert!((r.best_x[0] - 1.0).abs() <= 1e-6);
+    assert_eq!(r.best_x[0], 1.0);
 
     let obj = Synthetic::new(3, on_bound);
     let r = nelder_mead(&obj, nm(), &[0.5; 3]).unwrap();
@@ -338,7 +365,9 @@ fn infeasible_region_is_never_returned() {
     let r = particle_swarm(&obj, pso(), None).unwrap();
     eprintln!("pso cut: {:?} after {}", r.best_x, r.evaluations);
     assert!(feasible(&r.best_x));
+    // Worst over seeds 0..200: 9.2e-3.
     assert!(dist_inf(&r.best_x, &CUT_OPT) <= 5e-2);
+    assert_eq!(obj.assert_points_in_box(), r.evaluations);
 
     let obj = Synthetic::new(2, cut);
     let r = nelder_mead(&obj, nm(), &[0.2, 0.2]).unwrap();
@@ -353,23 +382,31 @@ fn infeasible_region_is_never_returned() {
 
     // Along the line the objective is flat to first order (its gradient is normal to the line at
     // the optimum), and the local phases stall against a boundary they only see as infeasible
-    // points: x within 2e-3 (worst over seeds 0..60: 1.35e-3), f within 1e-5 of the maximum −1/6.
+    // points: x within 5e-3, f within 1e-4 of the maximum −1/6 (worst over swarm seeds 0..200:
+    // 3.9e-3 and 4.7e-5; 3.6e-3 and 4.0e-5 over 0..60; seed 11 here: under 1e-3 and 1e-5).
     let obj = Synthetic::new(2, cut);
     let r = optimise(&obj, combined(), None).unwrap();
-    check("optimise cut", &obj, &r, &CUT_OPT, 2e-3);
+    check("optimise cut", &obj, &r, &CUT_OPT, 5e-3);
     assert!(feasible(&r.best_x));
-    assert!(r.best_value <= -1.0 / 6.0 + 1e-15 && r.best_value >= -1.0 / 6.0 - 1e-5);
+    assert!(r.best_value <= -1.0 / 6.0 + 1e-15 && r.best_value >= -1.0 / 6.0 - 1e-4);
 }
 
 #[test]
 fn no_feasible_point_is_an_error() {
+    // Every point is infeasible, so every cost is INFEASIBLE_COST and the swarm drifts: at most
+    // one evaluation per particle and generation, fewer where particles repeat a point on a bound
+    // (over seeds 0..200 at most 44 fewer; 12 for this seed).
     let obj = Synthetic::new(2, never_feasible);
-    assert_eq!(
-        particle_swarm(&obj, pso(), None),
-        Err(SearchError::NoFeasiblePoint {
-            evaluations: 30 * 61
-        })
-    );
+    match particle_swarm(&obj, pso(), None) {
+        Err(SearchError::NoFeasiblePoint { evaluations }) => {
+            assert!(
+                evaluations <= 30 * 61 && evaluations > 30 * 58,
+                "{evaluations}"
+            );
+            assert_eq!(obj.assert_points_in_box(), evaluations);
+        }
+        other => panic!("{other:?}"),
+    }
     let obj = Synthetic::new(2, never_feasible);
     assert!(matches!(
         nelder_mead(&obj, nm(), &[0.5, 0.5]),

@@ -718,7 +718,7 @@ fn too_few_pipe_nodes() {
         "pipe_nodes = 2",
         "air_distribution.pipe_nodes",
         "2",
-        "an integer in [3, 500]",
+        "an integer in [3, 200]",
     );
 }
 
@@ -950,7 +950,7 @@ fn modified_copy_on_disk_is_refused_by_load() {
         Some(line_with(&text, "pipe_nodes = 2")),
         Some("air_distribution.pipe_nodes"),
         Some("2"),
-        "an integer in [3, 500]",
+        "an integer in [3, 200]",
     );
     assert_eq!(e.file, path);
 }

@@ -82,18 +82,7 @@ mod tests {
     use crate::model::friction::{darcy_friction, reynolds};
     use crate::model::injector::injector_drop;
 
-    fn air() -> AirDistribution {
-        AirDistribution {
-            length: 160.0,
-            diameter: 0.30,
-            roughness: 5e-5,
-            nodes: 20,
-            mu_v0: 0.65,
-            mu_v1: 0.20,
-            tau_v: 1.0,
-            cda_inj: 0.015,
-        }
-    }
+    use crate::model::fixtures::reference_air as air;
 
     /// MODEL.md §5.3 closed form (9 significant digits; 1e-8 relative).
     #[test]

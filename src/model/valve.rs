@@ -67,18 +67,7 @@ pub fn required_opening(
 mod tests {
     use super::*;
 
-    fn air() -> AirDistribution {
-        AirDistribution {
-            length: 160.0,
-            diameter: 0.30,
-            roughness: 5e-5,
-            nodes: 20,
-            mu_v0: 0.65,
-            mu_v1: 0.20,
-            tau_v: 1.0,
-            cda_inj: 0.015,
-        }
-    }
+    use crate::model::fixtures::reference_air as air;
 
     /// MODEL.md §5.1 valve cases (7 significant digits → 1e-6 relative).
     #[test]

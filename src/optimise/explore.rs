@@ -92,8 +92,14 @@ pub fn design_maps(
             grids.push(DesignGrid {
                 x_var: xi,
                 y_var: yi,
-                x: xs.iter().map(|v| round_sig(v * DISPLAY_SCALE[xi])).collect(),
-                y: ys.iter().map(|v| round_sig(v * DISPLAY_SCALE[yi])).collect(),
+                x: xs
+                    .iter()
+                    .map(|v| round_sig(v * DISPLAY_SCALE[xi]))
+                    .collect(),
+                y: ys
+                    .iter()
+                    .map(|v| round_sig(v * DISPLAY_SCALE[yi]))
+                    .collect(),
                 values: vals.chunks(points).map(|r| r.to_vec()).collect(),
             });
         }
@@ -136,7 +142,11 @@ pub fn pareto_front(designs: &[DesignKpis]) -> Vec<DesignKpis> {
         })
         .map(|d| (*d).clone())
         .collect();
-    front.sort_by(|a, b| a.design.assist_rating_w.total_cmp(&b.design.assist_rating_w));
+    front.sort_by(|a, b| {
+        a.design
+            .assist_rating_w
+            .total_cmp(&b.design.assist_rating_w)
+    });
     front.dedup_by(|a, b| a.design.assist_rating_w == b.design.assist_rating_w);
     front
 }
@@ -158,7 +168,12 @@ pub struct Sensitivity {
 
 /// Saving and NPV of `best` with each of DR_max, t_0, the profile hours and the fuel price at
 /// −20 % and +20 % (one at a time).
-pub fn sensitivity(study: &Study, profile: &Profile, map: &DesignMap, best: &Design) -> Vec<Sensitivity> {
+pub fn sensitivity(
+    study: &Study,
+    profile: &Profile,
+    map: &DesignMap,
+    best: &Design,
+) -> Vec<Sensitivity> {
     let cases: Vec<(&str, f64)> = ["DR_max", "t_0", "profile hours", "fuel price"]
         .into_iter()
         .flat_map(|p| [(p, 0.8), (p, 1.2)])
@@ -180,7 +195,9 @@ pub fn sensitivity(study: &Study, profile: &Profile, map: &DesignMap, best: &Des
                 }
                 _ => s.economics.fuel_price_per_t *= f,
             }
-            let k = PlantObjective::new(&s, &prof, map.clone()).steady_kpis(best).0;
+            let k = PlantObjective::new(&s, &prof, map.clone())
+                .steady_kpis(best)
+                .0;
             (k.fuel_saved_t, k.npv_usd)
         })
         .collect();

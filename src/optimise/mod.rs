@@ -21,7 +21,9 @@ use crate::model::assist::AssistLaw;
 use crate::profile::Profile;
 use crate::study::Study;
 use problem::{DesignKpis, DesignMap, PlantObjective};
-use search::{HistoryEntry, NmSettings, PsoSettings, SearchError, SearchSettings, SurrogateSettings};
+use search::{
+    HistoryEntry, NmSettings, PsoSettings, SearchError, SearchSettings, SurrogateSettings,
+};
 
 /// The search of one assist law.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -106,17 +108,16 @@ pub fn optimise(
     let t0 = Instant::now();
     let goal = study.optimiser.objective;
     let start_design = Design::start(study);
-    let start_obj = PlantObjective::new(study, profile, DesignMap::new(study, start_design.assist_law));
+    let start_obj = PlantObjective::new(
+        study,
+        profile,
+        DesignMap::new(study, start_design.assist_law),
+    );
     let (mut start, start_eval) = start_obj.steady_kpis(&start_design);
     if let Some(bin) = problem::demanding_bin(&start_eval, profile) {
         let checks =
             problem::transient_checks(study, profile, &start_design, bin, &start_obj.validity);
-        start.status = if checks.passed {
-            "feasible (transients passed)".into()
-        } else {
-            format!("infeasible: transient {}", checks.violated.join("; "))
-        };
-        start.transient = Some(checks);
+        start = problem::with_checks(start, checks);
     }
     let mut searches = Vec::new();
     let mut evaluated = Vec::new();
@@ -145,7 +146,11 @@ pub fn optimise(
         };
         let mut entry = LawSearch {
             law,
-            free: map.free.iter().map(|&i| problem::VARIABLES[i].to_string()).collect(),
+            free: map
+                .free
+                .iter()
+                .map(|&i| problem::VARIABLES[i].to_string())
+                .collect(),
             history: Vec::new(),
             evaluations: 0,
             best: None,

@@ -93,7 +93,12 @@ impl DesignMap {
 
     /// The unit-box point of a design's free variables.
     pub fn unit(&self, d: &Design) -> Vec<f64> {
-        let v = [d.d_pipe_m, d.bleed_limit, d.assist_rating_w, d.droop_gain_w_per_pa];
+        let v = [
+            d.d_pipe_m,
+            d.bleed_limit,
+            d.assist_rating_w,
+            d.droop_gain_w_per_pa,
+        ];
         self.free
             .iter()
             .map(|&i| {
@@ -167,6 +172,19 @@ impl DesignKpis {
             Goal::FuelSaving => self.fuel_saved_t,
             Goal::NetPresentValue => self.npv_usd,
         }
+    }
+}
+
+/// `kpis` with its transient checks and the status they give.
+pub fn with_checks(kpis: DesignKpis, checks: TransientChecks) -> DesignKpis {
+    DesignKpis {
+        status: if checks.passed {
+            "feasible (transients passed)".into()
+        } else {
+            format!("infeasible: transient {}", checks.violated.join("; "))
+        },
+        transient: Some(checks),
+        ..kpis
     }
 }
 
@@ -299,10 +317,17 @@ impl<'a> PlantObjective<'a> {
     /// Steady evaluation of a design over the profile (no transients).
     pub fn steady_kpis(&self, design: &Design) -> (DesignKpis, Evaluation) {
         let s = self.study;
-        let eval = evaluate(&s.plant, self.profile, design, s.optimiser.policy, &self.validity);
+        let eval = evaluate(
+            &s.plant,
+            self.profile,
+            design,
+            s.optimiser.policy,
+            &self.validity,
+        );
         let t = totals(&eval, s.fuel.carbon_factor);
         let econ = &s.economics;
-        let capital = econ.capital_cost(s.plant.air.length, design.d_pipe_m, design.assist_rating_w);
+        let capital =
+            econ.capital_cost(s.plant.air.length, design.d_pipe_m, design.assist_rating_w);
         let kpis = DesignKpis {
             design: *design,
             fuel_saved_t: t.fuel_saved_t,
@@ -324,37 +349,39 @@ impl<'a> PlantObjective<'a> {
         order.iter().filter_map(|k| cache.get(k).cloned()).collect()
     }
 
+    /// The transient checks of `design` at the most demanding ALS-on bin of its evaluation; a
+    /// design that never runs the ALS has nothing to check and passes.
+    fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
+        match demanding_bin(eval, self.profile) {
+            Some(bin) => transient_checks(self.study, self.profile, design, bin, &self.validity),
+            None => TransientChecks {
+                condition: String::new(),
+                speed_kn: 0.0,
+                runs: Vec::new(),
+                passed: true,
+                violated: Vec::new(),
+            },
+        }
+    }
+
     /// The best design of the search that passes its transient checks: the search's best if it
     /// was checked (or is checked now and passes), else the best checked-and-passed design.
     /// `None` if no design passes.
     pub fn confirm(&self, best: &Design) -> Option<DesignKpis> {
         let goal = self.study.optimiser.objective;
-        let v = [best.d_pipe_m, best.bleed_limit, best.assist_rating_w, best.droop_gain_w_per_pa];
+        let v = [
+            best.d_pipe_m,
+            best.bleed_limit,
+            best.assist_rating_w,
+            best.droop_gain_w_per_pa,
+        ];
         let k = key(&v);
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         let entry = cache.get(&k).cloned()?;
         if entry.transient.is_none() {
             let (_, eval) = self.steady_kpis(best);
-            let checks = match demanding_bin(&eval, self.profile) {
-                Some(bin) => transient_checks(self.study, self.profile, best, bin, &self.validity),
-                None => TransientChecks {
-                    condition: String::new(),
-                    speed_kn: 0.0,
-                    runs: Vec::new(),
-                    passed: true,
-                    violated: Vec::new(),
-                },
-            };
-            let updated = DesignKpis {
-                status: if checks.passed {
-                    "feasible (transients passed)".into()
-                } else {
-                    format!("infeasible: transient {}", checks.violated.join("; "))
-                },
-                transient: Some(checks),
-                ..entry
-            };
-            cache.insert(k, updated);
+            let checks = self.check(best, &eval);
+            cache.insert(k, with_checks(entry, checks));
         }
         let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
         order
@@ -409,23 +436,18 @@ impl Objective for PlantObjective<'_> {
         // 2. Transient checks of the candidates that would beat the incumbent, best first.
         let mut incumbent = self.incumbent.lock().unwrap_or_else(|e| e.into_inner());
         let mut ranked: Vec<&(usize, DesignKpis, Evaluation)> = fresh.iter().collect();
-        ranked.sort_by(|a, b| b.1.objective(goal).total_cmp(&a.1.objective(goal)).then(a.0.cmp(&b.0)));
+        ranked.sort_by(|a, b| {
+            b.1.objective(goal)
+                .total_cmp(&a.1.objective(goal))
+                .then(a.0.cmp(&b.0))
+        });
         let mut checked: HashMap<usize, TransientChecks> = HashMap::new();
         for (i, k, eval) in ranked {
             let value = k.objective(goal);
             if incumbent.is_some_and(|inc| value <= inc + CHECK_MARGIN * inc.abs()) {
                 break;
             }
-            let checks = match demanding_bin(eval, self.profile) {
-                Some(bin) => transient_checks(self.study, self.profile, &k.design, bin, &self.validity),
-                None => TransientChecks {
-                    condition: String::new(),
-                    speed_kn: 0.0,
-                    runs: Vec::new(),
-                    passed: true,
-                    violated: Vec::new(),
-                },
-            };
+            let checks = self.check(&k.design, eval);
             let passed = checks.passed;
             checked.insert(*i, checks);
             if passed {
@@ -437,15 +459,11 @@ impl Objective for PlantObjective<'_> {
         // 3. Cache and answer in batch order.
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         let mut order = self.order.lock().unwrap_or_else(|e| e.into_inner());
-        for (i, mut k, _) in fresh {
-            if let Some(t) = checked.remove(&i) {
-                k.status = if t.passed {
-                    "feasible (transients passed)".into()
-                } else {
-                    format!("infeasible: transient {}", t.violated.join("; "))
-                };
-                k.transient = Some(t);
-            }
+        for (i, k, _) in fresh {
+            let k = match checked.remove(&i) {
+                Some(t) => with_checks(k, t),
+                None => k,
+            };
             order.push(keys[i]);
             cache.insert(keys[i], k);
         }

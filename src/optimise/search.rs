@@ -7,7 +7,8 @@
 //! the method); an infeasible point is never reported as the optimum.
 //!
 //! # Methods
-//! * [`particle_swarm`] — a global, population-based search; one batch per generation;
+//! * [`particle_swarm`] — argmin's particle swarm, a global, population-based search; one batch
+//!   per generation;
 //! * [`nelder_mead`] — argmin's Nelder–Mead simplex in an unbounded variable `z` mapped onto the
 //!   box by `x = (1 + sin z) / 2`;
 //! * [`surrogate_trust_region`] — a local, model-based refinement: a least-squares quadratic
@@ -16,24 +17,26 @@
 //!
 //! # Infeasibility
 //! [`Eval::Infeasible`] and a [`Eval::Feasible`] value that is not finite are both treated as
-//! infeasible. The swarm ranks any feasible point above any infeasible one; Nelder–Mead minimises
-//! the cost `−f` with the constant [`INFEASIBLE_COST`] for infeasible points; the surrogate is
-//! fitted to feasible points only and shrinks its trust region when a step is infeasible. The
+//! infeasible. The swarm and Nelder–Mead (both argmin solvers) minimise the cost `−f` with the
+//! constant [`INFEASIBLE_COST`] for infeasible points; the surrogate is fitted to feasible points
+//! only and shrinks its trust region when a step is infeasible. The
 //! reported best is the best *feasible evaluated* point, tracked by this module independently of
 //! any solver's notion of "best"; with no feasible point the result is
 //! [`SearchError::NoFeasiblePoint`].
 //!
 //! # Determinism
-//! Every method is a deterministic function of its inputs and seed. The swarm and the surrogate's
-//! design of experiments draw random numbers from a private xoshiro256** generator seeded by
-//! SplitMix64 from their `u64` seed (Nelder–Mead uses none); all of the search's own arithmetic
-//! runs sequentially on the calling thread; ties are broken by evaluation order. The objective's
-//! values are read back in batch order, so evaluating a batch in parallel (rayon) or sequentially
-//! gives bit-identical results.
+//! Every method is a deterministic function of its inputs and seed. The swarm draws its random
+//! numbers from rand's `StdRng` seeded by `StdRng::seed_from_u64` (the stream is fixed by the
+//! locked rand version, 0.9); the surrogate's design of experiments draws from a private
+//! xoshiro256** generator seeded by SplitMix64 (Nelder–Mead uses none). All of the search's own
+//! arithmetic, argmin's included, runs sequentially on the calling thread (argmin's per-particle
+//! rayon evaluation is replaced by one batch per generation); ties are broken by evaluation order.
+//! The objective's values are read back in batch order, so evaluating a batch in parallel (rayon)
+//! or sequentially gives bit-identical results.
 //!
 //! # Evaluation count and memo
 //! A search remembers every point it has evaluated, keyed by the exact bit pattern of `x`; a point
-//! that comes up again (a swarm particle parked on a box corner, a trust-region step onto a known
+//! that comes up again (a swarm particle held on a bound, a trust-region step onto a known
 //! point, the start of one phase being the best of the previous) is answered from that memo and is
 //! neither sent to the objective again nor counted in [`SearchResult::evaluations`].
 
@@ -46,11 +49,13 @@ mod pso;
 mod rng;
 mod surrogate;
 
-/// Cost given to an infeasible point inside Nelder–Mead, which minimises `−f`.
+/// Cost given to an infeasible point inside the argmin solvers (particle swarm, Nelder–Mead),
+/// which minimise `−f`.
 ///
 /// A single constant (independent of how far the point is from feasibility, which the objective
 /// does not report) larger than the cost `−f` of any feasible point with `f > −1e30`: a plant
-/// figure of merit is many orders of magnitude smaller. The simplex therefore contracts away from
+/// figure of merit is many orders of magnitude smaller. The swarm's global best is therefore
+/// feasible as soon as any feasible point is known, and the simplex contracts away from
 /// infeasible vertices; whatever the costs, the reported optimum is chosen among feasible points
 /// only.
 pub const INFEASIBLE_COST: f64 = 1e30;
@@ -125,20 +130,20 @@ pub enum SearchError {
         /// Results returned.
         got: usize,
     },
-    /// The Nelder–Mead backend (argmin) reported an error.
-    #[error("Nelder–Mead solver failed: {0}")]
+    /// An argmin solver (particle swarm or Nelder–Mead) reported an error.
+    #[error("argmin solver failed: {0}")]
     Backend(String),
 }
 
 /// Settings of [`particle_swarm`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PsoSettings {
-    /// Swarm size (at least 1); also the size of every batch.
+    /// Swarm size (at least 1); also the size of every generation's batch.
     pub particles: usize,
-    /// Generations after the initial swarm; the search evaluates at most
-    /// `particles × (iterations + 1)` points.
+    /// Generations after the initial swarm (argmin's `max_iters`); the search evaluates at most
+    /// `particles × (iterations + 1)` points, plus the start point if one is given.
     pub iterations: usize,
-    /// Seed of the random numbers (initial Latin-hypercube swarm and velocity updates).
+    /// Seed of the swarm's `StdRng` (initial positions and velocities, velocity updates).
     pub seed: u64,
 }
 
@@ -215,26 +220,30 @@ pub struct SearchSettings {
     pub surrogate: SurrogateSettings,
 }
 
-/// Maximises `objective` over `[0, 1]^d` with a particle swarm.
+/// Maximises `objective` over `[0, 1]^d` with argmin's particle swarm.
 ///
-/// Standard PSO 2011 (Zambrano-Bigiarini et al., 2013) with a global-best topology and the
-/// coefficients argmin's `ParticleSwarm` uses: inertia `1/(2 ln 2)`, cognitive and social
-/// acceleration `1/2 + ln 2`. The initial swarm is a Latin hypercube; `start`, if given, replaces
-/// its first particle. Initial velocities are `U(0, 1) − x`. A particle that leaves the box is put
-/// back on the face it crossed and that velocity component is reversed and halved, so positions
-/// are always inside `[0, 1]^d` and optima on a bound are reached exactly. Any feasible point ranks
-/// above any infeasible one; a particle with no feasible point yet keeps its initial position as
-/// its personal best.
+/// argmin 0.11's `ParticleSwarm` (Standard PSO 2011, Zambrano-Bigiarini et al., 2013) with its
+/// default coefficients — inertia `1/(2 ln 2)`, cognitive and social acceleration `1/2 + ln 2` —
+/// and a global-best topology, with bounds `[0, 1]^d`, `settings.particles` particles and a
+/// `rand::rngs::StdRng` seeded by `StdRng::seed_from_u64(settings.seed)`, run by argmin's
+/// `Executor` for `max_iters = settings.iterations` generations after the initial swarm. argmin
+/// draws the initial positions uniformly in `[0, 1)^d` and the initial velocities uniformly in
+/// `[−1, 1)^d`, and after every move clamps each coordinate of a position to the box (the
+/// velocity is kept), so every evaluated point is inside `[0, 1]^d` and optima on a bound are
+/// reached exactly. It minimises the cost `−f`, or [`INFEASIBLE_COST`] at an infeasible point.
 ///
-/// The initial swarm is one batch and every generation is one batch. argmin 0.11's
-/// `ParticleSwarm` is not used because its random-number generator can only be seeded with a
-/// `rand 0.9` generator, which this crate does not depend on; without a seed it would not be
-/// deterministic. Deterministic for a given `settings.seed` (see the module documentation).
+/// If `start` is given it is evaluated first, as a batch of its own, so that the result is never
+/// worse than the start; it does not otherwise steer the swarm. The initial swarm is one batch and
+/// every generation is one batch (argmin's bulk cost evaluation is routed to
+/// [`Objective::evaluate_batch`], not run particle by particle); particles that repeat an
+/// evaluated point (typically held on a bound) are answered from the memo. Deterministic for a
+/// given `settings.seed` (see the module documentation).
 ///
 /// # Errors
 /// [`SearchError::InvalidInput`] for `particles == 0`, `d == 0` or a start of the wrong length
 /// or outside the box; [`SearchError::NoFeasiblePoint`] if every evaluated point was infeasible;
-/// [`SearchError::BatchLength`] if the objective breaks its contract.
+/// [`SearchError::BatchLength`] if the objective breaks its contract; [`SearchError::Backend`]
+/// if argmin fails.
 pub fn particle_swarm<O: Objective + ?Sized>(
     objective: &O,
     settings: PsoSettings,

@@ -131,6 +131,12 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
             "violated".into(),
             bins.iter().map(|b| b.violated().join(";")).collect(),
         ),
+        Column::Str(
+            "binding".into(),
+            bins.iter()
+                .map(|b| b.violated().first().cloned().unwrap_or_default())
+                .collect(),
+        ),
     ];
     let base: Vec<Option<&SteadyPoint>> = bins.iter().map(|b| b.baseline.as_ref().ok()).collect();
     let als: Vec<Option<&SteadyPoint>> = bins
@@ -227,6 +233,7 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
                 "als_saving": b.als_saving(),
                 "status": b.status(),
                 "violated": b.violated(),
+                "binding": b.violated().first(),
             })
         })
         .collect();

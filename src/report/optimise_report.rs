@@ -17,9 +17,7 @@ use super::figure::{
 };
 use super::table::{frame, write_table, Column};
 use super::transient_report::write_figures;
-use crate::optimise::explore::{
-    objective_label, DesignGrid, Sensitivity, LABELS,
-};
+use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
 use crate::optimise::problem::{DesignKpis, TransientChecks, VARIABLES};
 use crate::optimise::Outcome;
 use crate::profile::Profile;
@@ -102,10 +100,18 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
     frame(vec![
         Column::Str(
             "assist_law".into(),
-            d.iter().map(|k| k.design.assist_law.name().to_string()).collect(),
+            d.iter()
+                .map(|k| k.design.assist_law.name().to_string())
+                .collect(),
         ),
-        Column::F64("d_pipe_m".into(), d.iter().map(|k| k.design.d_pipe_m).collect()),
-        Column::F64("bleed_limit".into(), d.iter().map(|k| k.design.bleed_limit).collect()),
+        Column::F64(
+            "d_pipe_m".into(),
+            d.iter().map(|k| k.design.d_pipe_m).collect(),
+        ),
+        Column::F64(
+            "bleed_limit".into(),
+            d.iter().map(|k| k.design.bleed_limit).collect(),
+        ),
         Column::F64(
             "assist_rating_kw".into(),
             d.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
@@ -114,22 +120,45 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
             "droop_gain_w_per_pa".into(),
             d.iter().map(|k| k.design.droop_gain_w_per_pa).collect(),
         ),
-        Column::F64("fuel_saved_t_per_yr".into(), d.iter().map(|k| k.fuel_saved_t).collect()),
-        Column::F64("net_saving".into(), d.iter().map(|k| k.net_saving).collect()),
-        Column::F64("als_on_hours_h".into(), d.iter().map(|k| k.als_on_hours).collect()),
-        Column::F64("capital_usd".into(), d.iter().map(|k| k.capital_usd).collect()),
+        Column::F64(
+            "fuel_saved_t_per_yr".into(),
+            d.iter().map(|k| k.fuel_saved_t).collect(),
+        ),
+        Column::F64(
+            "net_saving".into(),
+            d.iter().map(|k| k.net_saving).collect(),
+        ),
+        Column::F64(
+            "als_on_hours_h".into(),
+            d.iter().map(|k| k.als_on_hours).collect(),
+        ),
+        Column::F64(
+            "capital_usd".into(),
+            d.iter().map(|k| k.capital_usd).collect(),
+        ),
         Column::F64("npv_usd".into(), d.iter().map(|k| k.npv_usd).collect()),
-        Column::OptF64("payback_yr".into(), d.iter().map(|k| k.payback_yr).collect()),
+        Column::OptF64(
+            "payback_yr".into(),
+            d.iter().map(|k| k.payback_yr).collect(),
+        ),
         Column::Bool(
             "transient_checked".into(),
             d.iter().map(|k| k.transient.is_some()).collect(),
         ),
-        Column::Str("status".into(), d.iter().map(|k| k.status.clone()).collect()),
+        Column::Str(
+            "status".into(),
+            d.iter().map(|k| k.status.clone()).collect(),
+        ),
     ])
 }
 
 /// The `--json` summary and `summary.json`.
-pub fn summary_json(study: &Study, profile: &Profile, outcome: &Outcome, checks: Option<&TransientChecks>) -> Value {
+pub fn summary_json(
+    study: &Study,
+    profile: &Profile,
+    outcome: &Outcome,
+    checks: Option<&TransientChecks>,
+) -> Value {
     let b = &outcome.best;
     json!({
         "study": study.name,
@@ -181,7 +210,12 @@ fn series(label: &str, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: usize) -> S
     }
 }
 
-fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Result<Vec<(String, String)>, OutputError> {
+fn figures(
+    study: &Study,
+    outcome: &Outcome,
+    ex: &Exploration,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
     let goal = study.optimiser.objective;
     let ylab = objective_label(goal);
     let mut list: Vec<(String, String)> = Vec::new();
@@ -202,7 +236,8 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         .collect();
     render(
         &Figure {
-            title: "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)".into(),
+            title: "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)"
+                .into(),
             panels: vec![Panel {
                 title: String::new(),
                 x_label: "designs evaluated over the profile [-]".into(),
@@ -216,7 +251,10 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         dir,
         "convergence",
     )?;
-    list.push(("convergence".into(), "Convergence history of the searches".into()));
+    list.push((
+        "convergence".into(),
+        "Convergence history of the searches".into(),
+    ));
     // Design maps.
     for g in &ex.maps {
         let stem = format!("map_{}_{}", VARIABLES[g.x_var], VARIABLES[g.y_var]);
@@ -231,7 +269,11 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
                 value_label: ylab.into(),
                 x: g.x.clone(),
                 y: g.y.clone(),
-                values: g.values.iter().map(|r| r.iter().map(|v| Some(*v)).collect()).collect(),
+                values: g
+                    .values
+                    .iter()
+                    .map(|r| r.iter().map(|v| Some(*v)).collect())
+                    .collect(),
                 labels: None,
                 missing_label: String::new(),
                 size: (1200, 850),
@@ -239,7 +281,10 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
             dir,
             &stem,
         )?;
-        list.push((stem, format!("Design map: {} × {}", LABELS[g.x_var], LABELS[g.y_var])));
+        list.push((
+            stem,
+            format!("Design map: {} × {}", LABELS[g.x_var], LABELS[g.y_var]),
+        ));
     }
     // Pareto front.
     let failed_check = |k: &&DesignKpis| k.transient.as_ref().is_some_and(|t| !t.passed);
@@ -259,28 +304,40 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
                 series: vec![
                     series(
                         "evaluated designs",
-                        passed.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        passed
+                            .iter()
+                            .map(|k| k.design.assist_rating_w / 1e3)
+                            .collect(),
                         passed.iter().map(|k| k.fuel_saved_t).collect(),
                         Draw::Points,
                         7,
                     ),
                     series(
                         "failed a transient check",
-                        failed.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        failed
+                            .iter()
+                            .map(|k| k.design.assist_rating_w / 1e3)
+                            .collect(),
                         failed.iter().map(|k| k.fuel_saved_t).collect(),
                         Draw::Points,
                         5,
                     ),
                     series(
                         "rating sweep at the optimum",
-                        ex.rating_sweep.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        ex.rating_sweep
+                            .iter()
+                            .map(|k| k.design.assist_rating_w / 1e3)
+                            .collect(),
                         ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
                         Draw::Line,
                         1,
                     ),
                     series(
                         "Pareto front (transient-failed designs excluded)",
-                        ex.pareto.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
+                        ex.pareto
+                            .iter()
+                            .map(|k| k.design.assist_rating_w / 1e3)
+                            .collect(),
                         ex.pareto.iter().map(|k| k.fuel_saved_t).collect(),
                         Draw::LineAndPoints,
                         0,
@@ -301,7 +358,10 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         dir,
         "pareto",
     )?;
-    list.push(("pareto".into(), "Pareto front of fuel saving vs assist rating".into()));
+    list.push((
+        "pareto".into(),
+        "Pareto front of fuel saving vs assist rating".into(),
+    ));
     // Saving vs speed, optimum vs start design.
     let mut sv = Vec::new();
     let conds: Vec<String> = {
@@ -349,24 +409,37 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         dir,
         "saving_vs_speed",
     )?;
-    list.push(("saving_vs_speed".into(), "Saving vs speed: optimum vs start design".into()));
+    list.push((
+        "saving_vs_speed".into(),
+        "Saving vs speed: optimum vs start design".into(),
+    ));
     // Sensitivity tornado.
     let base = outcome.best.fuel_saved_t;
     render_bars(
         &BarChart {
-            title: format!("Sensitivity of the optimum's fuel saving ({base:.1} t/yr) to ±20 %"),
+            title: format!(
+                "Sensitivity of the optimum's fuel saving ({base:.1} t/yr) to ±20 % (the fuel price moves only the NPV)"
+            ),
             x_label: "parameter".into(),
             y_label: "change of fuel saved [t/yr]".into(),
             categories: ex.sensitivity.iter().map(|s| s.parameter.clone()).collect(),
             groups: vec![
                 BarGroup {
                     label: "−20 %".into(),
-                    values: ex.sensitivity.iter().map(|s| s.fuel_saved_low_t - base).collect(),
+                    values: ex
+                        .sensitivity
+                        .iter()
+                        .map(|s| s.fuel_saved_low_t - base)
+                        .collect(),
                     colour: Colour::Palette(0),
                 },
                 BarGroup {
                     label: "+20 %".into(),
-                    values: ex.sensitivity.iter().map(|s| s.fuel_saved_high_t - base).collect(),
+                    values: ex
+                        .sensitivity
+                        .iter()
+                        .map(|s| s.fuel_saved_high_t - base)
+                        .collect(),
                     colour: Colour::Palette(1),
                 },
             ],
@@ -375,7 +448,10 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         dir,
         "sensitivity",
     )?;
-    list.push(("sensitivity".into(), "Sensitivity (tornado) of the optimum's saving".into()));
+    list.push((
+        "sensitivity".into(),
+        "Sensitivity (tornado) of the optimum's saving".into(),
+    ));
     // Transient checks of the optimum.
     let runs: Vec<&Run> = ex.transient_runs.iter().collect();
     write_figures(&runs, "optimum_transient", dir)?;
@@ -386,7 +462,10 @@ fn figures(study: &Study, outcome: &Outcome, ex: &Exploration, dir: &Path) -> Re
         ("turbocharger", "turbocharger and scavenge pressure"),
     ] {
         if !runs.is_empty() {
-            list.push((format!("optimum_transient_{stem}"), format!("Optimum's transient check: {what}")));
+            list.push((
+                format!("optimum_transient_{stem}"),
+                format!("Optimum's transient check: {what}"),
+            ));
         }
     }
     Ok(list)
@@ -411,17 +490,61 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     );
     m.push_str("## Optimum\n\n| | optimum | start design |\n|---|---|---|\n");
     let rows = [
-        ("assist law", d.assist_law.name().to_string(), s.design.assist_law.name().to_string()),
-        ("pipe diameter d_p [m]", format!("{:.3}", d.d_pipe_m), format!("{:.3}", s.design.d_pipe_m)),
-        ("bleed limit β_lim [-]", format!("{:.4}", d.bleed_limit), format!("{:.4}", s.design.bleed_limit)),
-        ("assist rating [kW]", format!("{:.1}", d.assist_rating_w / 1e3), format!("{:.1}", s.design.assist_rating_w / 1e3)),
-        ("droop gain K_d [W/Pa]", format!("{:.2}", d.droop_gain_w_per_pa), format!("{:.2}", s.design.droop_gain_w_per_pa)),
-        ("net fuel saving [%]", format!("{:.3}", 100.0 * b.net_saving), format!("{:.3}", 100.0 * s.net_saving)),
-        ("fuel saved [t/yr]", format!("{:.1}", b.fuel_saved_t), format!("{:.1}", s.fuel_saved_t)),
-        ("ALS on [h/yr]", format!("{:.0}", b.als_on_hours), format!("{:.0}", s.als_on_hours)),
-        ("capital cost [USD]", format!("{:.0}", b.capital_usd), format!("{:.0}", s.capital_usd)),
-        ("NPV [USD]", format!("{:.0}", b.npv_usd), format!("{:.0}", s.npv_usd)),
-        ("simple payback [yr]", fmt_opt(b.payback_yr, 2), fmt_opt(s.payback_yr, 2)),
+        (
+            "assist law",
+            d.assist_law.name().to_string(),
+            s.design.assist_law.name().to_string(),
+        ),
+        (
+            "pipe diameter d_p [m]",
+            format!("{:.3}", d.d_pipe_m),
+            format!("{:.3}", s.design.d_pipe_m),
+        ),
+        (
+            "bleed limit β_lim [-]",
+            format!("{:.4}", d.bleed_limit),
+            format!("{:.4}", s.design.bleed_limit),
+        ),
+        (
+            "assist rating [kW]",
+            format!("{:.1}", d.assist_rating_w / 1e3),
+            format!("{:.1}", s.design.assist_rating_w / 1e3),
+        ),
+        (
+            "droop gain K_d [W/Pa]",
+            format!("{:.2}", d.droop_gain_w_per_pa),
+            format!("{:.2}", s.design.droop_gain_w_per_pa),
+        ),
+        (
+            "net fuel saving [%]",
+            format!("{:.3}", 100.0 * b.net_saving),
+            format!("{:.3}", 100.0 * s.net_saving),
+        ),
+        (
+            "fuel saved [t/yr]",
+            format!("{:.1}", b.fuel_saved_t),
+            format!("{:.1}", s.fuel_saved_t),
+        ),
+        (
+            "ALS on [h/yr]",
+            format!("{:.0}", b.als_on_hours),
+            format!("{:.0}", s.als_on_hours),
+        ),
+        (
+            "capital cost [USD]",
+            format!("{:.0}", b.capital_usd),
+            format!("{:.0}", s.capital_usd),
+        ),
+        (
+            "NPV [USD]",
+            format!("{:.0}", b.npv_usd),
+            format!("{:.0}", s.npv_usd),
+        ),
+        (
+            "simple payback [yr]",
+            fmt_opt(b.payback_yr, 2),
+            fmt_opt(s.payback_yr, 2),
+        ),
     ];
     for (k, a, c) in rows {
         m.push_str(&format!("| {k} | {a} | {c} |\n"));
@@ -429,9 +552,17 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     m.push_str(&format!("\nStart design: {}.\n", s.status));
     m.push_str(&format!(
         "\nVariables on a bound: {}.\n",
-        if outcome.bound_active.is_empty() { "none".to_string() } else { outcome.bound_active.join(", ") }
+        if outcome.bound_active.is_empty() {
+            "none".to_string()
+        } else {
+            outcome.bound_active.join(", ")
+        }
     ));
-    if outcome.bound_active.iter().any(|b| b.starts_with("d_pipe_m (upper)")) {
+    if outcome
+        .bound_active
+        .iter()
+        .any(|b| b.starts_with("d_pipe_m (upper)"))
+    {
         m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
     }
     m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
@@ -468,7 +599,10 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
             s.failure.clone().unwrap_or_default()
         ));
     }
-    m.push_str(&format!("\n{} designs evaluated over the profile in {:.1} s.\n", outcome.evaluations, outcome.wall_s));
+    m.push_str(&format!(
+        "\n{} designs evaluated over the profile in {:.1} s.\n",
+        outcome.evaluations, outcome.wall_s
+    ));
     m.push_str("\n## Sensitivity of the optimum (±20 %, one at a time)\n\n| parameter | fuel saved −20 % [t/yr] | +20 % [t/yr] | NPV −20 % [USD] | NPV +20 % [USD] |\n|---|---|---|---|---|\n");
     for s in &ex.sensitivity {
         m.push_str(&format!(
@@ -484,7 +618,10 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     // Minimal Markdown: headings, tables, paragraphs.
     let mut in_table = false;
     for line in md.lines() {
-        let esc = line.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let esc = line
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
         let esc = esc.replace("**", "");
         if let Some(t) = esc.strip_prefix("# ") {
             h.push_str(&format!("<h1>{t}</h1>\n"));
@@ -525,7 +662,9 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
             Some(i) => &svg[i..],
             None => svg,
         };
-        h.push_str(&format!("<figure>{svg}<figcaption>{caption}</figcaption></figure>\n"));
+        h.push_str(&format!(
+            "<figure>{svg}<figcaption>{caption}</figcaption></figure>\n"
+        ));
     }
     h.push_str("</body></html>\n");
     h
@@ -546,11 +685,26 @@ pub fn write_report(
         write_table(&mut bins, tmp, "optimum_bins")?;
         let s = &ex.sensitivity;
         let mut sens = frame(vec![
-            Column::Str("parameter".into(), s.iter().map(|r| r.parameter.clone()).collect()),
-            Column::F64("fuel_saved_low_t_per_yr".into(), s.iter().map(|r| r.fuel_saved_low_t).collect()),
-            Column::F64("fuel_saved_high_t_per_yr".into(), s.iter().map(|r| r.fuel_saved_high_t).collect()),
-            Column::F64("npv_low_usd".into(), s.iter().map(|r| r.npv_low_usd).collect()),
-            Column::F64("npv_high_usd".into(), s.iter().map(|r| r.npv_high_usd).collect()),
+            Column::Str(
+                "parameter".into(),
+                s.iter().map(|r| r.parameter.clone()).collect(),
+            ),
+            Column::F64(
+                "fuel_saved_low_t_per_yr".into(),
+                s.iter().map(|r| r.fuel_saved_low_t).collect(),
+            ),
+            Column::F64(
+                "fuel_saved_high_t_per_yr".into(),
+                s.iter().map(|r| r.fuel_saved_high_t).collect(),
+            ),
+            Column::F64(
+                "npv_low_usd".into(),
+                s.iter().map(|r| r.npv_low_usd).collect(),
+            ),
+            Column::F64(
+                "npv_high_usd".into(),
+                s.iter().map(|r| r.npv_high_usd).collect(),
+            ),
         ])?;
         write_table(&mut sens, tmp, "sensitivity")?;
         let figs = figures(study, outcome, ex, tmp)?;
@@ -562,7 +716,12 @@ pub fn write_report(
         write("summary.md", md.as_bytes())?;
         write("index.html", html(&md, &figs, tmp).as_bytes())?;
         let json = summary_json(study, profile, outcome, ex.checks.as_ref());
-        write("summary.json", serde_json::to_string_pretty(&json).unwrap_or_default().as_bytes())?;
+        write(
+            "summary.json",
+            serde_json::to_string_pretty(&json)
+                .unwrap_or_default()
+                .as_bytes(),
+        )?;
         Ok(())
     })
 }

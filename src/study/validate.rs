@@ -45,8 +45,14 @@ const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
 const MAX_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.1;
 /// CO₂ of pure carbon, 44/12 kg per kg: no fuel emits more.
 const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
-/// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4).
-const PIPE_NODES: (f64, f64) = (3.0, 500.0);
+/// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4). The upper limit
+/// bounds the run time of a transient: the Radau IIA integrator factors a dense complex matrix of
+/// the 11 + 2 (N − 1) states, O(N³) per factorisation. Measured on a 2-core CI-class machine, one
+/// 600 s scenario of the reference study at N = 20, 60, 100, 150, 200 takes 0.04, 0.2, 0.5, 1.1,
+/// 1.5 s switching on at constant engine speed, and 0.15, 0.8, 3.5, 9, 22 s switching on and off
+/// (tests/reliability_outputs.rs, `pipe_node_timings`); at N = 500 the switch-on took 19 s and
+/// the switch-off would take several minutes.
+const PIPE_NODES: (f64, f64) = (3.0, 200.0);
 /// Range of the economic life [yr], whole years.
 const LIFE_YR: (f64, f64) = (1.0, 60.0);
 /// Largest optimiser seed: below 2⁵³, so every accepted seed is exact as a TOML number.
@@ -558,12 +564,13 @@ fn air_distribution(
             "m",
             "absolute wall roughness; 0 is hydraulically smooth",
         )?,
-        // In range [3, 500] and whole, so the conversion is exact.
+        // In range [3, 200] and whole, so the conversion is exact.
         nodes: c.integer(
             "pipe_nodes",
             &r.pipe_nodes,
             Interval::closed(PIPE_NODES.0, PIPE_NODES.1),
-            "pipe nodes N of the method of lines",
+            "pipe nodes N of the method of lines; at most 200 because the transient solver's \
+             dense Jacobian grows as N³ (a 600 s scenario takes up to ~20 s at N = 200)",
         )? as usize,
         mu_v0,
         mu_v1: c.within(

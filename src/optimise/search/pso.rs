@@ -1,100 +1,117 @@
-//! Particle swarm phase (see [`super::particle_swarm`]).
+//! Particle swarm phase (see [`super::particle_swarm`]): argmin's `ParticleSwarm` on the unit box,
+//! driven by a seeded `StdRng`, one objective batch per generation.
 
-use super::rng::Rng;
-use super::{Objective, PsoSettings, Recorder, SearchError};
+use std::borrow::Borrow;
+use std::sync::{Mutex, PoisonError};
+
+use argmin::core::{CostFunction, Executor, SendAlias, SyncAlias};
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+
+use super::{Objective, PsoSettings, Recorder, SearchError, INFEASIBLE_COST};
 
 const PHASE: &str = "pso";
 
-/// `a` is strictly better than `b`: feasible beats infeasible, then the larger value wins.
-fn better(a: Option<f64>, b: Option<f64>) -> bool {
-    match (a, b) {
-        (Some(a), Some(b)) => a > b,
-        (Some(_), None) => true,
-        (None, _) => false,
+/// argmin cost `−f(x)` (or [`INFEASIBLE_COST`]) of a swarm, evaluated through the recorder.
+///
+/// argmin's swarm asks for the costs of a whole generation with one `bulk_cost` call; this
+/// overrides argmin's default (one `cost` call per particle, on rayon threads) so that the
+/// generation is sent to the objective as one batch, in particle order, from the calling thread.
+/// The shared state sits behind mutexes only because argmin's `rayon` feature requires the cost
+/// function to be `Sync`; nothing here runs concurrently.
+///
+/// An infeasible design is a cost, never an error. Only a broken objective contract is an error:
+/// it is stored in `failure` and returned to argmin as an error, which stops the run (argmin's
+/// swarm propagates it with `?`); the caller reports the stored [`SearchError`].
+struct SwarmCost<'c, 'r, 'a, O: ?Sized> {
+    recorder: &'c Mutex<&'r mut Recorder<'a, O>>,
+    failure: &'c Mutex<Option<SearchError>>,
+}
+
+impl<O: Objective + ?Sized> SwarmCost<'_, '_, '_, O> {
+    /// Costs of `positions`, one recorder batch.
+    fn costs(&self, positions: Vec<Vec<f64>>) -> Result<Vec<f64>, argmin::core::Error> {
+        let mut failure = self.failure.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(e) = failure.as_ref() {
+            return Err(argmin::core::Error::msg(e.to_string()));
+        }
+        let mut recorder = self.recorder.lock().unwrap_or_else(PoisonError::into_inner);
+        match recorder.evaluate(&positions, PHASE) {
+            Ok(values) => Ok(values
+                .into_iter()
+                .map(|v| v.map_or(INFEASIBLE_COST, |f| -f))
+                .collect()),
+            Err(e) => {
+                let message = e.to_string();
+                *failure = Some(e);
+                Err(argmin::core::Error::msg(message))
+            }
+        }
     }
 }
 
-/// Index of the best of `values` (the first one on ties).
-fn best_index(values: &[Option<f64>]) -> usize {
-    let mut best = 0;
-    for (i, v) in values.iter().enumerate().skip(1) {
-        if better(*v, values[best]) {
-            best = i;
-        }
-    }
-    best
+/// A point of the unit box for an argmin position: argmin clamps every position to the bounds
+/// (its elementwise max/min also send a NaN to a bound), so this is the identity on what it sends;
+/// it keeps the box invariant local to this module whatever the backend does.
+fn to_box(position: &[f64]) -> Vec<f64> {
+    position
+        .iter()
+        .map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) })
+        .collect()
 }
 
-/// `n` points of a Latin hypercube in `[0, 1)^d`: each axis is cut into `n` strata, each stratum
-/// holds one point, placed uniformly inside it.
-fn latin_hypercube(n: usize, d: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
-    let mut points = vec![vec![0.0; d]; n];
-    for k in 0..d {
-        let mut strata: Vec<usize> = (0..n).collect();
-        for i in (1..n).rev() {
-            strata.swap(i, rng.below(i + 1));
-        }
-        for (point, stratum) in points.iter_mut().zip(strata) {
-            point[k] = (stratum as f64 + rng.uniform()) / n as f64;
-        }
+impl<O: Objective + ?Sized> CostFunction for SwarmCost<'_, '_, '_, O> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Self::Param) -> Result<Self::Output, argmin::core::Error> {
+        Ok(self.costs(vec![to_box(x)])?[0])
     }
-    points
+
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<Self::Output>, argmin::core::Error>
+    where
+        P: Borrow<Self::Param> + SyncAlias,
+        Self::Output: SendAlias,
+        Self: SyncAlias,
+    {
+        self.costs(params.iter().map(|x| to_box(x.borrow())).collect())
+    }
+
+    fn parallelize(&self) -> bool {
+        false
+    }
 }
 
-/// Runs the swarm, recording every evaluation in `recorder`.
+/// Runs the swarm, recording every evaluation in `recorder`; `start`, if given, is evaluated
+/// first as a batch of its own.
 pub(super) fn run<O: Objective + ?Sized>(
     recorder: &mut Recorder<'_, O>,
     settings: &PsoSettings,
     start: Option<&[f64]>,
 ) -> Result<(), SearchError> {
-    let inertia = 1.0 / (2.0 * std::f64::consts::LN_2);
-    let acceleration = 0.5 + std::f64::consts::LN_2;
-
+    if let Some(x) = start {
+        recorder.evaluate(&[x.to_vec()], PHASE)?;
+    }
     let d = recorder.dim;
-    let mut rng = Rng::new(settings.seed);
-    let mut positions = latin_hypercube(settings.particles, d, &mut rng);
-    if let (Some(x), Some(first)) = (start, positions.first_mut()) {
-        first.copy_from_slice(x);
+    let solver = ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), settings.particles)
+        .with_rng_generator(StdRng::seed_from_u64(settings.seed));
+    let max_iters = u64::try_from(settings.iterations).unwrap_or(u64::MAX);
+    let recorder = Mutex::new(recorder);
+    let failure = Mutex::new(None);
+    let cost = SwarmCost {
+        recorder: &recorder,
+        failure: &failure,
+    };
+    // The best point is tracked by the recorder, not read from argmin's state.
+    let outcome = Executor::new(cost, solver)
+        .configure(|state| state.max_iters(max_iters))
+        .timer(false)
+        .run()
+        .map(|_| ())
+        .map_err(|e| SearchError::Backend(e.to_string()));
+    match failure.into_inner().unwrap_or_else(PoisonError::into_inner) {
+        Some(e) => Err(e),
+        None => outcome,
     }
-    let mut velocities: Vec<Vec<f64>> = positions
-        .iter()
-        .map(|x| x.iter().map(|xk| rng.uniform() - xk).collect())
-        .collect();
-
-    let values = recorder.evaluate(&positions, PHASE)?;
-    let mut personal = positions.clone();
-    let mut personal_values = values;
-    let mut global = best_index(&personal_values);
-
-    for _ in 0..settings.iterations {
-        let leader = personal_values[global].map(|_| personal[global].clone());
-        for ((x, v), p) in positions.iter_mut().zip(&mut velocities).zip(&personal) {
-            for k in 0..d {
-                let cognitive = acceleration * rng.uniform() * (p[k] - x[k]);
-                let social = leader
-                    .as_ref()
-                    .map_or(0.0, |g| acceleration * rng.uniform() * (g[k] - x[k]));
-                v[k] = inertia * v[k] + cognitive + social;
-                let moved = x[k] + v[k];
-                if moved < 0.0 {
-                    x[k] = 0.0;
-                    v[k] *= -0.5;
-                } else if moved > 1.0 {
-                    x[k] = 1.0;
-                    v[k] *= -0.5;
-                } else {
-                    x[k] = moved;
-                }
-            }
-        }
-        let values = recorder.evaluate(&positions, PHASE)?;
-        for (i, value) in values.into_iter().enumerate() {
-            if better(value, personal_values[i]) {
-                personal[i].clone_from(&positions[i]);
-                personal_values[i] = value;
-            }
-        }
-        global = best_index(&personal_values);
-    }
-    Ok(())
 }

@@ -36,11 +36,6 @@ impl Rng {
         result
     }
 
-    /// Uniform in `[0, 1)` with 53 random bits.
-    pub(super) fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
     /// Uniform integer in `0..n` (`n ≥ 1`), by the multiply-shift reduction.
     pub(super) fn below(&mut self, n: usize) -> usize {
         ((u128::from(self.next_u64()) * n as u128) >> 64) as usize

@@ -102,13 +102,16 @@ fn distance_inf(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Indices into `pool` of the fit points: nearest first within ∞-distance `2r` of `centre`,
-/// spaced at least `SPACING_RATIO · r` apart, at most `limit` of them.
+/// spaced at least `SPACING_RATIO · r` apart, at most `limit` of them. The `2r` test has a slack
+/// of a few ulps of 1, so that design points at exactly `2r` from a new incumbent are not lost to
+/// rounding at small radii.
 fn select(pool: &[(Vec<f64>, f64)], centre: &[f64], radius: f64, limit: usize) -> Vec<usize> {
+    let reach = 2.0 * radius + 4.0 * f64::EPSILON;
     let mut candidates: Vec<(f64, usize)> = pool
         .iter()
         .enumerate()
         .map(|(i, (x, _))| (distance_inf(x, centre), i))
-        .filter(|(dist, _)| *dist <= 2.0 * radius)
+        .filter(|(dist, _)| *dist <= reach)
         .collect();
     candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut chosen: Vec<usize> = Vec::with_capacity(limit);
@@ -258,7 +261,6 @@ pub(super) fn run<O: Objective + ?Sized>(
             })
             .unzip();
         let fitted = fit(&us, &ys, d);
-        if recorder.evaluations < 400 || recorder.evaluations % 5000 < 3 { eprintln!("ev {} r {radius:.3e} f {f_centre:.3e} n {} poised {:?}", recorder.evaluations, chosen.len(), fitted.as_ref().map(|f| f.poised)); }
         let design_key = (point_key(&centre), radius.to_bits());
         let needs_design = fitted.as_ref().is_none_or(|f| !f.poised);
         if needs_design && last_design.as_ref() != Some(&design_key) {

@@ -22,6 +22,18 @@
 //!   stage order 3; once the acoustic transient has decayed the slow ship and controller
 //!   dynamics are followed with steps of seconds to tens of seconds.
 //!
+//! # Why not a library
+//!
+//! diffsol 0.19 (the well-kept Rust stiff solver suite) was measured against this integrator on
+//! this machine, at rtol 1e-6 with the same atol and an analytic Jacobian–vector product:
+//! on Robertson to 4e5 its ESDIRK34 needed 4,035 RHS calls (error 6.3e-6) and TR-BDF2 5,293
+//! (2.9e-5) against 1,570 here (1.1e-8), 375 µs and 545 µs against 100 µs; on the acoustic mode
+//! (−0.47 ± 71.6j, 20 s on a 0.1 s grid) ESDIRK34 took 77,877 calls and 8.9 ms (error 8.9e-5)
+//! against 26,098 calls and 1.2 ms (1.6e-6) here, and its BDF, though cheaper (15,077 calls),
+//! was 26 times less accurate. This method is kept: it is correct to the tolerance and faster on
+//! the problems that matter for the plant, and it keeps the model's faults (`Result`) in the
+//! right-hand side, which diffsol's closures cannot return.
+//!
 //! # Algorithm (as in RADAU5, Hairer & Wanner, *Solving ODEs II*, §IV.8)
 //!
 //! * The collocation system is solved by simplified Newton iteration with the eigenvalue

@@ -1,0 +1,264 @@
+//! The command-line interface: JSON outputs, exit codes and one-line errors.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn airlube() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_airlube"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("airlube_cli_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `steady --json` prints exactly one JSON object with the MODEL.md §4.1 fields; the reference
+/// point's P_B, P_s and SFOC are those of §5.7 (1e-5 relative).
+#[test]
+fn steady_json_reference_point() {
+    let out = airlube()
+        .args([
+            "steady",
+            "studies/bulker60k.toml",
+            "--condition",
+            "laden",
+            "--speed-kn",
+            "13",
+        ])
+        .args(["--bleed-fraction", "0", "--assist", "none", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.trim().lines().count(), 1);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "cond",
+        "mode",
+        "assist",
+        "beta",
+        "G_als",
+        "V_s",
+        "V_kn",
+        "n_e",
+        "rpm",
+        "J",
+        "K_T",
+        "K_Q",
+        "T_p",
+        "Q_p",
+        "R_t",
+        "C_r",
+        "t_a",
+        "Q_e",
+        "P_B",
+        "load",
+        "F_p",
+        "P_s",
+        "P_c",
+        "P_exh",
+        "T_exh",
+        "G_a",
+        "G_c",
+        "G_f",
+        "G_exh",
+        "AFR",
+        "eta_c",
+        "IMEP",
+        "FMEP",
+        "W_T",
+        "W_c",
+        "W_as",
+        "W_el",
+        "SFOC",
+        "G_gen",
+        "FOC_total",
+        "P_out",
+        "P_N",
+        "P_bp",
+        "u_v",
+        "u_pipe_max",
+        "net_saving",
+        "feasible",
+        "violated",
+        "status",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let rel = |k: &str, want: f64| (v[k].as_f64().unwrap() / want - 1.0).abs();
+    assert!(rel("P_B", 5133.09e3) < 1e-5);
+    assert!(rel("P_s", 2.87608e5) < 1e-5);
+    assert!(rel("SFOC", 171.604) < 1e-5);
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["feasible"], true);
+}
+
+/// The ALS point at 20 % bleed with droop is converged and labelled.
+#[test]
+fn steady_json_als_point() {
+    let out = airlube()
+        .args([
+            "steady",
+            "studies/bulker60k.toml",
+            "--condition",
+            "laden",
+            "--speed-kn",
+            "13",
+        ])
+        .args(["--bleed-fraction", "0.2", "--assist", "droop", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["assist"], "droop");
+    assert!(v["net_saving"].as_f64().unwrap() > 0.0);
+}
+
+/// A point that cannot be solved exits with 3 and says why in `status`, never NaN.
+#[test]
+fn unsolvable_point_exits_3_with_reason() {
+    let out = airlube()
+        .args([
+            "steady",
+            "studies/bulker60k.toml",
+            "--condition",
+            "laden",
+            "--engine-rpm",
+            "1",
+        ])
+        .args(["--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(!text.contains("NaN"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["feasible"], false);
+    assert!(v["status"]
+        .as_str()
+        .unwrap()
+        .contains("no propeller–hull balance"));
+}
+
+/// A bad study is refused with exit code 2 and one line naming file, line, key and value.
+#[test]
+fn bad_study_exits_2_with_one_line() {
+    let dir = tmp("bad_study");
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml"),
+    )
+    .unwrap()
+    .replacen("bore_m = 0.50", "bore_m = -0.50", 1);
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = airlube()
+        .args([
+            "steady",
+            path.to_str().unwrap(),
+            "--condition",
+            "laden",
+            "--speed-kn",
+            "13",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad.toml:") && err.contains("engine.bore_m") && err.contains("-0.5"),
+        "{err}"
+    );
+    // Bad arguments are input errors too.
+    let out = airlube()
+        .args([
+            "steady",
+            "studies/bulker60k.toml",
+            "--condition",
+            "heavy",
+            "--speed-kn",
+            "13",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("heavy"));
+}
+
+/// `simulate --scenario on_n_droop --json` prints the key figures with the documented keys.
+#[test]
+fn simulate_json_keys() {
+    let out = airlube()
+        .args([
+            "simulate",
+            "studies/bulker60k.toml",
+            "--scenario",
+            "on_n_droop",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "scenario",
+        "P_s_min",
+        "AFR_min",
+        "W_as_peak",
+        "dV_final_kn",
+        "dn_final",
+        "max_dn_rel",
+        "t_settle",
+        "n_rhs",
+        "n_jac",
+        "passed",
+        "violated",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["scenario"], "on_n_droop");
+}
+
+/// `evaluate --json` gives the profile summary with its bins.
+#[test]
+fn evaluate_json_summary() {
+    let out = airlube()
+        .args(["evaluate", "studies/bulker60k.toml", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "policy",
+        "assist",
+        "net_saving",
+        "fuel_base_t",
+        "fuel_als_t",
+        "genset_fuel_t",
+        "co2_saved_t",
+        "als_on_hours",
+        "total_hours",
+        "bins",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["total_hours"], 5350.0);
+    assert_eq!(v["bins"].as_array().unwrap().len(), 19);
+    let b = &v["bins"][0];
+    for key in [
+        "condition",
+        "V_kn",
+        "hours",
+        "als_on",
+        "net_saving",
+        "status",
+        "violated",
+    ] {
+        assert!(b.get(key).is_some(), "bin missing {key}");
+    }
+}
