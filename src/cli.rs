@@ -249,7 +249,7 @@ fn steady(
     };
     let ship = match Ship::new(&study.plant, condition) {
         Ok(s) => s,
-        Err(e) => return input_error(format!("--condition: {e}")),
+        Err(e) => return input_error(format!("{}: --condition: {e}", path.display())),
     };
     let mode = match (speed_kn, engine_rpm) {
         (Some(v), _) if v.is_finite() && v > 0.0 => Mode::ShipSpeed(kn_to_mps(v)),
@@ -591,7 +591,17 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
             out.display()
         ));
     }
+    if !parent.is_dir() {
+        return input_error(format!(
+            "--out {}: parent directory {} does not exist (only the last component is created)",
+            out.display(),
+            parent.display()
+        ));
+    }
     if let Err(e) = crate::report::atomic::prepare_out_dir(&parent) {
+        return input_error(format!("--out {}: {e}", out.display()));
+    }
+    if let Err(e) = crate::report::optimise_report::recover(&out) {
         return input_error(format!("--out {}: {e}", out.display()));
     }
     let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
@@ -606,6 +616,12 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         Ok(o) => o,
         Err(e) => {
             bar.finish_and_clear();
+            if args.json {
+                println!(
+                    "{}",
+                    serde_json::json!({ "status": e.to_string(), "design": null })
+                );
+            }
             eprintln!("airlube: {e}");
             return ExitCode::from(EXIT_COMPUTE);
         }

@@ -164,6 +164,46 @@ pub enum TransientError {
     /// The integrator stopped.
     #[error("integration stopped: {0}")]
     Integration(#[from] IntegrationError),
+    /// The scenario's times cannot be simulated.
+    #[error("scenario {name}: {reason}")]
+    Spec {
+        /// Scenario name.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Longest scenario [s]: the 0.1 s output grid is kept in memory.
+pub const MAX_T_END: f64 = 86_400.0;
+
+/// Checks that the scenario's times leave at least one output sample after each set-point change
+/// and that the run fits in memory.
+fn check_spec(spec: &ScenarioSpec) -> Result<(), TransientError> {
+    let last = spec.t_off.unwrap_or(spec.t_on);
+    let ok = spec.t_on.is_finite()
+        && spec.t_on >= 0.0
+        && spec
+            .t_off
+            .is_none_or(|t| t.is_finite() && t >= spec.t_on + OUTPUT_DT)
+        && spec.t_end.is_finite()
+        && spec.t_end >= last + OUTPUT_DT
+        && spec.t_end <= MAX_T_END
+        && spec.speed.is_finite()
+        && spec.speed > 0.0
+        && spec.beta.is_finite()
+        && spec.beta >= 0.0;
+    if ok {
+        Ok(())
+    } else {
+        Err(TransientError::Spec {
+            name: spec.name.clone(),
+            reason: format!(
+                "needs 0 <= t_on, t_off >= t_on + {OUTPUT_DT} s, t_end >= last change + {OUTPUT_DT} s, t_end <= {MAX_T_END} s, speed > 0, beta >= 0 (got t_on {}, t_off {:?}, t_end {}, speed {}, beta {})",
+                spec.t_on, spec.t_off, spec.t_end, spec.speed, spec.beta
+            ),
+        })
+    }
 }
 
 /// A completed run.
@@ -196,6 +236,7 @@ fn add_stats(total: &mut Stats, s: &Stats) {
 /// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
 /// [t_off, t_end], sampled every 0.1 s.
 pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run, TransientError> {
+    check_spec(spec)?;
     let pl = ship.plant;
     let base = solve_point(
         ship,
@@ -224,8 +265,12 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
     if let Some(t_off) = spec.t_off {
         bounds.push((t_off, spec.t_end, 0.0));
     }
-    let steps = (spec.t_end / OUTPUT_DT).round() as usize;
-    let grid: Vec<f64> = (0..=steps).map(|k| k as f64 * OUTPUT_DT).collect();
+    // The uniform 0.1 s grid, ending exactly at t_end (appended if t_end is off the grid).
+    let steps = (spec.t_end / OUTPUT_DT + 1e-9).floor() as usize;
+    let mut grid: Vec<f64> = (0..=steps).map(|k| k as f64 * OUTPUT_DT).collect();
+    if grid.last().is_some_and(|&t| spec.t_end - t > 1e-9) {
+        grid.push(spec.t_end);
+    }
     let mut options = Options::new(RTOL, absolute_tolerances(ship));
     options.h_max = 10.0;
     let mut y = initial_state(ship, &base);

@@ -865,7 +865,7 @@ fn scenario_times_must_be_ordered() {
         Some(line_with(&text, "t_end_s = 300.0")),
         Some("scenario[4].t_end_s"),
         Some("300.0"),
-        "> 320 s (end of the run; after t_off_s)",
+        "in [321, 86400] s (end of the run; at least 1 s after t_off_s",
     );
     let text = edit(
         &shipped_text(),

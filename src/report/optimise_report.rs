@@ -48,40 +48,85 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     }
 }
 
-/// Builds a report in a temporary sibling of `dir` with `build`, then replaces `dir` by it
-/// (subdirectories of the old `dir` that the new report lacks are carried over). The parent of
-/// `dir` must exist. On failure the temporary directory is removed and `dir` is untouched.
-pub fn write_report_atomically(
-    dir: &Path,
-    build: impl FnOnce(&Path) -> Result<(), OutputError>,
-) -> Result<(), OutputError> {
+/// The sibling names of a report directory: `(parent, .name.tmp-<pid>, .name.old-<pid>, name)`.
+fn siblings(dir: &Path) -> (PathBuf, PathBuf, PathBuf, String) {
     let parent = dir
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_else(|| "report".into());
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
+    let pid = std::process::id();
+    let tmp = parent.join(format!(".{name}.tmp-{pid}"));
+    let old = parent.join(format!(".{name}.old-{pid}"));
+    (parent, tmp, old, name)
+}
+
+/// Moves the subdirectories of `from` that `to` lacks into `to` (each move is one rename).
+fn carry_subdirectories(from: &Path, to: &Path) -> Result<(), OutputError> {
+    for entry in fs::read_dir(from).map_err(io_err(from))?.flatten() {
+        let target = to.join(entry.file_name());
+        if entry.path().is_dir() && !target.exists() {
+            fs::rename(entry.path(), &target).map_err(io_err(&entry.path()))?;
+        }
     }
+    Ok(())
+}
+
+/// Finishes what an interrupted earlier run left beside `dir`: a previous report parked as
+/// `.name.old-*` is put back (if `dir` is missing) or has its subdirectories returned to `dir`,
+/// and abandoned `.name.tmp-*` builds are removed.
+pub fn recover(dir: &Path) -> Result<(), OutputError> {
+    let (parent, _, _, name) = siblings(dir);
+    let Ok(entries) = fs::read_dir(&parent) else {
+        return Ok(());
+    };
+    let mut entries: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for path in entries {
+        let file = path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        if file.starts_with(&format!(".{name}.old-")) {
+            if dir.exists() {
+                carry_subdirectories(&path, dir)?;
+                fs::remove_dir_all(&path).map_err(io_err(&path))?;
+            } else {
+                fs::rename(&path, dir).map_err(io_err(&path))?;
+            }
+        } else if file.starts_with(&format!(".{name}.tmp-")) {
+            fs::remove_dir_all(&path).map_err(io_err(&path))?;
+        }
+    }
+    Ok(())
+}
+
+/// Builds a report in a temporary sibling of `dir` with `build`, then replaces `dir` by it.
+/// Subdirectories of the old `dir` that the new report lacks (the outputs of
+/// `evaluate --out DIR/profile` or `simulate --out DIR/transients`) are carried over. The parent
+/// of `dir` must exist. On failure the temporary directory is removed and `dir` is untouched.
+///
+/// Sequence: build in `.name.tmp-<pid>`; rename `dir` → `.name.old-<pid>`; rename the build →
+/// `dir`; move the old subdirectories into it; remove the old report. At every instant the
+/// previous report is whole under one of the two names, and [`recover`] (run first) completes
+/// a sequence a kill interrupted.
+pub fn write_report_atomically(
+    dir: &Path,
+    build: impl FnOnce(&Path) -> Result<(), OutputError>,
+) -> Result<(), OutputError> {
+    recover(dir)?;
+    let (_, tmp, old, _) = siblings(dir);
     fs::create_dir(&tmp).map_err(io_err(&tmp))?;
     if let Err(e) = build(&tmp) {
         let _ = fs::remove_dir_all(&tmp);
         return Err(e);
     }
-    if dir.exists() {
-        // Subdirectories of the previous report that this report does not write (the outputs of
-        // `evaluate --out DIR/profile` or `simulate --out DIR/transients`) move to the new one.
-        for entry in fs::read_dir(dir).map_err(io_err(dir))?.flatten() {
-            let target = tmp.join(entry.file_name());
-            if entry.path().is_dir() && !target.exists() {
-                fs::rename(entry.path(), &target).map_err(io_err(&entry.path()))?;
-            }
-        }
+    let had_previous = dir.exists();
+    if had_previous {
         fs::rename(dir, &old).map_err(io_err(dir))?;
     }
     if let Err(e) = fs::rename(&tmp, dir) {
@@ -89,7 +134,8 @@ pub fn write_report_atomically(
         let _ = fs::rename(&old, dir);
         return Err(io_err(dir)(e));
     }
-    if old.exists() {
+    if had_previous {
+        carry_subdirectories(&old, dir)?;
         fs::remove_dir_all(&old).map_err(io_err(&old))?;
     }
     Ok(())

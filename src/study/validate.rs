@@ -53,6 +53,11 @@ const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
 /// (tests/reliability_outputs.rs, `pipe_node_timings`); at N = 500 the switch-on took 19 s and
 /// the switch-off would take several minutes.
 const PIPE_NODES: (f64, f64) = (3.0, 200.0);
+/// Shortest window after a set-point change that a scenario must simulate [s]: the key figures
+/// are evaluated on the 0.1 s output grid, so a window needs samples.
+const MIN_SCENARIO_WINDOW_S: f64 = 1.0;
+/// Longest scenario [s] (one day): the 0.1 s output grid of every signal is kept in memory.
+const MAX_SCENARIO_END_S: f64 = 86_400.0;
 /// Range of the economic life [yr], whole years.
 const LIFE_YR: (f64, f64) = (1.0, 60.0);
 /// Largest optimiser seed: below 2⁵³, so every accepted seed is exact as a TOML number.
@@ -1117,25 +1122,25 @@ fn scenarios(
                 "t_off_s",
                 t,
                 Interval {
-                    lo: Bound::Open(t_on),
-                    hi: Bound::Unbounded,
+                    lo: Bound::Closed(t_on + MIN_SCENARIO_WINDOW_S),
+                    hi: Bound::Closed(MAX_SCENARIO_END_S - MIN_SCENARIO_WINDOW_S),
                 },
                 "s",
-                "switch-off time; after t_on_s",
+                "switch-off time; at least 1 s after t_on_s, so the switch-on has samples",
             )?),
         };
         let t_end = c.within(
             "t_end_s",
             &r.t_end_s,
             Interval {
-                lo: Bound::Open(t_off.unwrap_or(t_on)),
-                hi: Bound::Unbounded,
+                lo: Bound::Closed(t_off.unwrap_or(t_on) + MIN_SCENARIO_WINDOW_S),
+                hi: Bound::Closed(MAX_SCENARIO_END_S),
             },
             "s",
             if t_off.is_some() {
-                "end of the run; after t_off_s"
+                "end of the run; at least 1 s after t_off_s and at most one day (the 0.1 s output grid is kept in memory)"
             } else {
-                "end of the run; after t_on_s"
+                "end of the run; at least 1 s after t_on_s and at most one day (the 0.1 s output grid is kept in memory)"
             },
         )?;
         out.push(Scenario {

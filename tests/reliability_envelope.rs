@@ -1,0 +1,446 @@
+//! Reliability of the model over its envelope: random ALS designs across the study's design bounds
+//! and 10 % beyond them, at every bin of the sample profile, in both control modes.
+//!
+//! Every steady point is either solved — every number of the serialised point finite (`u_v` may be
+//! null: no opening passes the flow), `feasible` exactly when nothing is violated, every violated
+//! name a §4.3 constraint, `status` "converged" or "outside validity …" — or refused with a
+//! non-empty reason. Never a panic, never a NaN. The same for the profile evaluator's totals and
+//! for switch-on transients of random designs (key figures finite, or an integrator error that
+//! names the time it stopped at).
+//!
+//! `AIRLUBE_ENVELOPE_DESIGNS` (default 8) sets the number of designs of the steady sweep and
+//! `AIRLUBE_ENVELOPE_TRANSIENTS` (default 6) the number of transient runs.
+
+use std::path::{Path, PathBuf};
+
+use airlube::design::Design;
+use airlube::evaluate::aggregate::totals;
+use airlube::evaluate::{evaluate, Policy};
+use airlube::model::assist::AssistLaw;
+use airlube::model::control::ControlMode;
+use airlube::plant::Ship;
+use airlube::profile::Profile;
+use airlube::solve::steady::{
+    solve_pair, Mode, PointRequest, SteadyError, SteadyPoint, Validity, CONSTRAINTS,
+};
+use airlube::study::{DesignVar, Study};
+use airlube::transient::{run, ScenarioSpec, TransientError};
+use airlube::units::kn_to_mps;
+
+const SEED: u64 = 0xE0E1_0BE5_0000_0001;
+
+/// xorshift64* (Vigna 2016).
+struct Rng(u64);
+
+impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng((seed ^ 0x9E37_79B9_7F4A_7C15) | 1)
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// A count from the environment variable `name`, or `default`.
+fn env_count(name: &str, default: usize) -> usize {
+    match std::env::var(name) {
+        Ok(v) => v
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}={v:?}: expected a whole number")),
+        Err(_) => default,
+    }
+}
+
+fn manifest(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn reference() -> (Study, Profile) {
+    let study = airlube::study::load(&manifest("studies/bulker60k.toml")).expect("study loads");
+    let prof = airlube::profile::load(&manifest("profiles/bulker60k_sample.toml"), &study.plant)
+        .expect("profile loads");
+    (study, prof)
+}
+
+/// The range of a design variable widened by 10 % of its span on each side.
+fn widened(v: &DesignVar) -> (f64, f64) {
+    let span = v.max - v.min;
+    (v.min - 0.1 * span, v.max + 0.1 * span)
+}
+
+/// Where a design variable is drawn from.
+#[derive(Clone, Copy)]
+enum Draw {
+    Low,
+    High,
+    Random,
+}
+
+/// A design across and beyond the bounds. The bleed limit stays ≥ 0 (a negative bleed fraction is
+/// refused as invalid input, which is not what this sweep is about); the others may leave their
+/// physical range (a negative droop gain or rating): the model must cope without a panic.
+fn design(study: &Study, rng: &mut Rng, draw: Draw, law: AssistLaw) -> Design {
+    let d = &study.design;
+    let mut x = |v: &DesignVar| {
+        let (lo, hi) = widened(v);
+        match draw {
+            Draw::Low => lo,
+            Draw::High => hi,
+            Draw::Random => rng.uniform(lo, hi),
+        }
+    };
+    Design {
+        d_pipe_m: x(&d.d_pipe),
+        bleed_limit: x(&d.bleed_limit).max(0.0),
+        assist_rating_w: x(&d.assist_rating),
+        droop_gain_w_per_pa: x(&d.droop_gain),
+        assist_law: law,
+    }
+}
+
+/// The designs of a sweep: the low corner (10 % below every bound), the high corner (10 % above),
+/// then random designs; laws alternate between droop and astatic.
+fn designs(study: &Study, n: usize, seed: u64) -> Vec<Design> {
+    let mut rng = Rng::new(seed);
+    let laws = [AssistLaw::Droop, AssistLaw::Astatic];
+    (0..n)
+        .map(|i| {
+            let draw = match i {
+                0 => Draw::Low,
+                1 => Draw::High,
+                _ => Draw::Random,
+            };
+            design(study, &mut rng, draw, laws[(i / 2 + i) % 2])
+        })
+        .collect()
+}
+
+/// Every number in `v` finite; `null` only at the keys in `nullable` (serde_json writes NaN and
+/// ±inf as `null`).
+fn assert_finite_json(v: &serde_json::Value, path: &str, nullable: &[&str], what: &str) {
+    use serde_json::Value;
+    match v {
+        Value::Null => {
+            let leaf = path.rsplit('.').next().unwrap_or(path);
+            assert!(
+                nullable.contains(&leaf),
+                "{what}: {path} is null (NaN or infinite?)"
+            );
+        }
+        Value::Number(n) => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            assert!(x.is_finite(), "{what}: {path} = {n} is not finite");
+        }
+        Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                assert_finite_json(item, &format!("{path}[{i}]"), nullable, what);
+            }
+        }
+        Value::Object(map) => {
+            for (k, item) in map {
+                assert_finite_json(item, &format!("{path}.{k}"), nullable, what);
+            }
+        }
+        Value::Bool(_) | Value::String(_) => {}
+    }
+}
+
+/// The checks on one solved steady point.
+fn check_point(p: &SteadyPoint, what: &str) {
+    let v = serde_json::to_value(p).expect("a steady point serialises");
+    assert!(v.is_object(), "{what}: not an object");
+    assert_finite_json(&v, "", &["u_v"], what);
+    if let Some(u) = p.u_v {
+        assert!(u.is_finite(), "{what}: u_v {u}");
+    }
+    assert_eq!(
+        p.feasible,
+        p.violated.is_empty(),
+        "{what}: feasible {} with violated {:?}",
+        p.feasible,
+        p.violated
+    );
+    for name in &p.violated {
+        assert!(
+            CONSTRAINTS.contains(&name.as_str()),
+            "{what}: unknown constraint {name}"
+        );
+    }
+    assert!(
+        p.status == "converged" || p.status.starts_with("outside validity"),
+        "{what}: status {:?}",
+        p.status
+    );
+}
+
+fn check_error(e: &SteadyError, what: &str) {
+    let reason = match e {
+        SteadyError::NoBalance(r) | SteadyError::NotConverged(r) | SteadyError::Input(r) => r,
+    };
+    assert!(!reason.trim().is_empty(), "{what}: empty reason: {e:?}");
+    assert!(!e.to_string().contains('\n'), "{what}: reason not one line");
+}
+
+#[derive(Default, Debug)]
+struct Tally {
+    ok: usize,
+    feasible: usize,
+    outside_validity: usize,
+    err: usize,
+    /// Failures by kind (the reason up to its first colon or digit).
+    reasons: std::collections::BTreeMap<String, usize>,
+}
+
+impl Tally {
+    fn add(&mut self, r: &Result<airlube::solve::steady::PointPair, SteadyError>) {
+        match r {
+            Ok(pair) => {
+                self.ok += 1;
+                self.feasible += pair.point.feasible as usize;
+                self.outside_validity += (pair.point.status != "converged") as usize;
+            }
+            Err(e) => {
+                self.err += 1;
+                let msg = e.to_string();
+                let kind: String = msg
+                    .split(|c: char| c == '(' || c.is_ascii_digit())
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_string();
+                *self.reasons.entry(kind).or_default() += 1;
+            }
+        }
+    }
+}
+
+/// Solves one pair and checks it; returns it.
+fn solve_checked(
+    ship: &Ship,
+    req: &PointRequest,
+    validity: &Validity,
+    what: &str,
+) -> Result<airlube::solve::steady::PointPair, SteadyError> {
+    let r = solve_pair(ship, req, None, validity);
+    match &r {
+        Ok(pair) => {
+            check_point(&pair.baseline, &format!("{what} (baseline)"));
+            check_point(&pair.point, what);
+            assert_eq!(pair.point.beta, req.beta, "{what}: β changed");
+            if pair.point.beta > 0.0 {
+                assert!(
+                    pair.point.net_saving.is_finite(),
+                    "{what}: net saving {}",
+                    pair.point.net_saving
+                );
+            }
+            match req.mode {
+                Mode::ShipSpeed(v) => {
+                    assert!((pair.point.V_s - v).abs() <= 1e-9 * v, "{what}: V_s moved")
+                }
+                Mode::EngineSpeed(n) => {
+                    assert!((pair.point.n_e - n).abs() <= 1e-9 * n, "{what}: n moved")
+                }
+            }
+        }
+        Err(e) => check_error(e, what),
+    }
+    r
+}
+
+#[test]
+fn steady_points_across_and_beyond_the_design_bounds() {
+    let (study, prof) = reference();
+    let validity = Validity { j_max: study.j_max };
+    let n_designs = env_count("AIRLUBE_ENVELOPE_DESIGNS", 8);
+    let mut rng = Rng::new(SEED ^ 0xABCD);
+    let mut tally = Tally::default();
+    let started = std::time::Instant::now();
+    for (k, d) in designs(&study, n_designs, SEED).iter().enumerate() {
+        let plant = d.apply(&study.plant);
+        for pc in &prof.conditions {
+            let ship = Ship::with_condition(&plant, &pc.condition).expect("ship");
+            for bin in &pc.bins {
+                let what = format!("design {k} {d:?}, {} {} kn, mode V", pc.name, bin.speed_kn);
+                let req = PointRequest {
+                    mode: Mode::ShipSpeed(bin.speed),
+                    beta: d.bleed_limit,
+                    law: d.assist_law,
+                };
+                let v = solve_checked(&ship, &req, &validity, &what);
+                tally.add(&v);
+                // Mode N at the engine speed of the β = 0 mode-V baseline.
+                if let Ok(pair) = &v {
+                    let what = format!(
+                        "design {k} {d:?}, {} {} rpm (baseline of {} kn), mode N",
+                        pc.name, pair.baseline.rpm, bin.speed_kn
+                    );
+                    let req = PointRequest {
+                        mode: Mode::EngineSpeed(pair.baseline.n_e),
+                        ..req
+                    };
+                    tally.add(&solve_checked(&ship, &req, &validity, &what));
+                }
+            }
+            // Mode N at a few arbitrary engine speeds, 40..115 rpm (beyond n_max = 110.25 rpm).
+            for _ in 0..2 {
+                let rpm = rng.uniform(40.0, 115.0);
+                let what = format!("design {k} {d:?}, {} {rpm} rpm, mode N", pc.name);
+                let req = PointRequest {
+                    mode: Mode::EngineSpeed(rpm / 60.0),
+                    beta: d.bleed_limit,
+                    law: d.assist_law,
+                };
+                tally.add(&solve_checked(&ship, &req, &validity, &what));
+            }
+        }
+    }
+    let total = tally.ok + tally.err;
+    eprintln!(
+        "{n_designs} designs, {total} point pairs in {:.3} s: {tally:?}",
+        started.elapsed().as_secs_f64()
+    );
+    assert!(total >= 36 * n_designs);
+    // The envelope is not all failures: most points solve.
+    assert!(tally.ok * 2 > total, "{tally:?}");
+}
+
+#[test]
+fn profile_totals_of_random_designs_are_finite() {
+    let (study, prof) = reference();
+    let validity = Validity { j_max: study.j_max };
+    let cf = study.fuel.carbon_factor;
+    let started = std::time::Instant::now();
+    for (k, d) in designs(&study, 20, SEED ^ 0x77).iter().enumerate() {
+        let policy = if k % 3 == 2 {
+            Policy::BestBleed
+        } else {
+            Policy::Reference
+        };
+        let eval = evaluate(&study.plant, &prof, d, policy, &validity);
+        let what = format!("design {k} {d:?} ({})", policy.label());
+        assert_eq!(eval.bins.len(), prof.bin_count(), "{what}");
+        let t = totals(&eval, cf);
+        let v = serde_json::to_value(t).expect("totals serialise");
+        assert_finite_json(&v, "", &[], &what);
+        assert!(
+            (t.total_hours - prof.total_hours()).abs() < 1e-9,
+            "{what}: hours {t:?}"
+        );
+        assert!(t.als_on_hours <= t.total_hours + 1e-9, "{what}: {t:?}");
+        for b in &eval.bins {
+            let bw = format!("{what}, bin {} {} kn", b.condition, b.speed_kn);
+            match &b.baseline {
+                Ok(p) => check_point(p, &bw),
+                Err(e) => check_error(e, &bw),
+            }
+            match &b.als {
+                Some(Ok(p)) => check_point(p, &bw),
+                Some(Err(e)) => check_error(e, &bw),
+                None => {}
+            }
+            assert!(b.net_saving().is_finite(), "{bw}");
+            assert!(
+                !b.als_on || b.als.as_ref().is_some_and(|a| a.is_ok()),
+                "{bw}"
+            );
+        }
+    }
+    eprintln!(
+        "20 profile evaluations in {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn switch_on_transients_of_random_designs_complete_or_say_when_they_stopped() {
+    let (study, _) = reference();
+    let validity = Validity { j_max: study.j_max };
+    // Design 1 is the high corner, 10 % beyond every upper bound.
+    let count = env_count("AIRLUBE_ENVELOPE_TRANSIENTS", 6);
+    let all = designs(&study, count, SEED ^ 0x55);
+    let started = std::time::Instant::now();
+    let mut completed = 0;
+    for (k, d) in all.iter().enumerate() {
+        let plant = d.apply(&study.plant);
+        let ship = Ship::new(&plant, "laden").expect("laden");
+        let mode = if k % 2 == 0 {
+            ControlMode::EngineSpeed
+        } else {
+            ControlMode::ShipSpeed
+        };
+        let spec = ScenarioSpec {
+            name: format!("design{k}"),
+            mode,
+            law: d.assist_law,
+            speed: kn_to_mps(13.0),
+            // At least some bleed, so every run switches something on.
+            beta: d.bleed_limit.max(0.05),
+            t_on: 20.0,
+            t_off: None,
+            t_end: 600.0,
+        };
+        let what = format!("design {k} {d:?}, {mode:?}");
+        match run(&ship, &spec, &validity) {
+            Ok(r) => {
+                completed += 1;
+                let v = serde_json::to_value(&r.figures).expect("figures serialise");
+                assert_finite_json(&v, "", &["t_settle"], &what);
+                if let Some(t) = r.figures.t_settle {
+                    assert!((0.0..=spec.t_end).contains(&t), "{what}: t_settle {t}");
+                }
+                let s = &r.series;
+                for (name, series) in [
+                    ("n", &s.n),
+                    ("v_s", &s.v_s),
+                    ("p_s", &s.p_s),
+                    ("t_exh", &s.t_exh),
+                    ("w_as", &s.w_as),
+                    ("afr", &s.afr),
+                    ("g_bp", &s.g_bp),
+                    ("p_b", &s.p_b),
+                ] {
+                    assert_eq!(series.len(), s.t.len(), "{what}: {name} length");
+                    assert!(
+                        series.iter().all(|x| x.is_finite()),
+                        "{what}: {name} not finite"
+                    );
+                }
+                assert!((s.t[s.t.len() - 1] - spec.t_end).abs() < 1e-9, "{what}");
+                assert!(r.y_final.iter().all(|x| x.is_finite()), "{what}: y_final");
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(!msg.trim().is_empty(), "{what}: empty reason");
+                if let TransientError::Integration(ie) = &e {
+                    let text = ie.to_string();
+                    assert!(
+                        text.contains("t = ") || text.starts_with("invalid integrator input"),
+                        "{what}: integration error without a time: {text}"
+                    );
+                }
+                eprintln!("{what}: {msg}");
+            }
+        }
+    }
+    eprintln!(
+        "{count} transients ({completed} completed) in {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
+}
