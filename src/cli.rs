@@ -626,7 +626,17 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
             return ExitCode::from(EXIT_COMPUTE);
         }
     };
-    bar.set_message("exploring around the optimum (maps, Pareto front, sensitivity)");
+    bar.set_message(format!(
+        "exploring around the optimum: {} design maps of {}×{} cells, rating sweep, sensitivity",
+        {
+            let k = problem::DesignMap::new(&study, outcome.best.design.assist_law)
+                .free
+                .len();
+            k * k.saturating_sub(1) / 2
+        },
+        study.optimiser.map_points,
+        study.optimiser.map_points
+    ));
     let map = problem::DesignMap::new(&study, outcome.best.design.assist_law);
     let best = outcome.best.design;
     let validity = Validity { j_max: study.j_max };

@@ -99,7 +99,8 @@ pub fn settings(study: &Study) -> SearchSettings {
     }
 }
 
-/// Runs the optimisation of `study` over `profile`; `progress` is told each law as it starts.
+/// Runs the optimisation of `study` over `profile`; `progress` is told each law as it starts and
+/// the evaluation count after every batch.
 pub fn optimise(
     study: &Study,
     profile: &Profile,
@@ -125,7 +126,7 @@ pub fn optimise(
     for &law in &study.design.assist_law.choices {
         progress(&format!("searching the {} law", law.name()));
         let map = DesignMap::new(study, law);
-        let obj = PlantObjective::new(study, profile, map.clone());
+        let obj = PlantObjective::new(study, profile, map.clone()).with_progress(progress);
         let start_x = map.unit(&Design {
             assist_law: law,
             ..start_design

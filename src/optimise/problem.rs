@@ -201,6 +201,7 @@ pub struct PlantObjective<'a> {
     cache: Mutex<HashMap<[u64; 4], DesignKpis>>,
     incumbent: Mutex<Option<f64>>,
     order: Mutex<Vec<[u64; 4]>>,
+    progress: Option<&'a (dyn Fn(&str) + Sync)>,
 }
 
 fn key(v: &[f64; 4]) -> [u64; 4] {
@@ -311,6 +312,16 @@ impl<'a> PlantObjective<'a> {
             cache: Mutex::new(HashMap::new()),
             incumbent: Mutex::new(None),
             order: Mutex::new(Vec::new()),
+            progress: None,
+        }
+    }
+
+    /// The same objective, telling `progress` the evaluation count and the incumbent after every
+    /// batch.
+    pub fn with_progress(self, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
+        PlantObjective {
+            progress: Some(progress),
+            ..self
         }
     }
 
@@ -466,6 +477,15 @@ impl Objective for PlantObjective<'_> {
             };
             order.push(keys[i]);
             cache.insert(keys[i], k);
+        }
+        if let Some(report) = self.progress {
+            let inc = *self.incumbent.lock().unwrap_or_else(|e| e.into_inner());
+            report(&format!(
+                "{} law: {} designs evaluated, incumbent {}",
+                self.map.law.name(),
+                order.len(),
+                inc.map_or("none yet".to_string(), |v| format!("{v:.2}"))
+            ));
         }
         keys.iter()
             .map(|k| match cache.get(k) {
