@@ -19,6 +19,8 @@ use crate::units::kn_to_mps;
 
 /// Exit code for bad input (arguments, study or profile files).
 pub const EXIT_INPUT: u8 = 2;
+/// Exit code for an output that could not be written.
+pub const EXIT_OUTPUT: u8 = 1;
 /// Exit code for a computation that failed (non-converged point, integrator stop).
 pub const EXIT_COMPUTE: u8 = 3;
 
@@ -234,6 +236,20 @@ fn input_error(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(EXIT_INPUT)
 }
 
+/// An output that could not be written: exit code 1.
+fn output_error(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("airlube: {msg}");
+    ExitCode::from(EXIT_OUTPUT)
+}
+
+/// Creates (or checks) the output directory before any work, refusing a bad one as input.
+fn prepare_out(out: Option<&Path>) -> Result<(), ExitCode> {
+    match out {
+        Some(dir) => crate::report::atomic::prepare_out_dir(dir).map_err(input_error),
+        None => Ok(()),
+    }
+}
+
 fn steady(
     path: &std::path::Path,
     condition: &str,
@@ -269,8 +285,7 @@ fn steady(
                 match serde_json::to_string(&pair.point) {
                     Ok(s) => println!("{s}"),
                     Err(e) => {
-                        eprintln!("airlube: {e}");
-                        return ExitCode::from(1);
+                        return output_error(e);
                     }
                 }
             } else {
@@ -417,10 +432,8 @@ fn evaluate_cmd(
     out: Option<&Path>,
     json: bool,
 ) -> ExitCode {
-    if let Some(dir) = out {
-        if let Err(e) = crate::report::atomic::prepare_out_dir(dir) {
-            return input_error(e);
-        }
+    if let Err(code) = prepare_out(out) {
+        return code;
     }
     let (study, prof) = match load_study_and_profile(path, profile) {
         Ok(x) => x,
@@ -431,8 +444,7 @@ fn evaluate_cmd(
     let eval = evaluate(&study.plant, &prof, &design, policy, &validity);
     if let Some(dir) = out {
         if let Err(e) = write_evaluation(&study, &prof, &eval, &validity, dir) {
-            eprintln!("airlube: {e}");
-            return ExitCode::from(1);
+            return output_error(e);
         }
     }
     let summary = summary_json(&study, &prof, &eval);
@@ -455,10 +467,8 @@ fn simulate_cmd(
     json: bool,
 ) -> ExitCode {
     use rayon::prelude::*;
-    if let Some(dir) = out {
-        if let Err(e) = crate::report::atomic::prepare_out_dir(dir) {
-            return input_error(e);
-        }
+    if let Err(code) = prepare_out(out) {
+        return code;
     }
     let study = match study::load(path) {
         Ok(s) => s,
@@ -521,8 +531,7 @@ fn simulate_cmd(
     if let Some(dir) = out {
         for run in &runs {
             if let Err(e) = crate::report::transient_report::write_run(run, dir) {
-                eprintln!("airlube: {e}");
-                return ExitCode::from(1);
+                return output_error(e);
             }
         }
         let on: Vec<&crate::transient::Run> =
@@ -531,8 +540,7 @@ fn simulate_cmd(
             runs.iter().filter(|r| r.spec.t_off.is_some()).collect();
         for (set, prefix) in [(on, "switch_on"), (onoff, "switch_off")] {
             if let Err(e) = crate::report::transient_report::write_figures(&set, prefix, dir) {
-                eprintln!("airlube: {e}");
-                return ExitCode::from(1);
+                return output_error(e);
             }
         }
     }
@@ -672,8 +680,7 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
     bar.set_message(format!("writing the report to {}", out.display()));
     if let Err(e) = write_report(&study, &prof, &outcome, &ex, &out) {
         bar.finish_and_clear();
-        eprintln!("airlube: {e}");
-        return ExitCode::from(1);
+        return output_error(e);
     }
     bar.finish_and_clear();
     let summary = summary_json(&study, &prof, &outcome, ex.checks.as_ref());
