@@ -18,6 +18,9 @@
 //! 3000). The seed is fixed, so every run of a given count tests the same mutants; set
 //! `AIRLUBE_MUTATION_SEED` to explore others.
 
+mod common;
+
+use common::assert_finite_json;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -549,36 +552,6 @@ fn airlube(args: &[&std::ffi::OsStr]) -> Output {
         .args(args)
         .output()
         .expect("run airlube")
-}
-
-/// Every number in `v` is finite (serde_json prints NaN and ±inf as `null`, so a `null` outside
-/// `nullable` keys is a non-finite result too).
-fn assert_finite_json(v: &serde_json::Value, path: &str, nullable: &[&str], what: &str) {
-    use serde_json::Value;
-    match v {
-        Value::Null => {
-            let leaf = path.rsplit('.').next().unwrap_or(path);
-            assert!(
-                nullable.contains(&leaf),
-                "{what}: {path} is null (a NaN or infinite result?)"
-            );
-        }
-        Value::Number(n) => {
-            let x = n.as_f64().unwrap_or(f64::NAN);
-            assert!(x.is_finite(), "{what}: {path} = {n} is not finite");
-        }
-        Value::Array(items) => {
-            for (i, item) in items.iter().enumerate() {
-                assert_finite_json(item, &format!("{path}[{i}]"), nullable, what);
-            }
-        }
-        Value::Object(map) => {
-            for (k, item) in map {
-                assert_finite_json(item, &format!("{path}.{k}"), nullable, what);
-            }
-        }
-        Value::Bool(_) | Value::String(_) => {}
-    }
 }
 
 /// Checks the process result of a mutant run: 0 (finite JSON), 2 (one line naming the file) or

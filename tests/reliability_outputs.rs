@@ -7,6 +7,9 @@
 //! ignored test `pipe_node_timings` (`cargo test --release --test reliability_outputs --
 //! --ignored --nocapture`).
 
+mod common;
+
+use common::assert_finite_json;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -688,25 +691,7 @@ fn a_scenario_window_without_samples_gives_finite_figures_or_is_refused() {
         Some(2) => assert_refused(&out, "short window", "short.toml"),
         Some(0) => {
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-            fn walk(v: &serde_json::Value, path: &str) {
-                match v {
-                    serde_json::Value::Null => {
-                        assert!(path.ends_with("t_settle"), "{path} is null (±inf or NaN)")
-                    }
-                    serde_json::Value::Array(a) => {
-                        for (i, x) in a.iter().enumerate() {
-                            walk(x, &format!("{path}[{i}]"));
-                        }
-                    }
-                    serde_json::Value::Object(m) => {
-                        for (k, x) in m {
-                            walk(x, &format!("{path}.{k}"));
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            walk(&v, "");
+            assert_finite_json(&v, "", &["t_settle"], "short window");
         }
         code => panic!("exit {code:?}: {}", String::from_utf8_lossy(&out.stderr)),
     }

@@ -9,8 +9,8 @@ use serde_json::{json, Value};
 
 use super::atomic::{write_atomic, OutputError};
 use super::figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
-    Series, SeriesStyle,
+    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
+    SeriesStyle,
 };
 use super::table::{frame, write_table, Column};
 use crate::design::Design;
@@ -446,18 +446,13 @@ pub fn write_evaluation(
         });
     }
     render(
-        &Figure {
-            title: format!("Net fuel saving of the ALS point vs speed ({label} policy)"),
-            panels: vec![Panel {
-                title: String::new(),
-                x_label: "ship speed [kn]".into(),
-                y_label: "net fuel saving [%]".into(),
-                series,
-                y_range: None,
-            }],
-            layout: (1, 1),
-            size: (1200, 750),
-        },
+        &Figure::single(
+            format!("Net fuel saving of the ALS point vs speed ({label} policy)"),
+            "ship speed [kn]",
+            "net fuel saving [%]",
+            series,
+            (1200, 750),
+        ),
         dir,
         "saving_vs_speed",
     )?;

@@ -151,6 +151,30 @@ pub struct Figure {
     pub size: (u32, u32),
 }
 
+impl Figure {
+    /// A figure of one panel without its own title: axis labels with units, the series, the size.
+    pub fn single(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series>,
+        size: (u32, u32),
+    ) -> Self {
+        Figure {
+            title: title.into(),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: x_label.into(),
+                y_label: y_label.into(),
+                series,
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size,
+        }
+    }
+}
+
 /// One group of a [`BarChart`]: a value for every category, drawn in one colour.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BarGroup {

@@ -12,8 +12,8 @@ use serde_json::{json, Value};
 use super::atomic::{write_atomic, OutputError};
 use super::evaluation::{bin_table, design_json};
 use super::figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
-    Series, SeriesStyle,
+    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
+    SeriesStyle,
 };
 use super::table::{frame, write_table, Column};
 use super::transient_report::write_figures;
@@ -281,19 +281,13 @@ fn figures(
         })
         .collect();
     render(
-        &Figure {
-            title: "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)"
-                .into(),
-            panels: vec![Panel {
-                title: String::new(),
-                x_label: "designs evaluated over the profile [-]".into(),
-                y_label: ylab.into(),
-                series: conv,
-                y_range: None,
-            }],
-            layout: (1, 1),
-            size: (1200, 700),
-        },
+        &Figure::single(
+            "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)",
+            "designs evaluated over the profile [-]",
+            ylab,
+            conv,
+            (1200, 700),
+        ),
         dir,
         "convergence",
     )?;
@@ -341,66 +335,61 @@ fn figures(
         .filter(|k| !failed_check(k))
         .collect();
     render(
-        &Figure {
-            title: "Fuel saving vs assist rating: evaluated designs and Pareto front".into(),
-            panels: vec![Panel {
-                title: String::new(),
-                x_label: "assist rating W_as,max [kW]".into(),
-                y_label: "annual fuel saved [t/yr]".into(),
-                series: vec![
-                    series(
-                        "evaluated designs",
-                        passed
-                            .iter()
-                            .map(|k| k.design.assist_rating_w / 1e3)
-                            .collect(),
-                        passed.iter().map(|k| k.fuel_saved_t).collect(),
-                        Draw::Points,
-                        7,
-                    ),
-                    series(
-                        "failed a transient check",
-                        failed
-                            .iter()
-                            .map(|k| k.design.assist_rating_w / 1e3)
-                            .collect(),
-                        failed.iter().map(|k| k.fuel_saved_t).collect(),
-                        Draw::Points,
-                        5,
-                    ),
-                    series(
-                        "rating sweep at the optimum",
-                        ex.rating_sweep
-                            .iter()
-                            .map(|k| k.design.assist_rating_w / 1e3)
-                            .collect(),
-                        ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
-                        Draw::Line,
-                        1,
-                    ),
-                    series(
-                        "Pareto front (transient-failed designs excluded)",
-                        ex.pareto
-                            .iter()
-                            .map(|k| k.design.assist_rating_w / 1e3)
-                            .collect(),
-                        ex.pareto.iter().map(|k| k.fuel_saved_t).collect(),
-                        Draw::LineAndPoints,
-                        0,
-                    ),
-                    series(
-                        "optimum",
-                        vec![outcome.best.design.assist_rating_w / 1e3],
-                        vec![outcome.best.fuel_saved_t],
-                        Draw::Points,
-                        3,
-                    ),
-                ],
-                y_range: None,
-            }],
-            layout: (1, 1),
-            size: (1200, 750),
-        },
+        &Figure::single(
+            "Fuel saving vs assist rating: evaluated designs and Pareto front",
+            "assist rating W_as,max [kW]",
+            "annual fuel saved [t/yr]",
+            vec![
+                series(
+                    "evaluated designs",
+                    passed
+                        .iter()
+                        .map(|k| k.design.assist_rating_w / 1e3)
+                        .collect(),
+                    passed.iter().map(|k| k.fuel_saved_t).collect(),
+                    Draw::Points,
+                    7,
+                ),
+                series(
+                    "failed a transient check",
+                    failed
+                        .iter()
+                        .map(|k| k.design.assist_rating_w / 1e3)
+                        .collect(),
+                    failed.iter().map(|k| k.fuel_saved_t).collect(),
+                    Draw::Points,
+                    5,
+                ),
+                series(
+                    "rating sweep at the optimum",
+                    ex.rating_sweep
+                        .iter()
+                        .map(|k| k.design.assist_rating_w / 1e3)
+                        .collect(),
+                    ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
+                    Draw::Line,
+                    1,
+                ),
+                series(
+                    "Pareto front (transient-failed designs excluded)",
+                    ex.pareto
+                        .iter()
+                        .map(|k| k.design.assist_rating_w / 1e3)
+                        .collect(),
+                    ex.pareto.iter().map(|k| k.fuel_saved_t).collect(),
+                    Draw::LineAndPoints,
+                    0,
+                ),
+                series(
+                    "optimum",
+                    vec![outcome.best.design.assist_rating_w / 1e3],
+                    vec![outcome.best.fuel_saved_t],
+                    Draw::Points,
+                    3,
+                ),
+            ],
+            (1200, 750),
+        ),
         dir,
         "pareto",
     )?;
@@ -440,18 +429,13 @@ fn figures(
         }
     }
     render(
-        &Figure {
-            title: "Net fuel saving per speed bin as operated (0 where the ALS is off)".into(),
-            panels: vec![Panel {
-                title: String::new(),
-                x_label: "ship speed [kn]".into(),
-                y_label: "net fuel saving [%]".into(),
-                series: sv,
-                y_range: None,
-            }],
-            layout: (1, 1),
-            size: (1200, 750),
-        },
+        &Figure::single(
+            "Net fuel saving per speed bin as operated (0 where the ALS is off)",
+            "ship speed [kn]",
+            "net fuel saving [%]",
+            sv,
+            (1200, 750),
+        ),
         dir,
         "saving_vs_speed",
     )?;
@@ -497,6 +481,45 @@ fn figures(
     list.push((
         "sensitivity".into(),
         "Sensitivity (tornado) of the optimum's saving".into(),
+    ));
+    let npv = outcome.best.npv_usd;
+    render_bars(
+        &BarChart {
+            title: format!(
+                "Sensitivity of the optimum's NPV ({:.0} kUSD) to ±20 %",
+                npv / 1e3
+            ),
+            x_label: "parameter".into(),
+            y_label: "change of net present value [kUSD]".into(),
+            categories: ex.sensitivity.iter().map(|s| s.parameter.clone()).collect(),
+            groups: vec![
+                BarGroup {
+                    label: "−20 %".into(),
+                    values: ex
+                        .sensitivity
+                        .iter()
+                        .map(|s| (s.npv_low_usd - npv) / 1e3)
+                        .collect(),
+                    colour: Colour::Palette(0),
+                },
+                BarGroup {
+                    label: "+20 %".into(),
+                    values: ex
+                        .sensitivity
+                        .iter()
+                        .map(|s| (s.npv_high_usd - npv) / 1e3)
+                        .collect(),
+                    colour: Colour::Palette(1),
+                },
+            ],
+            size: (1100, 700),
+        },
+        dir,
+        "sensitivity_npv",
+    )?;
+    list.push((
+        "sensitivity_npv".into(),
+        "Sensitivity (tornado) of the optimum's NPV".into(),
     ));
     // Transient checks of the optimum.
     let runs: Vec<&Run> = ex.transient_runs.iter().collect();
