@@ -1,8 +1,15 @@
 //! Command-line interface (clap): `airlube steady | …`. Thin: it parses arguments, loads the study,
 //! calls the library and prints. Exit codes: 0 success, 2 bad input (arguments, study or profile
-//! file), 3 the computation failed (e.g. a point that does not converge), 1 output errors.
+//! file, output directory), 3 the computation failed (e.g. a point that does not converge, a
+//! thread pool that cannot start), 1 output errors.
+//!
+//! Every byte printed goes through [`emit`], whose failure is an exit code, never a panic: a
+//! closed pipe ends the run quietly with exit 1 (ripgrep-style), any other write error (a full
+//! disk, `/dev/full`) is exit 1 with a message. Messages on standard error ignore their own
+//! write errors: there is nowhere left to report them.
 
 use std::ffi::OsString;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -13,6 +20,7 @@ use crate::evaluate::{evaluate, Policy};
 use crate::model::assist::AssistLaw;
 use crate::plant::Ship;
 use crate::report::evaluation::{summary_json, write_evaluation};
+use crate::report::{OutDir, Publish};
 use crate::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
 use crate::study;
 use crate::units::kn_to_mps;
@@ -23,6 +31,16 @@ pub const EXIT_INPUT: u8 = 2;
 pub const EXIT_OUTPUT: u8 = 1;
 /// Exit code for a computation that failed (non-converged point, integrator stop).
 pub const EXIT_COMPUTE: u8 = 3;
+/// Largest `--speed-kn` accepted: beyond any merchant ship (the resistance method's own validity
+/// is checked by the solver).
+const MAX_SPEED_KN: f64 = 40.0;
+/// Largest `--engine-rpm` accepted: beyond any low- or medium-speed propulsion engine (the
+/// engine's own n_max is checked by the solver).
+const MAX_ENGINE_RPM: f64 = 1000.0;
+/// Most worker threads accepted from `--threads` or `RAYON_NUM_THREADS`: far more than the
+/// parallelism of one evaluation (tens of profile bins, tens of particles), and few enough that
+/// starting them takes milliseconds.
+pub const MAX_THREADS: usize = 256;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -83,7 +101,8 @@ enum Command {
         /// Print a JSON summary on stdout.
         #[arg(long)]
         json: bool,
-        /// Worker threads (default: all cores). Results do not depend on it.
+        /// Worker threads, 1–256 (default: all cores, or RAYON_NUM_THREADS). Results do not
+        /// depend on it.
         #[arg(long)]
         threads: Option<usize>,
         /// Random seed of the searches (overrides `[optimiser] seed`).
@@ -161,17 +180,31 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
+            // Help and version go to stdout, usage errors to stderr; a failed write of either
+            // has nowhere to be reported.
             let _ = e.print();
             return ExitCode::from(if e.use_stderr() { EXIT_INPUT } else { 0 });
         }
     };
-    match cli.command {
+    let threads = match &cli.command {
+        Command::Optimise { threads, .. } => *threads,
+        _ => None,
+    };
+    match thread_pool(threads) {
+        Ok(pool) => pool.install(|| dispatch(cli.command)),
+        Err(code) => code,
+    }
+}
+
+/// Runs one parsed command.
+fn dispatch(command: Command) -> ExitCode {
+    match command {
         Command::Optimise {
             study,
             profile,
             out,
             json,
-            threads,
+            threads: _,
             seed,
             quiet,
         } => {
@@ -182,14 +215,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
                 seed,
                 quiet,
             };
-            match threads {
-                Some(0) => input_error("--threads 0: allowed: ≥ 1"),
-                Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
-                    Ok(pool) => pool.install(|| optimise_cmd(&study, &opts)),
-                    Err(e) => input_error(format!("--threads {n}: {e}")),
-                },
-                None => optimise_cmd(&study, &opts),
-            }
+            optimise_cmd(&study, &opts)
         }
         Command::Simulate {
             study,
@@ -231,22 +257,112 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     }
 }
 
+/// Starts a rayon pool with `threads` workers (else `RAYON_NUM_THREADS`, else the number
+/// of cores), each bounded by [`MAX_THREADS`]: a count out of range is exit 2, a pool that cannot
+/// start (threads refused by the system) exit 3 — never a panic in the first parallel loop.
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
+    let from_env = match std::env::var_os("RAYON_NUM_THREADS") {
+        None => None,
+        Some(v) => match v.to_str().and_then(|t| t.trim().parse::<usize>().ok()) {
+            // rayon reads 0 as "the default".
+            Some(0) => None,
+            Some(n) if n <= MAX_THREADS => Some(n),
+            _ => {
+                return Err(input_error(format!(
+                    "RAYON_NUM_THREADS={}: allowed: a whole number 0–{MAX_THREADS} (0: all cores)",
+                    crate::report::atomic::clip(&v.to_string_lossy())
+                )))
+            }
+        },
+    };
+    let n = match threads {
+        Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+        Some(n) => {
+            return Err(input_error(format!(
+                "--threads {n}: allowed: 1–{MAX_THREADS}"
+            )))
+        }
+        None => from_env.unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map_or(1, |p| p.get())
+                .min(MAX_THREADS)
+        }),
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| {
+            message(format!("cannot start {n} worker threads: {e}"));
+            ExitCode::from(EXIT_COMPUTE)
+        })
+}
+
+/// Writes one line to standard error, ignoring a failure (nowhere is left to report it).
+fn message(msg: impl std::fmt::Display) {
+    let _ = writeln!(std::io::stderr().lock(), "airlube: {msg}");
+}
+
+/// Writes `text` to standard output and flushes it. A closed pipe is a quiet exit 1; any other
+/// write error is exit 1 with a message.
+fn emit(text: &str) -> Result<(), ExitCode> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ExitCode::from(EXIT_OUTPUT)),
+        Err(e) => Err(output_error(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}
+
+/// [`emit`] followed by the exit code `code` on success.
+fn emit_then(text: &str, code: ExitCode) -> ExitCode {
+    match emit(text) {
+        Ok(()) => code,
+        Err(c) => c,
+    }
+}
+
 fn input_error(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("airlube: {msg}");
+    message(msg);
     ExitCode::from(EXIT_INPUT)
 }
 
 /// An output that could not be written: exit code 1.
 fn output_error(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("airlube: {msg}");
+    message(msg);
     ExitCode::from(EXIT_OUTPUT)
 }
 
-/// Creates (or checks) the output directory before any work, refusing a bad one as input.
-fn prepare_out(out: Option<&Path>) -> Result<(), ExitCode> {
+/// A computation that could not be completed: exit code 3.
+fn compute_error(msg: impl std::fmt::Display) -> ExitCode {
+    message(msg);
+    ExitCode::from(EXIT_COMPUTE)
+}
+
+/// Claims the output folder `out` (if given) before any work, refusing a bad one as input
+/// (exit 2); `inputs` are the files read, whose folders may not be overwritten.
+fn claim_out(
+    out: Option<&Path>,
+    inputs: &[&Path],
+    command: &str,
+) -> Result<Option<OutDir>, ExitCode> {
     match out {
-        Some(dir) => crate::report::atomic::prepare_out_dir(dir).map_err(input_error),
-        None => Ok(()),
+        Some(dir) => OutDir::claim(dir, inputs, command, false)
+            .map(Some)
+            .map_err(input_error),
+        None => Ok(None),
+    }
+}
+
+/// Exit 3 if no bin of the profile could be solved even at β = 0: every total would be zero.
+fn require_solved_bins(eval: &crate::evaluate::Evaluation, profile: &Path) -> Result<(), ExitCode> {
+    match eval.bins.iter().find_map(|b| b.baseline.as_ref().err()) {
+        Some(e) if eval.bins.iter().all(|b| b.baseline.is_err()) => Err(compute_error(format!(
+            "{}: no bin of the profile can be solved without the ALS (first: {e}); nothing to evaluate",
+            profile.display()
+        ))),
+        _ => Ok(()),
     }
 }
 
@@ -267,31 +383,43 @@ fn steady(
         Ok(s) => s,
         Err(e) => return input_error(format!("{}: --condition: {e}", path.display())),
     };
+    let num = crate::study::input::format_number;
     let mode = match (speed_kn, engine_rpm) {
-        (Some(v), _) if v.is_finite() && v > 0.0 => Mode::ShipSpeed(kn_to_mps(v)),
-        (Some(v), _) => return input_error(format!("--speed-kn {v}: allowed: > 0 kn")),
-        (None, Some(r)) if r.is_finite() && r > 0.0 => Mode::EngineSpeed(r / 60.0),
-        (None, Some(r)) => return input_error(format!("--engine-rpm {r}: allowed: > 0 1/min")),
+        (Some(v), _) if v > 0.0 && v <= MAX_SPEED_KN => Mode::ShipSpeed(kn_to_mps(v)),
+        (Some(v), _) => {
+            return input_error(format!(
+                "--speed-kn {}: allowed: 0 < V ≤ {MAX_SPEED_KN} kn",
+                num(v)
+            ))
+        }
+        (None, Some(r)) if r > 0.0 && r <= MAX_ENGINE_RPM => Mode::EngineSpeed(r / 60.0),
+        (None, Some(r)) => {
+            return input_error(format!(
+                "--engine-rpm {}: allowed: 0 < n ≤ {MAX_ENGINE_RPM} 1/min",
+                num(r)
+            ))
+        }
         (None, None) => return input_error("give --speed-kn or --engine-rpm"),
     };
-    if !(beta.is_finite() && (0.0..1.0).contains(&beta)) {
-        return input_error(format!("--bleed-fraction {beta}: allowed: 0 ≤ β < 1"));
+    if !(0.0..1.0).contains(&beta) {
+        return input_error(format!(
+            "--bleed-fraction {}: allowed: 0 ≤ β < 1",
+            num(beta)
+        ));
     }
     let req = PointRequest { mode, beta, law };
     let validity = Validity { j_max: study.j_max };
     match solve_pair(&ship, &req, None, &validity) {
         Ok(pair) => {
-            if json {
+            let text = if json {
                 match serde_json::to_string(&pair.point) {
-                    Ok(s) => println!("{s}"),
-                    Err(e) => {
-                        return output_error(e);
-                    }
+                    Ok(s) => s + "\n",
+                    Err(e) => return output_error(e),
                 }
             } else {
-                print!("{}", steady_table(&pair.point));
-            }
-            ExitCode::SUCCESS
+                steady_table(&pair.point)
+            };
+            emit_then(&text, ExitCode::SUCCESS)
         }
         Err(e) => {
             if json {
@@ -304,11 +432,10 @@ fn steady(
                     "violated": ["converged"],
                     "status": e.to_string(),
                 });
-                println!("{obj}");
+                emit_then(&format!("{obj}\n"), ExitCode::from(EXIT_COMPUTE))
             } else {
-                eprintln!("airlube: point not solved: {e}");
+                compute_error(format!("point not solved: {e}"))
             }
-            ExitCode::from(EXIT_COMPUTE)
         }
     }
 }
@@ -409,7 +536,7 @@ pub fn steady_table(p: &SteadyPoint) -> String {
 fn load_study_and_profile(
     path: &Path,
     profile: Option<&Path>,
-) -> Result<(study::Study, crate::profile::Profile), ExitCode> {
+) -> Result<(study::Study, crate::profile::Profile, PathBuf), ExitCode> {
     let study = study::load(path).map_err(input_error)?;
     let profile_path = match (profile, &study.profile) {
         (Some(p), _) => p.to_path_buf(),
@@ -422,7 +549,7 @@ fn load_study_and_profile(
         }
     };
     let prof = crate::profile::load(&profile_path, &study.plant).map_err(input_error)?;
-    Ok((study, prof))
+    Ok((study, prof, profile_path))
 }
 
 fn evaluate_cmd(
@@ -432,31 +559,34 @@ fn evaluate_cmd(
     out: Option<&Path>,
     json: bool,
 ) -> ExitCode {
-    if let Err(code) = prepare_out(out) {
-        return code;
-    }
-    let (study, prof) = match load_study_and_profile(path, profile) {
+    let (study, prof, profile_path) = match load_study_and_profile(path, profile) {
         Ok(x) => x,
+        Err(code) => return code,
+    };
+    let mut claimed = match claim_out(out, &[path, &profile_path], "evaluate") {
+        Ok(c) => c,
         Err(code) => return code,
     };
     let design = Design::start(&study);
     let validity = Validity { j_max: study.j_max };
     let eval = evaluate(&study.plant, &prof, &design, policy, &validity);
-    if let Some(dir) = out {
-        if let Err(e) = write_evaluation(&study, &prof, &eval, &validity, dir) {
+    if let Err(code) = require_solved_bins(&eval, &profile_path) {
+        return code;
+    }
+    if let Some(dir) = claimed.as_mut() {
+        let written = dir.publish(Publish::Replace, |stage| {
+            write_evaluation(&study, &prof, &eval, &validity, stage)
+        });
+        if let Err(e) = written {
             return output_error(e);
         }
     }
-    let summary = summary_json(&study, &prof, &eval);
-    if json {
-        println!("{summary}");
+    let text = if json {
+        format!("{}\n", summary_json(&study, &prof, &eval))
     } else {
-        print!(
-            "{}",
-            crate::report::evaluation::summary_text(&study, &prof, &eval)
-        );
-    }
-    ExitCode::SUCCESS
+        crate::report::evaluation::summary_text(&study, &prof, &eval)
+    };
+    emit_then(&text, ExitCode::SUCCESS)
 }
 
 fn simulate_cmd(
@@ -467,12 +597,13 @@ fn simulate_cmd(
     json: bool,
 ) -> ExitCode {
     use rayon::prelude::*;
-    if let Err(code) = prepare_out(out) {
-        return code;
-    }
     let study = match study::load(path) {
         Ok(s) => s,
         Err(e) => return input_error(e),
+    };
+    let mut claimed = match claim_out(out, &[path], "simulate") {
+        Ok(c) => c,
+        Err(code) => return code,
     };
     let chosen: Vec<&study::Scenario> = if all {
         study.scenarios.iter().collect()
@@ -519,47 +650,56 @@ fn simulate_cmd(
     for r in results {
         match r {
             Ok(run) => {
-                figures.push(serde_json::to_value(&run.figures).unwrap_or_default());
+                match serde_json::to_value(&run.figures) {
+                    Ok(v) => figures.push(v),
+                    Err(e) => return output_error(format!("{}: {e}", run.spec.name)),
+                }
                 runs.push(run);
             }
             Err(e) => {
-                eprintln!("airlube: scenario {e}");
+                message(format!("scenario {e}"));
                 failed = true;
             }
         }
     }
-    if let Some(dir) = out {
-        for run in &runs {
-            if let Err(e) = crate::report::transient_report::write_run(run, dir) {
-                return output_error(e);
+    if let Some(dir) = claimed.as_mut() {
+        let written = dir.publish(Publish::Merge, |stage| {
+            for run in &runs {
+                crate::report::transient_report::write_run(run, stage)?;
             }
-        }
-        let on: Vec<&crate::transient::Run> =
-            runs.iter().filter(|r| r.spec.t_off.is_none()).collect();
-        let onoff: Vec<&crate::transient::Run> =
-            runs.iter().filter(|r| r.spec.t_off.is_some()).collect();
-        for (set, prefix) in [(on, "switch_on"), (onoff, "switch_off")] {
-            if let Err(e) = crate::report::transient_report::write_figures(&set, prefix, dir) {
-                return output_error(e);
+            let on: Vec<&crate::transient::Run> =
+                runs.iter().filter(|r| r.spec.t_off.is_none()).collect();
+            let onoff: Vec<&crate::transient::Run> =
+                runs.iter().filter(|r| r.spec.t_off.is_some()).collect();
+            for (set, prefix) in [(on, "switch_on"), (onoff, "switch_off")] {
+                crate::report::transient_report::write_figures(&set, prefix, stage)?;
             }
+            Ok(())
+        });
+        if let Err(e) = written {
+            return output_error(e);
         }
     }
-    if json {
+    let text = if json {
         if all {
-            println!("{}", serde_json::Value::Array(figures));
-        } else if let Some(f) = figures.into_iter().next() {
-            println!("{f}");
+            format!("{}\n", serde_json::Value::Array(figures))
+        } else {
+            figures
+                .into_iter()
+                .next()
+                .map_or(String::new(), |f| format!("{f}\n"))
         }
     } else {
-        for run in &runs {
-            print!("{}", crate::transient::figures_text(&run.figures));
-        }
-    }
-    if failed {
+        runs.iter()
+            .map(|run| crate::transient::figures_text(&run.figures))
+            .collect()
+    };
+    let code = if failed {
         ExitCode::from(EXIT_COMPUTE)
     } else {
         ExitCode::SUCCESS
-    }
+    };
+    emit_then(&text, code)
 }
 
 struct OptimiseArgs {
@@ -576,41 +716,34 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
     use crate::optimise::{explore, problem};
     use crate::report::optimise_report::{summary_json, write_report, Exploration};
 
-    let (mut study, prof) = match load_study_and_profile(path, args.profile.as_deref()) {
-        Ok(x) => x,
-        Err(code) => return code,
-    };
+    let (mut study, prof, profile_path) =
+        match load_study_and_profile(path, args.profile.as_deref()) {
+            Ok(x) => x,
+            Err(code) => return code,
+        };
     if let Some(seed) = args.seed {
         study.optimiser.seed = seed;
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reports").join(&study.name));
-    // The report replaces `out` as a whole; its parent must exist and be writable.
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
-    if out.is_file() {
-        return input_error(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        ));
-    }
-    if !parent.is_dir() {
-        return input_error(format!(
-            "--out {}: parent directory {} does not exist (only the last component is created)",
-            out.display(),
-            parent.display()
-        ));
-    }
-    if let Err(e) = crate::report::atomic::prepare_out_dir(&parent) {
-        return input_error(format!("--out {}: {e}", out.display()));
-    }
-    if let Err(e) = crate::report::optimise_report::recover(&out) {
-        return input_error(format!("--out {}: {e}", out.display()));
+    // The default folder is reports/<name>, relative to the working directory; `reports` is
+    // created if missing. A study name is an identifier (validated), never a path.
+    let (out, default_out) = match &args.out {
+        Some(o) => (o.clone(), false),
+        None => (PathBuf::from("reports").join(&study.name), true),
+    };
+    let mut claimed = match OutDir::claim(&out, &[path, &profile_path], "optimise", default_out) {
+        Ok(c) => c,
+        Err(e) => return input_error(e),
+    };
+    let validity = Validity { j_max: study.j_max };
+    let start_eval = evaluate(
+        &study.plant,
+        &prof,
+        &Design::start(&study),
+        study.optimiser.policy,
+        &validity,
+    );
+    if let Err(code) = require_solved_bins(&start_eval, &profile_path) {
+        return code;
     }
     let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
     let bar = if show {
@@ -625,30 +758,24 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         Err(e) => {
             bar.finish_and_clear();
             if args.json {
-                println!(
-                    "{}",
-                    serde_json::json!({ "status": e.to_string(), "design": null })
-                );
+                let obj = serde_json::json!({ "status": e.to_string(), "design": null });
+                if let Err(code) = emit(&format!("{obj}\n")) {
+                    return code;
+                }
             }
-            eprintln!("airlube: {e}");
-            return ExitCode::from(EXIT_COMPUTE);
+            return compute_error(e);
         }
     };
+    let map = problem::DesignMap::new(&study, outcome.best.design.assist_law);
+    let points = study.optimiser.map_points;
     bar.set_message(format!(
-        "exploring around the optimum: {} design maps of {}×{} cells, rating sweep, sensitivity",
+        "exploring around the optimum: {} design maps of {points}×{points} cells, rating sweep, sensitivity",
         {
-            let k = problem::DesignMap::new(&study, outcome.best.design.assist_law)
-                .free
-                .len();
+            let k = map.free.len();
             k * k.saturating_sub(1) / 2
         },
-        study.optimiser.map_points,
-        study.optimiser.map_points
     ));
-    let map = problem::DesignMap::new(&study, outcome.best.design.assist_law);
     let best = outcome.best.design;
-    let validity = Validity { j_max: study.j_max };
-    let points = study.optimiser.map_points;
     let maps = explore::design_maps(&study, &prof, &map, &best, points);
     let rating_sweep = explore::rating_sweep(&study, &prof, &map, &best, 2 * points);
     let mut candidates = outcome.evaluated.clone();
@@ -678,65 +805,89 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         checks,
     };
     bar.set_message(format!("writing the report to {}", out.display()));
-    if let Err(e) = write_report(&study, &prof, &outcome, &ex, &out) {
-        bar.finish_and_clear();
+    let written = claimed.publish(Publish::Replace, |stage| {
+        write_report(&study, &prof, &outcome, &ex, stage)
+    });
+    bar.finish_and_clear();
+    if let Err(e) = written {
         return output_error(e);
     }
-    bar.finish_and_clear();
-    let summary = summary_json(&study, &prof, &outcome, ex.checks.as_ref());
-    if args.json {
-        println!("{summary}");
+    let text = if args.json {
+        format!(
+            "{}\n",
+            summary_json(&study, &prof, &outcome, ex.checks.as_ref())
+        )
     } else {
-        let b = &outcome.best;
-        let d = &b.design;
-        println!(
-            "optimum ({} objective, {} policy) over {} ({:.0} h/yr):",
-            study.optimiser.objective.name(),
-            study.optimiser.policy.label(),
-            prof.name,
-            prof.total_hours()
-        );
-        println!(
-            "  assist law {}, pipe diameter {:.3} m, bleed limit {:.4}, assist rating {:.1} kW, droop gain {:.2} W/Pa",
-            d.assist_law.name(),
-            d.d_pipe_m,
-            d.bleed_limit,
-            d.assist_rating_w / 1e3,
-            d.droop_gain_w_per_pa
-        );
-        println!(
-            "  net fuel saving {:.3} % = {:.1} t/yr (start design: {:.3} % = {:.1} t/yr); ALS on {:.0} h/yr",
-            100.0 * b.net_saving,
-            b.fuel_saved_t,
-            100.0 * outcome.start.net_saving,
-            outcome.start.fuel_saved_t,
-            b.als_on_hours
-        );
-        println!(
-            "  capital {:.0} USD, NPV {:.0} USD, payback {}",
-            b.capital_usd,
-            b.npv_usd,
-            b.payback_yr
-                .map_or("never".to_string(), |p| format!("{p:.2} yr"))
-        );
-        println!("  start design: {}", outcome.start.status);
-        if !outcome.bound_active.is_empty() {
-            println!("  on a bound: {}", outcome.bound_active.join(", "));
-        }
-        match &ex.checks {
-            Some(c) if c.passed => println!(
-                "  transient checks at {} {:.1} kn: all limits hold",
-                c.condition, c.speed_kn
-            ),
-            Some(c) => println!("  transient checks: violated {}", c.violated.join(", ")),
-            None => println!("  the ALS never runs: no transient to check"),
-        }
-        println!(
-            "  {} designs evaluated in {:.1} s; report in {}",
-            outcome.evaluations,
-            outcome.wall_s,
-            out.display()
-        );
+        optimise_text(&study, &prof, &outcome, &ex, &out)
+    };
+    emit_then(&text, ExitCode::SUCCESS)
+}
+
+/// The terminal summary of an optimisation.
+fn optimise_text(
+    study: &study::Study,
+    prof: &crate::profile::Profile,
+    outcome: &crate::optimise::Outcome,
+    ex: &crate::report::optimise_report::Exploration,
+    out: &Path,
+) -> String {
+    use std::fmt::Write as _;
+    let b = &outcome.best;
+    let d = &b.design;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "optimum ({} objective, {} policy) over {} ({:.0} h/yr):",
+        study.optimiser.objective.name(),
+        study.optimiser.policy.label(),
+        prof.name,
+        prof.total_hours()
+    );
+    let _ = writeln!(
+        t,
+        "  assist law {}, pipe diameter {:.3} m, bleed limit {:.4}, assist rating {:.1} kW, droop gain {:.2} W/Pa",
+        d.assist_law.name(),
+        d.d_pipe_m,
+        d.bleed_limit,
+        d.assist_rating_w / 1e3,
+        d.droop_gain_w_per_pa
+    );
+    let _ = writeln!(
+        t,
+        "  net fuel saving {:.3} % = {:.1} t/yr (start design: {:.3} % = {:.1} t/yr); ALS on {:.0} h/yr",
+        100.0 * b.net_saving,
+        b.fuel_saved_t,
+        100.0 * outcome.start.net_saving,
+        outcome.start.fuel_saved_t,
+        b.als_on_hours
+    );
+    let _ = writeln!(
+        t,
+        "  capital {:.0} USD, NPV {:.0} USD, payback {}",
+        b.capital_usd,
+        b.npv_usd,
+        b.payback_yr
+            .map_or("never".to_string(), |p| format!("{p:.2} yr"))
+    );
+    let _ = writeln!(t, "  start design: {}", outcome.start.status);
+    if !outcome.bound_active.is_empty() {
+        let _ = writeln!(t, "  on a bound: {}", outcome.bound_active.join(", "));
     }
-    ExitCode::SUCCESS
+    let _ = match &ex.checks {
+        Some(c) if c.passed => writeln!(
+            t,
+            "  transient checks at {} {:.1} kn: all limits hold",
+            c.condition, c.speed_kn
+        ),
+        Some(c) => writeln!(t, "  transient checks: violated {}", c.violated.join(", ")),
+        None => writeln!(t, "  the ALS never runs: no transient to check"),
+    };
+    let _ = writeln!(
+        t,
+        "  {} designs evaluated in {:.1} s; report in {}",
+        outcome.evaluations,
+        outcome.wall_s,
+        out.display()
+    );
+    t
 }

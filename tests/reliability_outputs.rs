@@ -66,10 +66,24 @@ fn entries(dir: &Path) -> Vec<String> {
     names
 }
 
-/// Every file of `dir` (one level: reports are flat) with its bytes, sorted by name.
+/// airlube's bookkeeping inside an output folder: the lock, staging folders of runs (removed by
+/// the next run), temporary files of the manifest's atomic write.
+fn is_bookkeeping(name: &str) -> bool {
+    name == ".airlube.lock"
+        || name.starts_with(".airlube-stage-")
+        || name.starts_with("..airlube-manifest.json.tmp-")
+        || name.starts_with("..airlube-publish.json.tmp-")
+}
+
+/// The publish journal: present only if a run was stopped while moving its files in.
+const JOURNAL: &str = ".airlube-publish.json";
+
+/// Every file of `dir` (one level: reports are flat; airlube's bookkeeping left out) with its
+/// bytes, sorted by name.
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     entries(dir)
         .into_iter()
+        .filter(|n| !is_bookkeeping(n))
         .map(|n| {
             let bytes = fs::read(dir.join(&n)).unwrap_or_else(|e| panic!("{n}: {e}"));
             (n, bytes)
@@ -278,11 +292,8 @@ enum When {
 /// `dir` holds a complete new report, checked too).
 fn stop_and_check(dir: &Path, before: &[(String, Vec<u8>)], when: When, how: Stop) -> bool {
     let mut child = optimise_child(dir);
-    let tmp = dir.parent().unwrap().join(format!(
-        ".{}.tmp-{}",
-        dir.file_name().unwrap().to_string_lossy(),
-        child.id()
-    ));
+    let stage_prefix = format!(".airlube-stage-{}-", child.id());
+    let staging = || entries(dir).iter().any(|n| n.starts_with(&stage_prefix));
     let start = Instant::now();
     let mut writing_since: Option<Instant> = None;
     loop {
@@ -292,7 +303,7 @@ fn stop_and_check(dir: &Path, before: &[(String, Vec<u8>)], when: When, how: Sto
         let due = match when {
             When::After(d) => start.elapsed() >= d,
             When::Writing(d) => {
-                if writing_since.is_none() && tmp.exists() {
+                if writing_since.is_none() && staging() {
                     writing_since = Some(Instant::now());
                 }
                 writing_since.is_some_and(|t| t.elapsed() >= d)
@@ -318,6 +329,18 @@ fn stop_and_check(dir: &Path, before: &[(String, Vec<u8>)], when: When, how: Sto
     }
     let status = child.wait().unwrap();
     let what = format!("{how:?} at {when:?}");
+    if dir.join(JOURNAL).exists() {
+        // Stopped while the staged files were being renamed in: every file is a whole old or
+        // new one, and the next run completes the publish (roll forward) before anything else.
+        let status = optimise_child(dir).wait().unwrap();
+        assert!(
+            status.success(),
+            "{what}: the run after a stopped publish failed"
+        );
+        assert!(!dir.join(JOURNAL).exists(), "{what}: journal not completed");
+        eprintln!("{what}: stopped while publishing; the next run completed the publish");
+        return false;
+    }
     let now = snapshot(dir);
     let names: Vec<&String> = now.iter().map(|(n, _)| n).collect();
     assert!(
@@ -350,7 +373,7 @@ fn stop_and_check(dir: &Path, before: &[(String, Vec<u8>)], when: When, how: Sto
     if changed.is_empty() {
         return true;
     }
-    // A late stop may land after the new report was swapped in but before the process exited:
+    // A late stop may land after the new report was published but before the process exited:
     // then the directory must hold the complete new report (the same files; the deterministic
     // ones equal, summary.json equal but for its wall time).
     assert!(
@@ -388,18 +411,19 @@ fn without_wall_time(bytes: &[u8]) -> String {
     serde_json::to_string_pretty(&v).unwrap()
 }
 
-/// Temp siblings `.NAME.tmp-*` / `.NAME.old-*` of `dir` left by stopped runs; removed.
-fn clean_leftovers(dir: &Path) -> Vec<String> {
+/// Staging folders that stopped runs left inside `dir` (the next run removes them). Nothing is
+/// ever created beside `dir`: its parent holds `dir` alone.
+fn leftovers(dir: &Path) -> Vec<String> {
     let parent = dir.parent().unwrap();
-    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
-    let left: Vec<String> = entries(parent)
+    assert_eq!(
+        entries(parent),
+        vec![dir.file_name().unwrap().to_string_lossy().into_owned()],
+        "entries beside the report"
+    );
+    entries(dir)
         .into_iter()
-        .filter(|n| n.starts_with(&format!(".{name}.")))
-        .collect();
-    for n in &left {
-        let _ = fs::remove_dir_all(parent.join(n));
-    }
-    left
+        .filter(|n| n.starts_with(".airlube-stage-"))
+        .collect()
 }
 
 #[test]
@@ -435,9 +459,9 @@ fn a_killed_or_interrupted_report_leaves_the_previous_one_intact() {
     for (when, how) in stops {
         let stopped = stop_and_check(&dir, &reference, when, how);
         // Leftovers are checked only now that the report is known to be intact.
-        let left = clean_leftovers(&dir);
+        let left = leftovers(&dir);
         eprintln!(
-            "{how:?} at {when:?}: {}; leftover siblings removed: {left:?}",
+            "{how:?} at {when:?}: {}; staging folders left for the next run: {left:?}",
             if stopped {
                 "stopped mid-run, previous report intact"
             } else {
@@ -452,6 +476,13 @@ fn a_killed_or_interrupted_report_leaves_the_previous_one_intact() {
             reference = snapshot(&dir);
         }
     }
+    // A last complete run removes what the stopped runs left.
+    assert!(optimise_child(&dir).wait().unwrap().success());
+    assert_eq!(
+        leftovers(&dir),
+        Vec::<String>::new(),
+        "staging folders left"
+    );
     fs::remove_dir_all(&base).unwrap();
 }
 

@@ -1,13 +1,13 @@
-//! Report output: atomic writes, the output-directory check, tables and figures on disk.
+//! Report output: atomic writes, tables and figures on disk (the output-directory policy:
+//! tests/output_policy.rs).
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use airlube::report::{
-    frame, prepare_out_dir, render, render_bars, render_heatmap, write_atomic, write_table,
-    BarChart, BarGroup, Colour, Column, Draw, Figure, Heatmap, OutputError, Panel, Series,
-    SeriesStyle,
+    frame, render, render_bars, render_heatmap, write_atomic, write_table, BarChart, BarGroup,
+    Colour, Column, Draw, Figure, Heatmap, OutputError, Panel, Series, SeriesStyle,
 };
 
 /// A fresh, empty directory under the system temp dir, unique per test and process.
@@ -58,61 +58,6 @@ fn write_atomic_failure_keeps_old_file_and_cleans_up() {
     assert!(write_atomic(&target, b"data").is_err());
     assert_eq!(entries(&dir), vec!["taken"]);
     assert_eq!(fs::read(target.join("keep")).unwrap(), b"x");
-    fs::remove_dir_all(&dir).unwrap();
-}
-
-#[test]
-fn prepare_out_dir_creates_only_the_last_component() {
-    let dir = scratch("prepare");
-    let out = dir.join("new");
-    prepare_out_dir(&out).unwrap();
-    assert!(out.is_dir());
-    assert!(entries(&out).is_empty(), "the probe file must be removed");
-    // An existing directory is accepted as is.
-    prepare_out_dir(&out).unwrap();
-
-    let deep = dir.join("missing").join("new");
-    let err = prepare_out_dir(&deep).unwrap_err();
-    assert!(matches!(err, OutputError::MissingParent { .. }), "{err}");
-    let msg = err.to_string();
-    assert!(msg.contains("missing") && !msg.contains('\n'), "{msg}");
-    assert!(!dir.join("missing").exists());
-    fs::remove_dir_all(&dir).unwrap();
-}
-
-#[test]
-fn prepare_out_dir_refuses_a_file() {
-    let dir = scratch("prepare-file");
-    let file = dir.join("plain.txt");
-    fs::write(&file, b"not a directory").unwrap();
-    let err = prepare_out_dir(&file).unwrap_err();
-    assert!(matches!(err, OutputError::NotADirectory { .. }), "{err}");
-    assert!(err.to_string().contains("plain.txt"), "{err}");
-    // A file in the parent position is refused too.
-    let under = file.join("out");
-    assert!(prepare_out_dir(&under).is_err());
-    fs::remove_dir_all(&dir).unwrap();
-}
-
-#[cfg(unix)]
-#[test]
-fn prepare_out_dir_refuses_a_read_only_dir() {
-    use std::os::unix::fs::PermissionsExt;
-    let dir = scratch("prepare-ro");
-    let ro = dir.join("ro");
-    fs::create_dir(&ro).unwrap();
-    fs::set_permissions(&ro, fs::Permissions::from_mode(0o555)).unwrap();
-    // Root (as in CI here) may write into a read-only directory regardless of its mode: detect
-    // that by trying, and skip the check then, since nothing can be refused.
-    let probe = ro.join("can-i-write");
-    let writable_anyway = fs::write(&probe, b"x").is_ok();
-    let _ = fs::remove_file(&probe);
-    if !writable_anyway {
-        let err = prepare_out_dir(&ro).unwrap_err();
-        assert!(matches!(err, OutputError::NotWritable { .. }), "{err}");
-        assert!(err.to_string().contains("not writable"), "{err}");
-    }
-    fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
     fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -368,7 +313,7 @@ fn demo_figures() {
     let dir = PathBuf::from(
         std::env::var("AIRLUBE_REPORT_DEMO").unwrap_or_else(|_| "/tmp/report_demo".into()),
     );
-    prepare_out_dir(&dir).unwrap();
+    fs::create_dir_all(&dir).unwrap();
 
     let speed: Vec<f64> = (0..=24).map(|i| 8.0 + 0.5 * f64::from(i)).collect();
     let base: Vec<f64> = speed.iter().map(|v| 0.0042 * v.powi(3)).collect();

@@ -1,4 +1,4 @@
-//! Atomic file output and the output-directory check made before any work starts.
+//! Atomic file output and the errors of report output.
 //!
 //! Every report file is written to a temporary file in the target's own directory (so the final
 //! `rename` never crosses a file system), flushed to disk, then renamed over the target: a reader
@@ -23,10 +23,21 @@ pub enum OutputError {
         parent: PathBuf,
     },
     /// The path exists but is not a directory.
-    #[error("output directory {}: exists and is not a directory", .path.display())]
+    #[error("output directory {}: exists and is {kind}: airlube writes only into directories", .path.display())]
     NotADirectory {
         /// The offending path.
         path: PathBuf,
+        /// What it is (`a regular file`, `a FIFO (named pipe)`, …).
+        kind: &'static str,
+    },
+    /// The output folder is refused by the output-directory policy (`super::outdir`): it holds
+    /// files airlube did not write, is an ancestor of an input, is busy with another run, ….
+    #[error("output directory {}: {reason}", .path.display())]
+    Refused {
+        /// The requested output directory.
+        path: PathBuf,
+        /// Why, and how to proceed.
+        reason: String,
     },
     /// A probe file could not be created in the output directory.
     #[error("output directory {}: not writable: {source}", .path.display())]
@@ -179,79 +190,19 @@ pub(crate) fn output_path(dir: &Path, stem: &str, ext: &str) -> Result<PathBuf, 
     Ok(dir.join(format!("{stem}.{ext}")))
 }
 
-/// Makes sure `dir` can take the report's files, before any work starts: creates `dir` itself if
-/// it is missing (but never its parents: a missing parent is refused, since it usually means a
-/// mistyped path), refuses a path that exists and is not a directory, and checks writability by
-/// creating and removing a probe file.
-pub fn prepare_out_dir(dir: &Path) -> Result<(), OutputError> {
-    match fs::metadata(dir) {
-        Ok(m) if m.is_dir() => {}
-        Ok(_) => {
-            return Err(OutputError::NotADirectory {
-                path: dir.to_path_buf(),
-            })
-        }
-        Err(e) if e.kind() == io::ErrorKind::NotFound => create_last_component(dir)?,
-        Err(source) => {
-            return Err(OutputError::Io {
-                path: dir.to_path_buf(),
-                source,
-            })
-        }
-    }
-    let probe = dir.join(format!(
-        ".airlube-probe-{}-{}",
-        std::process::id(),
-        SEQUENCE.fetch_add(1, Ordering::Relaxed)
-    ));
-    OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&probe)
-        .and_then(|mut f| f.write_all(b"probe"))
-        .map_err(|source| OutputError::NotWritable {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-    fs::remove_file(&probe).map_err(|source| OutputError::NotWritable {
-        path: dir.to_path_buf(),
-        source,
-    })
-}
+/// Longest name or value echoed in a message [characters].
+const MAX_ECHO: usize = 80;
 
-/// Creates the missing directory `dir` after checking that its parent is an existing directory.
-fn create_last_component(dir: &Path) -> Result<(), OutputError> {
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    match fs::metadata(parent) {
-        Ok(m) if m.is_dir() => {}
-        Ok(_) => {
-            return Err(OutputError::NotADirectory {
-                path: parent.to_path_buf(),
-            })
-        }
-        Err(e) if e.kind() == io::ErrorKind::NotFound => {
-            return Err(OutputError::MissingParent {
-                path: dir.to_path_buf(),
-                parent: parent.to_path_buf(),
-            })
-        }
-        Err(source) => {
-            return Err(OutputError::Io {
-                path: parent.to_path_buf(),
-                source,
-            })
-        }
+/// `text` cut to [`MAX_ECHO`] characters (with an ellipsis), control characters replaced, for
+/// messages that echo a name found on disk.
+pub(crate) fn clip(text: &str) -> String {
+    let mut out: String = text
+        .chars()
+        .take(MAX_ECHO)
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if text.chars().count() > MAX_ECHO {
+        out.push('…');
     }
-    match fs::create_dir(dir) {
-        Ok(()) => Ok(()),
-        // Another process made it meanwhile: fine if it is a directory.
-        Err(e) if e.kind() == io::ErrorKind::AlreadyExists && dir.is_dir() => Ok(()),
-        Err(source) => Err(OutputError::Io {
-            path: dir.to_path_buf(),
-            source,
-        }),
-    }
+    out
 }

@@ -1,19 +1,21 @@
 //! Report output: tables (CSV and Parquet, via polars) and figures (PNG and SVG, via plotters),
 //! every file written atomically into an output directory checked before any work starts.
 //!
-//! Typical use: [`prepare_out_dir`] first, then [`write_table`] / [`render`] /
-//! [`render_bars`] / [`render_heatmap`] for each output.
+//! Typical use: [`OutDir::claim`] before any work, then [`OutDir::publish`] with a build that
+//! calls [`write_table`] / [`render`] / [`render_bars`] / [`render_heatmap`] for each output.
 
 pub mod atomic;
 pub mod evaluation;
 pub mod figure;
 pub mod optimise_report;
+pub mod outdir;
 pub mod table;
 pub mod transient_report;
 
-pub use atomic::{prepare_out_dir, write_atomic, OutputError};
+pub use atomic::{write_atomic, OutputError};
 pub use figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
     Series, SeriesStyle,
 };
+pub use outdir::{OutDir, Publish};
 pub use table::{frame, write_table, Column};

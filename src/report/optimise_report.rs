@@ -1,8 +1,8 @@
 //! The optimisation report (`reports/<study>/`): `index.html` (self-contained, SVG figures
 //! inline), `summary.md`, `summary.json`, tables (CSV + Parquet) and figures (PNG + SVG).
 //!
-//! The report is built in a temporary sibling directory and swapped in by renames only when it
-//! is complete, so a failed or interrupted run leaves the previous report intact.
+//! The report is built in a staging folder and published by [`super::OutDir::publish`], so a
+//! failed or interrupted run leaves the previous report intact.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -46,99 +46,6 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
         path: path.to_path_buf(),
         source,
     }
-}
-
-/// The sibling names of a report directory: `(parent, .name.tmp-<pid>, .name.old-<pid>, name)`.
-fn siblings(dir: &Path) -> (PathBuf, PathBuf, PathBuf, String) {
-    let parent = dir
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "report".into());
-    let pid = std::process::id();
-    let tmp = parent.join(format!(".{name}.tmp-{pid}"));
-    let old = parent.join(format!(".{name}.old-{pid}"));
-    (parent, tmp, old, name)
-}
-
-/// Moves the subdirectories of `from` that `to` lacks into `to` (each move is one rename).
-fn carry_subdirectories(from: &Path, to: &Path) -> Result<(), OutputError> {
-    for entry in fs::read_dir(from).map_err(io_err(from))?.flatten() {
-        let target = to.join(entry.file_name());
-        if entry.path().is_dir() && !target.exists() {
-            fs::rename(entry.path(), &target).map_err(io_err(&entry.path()))?;
-        }
-    }
-    Ok(())
-}
-
-/// Finishes what an interrupted earlier run left beside `dir`: a previous report parked as
-/// `.name.old-*` is put back (if `dir` is missing) or has its subdirectories returned to `dir`,
-/// and abandoned `.name.tmp-*` builds are removed.
-pub fn recover(dir: &Path) -> Result<(), OutputError> {
-    let (parent, _, _, name) = siblings(dir);
-    let Ok(entries) = fs::read_dir(&parent) else {
-        return Ok(());
-    };
-    let mut entries: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
-    entries.sort();
-    for path in entries {
-        let file = path
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_default();
-        if file.starts_with(&format!(".{name}.old-")) {
-            if dir.exists() {
-                carry_subdirectories(&path, dir)?;
-                fs::remove_dir_all(&path).map_err(io_err(&path))?;
-            } else {
-                fs::rename(&path, dir).map_err(io_err(&path))?;
-            }
-        } else if file.starts_with(&format!(".{name}.tmp-")) {
-            fs::remove_dir_all(&path).map_err(io_err(&path))?;
-        }
-    }
-    Ok(())
-}
-
-/// Builds a report in a temporary sibling of `dir` with `build`, then replaces `dir` by it.
-/// Subdirectories of the old `dir` that the new report lacks (the outputs of
-/// `evaluate --out DIR/profile` or `simulate --out DIR/transients`) are carried over. The parent
-/// of `dir` must exist. On failure the temporary directory is removed and `dir` is untouched.
-///
-/// Sequence: build in `.name.tmp-<pid>`; rename `dir` → `.name.old-<pid>`; rename the build →
-/// `dir`; move the old subdirectories into it; remove the old report. At every instant the
-/// previous report is whole under one of the two names, and [`recover`] (run first) completes
-/// a sequence a kill interrupted.
-pub fn write_report_atomically(
-    dir: &Path,
-    build: impl FnOnce(&Path) -> Result<(), OutputError>,
-) -> Result<(), OutputError> {
-    recover(dir)?;
-    let (_, tmp, old, _) = siblings(dir);
-    fs::create_dir(&tmp).map_err(io_err(&tmp))?;
-    if let Err(e) = build(&tmp) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    let had_previous = dir.exists();
-    if had_previous {
-        fs::rename(dir, &old).map_err(io_err(dir))?;
-    }
-    if let Err(e) = fs::rename(&tmp, dir) {
-        // Put the previous report back.
-        let _ = fs::rename(&old, dir);
-        return Err(io_err(dir)(e));
-    }
-    if had_previous {
-        carry_subdirectories(&old, dir)?;
-        fs::remove_dir_all(&old).map_err(io_err(&old))?;
-    }
-    Ok(())
 }
 
 fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, OutputError> {
@@ -739,7 +646,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     h
 }
 
-/// Writes the whole report into `dir` (replaced as a unit).
+/// Writes the whole report into `dir`, a staging folder of [`super::OutDir::publish`].
 pub fn write_report(
     study: &Study,
     profile: &Profile,
@@ -747,50 +654,47 @@ pub fn write_report(
     ex: &Exploration,
     dir: &Path,
 ) -> Result<(), OutputError> {
-    write_report_atomically(dir, |tmp| {
-        let mut designs = designs_table(outcome)?;
-        write_table(&mut designs, tmp, "designs")?;
-        let mut bins = bin_table(&outcome.best_eval)?;
-        write_table(&mut bins, tmp, "optimum_bins")?;
-        let s = &ex.sensitivity;
-        let mut sens = frame(vec![
-            Column::Str(
-                "parameter".into(),
-                s.iter().map(|r| r.parameter.clone()).collect(),
-            ),
-            Column::F64(
-                "fuel_saved_low_t_per_yr".into(),
-                s.iter().map(|r| r.fuel_saved_low_t).collect(),
-            ),
-            Column::F64(
-                "fuel_saved_high_t_per_yr".into(),
-                s.iter().map(|r| r.fuel_saved_high_t).collect(),
-            ),
-            Column::F64(
-                "npv_low_usd".into(),
-                s.iter().map(|r| r.npv_low_usd).collect(),
-            ),
-            Column::F64(
-                "npv_high_usd".into(),
-                s.iter().map(|r| r.npv_high_usd).collect(),
-            ),
-        ])?;
-        write_table(&mut sens, tmp, "sensitivity")?;
-        let figs = figures(study, outcome, ex, tmp)?;
-        let md = summary_md(study, profile, outcome, ex);
-        let write = |name: &str, bytes: &[u8]| {
-            let p: PathBuf = tmp.join(name);
-            write_atomic(&p, bytes).map_err(io_err(&p))
-        };
-        write("summary.md", md.as_bytes())?;
-        write("index.html", html(&md, &figs, tmp).as_bytes())?;
-        let json = summary_json(study, profile, outcome, ex.checks.as_ref());
-        write(
-            "summary.json",
-            serde_json::to_string_pretty(&json)
-                .unwrap_or_default()
-                .as_bytes(),
-        )?;
-        Ok(())
-    })
+    let mut designs = designs_table(outcome)?;
+    write_table(&mut designs, dir, "designs")?;
+    let mut bins = bin_table(&outcome.best_eval)?;
+    write_table(&mut bins, dir, "optimum_bins")?;
+    let s = &ex.sensitivity;
+    let mut sens = frame(vec![
+        Column::Str(
+            "parameter".into(),
+            s.iter().map(|r| r.parameter.clone()).collect(),
+        ),
+        Column::F64(
+            "fuel_saved_low_t_per_yr".into(),
+            s.iter().map(|r| r.fuel_saved_low_t).collect(),
+        ),
+        Column::F64(
+            "fuel_saved_high_t_per_yr".into(),
+            s.iter().map(|r| r.fuel_saved_high_t).collect(),
+        ),
+        Column::F64(
+            "npv_low_usd".into(),
+            s.iter().map(|r| r.npv_low_usd).collect(),
+        ),
+        Column::F64(
+            "npv_high_usd".into(),
+            s.iter().map(|r| r.npv_high_usd).collect(),
+        ),
+    ])?;
+    write_table(&mut sens, dir, "sensitivity")?;
+    let figs = figures(study, outcome, ex, dir)?;
+    let md = summary_md(study, profile, outcome, ex);
+    let write = |name: &str, bytes: &[u8]| {
+        let p: PathBuf = dir.join(name);
+        write_atomic(&p, bytes).map_err(io_err(&p))
+    };
+    write("summary.md", md.as_bytes())?;
+    write("index.html", html(&md, &figs, dir).as_bytes())?;
+    let json = summary_json(study, profile, outcome, ex.checks.as_ref());
+    let text = serde_json::to_string_pretty(&json).map_err(|e| OutputError::InvalidData {
+        path: dir.join("summary.json"),
+        message: e.to_string(),
+    })?;
+    write("summary.json", text.as_bytes())?;
+    Ok(())
 }
