@@ -85,6 +85,21 @@ impl From<PolicyArg> for Policy {
     }
 }
 
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ObjectiveArg {
+    Fuel,
+    Npv,
+}
+
+impl From<ObjectiveArg> for crate::study::Objective {
+    fn from(o: ObjectiveArg) -> Self {
+        match o {
+            ObjectiveArg::Fuel => crate::study::Objective::FuelSaving,
+            ObjectiveArg::Npv => crate::study::Objective::NetPresentValue,
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Find the ALS design with the highest net fuel saving (or NPV) over the profile, subject to
@@ -111,6 +126,12 @@ enum Command {
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
+        /// What to maximise (overrides `[optimiser] objective`): annual fuel saving or NPV.
+        #[arg(long, value_enum)]
+        objective: Option<ObjectiveArg>,
+        /// Operating policy (overrides `[optimiser] policy`).
+        #[arg(long, value_enum)]
+        policy: Option<PolicyArg>,
     },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
@@ -207,6 +228,8 @@ fn dispatch(command: Command) -> ExitCode {
             threads: _,
             seed,
             quiet,
+            objective,
+            policy,
         } => {
             let opts = OptimiseArgs {
                 profile,
@@ -214,6 +237,8 @@ fn dispatch(command: Command) -> ExitCode {
                 json,
                 seed,
                 quiet,
+                objective: objective.map(Into::into),
+                policy: policy.map(Into::into),
             };
             optimise_cmd(&study, &opts)
         }
@@ -708,6 +733,8 @@ struct OptimiseArgs {
     json: bool,
     seed: Option<u64>,
     quiet: bool,
+    objective: Option<crate::study::Objective>,
+    policy: Option<Policy>,
 }
 
 fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
@@ -723,6 +750,12 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         };
     if let Some(seed) = args.seed {
         study.optimiser.seed = seed;
+    }
+    if let Some(objective) = args.objective {
+        study.optimiser.objective = objective;
+    }
+    if let Some(policy) = args.policy {
+        study.optimiser.policy = policy;
     }
     // The default folder is reports/<name>, relative to the working directory; `reports` is
     // created if missing. A study name is an identifier (validated), never a path.
@@ -868,6 +901,11 @@ fn optimise_text(
         b.npv_usd,
         b.payback_yr
             .map_or("never".to_string(), |p| format!("{p:.2} yr"))
+    );
+    let _ = writeln!(
+        t,
+        "  verdict: {}",
+        crate::report::optimise_report::verdict(study, outcome)
     );
     let _ = writeln!(t, "  start design: {}", outcome.start.status);
     if !outcome.bound_active.is_empty() {

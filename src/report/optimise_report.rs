@@ -124,6 +124,11 @@ pub fn summary_json(
         "npv": b.npv_usd,
         "payback_yr": b.payback_yr,
         "capital_usd": b.capital_usd,
+        "economic": b.npv_usd >= 0.0 && b.fuel_saved_t > 0.0,
+        "break_even_fuel_price_usd_per_t": study
+            .economics
+            .break_even_fuel_price(b.capital_usd, b.fuel_saved_t),
+        "verdict": verdict(study, outcome),
         "als_on_hours": b.als_on_hours,
         "bound_active": outcome.bound_active,
         "transient_checks": checks.map(|c| json!({
@@ -451,6 +456,29 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
 }
 
+/// The plain-sentence verdict on the optimum at the study's prices: economic or not, its NPV,
+/// and the break-even fuel price (MODEL.md §4.2 saving; NPV per [`crate::study::Economics::npv`]).
+pub fn verdict(study: &Study, outcome: &Outcome) -> String {
+    let b = &outcome.best;
+    let e = &study.economics;
+    let price = e.fuel_price_per_t;
+    let life = format!("{:.0} yr at {:.1} %", e.life_yr, 100.0 * e.discount_rate);
+    match e.break_even_fuel_price(b.capital_usd, b.fuel_saved_t) {
+        None => format!(
+            "not economic: the optimum saves no fuel over this profile, so no fuel price makes it pay (fuel at {price:.0} USD/t)."
+        ),
+        Some(p) if b.npv_usd >= 0.0 => format!(
+            "economic at {price:.0} USD/t: NPV {:.0} USD over {life}, payback {}; it pays from {p:.0} USD/t.",
+            b.npv_usd,
+            b.payback_yr.map_or("never".into(), |y| format!("{y:.1} yr"))
+        ),
+        Some(p) => format!(
+            "not economic at {price:.0} USD/t: NPV {:.0} USD over {life}; the break-even fuel price is {p:.0} USD/t.",
+            b.npv_usd
+        ),
+    }
+}
+
 fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Exploration) -> String {
     let b = &outcome.best;
     let s = &outcome.start;
@@ -464,6 +492,7 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         study.optimiser.policy.label(),
         objective_label(study.optimiser.objective)
     );
+    m.push_str(&format!("**Verdict:** {}\n\n", verdict(study, outcome)));
     m.push_str("## Optimum\n\n| | optimum | start design |\n|---|---|---|\n");
     let rows = [
         (

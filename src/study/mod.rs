@@ -151,6 +151,14 @@ impl Economics {
         -capital + self.fuel_price_per_t * fuel_saved_t_per_yr * self.annuity_factor()
     }
 
+    /// Break-even fuel price [USD/t] of a design of capital cost C = `capital` [USD] that saves
+    /// ΔF = `fuel_saved_t_per_yr` [t/yr]: the p_F at which NPV = 0, p* = C / (ΔF a) (from
+    /// [`Economics::npv`]); `None` when the design saves no fuel (no price makes it pay).
+    pub fn break_even_fuel_price(&self, capital: f64, fuel_saved_t_per_yr: f64) -> Option<f64> {
+        let per_price = fuel_saved_t_per_yr * self.annuity_factor();
+        (per_price > 0.0).then(|| capital / per_price)
+    }
+
     /// Simple (undiscounted) payback time [yr] of a design of capital cost C = `capital` [USD]
     /// that saves ΔF = `fuel_saved_t_per_yr` [t/yr]: C / (p_F ΔF); `None` when the annual saving
     /// p_F ΔF is not positive (the design never pays back).
