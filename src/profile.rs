@@ -37,6 +37,8 @@ use crate::units::{kn_to_mps, mps_to_kn};
 /// Most speed bins a profile may hold over all its conditions: an input size guard (every bin is
 /// one or two steady-state solves).
 const MAX_BINS: usize = 10_000;
+/// Most `[[condition]]` tables of a profile, counted before they are deserialized.
+const MAX_CONDITIONS: usize = 64;
 /// Most hours at sea in one year: 366 days × 24 h.
 const MAX_HOURS_PER_YEAR: f64 = 8784.0;
 /// Largest draft override, as a fraction of L_pp: the rule of the study's conditions (the study
@@ -103,9 +105,11 @@ impl Profile {
 
 /// Reads and validates the profile file `path` against the study plant `plant` (MODEL.md §4.4).
 ///
-/// Errors: the file is missing or unreadable, not UTF-8, not TOML, or refused by [`parse`].
+/// Errors: the file is missing, unreadable, not a regular file (a directory, FIFO, socket or
+/// device is refused without being opened) or larger than [`input::MAX_PROFILE_BYTES`] (4 MiB,
+/// ample for the 10,000-bin limit), not UTF-8, not TOML, or refused by [`parse`].
 pub fn load(path: &Path, plant: &Plant) -> Result<Profile, InputError> {
-    let text = input::read_text(path, "voyage profile file")?;
+    let text = input::read_text(path, "voyage profile file", input::MAX_PROFILE_BYTES)?;
     parse(&text, path, plant)
 }
 
@@ -118,12 +122,19 @@ pub fn load(path: &Path, plant: &Plant) -> Result<Profile, InputError> {
 /// bins; `speed_kn`, `hours` and `resistance_margin` of different lengths; a speed outside the
 /// resistance regression's 5–16 kn (MODEL.md §1.4.2) or given twice in a condition; negative or
 /// non-finite hours; a resistance margin outside [0, 1]; more than 10,000 bins in all; and total
-/// hours that are zero or exceed the 8,784 h of a year.
+/// hours that are zero or exceed the 8,784 h of a year (so does any single bin). Errors quote
+/// only this file's text: the study's values and condition names are referred to by their keys.
 pub fn parse(text: &str, path: &Path, plant: &Plant) -> Result<Profile, InputError> {
     let raw: RawProfile = input::deserialize(
         text,
         path,
         "voyage profile file with the tables profile, condition",
+        &[input::CountLimit {
+            key: "condition",
+            max: MAX_CONDITIONS,
+            what: "[[condition]] tables",
+            why: "a profile has one per loading condition and draft",
+        }],
     )?;
     let root = Checker::new(path, text);
     let head = root.table("profile");
@@ -262,18 +273,21 @@ fn condition(
             },
             "m",
             "even-keel draft overriding the base condition's; at most 0.1 L_pp, as in the study",
-        )?;
+        )
+        .map_err(|e| InputError {
+            // The range is derived from the study's hull.length_pp_m: say so, without its value.
+            allowed: "> 0 m and at most 0.1 × the study's hull.length_pp_m (even-keel draft \
+                      overriding the base condition's, as in the study)"
+                .to_string(),
+            ..e
+        })?;
         let wetted = wetted_surface(&plant.hull, &resolved);
         if wetted < plant.als_drag.a_cov {
             return Err(c.error_at(
                 "draft_m",
                 draft.span(),
-                format!(
-                    "a draft whose wetted surface ({} m2 here) is at least the study's air-covered \
-                     area als_drag.covered_area_m2 = {} m2",
-                    format_number(wetted),
-                    format_number(plant.als_drag.a_cov)
-                ),
+                "a draft whose wetted surface is at least the study's air-covered area \
+                 als_drag.covered_area_m2",
             ));
         }
         resolved.k = fit_condition(&plant.env, &plant.hull, &resolved).map_err(|e| {
@@ -304,29 +318,47 @@ fn base_condition<'p>(
         .collect();
     match &r.base {
         Some(base) => {
-            let found = c.choice("base", base, &choices, "a loading condition of the study")?;
+            let found = c
+                .choice("base", base, &choices, "a loading condition of the study")
+                .map_err(|e| {
+                    not_a_study_condition(e, "the name of a [condition.<name>] table of the study")
+                })?;
             let shadowed = plant
                 .condition(r.name.get_ref())
                 .filter(|study| study.name != found.name);
             match shadowed {
-                Some(study) => Err(c.error_at(
+                Some(_) => Err(c.error_at(
                     "base",
                     base.span(),
-                    format!(
-                        "absent or {:?}: this condition is named after the study condition {:?}, \
-                         so it cannot derive from another; give it a name of its own",
-                        study.name, study.name
-                    ),
+                    "absent or equal to name: this condition is named after a study condition, so \
+                     it cannot derive from another; give it a name of its own",
                 )),
                 None => Ok(found),
             }
         }
-        None => c.choice(
-            "name",
-            &r.name,
-            &choices,
-            "a loading condition of the study, or give this condition base = one of them",
-        ),
+        None => c
+            .choice(
+                "name",
+                &r.name,
+                &choices,
+                "a loading condition of the study",
+            )
+            .map_err(|e| {
+                not_a_study_condition(
+                    e,
+                    "the name of a [condition.<name>] table of the study, or give this condition \
+                     base = one of them",
+                )
+            }),
+    }
+}
+
+/// `e` (a refused choice among the study's conditions) with `allowed` in place of the list of
+/// the study's condition names: an error about the profile quotes no text of the study file.
+fn not_a_study_condition(e: InputError, allowed: &str) -> InputError {
+    InputError {
+        allowed: allowed.to_string(),
+        ..e
     }
 }
 
@@ -384,7 +416,14 @@ fn bins(r: &RawCondition, c: &Checker<'_>) -> Result<Vec<SpeedBin>, InputError> 
             ));
         }
         let hours = c
-            .at_least("hours", hours, 0.0, "h", "hours per year at this speed")
+            .in_range(
+                "hours",
+                hours,
+                0.0,
+                MAX_HOURS_PER_YEAR,
+                "h",
+                "hours per year at this speed; at most the 8784 h of a year",
+            )
             .map_err(|e| at_element(e, j))?;
         let margin = r
             .resistance_margin

@@ -15,8 +15,9 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-/// Longest value text quoted in an error message [characters].
-const MAX_VALUE_CHARS: usize = 60;
+/// Longest key or value text quoted in an error message [characters]; longer ones are cut and
+/// end in `…`.
+pub const MAX_QUOTED_CHARS: usize = 80;
 
 /// Why an input file was refused (MODEL.md §3 data, §4.4 profiles), rendered on one line as
 /// `studies/x.toml:42: engine.bore_m = -0.5: allowed: > 0 m (cylinder bore)`.
@@ -56,18 +57,18 @@ impl fmt::Display for InputError {
         f.write_str(": ")?;
         match (&self.key, &self.value) {
             (Some(key), Some(value)) => {
-                write_one_line(f, key)?;
+                write_one_line(f, &truncate(key))?;
                 f.write_str(" = ")?;
-                write_one_line(f, value)?;
+                write_one_line(f, &truncate(value))?;
                 f.write_str(": ")?;
             }
             (Some(key), None) => {
-                write_one_line(f, key)?;
+                write_one_line(f, &truncate(key))?;
                 f.write_str(": ")?;
             }
             (None, Some(value)) => {
                 f.write_str("near ")?;
-                write_one_line(f, value)?;
+                write_one_line(f, &truncate(value))?;
                 f.write_str(": ")?;
             }
             (None, None) => {}
@@ -90,6 +91,19 @@ fn write_one_line(f: &mut fmt::Formatter<'_>, s: &str) -> fmt::Result {
     Ok(())
 }
 
+/// `s` cut to [`MAX_QUOTED_CHARS`] characters, with `…` appended if it was longer.
+pub fn truncate(s: &str) -> String {
+    if s.chars().count() > MAX_QUOTED_CHARS {
+        let short: String = s.chars().take(MAX_QUOTED_CHARS).collect();
+        format!("{short}…")
+    } else {
+        s.to_string()
+    }
+}
+
+/// Longest identifier ([`Checker::identifier`]) [characters].
+pub const MAX_IDENTIFIER_CHARS: usize = 64;
+
 /// 1-based line number of `byte_offset` in `text` (offsets past the end give the last line).
 pub fn line_of(text: &str, byte_offset: usize) -> usize {
     let end = byte_offset.min(text.len());
@@ -99,11 +113,17 @@ pub fn line_of(text: &str, byte_offset: usize) -> usize {
         .count()
 }
 
-/// `x` for messages: rounded to 12 significant digits, then printed in its shortest form, so that
-/// `0.1 * 192.0` reads `19.2`.
+/// `x` for messages, `%g`-style: rounded to 12 significant digits, then printed in its shortest
+/// form, so that `0.1 * 192.0` reads `19.2`; in exponent form (`1e308`, `5e-324`, `1.1883e-6`)
+/// when |x| ≥ 1e9 or 0 < |x| < 1e-4, so that no number takes more than about 20 characters.
 pub fn format_number(x: f64) -> String {
     let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
-    format!("{rounded}")
+    let a = rounded.abs();
+    if a.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
 }
 
 /// A TOML key as it appears in a dotted path: bare if it may be written bare, quoted otherwise.
@@ -119,15 +139,133 @@ pub fn key_segment(key: &str) -> String {
     }
 }
 
-/// Reads `file` as UTF-8 text; a missing, unreadable or non-UTF-8 file is an [`InputError`].
-pub fn read_text(file: &Path, what: &str) -> Result<String, InputError> {
-    let bytes = std::fs::read(file).map_err(|e| {
+/// Largest study file read [bytes] (16 MiB): the shipped study is 14 kB; the cap only stops a
+/// device, a growing file or a mistaken argument from exhausting memory.
+pub const MAX_STUDY_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Largest voyage-profile file read [bytes] (4 MiB): 10,000 bins (the profile limit) of three
+/// numbers each, written as `12.3456789, ` (at most ~20 bytes per number) take about 0.6 MB;
+/// the rest leaves room for comments.
+pub const MAX_PROFILE_BYTES: u64 = 4 * 1024 * 1024;
+
+/// `n` bytes for messages: `16 MiB`, `512 kiB` or `100 bytes`.
+fn format_bytes(n: u64) -> String {
+    const KIB: u64 = 1024;
+    const MIB: u64 = 1024 * 1024;
+    if n >= MIB && n % MIB == 0 {
+        format!("{} MiB", n / MIB)
+    } else if n >= KIB && n % KIB == 0 {
+        format!("{} kiB", n / KIB)
+    } else {
+        format!("{n} bytes")
+    }
+}
+
+/// What a file that is not a regular file is, for messages.
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else if t.is_symlink() {
+        "a symbolic link"
+    } else if t.is_file() {
+        "a regular file"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Opens `file` for reading without blocking on a FIFO that replaced it after the first check.
+fn open_for_reading(file: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(any(target_os = "linux", target_os = "android"))]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        // O_NONBLOCK: opening a FIFO without a writer returns at once instead of waiting; it
+        // has no effect on the reads of a regular file.
+        options.custom_flags(0o4000);
+    }
+    options.open(file)
+}
+
+/// Reads `file` as UTF-8 text of at most `max_bytes` bytes ([`MAX_STUDY_BYTES`],
+/// [`MAX_PROFILE_BYTES`]); `what` names it in messages (`study file`).
+///
+/// The path is checked with `stat` (following symbolic links) before it is opened: a directory,
+/// FIFO, socket or device is refused without being opened (opening a FIFO for reading would wait
+/// for a writer forever, and a device such as `/dev/zero` never ends). The opened file is checked
+/// again (`fstat`: still a regular file, not over the cap), and at most `max_bytes + 1` bytes are
+/// read, so that a file that grows while it is read cannot exhaust memory either. A missing,
+/// unreadable, non-regular, oversized or non-UTF-8 file is an [`InputError`] naming the file and
+/// what is allowed.
+pub fn read_text(file: &Path, what: &str, max_bytes: u64) -> Result<String, InputError> {
+    use std::io::Read;
+    let limit = format_bytes(max_bytes);
+    let unreadable = |e: std::io::Error| {
         InputError::file_level(
             file,
             None,
             format!("a readable {what} (cannot read it: {e})"),
         )
-    })?;
+    };
+    let not_regular = |t: &std::fs::FileType| {
+        InputError::file_level(
+            file,
+            None,
+            format!(
+                "a regular {what} of at most {limit} (this is {})",
+                file_kind(t)
+            ),
+        )
+    };
+    let too_large = |len: String| {
+        InputError::file_level(
+            file,
+            None,
+            format!("a regular {what} of at most {limit} (this one has {len})"),
+        )
+    };
+    let meta = std::fs::metadata(file).map_err(unreadable)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta.file_type()));
+    }
+    if meta.len() > max_bytes {
+        return Err(too_large(format!("{} bytes", meta.len())));
+    }
+    let handle = open_for_reading(file).map_err(unreadable)?;
+    let meta = handle.metadata().map_err(unreadable)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta.file_type()));
+    }
+    if meta.len() > max_bytes {
+        return Err(too_large(format!("{} bytes", meta.len())));
+    }
+    // The capacity is bounded by the cap, whatever the metadata says.
+    let capacity = usize::try_from(meta.len().min(max_bytes)).unwrap_or(0);
+    let mut bytes = Vec::with_capacity(capacity.saturating_add(1));
+    handle
+        .take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(unreadable)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(format!("more than {limit}: it grew while read")));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let bytes = e.as_bytes();
@@ -141,13 +279,80 @@ pub fn read_text(file: &Path, what: &str) -> Result<String, InputError> {
     })
 }
 
+/// A cap on the number of entries of one array or table of a document, checked on the parsed TOML
+/// before it is deserialized into the raw structs (an input size guard).
+#[derive(Debug, Clone, Copy)]
+pub struct CountLimit<'a> {
+    /// Dotted path of the array or table from the top level, bare keys only (`scenario`,
+    /// `design.assist_law.choices`).
+    pub key: &'a str,
+    /// Most entries allowed.
+    pub max: usize,
+    /// What the entries are, plural (`transient scenarios`).
+    pub what: &'a str,
+    /// Why the cap is what it is, for the message.
+    pub why: &'a str,
+}
+
+/// The value at the dotted `key` of `table` (bare segments), if present.
+fn lookup<'t, 'i>(table: &'t DeTable<'i>, key: &str) -> Option<&'t Spanned<DeValue<'i>>> {
+    let (head, rest) = match key.split_once('.') {
+        Some((h, r)) => (h, Some(r)),
+        None => (key, None),
+    };
+    let (_, value) = table.iter().find(|(k, _)| k.get_ref() == head)?;
+    match (rest, value.get_ref()) {
+        (None, _) => Some(value),
+        (Some(rest), DeValue::Table(inner)) => lookup(inner, rest),
+        _ => None,
+    }
+}
+
+/// Refuses `doc` if an array or table named by `limits` has more entries than allowed.
+fn check_counts(
+    doc: &DeTable<'_>,
+    text: &str,
+    file: &Path,
+    limits: &[CountLimit<'_>],
+) -> Result<(), InputError> {
+    for limit in limits {
+        let Some(value) = lookup(doc, limit.key) else {
+            continue;
+        };
+        let n = match value.get_ref() {
+            DeValue::Array(items) => items.len(),
+            DeValue::Table(entries) => entries.len(),
+            _ => continue,
+        };
+        if n > limit.max {
+            return Err(InputError {
+                file: file.to_path_buf(),
+                line: Some(line_of(text, value.span().start)),
+                key: Some(limit.key.to_string()),
+                value: Some(format!("{n} entries")),
+                allowed: format!(
+                    "at most {} {} (input size guard: {})",
+                    limit.max, limit.what, limit.why
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Parses `text` as TOML and deserializes it into the raw structs `T`.
 ///
-/// TOML syntax errors, an empty document, unknown keys (with the keys the table does accept),
-/// missing keys and values of the wrong type become [`InputError`]s that carry the line, the dotted
-/// key path and the value. `what` names the document in messages (e.g. `study file with tables
-/// study, environment, …`).
-pub fn deserialize<T>(text: &str, file: &Path, what: &str) -> Result<T, InputError>
+/// TOML syntax errors, an empty document, an array or table with more entries than `limits`
+/// allow (checked before deserializing), unknown keys (named with the keys the table does accept,
+/// never with their value), missing keys and values of the wrong type become [`InputError`]s that
+/// carry the line, the dotted key path and, where it helps, the value. `what` names the document
+/// in messages (e.g. `study file with tables study, environment, …`).
+pub fn deserialize<T>(
+    text: &str,
+    file: &Path,
+    what: &str,
+    limits: &[CountLimit<'_>],
+) -> Result<T, InputError>
 where
     T: for<'de> Deserialize<'de>,
 {
@@ -160,8 +365,10 @@ where
             file: file.to_path_buf(),
             line: error.span().map(|s| line_of(text, s.start)),
             key: located.map(|l| l.path),
-            value: error.span().and_then(|s| source_text(text, &s)),
-            allowed: format!("TOML syntax ({})", error.message()),
+            // No text of a file that is not TOML is quoted: it may be anything (a credentials
+            // file given by mistake); the line and the parser's reason locate the problem.
+            value: None,
+            allowed: format!("TOML syntax ({})", truncate(error.message())),
         });
     }
     if doc.get_ref().is_empty() {
@@ -171,16 +378,14 @@ where
             format!("a {what} (this file is empty: it defines no keys)"),
         ));
     }
+    check_counts(doc.get_ref(), text, file, limits)?;
     T::deserialize(toml::de::Deserializer::from(doc.clone()))
         .map_err(|e| translate_serde_error(&e, &doc, text, file))
 }
 
-/// A key found in the parsed document: its dotted path, the span of its value and whether that
-/// value is a table.
+/// A key found in the parsed document: its dotted path.
 struct Located {
     path: String,
-    value_span: Range<usize>,
-    is_table: bool,
 }
 
 /// The deepest key of `table` whose key or value span contains `offset`, with its dotted path.
@@ -192,11 +397,7 @@ fn locate(table: &DeTable<'_>, offset: usize, prefix: &str) -> Option<Located> {
             return Some(found);
         }
         if contains(&key.span(), offset) || contains(&value.span(), offset) {
-            return Some(Located {
-                path,
-                value_span: value.span(),
-                is_table: matches!(value.get_ref(), DeValue::Table(_)),
-            });
+            return Some(Located { path });
         }
     }
     None
@@ -208,13 +409,8 @@ fn locate_value(value: &Spanned<DeValue<'_>>, offset: usize, path: &str) -> Opti
         DeValue::Table(inner) => locate(inner, offset, path),
         DeValue::Array(items) => items.iter().enumerate().find_map(|(i, item)| {
             let item_path = format!("{path}[{i}]");
-            locate_value(item, offset, &item_path).or_else(|| {
-                contains(&item.span(), offset).then(|| Located {
-                    path: item_path,
-                    value_span: item.span(),
-                    is_table: matches!(item.get_ref(), DeValue::Table(_)),
-                })
-            })
+            locate_value(item, offset, &item_path)
+                .or_else(|| contains(&item.span(), offset).then(|| Located { path: item_path }))
         }),
         _ => None,
     }
@@ -239,12 +435,7 @@ fn source_text(text: &str, span: &Range<usize>) -> Option<String> {
     if raw.is_empty() {
         return None;
     }
-    if raw.chars().count() > MAX_VALUE_CHARS {
-        let short: String = raw.chars().take(MAX_VALUE_CHARS).collect();
-        Some(format!("{short}…"))
-    } else {
-        Some(raw.to_string())
-    }
+    Some(truncate(raw))
 }
 
 /// The text between the first pair of backticks of `msg`.
@@ -280,9 +471,9 @@ fn table_name(path: &str) -> String {
     if path.is_empty() {
         "the top level".to_string()
     } else if path.ends_with(']') {
-        path.to_string()
+        truncate(path)
     } else {
-        format!("[{path}]")
+        format!("[{}]", truncate(path))
     }
 }
 
@@ -314,15 +505,13 @@ fn translate_serde_error(
     } else if let Some(rest) = msg.strip_prefix("unknown field ") {
         let field = backticked(rest).unwrap_or(rest);
         let seg = key_segment(field);
+        // The value of an unknown key is never quoted: the file may not be what the user thinks
+        // (a credentials file given as a profile), and only the key name is needed to fix it.
         let parent = match &located {
-            Some(l) if l.path == seg || l.path.ends_with(&format!(".{seg}")) => {
-                out.value = (!l.is_table)
-                    .then(|| source_text(text, &l.value_span))
-                    .flatten();
-                l.path[..l.path.len() - seg.len()]
-                    .trim_end_matches('.')
-                    .to_string()
-            }
+            Some(l) if l.path == seg || l.path.ends_with(&format!(".{seg}")) => l.path
+                [..l.path.len() - seg.len()]
+                .trim_end_matches('.')
+                .to_string(),
             _ => here.clone(),
         };
         out.key = Some(join_key(&parent, &seg));
@@ -338,7 +527,7 @@ fn translate_serde_error(
         out.value = span.as_ref().and_then(|s| source_text(text, s));
         out.allowed = match rest.rsplit_once(", expected ") {
             Some((found, expected)) => {
-                format!("{} (found {found})", describe_expected(expected))
+                format!("{} (found {})", describe_expected(expected), truncate(found))
             }
             None => rest.to_string(),
         };
@@ -634,6 +823,32 @@ impl<'a> Checker<'a> {
             Err(self.error_at(key, value.span(), format!("a non-empty string ({what})")))
         } else {
             Ok(value.get_ref().clone())
+        }
+    }
+
+    /// `value` if it is an identifier: 1 to [`MAX_IDENTIFIER_CHARS`] ASCII letters, digits, `_`
+    /// or `-` (no path separators, no `..`, nothing absolute), so that it may name a folder.
+    pub fn identifier(
+        &self,
+        key: &str,
+        value: &Spanned<String>,
+        what: &str,
+    ) -> Result<String, InputError> {
+        let v = value.get_ref();
+        let ok = (1..=MAX_IDENTIFIER_CHARS).contains(&v.len())
+            && v.bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+        if ok {
+            Ok(v.clone())
+        } else {
+            Err(self.error_at(
+                key,
+                value.span(),
+                format!(
+                    "an identifier of 1 to {MAX_IDENTIFIER_CHARS} characters A-Z a-z 0-9 _ - \
+                     ({what})"
+                ),
+            ))
         }
     }
 

@@ -107,16 +107,17 @@ pub struct Fuel {
 /// value of the fuel it saves over its life. Prices in USD, fuel masses in t, SI otherwise.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Economics {
-    /// Fuel price [USD/t], > 0.
+    /// Fuel price [USD/t], in [100, 5000] (bunker prices have stayed within 150–1500).
     pub fuel_price_per_t: f64,
-    /// Fixed capital cost of injectors, valve, controls and installation [USD], ≥ 0.
+    /// Fixed capital cost of injectors, valve, controls and installation [USD], in [0, 1e8].
     pub fixed_cost: f64,
     /// Installed pipe cost per metre of pipe, c(d) = c₀ + c₁ d + c₂ d² with d in m: the
-    /// coefficients [c₀ USD/m, c₁ USD/m², c₂ USD/m³], each ≥ 0.
+    /// coefficients [c₀ USD/m in [0, 1e5], c₁ USD/m² in [0, 1e6], c₂ USD/m³ in [0, 1e6]].
     pub pipe_cost_per_m: [f64; 3],
-    /// Cost of assist motor and converter per W of rating [USD/W], ≥ 0 (the file's USD/kW ÷ 1e3).
+    /// Cost of assist motor and converter per W of rating [USD/W] (the file's USD/kW, in
+    /// [0, 10000], ÷ 1e3).
     pub assist_cost_per_w: f64,
-    /// Discount rate r per year [-], in [0, 1).
+    /// Discount rate r per year [-], in [0, 0.3].
     pub discount_rate: f64,
     /// Economic life n [yr], a whole number in [1, 60].
     pub life_yr: f64,
@@ -181,6 +182,12 @@ impl Objective {
 
 /// Settings of the optimiser (`[optimiser]`): objective, operating policy of the profile
 /// evaluation, random seed and the budgets of the search methods.
+///
+/// Besides each count's own range, the worst-case design evaluations of one assist law's search,
+/// particles × (iterations + 1) + 6 × nelder_mead_iterations + 15 × surrogate_iterations, must
+/// not exceed 12,000: at about 5 ms per design over the shipped 19-bin profile on 2 cores, the
+/// worst allowed study searches two laws in about 2 minutes, and its design maps (at most
+/// 6 × 40² designs) take under one more.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimiserSettings {
     /// What the optimiser maximises.
@@ -247,22 +254,61 @@ pub struct Scenario {
     pub t_end: f64,
 }
 
+/// Most loading conditions (`[condition.<name>]`) of a study: every condition is fitted
+/// (MODEL.md §1.4.2) and every profile bin refers to one; real studies have two or three.
+pub const MAX_CONDITIONS: usize = 16;
+
+/// Most transient scenarios (`[[scenario]]`) of a study: `simulate --all` runs each (up to one
+/// simulated day each), so 64 keeps the worst study within hours, the shipped one has six.
+pub const MAX_SCENARIOS: usize = 64;
+
+/// The count limits of a study file, checked on the parsed TOML before deserializing.
+const COUNT_LIMITS: [input::CountLimit<'static>; 3] = [
+    input::CountLimit {
+        key: "condition",
+        max: MAX_CONDITIONS,
+        what: "loading conditions",
+        why: "each is fitted and evaluated; real studies have two or three",
+    },
+    input::CountLimit {
+        key: "scenario",
+        max: MAX_SCENARIOS,
+        what: "transient scenarios",
+        why: "each runs up to one simulated day",
+    },
+    input::CountLimit {
+        key: "design.assist_law.choices",
+        max: 3,
+        what: "assist laws",
+        why: "there are three: none, droop, astatic",
+    },
+];
+
 /// Reads and validates the study file `path`.
 ///
-/// Errors: the file is missing or unreadable, not UTF-8, not TOML, has unknown or missing keys or
-/// values of the wrong type, or a value outside its physical range (see [`parse`]).
+/// Errors: the file is missing, unreadable, not a regular file (a directory, FIFO, socket or
+/// device is refused without being opened) or larger than [`input::MAX_STUDY_BYTES`] (16 MiB),
+/// not UTF-8, not TOML, has unknown or missing keys or values of the wrong type, or a value
+/// outside its physical range (see [`parse`]).
 pub fn load(path: &Path) -> Result<Study, InputError> {
-    let text = input::read_text(path, "study file")?;
+    let text = input::read_text(path, "study file", input::MAX_STUDY_BYTES)?;
     parse(&text, path)
 }
 
 /// Validates the study `text`; `path` names it in errors and is the base of the relative
 /// `profile` path (MODEL.md §3 data, §4.4 profile, §4.5 scenarios).
+///
+/// Before the raw structs are built, at most [`MAX_CONDITIONS`] loading conditions and
+/// [`MAX_SCENARIOS`] scenarios are allowed; then every numeric key must lie in its physical range
+/// (each key's range is printed when it is refused), the study name must be an identifier
+/// `[A-Za-z0-9_-]{1,64}` (it names the default report folder `reports/<name>`), and the optimiser
+/// budgets must fit the combined budget of [`OptimiserSettings`].
 pub fn parse(text: &str, path: &Path) -> Result<Study, InputError> {
     let raw: raw::RawStudy = input::deserialize(
         text,
         path,
         &format!("study file with the tables {}", raw::TABLES),
+        &COUNT_LIMITS,
     )?;
     validate::study(raw, &input::Checker::new(path, text), path)
 }

@@ -18,13 +18,13 @@ use super::{
 };
 use crate::evaluate::Policy;
 use crate::model::assist::AssistLaw;
-use crate::model::hull::{fit_condition, wetted_surface};
+use crate::model::hull::{fit_condition, regression_speeds, wetted_surface};
 use crate::model::propeller::{EAR_RANGE, PD_RANGE, Z_RANGE};
 use crate::params::{
     AirDistribution, AlsDrag, Assist, Controllers, Engine, Environment, Hull, Limits,
     LoadingCondition, Plant, Propeller,
 };
-use crate::units::kn_to_mps;
+use crate::units::{kn_to_mps, mps_to_kn};
 
 /// Seconds per minute: rpm → rev/s.
 const S_PER_MIN: f64 = 60.0;
@@ -43,6 +43,33 @@ const MAX_DRAFT_PER_LPP: f64 = 0.1;
 const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
 /// Upper limit of the relative rotative efficiency η_R (single-screw ships reach ≈ 1.05).
 const MAX_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.1;
+/// Lower limit of the relative rotative efficiency η_R (twin-screw ships ≈ 0.95–0.98).
+const MIN_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 0.9;
+/// Shallowest draft of a loading condition [m]: below it the wetted surface and the resistance
+/// regression of a seagoing ship of at least 50 m lose their meaning.
+const MIN_DRAFT_M: f64 = 1.0;
+/// Smallest air-covered area [m²]: a smaller one cannot host an injector row.
+const MIN_COVERED_AREA_M2: f64 = 1.0;
+/// Range of the number of cylinders of a two-stroke main engine (4 to 14 in production; 3 for
+/// the smallest).
+const CYLINDERS: (f64, f64) = (3.0, 14.0);
+/// Largest pipe roughness as a fraction of the smallest design pipe diameter
+/// (`design.d_pipe_m.min`): ε/d = 0.01 is far rougher than any commercial pipe (steel
+/// ≈ 4.5e-5 m) and well inside the Moody chart (ε/d ≤ 0.05) on which the Colebrook–White
+/// friction factor (MODEL.md §1.8.6, §5.2) rests; at 1e300 m the friction factor degenerates and
+/// the pipe pressure drop read 0.
+const MAX_RELATIVE_ROUGHNESS: f64 = 0.01;
+/// Range of the fuel-to-electricity efficiency of the gensets that power the assist, which sets
+/// the range of `genset_sfoc_g_per_kwh` = 3.6e9/(η LHV): 0.2 (a small, part-loaded set) to 0.6
+/// (beyond any diesel genset), i.e. about 140–420 g/kWh for marine diesel oil.
+const GENSET_EFFICIENCY: (f64, f64) = (0.2, 0.6);
+/// Lowest engine speed reference, as a fraction of n_MCR (dead slow is about 0.25).
+const MIN_SPEED_REFERENCE: f64 = 0.1;
+/// Highest engine speed reference, as a fraction of n_MCR (overspeed trips near 1.1–1.2).
+const MAX_SPEED_REFERENCE: f64 = 1.2;
+/// Largest bleed fraction a scenario may command, as the design bleed limit's domain: bleeding
+/// more than half the engine's air leaves no scavenge margin.
+const MAX_SCENARIO_BLEED: f64 = 0.5;
 /// CO₂ of pure carbon, 44/12 kg per kg: no fuel emits more.
 const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
 /// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4). The upper limit
@@ -70,13 +97,27 @@ const ITERATIONS: (f64, f64) = (1.0, 500.0);
 const NELDER_MEAD_ITERATIONS: (f64, f64) = (0.0, 2000.0);
 /// Range of the number of surrogate trust-region iterations.
 const SURROGATE_ITERATIONS: (f64, f64) = (0.0, 500.0);
-/// Range of the number of grid points per axis of the design maps.
+/// Range of the number of grid points per axis of the design maps: at 40, the six maps of four
+/// free variables hold 6 × 40² = 9,600 designs.
 const MAP_POINTS: (f64, f64) = (3.0, 40.0);
+/// Worst-case design evaluations of one assist law's search,
+/// E = particles × (iterations + 1) + 6 × nelder_mead_iterations + 15 × surrogate_iterations
+/// (a Nelder–Mead iteration evaluates at most d + 2 = 6 points for the d = 4 design variables, a
+/// surrogate iteration at most its (d + 1)(d + 2)/2 = 15-point design of experiments). The cap
+/// is E ≤ 12,000 per law: a design over the shipped 19-bin profile takes about 5 ms on 2 cores
+/// (583 in 2.9 s), so two laws take at most about 2 minutes, plus under a minute for the design
+/// maps (9,600 designs at 40 points); the shipped study's E is 741. The time grows with the
+/// profile's bins (at most 10,000).
+pub(super) const MAX_SEARCH_EVALUATIONS: usize = 12_000;
 
 /// The whole study.
 pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study, InputError> {
     let head = c.table("study");
-    let name = head.non_empty("name", &raw.study.name, "study name")?;
+    let name = head.identifier(
+        "name",
+        &raw.study.name,
+        "study name, it names the default report folder reports/<name>",
+    )?;
     let description = raw
         .study
         .description
@@ -139,45 +180,59 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
 /// `[environment]` (MODEL.md §1.1).
 fn environment(r: &RawEnvironment, c: &Checker<'_>) -> Result<Environment, InputError> {
     Ok(Environment {
-        p_a: c.positive(
+        p_a: c.in_range(
             "ambient_pressure_pa",
             &r.ambient_pressure_pa,
+            80000.0,
+            110000.0,
             "Pa",
             "absolute ambient pressure",
         )?,
-        t_a: c.positive(
+        t_a: c.in_range(
             "ambient_temperature_k",
             &r.ambient_temperature_k,
+            250.0,
+            330.0,
             "K",
             "ambient air temperature",
         )?,
-        t_w: c.positive(
+        t_w: c.in_range(
             "sea_water_temperature_k",
             &r.sea_water_temperature_k,
+            270.0,
+            310.0,
             "K",
             "sea-water temperature",
         )?,
-        g: c.positive(
+        g: c.in_range(
             "gravity_m_per_s2",
             &r.gravity_m_per_s2,
+            9.7,
+            9.9,
             "m/s2",
             "gravitational acceleration",
         )?,
-        rho_w: c.positive(
+        rho_w: c.in_range(
             "sea_water_density_kg_per_m3",
             &r.sea_water_density_kg_per_m3,
+            990.0,
+            1050.0,
             "kg/m3",
             "sea-water density",
         )?,
-        nu_w: c.positive(
+        nu_w: c.in_range(
             "sea_water_viscosity_m2_per_s",
             &r.sea_water_viscosity_m2_per_s,
+            5.0e-7,
+            2.0e-6,
             "m2/s",
             "sea-water kinematic viscosity",
         )?,
-        rho_air_amb: c.positive(
+        rho_air_amb: c.in_range(
             "air_density_kg_per_m3",
             &r.air_density_kg_per_m3,
+            1.0,
+            1.5,
             "kg/m3",
             "ambient air density",
         )?,
@@ -187,13 +242,15 @@ fn environment(r: &RawEnvironment, c: &Checker<'_>) -> Result<Environment, Input
 /// `[hull]` (MODEL.md §1.4.1, §1.3).
 fn hull(r: &RawHull, c: &Checker<'_>) -> Result<Hull, InputError> {
     Ok(Hull {
-        l_pp: c.positive(
+        l_pp: c.in_range(
             "length_pp_m",
             &r.length_pp_m,
+            50.0,
+            450.0,
             "m",
             "length between perpendiculars",
         )?,
-        beam: c.positive("beam_m", &r.beam_m, "m", "moulded breadth")?,
+        beam: c.in_range("beam_m", &r.beam_m, 5.0, 80.0, "m", "moulded breadth")?,
         c_a: c.in_range(
             "correlation_allowance",
             &r.correlation_allowance,
@@ -202,22 +259,28 @@ fn hull(r: &RawHull, c: &Checker<'_>) -> Result<Hull, InputError> {
             "",
             "correlation allowance C_A",
         )?,
-        fn_ref: c.positive(
+        fn_ref: c.in_range(
             "froude_ref",
             &r.froude_ref,
+            0.05,
+            0.5,
             "",
             "Froude number of the wave coefficient",
         )?,
-        c_da: c.at_least(
+        c_da: c.in_range(
             "wind_drag_coefficient",
             &r.wind_drag_coefficient,
             0.0,
+            2.0,
             "",
             "wind drag coefficient C_DA",
         )?,
-        m_add: c.fraction_closed_open(
+        m_add: c.in_range(
             "added_mass_fraction",
             &r.added_mass_fraction,
+            0.0,
+            0.5,
+            "",
             "surge added-mass fraction",
         )?,
     })
@@ -252,11 +315,12 @@ fn conditions(
                     "draft_m",
                     &r.draft_m,
                     Interval {
-                        lo: Bound::Open(0.0),
+                        lo: Bound::Closed(MIN_DRAFT_M),
                         hi: Bound::Closed(max_draft),
                     },
                     "m",
-                    "even-keel draft; at most 0.1 length_pp_m, as the study has no depth key",
+                    "even-keel draft; at least 1 m and at most 0.1 length_pp_m, as the study has \
+                     no depth key",
                 )?,
                 c_b: c.within(
                     "block_coefficient",
@@ -268,32 +332,44 @@ fn conditions(
                     "",
                     "block coefficient C_b",
                 )?,
-                form_k: c.fraction_closed_open(
+                form_k: c.in_range(
                     "form_factor",
                     &r.form_factor,
+                    0.0,
+                    0.6,
+                    "",
                     "form factor k of 1 + k",
                 )?,
-                c_w_ref: c.at_least(
+                c_w_ref: c.in_range(
                     "wave_coefficient_ref",
                     &r.wave_coefficient_ref,
                     0.0,
+                    0.005,
                     "",
                     "residual resistance coefficient at froude_ref",
                 )?,
-                a_t: c.positive(
+                a_t: c.in_range(
                     "transverse_area_m2",
                     &r.transverse_area_m2,
+                    1.0,
+                    10000.0,
                     "m2",
                     "transverse area above water",
                 )?,
-                wake: c.fraction_closed_open(
+                wake: c.in_range(
                     "wake_fraction",
                     &r.wake_fraction,
+                    0.0,
+                    0.6,
+                    "",
                     "Taylor wake fraction w",
                 )?,
-                thrust_deduction: c.fraction_closed_open(
+                thrust_deduction: c.in_range(
                     "thrust_deduction",
                     &r.thrust_deduction,
+                    0.0,
+                    0.5,
+                    "",
                     "thrust deduction fraction t_p",
                 )?,
                 k: [0.0; 3],
@@ -326,11 +402,11 @@ fn als_drag(
             "covered_area_m2",
             &r.covered_area_m2,
             Interval {
-                lo: Bound::Open(0.0),
+                lo: Bound::Closed(MIN_COVERED_AREA_M2),
                 hi: Bound::Closed(wetted),
             },
             "m2",
-            "air-covered bottom; at most L_pp B and every wetted surface",
+            "air-covered bottom; at least 1 m2, at most L_pp B and every wetted surface",
         )?,
         dr_max: c.in_range(
             "max_drag_reduction",
@@ -340,9 +416,11 @@ fn als_drag(
             "",
             "maximum local friction reduction",
         )?,
-        t_0: c.positive(
+        t_0: c.in_range(
             "saturation_thickness_m",
             &r.saturation_thickness_m,
+            0.0001,
+            0.05,
             "m",
             "air-layer saturation thickness",
         )?,
@@ -352,7 +430,14 @@ fn als_drag(
 /// `[propeller]` (MODEL.md §1.2, §1.5): Wageningen B-series within its regression's range.
 fn propeller(r: &RawPropeller, c: &Checker<'_>) -> Result<Propeller, InputError> {
     Ok(Propeller {
-        diameter: c.positive("diameter_m", &r.diameter_m, "m", "propeller diameter")?,
+        diameter: c.in_range(
+            "diameter_m",
+            &r.diameter_m,
+            1.0,
+            12.0,
+            "m",
+            "propeller diameter",
+        )?,
         blades: c.integer(
             "blades",
             &r.blades,
@@ -378,21 +463,26 @@ fn propeller(r: &RawPropeller, c: &Checker<'_>) -> Result<Propeller, InputError>
         eta_r: c.within(
             "relative_rotative_efficiency",
             &r.relative_rotative_efficiency,
-            Interval {
-                lo: Bound::Open(0.0),
-                hi: Bound::Closed(MAX_RELATIVE_ROTATIVE_EFFICIENCY),
-            },
+            Interval::closed(
+                MIN_RELATIVE_ROTATIVE_EFFICIENCY,
+                MAX_RELATIVE_ROTATIVE_EFFICIENCY,
+            ),
             "",
             "relative rotative efficiency eta_R; may exceed 1 behind a single-screw hull",
         )?,
-        eta_s: c.fraction_open_closed(
+        eta_s: c.in_range(
             "shaft_efficiency",
             &r.shaft_efficiency,
+            0.9,
+            1.0,
+            "",
             "shaft-line efficiency",
         )?,
-        inertia: c.positive(
+        inertia: c.in_range(
             "rotating_inertia_kg_m2",
             &r.rotating_inertia_kg_m2,
+            1000.0,
+            10000000.0,
             "kg m2",
             "rotating inertia of engine, shaft and propeller",
         )?,
@@ -405,143 +495,200 @@ fn engine(r: &RawEngine, c: &Checker<'_>) -> Result<Engine, InputError> {
         cylinders: c.integer(
             "cylinders",
             &r.cylinders,
-            Interval::at_least(1.0),
-            "number of cylinders",
+            Interval::closed(CYLINDERS.0, CYLINDERS.1),
+            "number of cylinders of a two-stroke main engine",
         )?,
-        bore: c.positive("bore_m", &r.bore_m, "m", "cylinder bore")?,
-        stroke: c.positive("stroke_m", &r.stroke_m, "m", "piston stroke")?,
-        n_mcr: c.positive(
+        bore: c.in_range("bore_m", &r.bore_m, 0.2, 1.1, "m", "cylinder bore")?,
+        stroke: c.in_range("stroke_m", &r.stroke_m, 0.5, 4.0, "m", "piston stroke")?,
+        n_mcr: c.in_range(
             "mcr_speed_rpm",
             &r.mcr_speed_rpm,
+            50.0,
+            300.0,
             "rpm",
             "engine speed at MCR",
         )? / S_PER_MIN,
-        p_mcr: c.positive("mcr_power_kw", &r.mcr_power_kw, "kW", "brake power at MCR")? * W_PER_KW,
-        imep_mcr: c.positive("imep_mcr_bar", &r.imep_mcr_bar, "bar", "IMEP at full rack")?
-            * PA_PER_BAR,
-        lhv: c.positive(
+        p_mcr: c.in_range(
+            "mcr_power_kw",
+            &r.mcr_power_kw,
+            500.0,
+            100000.0,
+            "kW",
+            "brake power at MCR",
+        )? * W_PER_KW,
+        imep_mcr: c.in_range(
+            "imep_mcr_bar",
+            &r.imep_mcr_bar,
+            5.0,
+            30.0,
+            "bar",
+            "IMEP at full rack",
+        )? * PA_PER_BAR,
+        lhv: c.in_range(
             "fuel_lhv_mj_per_kg",
             &r.fuel_lhv_mj_per_kg,
+            18.0,
+            50.0,
             "MJ/kg",
             "fuel lower heating value",
         )? * J_PER_MJ,
-        eta_i0: c.fraction_open_closed(
+        eta_i0: c.in_range(
             "indicated_efficiency",
             &r.indicated_efficiency,
+            0.3,
+            0.7,
+            "",
             "nominal indicated efficiency",
         )?,
-        fmep_0: c.at_least(
+        fmep_0: c.in_range(
             "fmep_constant_bar",
             &r.fmep_constant_bar,
             0.0,
+            3.0,
             "bar",
             "constant FMEP term",
         )? * PA_PER_BAR,
-        fmep_n: c.at_least(
+        fmep_n: c.in_range(
             "fmep_speed_bar",
             &r.fmep_speed_bar,
             0.0,
+            3.0,
             "bar",
             "speed-squared FMEP term",
         )? * PA_PER_BAR,
-        fmep_f: c.at_least(
+        fmep_f: c.in_range(
             "fmep_rack_bar",
             &r.fmep_rack_bar,
             0.0,
+            3.0,
             "bar",
             "fuel-rack FMEP term",
         )? * PA_PER_BAR,
-        afr_0: c.positive(
+        afr_0: c.in_range(
             "afr_zero",
             &r.afr_zero,
+            5.0,
+            20.0,
             "",
             "air-fuel ratio of zero combustion efficiency",
         )?,
-        afr_s: c.positive(
+        afr_s: c.in_range(
             "afr_scale",
             &r.afr_scale,
+            0.5,
+            30.0,
             "",
             "air-fuel ratio scale of the combustion efficiency",
         )?,
-        eta_c_min: c.fraction_open_closed(
+        eta_c_min: c.in_range(
             "min_relative_efficiency",
             &r.min_relative_efficiency,
+            0.01,
+            1.0,
+            "",
             "floor of the relative thermal efficiency",
         )?,
-        xi_w: c.fraction_closed_open(
+        xi_w: c.in_range(
             "heat_loss_fraction",
             &r.heat_loss_fraction,
+            0.0,
+            0.3,
+            "",
             "heat-loss fraction of the fuel energy",
         )?,
-        t_ref: c.positive(
+        t_ref: c.in_range(
             "reference_temperature_k",
             &r.reference_temperature_k,
+            250.0,
+            330.0,
             "K",
             "reference temperature of the cylinder energy balance",
         )?,
-        t_s: c.positive(
+        t_s: c.in_range(
             "scavenge_temperature_k",
             &r.scavenge_temperature_k,
+            280.0,
+            350.0,
             "K",
             "scavenge-air temperature",
         )?,
-        v_ar: c.positive(
+        v_ar: c.in_range(
             "scavenge_receiver_volume_m3",
             &r.scavenge_receiver_volume_m3,
+            0.1,
+            100.0,
             "m3",
             "scavenge receiver volume",
         )?,
-        v_er: c.positive(
+        v_er: c.in_range(
             "exhaust_receiver_volume_m3",
             &r.exhaust_receiver_volume_m3,
+            0.1,
+            100.0,
             "m3",
             "exhaust receiver volume",
         )?,
-        mu_a_e: c.positive(
+        mu_a_e: c.in_range(
             "cylinder_flow_area_m2",
             &r.cylinder_flow_area_m2,
+            0.0001,
+            1.0,
             "m2",
             "effective flow area of the cylinders",
         )?,
-        mu_a_t: c.positive(
+        mu_a_t: c.in_range(
             "turbine_flow_area_m2",
             &r.turbine_flow_area_m2,
+            0.0001,
+            1.0,
             "m2",
             "effective flow area of the turbine",
         )?,
-        eta_ic: c.fraction_open_closed(
+        eta_ic: c.in_range(
             "compressor_efficiency",
             &r.compressor_efficiency,
+            0.3,
+            1.0,
+            "",
             "compressor isentropic efficiency",
         )?,
-        eta_it: c.fraction_open_closed(
+        eta_it: c.in_range(
             "turbine_efficiency",
             &r.turbine_efficiency,
+            0.3,
+            1.0,
+            "",
             "turbine isentropic efficiency",
         )?,
-        dp_cool_mcr: c.at_least(
+        dp_cool_mcr: c.in_range(
             "cooler_pressure_drop_mcr_pa",
             &r.cooler_pressure_drop_mcr_pa,
             0.0,
+            20000.0,
             "Pa",
             "charge-air cooler pressure drop at MCR",
         )?,
-        tau_tc: c.positive(
+        tau_tc: c.in_range(
             "turbocharger_time_constant_s",
             &r.turbocharger_time_constant_s,
+            0.1,
+            60.0,
             "s",
             "turbocharger power lag",
         )?,
-        f_max: c.at_least(
+        f_max: c.in_range(
             "max_fuel_rack",
             &r.max_fuel_rack,
             1.0,
+            1.5,
             "",
             "maximum fuel-rack index; 1 is the MCR rack",
         )?,
-        g_nom: c.positive(
+        g_nom: c.in_range(
             "nominal_air_flow_kg_per_s",
             &r.nominal_air_flow_kg_per_s,
+            0.5,
+            300.0,
             "kg/s",
             "nominal engine air flow",
         )?,
@@ -554,20 +701,32 @@ fn air_distribution(
     c: &Checker<'_>,
     design: &DesignSpace,
 ) -> Result<AirDistribution, InputError> {
-    let mu_v0 = c.fraction_open_closed(
+    let mu_v0 = c.in_range(
         "valve_discharge_coefficient",
         &r.valve_discharge_coefficient,
+        0.1,
+        1.0,
+        "",
         "valve discharge coefficient mu_v0 at r = 1",
     )?;
     Ok(AirDistribution {
-        length: c.positive("pipe_length_m", &r.pipe_length_m, "m", "pipe length")?,
+        length: c.in_range(
+            "pipe_length_m",
+            &r.pipe_length_m,
+            1.0,
+            1000.0,
+            "m",
+            "pipe length",
+        )?,
         diameter: design.d_pipe.start,
-        roughness: c.at_least(
+        roughness: c.in_range(
             "pipe_roughness_m",
             &r.pipe_roughness_m,
             0.0,
+            MAX_RELATIVE_ROUGHNESS * design.d_pipe.min,
             "m",
-            "absolute wall roughness; 0 is hydraulically smooth",
+            "absolute wall roughness; 0 is hydraulically smooth, at most 1 % of the lower bound \
+             design.d_pipe_m.min (rougher than any commercial pipe)",
         )?,
         // In range [3, 200] and whole, so the conversion is exact.
         nodes: c.integer(
@@ -588,15 +747,19 @@ fn air_distribution(
             "",
             "slope mu_v1 of mu_v0 + mu_v1 (1 - r); keeps the discharge coefficient in (0, 1]",
         )?,
-        tau_v: c.positive(
+        tau_v: c.in_range(
             "valve_time_constant_s",
             &r.valve_time_constant_s,
+            0.01,
+            60.0,
             "s",
             "valve actuator time constant",
         )?,
-        cda_inj: c.positive(
+        cda_inj: c.in_range(
             "injector_effective_area_m2",
             &r.injector_effective_area_m2,
+            0.0001,
+            1.0,
             "m2",
             "effective injector area",
         )?,
@@ -610,38 +773,41 @@ fn assist(
     design: &DesignSpace,
     engine: &Engine,
 ) -> Result<Assist, InputError> {
-    // A genset cannot turn more than the fuel's heating value into electricity.
-    let min_sfoc = G_PER_KWH_PER_KG_PER_J / engine.lhv;
-    let sfoc = c.within(
+    // SFOC = 3.6e9 / (η_gen LHV) g/kWh for a genset of fuel-to-electricity efficiency η_gen.
+    let sfoc_at = |eta: f64| G_PER_KWH_PER_KG_PER_J / (eta * engine.lhv);
+    let sfoc = c.in_range(
         "genset_sfoc_g_per_kwh",
         &r.genset_sfoc_g_per_kwh,
-        Interval {
-            lo: Bound::Open(min_sfoc),
-            hi: Bound::Unbounded,
-        },
+        sfoc_at(GENSET_EFFICIENCY.1),
+        sfoc_at(GENSET_EFFICIENCY.0),
         "g/kWh",
-        "genset SFOC; above 3.6e9/LHV, i.e. efficiency below 100 %",
+        "genset SFOC; 3.6e9/(eta LHV) for a genset efficiency eta in [0.2, 0.6]",
     )?;
     Ok(Assist {
         w_as_max: design.assist_rating.start,
-        eta_el: c.fraction_open_closed(
+        eta_el: c.in_range(
             "motor_efficiency",
             &r.motor_efficiency,
+            0.3,
+            1.0,
+            "",
             "motor and converter efficiency",
         )?,
         sfoc_gen: sfoc / G_PER_KWH_PER_KG_PER_J,
         k_d: design.droop_gain.start,
-        k_pa: c.at_least(
+        k_pa: c.in_range(
             "astatic_kp_w_per_pa",
             &r.astatic_kp_w_per_pa,
             0.0,
+            1000.0,
             "W/Pa",
             "astatic PI proportional gain",
         )?,
-        k_ia: c.at_least(
+        k_ia: c.in_range(
             "astatic_ki_w_per_pa_s",
             &r.astatic_ki_w_per_pa_s,
             0.0,
+            1000.0,
             "W/(Pa s)",
             "astatic PI integral gain",
         )?,
@@ -659,81 +825,92 @@ fn controllers(
         "min_speed_rpm",
         &r.min_speed_rpm,
         Interval {
-            lo: Bound::Open(0.0),
+            lo: Bound::Closed(MIN_SPEED_REFERENCE * n_mcr_rpm),
             hi: Bound::Open(n_mcr_rpm),
         },
         "rpm",
-        "lowest engine speed reference; below engine.mcr_speed_rpm",
+        "lowest engine speed reference; at least 0.1 and below engine.mcr_speed_rpm",
     )?;
     let n_max = c.within(
         "max_speed_rpm",
         &r.max_speed_rpm,
         Interval {
             lo: Bound::Open(n_mcr_rpm),
-            hi: Bound::Unbounded,
+            hi: Bound::Closed(MAX_SPEED_REFERENCE * n_mcr_rpm),
         },
         "rpm",
-        "highest engine speed reference; above engine.mcr_speed_rpm",
+        "highest engine speed reference; above engine.mcr_speed_rpm and at most 1.2 times it",
     )?;
     Ok(Controllers {
-        k_pn: c.at_least(
+        k_pn: c.in_range(
             "governor_kp",
             &r.governor_kp,
             0.0,
+            100.0,
             "",
             "governor proportional gain, per unit speed error",
         )?,
-        k_in: c.at_least(
+        k_in: c.in_range(
             "governor_ki_per_s",
             &r.governor_ki_per_s,
             0.0,
+            100.0,
             "1/s",
             "governor integral gain",
         )?,
-        k_dn: c.at_least(
+        k_dn: c.in_range(
             "governor_kd_s",
             &r.governor_kd_s,
             0.0,
+            10.0,
             "s",
             "governor derivative gain",
         )?,
-        tau_d: c.positive(
+        tau_d: c.in_range(
             "derivative_filter_s",
             &r.derivative_filter_s,
+            0.01,
+            10.0,
             "s",
             "derivative filter time constant",
         )?,
-        t_aw: c.positive(
+        t_aw: c.in_range(
             "anti_windup_s",
             &r.anti_windup_s,
+            0.01,
+            100.0,
             "s",
             "anti-windup time constant",
         )?,
-        k_pv: c.at_least(
+        k_pv: c.in_range(
             "valve_kp",
             &r.valve_kp,
             0.0,
+            100.0,
             "",
             "bypass-valve proportional gain, per unit of G_nom",
         )?,
-        k_iv: c.at_least(
+        k_iv: c.in_range(
             "valve_ki_per_s",
             &r.valve_ki_per_s,
             0.0,
+            100.0,
             "1/s",
             "bypass-valve integral gain",
         )?,
-        k_pvs: c.at_least(
+        k_pvs: c.in_range(
             "speed_kp",
             &r.speed_kp,
             0.0,
+            100.0,
             "",
             "ship-speed proportional gain",
         )?,
-        k_ivs: c.at_least(
+        k_ivs: c.in_range(
             "speed_ki_per_s",
             &r.speed_ki_per_s,
             0.0,
+            10.0,
             "1/s",
             "ship-speed integral gain",
         )?,
@@ -750,55 +927,76 @@ fn limits(
     design: &DesignSpace,
 ) -> Result<(Limits, f64), InputError> {
     let limits = Limits {
-        afr_min: c.positive("min_afr", &r.min_afr, "", "minimum steady air-fuel ratio")?,
-        t_exh_max: c.positive(
+        afr_min: c.in_range(
+            "min_afr",
+            &r.min_afr,
+            10.0,
+            80.0,
+            "",
+            "minimum steady air-fuel ratio",
+        )?,
+        t_exh_max: c.in_range(
             "max_exhaust_temperature_k",
             &r.max_exhaust_temperature_k,
+            500.0,
+            1000.0,
             "K",
             "maximum exhaust receiver temperature",
         )?,
-        dps_max: c.positive(
+        dps_max: c.in_range(
             "max_scavenge_deficit_pa",
             &r.max_scavenge_deficit_pa,
+            100.0,
+            300000.0,
             "Pa",
             "maximum steady scavenge-pressure deficit",
         )?,
-        u_pipe_max: c.positive(
+        u_pipe_max: c.in_range(
             "max_pipe_velocity_m_per_s",
             &r.max_pipe_velocity_m_per_s,
+            1.0,
+            150.0,
             "m/s",
             "maximum air velocity in the pipe",
         )?,
         beta_lim: design.bleed_limit.start,
-        afr_min_tr: c.positive(
+        afr_min_tr: c.in_range(
             "min_afr_transient",
             &r.min_afr_transient,
+            10.0,
+            80.0,
             "",
             "minimum transient air-fuel ratio",
         )?,
-        dps_max_tr: c.positive(
+        dps_max_tr: c.in_range(
             "max_scavenge_dip_transient_pa",
             &r.max_scavenge_dip_transient_pa,
+            100.0,
+            300000.0,
             "Pa",
             "maximum transient scavenge-pressure dip",
         )?,
         dn_max_tr: c.within(
             "max_speed_deviation_transient",
             &r.max_speed_deviation_transient,
-            Interval::UNIT_OPEN_CLOSED,
+            Interval::closed(1e-4, 0.5),
             "",
             "maximum transient |n - n_ref|/n_MCR",
         )?,
-        t_settle_max: c.positive(
+        t_settle_max: c.in_range(
             "max_settling_time_s",
             &r.max_settling_time_s,
+            1.0,
+            86400.0,
             "s",
             "maximum settling time",
         )?,
     };
-    let j_max = c.positive(
+    let j_max = c.in_range(
         "max_advance_ratio",
         &r.max_advance_ratio,
+        0.1,
+        1.6,
         "",
         "highest propeller advance ratio J in scope",
     )?;
@@ -827,52 +1025,62 @@ fn economics(r: &RawEconomics, c: &Checker<'_>) -> Result<Economics, InputError>
     let pipe = c.table("pipe_cost_usd_per_m");
     let p = &r.pipe_cost_usd_per_m;
     Ok(Economics {
-        fuel_price_per_t: c.positive(
+        fuel_price_per_t: c.in_range(
             "fuel_price_usd_per_t",
             &r.fuel_price_usd_per_t,
+            100.0,
+            5000.0,
             "USD/t",
             "fuel price",
         )?,
-        fixed_cost: c.at_least(
+        fixed_cost: c.in_range(
             "fixed_cost_usd",
             &r.fixed_cost_usd,
             0.0,
+            100000000.0,
             "USD",
             "fixed cost of injectors, valve, controls and installation",
         )?,
         pipe_cost_per_m: [
-            pipe.at_least(
+            pipe.in_range(
                 "constant",
                 &p.constant,
                 0.0,
+                100000.0,
                 "USD/m",
                 "pipe cost per metre, constant term",
             )?,
-            pipe.at_least(
+            pipe.in_range(
                 "per_m_diameter",
                 &p.per_m_diameter,
                 0.0,
+                1000000.0,
                 "USD/m2",
                 "pipe cost per metre, term per m of diameter",
             )?,
-            pipe.at_least(
+            pipe.in_range(
                 "per_m2_diameter",
                 &p.per_m2_diameter,
                 0.0,
+                1000000.0,
                 "USD/m3",
                 "pipe cost per metre, term per m2 of diameter",
             )?,
         ],
-        assist_cost_per_w: c.at_least(
+        assist_cost_per_w: c.in_range(
             "assist_cost_usd_per_kw",
             &r.assist_cost_usd_per_kw,
             0.0,
+            10000.0,
             "USD/kW",
             "assist motor and converter cost per kW of rating",
         )? / W_PER_KW,
-        discount_rate: c.fraction_closed_open(
+        discount_rate: c.in_range(
             "discount_rate",
             &r.discount_rate,
+            0.0,
+            0.3,
+            "",
             "discount rate per year",
         )?,
         life_yr: c.integer(
@@ -894,7 +1102,7 @@ fn optimiser(r: &RawOptimiser, c: &Checker<'_>) -> Result<OptimiserSettings, Inp
         c.integer(key, value, Interval::closed(lo, hi), what)
             .map(|n| n as usize)
     };
-    Ok(OptimiserSettings {
+    let settings = OptimiserSettings {
         objective: c.choice(
             "objective",
             &r.objective,
@@ -943,68 +1151,138 @@ fn optimiser(r: &RawOptimiser, c: &Checker<'_>) -> Result<OptimiserSettings, Inp
             MAP_POINTS,
             "grid points per axis of the design maps",
         )?,
-    })
+    };
+    let budget = search_evaluations(&settings);
+    if budget > MAX_SEARCH_EVALUATIONS {
+        return Err(InputError {
+            value: Some(format!(
+                "{} (with iterations = {}, nelder_mead_iterations = {}, surrogate_iterations = {})",
+                settings.particles,
+                settings.iterations,
+                settings.nelder_mead_iterations,
+                settings.surrogate_iterations
+            )),
+            ..c.error_at(
+                "particles",
+                r.particles.span(),
+                format!(
+                    "particles × (iterations + 1) + 6 nelder_mead_iterations + 15 \
+                     surrogate_iterations <= {MAX_SEARCH_EVALUATIONS} design evaluations per \
+                     assist law, so that a study finishes in minutes (these settings need {budget})"
+                ),
+            )
+        });
+    }
+    Ok(settings)
 }
 
-/// `[design]`: bounds inside each variable's physical domain, min ≤ start ≤ max.
+/// Worst-case design evaluations of one assist law's search (see [`MAX_SEARCH_EVALUATIONS`]).
+fn search_evaluations(o: &OptimiserSettings) -> usize {
+    o.particles * (o.iterations + 1) + 6 * o.nelder_mead_iterations + 15 * o.surrogate_iterations
+}
+
+/// `[design]`: bounds inside each variable's physical domain, min ≤ start ≤ max, and a width
+/// max − min that is either 0 or at least the variable's resolution (see [`DesignDomain`]).
 fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
     Ok(DesignSpace {
-        d_pipe: design_var(
-            &r.d_pipe_m,
-            &c.table("d_pipe_m"),
-            Interval::POSITIVE,
-            1.0,
-            "m",
-            "pipe diameter",
-        )?,
-        bleed_limit: design_var(
-            &r.bleed_limit,
-            &c.table("bleed_limit"),
-            Interval::UNIT_CLOSED_OPEN,
-            1.0,
-            "",
-            "bleed limit, fraction of G_nom",
-        )?,
+        d_pipe: design_var(&r.d_pipe_m, &c.table("d_pipe_m"), &D_PIPE)?,
+        bleed_limit: design_var(&r.bleed_limit, &c.table("bleed_limit"), &BLEED_LIMIT)?,
         assist_rating: design_var(
             &r.assist_rating_kw,
             &c.table("assist_rating_kw"),
-            Interval::at_least(0.0),
-            W_PER_KW,
-            "kW",
-            "assist rating",
+            &ASSIST_RATING,
         )?,
         droop_gain: design_var(
             &r.droop_gain_w_per_pa,
             &c.table("droop_gain_w_per_pa"),
-            Interval::POSITIVE,
-            1.0,
-            "W/Pa",
-            "droop gain",
+            &DROOP_GAIN,
         )?,
         assist_law: law_choice(&r.assist_law, &c.table("assist_law"))?,
     })
 }
 
-/// One continuous design variable; `scale` converts the file's unit to SI.
-fn design_var(
-    r: &RawVar,
-    c: &Checker<'_>,
-    domain: Interval,
+/// The physical domain of one continuous design variable, in the file's unit.
+struct DesignDomain {
+    /// Allowed range of `min`, `max` and `start`.
+    range: Interval,
+    /// Smallest non-zero width max − min: the optimiser scales every free variable to [0, 1],
+    /// so bounds closer than this (down to one ulp apart) would be searched and mapped on a
+    /// grid finer than the model can tell apart. Bounds equal to each other fix the variable
+    /// (the optimiser does not move it, as with `fixed = true`); bounds closer than this but
+    /// not equal are refused.
+    resolution: f64,
+    /// File unit → SI.
     scale: f64,
-    unit: &str,
-    what: &str,
-) -> Result<DesignVar, InputError> {
+    /// Unit for messages.
+    unit: &'static str,
+    /// What the variable is, for messages.
+    what: &'static str,
+}
+
+/// Pipe (and valve bore) diameter: 0.02–2 m, resolution 1 mm.
+const D_PIPE: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.02),
+        hi: Bound::Closed(2.0),
+    },
+    resolution: 1e-3,
+    scale: 1.0,
+    unit: "m",
+    what: "pipe diameter",
+};
+
+/// Bleed limit: 0–0.5 of G_nom (bleeding more than half the engine's air leaves no scavenge
+/// margin), resolution 0.001.
+const BLEED_LIMIT: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Closed(0.5),
+    },
+    resolution: 1e-3,
+    scale: 1.0,
+    unit: "",
+    what: "bleed limit, fraction of G_nom",
+};
+
+/// Assist rating: 0–20,000 kW (a turbocharger motor is a fraction of the largest main
+/// engines' 100 MW), resolution 1 kW.
+const ASSIST_RATING: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Closed(20_000.0),
+    },
+    resolution: 1.0,
+    scale: W_PER_KW,
+    unit: "kW",
+    what: "assist rating",
+};
+
+/// Droop gain: 0.01–1000 W/Pa (1 kW/bar to 100 MW/bar), resolution 0.01 W/Pa.
+const DROOP_GAIN: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.01),
+        hi: Bound::Closed(1000.0),
+    },
+    resolution: 0.01,
+    scale: 1.0,
+    unit: "W/Pa",
+    what: "droop gain",
+};
+
+/// One continuous design variable in its domain `d`.
+fn design_var(r: &RawVar, c: &Checker<'_>, d: &DesignDomain) -> Result<DesignVar, InputError> {
+    let (unit, what) = (d.unit, d.what);
     let min = c.within(
         "min",
         &r.min,
-        domain,
+        d.range,
         unit,
         &format!("lower bound of the {what}"),
     )?;
     c.within(
         "max",
         &r.max,
-        domain,
+        d.range,
         unit,
         &format!("upper bound of the {what}"),
     )?;
@@ -1015,6 +1293,22 @@ fn design_var(
         unit,
         &format!("upper bound of the {what}; not below min"),
     )?;
+    if max > min && max - min < d.resolution {
+        let mut unit_sp = String::from(unit);
+        if !unit_sp.is_empty() {
+            unit_sp.insert(0, ' ');
+        }
+        return Err(c.error_at(
+            "max",
+            r.max.span(),
+            format!(
+                "upper bound of the {what}: equal to min = {} (the variable is then fixed) or at \
+                 least {}{unit_sp} above it (narrower bounds cannot be searched)",
+                format_number(min),
+                format_number(d.resolution)
+            ),
+        ));
+    }
     let start = c.in_range(
         "start",
         &r.start,
@@ -1024,9 +1318,9 @@ fn design_var(
         &format!("start value of the {what}; between min and max"),
     )?;
     Ok(DesignVar {
-        start: start * scale,
-        min: min * scale,
-        max: max * scale,
+        start: start * d.scale,
+        min: min * d.scale,
+        max: max * d.scale,
         fixed: r.fixed,
     })
 }
@@ -1060,6 +1354,11 @@ fn scenarios(
     c: &Checker<'_>,
     conditions: &[LoadingCondition],
 ) -> Result<Vec<Scenario>, InputError> {
+    let regression = regression_speeds();
+    let speeds_kn = (
+        mps_to_kn(regression.iter().copied().fold(f64::INFINITY, f64::min)),
+        mps_to_kn(regression.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+    );
     let mut out: Vec<Scenario> = Vec::with_capacity(raw.len());
     for (i, r) in raw.iter().enumerate() {
         let c = c.element("scenario", i);
@@ -1092,13 +1391,30 @@ fn scenarios(
             &names,
             "a loading condition of [condition]",
         )?;
-        let speed = kn_to_mps(c.positive("speed_kn", &r.speed_kn, "kn", "initial ship speed")?);
-        let bleed_fraction = c.fraction_closed_open(
+        let speed = kn_to_mps(c.in_range(
+            "speed_kn",
+            &r.speed_kn,
+            speeds_kn.0,
+            speeds_kn.1,
+            "kn",
+            "initial ship speed; within the resistance regression's speeds (MODEL.md §1.4.2)",
+        )?);
+        let bleed_fraction = c.in_range(
             "bleed_fraction",
             &r.bleed_fraction,
+            0.0,
+            MAX_SCENARIO_BLEED,
+            "",
             "bleed fraction of G_nom at t_on",
         )?;
-        let t_on = c.at_least("t_on_s", &r.t_on_s, 0.0, "s", "switch-on time")?;
+        let t_on = c.in_range(
+            "t_on_s",
+            &r.t_on_s,
+            0.0,
+            MAX_SCENARIO_END_S - 2.0 * MIN_SCENARIO_WINDOW_S,
+            "s",
+            "switch-on time; leaves room for the windows after it within one day",
+        )?;
         let t_off = match (kind, &r.t_off_s) {
             (ScenarioKind::SwitchOn, None) => None,
             (ScenarioKind::SwitchOn, Some(t)) => {
