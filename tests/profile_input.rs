@@ -246,7 +246,7 @@ fn unknown_key_is_refused() {
         &msg,
         &[
             "bad_profile.toml:7:",
-            "condition[0].hour = [100.0, 200.0]",
+            "condition[0].hour: allowed: a key of condition[0]",
             "speed_kn",
             "hours",
             "resistance_margin",
@@ -416,9 +416,13 @@ fn unknown_base_condition_is_refused() {
         &[
             "bad_profile.toml:11:",
             "condition[1].base = \"lightship\"",
-            "\"laden\"",
-            "\"ballast\"",
+            "the name of a [condition.<name>] table of the study",
         ],
+    );
+    // The study's condition names are not quoted in an error about the profile.
+    assert!(
+        !msg.contains("\"laden\"") && !msg.contains("\"ballast\""),
+        "{msg}"
     );
     // No base: the name itself must be a study condition.
     let msg = refuse(&good("", "").replace("name = \"ballast\"", "name = \"light\""));
@@ -427,10 +431,13 @@ fn unknown_base_condition_is_refused() {
         &[
             "bad_profile.toml:10:",
             "condition[1].name = \"light\"",
-            "\"laden\"",
-            "\"ballast\"",
+            "the name of a [condition.<name>] table of the study",
             "base",
         ],
+    );
+    assert!(
+        !msg.contains("\"laden\"") && !msg.contains("\"ballast\""),
+        "{msg}"
     );
 }
 
@@ -442,7 +449,7 @@ fn study_condition_name_with_another_base_is_refused() {
         &[
             "bad_profile.toml:13:",
             "condition[1].base = \"laden\"",
-            "\"ballast\"",
+            "absent or equal to name",
             "name of its own",
         ],
     );
@@ -506,7 +513,7 @@ fn draft_outside_its_range_is_refused() {
             &[
                 "bad_profile.toml:8:",
                 &format!("condition[0].draft_m = {bad}"),
-                "in (0, 19.2] m",
+                "> 0 m and at most 0.1 × the study's hull.length_pp_m",
             ],
         );
     }
@@ -524,7 +531,7 @@ fn draft_too_light_for_the_air_covered_area_is_refused() {
             "bad_profile.toml:8:",
             "condition[0].draft_m = 5.0",
             "wetted surface",
-            "8000 m2",
+            "als_drag.covered_area_m2",
         ],
     );
 }

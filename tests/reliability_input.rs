@@ -283,13 +283,16 @@ struct Mutant {
 
 fn number_out_of_range(rng: &mut Rng, original: &str) -> String {
     let x: f64 = original.replace('_', "").parse().unwrap_or(1.0);
-    match rng.below(7) {
+    match rng.below(10) {
         0 => format!("{:?}", -x),
         1 => format!("{:?}", x * 1e6),
         2 => "0".to_string(),
         3 => "0.0".to_string(),
         4 => "nan".to_string(),
         5 => "inf".to_string(),
+        6 => "1e308".to_string(),
+        7 => "-1e308".to_string(),
+        8 => "5e-324".to_string(),
         _ => "-inf".to_string(),
     }
 }
@@ -460,6 +463,11 @@ fn check_refusal(e: &InputError, file: &Path, bytes: &[u8], what: &str) {
         "{what}: message does not name {name}: {msg}"
     );
     assert_eq!(e.file, file, "{what}: error names another file: {msg}");
+    let mut digits = 0;
+    for c in msg.chars() {
+        digits = if c.is_ascii_digit() { digits + 1 } else { 0 };
+        assert!(digits <= 20, "{what}: a number of over 20 digits in: {msg}");
+    }
     if let Some(n) = e.line {
         let lines = line_count(bytes);
         assert!(
@@ -807,4 +815,196 @@ fn mutation_generator_covers_every_kind_on_valid_files() {
         assert!(seen.iter().all(|s| *s), "kinds seen: {seen:?}");
         assert!(!key_lines(text).is_empty() && !header_lines(text).is_empty());
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// I/O and resources: inputs that are not regular files, or too large to read.
+
+/// Longest a refusal of a special file may take [s]: `stat` and at most one open, no reading.
+const IO_TIMEOUT_S: u64 = 20;
+
+/// Runs `f` on a thread and returns its result, or `None` if it has not finished within
+/// [`IO_TIMEOUT_S`] (a hang: the thread is left behind, the test fails).
+fn within_timeout<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Option<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(catch_unwind(AssertUnwindSafe(f)));
+    });
+    match rx.recv_timeout(std::time::Duration::from_secs(IO_TIMEOUT_S)) {
+        Ok(Ok(v)) => Some(v),
+        Ok(Err(_)) => panic!("the loader panicked"),
+        Err(_) => None,
+    }
+}
+
+/// Runs the binary with `args`, killing it after [`IO_TIMEOUT_S`]; `None` on a hang.
+fn airlube_within_timeout(args: &[&std::ffi::OsStr]) -> Option<Output> {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_airlube"))
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run airlube");
+    let start = std::time::Instant::now();
+    loop {
+        if child.try_wait().expect("wait").is_some() {
+            return Some(child.wait_with_output().expect("output"));
+        }
+        if start.elapsed().as_secs() >= IO_TIMEOUT_S {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// The special inputs of the family, each also behind a symbolic link: a FIFO, a Unix socket,
+/// `/dev/zero`, a directory, and files one byte over the study and profile caps (sparse).
+/// Returns (name, path, what the message must say); the socket's listener is kept alive.
+fn special_inputs(
+    dir: &Path,
+) -> (
+    Vec<(String, PathBuf, &'static str)>,
+    std::os::unix::net::UnixListener,
+) {
+    let fifo = dir.join("fifo");
+    let status = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+    assert!(status.success(), "mkfifo");
+    let socket = dir.join("socket");
+    let listener = std::os::unix::net::UnixListener::bind(&socket).expect("bind a socket");
+    let folder = dir.join("folder");
+    std::fs::create_dir_all(&folder).unwrap();
+    let big_study = dir.join("big_study.toml");
+    let f = std::fs::File::create(&big_study).unwrap();
+    f.set_len(airlube::study::input::MAX_STUDY_BYTES + 1)
+        .unwrap();
+    let big_profile = dir.join("big_profile.toml");
+    let f = std::fs::File::create(&big_profile).unwrap();
+    f.set_len(airlube::study::input::MAX_PROFILE_BYTES + 1)
+        .unwrap();
+    let mut inputs: Vec<(String, PathBuf, &'static str)> = vec![
+        ("fifo".into(), fifo, "a FIFO"),
+        ("socket".into(), socket, "a socket"),
+        (
+            "dev-zero".into(),
+            PathBuf::from("/dev/zero"),
+            "a character device",
+        ),
+        ("directory".into(), folder, "a directory"),
+        ("oversize-study".into(), big_study, "of at most"),
+        ("oversize-profile".into(), big_profile, "of at most"),
+    ];
+    let links: Vec<_> = inputs
+        .iter()
+        .map(|(name, target, says)| {
+            let link = dir.join(format!("link-to-{name}"));
+            std::os::unix::fs::symlink(target, &link).expect("symlink");
+            (format!("symlink to {name}"), link, *says)
+        })
+        .collect();
+    inputs.extend(links);
+    (inputs, listener)
+}
+
+/// Checks a refusal of a special input: one line naming the file, saying what is allowed.
+fn check_special_refusal(e: &InputError, path: &Path, says: &str, what: &str) {
+    let msg = e.to_string();
+    assert!(!msg.contains('\n'), "{what}: one line: {msg}");
+    assert_eq!(e.file, path, "{what}: file of {msg}");
+    assert!(msg.contains("allowed: a regular "), "{what}: {msg}");
+    assert!(msg.contains(says), "{what}: `{says}` in {msg}");
+}
+
+#[test]
+fn io_and_resources_family_never_panics_or_hangs() {
+    let scratch = Scratch::new("io");
+    let (inputs, _listener) = special_inputs(&scratch.0);
+    let plant = reference_plant();
+    let study = manifest("studies/bulker60k.toml");
+    let (mut panics, mut hangs) = (0, 0);
+    for (name, path, says) in &inputs {
+        // The study loader, in process.
+        let p = path.clone();
+        match within_timeout(move || airlube::study::load(&p)) {
+            Some(Err(e)) => {
+                // The profile cap is below the study cap: that file is a valid size for a study
+                // but its bytes are zeros, not TOML.
+                if name.ends_with("oversize-profile") {
+                    assert!(e.to_string().contains(path.to_str().unwrap()), "{e}");
+                } else {
+                    check_special_refusal(&e, path, says, &format!("study {name}"));
+                }
+            }
+            Some(Ok(_)) => panic!("study {name}: accepted"),
+            None => hangs += 1,
+        }
+        // The profile loader, in process.
+        let (p, pl) = (path.clone(), plant.clone());
+        match within_timeout(move || airlube::profile::load(&p, &pl)) {
+            Some(Err(e)) => check_special_refusal(&e, path, says, &format!("profile {name}")),
+            Some(Ok(_)) => panic!("profile {name}: accepted"),
+            None => hangs += 1,
+        }
+        // The binary, as study and as profile.
+        let runs: [Vec<&std::ffi::OsStr>; 2] = [
+            vec![
+                "steady".as_ref(),
+                path.as_os_str(),
+                "--condition".as_ref(),
+                "laden".as_ref(),
+                "--speed-kn".as_ref(),
+                "13".as_ref(),
+                "--bleed-fraction".as_ref(),
+                "0".as_ref(),
+                "--assist".as_ref(),
+                "none".as_ref(),
+            ],
+            vec![
+                "evaluate".as_ref(),
+                study.as_os_str(),
+                "--profile".as_ref(),
+                path.as_os_str(),
+            ],
+        ];
+        for args in runs {
+            match airlube_within_timeout(&args) {
+                Some(out) => {
+                    let stderr = String::from_utf8_lossy(&out.stderr);
+                    match out.status.code() {
+                        Some(2) => {}
+                        Some(101) => panics += 1,
+                        code => panic!("{name}: exit {code:?}: {stderr}"),
+                    }
+                    assert!(stderr.contains(path.to_str().unwrap()), "{name}: {stderr}");
+                    assert_eq!(stderr.trim_end().lines().count(), 1, "{name}: {stderr}");
+                }
+                None => hangs += 1,
+            }
+        }
+    }
+    println!(
+        "I/O and resources: {} inputs, {panics} panics, {hangs} hangs",
+        inputs.len()
+    );
+    assert_eq!((panics, hangs), (0, 0), "panics, hangs");
+}
+
+/// A file at the cap is read (and refused only for its content), a byte more is refused by size.
+#[test]
+fn profile_size_cap_is_exact() {
+    let scratch = Scratch::new("cap");
+    let plant = reference_plant();
+    let cap = airlube::study::input::MAX_PROFILE_BYTES;
+    let path = scratch.file("at-cap.toml");
+    let mut text = shipped("profiles/bulker60k_sample.toml").into_bytes();
+    text.push(b'\n');
+    text.resize(cap as usize, b'#');
+    std::fs::write(&path, &text).unwrap();
+    airlube::profile::load(&path, &plant).expect("a comment-padded profile at the cap loads");
+    text.push(b'#');
+    std::fs::write(&path, &text).unwrap();
+    let e = airlube::profile::load(&path, &plant).unwrap_err();
+    assert!(e.to_string().contains("of at most 4 MiB"), "{e}");
 }

@@ -502,7 +502,9 @@ fn message_format_is_file_line_key_value_allowed() {
     let line = line_with(&text, "bore_m = -0.5");
     assert_eq!(
         e.to_string(),
-        format!("studies/bad.toml:{line}: engine.bore_m = -0.5: allowed: > 0 m (cylinder bore)")
+        format!(
+            "studies/bad.toml:{line}: engine.bore_m = -0.5: allowed: in [0.2, 1.1] m (cylinder bore)"
+        )
     );
 }
 
@@ -518,7 +520,7 @@ fn unknown_key_is_named_with_the_keys_of_its_table() {
         &e,
         Some(line_with(&text, "bore_mm")),
         Some("engine.bore_mm"),
-        Some("500.0"),
+        None,
         "a key of [engine]: cylinders, bore_m, stroke_m, mcr_speed_rpm",
     );
 }
@@ -548,7 +550,7 @@ fn unknown_key_in_a_design_variable_and_a_scenario() {
         &e,
         Some(line_with(&text, "maximum")),
         Some("design.bleed_limit.maximum"),
-        Some("0.30"),
+        None,
         "a key of [design.bleed_limit]: start, min, max, fixed",
     );
     let text = edit(
@@ -561,7 +563,7 @@ fn unknown_key_in_a_design_variable_and_a_scenario() {
         &e,
         Some(line_with(&text, "speed_m_per_s")),
         Some("scenario[2].speed_m_per_s"),
-        Some("6.7"),
+        None,
         "a key of scenario[2]: name, kind, mode",
     );
 }
@@ -641,7 +643,7 @@ fn negative_propeller_diameter() {
         "diameter_m = -6.3",
         "propeller.diameter_m",
         "-6.3",
-        "> 0 m (propeller diameter)",
+        "in [1, 12] m (propeller diameter)",
     );
 }
 
@@ -652,7 +654,7 @@ fn zero_bore() {
         "bore_m = 0.0",
         "engine.bore_m",
         "0.0",
-        "> 0 m (cylinder bore)",
+        "in [0.2, 1.1] m (cylinder bore)",
     );
 }
 
@@ -663,7 +665,7 @@ fn efficiency_above_one() {
         "compressor_efficiency = 1.2",
         "engine.compressor_efficiency",
         "1.2",
-        "in (0, 1] (compressor isentropic efficiency)",
+        "in [0.3, 1] (compressor isentropic efficiency)",
     );
 }
 
@@ -707,7 +709,7 @@ fn draft_deeper_than_a_tenth_of_the_length() {
         "draft_m = 25.0",
         "condition.laden.draft_m",
         "25.0",
-        "in (0, 19.2] m (even-keel draft; at most 0.1 length_pp_m",
+        "in [1, 19.2] m (even-keel draft; at least 1 m and at most 0.1 length_pp_m",
     );
 }
 
@@ -729,14 +731,14 @@ fn non_finite_numbers_are_refused() {
         "beam_m = nan",
         "hull.beam_m",
         "nan",
-        "a finite number > 0 m",
+        "a finite number in [5, 80] m",
     );
     refuse_edit(
         "max_settling_time_s = 180.0",
         "max_settling_time_s = inf",
         "limits.max_settling_time_s",
         "inf",
-        "a finite number > 0 s",
+        "a finite number in [1, 86400] s",
     );
 }
 
@@ -747,14 +749,14 @@ fn speed_references_must_bracket_mcr_speed() {
         "min_speed_rpm = 105.0",
         "controllers.min_speed_rpm",
         "105.0",
-        "in (0, 105) rpm",
+        "in [10.5, 105) rpm",
     );
     refuse_edit(
         "max_speed_rpm = 110.25",
         "max_speed_rpm = 100.0",
         "controllers.max_speed_rpm",
         "100.0",
-        "> 105 rpm",
+        "in (105, 126] rpm",
     );
 }
 
@@ -776,14 +778,14 @@ fn design_bounds_inside_the_physical_domain() {
         "bleed_limit = { start = 0.20, min = 0.0, max = 1.0 }",
         "design.bleed_limit.max",
         "1.0",
-        "in [0, 1)",
+        "in [0, 0.5]",
     );
     refuse_edit(
         "droop_gain_w_per_pa = { start = 10.0, min = 1.0,",
         "droop_gain_w_per_pa = { start = 10.0, min = 0.0,",
         "design.droop_gain_w_per_pa.min",
         "0.0",
-        "> 0 W/Pa",
+        "in [0.01, 1000] W/Pa",
     );
     refuse_edit(
         "assist_rating_kw = { start = 800.0, min = 0.0, max = 1500.0 }",
@@ -1047,7 +1049,7 @@ fn discount_rate_of_150_percent() {
     assert_eq!(
         e.to_string(),
         format!(
-            "studies/bad.toml:{line}: economics.discount_rate = 1.5: allowed: in [0, 1) \
+            "studies/bad.toml:{line}: economics.discount_rate = 1.5: allowed: in [0, 0.3] \
              (discount rate per year)"
         )
     );
@@ -1056,7 +1058,7 @@ fn discount_rate_of_150_percent() {
         Some(line),
         Some("economics.discount_rate"),
         Some("1.5"),
-        "in [0, 1) (discount rate per year)",
+        "in [0, 0.3] (discount rate per year)",
     );
 }
 
@@ -1092,7 +1094,7 @@ fn optimiser_counts_must_be_whole_and_in_range() {
         "seed = -1",
         "optimiser.seed",
         "-1",
-        "an integer in [0, 1000000000000000] (random seed of the search methods)",
+        "an integer in [0, 1e15] (random seed of the search methods)",
     );
 }
 
@@ -1121,7 +1123,7 @@ fn negative_pipe_cost_coefficient() {
         "per_m_diameter = -2000.0,",
         "economics.pipe_cost_usd_per_m.per_m_diameter",
         "-2000.0",
-        ">= 0 USD/m2 (pipe cost per metre, term per m of diameter)",
+        "in [0, 1000000] USD/m2 (pipe cost per metre, term per m of diameter)",
     );
 }
 
@@ -1137,7 +1139,7 @@ fn unknown_key_in_the_optimiser_table() {
         &e,
         Some(line_with(&text, "swarm_size")),
         Some("optimiser.swarm_size"),
-        Some("24"),
+        None,
         "a key of [optimiser]: objective, policy, seed, particles, iterations, \
          nelder_mead_iterations, surrogate_iterations, map_points",
     );

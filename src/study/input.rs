@@ -527,7 +527,11 @@ fn translate_serde_error(
         out.value = span.as_ref().and_then(|s| source_text(text, s));
         out.allowed = match rest.rsplit_once(", expected ") {
             Some((found, expected)) => {
-                format!("{} (found {})", describe_expected(expected), truncate(found))
+                format!(
+                    "{} (found {})",
+                    describe_expected(expected),
+                    truncate(found)
+                )
             }
             None => rest.to_string(),
         };
