@@ -234,7 +234,7 @@ fn file_on_disk_is_named_in_errors() {
         &[
             &format!("{}:12:", path.display()),
             "condition[1].hours[0] = -300.0",
-            ">= 0 h",
+            "in [0, 8784] h",
         ],
     );
 }
@@ -304,7 +304,7 @@ fn negative_hours_are_refused_at_the_element_line() {
         &[
             "bad_profile.toml:9:",
             "condition[0].hours[1] = -5.0",
-            ">= 0 h",
+            "in [0, 8784] h",
         ],
     );
 }
