@@ -152,9 +152,9 @@ pub const MAX_PROFILE_BYTES: u64 = 4 * 1024 * 1024;
 fn format_bytes(n: u64) -> String {
     const KIB: u64 = 1024;
     const MIB: u64 = 1024 * 1024;
-    if n >= MIB && n % MIB == 0 {
+    if n >= MIB && n.is_multiple_of(MIB) {
         format!("{} MiB", n / MIB)
-    } else if n >= KIB && n % KIB == 0 {
+    } else if n >= KIB && n.is_multiple_of(KIB) {
         format!("{} kiB", n / KIB)
     } else {
         format!("{n} bytes")
@@ -410,7 +410,7 @@ fn locate_value(value: &Spanned<DeValue<'_>>, offset: usize, path: &str) -> Opti
         DeValue::Array(items) => items.iter().enumerate().find_map(|(i, item)| {
             let item_path = format!("{path}[{i}]");
             locate_value(item, offset, &item_path)
-                .or_else(|| contains(&item.span(), offset).then(|| Located { path: item_path }))
+                .or_else(|| contains(&item.span(), offset).then_some(Located { path: item_path }))
         }),
         _ => None,
     }
