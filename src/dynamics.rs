@@ -5,7 +5,9 @@
 //! plant core ([`Ship::core`]) — the very functions whose rates the steady solver sets to zero.
 //!
 //! State layout (SI): `[n, V_s, P_s, m_er, T_exh, W_c, I_n, I_V, I_v, u_v, I_a, P_1..P_{N−1},
-//! Q_1..Q_{N−1}]`, 11 + 2(N − 1) states (49 for N = 20).
+//! Q_1..Q_{N−1}]`, 11 + 2(N − 1) states (49 for N = 20). A governor with derivative action
+//! (K_dn ≠ 0, §1.9.1) adds its filter state x_f [-] (per unit of n_MCR) at the end, index
+//! [`filter_index`]; the reference PI governor (K_dn = 0) has none.
 
 use crate::model::assist::AssistLaw;
 use crate::model::control::{
@@ -77,6 +79,11 @@ pub struct Signals {
     pub g_bp: f64,
     /// Air into the sea G_inj [kg/s].
     pub g_inj: f64,
+    /// Switching functions of the controllers' output clamps (unclamped output minus each limit:
+    /// assist W_u − 0, W_u − W_as,max; valve u_u − 0, u_u − 1; governor F_u − 0, F_u − F_hi). Each
+    /// changes sign where a clamp engages or releases, i.e. where the right-hand side has a kink;
+    /// the transient driver restarts the integrator there (MODEL.md §0.4).
+    pub switching: [f64; 6],
     /// Core signals.
     pub core: crate::plant::CoreSignals,
 }
@@ -117,8 +124,9 @@ impl<'a> DynamicPlant<'a> {
             t_exh: y[idx::T_EXH],
             w_c: y[idx::W_C],
         };
-        // 1. Speed reference and governor.
+        // 1. Speed reference and governor (with its derivative filter state when K_dn ≠ 0).
         let speed = speed_loop(ctrl, e, set.mode, set.v_set, x.v_s, set.n_ref0, y[idx::I_V]);
+        let filter = filter_index(self.ship);
         let gov = governor(
             ctrl,
             e,
@@ -128,9 +136,12 @@ impl<'a> DynamicPlant<'a> {
             x.p_s,
             PidState {
                 integral: y[idx::I_N],
-                filter: 0.0,
+                filter: filter.map_or(0.0, |i| y[i]),
             },
         );
+        if let Some(i) = filter {
+            dydt[i] = gov.d_filter;
+        }
         // 3. Assist.
         let assist = assist_controller(
             set.law,
@@ -153,6 +164,25 @@ impl<'a> DynamicPlant<'a> {
             y[idx::I_VALVE],
             y[idx::U_V],
         );
+        let valve_unclamped = ctrl.k_pv * (set.g_set - g_bp) / e.g_nom + y[idx::I_VALVE];
+        let f_hi = if ctrl.scavenge_limiter {
+            crate::model::control::scavenge_fuel_limit(e, x.p_s, pl.env.p_a)
+        } else {
+            e.f_max
+        };
+        let switching = if set.law == AssistLaw::None {
+            [1.0, -1.0]
+        } else {
+            [assist.w_unclamped, assist.w_unclamped - pl.assist.w_as_max]
+        };
+        let switching = [
+            switching[0],
+            switching[1],
+            valve_unclamped,
+            valve_unclamped - 1.0,
+            gov.u_unclamped,
+            gov.u_unclamped - f_hi,
+        ];
         let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
         mol_rates(
             &pl.air,
@@ -191,14 +221,21 @@ impl<'a> DynamicPlant<'a> {
             w_as: assist.w_as,
             g_bp,
             g_inj,
+            switching,
             core,
         }
     }
 }
 
-/// Number of states 11 + 2(N − 1).
+/// Number of states 11 + 2(N − 1), plus the governor's derivative filter when K_dn ≠ 0.
 pub fn state_dim(ship: &Ship) -> usize {
-    PIPE_START + 2 * (ship.plant.air.nodes - 1)
+    PIPE_START + 2 * (ship.plant.air.nodes - 1) + usize::from(filter_index(ship).is_some())
+}
+
+/// Index of the governor's derivative filter state x_f (§1.9.1), present only when K_dn ≠ 0:
+/// dx_f/dt = (n/n_MCR − x_f)/τ_d, x_d = (n/n_MCR − x_f)/τ_d.
+pub fn filter_index(ship: &Ship) -> Option<usize> {
+    (ship.plant.controllers.k_dn != 0.0).then(|| PIPE_START + 2 * (ship.plant.air.nodes - 1))
 }
 
 /// Structural non-zeros of ∂f/∂y: the lumped block is dense; it sees the pipe through P_1 (valve)
@@ -229,6 +266,13 @@ fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
         nz.extend([(q(j), p(j)), (q(j), q(j))]);
         if j + 1 < m {
             nz.push((q(j), p(j + 1)));
+        }
+    }
+    if let Some(f) = filter_index(ship) {
+        // The filter sees n; the governor output (all lumped rates through F_p) sees the filter.
+        nz.extend([(f, idx::N), (f, f)]);
+        for r in 0..PIPE_START {
+            nz.push((r, f));
         }
     }
     JacobianPattern::new(dim, nz).expect("pattern indices are inside the state vector")
@@ -280,6 +324,10 @@ pub fn initial_state(ship: &Ship, base: &SteadyPoint) -> Vec<f64> {
     for p in &mut y[PIPE_START..PIPE_START + m] {
         *p = ship.p_out;
     }
+    if let Some(f) = filter_index(ship) {
+        // At rest the filter has caught up with the measurement: x_d = 0.
+        y[f] = base.n_e / e.n_mcr;
+    }
     y
 }
 
@@ -291,5 +339,8 @@ pub fn absolute_tolerances(ship: &Ship) -> Vec<f64> {
     ];
     atol.extend(std::iter::repeat_n(1.0, m));
     atol.extend(std::iter::repeat_n(1e-5, m));
+    if filter_index(ship).is_some() {
+        atol.push(1e-7);
+    }
     atol
 }

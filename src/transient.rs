@@ -11,8 +11,8 @@ use crate::dynamics::{absolute_tolerances, idx, initial_state, DynamicPlant, Set
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::plant::Ship;
-use crate::solve::ode::{integrate, IntegrationError, Options, Stats};
-use crate::solve::steady::{solve_point, Mode, PointRequest, SteadyError, Validity};
+use crate::solve::ode::{integrate, IntegrationError, Options, Radau5, Solution, Stats};
+use crate::solve::steady::{solve_point, Mode, PointRequest, SteadyError, SteadyPoint, Validity};
 use crate::units::mps_to_kn;
 
 /// Output sampling interval [s] (§0.4).
@@ -141,8 +141,17 @@ pub struct KeyFigures {
     pub dn_final_rel: f64,
     /// max |n − n_ref|/n_MCR [-].
     pub max_dn_rel: f64,
-    /// Settling time after the last set-point change [s]; `None` if never settled.
+    /// Settling time after the set-point change [s], against the steady state at the final set
+    /// points; `None` if the last sample of the window is still outside the band (or the valve
+    /// saturated, or that steady state could not be solved).
     pub t_settle: Option<f64>,
+    /// Scavenge pressure of the steady state at the window's final set points P_s,ss [Pa] (the
+    /// settling target, MODEL.md §4.5); left out when the steady solver found none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub P_s_target: Option<f64>,
+    /// Longest time the valve stayed fully open while short of its set point (G_bp < 0.98 G_set),
+    /// counted from t_on + 10 s [s].
+    pub valve_saturated_s: f64,
     /// Right-hand-side evaluations (integrator + finite-difference Jacobians).
     pub n_rhs: usize,
     /// Jacobian evaluations.
@@ -234,8 +243,19 @@ fn add_stats(total: &mut Stats, s: &Stats) {
 }
 
 /// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
-/// [t_off, t_end], sampled every 0.1 s.
+/// [t_off, t_end], sampled every 0.1 s, at the §0.4 tolerance [`RTOL`].
 pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run, TransientError> {
+    run_with_rtol(ship, spec, validity, RTOL)
+}
+
+/// As [`run`] with relative tolerance `rtol`; the §1.11 absolute tolerances are scaled by
+/// `rtol`/[`RTOL`] (a tight reference run for accuracy checks).
+pub fn run_with_rtol(
+    ship: &Ship,
+    spec: &ScenarioSpec,
+    validity: &Validity,
+    rtol: f64,
+) -> Result<Run, TransientError> {
     check_spec(spec)?;
     let pl = ship.plant;
     let base = solve_point(
@@ -271,7 +291,12 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
     if grid.last().is_some_and(|&t| spec.t_end - t > 1e-9) {
         grid.push(spec.t_end);
     }
-    let mut options = Options::new(RTOL, absolute_tolerances(ship));
+    let scale = rtol / RTOL;
+    let atol = absolute_tolerances(ship)
+        .into_iter()
+        .map(|a| a * scale)
+        .collect();
+    let mut options = Options::new(rtol, atol);
     options.h_max = 10.0;
     let mut y = initial_state(ship, &base);
     let mut stats = Stats::default();
@@ -286,7 +311,7 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
             .filter(|&t| t <= t1 + 1e-9 && (seg == 0 || t > t0 + 1e-9))
             .map(|t| t.min(t1))
             .collect();
-        let sol = integrate(&plant, &options, t0, &y, t1, &times)?;
+        let sol = integrate_segment(&plant, &options, t0, &y, t1, &times)?;
         add_stats(&mut stats, &sol.stats);
         for (t, state) in sol.times.iter().zip(&sol.states) {
             let sig = plant.evaluate(state, &mut scratch);
@@ -315,15 +340,21 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
     }
     let last = series.t.len() - 1;
     let t_change = spec.t_off.unwrap_or(spec.t_on);
-    let figures = key_figures(
-        ship,
-        spec,
-        &series,
-        (t_change, last),
-        base.P_s,
-        g_on,
-        &stats,
-    );
+    // Settling targets: the steady states at the final set points of each window (same mode,
+    // assist law and P_ref), from the steady solver.
+    let target_on = final_steady(ship, spec, &base, spec.beta, validity);
+    let target_off = final_steady(ship, spec, &base, 0.0, validity);
+    let window = Window {
+        t_change,
+        last,
+        t_on: spec.t_on,
+        p_target: if spec.t_off.is_some() {
+            target_off
+        } else {
+            target_on
+        },
+    };
+    let figures = key_figures(ship, spec, &series, &window, base.P_s, g_on, &stats);
     // The switch-on part of a switch-off scenario: window [t_on, t_off), judged against the state
     // just before the switch-off.
     let switch_on = spec.t_off.map(|t_off| {
@@ -332,15 +363,13 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
             .iter()
             .rposition(|&t| t < t_off - 1e-9)
             .unwrap_or(0);
-        let mut f = key_figures(
-            ship,
-            spec,
-            &series,
-            (spec.t_on, end),
-            base.P_s,
-            g_on,
-            &stats,
-        );
+        let window = Window {
+            t_change: spec.t_on,
+            last: end,
+            t_on: spec.t_on,
+            p_target: target_on,
+        };
+        let mut f = key_figures(ship, spec, &series, &window, base.P_s, g_on, &stats);
         f.scenario = format!("{}/switch-on", spec.name);
         f
     });
@@ -354,18 +383,229 @@ pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run,
     })
 }
 
-/// Key figures of §4.5 on the 0.1 s grid, on the window from `window.0` [s] to the sample index
-/// `window.1` (the last sample for the last set-point change). "Final" values and the settling
-/// target are taken at the window's last sample.
-/// Settling: the first sample after the last one violating |P_s − P_s(t_end)| ≤ 0.01 P_s(t_end)
-/// and |G_bp − G_set| ≤ 0.02 G_set, minus the last set-point change. After a switch-off G_set = 0,
-/// where 0.02 G_set would demand exactly zero flow; the flow band is then 2 % of the switched-on
-/// set point β G_nom (a propulsion engineer's reading of "within 2 % of the set point").
+/// Most clamp events located per segment; beyond it the segment is finished by plain stepping
+/// (error control alone), so a chattering clamp cannot stall a run.
+pub const MAX_EVENTS: usize = 50;
+
+/// Width to which a clamp event is located [s].
+const EVENT_TOL: f64 = 1e-9;
+
+/// Index of the first switching function whose sign differs between `a` and `b`.
+fn sign_change(a: &[f64; 6], b: &[f64; 6]) -> Option<usize> {
+    a.iter().zip(b).position(|(x, y)| (*x > 0.0) != (*y > 0.0))
+}
+
+/// Integrates one segment of constant set points like [`integrate`], but restarts the integrator
+/// at every point where a controller clamp engages or releases (a kink of the right-hand side,
+/// e.g. the droop command reaching zero after a switch-off): the crossing of the switching
+/// function ([`crate::dynamics::Signals::switching`]) is bracketed by the accepted steps, located
+/// to 1e-9 s by the Illinois method on fresh integrations from the step before it (which never
+/// step across the kink), and the integration restarts there. Without it a Radau step straddling
+/// the kink loses the method's order and the result depends on where the steps happen to fall.
+fn integrate_segment(
+    plant: &DynamicPlant,
+    options: &Options,
+    t0: f64,
+    y0: &[f64],
+    t1: f64,
+    times: &[f64],
+) -> Result<Solution, IntegrationError> {
+    let mut scratch = vec![0.0; y0.len()];
+    let mut switching = |y: &[f64]| plant.evaluate(y, &mut scratch).switching;
+    let mut stats = Stats::default();
+    let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
+    let mut sample = vec![0.0; y0.len()];
+    let (mut t_start, mut y_start) = (t0, y0.to_vec());
+    let mut events = 0;
+    let slack = 16.0 * f64::EPSILON * t0.abs().max(t1.abs());
+    // Samples at the start of the segment are the initial state itself.
+    while states.len() < times.len() && times[states.len()] <= t0 + slack {
+        states.push(y0.to_vec());
+    }
+    loop {
+        if events >= MAX_EVENTS || t_start >= t1 {
+            let rest: Vec<f64> = times[states.len()..]
+                .iter()
+                .map(|&t| t.clamp(t_start, t1))
+                .collect();
+            let sol = integrate(plant, options, t_start, &y_start, t1, &rest)?;
+            add_stats(&mut stats, &sol.stats);
+            states.extend(sol.states);
+            return Ok(Solution {
+                times: times.to_vec(),
+                states,
+                t_final: t1,
+                y_final: sol.y_final,
+                stats,
+            });
+        }
+        let mut stepper = Radau5::new(plant, options, t_start, &y_start, t1)?;
+        let (mut t_prev, mut y_prev) = (t_start, y_start.clone());
+        let mut g_prev = switching(&y_prev);
+        let mut crossing = None;
+        while !stepper.is_finished() {
+            stepper.step()?;
+            let g = switching(stepper.y());
+            if let Some(i) = sign_change(&g_prev, &g) {
+                crossing = Some((i, stepper.t()));
+                break;
+            }
+            while states.len() < times.len() && times[states.len()] <= stepper.t() {
+                stepper.interpolate(times[states.len()], &mut sample)?;
+                states.push(sample.clone());
+            }
+            t_prev = stepper.t();
+            y_prev.copy_from_slice(stepper.y());
+            g_prev = g;
+        }
+        add_stats(&mut stats, stepper.stats());
+        let Some((i, t_cross)) = crossing else {
+            return Ok(Solution {
+                times: times.to_vec(),
+                states,
+                t_final: t1,
+                y_final: stepper.y().to_vec(),
+                stats,
+            });
+        };
+        drop(stepper);
+        // Locate the root of switching function i in (t_prev, t_cross] (Illinois), integrating
+        // afresh from the last accepted step before it.
+        let mut reach = |t: f64| -> Result<(f64, Vec<f64>), IntegrationError> {
+            let sol = integrate(plant, options, t_prev, &y_prev, t, &[])?;
+            add_stats(&mut stats, &sol.stats);
+            let g = switching(&sol.y_final)[i];
+            Ok((g, sol.y_final))
+        };
+        let (mut a, mut ga) = (t_prev, g_prev[i]);
+        let (mut b, (mut gb, mut yb)) = (t_cross, reach(t_cross)?);
+        if (ga > 0.0) == (gb > 0.0) {
+            // The fresh integration does not confirm the crossing: take the step end as is.
+            t_start = b;
+            y_start = yb;
+        } else {
+            let mut side = 0;
+            for _ in 0..100 {
+                if b - a <= EVENT_TOL {
+                    break;
+                }
+                let c = (a * gb - b * ga) / (gb - ga);
+                let c = if c > a && c < b { c } else { 0.5 * (a + b) };
+                let (gc, yc) = reach(c)?;
+                if (gc > 0.0) == (gb > 0.0) {
+                    b = c;
+                    gb = gc;
+                    yb = yc;
+                    if side == -1 {
+                        ga *= 0.5;
+                    }
+                    side = -1;
+                } else {
+                    a = c;
+                    ga = gc;
+                    if side == 1 {
+                        gb *= 0.5;
+                    }
+                    side = 1;
+                }
+            }
+            // Samples up to the event, from a clean integration that ends there.
+            let upto: Vec<f64> = times[states.len()..]
+                .iter()
+                .copied()
+                .take_while(|&t| t <= b)
+                .collect();
+            if !upto.is_empty() {
+                let sol = integrate(plant, options, t_prev, &y_prev, b, &upto)?;
+                add_stats(&mut stats, &sol.stats);
+                states.extend(sol.states);
+            }
+            t_start = b;
+            y_start = yb;
+        }
+        // Samples already due at the restart point (a crossing not confirmed above).
+        while states.len() < times.len() && times[states.len()] <= t_start {
+            let sol = integrate(
+                plant,
+                options,
+                t_prev,
+                &y_prev,
+                t_start,
+                &[times[states.len()]],
+            )?;
+            add_stats(&mut stats, &sol.stats);
+            states.extend(sol.states);
+        }
+        events += 1;
+    }
+}
+
+/// The steady state at a window's final set points (MODEL.md §4.5 settling target): the scenario's
+/// mode (engine speed n_ref0 = n(0) in mode N, ship speed V_set = V_s(0) in mode V), assist law and
+/// P_ref = P_s(0), at bleed fraction `beta`, solved by the steady solver (the same equations).
+fn final_steady(
+    ship: &Ship,
+    spec: &ScenarioSpec,
+    base: &SteadyPoint,
+    beta: f64,
+    validity: &Validity,
+) -> Option<f64> {
+    let mode = match spec.mode {
+        ControlMode::EngineSpeed => Mode::EngineSpeed(base.n_e),
+        ControlMode::ShipSpeed => Mode::ShipSpeed(base.V_s),
+    };
+    let req = PointRequest {
+        mode,
+        beta,
+        law: spec.law,
+    };
+    solve_point(
+        ship,
+        &req,
+        Some(base.P_s),
+        Some(&base.engine_state),
+        validity,
+    )
+    .ok()
+    .map(|p| p.P_s)
+}
+
+/// The part of a run the key figures are taken on.
+struct Window {
+    /// Time of the set-point change the window judges (t_on or t_off) [s].
+    t_change: f64,
+    /// Index of the window's last sample.
+    last: usize,
+    /// Switch-on time [s] (the valve-saturation clock starts at t_on + 10 s).
+    t_on: f64,
+    /// Settling target P_s,ss [Pa].
+    p_target: Option<f64>,
+}
+
+/// The valve counts as fully open within this distance of its stop: the actuator is a first-order
+/// lag, so u_v reaches 1 only asymptotically (0.999 is reached 6.9 τ_v after the command saturates).
+pub const VALVE_OPEN: f64 = 0.999;
+
+/// Grace time after t_on, and the longest time the valve may stay saturated [s] (§4.5).
+pub const VALVE_SATURATION_S: f64 = 10.0;
+
+/// Key figures of §4.5 on the 0.1 s grid, on the window from `window.t_change` [s] to the sample
+/// index `window.last`. "Final" values are taken at the window's last sample.
+///
+/// Settling (revised 2026-12-16): the first sample after the last one violating
+/// |P_s − P_s,ss| ≤ 0.01 P_s,ss and |G_bp − G_set| ≤ 0.02 β G_nom, minus the set-point change,
+/// where P_s,ss is the steady state at the final set points (`window.p_target`) and the flow band
+/// is 2 % of the switched-on set point β G_nom (also around 0 after a switch-off). If the window's
+/// last sample still violates the band the run is "not settled" (`None`, limit broken).
+///
+/// Valve saturation: the valve fully open (u_v ≥ [`VALVE_OPEN`]) while G_bp < 0.98 G_set for longer
+/// than 10 s after t_on + 10 s breaks `valve_saturated`; the plant cannot deliver the air, which is
+/// not a settling failure, so the settling check is then left out.
 fn key_figures(
     ship: &Ship,
     spec: &ScenarioSpec,
     s: &Series,
-    window: (f64, usize),
+    window: &Window,
     p_ref: f64,
     g_on: f64,
     stats: &Stats,
@@ -373,44 +613,67 @@ fn key_figures(
     let pl = ship.plant;
     let lim = &pl.limits;
     let n_mcr = pl.engine.n_mcr;
-    let (t_change, last) = window;
-    let window: Vec<usize> = (0..=last).filter(|&k| s.t[k] >= t_change - 1e-9).collect();
-    let fold =
-        |v: &[f64], init: f64, f: fn(f64, f64) -> f64| window.iter().fold(init, |a, &k| f(a, v[k]));
+    let (t_change, last) = (window.t_change, window.last);
+    let samples: Vec<usize> = (0..=last).filter(|&k| s.t[k] >= t_change - 1e-9).collect();
+    let fold = |v: &[f64], init: f64, f: fn(f64, f64) -> f64| {
+        samples.iter().fold(init, |a, &k| f(a, v[k]))
+    };
     let p_min = fold(&s.p_s, f64::INFINITY, f64::min);
     let p_max = fold(&s.p_s, f64::NEG_INFINITY, f64::max);
     let afr_min = fold(&s.afr, f64::INFINITY, f64::min);
     let w_peak = fold(&s.w_as, 0.0, f64::max);
-    let max_dn = window
+    let max_dn = samples
         .iter()
         .map(|&k| (s.n[k] - s.n_ref[k]).abs() / n_mcr)
         .fold(0.0, f64::max);
-    let p_end = s.p_s[last];
+    // Valve saturation: longest stretch with the valve open and the flow short.
+    let mut saturated = 0.0_f64;
+    let mut since: Option<f64> = None;
+    for &k in &samples {
+        let short = s.t[k] >= window.t_on + VALVE_SATURATION_S - 1e-9
+            && s.g_set[k] > 0.0
+            && s.u_v[k] >= VALVE_OPEN
+            && s.g_bp[k] < 0.98 * s.g_set[k];
+        if short {
+            let t0 = *since.get_or_insert(s.t[k]);
+            saturated = saturated.max(s.t[k] - t0);
+        } else {
+            since = None;
+        }
+    }
+    let valve = check("valve_saturated", saturated, VALVE_SATURATION_S, false);
     let flow_band = 0.02 * g_on;
-    let violates = |k: usize| {
-        (s.p_s[k] - p_end).abs() > 0.01 * p_end || (s.g_bp[k] - s.g_set[k]).abs() > flow_band
-    };
-    let last_bad = window.iter().rev().find(|&&k| violates(k)).copied();
-    let t_settle = match last_bad {
-        None => Some(0.0),
-        Some(k) if k < last => Some(s.t[k + 1] - t_change),
-        Some(_) => None,
-    };
+    let t_settle = window.p_target.and_then(|p_ss| {
+        let violates = |k: usize| {
+            (s.p_s[k] - p_ss).abs() > 0.01 * p_ss || (s.g_bp[k] - s.g_set[k]).abs() > flow_band
+        };
+        match samples.iter().rev().find(|&&k| violates(k)).copied() {
+            None => Some(0.0),
+            Some(k) if k < last => Some(s.t[k + 1] - t_change),
+            Some(_) => None,
+        }
+    });
     let dip = p_ref - p_min;
-    // Never settled: the value is the whole window (a lower bound), and the check fails.
-    let mut settle = check(
-        "settling_time",
-        t_settle.unwrap_or(s.t[last] - t_change),
-        lim.t_settle_max,
-        false,
-    );
-    settle.passed &= t_settle.is_some();
-    let limits = vec![
+    let mut limits = vec![
         check("scavenge_dip", dip, lim.dps_max_tr, false),
         check("afr_min_transient", afr_min, lim.afr_min_tr, true),
         check("speed_deviation", max_dn, lim.dn_max_tr, false),
-        settle,
     ];
+    let t_settle = if valve.passed {
+        // Never settled: the value is the whole window (a lower bound), and the check fails.
+        let mut settle = check(
+            "settling_time",
+            t_settle.unwrap_or(s.t[last] - t_change),
+            lim.t_settle_max,
+            false,
+        );
+        settle.passed &= t_settle.is_some();
+        limits.push(settle);
+        t_settle
+    } else {
+        None
+    };
+    limits.push(valve);
     let violated: Vec<String> = limits
         .iter()
         .filter(|l| !l.passed)
@@ -428,6 +691,8 @@ fn key_figures(
         dn_final_rel: (s.n[last] - s.n[0]) / n_mcr,
         max_dn_rel: max_dn,
         t_settle,
+        P_s_target: window.p_target,
+        valve_saturated_s: saturated,
         n_rhs: stats.n_rhs + stats.n_rhs_jac,
         n_jac: stats.n_jac,
         passed: violated.is_empty(),

@@ -28,7 +28,11 @@ pub struct Totals {
     pub als_on_hours: f64,
     /// Hours per year in the profile [h].
     pub total_hours: f64,
-    /// Hours of bins whose baseline could not be solved (not in the fuel totals) [h].
+    /// Hours of bins outside the engine envelope: the β = 0 baseline breaks MODEL.md §4.3 items
+    /// 4, 5, 10 or 11 (including bins whose baseline could not be solved). Not in the fuel
+    /// totals [h].
+    pub outside_envelope_hours: f64,
+    /// Hours of bins whose baseline could not be solved (part of `outside_envelope_hours`) [h].
     pub unsolved_hours: f64,
 }
 
@@ -41,8 +45,11 @@ pub fn totals_where<F: Fn(&BinResult) -> bool>(
     let mut t = Totals::default();
     for b in eval.bins.iter().filter(|b| keep(b)) {
         t.total_hours += b.hours;
-        let (Ok(base), Some(engine)) = (&b.baseline, b.engine_fuel()) else {
+        if b.baseline.is_err() {
             t.unsolved_hours += b.hours;
+        }
+        let (Ok(base), Some(engine)) = (&b.baseline, b.engine_fuel()) else {
+            t.outside_envelope_hours += b.hours;
             continue;
         };
         let seconds = b.hours * S_PER_H;

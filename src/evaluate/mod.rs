@@ -62,9 +62,19 @@ pub struct BinResult {
     pub als_on: bool,
     /// Bleed fraction of the ALS point [-].
     pub beta: f64,
+    /// The envelope limits (MODEL.md §4.3 items 4, 5, 10, 11) the β = 0 baseline breaks; empty
+    /// when the ship can sail the bin. A bin outside the envelope gets no ALS point, and its
+    /// hours are reported separately, not summed into the fuel totals. An unsolved baseline
+    /// breaks `converged`.
+    pub outside_envelope: Vec<String>,
 }
 
 impl BinResult {
+    /// Whether the bin's baseline is outside the engine envelope (§4.3).
+    pub fn is_outside_envelope(&self) -> bool {
+        !self.outside_envelope.is_empty()
+    }
+
     /// Net fuel saving of the bin as operated (0 when the ALS is off) [-].
     pub fn net_saving(&self) -> f64 {
         match (&self.als, self.als_on) {
@@ -81,10 +91,15 @@ impl BinResult {
         }
     }
 
-    /// "converged" if both points were solved, else the first failure's reason.
+    /// "converged" if both points were solved, else the first failure's reason; a bin whose
+    /// solved baseline breaks the envelope is "outside the engine envelope (limits)".
     pub fn status(&self) -> String {
         match (&self.baseline, &self.als) {
             (Err(e), _) => format!("baseline: {e}"),
+            (Ok(_), _) if self.is_outside_envelope() => format!(
+                "outside the engine envelope ({})",
+                self.outside_envelope.join(", ")
+            ),
             (Ok(_), Some(Err(e))) => format!("ALS point: {e}"),
             (Ok(_), Some(Ok(a))) if a.status != "converged" => a.status.clone(),
             (Ok(b), _) => b.status.clone(),
@@ -100,8 +115,12 @@ impl BinResult {
         }
     }
 
-    /// Main-engine fuel flow as operated [kg/s] (baseline when OFF); `None` if not solved.
+    /// Main-engine fuel flow as operated [kg/s] (baseline when OFF); `None` if not solved or
+    /// outside the engine envelope (such a bin is not in the fuel totals).
     pub fn engine_fuel(&self) -> Option<f64> {
+        if self.is_outside_envelope() {
+            return None;
+        }
         let base = self.baseline.as_ref().ok()?;
         Some(match (&self.als, self.als_on) {
             (Some(Ok(p)), true) => p.G_f,
@@ -127,6 +146,26 @@ pub struct Evaluation {
     pub design: Design,
     /// Per-bin results, in profile order.
     pub bins: Vec<BinResult>,
+}
+
+impl Evaluation {
+    /// One warning per bin outside the engine envelope (MODEL.md §4.3): the ship cannot sail it,
+    /// so it gets no ALS credit and its hours are not in the fuel totals.
+    pub fn warnings(&self) -> Vec<String> {
+        self.bins
+            .iter()
+            .filter(|b| b.is_outside_envelope())
+            .map(|b| {
+                format!(
+                    "{} {:.1} kn ({} h/yr) is outside the engine envelope: the β = 0 baseline breaks {}; no ALS credit, hours not in the fuel totals",
+                    b.condition,
+                    b.speed_kn,
+                    b.hours,
+                    b.outside_envelope.join(", ")
+                )
+            })
+            .collect()
+    }
 }
 
 /// A bin to solve: its condition (with the margin applied to the resistance) and speed.
@@ -214,6 +253,7 @@ fn solve_bin(
         als: None,
         als_on: false,
         beta: 0.0,
+        outside_envelope: vec!["converged".into()],
     };
     let ship = match Ship::with_condition(plant, &task.cond) {
         Ok(s) => s,
@@ -234,7 +274,8 @@ fn solve_bin(
             return result;
         }
     };
-    if design.bleed_limit > 0.0 {
+    result.outside_envelope = base.envelope_violations();
+    if design.bleed_limit > 0.0 && result.outside_envelope.is_empty() {
         let (beta, als) = match policy {
             Policy::Reference => {
                 let req = PointRequest {
@@ -370,6 +411,9 @@ pub fn feasibility_map(
                 law: design.assist_law,
             };
             match crate::solve::steady::solve_pair(&ship, &req, None, validity) {
+                Ok(pair) if !pair.baseline.envelope_violations().is_empty() => {
+                    cell(None, Some("outside_envelope".into()))
+                }
                 Ok(pair) if pair.point.feasible => cell(Some(pair.point.net_saving), None),
                 Ok(pair) => cell(None, pair.point.violated.first().cloned()),
                 Err(_) => cell(None, Some("converged".into())),

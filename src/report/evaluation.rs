@@ -123,6 +123,22 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
                 .map(|b| if b.als_on { b.hours } else { 0.0 })
                 .collect(),
         ),
+        Column::F64(
+            "outside_envelope_hours_h".into(),
+            bins.iter()
+                .map(|b| {
+                    if b.is_outside_envelope() {
+                        b.hours
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        ),
+        Column::Str(
+            "outside_envelope".into(),
+            bins.iter().map(|b| b.outside_envelope.join(";")).collect(),
+        ),
         Column::Str(
             "status".into(),
             bins.iter().map(BinResult::status).collect(),
@@ -160,6 +176,7 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
         "fuel_als_t",
         "genset_fuel_t",
         "als_on_hours_h",
+        "outside_envelope_hours_h",
     ];
     // Eager group_by: polars without its `lazy` feature (kept out for build time, DEPS.md) marks
     // it deprecated; it is the documented eager aggregation of this version.
@@ -232,6 +249,7 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
                 "net_saving": b.net_saving(),
                 "als_saving": b.als_saving(),
                 "status": b.status(),
+                "outside_envelope": b.outside_envelope,
                 "violated": b.violated(),
                 "binding": b.violated().first(),
             })
@@ -252,7 +270,9 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
         "co2_saved_t": t.co2_saved_t,
         "als_on_hours": t.als_on_hours,
         "total_hours": t.total_hours,
+        "outside_envelope_hours": t.outside_envelope_hours,
         "unsolved_hours": t.unsolved_hours,
+        "warnings": eval.warnings(),
         "per_condition": per,
         "bins": bins,
     })
@@ -329,11 +349,14 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
         t.als_on_hours,
         t.total_hours
     ));
-    if t.unsolved_hours > 0.0 {
+    if t.outside_envelope_hours > 0.0 {
         s.push_str(&format!(
-            "{:.0} h of bins could not be solved and are not in the totals\n",
-            t.unsolved_hours
+            "{:.0} h/yr outside the engine envelope (not in the fuel totals, no ALS credit), of which {:.0} h could not be solved\n",
+            t.outside_envelope_hours, t.unsolved_hours
         ));
+    }
+    for w in eval.warnings() {
+        s.push_str(&format!("warning: {w}\n"));
     }
     s
 }
@@ -354,6 +377,9 @@ fn short(name: &str) -> &str {
         "assist_negative" => "W_as<0",
         "assist_rating" => "W_as max",
         "advance_ratio" => "J",
+        "fuel_rack" => "F max",
+        "underspeed" => "n min",
+        "outside_envelope" => "envelope",
         _ => "fail",
     }
 }

@@ -71,6 +71,9 @@ pub enum SteadyError {
     /// The inputs are outside what the model accepts.
     #[error("invalid input: {0}")]
     Input(String),
+    /// An intermediate or final quantity of the solve is NaN or infinite (never "converged").
+    #[error("non-finite result: {0}")]
+    NonFinite(String),
 }
 
 /// One steady operating point with every field of MODEL.md §4.1 (SI; `V_kn`, `rpm`, `SFOC` in kn,
@@ -188,7 +191,7 @@ pub struct SteadyPoint {
 }
 
 /// The §4.3 constraint names, in the order they are checked.
-pub const CONSTRAINTS: [&str; 14] = [
+pub const CONSTRAINTS: [&str; 16] = [
     "afr_min",
     "t_exh_max",
     "scavenge_deficit",
@@ -203,7 +206,39 @@ pub const CONSTRAINTS: [&str; 14] = [
     "assist_rating",
     "converged",
     "advance_ratio",
+    "fuel_rack",
+    "underspeed",
 ];
+
+/// The constraints a profile bin's β = 0 baseline must itself satisfy (§4.3 items 4, 5, 10, 11):
+/// a bin whose baseline breaks one of them is outside the engine envelope.
+pub const ENVELOPE: [&str; 7] = [
+    "torque_limit",
+    "power_limit",
+    "overspeed",
+    "converged",
+    "advance_ratio",
+    "fuel_rack",
+    "underspeed",
+];
+
+/// Largest bleed-fraction step of the continuation from the baseline (§4.3 uniqueness).
+pub const CONTINUATION_STEP: f64 = 0.025;
+
+/// Smallest bleed-fraction step before the continuation gives up.
+const CONTINUATION_MIN_STEP: f64 = 1e-5;
+
+impl SteadyPoint {
+    /// The §4.3 envelope limits (items 4, 5, 10, 11: [`ENVELOPE`]) this point breaks; for a β = 0
+    /// baseline a non-empty list means the bin is outside the engine envelope.
+    pub fn envelope_violations(&self) -> Vec<String> {
+        self.violated
+            .iter()
+            .filter(|v| ENVELOPE.contains(&v.as_str()))
+            .cloned()
+            .collect()
+    }
+}
 
 /// What to solve for one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -326,9 +361,94 @@ fn cold_guess(ship: &Ship, q_p: f64) -> EngineState {
     }
 }
 
-/// Solves one steady point (§1.12). `p_ref` is the baseline scavenge pressure the assist law refers
-/// to (ignored at β = 0); `warm` an optional starting point (a neighbour's or the baseline's
-/// engine state). Checks feasibility against `validity` and the plant limits (§4.3).
+/// The converged engine side of one (mode, β) point: speeds, unknowns and Newton iterations.
+struct EngineSolve {
+    n: f64,
+    v_s: f64,
+    x: EngineState,
+    iterations: usize,
+}
+
+/// Solves §1.12 steps 1–2 at one bleed fraction from the starting point `x0`.
+fn solve_engine(
+    ship: &Ship,
+    mode: Mode,
+    g_als: f64,
+    law: AssistLaw,
+    p_ref: f64,
+    x0: Option<&EngineState>,
+) -> Result<EngineSolve, SteadyError> {
+    let (n, v_s) = propeller_balance(ship, mode, g_als)?;
+    let hp = ship.hull_propeller(n, v_s, g_als);
+    if ![n, v_s, hp.q_p].iter().all(|v| v.is_finite()) {
+        return Err(SteadyError::NonFinite(format!(
+            "propeller–hull balance gave n = {n}, V_s = {v_s}, Q_p = {}",
+            hp.q_p
+        )));
+    }
+    let x0 = x0.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
+    let to_vec =
+        |x: &EngineState| DVector::from_vec(vec![x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5]);
+    let sol = newton::solve(
+        |v| {
+            let r = residuals(ship, n, v_s, g_als, law, p_ref, &from_vec(v));
+            DVector::from_vec(r.to_vec())
+        },
+        to_vec(&x0),
+        &NewtonOptions::default(),
+    )
+    .map_err(|err| match err {
+        newton::NewtonError::NotFinite { .. } => {
+            SteadyError::NonFinite(format!("engine balance residuals: {err}"))
+        }
+        _ => SteadyError::NotConverged(err.to_string()),
+    })?;
+    Ok(EngineSolve {
+        n,
+        v_s,
+        x: from_vec(&sol.x),
+        iterations: sol.iterations,
+    })
+}
+
+fn from_vec(v: &DVector<f64>) -> EngineState {
+    EngineState {
+        f_p: v[0],
+        p_s: v[1] * 1e5,
+        p_exh: v[2] * 1e5,
+        w_as: v[3] * 1e5,
+    }
+}
+
+/// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
+fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
+    // serde_json writes a non-finite f64 as null; u_v is the one field that may be null.
+    match serde_json::to_value(p) {
+        Ok(serde_json::Value::Object(m)) => m
+            .iter()
+            .filter(|(k, v)| v.is_null() && k.as_str() != "u_v")
+            .map(|(k, _)| k.clone())
+            .chain(p.u_v.filter(|u| !u.is_finite()).map(|_| "u_v".to_string()))
+            .collect(),
+        _ => vec!["(record)".into()],
+    }
+}
+
+/// Solves one steady point (§1.12).
+///
+/// `p_ref` is the scavenge pressure of the β = 0 baseline at the same condition and ship speed
+/// (mode V) or engine speed (mode N); it is required for every β > 0 **whatever the assist law**
+/// (§4.3 item 3: with no assist, bleed lowers P_s and the scavenge-deficit limit binds) and
+/// ignored at β = 0, where P_ref is the point's own P_s. `warm` is an optional starting point of
+/// the β = 0 solve (a neighbour's or the baseline's engine state).
+///
+/// For β > 0 the point is reached by continuation in β from the baseline (0 → β in steps of at
+/// most [`CONTINUATION_STEP`], each warm-started from the previous one, halving a step that fails):
+/// at low load with bleed the equations have a second, unphysical solution (low AFR, hot exhaust)
+/// and the continuation returns the branch connected to the baseline (§4.3 uniqueness).
+///
+/// Checks feasibility against `validity` and the plant limits (§4.3). A NaN or infinity anywhere
+/// in the solve or the record is [`SteadyError::NonFinite`], never a converged point.
 pub fn solve_point(
     ship: &Ship,
     req: &PointRequest,
@@ -336,8 +456,7 @@ pub fn solve_point(
     warm: Option<&EngineState>,
     validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
-    let pl = ship.plant;
-    let e = &pl.engine;
+    let e = &ship.plant.engine;
     if !(req.beta.is_finite() && req.beta >= 0.0) {
         return Err(SteadyError::Input(format!(
             "bleed fraction {} (allowed: ≥ 0)",
@@ -350,41 +469,78 @@ pub fn solve_point(
     } else {
         AssistLaw::None
     };
-    let p_ref = match (law, p_ref) {
-        (AssistLaw::None, _) => f64::NAN,
-        (_, Some(p)) => p,
-        (_, None) => {
+    let p_ref = match (g_als > 0.0, p_ref) {
+        (false, _) => f64::NAN,
+        (true, Some(p)) if p.is_finite() && p > 0.0 => p,
+        (true, Some(p)) => {
+            return Err(SteadyError::Input(format!(
+                "baseline scavenge pressure P_ref = {p} Pa (must be finite and > 0)"
+            )))
+        }
+        (true, None) => {
             return Err(SteadyError::Input(
-                "assist law needs the baseline scavenge pressure P_ref".into(),
+                "a point with bleed needs the baseline scavenge pressure P_ref".into(),
             ))
         }
     };
-    let (n, v_s) = propeller_balance(ship, req.mode, g_als)?;
-    let hp = ship.hull_propeller(n, v_s, g_als);
-    let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let to_vec =
-        |x: &EngineState| DVector::from_vec(vec![x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5]);
-    let from_vec = |v: &DVector<f64>| EngineState {
-        f_p: v[0],
-        p_s: v[1] * 1e5,
-        p_exh: v[2] * 1e5,
-        w_as: v[3] * 1e5,
-    };
-    let p_ref_law = if p_ref.is_nan() { 0.0 } else { p_ref };
-    let sol = newton::solve(
-        |v| {
-            let r = residuals(ship, n, v_s, g_als, law, p_ref_law, &from_vec(v));
-            DVector::from_vec(r.to_vec())
-        },
-        to_vec(&x0),
-        &NewtonOptions::default(),
-    )
-    .map_err(|err| SteadyError::NotConverged(err.to_string()))?;
-    let x = from_vec(&sol.x);
-    let (state, inputs) = steady_core(ship, n, v_s, g_als, &x);
+    // β = 0 baseline (also the start of the continuation).
+    let mut sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm)?;
+    let mut iterations = sol.iterations;
+    if g_als > 0.0 {
+        let p_law = p_ref;
+        let (mut beta, mut step) = (0.0, CONTINUATION_STEP.min(req.beta));
+        let mut prev: Option<(f64, EngineState)> = None;
+        while beta < req.beta {
+            let next = (beta + step).min(req.beta);
+            // Secant predictor along the branch once two points are known.
+            let guess = match prev {
+                Some((b0, x0)) if beta > b0 => {
+                    let s = (next - beta) / (beta - b0);
+                    EngineState {
+                        f_p: sol.x.f_p + s * (sol.x.f_p - x0.f_p),
+                        p_s: sol.x.p_s + s * (sol.x.p_s - x0.p_s),
+                        p_exh: sol.x.p_exh + s * (sol.x.p_exh - x0.p_exh),
+                        w_as: sol.x.w_as + s * (sol.x.w_as - x0.w_as),
+                    }
+                }
+                _ => sol.x,
+            };
+            match solve_engine(ship, req.mode, next * e.g_nom, law, p_law, Some(&guess)) {
+                Ok(s) => {
+                    iterations += s.iterations;
+                    prev = Some((beta, sol.x));
+                    beta = next;
+                    sol = s;
+                    step = (2.0 * step).min(CONTINUATION_STEP);
+                }
+                Err(err) => {
+                    step *= 0.5;
+                    if step < CONTINUATION_MIN_STEP {
+                        return Err(match err {
+                            SteadyError::NotConverged(m) => SteadyError::NotConverged(format!(
+                                "continuation from the baseline stopped at β = {beta:.5}: {m}"
+                            )),
+                            other => other,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let x = sol.x;
+    let (state, inputs) = steady_core(ship, sol.n, sol.v_s, g_als, &x);
     let (_, sig) = ship.core(&state, &inputs);
     let mut point = record(ship, req, law, g_als, &state, &x, &sig, p_ref);
-    point.iterations = sol.iterations;
+    point.iterations = iterations;
+    let bad = non_finite_fields(&point);
+    if !bad.is_empty() {
+        return Err(SteadyError::NonFinite(format!(
+            "{} at {} point β = {}",
+            bad.join(", "),
+            req.mode.label(),
+            req.beta
+        )));
+    }
     check_feasibility(ship, &mut point, validity);
     Ok(point)
 }
@@ -480,7 +636,7 @@ pub fn check_feasibility(ship: &Ship, p: &mut SteadyPoint, validity: &Validity) 
     let lim = &pl.limits;
     let q_limit = ship.q_mcr * (p.n_e / e.n_mcr).min(1.0);
     let valve_pressure_ok = p.G_als <= 0.0 || p.P_bp < p.P_s;
-    let checks: [(&str, bool); 14] = [
+    let checks: [(&str, bool); 16] = [
         ("afr_min", p.AFR >= lim.afr_min),
         ("t_exh_max", p.T_exh <= lim.t_exh_max),
         ("scavenge_deficit", p.P_s >= p.P_ref - lim.dps_max),
@@ -501,6 +657,8 @@ pub fn check_feasibility(ship: &Ship, p: &mut SteadyPoint, validity: &Validity) 
         ),
         ("converged", true),
         ("advance_ratio", p.J >= 0.0 && p.J <= validity.j_max),
+        ("fuel_rack", p.F_p <= e.f_max * (1.0 + 1e-12)),
+        ("underspeed", p.n_e >= pl.controllers.n_min * (1.0 - 1e-12)),
     ];
     debug_assert!(checks.iter().zip(CONSTRAINTS).all(|((a, _), b)| *a == b));
     p.violated = checks
