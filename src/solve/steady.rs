@@ -420,6 +420,18 @@ fn from_vec(v: &DVector<f64>) -> EngineState {
     }
 }
 
+/// Largest relative change of F_p, P_s or P_exh accepted in one continuation step: a bigger one
+/// is a jump to another solution branch (the step is halved; a branch that ends in a fold leaves
+/// the jump at every step size and the continuation reports no connected solution).
+const CONTINUATION_MAX_CHANGE: f64 = 0.1;
+
+fn branch_jump(a: &EngineState, b: &EngineState) -> bool {
+    let r = |x: f64, y: f64| ((y - x) / x).abs();
+    r(a.f_p, b.f_p) > CONTINUATION_MAX_CHANGE
+        || r(a.p_s, b.p_s) > CONTINUATION_MAX_CHANGE
+        || r(a.p_exh, b.p_exh) > CONTINUATION_MAX_CHANGE
+}
+
 /// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
 fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
     // serde_json writes a non-finite f64 as null; u_v is the one field that may be null.
@@ -505,7 +517,19 @@ pub fn solve_point(
                 }
                 _ => sol.x,
             };
-            match solve_engine(ship, req.mode, next * e.g_nom, law, p_law, Some(&guess)) {
+            let step_result =
+                solve_engine(ship, req.mode, next * e.g_nom, law, p_law, Some(&guess)).and_then(
+                    |s| {
+                        if branch_jump(&sol.x, &s.x) {
+                            Err(SteadyError::NotConverged(format!(
+                                "no steady state connected to the baseline beyond β = {beta:.5} (the solution branch ends there)"
+                            )))
+                        } else {
+                            Ok(s)
+                        }
+                    },
+                );
+            match step_result {
                 Ok(s) => {
                     iterations += s.iterations;
                     prev = Some((beta, sol.x));
