@@ -164,7 +164,10 @@ fn check_point(p: &SteadyPoint, what: &str) {
 
 fn check_error(e: &SteadyError, what: &str) {
     let reason = match e {
-        SteadyError::NoBalance(r) | SteadyError::NotConverged(r) | SteadyError::Input(r) => r,
+        SteadyError::NoBalance(r)
+        | SteadyError::NotConverged(r)
+        | SteadyError::Input(r)
+        | SteadyError::NonFinite(r) => r,
     };
     assert!(!reason.trim().is_empty(), "{what}: empty reason: {e:?}");
     assert!(!e.to_string().contains('\n'), "{what}: reason not one line");
