@@ -380,14 +380,28 @@ fn claim_out(
     }
 }
 
-/// Exit 3 if no bin of the profile could be solved even at β = 0: every total would be zero.
-fn require_solved_bins(eval: &crate::evaluate::Evaluation, profile: &Path) -> Result<(), ExitCode> {
-    match eval.bins.iter().find_map(|b| b.baseline.as_ref().err()) {
-        Some(e) if eval.bins.iter().all(|b| b.baseline.is_err()) => Err(compute_error(format!(
-            "{}: no bin of the profile can be solved without the ALS (first: {e}); nothing to evaluate",
-            profile.display()
-        ))),
-        _ => Ok(()),
+/// Exit 3 if no bin of the profile is inside the engine envelope (MODEL.md §4.3: every β = 0
+/// baseline unsolved or beyond the engine's limits): every total would be zero.
+fn require_sailable_bins(
+    eval: &crate::evaluate::Evaluation,
+    profile: &Path,
+) -> Result<(), ExitCode> {
+    if eval.bins.iter().any(|b| !b.is_outside_envelope()) {
+        return Ok(());
+    }
+    let first = eval.bins.first().map_or("no bins".to_string(), |b| {
+        format!("{} {:.1} kn: {}", b.condition, b.speed_kn, b.status())
+    });
+    Err(compute_error(format!(
+        "{}: no bin of the profile is inside the engine envelope (first: {first}); nothing to evaluate",
+        profile.display()
+    )))
+}
+
+/// Prints the evaluation's warnings (bins outside the engine envelope) on standard error.
+fn warn_all(eval: &crate::evaluate::Evaluation) {
+    for w in eval.warnings() {
+        message(format!("warning: {w}"));
     }
 }
 
@@ -595,9 +609,10 @@ fn evaluate_cmd(
     let design = Design::start(&study);
     let validity = Validity { j_max: study.j_max };
     let eval = evaluate(&study.plant, &prof, &design, policy, &validity);
-    if let Err(code) = require_solved_bins(&eval, &profile_path) {
+    if let Err(code) = require_sailable_bins(&eval, &profile_path) {
         return code;
     }
+    warn_all(&eval);
     if let Some(dir) = claimed.as_mut() {
         let written = dir.publish(Publish::Replace, |stage| {
             write_evaluation(&study, &prof, &eval, &validity, stage)
@@ -775,8 +790,11 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         study.optimiser.policy,
         &validity,
     );
-    if let Err(code) = require_solved_bins(&start_eval, &profile_path) {
+    if let Err(code) = require_sailable_bins(&start_eval, &profile_path) {
         return code;
+    }
+    if !args.json && !args.quiet {
+        warn_all(&start_eval);
     }
     let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
     let bar = if show {

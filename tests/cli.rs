@@ -262,3 +262,42 @@ fn evaluate_json_summary() {
         assert!(b.get(key).is_some(), "bin missing {key}");
     }
 }
+
+/// A profile in which no bin is inside the engine envelope (laden 16 kn with a 100 % resistance
+/// margin needs about twice the MCR: MODEL.md §4.3 items 4–5) is exit 3 with the reason, for
+/// `evaluate` and `optimise`, and no report is written.
+#[test]
+fn a_profile_with_no_sailable_bin_is_exit_3() {
+    let d = tmp("hopeless");
+    let profile = d.join("hopeless.toml");
+    std::fs::write(
+        &profile,
+        "[profile]\nname = \"hopeless\"\n\n[[condition]]\nname = \"laden\"\nspeed_kn = [16.0]\nhours = [100.0]\nresistance_margin = [1.0]\n",
+    )
+    .unwrap();
+    let report = d.join("report");
+    for cmd in ["evaluate", "optimise"] {
+        let out = airlube()
+            .args([cmd, "studies/bulker60k.toml", "--profile"])
+            .arg(&profile)
+            .arg("--out")
+            .arg(&report)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "{cmd}: {err}");
+        assert!(
+            err.contains("no bin of the profile is inside the engine envelope"),
+            "{cmd}: {err}"
+        );
+        assert!(err.contains("laden 16.0 kn"), "{cmd}: {err}");
+        assert!(out.stdout.is_empty(), "{cmd}: printed a result");
+        let written: Vec<_> = std::fs::read_dir(&report)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with(".airlube"))
+            .collect();
+        assert!(written.is_empty(), "{cmd}: wrote {written:?}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
