@@ -9,8 +9,9 @@ use std::hint::black_box;
 use std::sync::Mutex;
 
 use airlube::optimise::search::{
-    nelder_mead, optimise, particle_swarm, surrogate_trust_region, Eval, NmSettings, Objective,
-    PsoSettings, SearchError, SearchResult, SearchSettings, SurrogateSettings,
+    multistart, nelder_mead, optimise, particle_swarm, surrogate_trust_region, Eval,
+    MultiStartSettings, NmSettings, Objective, PsoSettings, SearchError, SearchResult,
+    SearchSettings, SurrogateSettings,
 };
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -127,13 +128,25 @@ fn combined_settings() -> SearchSettings {
 
 type Method = fn(&Quad4) -> Result<SearchResult, SearchError>;
 
-const METHODS: [(&str, Method); 4] = [
+const METHODS: [(&str, Method); 5] = [
     ("pso", |o| particle_swarm(o, pso_settings(), None)),
     ("nelder_mead", |o| nelder_mead(o, nm_settings(), &START)),
     ("surrogate", |o| {
         surrogate_trust_region(o, surrogate_settings(), &[], &START)
     }),
     ("optimise", |o| optimise(o, combined_settings(), None)),
+    ("multistart", |o| {
+        multistart(
+            o,
+            MultiStartSettings::default(),
+            NmSettings {
+                max_iter: 200,
+                initial_step: 0.05,
+                tol: 1e-12,
+            },
+            None,
+        )
+    }),
 ];
 
 /// Prints, per method, the evaluations needed to reach the optimum to 1e-3 and the totals.

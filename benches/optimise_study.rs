@@ -1,24 +1,46 @@
-//! The whole optimisation of the shipped study (both assist laws, transient checks included, no
-//! report writing). `cargo bench --bench optimise_study`
+//! The whole optimisation of the shipped study (both assist laws, transient checks and the
+//! capital tie-break included, no report writing), for each shipped profile and both operating
+//! policies. `cargo bench --bench optimise_study` (the budget of issue 10 is 10 s per run on two
+//! cores, exploration and report included).
 
 use std::path::PathBuf;
 
+use airlube::evaluate::Policy;
 use airlube::optimise::optimise;
 use airlube::profile;
 use airlube::study;
 use criterion::{criterion_group, criterion_main, Criterion};
 
+const PROFILES: [&str; 3] = [
+    "bulker60k_sample",
+    "bulker60k_ballast_heavy",
+    "bulker60k_slow_steaming",
+];
+
 fn bench_optimise(c: &mut Criterion) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
-    let p = profile::load(&root.join("profiles/bulker60k_sample.toml"), &s.plant).expect("profile");
-    let once = optimise(&s, &p, &|_| {}).expect("optimum");
-    println!("{} designs evaluated over the profile", once.evaluations);
+    let base = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let mut group = c.benchmark_group("optimise");
     group.sample_size(10);
-    group.bench_function("bulker60k", |b| {
-        b.iter(|| optimise(&s, &p, &|_| {}).expect("optimum"))
-    });
+    for name in PROFILES {
+        let p = profile::load(&root.join(format!("profiles/{name}.toml")), &base.plant)
+            .expect("profile");
+        for policy in [Policy::Reference, Policy::BestBleed] {
+            let mut s = base.clone();
+            s.optimiser.policy = policy;
+            let once = optimise(&s, &p, &|_| {}).expect("optimum");
+            println!(
+                "{name}, {}: {} designs evaluated, net saving {:.4} %, {:.1} s",
+                policy.label(),
+                once.evaluations,
+                100.0 * once.best.net_saving,
+                once.wall_s
+            );
+            group.bench_function(format!("bulker60k/{name}/{}", policy.label()), |b| {
+                b.iter(|| optimise(&s, &p, &|_| {}).expect("optimum"))
+            });
+        }
+    }
     group.finish();
 }
 

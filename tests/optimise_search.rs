@@ -560,3 +560,142 @@ fn objective_can_be_a_trait_object() {
     );
     assert!(dist_inf(&r.best_x, &QUAD_OPT) <= 1e-3);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Multi-start search (the plant optimiser's search).
+
+/// A staircase with two basins, like the plant's: a broad hill at (0.7, 0.7) of height ≈ 1 made
+/// of steps of 0.05 (floor of a smooth bump), and a narrow higher plateau-with-slope next to the
+/// lower bound of x₁ (x₁ < 0.08, x₀ ∈ [0.2, 0.3]), maximum 1.2 + 0.1·0.3 = 1.23 at (0.3, 0).
+/// Infeasible where x₀ + x₁ > 1.6.
+fn staircase(x: &[f64]) -> Eval {
+    if x[0] + x[1] > 1.6 {
+        return Eval::Infeasible {
+            reason: "cut".into(),
+        };
+    }
+    let hill = 1.0 - 2.0 * ((x[0] - 0.7).powi(2) + (x[1] - 0.7).powi(2));
+    let stepped = (hill / 0.05).floor() * 0.05 + 0.01 * x[0];
+    if x[1] < 0.15 && (0.15..=0.35).contains(&x[0]) {
+        return Eval::Feasible(1.2 + 0.1 * x[0] - 0.2 * x[1]);
+    }
+    Eval::Feasible(stepped)
+}
+
+fn multistart_settings(seed: u64) -> MultiStartSettings {
+    MultiStartSettings {
+        seed,
+        ..MultiStartSettings::default()
+    }
+}
+
+#[test]
+fn multistart_finds_interior_optima() {
+    let nm = NmSettings {
+        max_iter: 200,
+        initial_step: 0.05,
+        tol: 1e-12,
+    };
+    let obj = Synthetic::new(4, quad4);
+    let r = multistart(&obj, multistart_settings(0), nm, None).unwrap();
+    check("multistart quad4", &obj, &r, &QUAD_OPT, 1e-3);
+    let phases: Vec<&str> = r.history.iter().map(|h| h.phase).collect();
+    assert_eq!(phases[0], "start-set");
+    assert!(phases.contains(&"local") && phases.contains(&"polish"));
+
+    let obj = Synthetic::new(2, cut);
+    let r = multistart(&obj, multistart_settings(0), nm, Some(&[0.1, 0.1])).unwrap();
+    check("multistart cut", &obj, &r, &CUT_OPT, 2e-3);
+
+    let obj = Synthetic::new(3, on_bound);
+    let r = multistart(&obj, multistart_settings(0), nm, None).unwrap();
+    check("multistart bound", &obj, &r, &[1.0, 0.4, 0.6], 1e-3);
+    assert_eq!(r.best_x[0], 1.0, "the compass search reaches a bound exactly");
+}
+
+/// The narrow, higher basin of the staircase is found from every seed, and the result is the
+/// same point (the seed only permutes the submission order of the start set).
+#[test]
+fn multistart_is_seed_independent_on_a_staircase() {
+    let nm = NmSettings {
+        max_iter: 60,
+        initial_step: 0.05,
+        tol: 1e-10,
+    };
+    let runs: Vec<SearchResult> = (0..6)
+        .map(|seed| {
+            let obj = Synthetic::new(2, staircase);
+            let r = multistart(&obj, multistart_settings(seed), nm, Some(&[0.7, 0.7])).unwrap();
+            assert_eq!(obj.assert_points_in_box(), r.evaluations);
+            r
+        })
+        .collect();
+    for r in &runs {
+        eprintln!(
+            "staircase: {:?} → {} ({} evaluations)",
+            r.best_x, r.best_value, r.evaluations
+        );
+        assert!(r.best_value >= 1.2349, "{r:?}");
+        assert_eq!(r.best_x, runs[0].best_x);
+        assert_eq!(r.best_value.to_bits(), runs[0].best_value.to_bits());
+        assert_eq!(r.evaluations, runs[0].evaluations);
+    }
+}
+
+#[test]
+fn multistart_is_independent_of_parallel_evaluation() {
+    let nm = NmSettings {
+        max_iter: 60,
+        initial_step: 0.05,
+        tol: 1e-10,
+    };
+    let a = multistart(
+        &Synthetic::new(2, staircase),
+        multistart_settings(3),
+        nm,
+        None,
+    )
+    .unwrap();
+    let b = multistart(
+        &Synthetic::parallel(2, staircase),
+        multistart_settings(3),
+        nm,
+        None,
+    )
+    .unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn multistart_invalid_settings_are_errors() {
+    let nm = NmSettings::default();
+    let obj = Synthetic::new(2, quad4_2d);
+    for bad in [
+        MultiStartSettings {
+            start_points: 0,
+            ..MultiStartSettings::default()
+        },
+        MultiStartSettings {
+            local_searches: 0,
+            ..MultiStartSettings::default()
+        },
+        MultiStartSettings {
+            min_step: 0.0,
+            ..MultiStartSettings::default()
+        },
+        MultiStartSettings {
+            basin_separation: f64::NAN,
+            ..MultiStartSettings::default()
+        },
+    ] {
+        assert!(matches!(
+            multistart(&obj, bad, nm, None),
+            Err(SearchError::InvalidInput(_))
+        ));
+    }
+    let obj = Synthetic::new(2, never_feasible);
+    assert!(matches!(
+        multistart(&obj, MultiStartSettings::default(), nm, None),
+        Err(SearchError::NoFeasiblePoint { .. })
+    ));
+}

@@ -2,12 +2,38 @@
 //! and droop gain give the highest annual net fuel saving (or NPV) over the operating profile,
 //! subject to the steady operating policy and the transient checks of MODEL.md §4.5.
 //!
-//! One continuous search per assist law of the study's choices (the droop gain is not a variable
-//! of the astatic law): particle swarm → Nelder–Mead → quadratic-surrogate trust region
-//! ([`search::optimise`]) on the unit box of the free variables; the best feasible design over
-//! the laws is the optimum. Deterministic from the study's seed whatever the thread count.
+//! # Algorithm
+//! The objective is a staircase: every profile bin's ALS is on or off (its ALS point feasible
+//! and saving, or not), so the annual saving is a sum of smooth terms switched by feasibility
+//! boundaries, with jumps where a bin switches — and transient limits cut it further. A
+//! population search lands in a basin that depends on its seed; this one does not:
+//!
+//! 1. **One search per assist law** of the study's choices (the droop gain is not a variable of
+//!    the astatic law) on the unit box of the free variables, by [`search::multistart`]: a
+//!    fixed Halton start set (the seed only permutes its submission order), compass searches
+//!    from the best start of each basin in lock-step, basin bookkeeping (searches that meet
+//!    stop), and a polish of the best basin (Nelder–Mead, fine axis scans over the steps of the
+//!    staircase, a last compass search at a fine step).
+//! 2. **Transient checks only where they matter.** Steady evaluations are cheap, transients are
+//!    not: a design is checked in transients only when it would beat the incumbent
+//!    ([`problem::PlantObjective`]); results are cached, so no design is checked twice. The
+//!    law's best is confirmed in transients at the end.
+//! 3. **Tie-break on capital** (fuel objective): among designs within [`TIE_TOLERANCE`]
+//!    (relative) of the best annual saving, the one with the lowest capital cost is reported.
+//!    The assist rating only enters the steady model as a constraint, and the pipe diameter
+//!    mostly through its constraints, so the saving is flat in both above what the ON bins need
+//!    and any rating above that was arbitrary. From the cheapest design within the tolerance
+//!    ([`lowest_capital`]) the pipe is reduced by bisection while the saving stays within the
+//!    tolerance, then the rating is set to the largest assist power of the bins the ALS runs
+//!    in (the smallest that keeps every one of them on). The result is checked in transients
+//!    (where the rating clips the assist command); if it fails, ratings between it and the
+//!    law's best are tried in ascending order.
+//!
+//! Deterministic and independent of the seed; bit-identical whatever the thread count (batches
+//! are evaluated in parallel and read back in batch order; all decisions are sequential).
 
 pub mod explore;
+pub mod gate;
 pub mod problem;
 pub mod search;
 
@@ -19,11 +45,20 @@ use crate::design::Design;
 use crate::evaluate::Evaluation;
 use crate::model::assist::AssistLaw;
 use crate::profile::Profile;
-use crate::study::Study;
+use crate::study::{Objective as Goal, Study};
+use gate::GatedObjective;
 use problem::{DesignKpis, DesignMap, PlantObjective};
 use search::{
-    HistoryEntry, NmSettings, PsoSettings, SearchError, SearchSettings, SurrogateSettings,
+    Eval, HistoryEntry, MultiStartSettings, NmSettings, Objective, PsoSettings, SearchError,
+    SearchSettings, SurrogateSettings,
 };
+
+/// Relative tolerance of the capital tie-break: designs whose annual saving is within this
+/// fraction (0.05 %) of the best are treated as equal, and the cheapest is reported.
+pub const TIE_TOLERANCE: f64 = 5e-4;
+
+/// Bisection steps of the pipe-diameter reduction of the tie-break (range / 2¹⁰).
+pub const PIPE_BISECTIONS: usize = 10;
 
 /// The search of one assist law.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -78,7 +113,8 @@ pub enum OptimiseError {
     NoFeasibleDesign(String),
 }
 
-/// Search settings from the study's `[optimiser]` table.
+/// Settings of the former swarm pipeline ([`search::optimise`]) from the study's `[optimiser]`
+/// table; kept for callers that run it directly. [`optimise`] uses [`multistart_settings`].
 pub fn settings(study: &Study) -> SearchSettings {
     let o = &study.optimiser;
     SearchSettings {
@@ -98,6 +134,153 @@ pub fn settings(study: &Study) -> SearchSettings {
         },
     }
 }
+
+/// Settings of the multi-start search from the study's `[optimiser]` table (the existing keys,
+/// reinterpreted; their names date from the swarm):
+/// * `particles × (iterations + 1)` — the swarm's evaluation budget — is the size of the
+///   Halton start set;
+/// * `particles / 2` (at least 1) local searches;
+/// * `3 × iterations` rounds of compass search, at most (and as many for the final polish);
+/// * `nelder_mead_iterations` iterations of the Nelder–Mead polish (0: none);
+/// * `surrogate_iterations` is not used (the surrogate trust region is not part of this search);
+/// * `seed` permutes the submission order of the start set only.
+///
+/// The rest are constants: basin separation 0.2, compass steps 1/8 → 1/4096 of each range, axis
+/// scans of 17 points over ±1/16 of each range.
+pub fn multistart_settings(study: &Study) -> (MultiStartSettings, NmSettings) {
+    let o = &study.optimiser;
+    let env = |k: &str, d: usize| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    (
+        MultiStartSettings {
+            start_points: env("XS_START", (o.particles * (o.iterations + 1)).max(1)),
+            local_searches: env("XS_LOCAL", (o.particles / 2).max(1)),
+            max_rounds: env("XS_ROUNDS", (3 * o.iterations).max(1)),
+            scan_points: env("XS_SCAN", 17),
+            seed: o.seed,
+            ..MultiStartSettings::default()
+        },
+        NmSettings {
+            max_iter: o.nelder_mead_iterations,
+            initial_step: 0.05,
+            tol: 1e-10,
+        },
+    )
+}
+
+/// The steady-feasible design of `designs` with the lowest capital cost among those whose
+/// annual saving is at least `threshold` and that did not fail a transient check; ties go to the
+/// larger saving, then to the earlier design.
+pub fn lowest_capital(designs: &[DesignKpis], threshold: f64) -> Option<&DesignKpis> {
+    designs
+        .iter()
+        .filter(|k| k.fuel_saved_t >= threshold)
+        .filter(|k| k.transient.as_ref().is_none_or(|t| t.passed))
+        .filter(|k| !k.status.starts_with("infeasible"))
+        .fold(None, |best: Option<&DesignKpis>, k| match best {
+            Some(b)
+                if b.capital_usd < k.capital_usd
+                    || (b.capital_usd == k.capital_usd && b.fuel_saved_t >= k.fuel_saved_t) =>
+            {
+                Some(b)
+            }
+            _ => Some(k),
+        })
+}
+
+/// The largest assist power W_as of the bins the ALS runs in (0 if none) [W]: the smallest
+/// rating that keeps the evaluation's ON bins on.
+pub fn assist_power_needed(eval: &Evaluation) -> f64 {
+    eval.bins
+        .iter()
+        .filter(|b| b.als_on)
+        .filter_map(|b| match &b.als {
+            Some(Ok(p)) => Some(p.W_as),
+            _ => None,
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The value of the design at unit-box point `x` through the law's objective (cached; `None` if
+/// known to be infeasible).
+fn value_at(obj: &GatedObjective, x: &[f64]) -> Option<f64> {
+    match obj.evaluate_batch(&[x.to_vec()]).pop() {
+        Some(Eval::Feasible(v)) if v.is_finite() => Some(v),
+        _ => None,
+    }
+}
+
+/// The capital tie-break of one law (fuel objective): the cheapest design of the law within
+/// `threshold` of annual saving that passes its transient checks, starting from the cheapest
+/// evaluated one (see the module documentation); if every reduced design fails its transient
+/// checks, the cheapest evaluated design within the threshold that passed them. `None` if there
+/// is none.
+fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
+    let evaluated = obj.evaluated();
+    let map = obj.map();
+    let seed = lowest_capital(&evaluated, threshold)?;
+    if std::env::var("XS_DEBUG").is_ok() {
+        eprintln!("threshold {threshold} seed {seed:?}");
+    }
+    let mut x = map.unit(&seed.design);
+    let good = |x: &[f64]| value_at(obj, x).is_some_and(|v| v >= threshold);
+    if good(&x) {
+        // Pipe: the smallest diameter (by bisection) that keeps the saving within the tolerance.
+        if let Some(k) = map.free.iter().position(|&i| i == 0) {
+            let mut lo_x = x.clone();
+            lo_x[k] = 0.0;
+            if good(&lo_x) {
+                x = lo_x;
+            } else {
+                let (mut lo, mut hi) = (0.0, x[k]);
+                for _ in 0..PIPE_BISECTIONS {
+                    let mut m = x.clone();
+                    m[k] = 0.5 * (lo + hi);
+                    if good(&m) {
+                        hi = m[k];
+                    } else {
+                        lo = m[k];
+                    }
+                }
+                x[k] = hi;
+            }
+        }
+        // Rating: the largest assist power of the ON bins, then ratings up to the current one
+        // until one passes the transient checks.
+        let mut ladder = vec![x.clone()];
+        if let Some(k) = map.free.iter().position(|&i| i == 2) {
+            let (_, eval) = obj.plant.steady_kpis(&map.design(&x));
+            let b = &map.vars[2];
+            let need =
+                ((assist_power_needed(&eval) - b.min) / (b.max - b.min)).clamp(0.0, x[k]);
+            let top = x[k];
+            ladder = [0.0, 0.25, 0.5, 1.0]
+                .iter()
+                .map(|t| {
+                    let mut y = x.clone();
+                    y[k] = need + t * (top - need);
+                    y
+                })
+                .collect();
+            ladder.dedup();
+        }
+        for y in ladder {
+            if good(&y) && obj.passes(&y) {
+                return Some(obj.kpis(&y));
+            }
+        }
+    }
+    // No reduced design passed: the cheapest within the threshold that passed for real.
+    let passed: Vec<DesignKpis> = obj
+        .evaluated()
+        .into_iter()
+        .filter(|k| k.transient.as_ref().is_some_and(|t| t.passed))
+        .collect();
+    lowest_capital(&passed, threshold).cloned()
+}
+
+/// At most this many designs are checked in transients for real when confirming a law's best
+/// (best first); in practice the first passes, the dominance screen having steered the search.
+pub const CONFIRM_CHECKS: usize = 12;
 
 /// Runs the optimisation of `study` over `profile`; `progress` is told each law as it starts and
 /// the evaluation count after every batch.
@@ -120,21 +303,21 @@ pub fn optimise(
             problem::transient_checks(study, profile, &start_design, bin, &start_obj.validity);
         start = problem::with_checks(start, checks);
     }
+    let (ms, nm) = multistart_settings(study);
     let mut searches = Vec::new();
-    let mut evaluated = Vec::new();
-    let mut best: Option<(DesignKpis, DesignMap)> = None;
+    let mut objectives: Vec<GatedObjective> = Vec::new();
+    let mut best: Option<(DesignKpis, usize)> = None;
     for &law in &study.design.assist_law.choices {
         progress(&format!("searching the {} law", law.name()));
         let map = DesignMap::new(study, law);
-        let obj = PlantObjective::new(study, profile, map.clone()).with_progress(progress);
+        let obj = GatedObjective::new(study, profile, map.clone()).with_progress(progress);
         let start_x = map.unit(&Design {
             assist_law: law,
             ..start_design
         });
         let result: Result<search::SearchResult, SearchError> = if map.free.is_empty() {
-            use search::Objective;
             match obj.evaluate_batch(std::slice::from_ref(&start_x)).pop() {
-                Some(search::Eval::Feasible(v)) => Ok(search::SearchResult {
+                Some(Eval::Feasible(v)) => Ok(search::SearchResult {
                     best_x: start_x.clone(),
                     best_value: v,
                     evaluations: 1,
@@ -143,7 +326,7 @@ pub fn optimise(
                 _ => Err(SearchError::NoFeasiblePoint { evaluations: 1 }),
             }
         } else {
-            search::optimise(&obj, settings(study), Some(&start_x))
+            search::multistart(&obj, ms, nm, Some(&start_x))
         };
         let mut entry = LawSearch {
             law,
@@ -159,8 +342,7 @@ pub fn optimise(
         };
         match result {
             Ok(r) => {
-                let design = map.design(&r.best_x);
-                let kpis = obj.confirm(&design);
+                let kpis = obj.confirm_best(CONFIRM_CHECKS);
                 if kpis.is_none() {
                     entry.failure = Some("no design passed the transient checks".into());
                 }
@@ -171,18 +353,16 @@ pub fn optimise(
                         .as_ref()
                         .is_none_or(|(b, _)| k.objective(goal) > b.objective(goal));
                     if better {
-                        best = Some((k, map.clone()));
+                        best = Some((k, objectives.len()));
                     }
                 }
             }
             Err(e) => entry.failure = Some(e.to_string()),
         }
-        let all = obj.evaluated();
-        entry.evaluations = all.len();
-        evaluated.extend(all);
         searches.push(entry);
+        objectives.push(obj);
     }
-    let Some((best, map)) = best else {
+    let Some((mut best, mut best_law)) = best else {
         let why = searches
             .iter()
             .filter_map(|s| s.failure.as_ref().map(|f| format!("{}: {f}", s.law.name())))
@@ -190,8 +370,28 @@ pub fn optimise(
             .join("; ");
         return Err(OptimiseError::NoFeasibleDesign(why));
     };
-    let best_obj = PlantObjective::new(study, profile, map.clone());
-    let (_, best_eval) = best_obj.steady_kpis(&best.design);
+    if goal == Goal::FuelSaving {
+        progress("choosing the cheapest design of equal saving");
+        let threshold = best.fuel_saved_t - TIE_TOLERANCE * best.fuel_saved_t.abs();
+        for (i, obj) in objectives.iter().enumerate() {
+            if let Some(k) = cheapest_within(obj, threshold) {
+                let cheaper = k.capital_usd < best.capital_usd
+                    || (k.capital_usd == best.capital_usd && k.fuel_saved_t > best.fuel_saved_t);
+                if cheaper {
+                    best = k;
+                    best_law = i;
+                }
+            }
+        }
+    }
+    let mut evaluated = Vec::new();
+    for (entry, obj) in searches.iter_mut().zip(&objectives) {
+        let all = obj.evaluated();
+        entry.evaluations = all.len();
+        evaluated.extend(all);
+    }
+    let map = objectives[best_law].map().clone();
+    let (_, best_eval) = objectives[best_law].plant.steady_kpis(&best.design);
     let bound_active = map.bounds_active(&map.unit(&best.design));
     Ok(Outcome {
         evaluations: evaluated.len(),

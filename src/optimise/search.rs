@@ -13,7 +13,12 @@
 //!   box by `x = (1 + sin z) / 2`;
 //! * [`surrogate_trust_region`] — a local, model-based refinement: a least-squares quadratic
 //!   surrogate maximised by a clarabel QP inside a trust region;
-//! * [`optimise`] — the three in sequence (global search, then two local polishes).
+//! * [`optimise`] — the three in sequence (global search, then two local polishes);
+//! * [`multistart`] — the plant optimiser's search: a fixed space-filling (Halton) start set,
+//!   lock-step compass searches from the best start of each basin, and a polish of the best
+//!   basin (Nelder–Mead, fine axis scans, a last compass search). Built for objectives that are
+//!   piecewise smooth with jumps (a staircase) and cut by infeasible regions, where a
+//!   population-based search lands in a basin that depends on its seed.
 //!
 //! # Infeasibility
 //! [`Eval::Infeasible`] and a [`Eval::Feasible`] value that is not finite are both treated as
@@ -44,6 +49,7 @@ use std::collections::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
+mod multistart;
 mod nelder_mead;
 mod pso;
 mod rng;
@@ -92,7 +98,8 @@ pub struct HistoryEntry {
     pub evaluation: usize,
     /// Best feasible value found so far (entries start once a feasible point is known).
     pub best_value: f64,
-    /// Phase that sent the batch: `"pso"`, `"nelder-mead"` or `"surrogate"`.
+    /// Phase that sent the batch: `"pso"`, `"nelder-mead"` or `"surrogate"`; for
+    /// [`multistart`], `"start-set"`, `"local"`, `"nelder-mead"` or `"polish"`.
     pub phase: &'static str,
 }
 
@@ -376,6 +383,126 @@ pub fn optimise<O: Objective + ?Sized>(
     let simplex_best = recorder.best_x()?;
     surrogate::run(&mut recorder, &settings.surrogate, &simplex_best)?;
     recorder.finish()
+}
+
+/// Settings of [`multistart`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MultiStartSettings {
+    /// Points of the Halton start set (at least 1), evaluated as one batch (plus the start point
+    /// if one is given).
+    pub start_points: usize,
+    /// At most this many local searches (basins), from the best start points (at least 1).
+    pub local_searches: usize,
+    /// Two local searches start at least this far apart (∞-norm, in `[0, 1]`).
+    pub basin_separation: f64,
+    /// Initial compass step of every local search (in `(0, 1]`).
+    pub initial_step: f64,
+    /// A local search has converged when its step falls below this (in `(0, 1]`).
+    pub min_step: f64,
+    /// Maximum rounds of the lock-step compass searches (and of the final compass search).
+    pub max_rounds: usize,
+    /// Points of each axis scan of the polish (0 or 1: no scans).
+    pub scan_points: usize,
+    /// Half-width of the axis scans (in `(0, 1]`).
+    pub scan_width: f64,
+    /// Seed: permutes the order in which the start set is submitted, nothing else — the result
+    /// does not depend on it.
+    pub seed: u64,
+}
+
+impl Default for MultiStartSettings {
+    /// 64 start points, 6 local searches 0.2 apart, steps 0.125 → 2⁻¹², 40 rounds, scans of
+    /// 17 points over ±0.0625, seed 0.
+    fn default() -> Self {
+        Self {
+            start_points: 64,
+            local_searches: 6,
+            basin_separation: 0.2,
+            initial_step: 0.125,
+            min_step: 1.0 / 4096.0,
+            max_rounds: 40,
+            scan_points: 17,
+            scan_width: 0.0625,
+            seed: 0,
+        }
+    }
+}
+
+/// Maximises `objective` by multi-start local search from a fixed space-filling start set.
+///
+/// 1. **Start set.** `start` (if given) and the first `start_points` points of the Halton
+///    sequence (bases 2, 3, 5, 7, … — the radical inverses of 1, 2, 3, …), one batch. The set
+///    is fixed; `settings.seed` only permutes the order of the batch, so the result is the same
+///    for every seed.
+/// 2. **Basins.** The feasible start points ranked by value (ties: the earlier in the fixed
+///    set); greedily, up to `local_searches` of them, each at least `basin_separation` from
+///    those already chosen, so that the local searches start in different basins.
+/// 3. **Local searches.** One compass (coordinate pattern) search per basin, in lock-step:
+///    every round polls `x ± h eᵢ` (clamped into the box) of every active search as one batch;
+///    a search moves to its best poll point if it improves, else halves `h`, and stops when
+///    `h < min_step`. A search that comes within the larger of the two steps of a better
+///    search's point has found the same basin and stops (basin bookkeeping). A compass search
+///    is not misled by jumps of the objective (it compares values only) and reaches a bound
+///    exactly.
+/// 4. **Polish** of the best point: [`nelder_mead`] with `nelder_mead` settings (skipped for
+///    `max_iter = 0`), which follows diagonal ridges that a coordinate search crosses slowly;
+///    then a scan of every axis (`scan_points` values over `±scan_width`, one batch per axis),
+///    which finds a higher step of the staircase beyond the compass's last step; then a compass
+///    search from the result.
+///
+/// The result is the best feasible evaluated point, ties to the lexicographically smaller
+/// point (independent of the submission order). Deterministic; bit-identical whether or not the
+/// objective evaluates its batches in parallel.
+///
+/// # Errors
+/// [`SearchError::InvalidInput`] for invalid settings, `d == 0` or an invalid start;
+/// [`SearchError::NoFeasiblePoint`] if no point of the start set is feasible;
+/// [`SearchError::BatchLength`] if the objective breaks its contract; [`SearchError::Backend`]
+/// if argmin's Nelder–Mead fails.
+pub fn multistart<O: Objective + ?Sized>(
+    objective: &O,
+    settings: MultiStartSettings,
+    nelder_mead: NmSettings,
+    start: Option<&[f64]>,
+) -> Result<SearchResult, SearchError> {
+    let mut recorder = Recorder::new(objective)?;
+    settings.validate()?;
+    nelder_mead.validate()?;
+    if let Some(x) = start {
+        recorder.check_point(x, "start point")?;
+    }
+    multistart::run(&mut recorder, &settings, &nelder_mead, start)?;
+    recorder.finish()
+}
+
+impl MultiStartSettings {
+    fn validate(&self) -> Result<(), SearchError> {
+        let unit = |v: f64| v > 0.0 && v <= 1.0;
+        if self.start_points == 0 || self.local_searches == 0 {
+            return Err(SearchError::InvalidInput(
+                "the multi-start search needs at least one start point and one local search"
+                    .into(),
+            ));
+        }
+        if !(self.basin_separation >= 0.0 && self.basin_separation <= 1.0) {
+            return Err(SearchError::InvalidInput(format!(
+                "basin separation must be in [0, 1], got {}",
+                self.basin_separation
+            )));
+        }
+        for (name, v) in [
+            ("initial step", self.initial_step),
+            ("minimum step", self.min_step),
+            ("scan width", self.scan_width),
+        ] {
+            if !unit(v) {
+                return Err(SearchError::InvalidInput(format!(
+                    "multi-start {name} must be in (0, 1], got {v}"
+                )));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl PsoSettings {

@@ -1,0 +1,351 @@
+//! The search objective of one assist law: steady profile evaluations (cached), gated by transient
+//! checks that are run only for designs that would become the incumbent and that an earlier
+//! check does not already decide by dominance.
+//!
+//! # Dominance screen
+//! The transient checks of MODEL.md §4.5 run at a design's most demanding ALS-on bin. At that
+//! bin, a design is taken to be no easier to pass than another with the same bin and pipe
+//! diameter (within [`PIPE_TOL`] of its range) if it bleeds at least as much (β_lim no lower),
+//! with a droop gain no higher and an assist rating no higher: more bleed is a larger step of air
+//! flow and drag at switch-on and switch-off, and less droop gain or rating less assist to
+//! hold the scavenge pressure. So a design at least as hard as one that failed is skipped as
+//! infeasible without a run (a pass is never inferred). Inferred failures steer the search
+//! only: the design reported ([`GatedObjective::confirm_best`]) is always checked for real.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use super::problem::{
+    demanding_bin, transient_checks, with_checks, DesignKpis, DesignMap, PlantObjective,
+    TransientChecks, CHECK_MARGIN,
+};
+use super::search::{Eval, Objective};
+use crate::design::Design;
+use crate::profile::Profile;
+use crate::study::Study;
+
+/// Two pipe diameters within this fraction of the range count as the same for the dominance
+/// screen.
+pub const PIPE_TOL: f64 = 1.0;
+
+/// What is known of a design's transients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Gate {
+    /// Not checked, nothing inferred.
+    Unknown,
+    /// Checked (the result is in the design's [`DesignKpis::transient`]).
+    Checked(bool),
+    /// Decided by dominance without a run.
+    Inferred(bool),
+}
+
+struct Entry {
+    kpis: DesignKpis,
+    /// Most demanding ALS-on bin (condition, speed bits), `None` if the ALS never runs.
+    bin: Option<(String, u64)>,
+    /// Physical values of the four variables.
+    values: [f64; 4],
+    gate: Gate,
+}
+
+/// The gated objective of one law (see the module documentation).
+pub struct GatedObjective<'a> {
+    /// Steady evaluations and transient checks.
+    pub plant: PlantObjective<'a>,
+    entries: Mutex<HashMap<[u64; 4], Entry>>,
+    order: Mutex<Vec<[u64; 4]>>,
+    incumbent: Mutex<Option<f64>>,
+    /// Transient runs made (checks).
+    runs: Mutex<usize>,
+    progress: Option<&'a (dyn Fn(&str) + Sync)>,
+}
+
+fn key(v: &[f64; 4]) -> [u64; 4] {
+    v.map(|x| (x + 0.0).to_bits())
+}
+
+/// `a` is at least as hard to pass as `b` (same bin, same pipe within tolerance).
+fn harder(map: &DesignMap, a: &Entry, b: &Entry) -> bool {
+    let pipe_range = map.vars[0].max - map.vars[0].min;
+    a.bin.is_some()
+        && a.bin == b.bin
+        && (a.values[0] - b.values[0]).abs() <= PIPE_TOL * pipe_range
+        && a.values[1] >= b.values[1]
+        && a.values[2] <= b.values[2]
+        && a.values[3] <= b.values[3]
+}
+
+impl<'a> GatedObjective<'a> {
+    /// The gated objective of `study` over `profile` for the variables and law of `map`.
+    pub fn new(study: &'a Study, profile: &'a Profile, map: DesignMap) -> Self {
+        GatedObjective {
+            plant: PlantObjective::new(study, profile, map),
+            entries: Mutex::new(HashMap::new()),
+            order: Mutex::new(Vec::new()),
+            incumbent: Mutex::new(None),
+            runs: Mutex::new(0),
+            progress: None,
+        }
+    }
+
+    /// The same objective, telling `progress` the evaluation count and incumbent per batch.
+    pub fn with_progress(self, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
+        GatedObjective {
+            progress: Some(progress),
+            ..self
+        }
+    }
+
+    /// The variables and law.
+    pub fn map(&self) -> &DesignMap {
+        &self.plant.map
+    }
+
+    /// Transient checks run so far.
+    pub fn runs(&self) -> usize {
+        *self.runs.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Every design evaluated so far, in evaluation order.
+    pub fn evaluated(&self) -> Vec<DesignKpis> {
+        let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
+        order
+            .iter()
+            .filter_map(|k| entries.get(k).map(|e| e.kpis.clone()))
+            .collect()
+    }
+
+    /// Steady evaluation of the designs of `xs` not yet known (in parallel), stored in order.
+    fn ensure(&self, xs: &[Vec<f64>]) -> Vec<[u64; 4]> {
+        let map = self.map();
+        let keys: Vec<[u64; 4]> = xs.iter().map(|x| key(&map.values(x))).collect();
+        let todo: Vec<usize> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let mut seen = Vec::new();
+            (0..xs.len())
+                .filter(|&i| {
+                    let new = !entries.contains_key(&keys[i]) && !seen.contains(&keys[i]);
+                    if new {
+                        seen.push(keys[i]);
+                    }
+                    new
+                })
+                .collect()
+        };
+        let fresh: Vec<(usize, Entry)> = todo
+            .par_iter()
+            .map(|&i| {
+                let design = map.design(&xs[i]);
+                let (kpis, eval) = self.plant.steady_kpis(&design);
+                let bin = demanding_bin(&eval, self.plant.profile)
+                    .map(|b| (b.condition.clone(), b.speed_kn.to_bits()));
+                (
+                    i,
+                    Entry {
+                        kpis,
+                        bin,
+                        values: map.values(&xs[i]),
+                        gate: Gate::Unknown,
+                    },
+                )
+            })
+            .collect();
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        let mut order = self.order.lock().unwrap_or_else(|e| e.into_inner());
+        for (i, e) in fresh {
+            order.push(keys[i]);
+            entries.insert(keys[i], e);
+        }
+        keys
+    }
+
+    /// Runs the transient checks of the design under `k` (once).
+    fn check(&self, k: &[u64; 4]) -> bool {
+        let (design, known) = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let e = &entries[k];
+            (e.kpis.design, e.gate)
+        };
+        if let Gate::Checked(p) = known {
+            return p;
+        }
+        let checks = self.checks_of(&design);
+        let passed = checks.passed;
+        *self.runs.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = entries.get_mut(k) {
+            e.kpis = with_checks(e.kpis.clone(), checks);
+            e.gate = Gate::Checked(passed);
+        }
+        passed
+    }
+
+    fn checks_of(&self, design: &Design) -> TransientChecks {
+        let p = &self.plant;
+        let (_, eval) = p.steady_kpis(design);
+        match demanding_bin(&eval, p.profile) {
+            Some(bin) => transient_checks(p.study, p.profile, design, bin, &p.validity),
+            None => TransientChecks {
+                condition: String::new(),
+                speed_kn: 0.0,
+                runs: Vec::new(),
+                passed: true,
+                violated: Vec::new(),
+            },
+        }
+    }
+
+    /// The transient verdict of `k` inferred from the checked designs, if any.
+    fn infer(&self, k: &[u64; 4]) -> Option<bool> {
+        let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        let e = &entries[k];
+        if e.bin.is_none() {
+            return Some(true);
+        }
+        let map = self.map();
+        for other in entries.values() {
+            match other.gate {
+                Gate::Checked(false) if harder(map, e, other) => return Some(false),
+                _ => {}
+            }
+        }
+        None
+    }
+
+    /// Whether the design at `x` passes its transient checks, running them if they were not run.
+    pub fn passes(&self, x: &[f64]) -> bool {
+        let k = self.ensure(&[x.to_vec()])[0];
+        self.check(&k)
+    }
+
+    /// The KPIs of the design at `x` (evaluated if needed).
+    pub fn kpis(&self, x: &[f64]) -> DesignKpis {
+        let k = self.ensure(&[x.to_vec()])[0];
+        let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        entries[&k].kpis.clone()
+    }
+
+    /// The best design that passes its transient checks for real: the designs not known
+    /// (checked) or inferred to fail, best steady value first, checked until one passes; after
+    /// `max_checks` failed checks, the best design that passed. `None` if none passed.
+    pub fn confirm_best(&self, max_checks: usize) -> Option<DesignKpis> {
+        let goal = self.plant.study.optimiser.objective;
+        let ranked: Vec<[u64; 4]> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
+            let mut r: Vec<(usize, [u64; 4])> = order
+                .iter()
+                .enumerate()
+                .filter(|(_, k)| {
+                    !matches!(
+                        entries[*k].gate,
+                        Gate::Checked(false) | Gate::Inferred(false)
+                    )
+                })
+                .map(|(i, k)| (i, *k))
+                .collect();
+            r.sort_by(|a, b| {
+                let (va, vb) = (
+                    entries[&a.1].kpis.objective(goal),
+                    entries[&b.1].kpis.objective(goal),
+                );
+                vb.total_cmp(&va).then(a.0.cmp(&b.0))
+            });
+            r.into_iter().map(|(_, k)| k).collect()
+        };
+        let mut failed = 0;
+        for k in ranked {
+            if failed >= max_checks {
+                break;
+            }
+            let known = self.entries.lock().unwrap_or_else(|e| e.into_inner())[&k].gate;
+            if known != Gate::Checked(true) && !self.check(&k) {
+                failed += 1;
+                continue;
+            }
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            return Some(entries[&k].kpis.clone());
+        }
+        self.evaluated()
+            .into_iter()
+            .filter(|k| k.transient.as_ref().is_some_and(|t| t.passed))
+            .max_by(|a, b| {
+                a.objective(goal)
+                    .total_cmp(&b.objective(goal))
+                    .then(std::cmp::Ordering::Greater)
+            })
+    }
+}
+
+impl Objective for GatedObjective<'_> {
+    fn dim(&self) -> usize {
+        self.map().free.len()
+    }
+
+    fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Eval> {
+        let goal = self.plant.study.optimiser.objective;
+        let keys = self.ensure(xs);
+        // Candidates that would beat the incumbent, best first (ties by batch position).
+        let mut ranked: Vec<(usize, f64)> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            keys.iter()
+                .enumerate()
+                .map(|(i, k)| (i, entries[k].kpis.objective(goal)))
+                .collect()
+        };
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let mut incumbent = *self.incumbent.lock().unwrap_or_else(|e| e.into_inner());
+        for (i, value) in ranked {
+            if incumbent.is_some_and(|inc| value <= inc + CHECK_MARGIN * inc.abs()) {
+                break;
+            }
+            let k = keys[i];
+            let gate = self.entries.lock().unwrap_or_else(|e| e.into_inner())[&k].gate;
+            let passed = match gate {
+                Gate::Checked(p) | Gate::Inferred(p) => p,
+                Gate::Unknown => match self.infer(&k) {
+                    Some(p) => {
+                        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+                        if let Some(e) = entries.get_mut(&k) {
+                            e.gate = Gate::Inferred(p);
+                        }
+                        p
+                    }
+                    None => self.check(&k),
+                },
+            };
+            if passed {
+                incumbent = Some(value);
+                break;
+            }
+        }
+        *self.incumbent.lock().unwrap_or_else(|e| e.into_inner()) = incumbent;
+        let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(report) = self.progress {
+            report(&format!(
+                "{} law: {} designs evaluated, {} transient checks, incumbent {}",
+                self.map().law.name(),
+                entries.len(),
+                self.runs(),
+                incumbent.map_or("none yet".to_string(), |v| format!("{v:.2}"))
+            ));
+        }
+        keys.iter()
+            .map(|k| {
+                let e = &entries[k];
+                match e.gate {
+                    Gate::Checked(false) => Eval::Infeasible {
+                        reason: e.kpis.status.clone(),
+                    },
+                    Gate::Inferred(false) => Eval::Infeasible {
+                        reason: "transient limits (inferred from a checked design)".into(),
+                    },
+                    _ => Eval::Feasible(e.kpis.objective(goal)),
+                }
+            })
+            .collect()
+    }
+}
