@@ -610,7 +610,10 @@ fn multistart_finds_interior_optima() {
     let obj = Synthetic::new(3, on_bound);
     let r = multistart(&obj, multistart_settings(0), nm, None).unwrap();
     check("multistart bound", &obj, &r, &[1.0, 0.4, 0.6], 1e-3);
-    assert_eq!(r.best_x[0], 1.0, "the compass search reaches a bound exactly");
+    assert_eq!(
+        r.best_x[0], 1.0,
+        "the compass search reaches a bound exactly"
+    );
 }
 
 /// The narrow, higher basin of the staircase is found from every seed, and the result is the

@@ -4,8 +4,8 @@
 //!
 //! # Dominance screen
 //! The transient checks of MODEL.md §4.5 run at a design's most demanding ALS-on bin. At that
-//! bin, a design is taken to be no easier to pass than another with the same bin and pipe
-//! diameter (within [`PIPE_TOL`] of its range) if it bleeds at least as much (β_lim no lower),
+//! bin, a design is taken to be no easier to pass than another with the same bin (and a pipe
+//! diameter within [`PIPE_TOL`] of its range) if it bleeds at least as much (β_lim no lower),
 //! with a droop gain no higher and an assist rating no higher: more bleed is a larger step of air
 //! flow and drag at switch-on and switch-off, and less droop gain or rating less assist to
 //! hold the scavenge pressure. So a design at least as hard as one that failed is skipped as
@@ -26,8 +26,9 @@ use crate::design::Design;
 use crate::profile::Profile;
 use crate::study::Study;
 
-/// Two pipe diameters within this fraction of the range count as the same for the dominance
-/// screen.
+/// Two pipe diameters within this fraction of their range count as the same for the dominance
+/// screen. The whole range: on the shipped study the binding transient limit (switch-off
+/// settling time in mode V) is set by the bleed limit and the droop gain whatever the pipe.
 pub const PIPE_TOL: f64 = 1.0;
 
 /// What is known of a design's transients.

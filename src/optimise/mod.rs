@@ -14,10 +14,12 @@
 //!    from the best start of each basin in lock-step, basin bookkeeping (searches that meet
 //!    stop), and a polish of the best basin (Nelder–Mead, fine axis scans over the steps of the
 //!    staircase, a last compass search at a fine step).
-//! 2. **Transient checks only where they matter.** Steady evaluations are cheap, transients are
-//!    not: a design is checked in transients only when it would beat the incumbent
-//!    ([`problem::PlantObjective`]); results are cached, so no design is checked twice. The
-//!    law's best is confirmed in transients at the end.
+//! 2. **Transient checks only where they matter** ([`gate::GatedObjective`]). Steady
+//!    evaluations cost milliseconds, a transient check about half a second: a design is checked
+//!    only when it would beat the incumbent, only if no earlier failed check dominates it (at
+//!    least as much bleed, no more droop gain or rating, same demanding bin), and only once
+//!    (cached). The law's best is confirmed by a real check at the end
+//!    ([`gate::GatedObjective::confirm_best`]).
 //! 3. **Tie-break on capital** (fuel objective): among designs within [`TIE_TOLERANCE`]
 //!    (relative) of the best annual saving, the one with the lowest capital cost is reported.
 //!    The assist rating only enters the steady model as a constraint, and the pipe diameter
@@ -149,13 +151,11 @@ pub fn settings(study: &Study) -> SearchSettings {
 /// scans of 17 points over ±1/16 of each range.
 pub fn multistart_settings(study: &Study) -> (MultiStartSettings, NmSettings) {
     let o = &study.optimiser;
-    let env = |k: &str, d: usize| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
     (
         MultiStartSettings {
-            start_points: env("XS_START", (o.particles * (o.iterations + 1)).max(1)),
-            local_searches: env("XS_LOCAL", (o.particles / 2).max(1)),
-            max_rounds: env("XS_ROUNDS", (3 * o.iterations).max(1)),
-            scan_points: env("XS_SCAN", 17),
+            start_points: (o.particles * (o.iterations + 1)).max(1),
+            local_searches: (o.particles / 2).max(1),
+            max_rounds: (3 * o.iterations).max(1),
             seed: o.seed,
             ..MultiStartSettings::default()
         },
@@ -217,11 +217,7 @@ fn value_at(obj: &GatedObjective, x: &[f64]) -> Option<f64> {
 fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
     let evaluated = obj.evaluated();
     let map = obj.map();
-    let seed = lowest_capital(&evaluated, threshold)?;
-    if std::env::var("XS_DEBUG").is_ok() {
-        eprintln!("threshold {threshold} seed {seed:?}");
-    }
-    let mut x = map.unit(&seed.design);
+    let mut x = map.unit(&lowest_capital(&evaluated, threshold)?.design);
     let good = |x: &[f64]| value_at(obj, x).is_some_and(|v| v >= threshold);
     if good(&x) {
         // Pipe: the smallest diameter (by bisection) that keeps the saving within the tolerance.
@@ -250,8 +246,7 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
         if let Some(k) = map.free.iter().position(|&i| i == 2) {
             let (_, eval) = obj.plant.steady_kpis(&map.design(&x));
             let b = &map.vars[2];
-            let need =
-                ((assist_power_needed(&eval) - b.min) / (b.max - b.min)).clamp(0.0, x[k]);
+            let need = ((assist_power_needed(&eval) - b.min) / (b.max - b.min)).clamp(0.0, x[k]);
             let top = x[k];
             ladder = [0.0, 0.25, 0.5, 1.0]
                 .iter()

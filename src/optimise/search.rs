@@ -434,6 +434,9 @@ impl Default for MultiStartSettings {
 ///    sequence (bases 2, 3, 5, 7, … — the radical inverses of 1, 2, 3, …), one batch. The set
 ///    is fixed; `settings.seed` only permutes the order of the batch, so the result is the same
 ///    for every seed.
+///    Then the projections of the best `local_searches` of them onto every face of the box
+///    (`xₖ = 0` and `xₖ = 1` for every `k`), one batch: an optimum cut by constraints often
+///    sits on a bound.
 /// 2. **Basins.** The feasible start points ranked by value (ties: the earlier in the fixed
 ///    set); greedily, up to `local_searches` of them, each at least `basin_separation` from
 ///    those already chosen, so that the local searches start in different basins.
@@ -480,8 +483,7 @@ impl MultiStartSettings {
         let unit = |v: f64| v > 0.0 && v <= 1.0;
         if self.start_points == 0 || self.local_searches == 0 {
             return Err(SearchError::InvalidInput(
-                "the multi-start search needs at least one start point and one local search"
-                    .into(),
+                "the multi-start search needs at least one start point and one local search".into(),
             ));
         }
         if !(self.basin_separation >= 0.0 && self.basin_separation <= 1.0) {

@@ -150,8 +150,7 @@ fn compass<O: Objective + ?Sized>(
             let merged = (0..basins.len()).any(|j| {
                 j != i
                     && (basins[j].active || basins[j].value >= basins[i].value)
-                    && dist_inf(&basins[i].x, &basins[j].x)
-                        <= basins[i].step.max(basins[j].step)
+                    && dist_inf(&basins[i].x, &basins[j].x) <= basins[i].step.max(basins[j].step)
                     && (basins[j].value > basins[i].value
                         || (basins[j].value == basins[i].value && j < i))
             });
@@ -226,6 +225,30 @@ pub(super) fn run<O: Objective + ?Sized>(
     }
     let submitted: Vec<Vec<f64>> = order.iter().map(|&i| set[i].clone()).collect();
     recorder.evaluate(&submitted, "start-set")?;
+    // 1b. Faces: the projections of the best start points onto every face of the box (the
+    //     optimum of a staircase cut by constraints often sits on a bound), one batch.
+    let first: Vec<Option<f64>> = set
+        .iter()
+        .map(|x| recorder.memo.get(&super::point_key(x)).copied().flatten())
+        .collect();
+    let mut top: Vec<(usize, f64)> = first
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| v.map(|v| (i, v)))
+        .collect();
+    top.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut faces: Vec<Vec<f64>> = Vec::new();
+    for &(i, _) in top.iter().take(settings.local_searches) {
+        for k in 0..d {
+            for bound in [0.0, 1.0] {
+                let mut y = set[i].clone();
+                y[k] = bound;
+                faces.push(y);
+            }
+        }
+    }
+    recorder.evaluate(&faces, "start-set")?;
+    set.extend(faces);
     let values: Vec<Option<f64>> = set
         .iter()
         .map(|x| recorder.memo.get(&super::point_key(x)).copied().flatten())
