@@ -9,7 +9,7 @@ fn primes(d: usize) -> Vec<u64> {
     let mut out = Vec::with_capacity(d);
     let mut n = 2u64;
     while out.len() < d {
-        if out.iter().all(|p| n % p != 0) {
+        if out.iter().all(|p| !n.is_multiple_of(*p)) {
             out.push(n);
         }
         n += 1;
