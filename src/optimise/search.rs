@@ -37,7 +37,9 @@
 //! arithmetic, argmin's included, runs sequentially on the calling thread (argmin's per-particle
 //! rayon evaluation is replaced by one batch per generation); ties are broken by evaluation order.
 //! The objective's values are read back in batch order, so evaluating a batch in parallel (rayon)
-//! or sequentially gives bit-identical results.
+//! or sequentially gives bit-identical results. [`multistart`] draws no random numbers that affect
+//! its result: its seed only permutes the submission order of the fixed start set, and every
+//! ranking it makes breaks ties by the fixed order (or by the point itself), not by submission.
 //!
 //! # Evaluation count and memo
 //! A search remembers every point it has evaluated, keyed by the exact bit pattern of `x`; a point
