@@ -65,20 +65,38 @@ fn seed_independent_optimum() {
     }
 }
 
-/// The target of issue 10: at least 1.93 % on the shipped study (the design the swarm found
-/// with seed 19: d_p 0.50 m, β_lim 0.0425, K_d 1.01 W/Pa, 1.931 %). Not reached yet: the search
-/// settles at 1.891 % (β_lim 0.060, K_d 5.66 W/Pa) — see the issue.
+/// At least 1.93 % on the shipped study, and no worse than the steady saving — an upper bound of
+/// what it can achieve with transients checked — of the best design the former particle swarm
+/// found over 20 seeds (seed 19: droop, d_p 0.50 m, β_lim 0.0425, 681 kW, K_d 1.01 W/Pa).
 #[test]
-#[ignore = "known gap: the search reaches 1.891 %, the target is 1.93 %"]
 fn reaches_the_best_known_optimum() {
     let s = study_with(&[]);
     let p = sample(&s);
     let o = run_seed(&s, &p, s.optimiser.seed);
+    let seed19 = airlube::design::Design {
+        d_pipe_m: 0.50,
+        bleed_limit: 0.0425,
+        assist_rating_w: 681e3,
+        droop_gain_w_per_pa: 1.01,
+        assist_law: airlube::model::assist::AssistLaw::Droop,
+    };
+    let obj = PlantObjective::new(
+        &s,
+        &p,
+        DesignMap::new(&s, airlube::model::assist::AssistLaw::Droop),
+    );
+    let (k, _) = obj.steady_kpis(&seed19);
+    eprintln!(
+        "optimum {:.4} %, seed-19 design {:.4} % (steady)",
+        100.0 * o.best.net_saving,
+        100.0 * k.net_saving
+    );
     assert!(
         o.best.net_saving >= 0.0193,
         "{:.4} %",
         100.0 * o.best.net_saving
     );
+    assert!(o.best.net_saving >= k.net_saving);
 }
 
 /// Brute force on a small case: droop law, pipe and rating fixed, bleed limit and droop gain
