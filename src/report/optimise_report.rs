@@ -194,7 +194,7 @@ fn figures(
         .collect();
     render(
         &Figure::single(
-            "Convergence: best feasible design so far (PSO → Nelder–Mead → surrogate QP)",
+            "Convergence: best feasible design so far (start set → local searches → polish)",
             "designs evaluated over the profile [-]",
             ylab,
             conv,

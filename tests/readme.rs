@@ -1,0 +1,116 @@
+//! The README cannot go stale: its quoted outputs are produced again by the binary and compared
+//! line by line, and its prose figures against the values they quote. The steady figures are
+//! themselves pinned to MODEL.md §5.7/§5.8 (tests/steady_plant.rs, tests/model_revisions.rs).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn readme() -> String {
+    std::fs::read_to_string(root().join("README.md")).unwrap()
+}
+
+fn airlube(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
+        .current_dir(root())
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The lines of the first ```text block of `readme` that starts with `first`.
+fn block<'a>(readme: &'a str, first: &str) -> Vec<&'a str> {
+    let start = readme
+        .find(&format!("```text\n{first}"))
+        .unwrap_or_else(|| panic!("README has no block starting {first:?}"));
+    let body = &readme[start + "```text\n".len()..];
+    let end = body.find("```").unwrap();
+    body[..end].lines().collect()
+}
+
+/// The optimisation summary quoted under "What it answers for the shipped study" is what
+/// `airlube optimise studies/bulker60k.toml` prints, but for the wall time and the report path.
+#[test]
+fn the_quoted_optimum_is_what_optimise_prints() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("readme-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("bulker60k");
+    let text = airlube(&[
+        "optimise",
+        "studies/bulker60k.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let readme = readme();
+    let quoted = block(&readme, "optimum (");
+    let printed: Vec<&str> = text.lines().collect();
+    assert_eq!(quoted.len(), printed.len(), "{printed:#?}");
+    let n = quoted.len();
+    for (q, p) in quoted[..n - 1].iter().zip(&printed[..n - 1]) {
+        assert_eq!(q, p);
+    }
+    // "N designs evaluated in T s; report in DIR": N is compared, T and DIR are not.
+    let head = |l: &str| l.split(" evaluated in ").next().unwrap().to_string();
+    assert_eq!(head(quoted[n - 1]), head(printed[n - 1]));
+    assert!(quoted[n - 1].ends_with("report in reports/bulker60k"));
+}
+
+/// The steady example's lines appear verbatim in `airlube steady`'s table.
+#[test]
+fn the_quoted_steady_point_is_what_steady_prints() {
+    let readme = readme();
+    let quoted = block(&readme, "$ airlube steady");
+    let command: Vec<&str> = quoted[0]
+        .trim_start_matches("$ airlube ")
+        .split_whitespace()
+        .collect();
+    let text = airlube(&command);
+    let printed: Vec<&str> = text.lines().collect();
+    for line in &quoted[1..] {
+        if *line == "..." {
+            continue;
+        }
+        assert!(printed.contains(line), "README line not printed: {line:?}");
+    }
+}
+
+/// "With 20 % bleed and the droop-controlled assist the same speed needs 4557.8 kW, the assist
+/// draws 308.8 kW …, P_s falls to 2.567 bar and the net fuel saving … is 3.25 %."
+#[test]
+fn the_quoted_als_point_is_what_steady_computes() {
+    let json = airlube(&[
+        "steady",
+        "studies/bulker60k.toml",
+        "--condition",
+        "laden",
+        "--speed-kn",
+        "13",
+        "--bleed-fraction",
+        "0.2",
+        "--assist",
+        "droop",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let f = |k: &str| v[k].as_f64().unwrap();
+    let sentence = format!(
+        "With 20 % bleed and the droop-controlled assist the same speed needs {:.1} kW, the assist draws\n{:.1} kW from the turbocharger's electric motor, P_s falls to {:.3} bar and the net fuel saving\n(main engine + gensets against the baseline) is {:.2} %.",
+        f("P_B") / 1e3,
+        f("W_as") / 1e3,
+        f("P_s") / 1e5,
+        100.0 * f("net_saving")
+    );
+    assert!(readme().contains(&sentence), "README lacks:\n{sentence}");
+}
