@@ -566,7 +566,9 @@ pub fn steady_table(p: &SteadyPoint) -> String {
     ];
     let mut out = String::new();
     for (name, value, unit) in rows {
-        out.push_str(&format!("{name:<28} {value:>22} {unit}\n"));
+        let line = format!("{name:<28} {value:>22} {unit}");
+        out.push_str(line.trim_end());
+        out.push('\n');
     }
     out
 }

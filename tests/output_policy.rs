@@ -316,6 +316,8 @@ fn an_interrupted_publish_is_completed_by_the_next_run() {
     fs::create_dir(&dead).unwrap();
     fs::write(dead.join(".airlube-stage"), "").unwrap();
     fs::write(dead.join("partial.png"), "p").unwrap();
+    // A run killed between creating its staging folder and writing the marker: an empty folder.
+    fs::create_dir(dir.join(".airlube-stage-999997-1-0")).unwrap();
     let out = OutDir::claim(&dir, &[], "test", false).unwrap();
     assert_eq!(report_names(&dir), ["keep.txt", "new.txt"]);
     assert_eq!(

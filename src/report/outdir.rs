@@ -259,11 +259,14 @@ fn is_bookkeeping_temp(name: &str) -> bool {
         .any(|r| name.starts_with(&format!(".{r}.tmp-")))
 }
 
-/// Whether `path` is a staging folder made by airlube (a real directory holding the marker).
+/// Whether `path` is a staging folder made by airlube: a real directory with the staging prefix
+/// holding the marker, or empty (a run killed between creating the folder and writing the marker;
+/// removing an empty folder loses nothing).
 fn is_stage(path: &Path, name: &str) -> bool {
     name.starts_with(STAGE_PREFIX)
         && fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_dir())
-        && fs::symlink_metadata(path.join(STAGE_MARKER)).is_ok_and(|m| m.file_type().is_file())
+        && (fs::symlink_metadata(path.join(STAGE_MARKER)).is_ok_and(|m| m.file_type().is_file())
+            || fs::read_dir(path).is_ok_and(|mut entries| entries.next().is_none()))
 }
 
 /// Whether `path` is another airlube output folder (a real directory with a manifest).
@@ -456,13 +459,27 @@ fn check_contents(dir: &Path, requested: &Path, manifest: &Manifest) -> Result<(
     Ok(())
 }
 
-/// Removes an abandoned staging folder: its regular files, its marker, then the folder.
+/// Removes a staging folder: its regular files, then its marker (last, so that a folder an
+/// interrupted removal leaves is still recognised as airlube's), then the folder.
 fn remove_stage(stage: &Path) -> Result<(), OutputError> {
     for entry in fs::read_dir(stage).map_err(io_at(stage))? {
         let entry = entry.map_err(io_at(stage))?;
         let path = entry.path();
-        if fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file()) {
+        if entry.file_name() != STAGE_MARKER
+            && fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file())
+        {
             fs::remove_file(&path).map_err(io_at(&path))?;
+        }
+    }
+    let marker = stage.join(STAGE_MARKER);
+    match fs::remove_file(&marker) {
+        Ok(()) => {}
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+        Err(source) => {
+            return Err(OutputError::Io {
+                path: marker,
+                source,
+            })
         }
     }
     fs::remove_dir(stage).map_err(io_at(stage))
