@@ -584,6 +584,52 @@ fn output_errors_are_exit_codes_not_panics() {
     fs::remove_dir_all(&base).unwrap();
 }
 
+/// Finding 5, standard error: messages to a full or closed standard error are dropped, and the
+/// exit code still tells what happened (2 for a refusal, 0 for a result), never 101 (a panic).
+#[test]
+fn a_full_or_closed_standard_error_is_not_a_panic() {
+    let base = scratch("stderr");
+    let study = study_path();
+    for (args, code) in [
+        (vec!["optimise", s(&study), "--threads", "0"], 2),
+        (
+            vec![
+                "steady",
+                s(&study),
+                "--condition",
+                "nowhere",
+                "--speed-kn",
+                "13",
+            ],
+            2,
+        ),
+        (vec!["evaluate", s(&study), "--json"], 0),
+    ] {
+        let full = fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = airlube()
+            .current_dir(&base)
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(full)
+            .status()
+            .unwrap();
+        assert_eq!(o.code(), Some(code), "{args:?} 2> /dev/full");
+        let mut child = airlube()
+            .current_dir(&base)
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stderr.take());
+        assert_eq!(child.wait().unwrap().code(), Some(code), "{args:?} 2>&-");
+    }
+    fs::remove_dir_all(&base).unwrap();
+}
+
 /// Finding 5 and 6: thread counts out of range are refused at once.
 #[test]
 fn thread_counts_are_bounded() {
