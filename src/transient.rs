@@ -20,6 +20,21 @@ pub const OUTPUT_DT: f64 = 0.1;
 /// Relative tolerance of the integration (§0.4: ≤ 1e-6).
 pub const RTOL: f64 = 1e-6;
 
+/// Largest step size after a switch-off, on [t_off, t_end] [s] (elsewhere [`H_MAX`]).
+///
+/// Without ALS flow the pipe's acoustic modes are almost undamped: at the switch-off state of the
+/// shipped study their eigenvalues are ≈ −0.0014 ± 71.7j s⁻¹ (only laminar friction damps them;
+/// the injector drop G|G| has zero slope at G = 0), against ≈ −0.47 ± 71.6j s⁻¹ with the ALS on.
+/// Radau5's error estimate is filtered by (I − γ₀hJ)⁻¹, which scales a mode's error by about
+/// 1/(γ₀h|λ|); at the 10 s steps the slow ship tail would otherwise allow (h|λ| ≈ 700) the
+/// estimate no longer sees the error the damped-out pipe oscillation leaves on the slow states,
+/// and the switch-off key figures drifted by up to 4e-5 (P_s,max) against an rtol 1e-10 run.
+/// With h ≤ 0.2 s (h|λ| ≤ 14) they agree to 1e-6 of their signal scales.
+pub const H_MAX_OFF: f64 = 0.2;
+
+/// Largest step size before a switch-off [s].
+pub const H_MAX: f64 = 10.0;
+
 /// What to simulate (a study's `[[scenario]]`, or one built by the optimiser).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioSpec {
@@ -243,7 +258,8 @@ fn add_stats(total: &mut Stats, s: &Stats) {
 }
 
 /// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
-/// [t_off, t_end], sampled every 0.1 s, at the §0.4 tolerance [`RTOL`].
+/// [t_off, t_end], sampled every 0.1 s, at the §0.4 tolerance [`RTOL`]. Steps are at most
+/// [`H_MAX`] long, and at most [`H_MAX_OFF`] after a switch-off.
 pub fn run(ship: &Ship, spec: &ScenarioSpec, validity: &Validity) -> Result<Run, TransientError> {
     run_with_rtol(ship, spec, validity, RTOL)
 }
@@ -297,7 +313,6 @@ pub fn run_with_rtol(
         .map(|a| a * scale)
         .collect();
     let mut options = Options::new(rtol, atol);
-    options.h_max = 10.0;
     let mut y = initial_state(ship, &base);
     let mut stats = Stats::default();
     let mut series = Series::default();
@@ -311,6 +326,8 @@ pub fn run_with_rtol(
             .filter(|&t| t <= t1 + 1e-9 && (seg == 0 || t > t0 + 1e-9))
             .map(|t| t.min(t1))
             .collect();
+        // After a switch-off the pipe's acoustic modes ring almost undamped: cap the step.
+        options.h_max = if seg == 2 { H_MAX_OFF } else { H_MAX };
         let sol = integrate_segment(&plant, &options, t0, &y, t1, &times)?;
         add_stats(&mut stats, &sol.stats);
         for (t, state) in sol.times.iter().zip(&sol.states) {
