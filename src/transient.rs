@@ -22,10 +22,10 @@ pub const RTOL: f64 = 1e-6;
 
 /// Largest step size after a switch-off, on [t_off, t_end] [s] (elsewhere [`H_MAX`]).
 ///
-/// Without ALS flow the pipe's acoustic modes are almost undamped: at the switch-off state of the
-/// shipped study their eigenvalues are ≈ −0.0014 ± 71.7j s⁻¹ (only laminar friction damps them;
-/// the injector drop G|G| has zero slope at G = 0), against ≈ −0.47 ± 71.6j s⁻¹ with the ALS on.
-/// Radau5's error estimate is filtered by (I − γ₀hJ)⁻¹, which scales a mode's error by about
+/// Without ALS flow the pipe's acoustic modes are almost undamped: at the end of the shipped
+/// study's switch-off the least damped is ≈ −0.0014 ± 71.7j s⁻¹ (only laminar friction damps it;
+/// the injector drop G|G| has zero slope at G = 0), against ≈ −0.42 ± 71.5j s⁻¹ with the ALS on
+/// (`tests/transient_plant.rs`, `acoustic_modes_are_nearly_undamped_after_switch_off`). Radau5's error estimate is filtered by (I − γ₀hJ)⁻¹, which scales a mode's error by about
 /// 1/(γ₀h|λ|); at the 10 s steps the slow ship tail would otherwise allow (h|λ| ≈ 700) the
 /// estimate no longer sees the error the damped-out pipe oscillation leaves on the slow states,
 /// and the switch-off key figures drifted by up to 4e-5 (P_s,max) against an rtol 1e-10 run.

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use nalgebra::DMatrix;
+
 use airlube::dynamics::{
     absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints, PIPE_START,
 };
@@ -11,7 +13,9 @@ use airlube::model::injector::last_node_pressure;
 use airlube::model::pipe::{mol_rates, steady_inlet_pressure};
 use airlube::params::AirDistribution;
 use airlube::plant::Ship;
-use airlube::solve::ode::{integrate, ModelFault, OdeSystem, Options};
+use airlube::solve::ode::{
+    finite_difference_jacobian, integrate, JacobianContext, ModelFault, OdeSystem, Options,
+};
 use airlube::solve::steady::{solve_pair, solve_point, Mode, PointRequest, Validity};
 use airlube::study::{self, Study};
 use airlube::transient::{run, ScenarioSpec};
@@ -218,4 +222,80 @@ fn droop_versus_astatic() {
         "deficit {deficit} vs W_as/K_d {expected}"
     );
     assert!((astatic.series.p_s[k] / p_ref - 1.0).abs() < 1e-4);
+}
+
+/// The pipe acoustic mode that is least damped, as (real part, |imaginary part|) [1/s], of the
+/// plant at state `y` with ALS flow set point `g_set`: eigenvalues of a forward-difference
+/// Jacobian with |Im λ| between 50 and 100 s⁻¹.
+fn least_damped_acoustic_mode(
+    ship: &Ship,
+    base: &airlube::solve::steady::SteadyPoint,
+    g_set: f64,
+    y: &[f64],
+) -> (f64, f64) {
+    let plant = DynamicPlant::new(
+        ship,
+        SetPoints {
+            mode: ControlMode::EngineSpeed,
+            law: AssistLaw::Droop,
+            n_ref0: base.n_e,
+            v_set: base.V_s,
+            p_ref: base.P_s,
+            g_set,
+        },
+    );
+    let n = y.len();
+    let mut f = vec![0.0; n];
+    plant.rhs(0.0, y, &mut f).unwrap();
+    let scale: Vec<f64> = absolute_tolerances(ship).iter().map(|a| a / 1e-6).collect();
+    let ctx = JacobianContext::new(&f, &scale);
+    let mut jac = DMatrix::zeros(n, n);
+    finite_difference_jacobian(&plant, 0.0, y, &ctx, &mut jac).unwrap();
+    jac.complex_eigenvalues()
+        .iter()
+        .filter(|l| (50.0..100.0).contains(&l.im.abs()))
+        .map(|l| (l.re, l.im.abs()))
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        )
+}
+
+/// Why the run caps its steps after a switch-off (`transient::H_MAX_OFF`): with the ALS on, the
+/// pipe's acoustic modes (≈ 71 s⁻¹) are damped by turbulent friction and the injector drop; at the
+/// end of a switch-off (flow ≈ 1e-4 kg/s, laminar friction, injector drop G|G| with zero slope)
+/// they are almost undamped, decay times of several hundred seconds. The capped step keeps
+/// h|λ| ≤ 15 for them, so the stiffness-filtered error estimate still sees their error.
+#[test]
+fn acoustic_modes_are_nearly_undamped_after_switch_off() {
+    let s = reference();
+    let ship = Ship::new(&s.plant, "laden").unwrap();
+    let base = base_point(&s, &ship);
+    let v = Validity { j_max: s.j_max };
+    let g_on = 0.2 * s.plant.engine.g_nom;
+    let on = run(
+        &ship,
+        &spec("on", ControlMode::EngineSpeed, AssistLaw::Droop, None),
+        &v,
+    )
+    .unwrap();
+    let off = run(
+        &ship,
+        &spec(
+            "off",
+            ControlMode::EngineSpeed,
+            AssistLaw::Droop,
+            Some(320.0),
+        ),
+        &v,
+    )
+    .unwrap();
+    let (re_on, im_on) = least_damped_acoustic_mode(&ship, &base, g_on, &on.y_final);
+    let (re_off, im_off) = least_damped_acoustic_mode(&ship, &base, 0.0, &off.y_final);
+    assert!(re_on < -0.1, "ALS on: {re_on} ± {im_on}j");
+    assert!(
+        re_off < 0.0 && re_off > -0.01,
+        "switch-off: {re_off} ± {im_off}j"
+    );
+    assert!(airlube::transient::H_MAX_OFF * im_off < 15.0, "{im_off}");
 }
