@@ -567,16 +567,15 @@ fn output_errors_are_exit_codes_not_panics() {
         assert_eq!(o.status.code(), Some(1), "{cmd:?} > /dev/full: {err}");
         assert!(err.contains("No space left"), "{cmd:?}: {err}");
         assert!(!err.contains("panicked"), "{cmd:?}: {err}");
-        // A reader that has gone away.
-        let mut child = airlube()
+        // A reader that has gone away: the pipe's read end is closed before the run starts.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = airlube()
             .current_dir(&base)
             .args(cmd)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
+            .stdout(writer)
+            .output()
             .unwrap();
-        drop(child.stdout.take());
-        let o = child.wait_with_output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{cmd:?} | closed: {err}");
         assert!(!err.contains("panicked"), "{cmd:?}: {err}");
@@ -617,15 +616,16 @@ fn a_full_or_closed_standard_error_is_not_a_panic() {
             .status()
             .unwrap();
         assert_eq!(o.code(), Some(code), "{args:?} 2> /dev/full");
-        let mut child = airlube()
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let status = airlube()
             .current_dir(&base)
             .args(&args)
             .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
+            .stderr(writer)
+            .status()
             .unwrap();
-        drop(child.stderr.take());
-        assert_eq!(child.wait().unwrap().code(), Some(code), "{args:?} 2>&-");
+        assert_eq!(status.code(), Some(code), "{args:?} 2> closed pipe");
     }
     fs::remove_dir_all(&base).unwrap();
 }
