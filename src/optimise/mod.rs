@@ -36,6 +36,7 @@
 
 pub mod explore;
 pub mod gate;
+pub mod limit_prices;
 pub mod problem;
 pub mod search;
 

@@ -1,0 +1,231 @@
+//! The price of each limit (`limit_prices`): monotone, zero for non-binding limits, the binding
+//! limits of the shipped study found from its transient margins, and a hand-checkable steady
+//! case.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use airlube::design::Design;
+use airlube::evaluate::evaluate;
+use airlube::optimise::limit_prices::{
+    binding_limits, limit_prices, price, Binding, Limit, LimitPrices, RELAX,
+};
+use airlube::optimise::problem::{
+    demanding_bin, transient_checks, DesignMap, PlantObjective, TransientChecks,
+};
+use airlube::optimise::{optimise, Outcome};
+use airlube::profile::{self, Profile};
+use airlube::solve::steady::Validity;
+use airlube::study::{self, Study};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+struct Shipped {
+    study: Study,
+    profile: Profile,
+    outcome: Outcome,
+    checks: Option<TransientChecks>,
+    prices: LimitPrices,
+}
+
+/// The shipped study, optimised and priced once for all tests.
+fn shipped() -> &'static Shipped {
+    static CELL: OnceLock<Shipped> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let study = study::load(&root().join("studies/bulker60k.toml")).unwrap();
+        let profile =
+            profile::load(&root().join("profiles/bulker60k_sample.toml"), &study.plant).unwrap();
+        let outcome = optimise(&study, &profile, &|_| {}).unwrap();
+        let validity = Validity { j_max: study.j_max };
+        let checks = demanding_bin(&outcome.best_eval, &profile)
+            .map(|b| transient_checks(&study, &profile, &outcome.best.design, b, &validity));
+        let prices = limit_prices(&study, &profile, &outcome, checks.as_ref());
+        Shipped {
+            study,
+            profile,
+            outcome,
+            checks,
+            prices,
+        }
+    })
+}
+
+/// The binding limits of the shipped study, found independently of the module: the transient
+/// limit with the smallest relative margin in the optimum's checks, and the steady limit with the
+/// smallest margin at the ALS-on bins (the valve pressure P_bp < P_s, which is not relaxable).
+#[test]
+fn shipped_binding_limits_are_found() {
+    let s = shipped();
+    let c = s.checks.as_ref().expect("the optimum runs the ALS");
+    assert!(c.passed);
+    let (run, name, margin) = c
+        .runs
+        .iter()
+        .flat_map(|f| {
+            f.limits
+                .iter()
+                .map(move |l| (f.scenario.clone(), l.name.clone(), l.margin / l.limit.abs()))
+        })
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .unwrap();
+    println!(
+        "smallest transient margin: {run} {name} {:.2} %",
+        100.0 * margin
+    );
+    let row = s
+        .prices
+        .prices
+        .iter()
+        .find(|p| p.limit == name)
+        .unwrap_or_else(|| panic!("{name} not listed: {:?}", s.prices.prices));
+    assert_eq!(row.kind, "transient");
+    assert!(row.location.contains(&run), "{}", row.location);
+    if name == "settling_time" {
+        assert_eq!(row.value, Some(180.0));
+        assert!((row.relaxed_to.unwrap() - 198.0).abs() < 1e-9);
+    }
+    // Steady: the ALS-on bin closest to a limit is closest to P_bp < P_s.
+    let (bin, m) = s
+        .outcome
+        .best_eval
+        .bins
+        .iter()
+        .filter(|b| b.als_on)
+        .filter_map(|b| match &b.als {
+            Some(Ok(p)) => Some((
+                format!("{} {:.1} kn", b.condition, b.speed_kn),
+                (p.P_s - p.P_bp) / p.P_s,
+            )),
+            _ => None,
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    assert!(m < RELAX, "{bin}: {m}");
+    let vp = s
+        .prices
+        .prices
+        .iter()
+        .find(|p| p.limit == "valve_pressure")
+        .expect("valve_pressure listed");
+    assert!(vp.location.contains(&bin), "{}", vp.location);
+    assert_eq!(vp.relaxed_to, None);
+    assert_eq!(vp.fuel_saved_t_per_yr_if_relaxed, None);
+    // Deterministic: the same prices again.
+    let again = binding_limits(&s.study, &s.outcome, s.checks.as_ref());
+    assert_eq!(again.len(), s.prices.prices.len());
+}
+
+/// Relaxing a limit never lowers the saving: every priced row is at least the reference, which is
+/// at least the optimum.
+#[test]
+fn relaxing_never_lowers_the_saving() {
+    let s = shipped();
+    let p = &s.prices;
+    assert!(p.reference_fuel_saved_t_per_yr >= s.outcome.best.fuel_saved_t);
+    for row in &p.prices {
+        if let Some(f) = row.fuel_saved_t_per_yr_if_relaxed {
+            assert!(f >= p.reference_fuel_saved_t_per_yr, "{row:?}");
+            assert!(row.fuel_gain_t_per_yr >= 0.0);
+            assert!(row.net_saving_if_relaxed.unwrap() >= p.reference_net_saving - 1e-12);
+        }
+    }
+}
+
+/// T_exh,max and AFR_min hold with more than 10 % margin at every ALS-on bin of the shipped
+/// optimum and keep no bin off: relaxing either gains nothing.
+#[test]
+fn non_binding_limits_gain_nothing() {
+    let s = shipped();
+    let lim = &s.study.plant.limits;
+    for b in s.outcome.best_eval.bins.iter().filter(|b| b.als_on) {
+        let Some(Ok(p)) = &b.als else { panic!() };
+        assert!(p.T_exh < (1.0 - RELAX) * lim.t_exh_max);
+        assert!(p.AFR > (1.0 + RELAX) * lim.afr_min);
+    }
+    let reference = s.outcome.best.clone();
+    let listed = binding_limits(&s.study, &s.outcome, s.checks.as_ref());
+    for limit in [Limit::TExhMax, Limit::AfrMin] {
+        assert!(listed.iter().all(|b| b.limit != limit));
+        let row = price(
+            &s.study,
+            &s.profile,
+            &s.outcome.best.design,
+            &reference,
+            &Binding {
+                limit,
+                places: vec![],
+            },
+        );
+        let f = row.fuel_saved_t_per_yr_if_relaxed.unwrap();
+        assert!(
+            (f - reference.fuel_saved_t).abs() <= 1e-9,
+            "{limit:?}: {f} vs {}",
+            reference.fuel_saved_t
+        );
+        assert!(row.fuel_gain_t_per_yr.abs() <= 1e-9);
+    }
+}
+
+/// A hand-checkable steady case: with T_exh,max at 635 K the shipped optimum's laden 14 kn bin
+/// (T_exh ≈ 639 K with the ALS on) is kept off by `t_exh_max`; relaxed by 10 % (698.5 K) it
+/// switches on, and the annual fuel gained is exactly that bin's hours × (baseline fuel − ALS
+/// engine fuel − genset fuel) from the steady solver. The price is at least that.
+#[test]
+fn relaxed_exhaust_temperature_switches_one_bin_on() {
+    let s = shipped();
+    let mut tight = s.study.clone();
+    tight.plant.limits.t_exh_max = 635.0;
+    let relaxed = Limit::TExhMax.relax(&tight).unwrap();
+    assert!((relaxed.plant.limits.t_exh_max - 698.5).abs() < 1e-9);
+    let d: Design = s.outcome.best.design;
+    let validity = Validity {
+        j_max: s.study.j_max,
+    };
+    let policy = s.study.optimiser.policy;
+    let e_tight = evaluate(&tight.plant, &s.profile, &d, policy, &validity);
+    let e_relaxed = evaluate(&relaxed.plant, &s.profile, &d, policy, &validity);
+    let mut switched = Vec::new();
+    for (a, b) in e_tight.bins.iter().zip(&e_relaxed.bins) {
+        if a.als_on != b.als_on {
+            assert!(!a.als_on && b.als_on);
+            assert!(a.violated().contains(&"t_exh_max".to_string()));
+            switched.push(b);
+        }
+    }
+    assert_eq!(switched.len(), 1, "exactly one bin switches on");
+    let bin = switched[0];
+    assert_eq!((bin.condition.as_str(), bin.speed_kn), ("laden", 14.0));
+    let (Ok(base), Some(Ok(als))) = (&bin.baseline, &bin.als) else {
+        panic!()
+    };
+    assert!(als.T_exh > 635.0 && als.T_exh < 698.5 && als.net_saving > 0.0);
+    let by_hand = bin.hours * 3600.0 * (base.G_f - als.G_f - als.G_gen) / 1e3;
+    let map = DesignMap::new(&tight, d.assist_law);
+    let k_tight = PlantObjective::new(&tight, &s.profile, map.clone())
+        .steady_kpis(&d)
+        .0;
+    let k_relaxed = PlantObjective::new(&relaxed, &s.profile, map)
+        .steady_kpis(&d)
+        .0;
+    let gained = k_relaxed.fuel_saved_t - k_tight.fuel_saved_t;
+    assert!(by_hand > 0.0);
+    assert!(
+        (gained - by_hand).abs() < 1e-9 * by_hand.max(1.0),
+        "{gained} vs {by_hand}"
+    );
+    // The price of the limit on the tight study, against that design, is at least the bin.
+    let row = price(
+        &tight,
+        &s.profile,
+        &d,
+        &k_tight,
+        &Binding {
+            limit: Limit::TExhMax,
+            places: vec!["laden 14.0 kn: keeps the ALS off".into()],
+        },
+    );
+    println!("{row:?}");
+    assert!(row.fuel_gain_t_per_yr >= gained - 1e-9, "{row:?}");
+}
