@@ -847,6 +847,9 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         }
         None => (Vec::new(), None),
     };
+    bar.set_message("pricing the binding limits (each relaxed by 10 %)");
+    let limit_prices =
+        crate::optimise::limit_prices::limit_prices(&study, &prof, &outcome, checks.as_ref());
     let ex = Exploration {
         maps,
         rating_sweep,
@@ -854,6 +857,7 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         sensitivity,
         transient_runs,
         checks,
+        limit_prices: Some(limit_prices),
     };
     bar.set_message(format!("writing the report to {}", out.display()));
     let written = claimed.publish(Publish::Replace, |stage| {

@@ -229,3 +229,19 @@ fn relaxed_exhaust_temperature_switches_one_bin_on() {
     println!("{row:?}");
     assert!(row.fuel_gain_t_per_yr >= gained - 1e-9, "{row:?}");
 }
+
+/// The prices do not depend on the thread count: one thread gives the same rows, bit for bit.
+#[test]
+fn prices_are_thread_count_independent() {
+    let s = shipped();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let one = pool.install(|| limit_prices(&s.study, &s.profile, &s.outcome, s.checks.as_ref()));
+    assert_eq!(one.prices, s.prices.prices);
+    assert_eq!(
+        one.reference_fuel_saved_t_per_yr.to_bits(),
+        s.prices.reference_fuel_saved_t_per_yr.to_bits()
+    );
+}

@@ -23,7 +23,9 @@
 //!
 //! Two limits are not relaxable: `valve_pressure` (P_bp < P_s is physics: air flows from the
 //! receiver into the pipe only downhill) and `valve_saturated` (a fixed 10 s of §4.5, not a study
-//! limit). They are listed when they bind, with no price.
+//! limit). They are listed when they bind, with no price. When the valve pressure binds, a proxy
+//! row `valve_pressure_proxy_injector_area` prices the nearest design lever instead: the
+//! effective injector area (C_d A)_inj × 1.1, which lowers the back pressure P_bp.
 //!
 //! The relaxed studies are independent and priced in parallel (rayon), results read back in
 //! order; the optimiser is itself deterministic, so the prices do not depend on the thread count.
@@ -56,6 +58,9 @@ pub enum Limit {
     PipeVelocity,
     /// Valve outlet below the scavenge pressure (physical).
     ValvePressure,
+    /// Proxy of the valve pressure: the effective injector area (C_d A)_inj, whose increase
+    /// lowers the back pressure P_bp (not a limit; priced when the valve pressure binds).
+    ValvePressureProxy,
     /// Transient minimum air–fuel ratio.
     AfrMinTransient,
     /// Transient maximum scavenge-pressure dip.
@@ -91,6 +96,7 @@ impl Limit {
             Limit::ScavengeDeficit => "scavenge_deficit",
             Limit::PipeVelocity => "pipe_velocity",
             Limit::ValvePressure => "valve_pressure",
+            Limit::ValvePressureProxy => "valve_pressure_proxy_injector_area",
             Limit::AfrMinTransient => "afr_min_transient",
             Limit::ScavengeDip => "scavenge_dip",
             Limit::SpeedDeviation => "speed_deviation",
@@ -111,7 +117,8 @@ impl Limit {
             | Limit::TExhMax
             | Limit::ScavengeDeficit
             | Limit::PipeVelocity
-            | Limit::ValvePressure => "steady",
+            | Limit::ValvePressure
+            | Limit::ValvePressureProxy => "steady",
             _ => "transient",
         }
     }
@@ -123,6 +130,7 @@ impl Limit {
             Limit::TExhMax => "K",
             Limit::ScavengeDeficit | Limit::ScavengeDip | Limit::ValvePressure => "Pa",
             Limit::PipeVelocity => "m/s",
+            Limit::ValvePressureProxy => "m²",
             Limit::SettlingTime | Limit::ValveSaturated => "s",
         }
     }
@@ -136,6 +144,7 @@ impl Limit {
             Limit::ScavengeDeficit => l.dps_max,
             Limit::PipeVelocity => l.u_pipe_max,
             Limit::ValvePressure => return None,
+            Limit::ValvePressureProxy => study.plant.air.cda_inj,
             Limit::AfrMinTransient => l.afr_min_tr,
             Limit::ScavengeDip => l.dps_max_tr,
             Limit::SpeedDeviation => l.dn_max_tr,
@@ -159,6 +168,10 @@ impl Limit {
     pub fn relax(self, study: &Study) -> Option<Study> {
         let v = self.relaxed(study)?;
         let mut s = study.clone();
+        if self == Limit::ValvePressureProxy {
+            s.plant.air.cda_inj = v;
+            return Some(s);
+        }
         let l = &mut s.plant.limits;
         match self {
             Limit::AfrMin => l.afr_min = v,
@@ -169,7 +182,9 @@ impl Limit {
             Limit::ScavengeDip => l.dps_max_tr = v,
             Limit::SpeedDeviation => l.dn_max_tr = v,
             Limit::SettlingTime => l.t_settle_max = v,
-            Limit::ValvePressure | Limit::ValveSaturated => return None,
+            Limit::ValvePressure | Limit::ValvePressureProxy | Limit::ValveSaturated => {
+                return None
+            }
         }
         Some(s)
     }
@@ -462,7 +477,12 @@ pub fn price(
         row.fuel_saved_t_per_yr_if_relaxed = Some(k.fuel_saved_t);
         row.fuel_gain_t_per_yr = k.fuel_saved_t - reference.fuel_saved_t;
         row.design_if_relaxed = Some(k.design);
-        row.note = how.into();
+        row.note = match limit {
+            Limit::ValvePressureProxy => format!(
+                "proxy for valve_pressure: effective injector area (C_d A)_inj × 1.1 lowers the back pressure P_bp; {how}"
+            ),
+            _ => how.into(),
+        };
     }
     row
 }
@@ -487,7 +507,17 @@ pub fn limit_prices(
     checks: Option<&TransientChecks>,
 ) -> LimitPrices {
     let t0 = Instant::now();
-    let bindings = binding_limits(study, outcome, checks);
+    let mut bindings = binding_limits(study, outcome, checks);
+    if let Some(i) = bindings
+        .iter()
+        .position(|b| b.limit == Limit::ValvePressure)
+    {
+        let proxy = Binding {
+            limit: Limit::ValvePressureProxy,
+            places: bindings[i].places.clone(),
+        };
+        bindings.insert(i + 1, proxy);
+    }
     let reference = reference(study, profile, outcome);
     let best = outcome.best.design;
     let prices: Vec<LimitPrice> = bindings

@@ -18,6 +18,7 @@ use super::figure::{
 use super::table::{frame, write_table, Column};
 use super::transient_report::write_figures;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
+use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::{DesignKpis, TransientChecks, VARIABLES};
 use crate::optimise::Outcome;
 use crate::profile::Profile;
@@ -39,6 +40,8 @@ pub struct Exploration {
     pub transient_runs: Vec<Run>,
     /// The optimum's transient checks (key figures).
     pub checks: Option<TransientChecks>,
+    /// The price of each binding limit (relaxed by 10 %); `None` if not computed.
+    pub limit_prices: Option<LimitPrices>,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -449,7 +452,123 @@ fn figures(
             ));
         }
     }
+    if let Some(lp) = &ex.limit_prices {
+        list.extend(limit_prices_figure(lp, dir)?);
+    }
     Ok(list)
+}
+
+/// The short label of a limit-price row: the limit and, for a transient limit, its first run.
+fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
+    let name = match p.limit.as_str() {
+        "valve_pressure_proxy_injector_area" => "valve_pressure (proxy: injector area)",
+        other => other,
+    };
+    let first = p.location.split("; ").next().unwrap_or_default();
+    let at = match first.split(", ").nth(1) {
+        Some(run) if p.kind == "transient" => run.split(':').next().unwrap_or(run).to_string(),
+        _ => p.kind.clone(),
+    };
+    format!("{name} ({at}): +{:.2} t/yr", p.fuel_gain_t_per_yr)
+}
+
+/// Bar chart of the fuel gained by relaxing each binding limit by 10 % (relaxable ones only).
+fn limit_prices_figure(
+    lp: &LimitPrices,
+    dir: &Path,
+) -> Result<Option<(String, String)>, OutputError> {
+    let rows: Vec<_> = lp
+        .prices
+        .iter()
+        .filter(|p| p.relaxed_to.is_some())
+        .collect();
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    render_bars(
+        &BarChart {
+            title: format!(
+                "Price of each binding limit: fuel gained by relaxing it by 10 % (optimum {:.1} t/yr)",
+                lp.reference_fuel_saved_t_per_yr
+            ),
+            x_label: "limit relaxed by 10 % (where it binds)".into(),
+            y_label: "annual fuel gained [t/yr]".into(),
+            categories: rows.iter().map(|p| limit_label(p)).collect(),
+            groups: vec![BarGroup {
+                label: String::new(),
+                values: rows.iter().map(|p| p.fuel_gain_t_per_yr).collect(),
+                colour: Colour::Palette(2),
+            }],
+            size: (1100, 700),
+        },
+        dir,
+        "limit_prices",
+    )?;
+    Ok(Some((
+        "limit_prices".into(),
+        "Price of each binding limit: annual fuel gained if it is relaxed by 10 %".into(),
+    )))
+}
+
+/// The `limit_prices` table (CSV + Parquet).
+fn limit_prices_table(lp: &LimitPrices) -> Result<polars::prelude::DataFrame, OutputError> {
+    let p = &lp.prices;
+    frame(vec![
+        Column::Str("limit".into(), p.iter().map(|r| r.limit.clone()).collect()),
+        Column::Str("kind".into(), p.iter().map(|r| r.kind.clone()).collect()),
+        Column::Str(
+            "where".into(),
+            p.iter().map(|r| r.location.clone()).collect(),
+        ),
+        Column::OptF64("value".into(), p.iter().map(|r| r.value).collect()),
+        Column::Str("unit".into(), p.iter().map(|r| r.unit.clone()).collect()),
+        Column::OptF64(
+            "relaxed_to".into(),
+            p.iter().map(|r| r.relaxed_to).collect(),
+        ),
+        Column::OptF64(
+            "net_saving_if_relaxed".into(),
+            p.iter().map(|r| r.net_saving_if_relaxed).collect(),
+        ),
+        Column::OptF64(
+            "fuel_saved_t_per_yr_if_relaxed".into(),
+            p.iter().map(|r| r.fuel_saved_t_per_yr_if_relaxed).collect(),
+        ),
+        Column::F64(
+            "fuel_gain_t_per_yr".into(),
+            p.iter().map(|r| r.fuel_gain_t_per_yr).collect(),
+        ),
+        Column::Str("note".into(), p.iter().map(|r| r.note.clone()).collect()),
+    ])
+}
+
+/// The summary.md section on the limit prices.
+fn limit_prices_md(lp: &LimitPrices) -> String {
+    let mut m = format!(
+        "\n## Price of each limit (relaxed by 10 %)\n\nEach limit that binds at the optimum, relaxed alone (AFR minima × 0.9, maxima × 1.1), the optimum re-evaluated and the study re-optimised locally (optimum's law, optimum as start); gains against {:.2} t/yr ({:.3} % net saving). Priced in {:.1} s.\n\n| limit | kind | where | value | relaxed to | net saving if relaxed [%] | fuel saved if relaxed [t/yr] | gain [t/yr] | note |\n|---|---|---|---|---|---|---|---|---|\n",
+        lp.reference_fuel_saved_t_per_yr,
+        100.0 * lp.reference_net_saving,
+        lp.wall_s
+    );
+    for p in &lp.prices {
+        let unit = |v: Option<f64>| v.map_or("–".into(), |x| format!("{x:.4} {}", p.unit));
+        m.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
+            p.limit,
+            p.kind,
+            p.location,
+            unit(p.value),
+            unit(p.relaxed_to),
+            fmt_opt(p.net_saving_if_relaxed.map(|x| 100.0 * x), 3),
+            fmt_opt(p.fuel_saved_t_per_yr_if_relaxed, 2),
+            p.fuel_gain_t_per_yr,
+            p.note
+        ));
+    }
+    if lp.prices.is_empty() {
+        m.push_str("No limit binds at the optimum.\n");
+    }
+    m
 }
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
@@ -615,6 +734,9 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
             s.parameter, s.fuel_saved_low_t, s.fuel_saved_high_t, s.npv_low_usd, s.npv_high_usd
         ));
     }
+    if let Some(lp) = &ex.limit_prices {
+        m.push_str(&limit_prices_md(lp));
+    }
     m
 }
 
@@ -711,6 +833,9 @@ pub fn write_report(
         ),
     ])?;
     write_table(&mut sens, dir, "sensitivity")?;
+    if let Some(lp) = &ex.limit_prices {
+        write_table(&mut limit_prices_table(lp)?, dir, "limit_prices")?;
+    }
     let figs = figures(study, outcome, ex, dir)?;
     let md = summary_md(study, profile, outcome, ex);
     let write = |name: &str, bytes: &[u8]| {
@@ -719,7 +844,10 @@ pub fn write_report(
     };
     write("summary.md", md.as_bytes())?;
     write("index.html", html(&md, &figs, dir).as_bytes())?;
-    let json = summary_json(study, profile, outcome, ex.checks.as_ref());
+    let mut json = summary_json(study, profile, outcome, ex.checks.as_ref());
+    if let (Some(lp), Some(obj)) = (&ex.limit_prices, json.as_object_mut()) {
+        obj.insert("limit_prices".into(), json!(lp.prices));
+    }
     let text = serde_json::to_string_pretty(&json).map_err(|e| OutputError::InvalidData {
         path: dir.join("summary.json"),
         message: e.to_string(),
