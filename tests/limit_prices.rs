@@ -113,8 +113,26 @@ fn shipped_binding_limits_are_found() {
     assert_eq!(vp.relaxed_to, None);
     assert_eq!(vp.fuel_saved_t_per_yr_if_relaxed, None);
     // Deterministic: the same prices again.
-    let again = binding_limits(&s.study, &s.outcome, s.checks.as_ref());
-    assert_eq!(again.len(), s.prices.prices.len());
+    // Every row is a binding limit (or the valve pressure's injector-area proxy, after it).
+    let again: Vec<String> = binding_limits(&s.study, &s.outcome, s.checks.as_ref())
+        .iter()
+        .map(|b| b.limit.name().to_string())
+        .collect();
+    let rows: Vec<String> = s
+        .prices
+        .prices
+        .iter()
+        .map(|p| p.limit.clone())
+        .filter(|l| l != Limit::ValvePressureProxy.name())
+        .collect();
+    assert_eq!(again, rows);
+    let proxy = s
+        .prices
+        .prices
+        .iter()
+        .find(|p| p.limit == Limit::ValvePressureProxy.name())
+        .expect("the valve pressure binds, so its proxy is priced");
+    assert_eq!(proxy.value, Some(s.study.plant.air.cda_inj));
 }
 
 /// Relaxing a limit never lowers the saving: every priced row is at least the reference, which is
