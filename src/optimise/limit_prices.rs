@@ -449,6 +449,28 @@ fn best_around(
     pick
 }
 
+/// `places` joined by `; `, those with the same text after the first `: ` gathered into one
+/// (`"keeps the ALS off: laden 10.0 kn, laden 10.5 kn"`), in order of first appearance.
+pub fn compact(places: &[String]) -> String {
+    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+    for p in places {
+        let (at, what) = p.split_once(": ").unwrap_or((p.as_str(), ""));
+        match groups.iter_mut().find(|(w, _)| w == what) {
+            Some((_, ats)) => ats.push(at.to_string()),
+            None => groups.push((what.to_string(), vec![at.to_string()])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(what, ats)| match ats.as_slice() {
+            [one] if !what.is_empty() => format!("{one}: {what}"),
+            _ if what.is_empty() => ats.join(", "),
+            _ => format!("{what}: {}", ats.join(", ")),
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// The price of relaxing `limit` alone, against `reference`, for the optimum `best`.
 pub fn price(
     study: &Study,
@@ -461,7 +483,7 @@ pub fn price(
     let mut row = LimitPrice {
         limit: limit.name().into(),
         kind: limit.kind().into(),
-        location: binding.places.join("; "),
+        location: compact(&binding.places),
         value: limit.value(study),
         unit: limit.unit().into(),
         relaxed_to: limit.relaxed(study),
