@@ -471,13 +471,26 @@ pub fn compact(places: &[String]) -> String {
         .join("; ")
 }
 
-/// The price of relaxing `limit` alone, against `reference`, for the optimum `best`.
-pub fn price(
+/// The best design with `binding`'s limit relaxed ([`best_around`] against `floor`), or `None` if
+/// the limit cannot be relaxed.
+fn relaxed_best(
     study: &Study,
     profile: &Profile,
     best: &Design,
-    reference: &DesignKpis,
+    floor: &DesignKpis,
     binding: &Binding,
+) -> Option<(DesignKpis, &'static str)> {
+    let relaxed = binding.limit.relax(study)?;
+    Some(best_around(&relaxed, profile, best, floor))
+}
+
+/// The row of `binding`, priced by `picked` (the best design with the limit relaxed, and how it
+/// was found) against `reference`.
+fn row(
+    study: &Study,
+    binding: &Binding,
+    picked: Option<(DesignKpis, &'static str)>,
+    reference: &DesignKpis,
 ) -> LimitPrice {
     let limit = binding.limit;
     let mut row = LimitPrice {
@@ -493,8 +506,7 @@ pub fn price(
         design_if_relaxed: None,
         note: limit.fixed_reason().unwrap_or_default().into(),
     };
-    if let Some(relaxed) = limit.relax(study) {
-        let (k, how) = best_around(&relaxed, profile, best, reference);
+    if let Some((k, how)) = picked {
         row.net_saving_if_relaxed = Some(k.net_saving);
         row.fuel_saved_t_per_yr_if_relaxed = Some(k.fuel_saved_t);
         row.fuel_gain_t_per_yr = k.fuel_saved_t - reference.fuel_saved_t;
@@ -507,6 +519,18 @@ pub fn price(
         };
     }
     row
+}
+
+/// The price of relaxing `binding`'s limit alone, against `reference`, for the optimum `best`.
+pub fn price(
+    study: &Study,
+    profile: &Profile,
+    best: &Design,
+    reference: &DesignKpis,
+    binding: &Binding,
+) -> LimitPrice {
+    let picked = relaxed_best(study, profile, best, reference, binding);
+    row(study, binding, picked, reference)
 }
 
 /// The reference of the prices: the optimum, or the local re-optimisation of the unrelaxed study
@@ -540,11 +564,32 @@ pub fn limit_prices(
         };
         bindings.insert(i + 1, proxy);
     }
-    let reference = reference(study, profile, outcome);
+    // The reference and the relaxed studies are independent: all run at once, the relaxed ones
+    // against the optimum, then floored at the reference (the same as pricing against it).
+    let goal = study.optimiser.objective;
     let best = outcome.best.design;
+    let (reference, picked) = rayon::join(
+        || reference(study, profile, outcome),
+        || {
+            bindings
+                .par_iter()
+                .map(|b| relaxed_best(study, profile, &best, &outcome.best, b))
+                .collect::<Vec<_>>()
+        },
+    );
     let prices: Vec<LimitPrice> = bindings
-        .par_iter()
-        .map(|b| price(study, profile, &best, &reference, b))
+        .iter()
+        .zip(picked)
+        .map(|(b, p)| {
+            let p = p.map(|(k, how)| {
+                if k.objective(goal) > reference.objective(goal) {
+                    (k, how)
+                } else {
+                    (reference.clone(), "no design does better")
+                }
+            });
+            row(study, b, p, &reference)
+        })
         .collect();
     LimitPrices {
         reference_fuel_saved_t_per_yr: reference.fuel_saved_t,
