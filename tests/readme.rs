@@ -52,8 +52,28 @@ fn the_quoted_optimum_is_what_optimise_prints() {
         out.to_str().unwrap(),
         "--quiet",
     ]);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let readme = readme();
+    // The limit prices quoted in the prose: relaxing the settling limit gains nothing, a 10 %
+    // larger injector area 2.0 t/yr, and the valve pressure cannot be relaxed.
+    let prices = summary["limit_prices"].as_array().unwrap();
+    let gain = |limit: &str| {
+        prices
+            .iter()
+            .find(|p| p["limit"] == limit)
+            .unwrap_or_else(|| panic!("no price for {limit}"))["fuel_gain_t_per_yr"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(gain("settling_time").abs() < 1e-9);
+    assert_eq!(
+        format!("{:.1}", gain("valve_pressure_proxy_injector_area")),
+        "2.0"
+    );
+    assert!(readme.contains("a 10 % larger injector area would gain 2.0 t/yr"));
+    assert!(readme.contains("binds but relaxing it gains nothing"));
     let quoted = block(&readme, "optimum (");
     let printed: Vec<&str> = text.lines().collect();
     assert_eq!(quoted.len(), printed.len(), "{printed:#?}");
