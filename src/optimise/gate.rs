@@ -18,8 +18,8 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use super::problem::{
-    demanding_bin, transient_checks, with_checks, DesignKpis, DesignMap, PlantObjective,
-    TransientChecks, CHECK_MARGIN,
+    demanding_bin, with_checks, DesignKpis, DesignMap, PlantObjective, TransientChecks,
+    CHECK_MARGIN,
 };
 use super::search::{Eval, Objective};
 use crate::design::Design;
@@ -185,18 +185,8 @@ impl<'a> GatedObjective<'a> {
     }
 
     fn checks_of(&self, design: &Design) -> TransientChecks {
-        let p = &self.plant;
-        let (_, eval) = p.steady_kpis(design);
-        match demanding_bin(&eval, p.profile) {
-            Some(bin) => transient_checks(p.study, p.profile, design, bin, &p.validity),
-            None => TransientChecks {
-                condition: String::new(),
-                speed_kn: 0.0,
-                runs: Vec::new(),
-                passed: true,
-                violated: Vec::new(),
-            },
-        }
+        let (_, eval) = self.plant.steady_kpis(design);
+        self.plant.check(design, &eval)
     }
 
     /// The transient verdict of `k` inferred from the checked designs, if any.

@@ -362,7 +362,7 @@ impl<'a> PlantObjective<'a> {
 
     /// The transient checks of `design` at the most demanding ALS-on bin of its evaluation; a
     /// design that never runs the ALS has nothing to check and passes.
-    fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
+    pub(crate) fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
         match demanding_bin(eval, self.profile) {
             Some(bin) => transient_checks(self.study, self.profile, design, bin, &self.validity),
             None => TransientChecks {
