@@ -333,6 +333,37 @@ fn an_interrupted_publish_is_completed_by_the_next_run() {
     fs::remove_dir_all(&base).unwrap();
 }
 
+/// A journal is file content: one placed in a folder cannot make airlube overwrite or remove a
+/// file it did not record.
+#[test]
+fn a_crafted_journal_cannot_remove_or_overwrite_a_users_file() {
+    let base = scratch("crafted");
+    let dir = base.join("rep");
+    OutDir::claim(&dir, &[], "test", false)
+        .unwrap()
+        .publish(Publish::Replace, build(&[("a.txt", "A")]))
+        .unwrap();
+    fs::write(dir.join(".airlube-publish.json"), "").unwrap();
+    fs::write(dir.join("thesis.tex"), "mine").unwrap();
+    let stage = dir.join(".airlube-stage-1-1-1");
+    fs::create_dir(&stage).unwrap();
+    fs::write(stage.join(".airlube-stage"), "").unwrap();
+    fs::write(stage.join("thesis.tex"), "overwritten").unwrap();
+    for (moved, obsolete) in [(vec!["thesis.tex"], vec![]), (vec![], vec!["thesis.tex"])] {
+        let journal = serde_json::json!({
+            "format": "airlube-manifest-1",
+            "stage": ".airlube-stage-1-1-1",
+            "moved": moved,
+            "obsolete": obsolete,
+            "manifest": { "format": "airlube-manifest-1", "command": "test", "files": {} }
+        });
+        fs::write(dir.join(".airlube-publish.json"), journal.to_string()).unwrap();
+        refused_with(OutDir::claim(&dir, &[], "test", false), "did not record");
+        assert_eq!(fs::read_to_string(dir.join("thesis.tex")).unwrap(), "mine");
+    }
+    fs::remove_dir_all(&base).unwrap();
+}
+
 // ---------------------------------------------------------------------------------------------
 // Through the binary.
 

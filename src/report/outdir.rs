@@ -38,7 +38,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::atomic::{write_atomic, OutputError};
+use super::atomic::{clip, write_atomic, OutputError};
 
 /// The manifest of an airlube output folder.
 pub const MANIFEST: &str = ".airlube-manifest.json";
@@ -427,11 +427,7 @@ fn check_contents(dir: &Path, requested: &Path, manifest: &Manifest) -> Result<(
     let list = |names: &mut Vec<String>| {
         names.sort();
         let more = names.len().saturating_sub(MAX_NAMED);
-        let shown: Vec<String> = names
-            .iter()
-            .take(MAX_NAMED)
-            .map(|n| crate::report::atomic::clip(n))
-            .collect();
+        let shown: Vec<String> = names.iter().take(MAX_NAMED).map(|n| clip(n)).collect();
         if more > 0 {
             format!("{} and {more} more", shown.join(", "))
         } else {
@@ -516,6 +512,45 @@ fn apply_journal(dir: &Path, journal: &Journal) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// Refuses to complete a journal that would overwrite or remove a file airlube did not write: a
+/// file a journal moves over or removes must be absent, or hold exactly what the folder's manifest
+/// (the previous run) or the journal's new manifest (already moved in) records; its staging folder
+/// must be airlube's (marked) or gone. A journal is file content, so it is checked like any input.
+fn check_journal_targets(dir: &Path, journal: &Journal) -> Result<(), OutputError> {
+    let old = Manifest::read(dir, &journal.manifest.command)?;
+    let stage = dir.join(&journal.stage);
+    if fs::symlink_metadata(&stage).is_ok() && !is_stage(&stage, &journal.stage) {
+        return Err(refused(
+            dir,
+            format!("{}: not an airlube staging folder", clip(&journal.stage)),
+        ));
+    }
+    let recorded = |name: &str| -> Result<bool, OutputError> {
+        let path = dir.join(name);
+        match fs::symlink_metadata(&path) {
+            Err(_) => Ok(true),
+            Ok(m) if m.file_type().is_file() => {
+                let now = record_of(&path).map_err(io_at(&path))?;
+                Ok(old.files.get(name) == Some(&now)
+                    || journal.manifest.files.get(name) == Some(&now))
+            }
+            Ok(_) => Ok(false),
+        }
+    };
+    for name in journal.moved.iter().chain(&journal.obsolete) {
+        if !recorded(name)? {
+            return Err(refused(
+                dir,
+                format!(
+                    "its publish journal would replace or remove {}, which airlube did not record: move the journal .airlube-publish.json away or give another folder",
+                    clip(name)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Finishes what runs killed earlier left in `dir` (called with the lock held).
 fn recover(dir: &Path) -> Result<(), OutputError> {
     let journal_path = dir.join(JOURNAL);
@@ -533,6 +568,7 @@ fn recover(dir: &Path) -> Result<(), OutputError> {
         if !plain {
             return Err(refused(&journal_path, "is not an airlube publish journal"));
         }
+        check_journal_targets(dir, &journal)?;
         apply_journal(dir, &journal)?;
     }
     for entry in fs::read_dir(dir).map_err(io_at(dir))? {
