@@ -5,7 +5,8 @@
 //! runs in the bin; the time-weighted totals give the annual fuel and the net saving. Bins are
 //! independent and solved in parallel (rayon) from deterministic starting points, so the numbers do
 //! not depend on the thread count; a bin whose cold start fails is retried by continuation from its
-//! nearest converged neighbour along the speed axis (a sequential, ordered pass).
+//! nearest converged neighbour along the speed axis (a sequential, ordered pass). The baselines do
+//! not depend on the design and are solved once per plant and profile ([`Baselines`]).
 
 pub mod aggregate;
 
@@ -236,86 +237,26 @@ fn best_bleed(
     }
 }
 
-fn solve_bin(
+/// The β = 0 baseline of one bin, warm-started from `warm` if given.
+fn solve_baseline(
     task: &BinTask,
     plant: &Plant,
-    design: &Design,
-    policy: Policy,
     validity: &Validity,
     warm: Option<&EngineState>,
-) -> BinResult {
-    let mut result = BinResult {
-        condition: task.condition.to_string(),
-        speed_kn: task.speed_kn,
-        hours: task.hours,
-        resistance_margin: task.margin,
-        baseline: Err(SteadyError::Input("not solved".into())),
-        als: None,
-        als_on: false,
-        beta: 0.0,
-        outside_envelope: vec!["converged".into()],
-    };
-    let ship = match Ship::with_condition(plant, &task.cond) {
-        Ok(s) => s,
-        Err(e) => {
-            result.baseline = Err(SteadyError::Input(e.to_string()));
-            return result;
-        }
-    };
+) -> Result<SteadyPoint, SteadyError> {
+    let ship =
+        Ship::with_condition(plant, &task.cond).map_err(|e| SteadyError::Input(e.to_string()))?;
     let base_req = PointRequest {
         mode: Mode::ShipSpeed(task.speed),
         beta: 0.0,
         law: AssistLaw::None,
     };
-    let base = match solve_point(&ship, &base_req, None, warm, validity) {
-        Ok(b) => b,
-        Err(e) => {
-            result.baseline = Err(e);
-            return result;
-        }
-    };
-    result.outside_envelope = base.envelope_violations();
-    if design.bleed_limit > 0.0 && result.outside_envelope.is_empty() {
-        let (beta, als) = match policy {
-            Policy::Reference => {
-                let req = PointRequest {
-                    mode: Mode::ShipSpeed(task.speed),
-                    beta: design.bleed_limit,
-                    law: design.assist_law,
-                };
-                let p = solve_point(
-                    &ship,
-                    &req,
-                    Some(base.P_s),
-                    Some(&base.engine_state),
-                    validity,
-                )
-                .map(|mut p| {
-                    p.net_saving = net_saving(&base, &p);
-                    p
-                });
-                (design.bleed_limit, p)
-            }
-            Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, &base, validity),
-        };
-        result.als_on = matches!(&als, Ok(p) if p.feasible && p.net_saving > 0.0);
-        result.beta = beta;
-        result.als = Some(als);
-    }
-    result.baseline = Ok(base);
-    result
+    solve_point(&ship, &base_req, None, warm, validity)
 }
 
-/// Evaluates `design` over `profile` with `policy` (MODEL.md §4.4).
-pub fn evaluate(
-    plant: &Plant,
-    profile: &Profile,
-    design: &Design,
-    policy: Policy,
-    validity: &Validity,
-) -> Evaluation {
-    let plant = design.apply(plant);
-    let tasks: Vec<BinTask> = profile
+/// The profile's bins (condition with the bin's resistance margin, speed, hours), in order.
+fn tasks(profile: &Profile) -> Vec<BinTask<'_>> {
+    profile
         .conditions
         .iter()
         .flat_map(|pc| {
@@ -328,33 +269,153 @@ pub fn evaluate(
                 margin: b.resistance_margin,
             })
         })
-        .collect();
-    let mut bins: Vec<BinResult> = tasks
-        .par_iter()
-        .map(|t| solve_bin(t, &plant, design, policy, validity, None))
-        .collect();
-    // Continuation pass, in profile order: retry failed bins from the nearest converged bin of
-    // the same condition (closest speed; the lower speed on ties).
-    for i in 0..bins.len() {
-        if bins[i].baseline.is_ok() {
-            continue;
-        }
-        let donor = (0..bins.len())
-            .filter(|&j| j != i && tasks[j].condition == tasks[i].condition)
-            .filter_map(|j| bins[j].baseline.as_ref().ok().map(|p| (j, p.engine_state)))
-            .min_by(|(a, _), (b, _)| {
-                let da = (tasks[*a].speed - tasks[i].speed).abs();
-                let db = (tasks[*b].speed - tasks[i].speed).abs();
-                da.total_cmp(&db)
-                    .then(tasks[*a].speed.total_cmp(&tasks[*b].speed))
-            });
-        if let Some((_, warm)) = donor {
-            let retry = solve_bin(&tasks[i], &plant, design, policy, validity, Some(&warm));
-            if retry.baseline.is_ok() {
-                bins[i] = retry;
+        .collect()
+}
+
+/// The β = 0 baselines of every bin of a profile (MODEL.md §4.4), in profile order.
+///
+/// A baseline has no bleed and no assist, so it does not depend on the design variables (pipe,
+/// bleed limit, assist rating and gain act only through the ALS point): an optimiser solves the
+/// baselines of its plant once and evaluates every design against them
+/// ([`evaluate_with_baselines`]). Bins are solved in parallel from deterministic starts; a bin
+/// whose cold start fails is retried by continuation from its nearest converged neighbour of
+/// the same condition (closest speed, the lower on ties), a sequential pass in profile order.
+#[derive(Debug, Clone)]
+pub struct Baselines {
+    points: Vec<Result<SteadyPoint, SteadyError>>,
+}
+
+impl Baselines {
+    /// Solves the baselines of `profile` on `plant`.
+    pub fn solve(plant: &Plant, profile: &Profile, validity: &Validity) -> Baselines {
+        let tasks = tasks(profile);
+        let mut points: Vec<Result<SteadyPoint, SteadyError>> = tasks
+            .par_iter()
+            .map(|t| solve_baseline(t, plant, validity, None))
+            .collect();
+        for i in 0..points.len() {
+            if points[i].is_ok() {
+                continue;
+            }
+            let donor = (0..points.len())
+                .filter(|&j| j != i && tasks[j].condition == tasks[i].condition)
+                .filter_map(|j| points[j].as_ref().ok().map(|p| (j, p.engine_state)))
+                .min_by(|(a, _), (b, _)| {
+                    let da = (tasks[*a].speed - tasks[i].speed).abs();
+                    let db = (tasks[*b].speed - tasks[i].speed).abs();
+                    da.total_cmp(&db)
+                        .then(tasks[*a].speed.total_cmp(&tasks[*b].speed))
+                });
+            if let Some((_, warm)) = donor {
+                let retry = solve_baseline(&tasks[i], plant, validity, Some(&warm));
+                if retry.is_ok() {
+                    points[i] = retry;
+                }
             }
         }
+        Baselines { points }
     }
+}
+
+/// The ALS point of one bin against its solved baseline, by `policy`.
+fn solve_bin(
+    task: &BinTask,
+    plant: &Plant,
+    design: &Design,
+    policy: Policy,
+    validity: &Validity,
+    baseline: &Result<SteadyPoint, SteadyError>,
+) -> BinResult {
+    let mut result = BinResult {
+        condition: task.condition.to_string(),
+        speed_kn: task.speed_kn,
+        hours: task.hours,
+        resistance_margin: task.margin,
+        baseline: baseline.clone(),
+        als: None,
+        als_on: false,
+        beta: 0.0,
+        outside_envelope: vec!["converged".into()],
+    };
+    let Ok(base) = baseline else {
+        return result;
+    };
+    result.outside_envelope = base.envelope_violations();
+    if design.bleed_limit <= 0.0 || !result.outside_envelope.is_empty() {
+        return result;
+    }
+    let ship = match Ship::with_condition(plant, &task.cond) {
+        Ok(s) => s,
+        Err(e) => {
+            result.als = Some(Err(SteadyError::Input(e.to_string())));
+            return result;
+        }
+    };
+    let (beta, als) = match policy {
+        Policy::Reference => {
+            let req = PointRequest {
+                mode: Mode::ShipSpeed(task.speed),
+                beta: design.bleed_limit,
+                law: design.assist_law,
+            };
+            let p = solve_point(
+                &ship,
+                &req,
+                Some(base.P_s),
+                Some(&base.engine_state),
+                validity,
+            )
+            .map(|mut p| {
+                p.net_saving = net_saving(base, &p);
+                p
+            });
+            (design.bleed_limit, p)
+        }
+        Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, base, validity),
+    };
+    result.als_on = matches!(&als, Ok(p) if p.feasible && p.net_saving > 0.0);
+    result.beta = beta;
+    result.als = Some(als);
+    result
+}
+
+/// Evaluates `design` over `profile` with `policy` (MODEL.md §4.4).
+pub fn evaluate(
+    plant: &Plant,
+    profile: &Profile,
+    design: &Design,
+    policy: Policy,
+    validity: &Validity,
+) -> Evaluation {
+    let baselines = Baselines::solve(plant, profile, validity);
+    evaluate_with_baselines(plant, profile, design, policy, validity, &baselines)
+}
+
+/// As [`evaluate`], against `baselines` solved by [`Baselines::solve`] for the same `plant`,
+/// `profile` and `validity`.
+pub fn evaluate_with_baselines(
+    plant: &Plant,
+    profile: &Profile,
+    design: &Design,
+    policy: Policy,
+    validity: &Validity,
+    baselines: &Baselines,
+) -> Evaluation {
+    let tasks = tasks(profile);
+    let fresh;
+    let baselines = if baselines.points.len() == tasks.len() {
+        baselines
+    } else {
+        // Baselines of another profile: solve this one's rather than misalign the bins.
+        fresh = Baselines::solve(plant, profile, validity);
+        &fresh
+    };
+    let plant = design.apply(plant);
+    let bins: Vec<BinResult> = tasks
+        .par_iter()
+        .zip(baselines.points.par_iter())
+        .map(|(t, b)| solve_bin(t, &plant, design, policy, validity, b))
+        .collect();
     Evaluation {
         policy,
         design: *design,

@@ -10,7 +10,7 @@
 //! the limit named. Every design is evaluated once (a cache keyed by the exact bits of its values).
 
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -18,7 +18,7 @@ use serde::Serialize;
 use super::search::{Eval, Objective};
 use crate::design::Design;
 use crate::evaluate::aggregate::totals;
-use crate::evaluate::{evaluate, BinResult, Evaluation};
+use crate::evaluate::{evaluate_with_baselines, Baselines, BinResult, Evaluation};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::plant::Ship;
@@ -202,6 +202,9 @@ pub struct PlantObjective<'a> {
     incumbent: Mutex<Option<f64>>,
     order: Mutex<Vec<[u64; 4]>>,
     progress: Option<&'a (dyn Fn(&str) + Sync)>,
+    /// The profile's β = 0 baselines on the study plant, solved at the first evaluation (they do
+    /// not depend on the design).
+    baselines: OnceLock<Baselines>,
 }
 
 fn key(v: &[f64; 4]) -> [u64; 4] {
@@ -313,6 +316,7 @@ impl<'a> PlantObjective<'a> {
             incumbent: Mutex::new(None),
             order: Mutex::new(Vec::new()),
             progress: None,
+            baselines: OnceLock::new(),
         }
     }
 
@@ -328,12 +332,16 @@ impl<'a> PlantObjective<'a> {
     /// Steady evaluation of a design over the profile (no transients).
     pub fn steady_kpis(&self, design: &Design) -> (DesignKpis, Evaluation) {
         let s = self.study;
-        let eval = evaluate(
+        let baselines = self
+            .baselines
+            .get_or_init(|| Baselines::solve(&s.plant, self.profile, &self.validity));
+        let eval = evaluate_with_baselines(
             &s.plant,
             self.profile,
             design,
             s.optimiser.policy,
             &self.validity,
+            baselines,
         );
         let t = totals(&eval, s.fuel.carbon_factor);
         let econ = &s.economics;
