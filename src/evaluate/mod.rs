@@ -19,7 +19,8 @@ use crate::params::{LoadingCondition, Plant};
 use crate::plant::Ship;
 use crate::profile::Profile;
 use crate::solve::steady::{
-    net_saving, solve_point, EngineState, Mode, PointRequest, SteadyError, SteadyPoint, Validity,
+    net_saving, solve_point, solve_point_from, EngineState, Mode, PointRequest, SteadyError,
+    SteadyPoint, Validity,
 };
 
 /// How the ALS is run in a bin (MODEL.md §4.4).
@@ -189,6 +190,8 @@ fn with_margin(cond: &LoadingCondition, margin: f64) -> LoadingCondition {
 
 /// Largest bleed fraction ≤ β_lim whose point is feasible, by bisection on [0, β_lim] to
 /// 1e-4 β_lim (feasibility is taken as monotone in β: more bleed, less margin everywhere).
+/// Each probe continues along the β-branch from the highest feasible probe so far (at first the
+/// baseline), so the bisection walks the branch once instead of from β = 0 at every probe.
 fn best_bleed(
     ship: &Ship,
     speed: f64,
@@ -197,25 +200,24 @@ fn best_bleed(
     validity: &Validity,
 ) -> (f64, Result<SteadyPoint, SteadyError>) {
     let beta_lim = ship.plant.limits.beta_lim;
-    let solve = |beta: f64| {
-        let req = PointRequest {
-            mode: Mode::ShipSpeed(speed),
-            beta,
-            law,
-        };
-        solve_point(
-            ship,
-            &req,
-            Some(base.P_s),
-            Some(&base.engine_state),
-            validity,
-        )
-        .map(|mut p| {
+    let request = |beta: f64| PointRequest {
+        mode: Mode::ShipSpeed(speed),
+        beta,
+        law,
+    };
+    let with_saving = |p: Result<SteadyPoint, SteadyError>| {
+        p.map(|mut p| {
             p.net_saving = net_saving(base, &p);
             p
         })
     };
-    let top = solve(beta_lim);
+    let top = with_saving(solve_point(
+        ship,
+        &request(beta_lim),
+        Some(base.P_s),
+        Some(&base.engine_state),
+        validity,
+    ));
     if matches!(&top, Ok(p) if p.feasible) {
         return (beta_lim, top);
     }
@@ -223,7 +225,14 @@ fn best_bleed(
     let mut best: Option<(f64, SteadyPoint)> = None;
     while hi - lo > 1e-4 * beta_lim {
         let mid = 0.5 * (lo + hi);
-        match solve(mid) {
+        let from = best.as_ref().map_or(base, |(_, p)| p);
+        match with_saving(solve_point_from(
+            ship,
+            &request(mid),
+            Some(base.P_s),
+            from,
+            validity,
+        )) {
             Ok(p) if p.feasible => {
                 lo = mid;
                 best = Some((mid, p));

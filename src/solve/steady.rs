@@ -468,6 +468,51 @@ pub fn solve_point(
     warm: Option<&EngineState>,
     validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
+    let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
+    // β = 0 baseline (also the start of the continuation).
+    let sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm)?;
+    let sol = continue_branch(ship, req, law, p_ref, 0.0, sol)?;
+    finish_point(ship, req, law, g_als, p_ref, sol, validity)
+}
+
+/// As [`solve_point`], continuing in β from `from`, a point of the same condition, mode and
+/// assist law at a bleed fraction ≤ `req.beta` solved by [`solve_point`] or by this function (so
+/// on the branch connected to the baseline), instead of from the baseline: a bounded search in
+/// β (the best-bleed policy) walks the branch once instead of from β = 0 at every probe.
+/// The result agrees with [`solve_point`]'s to the Newton tolerance.
+pub fn solve_point_from(
+    ship: &Ship,
+    req: &PointRequest,
+    p_ref: Option<f64>,
+    from: &SteadyPoint,
+    validity: &Validity,
+) -> Result<SteadyPoint, SteadyError> {
+    let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
+    if !(from.beta <= req.beta) || from.mode != req.mode.label() {
+        return Err(SteadyError::Input(format!(
+            "a continuation to mode {} β = {} cannot start from a mode {} point at β = {}",
+            req.mode.label(),
+            req.beta,
+            from.mode,
+            from.beta
+        )));
+    }
+    let sol = EngineSolve {
+        n: from.n_e,
+        v_s: from.V_s,
+        x: from.engine_state,
+        iterations: 0,
+    };
+    let sol = continue_branch(ship, req, law, p_ref, from.beta, sol)?;
+    finish_point(ship, req, law, g_als, p_ref, sol, validity)
+}
+
+/// The ALS flow, the law in force and P_ref of a request (§4.3 item 3), or why it is refused.
+fn point_inputs(
+    ship: &Ship,
+    req: &PointRequest,
+    p_ref: Option<f64>,
+) -> Result<(f64, AssistLaw, f64), SteadyError> {
     let e = &ship.plant.engine;
     if !(req.beta.is_finite() && req.beta >= 0.0) {
         return Err(SteadyError::Input(format!(
@@ -495,67 +540,88 @@ pub fn solve_point(
             ))
         }
     };
-    // β = 0 baseline (also the start of the continuation).
-    let mut sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm)?;
-    let mut iterations = sol.iterations;
-    if g_als > 0.0 {
-        let p_law = p_ref;
-        let (mut beta, mut step) = (0.0, CONTINUATION_STEP.min(req.beta));
-        let mut prev: Option<(f64, EngineState)> = None;
-        while beta < req.beta {
-            let next = (beta + step).min(req.beta);
-            // Secant predictor along the branch once two points are known.
-            let guess = match prev {
-                Some((b0, x0)) if beta > b0 => {
-                    let s = (next - beta) / (beta - b0);
-                    EngineState {
-                        f_p: sol.x.f_p + s * (sol.x.f_p - x0.f_p),
-                        p_s: sol.x.p_s + s * (sol.x.p_s - x0.p_s),
-                        p_exh: sol.x.p_exh + s * (sol.x.p_exh - x0.p_exh),
-                        w_as: sol.x.w_as + s * (sol.x.w_as - x0.w_as),
-                    }
+    Ok((g_als, law, p_ref))
+}
+
+/// Continuation in β from the solved point `sol` at `beta0` to `req.beta` (steps of at most
+/// [`CONTINUATION_STEP`], secant predictor, halving a step that fails or jumps branch); the
+/// iterations of every step are added to `sol.iterations`.
+fn continue_branch(
+    ship: &Ship,
+    req: &PointRequest,
+    law: AssistLaw,
+    p_law: f64,
+    beta0: f64,
+    mut sol: EngineSolve,
+) -> Result<EngineSolve, SteadyError> {
+    let g_nom = ship.plant.engine.g_nom;
+    let (mut beta, mut step) = (beta0, CONTINUATION_STEP.min(req.beta - beta0));
+    let mut prev: Option<(f64, EngineState)> = None;
+    while beta < req.beta {
+        let next = (beta + step).min(req.beta);
+        // Secant predictor along the branch once two points are known.
+        let guess = match prev {
+            Some((b0, x0)) if beta > b0 => {
+                let s = (next - beta) / (beta - b0);
+                EngineState {
+                    f_p: sol.x.f_p + s * (sol.x.f_p - x0.f_p),
+                    p_s: sol.x.p_s + s * (sol.x.p_s - x0.p_s),
+                    p_exh: sol.x.p_exh + s * (sol.x.p_exh - x0.p_exh),
+                    w_as: sol.x.w_as + s * (sol.x.w_as - x0.w_as),
                 }
-                _ => sol.x,
-            };
-            let step_result =
-                solve_engine(ship, req.mode, next * e.g_nom, law, p_law, Some(&guess)).and_then(
-                    |s| {
-                        if branch_jump(&sol.x, &s.x) {
-                            Err(SteadyError::NotConverged(format!(
-                                "no steady state connected to the baseline beyond β = {beta:.5} (the solution branch ends there)"
-                            )))
-                        } else {
-                            Ok(s)
-                        }
-                    },
-                );
-            match step_result {
-                Ok(s) => {
-                    iterations += s.iterations;
-                    prev = Some((beta, sol.x));
-                    beta = next;
-                    sol = s;
-                    step = (2.0 * step).min(CONTINUATION_STEP);
+            }
+            _ => sol.x,
+        };
+        let step_result = solve_engine(ship, req.mode, next * g_nom, law, p_law, Some(&guess))
+            .and_then(|s| {
+                if branch_jump(&sol.x, &s.x) {
+                    Err(SteadyError::NotConverged(format!(
+                        "no steady state connected to the baseline beyond β = {beta:.5} (the solution branch ends there)"
+                    )))
+                } else {
+                    Ok(s)
                 }
-                Err(err) => {
-                    step *= 0.5;
-                    if step < CONTINUATION_MIN_STEP {
-                        return Err(match err {
-                            SteadyError::NotConverged(m) => SteadyError::NotConverged(format!(
-                                "continuation from the baseline stopped at β = {beta:.5}: {m}"
-                            )),
-                            other => other,
-                        });
-                    }
+            });
+        match step_result {
+            Ok(s) => {
+                let iterations = sol.iterations + s.iterations;
+                prev = Some((beta, sol.x));
+                beta = next;
+                sol = EngineSolve { iterations, ..s };
+                step = (2.0 * step).min(CONTINUATION_STEP);
+            }
+            Err(err) => {
+                step *= 0.5;
+                if step < CONTINUATION_MIN_STEP {
+                    return Err(match err {
+                        SteadyError::NotConverged(m) => SteadyError::NotConverged(format!(
+                            "continuation from the baseline stopped at β = {beta:.5}: {m}"
+                        )),
+                        other => other,
+                    });
                 }
             }
         }
     }
+    Ok(sol)
+}
+
+/// The §4.1 record of the solved point `sol`, checked for finiteness and feasibility (§4.3).
+#[allow(clippy::too_many_arguments)]
+fn finish_point(
+    ship: &Ship,
+    req: &PointRequest,
+    law: AssistLaw,
+    g_als: f64,
+    p_ref: f64,
+    sol: EngineSolve,
+    validity: &Validity,
+) -> Result<SteadyPoint, SteadyError> {
     let x = sol.x;
     let (state, inputs) = steady_core(ship, sol.n, sol.v_s, g_als, &x);
     let (_, sig) = ship.core(&state, &inputs);
     let mut point = record(ship, req, law, g_als, &state, &x, &sig, p_ref);
-    point.iterations = iterations;
+    point.iterations = sol.iterations;
     let bad = non_finite_fields(&point);
     if !bad.is_empty() {
         return Err(SteadyError::NonFinite(format!(
