@@ -132,6 +132,10 @@ enum Command {
         /// Operating policy (overrides `[optimiser] policy`).
         #[arg(long, value_enum)]
         policy: Option<PolicyArg>,
+        /// Keep every controller gain at its `[controllers]` value (no control co-design, even
+        /// where `[design]` gives gain bounds).
+        #[arg(long)]
+        fixed_gains: bool,
     },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
@@ -230,6 +234,7 @@ fn dispatch(command: Command) -> ExitCode {
             quiet,
             objective,
             policy,
+            fixed_gains,
         } => {
             let opts = OptimiseArgs {
                 profile,
@@ -239,6 +244,7 @@ fn dispatch(command: Command) -> ExitCode {
                 quiet,
                 objective: objective.map(Into::into),
                 policy: policy.map(Into::into),
+                fixed_gains,
             };
             optimise_cmd(&study, &opts)
         }
@@ -752,6 +758,7 @@ struct OptimiseArgs {
     quiet: bool,
     objective: Option<crate::study::Objective>,
     policy: Option<Policy>,
+    fixed_gains: bool,
 }
 
 fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
@@ -773,6 +780,9 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
     }
     if let Some(policy) = args.policy {
         study.optimiser.policy = policy;
+    }
+    if args.fixed_gains {
+        study.design.gains = [None; 4];
     }
     // The default folder is reports/<name>, relative to the working directory; `reports` is
     // created if missing. A study name is an identifier (validated), never a path.
@@ -880,6 +890,26 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
     emit_then(&text, ExitCode::SUCCESS)
 }
 
+/// "  controller gains K_pV …, K_iV … (retuned; study: …)" when the optimum's gains differ from
+/// the start design's, else `None`.
+fn gains_line(d: &crate::design::Design, start: &crate::design::Design) -> Option<String> {
+    if d.gains == start.gains {
+        return None;
+    }
+    let list = |g: &crate::design::Gains| {
+        crate::design::GAINS
+            .iter()
+            .map(|v| v.show(g))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    Some(format!(
+        "  controller gains retuned: {} (study: {})",
+        list(&d.gains),
+        list(&start.gains)
+    ))
+}
+
 /// The terminal summary of an optimisation.
 fn optimise_text(
     study: &study::Study,
@@ -909,6 +939,9 @@ fn optimise_text(
         d.assist_rating_w / 1e3,
         d.droop_gain_w_per_pa
     );
+    if let Some(line) = gains_line(d, &outcome.start.design) {
+        let _ = writeln!(t, "{line}");
+    }
     let _ = writeln!(
         t,
         "  net fuel saving {:.3} % = {:.1} t/yr (start design: {:.3} % = {:.1} t/yr); ALS on {:.0} h/yr",

@@ -1,9 +1,16 @@
 //! An ALS design: the values of the optimiser's design variables, and the plant they make.
+//!
+//! The controller gains of the ship-speed loop and of the bypass-valve loop (MODEL.md §1.9) are
+//! part of a design too (control co-design): they do not enter the steady equations — in a
+//! steady state every controller sits at its set point, whatever its gains (§1.12) — so the
+//! annual saving and the capital cost do not depend on them; only the transient limits of §4.5
+//! do. The optimiser therefore chooses them per candidate design in its transient gate
+//! (`optimise::gains`), within the bounds a study gives in `[design]`.
 
 use serde::Serialize;
 
 use crate::model::assist::AssistLaw;
-use crate::params::Plant;
+use crate::params::{Controllers, Plant};
 use crate::study::Study;
 
 /// One point of the design space (the study's `[design]` variables), SI.
@@ -20,14 +27,133 @@ pub struct Design {
     /// Assist law.
     #[serde(serialize_with = "serialize_law")]
     pub assist_law: AssistLaw,
+    /// Controller gains (the study's `[controllers]` values unless the optimiser retuned them).
+    #[serde(flatten)]
+    pub gains: Gains,
 }
 
 fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(law.name())
 }
 
+/// The controller gains a design may retune (MODEL.md §1.9.2, §1.9.3), SI; serialised under
+/// their study keys.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Gains {
+    /// Ship-speed PI proportional gain K_pV [-] (per unit speed error → per unit n_MCR).
+    pub speed_kp: f64,
+    /// Ship-speed PI integral gain K_iV [1/s].
+    pub speed_ki_per_s: f64,
+    /// Bypass-valve PI proportional gain K_pv [-] (per unit of G_nom).
+    pub valve_kp: f64,
+    /// Bypass-valve PI integral gain K_iv [1/s].
+    pub valve_ki_per_s: f64,
+}
+
+/// One retunable controller gain: its study key (in `[controllers]` and `[design]`), label,
+/// unit, and where it lives in [`Gains`] and in the plant's [`Controllers`]. Every use of the
+/// gains (bounds, the tuning search, tables, JSON, the terminal) is derived from [`GAINS`].
+#[derive(Debug, Clone, Copy)]
+pub struct GainVar {
+    /// Study key.
+    pub key: &'static str,
+    /// Symbol for tables and figures.
+    pub label: &'static str,
+    /// Unit ("" for per-unit gains).
+    pub unit: &'static str,
+    /// Value in a [`Gains`].
+    pub get: fn(&Gains) -> f64,
+    /// Sets the value in a [`Gains`].
+    pub set: fn(&mut Gains, f64),
+    /// Value in the plant's controllers.
+    pub of_controllers: fn(&Controllers) -> f64,
+    /// Sets the value in the plant's controllers.
+    pub to_controllers: fn(&mut Controllers, f64),
+}
+
+/// The retunable gains, in [`Gains`] order.
+pub const GAINS: [GainVar; 4] = [
+    GainVar {
+        key: "speed_kp",
+        label: "K_pV",
+        unit: "",
+        get: |g| g.speed_kp,
+        set: |g, v| g.speed_kp = v,
+        of_controllers: |c| c.k_pvs,
+        to_controllers: |c, v| c.k_pvs = v,
+    },
+    GainVar {
+        key: "speed_ki_per_s",
+        label: "K_iV",
+        unit: "1/s",
+        get: |g| g.speed_ki_per_s,
+        set: |g, v| g.speed_ki_per_s = v,
+        of_controllers: |c| c.k_ivs,
+        to_controllers: |c, v| c.k_ivs = v,
+    },
+    GainVar {
+        key: "valve_kp",
+        label: "K_pv",
+        unit: "",
+        get: |g| g.valve_kp,
+        set: |g, v| g.valve_kp = v,
+        of_controllers: |c| c.k_pv,
+        to_controllers: |c, v| c.k_pv = v,
+    },
+    GainVar {
+        key: "valve_ki_per_s",
+        label: "K_iv",
+        unit: "1/s",
+        get: |g| g.valve_ki_per_s,
+        set: |g, v| g.valve_ki_per_s = v,
+        of_controllers: |c| c.k_iv,
+        to_controllers: |c, v| c.k_iv = v,
+    },
+];
+
+impl GainVar {
+    /// "label value unit" for tables and the terminal, the value to 3 significant digits.
+    pub fn show(&self, g: &Gains) -> String {
+        let x = (self.get)(g);
+        let digits = if x > 0.0 {
+            (2 - x.log10().floor() as i32).clamp(0, 8) as usize
+        } else {
+            2
+        };
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!("{} {x:.digits$}{unit}", self.label)
+    }
+}
+
+impl Gains {
+    /// The gains of the plant's controllers.
+    pub fn of(controllers: &Controllers) -> Gains {
+        let mut g = Gains {
+            speed_kp: 0.0,
+            speed_ki_per_s: 0.0,
+            valve_kp: 0.0,
+            valve_ki_per_s: 0.0,
+        };
+        for v in &GAINS {
+            (v.set)(&mut g, (v.of_controllers)(controllers));
+        }
+        g
+    }
+
+    /// `controllers` with these gains.
+    pub fn apply(&self, controllers: &mut Controllers) {
+        for v in &GAINS {
+            (v.to_controllers)(controllers, (v.get)(self));
+        }
+    }
+}
+
 impl Design {
-    /// The study's start design (the `start` values of `[design]`).
+    /// The study's start design (the `start` values of `[design]`, the `[controllers]` gains).
     pub fn start(study: &Study) -> Design {
         let d = &study.design;
         Design {
@@ -36,6 +162,7 @@ impl Design {
             assist_rating_w: d.assist_rating.start,
             droop_gain_w_per_pa: d.droop_gain.start,
             assist_law: d.assist_law.start,
+            gains: Gains::of(&study.plant.controllers),
         }
     }
 
@@ -46,6 +173,7 @@ impl Design {
         p.limits.beta_lim = self.bleed_limit;
         p.assist.w_as_max = self.assist_rating_w;
         p.assist.k_d = self.droop_gain_w_per_pa;
+        self.gains.apply(&mut p.controllers);
         p
     }
 }

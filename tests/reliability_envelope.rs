@@ -114,6 +114,7 @@ fn design(study: &Study, rng: &mut Rng, draw: Draw, law: AssistLaw) -> Design {
         assist_rating_w: x(&d.assist_rating),
         droop_gain_w_per_pa: x(&d.droop_gain),
         assist_law: law,
+        gains: Design::start(study).gains,
     }
 }
 

@@ -283,6 +283,7 @@ fn shipped_economics_and_optimiser_settings() {
             nelder_mead_iterations: 60,
             surrogate_iterations: 15,
             map_points: 7,
+            gain_candidates: 16,
         }
     );
     assert_eq!(s.optimiser.objective.name(), "fuel");

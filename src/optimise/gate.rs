@@ -11,15 +11,20 @@
 //! hold the scavenge pressure. So a design at least as hard as one that failed is skipped as
 //! infeasible without a run (a pass is never inferred). Inferred failures steer the search
 //! only: the design reported ([`GatedObjective::confirm_best`]) is always checked for real.
+//!
+//! # Control co-design
+//! When the study frees controller gains, a check asks whether any of the [`GainTuner`]'s
+//! candidate gain sets passes (see [`super::gains`]); a failure means that none does.
 
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use super::gains::GainTuner;
 use super::problem::{
-    demanding_bin, with_checks, DesignKpis, DesignMap, PlantObjective, TransientChecks,
-    CHECK_MARGIN,
+    demanding_bin, with_checks, DesignKpis, DesignMap, PlantObjective, CHECK_MARGIN,
 };
 use super::search::{Eval, Objective};
 use crate::design::Design;
@@ -49,6 +54,8 @@ struct Entry {
     /// Physical values of the four variables.
     values: [f64; 4],
     gate: Gate,
+    /// Checked with retunable gains ([`GatedObjective::enable_tuning`]).
+    tuned: bool,
 }
 
 /// The gated objective of one law (see the module documentation).
@@ -61,6 +68,11 @@ pub struct GatedObjective<'a> {
     /// Transient runs made (checks).
     runs: Mutex<usize>,
     progress: Option<&'a (dyn Fn(&str) + Sync)>,
+    /// The controller-gain candidates of the control co-design.
+    pub tuner: GainTuner,
+    /// Whether a check may retune the gains ([`GatedObjective::enable_tuning`]); until then
+    /// every design is checked with the study's gains.
+    tuning: AtomicBool,
 }
 
 fn key(v: &[f64; 4]) -> [u64; 4] {
@@ -88,6 +100,8 @@ impl<'a> GatedObjective<'a> {
             incumbent: Mutex::new(None),
             runs: Mutex::new(0),
             progress: None,
+            tuner: GainTuner::new(study),
+            tuning: AtomicBool::new(false),
         }
     }
 
@@ -150,6 +164,7 @@ impl<'a> GatedObjective<'a> {
                         bin,
                         values: map.values(&xs[i]),
                         gate: Gate::Unknown,
+                        tuned: false,
                     },
                 )
             })
@@ -173,20 +188,54 @@ impl<'a> GatedObjective<'a> {
         if let Gate::Checked(p) = known {
             return p;
         }
-        let checks = self.checks_of(&design);
+        let (_, eval) = self.plant.steady_kpis(&design);
+        let check = |d: &Design| {
+            *self.runs.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+            self.plant.check(d, &eval)
+        };
+        let tuned = self.tuning.load(Ordering::SeqCst);
+        let (design, checks) = if tuned {
+            self.tuner.first_passing(&design, check)
+        } else {
+            let c = check(&design);
+            (design, c)
+        };
         let passed = checks.passed;
-        *self.runs.lock().unwrap_or_else(|e| e.into_inner()) += 1;
         let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(e) = entries.get_mut(k) {
-            e.kpis = with_checks(e.kpis.clone(), checks);
+            let kpis = DesignKpis {
+                design,
+                ..e.kpis.clone()
+            };
+            e.kpis = with_checks(kpis, checks);
             e.gate = Gate::Checked(passed);
+            e.tuned = tuned;
         }
         passed
     }
 
-    fn checks_of(&self, design: &Design) -> TransientChecks {
-        let (_, eval) = self.plant.steady_kpis(design);
-        self.plant.check(design, &eval)
+    /// From now on a check may retune the free controller gains (control co-design). Designs
+    /// already checked keep their verdict with the study's gains (a failure there stays a
+    /// failure: retrying every one with each candidate would cost more than the search), and
+    /// the dominance screen infers failures from failures with retuning only. Nothing changes
+    /// when no gain is free.
+    pub fn enable_tuning(&self) {
+        if self.tuner.is_active() {
+            self.tuning.store(true, Ordering::SeqCst);
+        }
+    }
+
+    /// The optimum's canonical controller gains ([`GainTuner::best`]) and its checks with them;
+    /// `kpis` unchanged when no gain is free.
+    pub fn canonical_gains(&self, kpis: DesignKpis) -> DesignKpis {
+        if !self.tuner.is_active() {
+            return kpis;
+        }
+        let (_, eval) = self.plant.steady_kpis(&kpis.design);
+        let (design, checks) = self
+            .tuner
+            .best(&kpis.design, |d| self.plant.check(d, &eval));
+        with_checks(DesignKpis { design, ..kpis }, checks)
     }
 
     /// The transient verdict of `k` inferred from the checked designs, if any.
@@ -197,9 +246,12 @@ impl<'a> GatedObjective<'a> {
             return Some(true);
         }
         let map = self.map();
+        let tuning = self.tuning.load(Ordering::SeqCst);
         for other in entries.values() {
             match other.gate {
-                Gate::Checked(false) if harder(map, e, other) => return Some(false),
+                Gate::Checked(false) if other.tuned == tuning && harder(map, e, other) => {
+                    return Some(false)
+                }
                 _ => {}
             }
         }

@@ -400,6 +400,13 @@ pub fn local_study(study: &Study, best: &Design) -> Study {
     d.droop_gain.start = best.droop_gain_w_per_pa;
     d.assist_law.start = best.assist_law;
     d.assist_law.choices = vec![best.assist_law];
+    // The optimum's controller gains are the start of the local search's gains.
+    for (var, g) in d.gains.iter_mut().zip(&crate::design::GAINS) {
+        if let Some(v) = var {
+            v.start = (g.get)(&best.gains);
+        }
+    }
+    best.gains.apply(&mut s.plant.controllers);
     let o = &mut s.optimiser;
     o.particles = LOCAL_PARTICLES;
     o.iterations = LOCAL_ITERATIONS;

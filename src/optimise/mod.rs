@@ -35,6 +35,7 @@
 //! are evaluated in parallel and read back in batch order; all decisions are sequential).
 
 pub mod explore;
+pub mod gains;
 pub mod gate;
 pub mod limit_prices;
 pub mod problem;
@@ -274,6 +275,39 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
     lowest_capital(&passed, threshold).cloned()
 }
 
+/// The local search of the control co-design: one compass search from `r`'s best with the
+/// gains retunable ([`GatedObjective::enable_tuning`]), over steps from 1/16 of each range, and
+/// its polish. The feasible set only grows when gains may be retuned, so the result is `r`
+/// unless the local search finds better.
+fn codesign(
+    obj: &GatedObjective,
+    r: search::SearchResult,
+    ms: MultiStartSettings,
+    nm: NmSettings,
+) -> search::SearchResult {
+    let local = MultiStartSettings {
+        start_points: 1,
+        local_searches: 1,
+        initial_step: CODESIGN_STEP,
+        ..ms
+    };
+    match search::multistart(obj, local, nm, Some(&r.best_x)) {
+        Ok(l) if l.best_value > r.best_value => search::SearchResult {
+            evaluations: r.evaluations + l.evaluations,
+            history: r.history.into_iter().chain(l.history).collect(),
+            ..l
+        },
+        Ok(l) => search::SearchResult {
+            evaluations: r.evaluations + l.evaluations,
+            ..r
+        },
+        Err(_) => r,
+    }
+}
+
+/// Initial compass step of the co-design local search (fraction of each range).
+pub const CODESIGN_STEP: f64 = 1.0 / 16.0;
+
 /// At most this many designs are checked in transients for real when confirming a law's best
 /// (best first); in practice the first passes, the dominance screen having steered the search.
 pub const CONFIRM_CHECKS: usize = 12;
@@ -323,6 +357,17 @@ pub fn optimise(
             }
         } else {
             search::multistart(&obj, ms, nm, Some(&start_x))
+        };
+        let result = match result {
+            Ok(r) if obj.tuner.is_active() => {
+                progress(&format!(
+                    "{} law: retuning the controller gains around the best design",
+                    law.name()
+                ));
+                obj.enable_tuning();
+                Ok(codesign(&obj, r, ms, nm))
+            }
+            other => other,
         };
         let mut entry = LawSearch {
             law,
@@ -379,6 +424,10 @@ pub fn optimise(
                 }
             }
         }
+    }
+    if objectives[best_law].tuner.is_active() {
+        progress("choosing the optimum's controller gains");
+        best = objectives[best_law].canonical_gains(best);
     }
     let mut evaluated = Vec::new();
     for (entry, obj) in searches.iter_mut().zip(&objectives) {

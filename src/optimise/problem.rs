@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::search::{Eval, Objective};
-use crate::design::Design;
+use crate::design::{Design, Gains};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, BinResult, Evaluation};
 use crate::model::assist::AssistLaw;
@@ -55,6 +55,9 @@ pub struct DesignMap {
     /// Indices of the free (not fixed) variables; the droop gain is fixed for the astatic law,
     /// which does not use it.
     pub free: Vec<usize>,
+    /// The study's controller gains: every design of the map starts from them (the transient
+    /// gate may retune the free ones, [`super::gains`]).
+    pub gains: Gains,
 }
 
 impl DesignMap {
@@ -66,7 +69,12 @@ impl DesignMap {
             .filter(|&i| !vars[i].fixed && vars[i].max > vars[i].min)
             .filter(|&i| !(i == 3 && law != AssistLaw::Droop))
             .collect();
-        DesignMap { vars, law, free }
+        DesignMap {
+            vars,
+            law,
+            free,
+            gains: Gains::of(&study.plant.controllers),
+        }
     }
 
     /// Physical values of all four variables at unit-box point `x` (fixed ones at their start).
@@ -88,6 +96,7 @@ impl DesignMap {
             assist_rating_w: v[2],
             droop_gain_w_per_pa: v[3],
             assist_law: self.law,
+            gains: self.gains,
         }
     }
 

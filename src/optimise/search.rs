@@ -52,6 +52,7 @@ use std::collections::{HashMap, HashSet};
 use serde::{Deserialize, Serialize};
 
 mod multistart;
+pub(crate) use multistart::{halton, primes};
 mod nelder_mead;
 mod pso;
 mod rng;

@@ -280,13 +280,19 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
 
 /// A design with file-boundary units (kW for the rating).
 pub fn design_json(d: &Design) -> Value {
-    json!({
+    let mut v = json!({
         "d_pipe_m": d.d_pipe_m,
         "bleed_limit": d.bleed_limit,
         "assist_rating_kw": d.assist_rating_w / 1e3,
         "droop_gain_w_per_pa": d.droop_gain_w_per_pa,
         "assist_law": d.assist_law.name(),
-    })
+    });
+    if let Value::Object(m) = &mut v {
+        for g in &crate::design::GAINS {
+            m.insert(g.key.into(), json!((g.get)(&d.gains)));
+        }
+    }
+    v
 }
 
 /// A short readable summary for the terminal.

@@ -17,6 +17,7 @@ use super::figure::{
 };
 use super::table::{frame, write_table, Column};
 use super::transient_report::write_figures;
+use crate::design::GAINS;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::{DesignKpis, TransientChecks, VARIABLES};
@@ -53,7 +54,7 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 
 fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, OutputError> {
     let d = &outcome.evaluated;
-    frame(vec![
+    let mut columns = vec![
         Column::Str(
             "assist_law".into(),
             d.iter()
@@ -76,6 +77,14 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
             "droop_gain_w_per_pa".into(),
             d.iter().map(|k| k.design.droop_gain_w_per_pa).collect(),
         ),
+    ];
+    for g in &GAINS {
+        columns.push(Column::F64(
+            g.key.into(),
+            d.iter().map(|k| (g.get)(&k.design.gains)).collect(),
+        ));
+    }
+    columns.extend([
         Column::F64(
             "fuel_saved_t_per_yr".into(),
             d.iter().map(|k| k.fuel_saved_t).collect(),
@@ -105,7 +114,8 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
             "status".into(),
             d.iter().map(|k| k.status.clone()).collect(),
         ),
-    ])
+    ]);
+    frame(columns)
 }
 
 /// The `--json` summary and `summary.json`.
@@ -672,6 +682,13 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     ];
     for (k, a, c) in rows {
         m.push_str(&format!("| {k} | {a} | {c} |\n"));
+    }
+    for g in &GAINS {
+        m.push_str(&format!(
+            "| controller gain | {} | {} |\n",
+            g.show(&d.gains),
+            g.show(&s.design.gains),
+        ));
     }
     m.push_str(&format!("\nStart design: {}.\n", s.status));
     m.push_str(&format!(

@@ -70,6 +70,10 @@ pub struct DesignSpace {
     pub droop_gain: DesignVar,
     /// Assist law (MODEL.md §1.9.4).
     pub assist_law: LawChoice,
+    /// Bounds of the controller gains the optimiser may retune, in [`crate::design::GAINS`]
+    /// order (start: the `[controllers]` value); `None` keeps that gain at its `[controllers]`
+    /// value.
+    pub gains: [Option<DesignVar>; 4],
 }
 
 /// A continuous design variable, SI: start value and bounds, min ≤ start ≤ max.
@@ -215,6 +219,9 @@ pub struct OptimiserSettings {
     pub surrogate_iterations: usize,
     /// Grid points per axis of the design maps, in [3, 40].
     pub map_points: usize,
+    /// Candidate controller-gain sets of the control co-design besides the study's own, in
+    /// [0, 64] (default 16; unused when no gain is free in `[design]`).
+    pub gain_candidates: usize,
 }
 
 /// What a transient scenario does to the ALS set point (MODEL.md §4.5).

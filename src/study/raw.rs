@@ -217,6 +217,18 @@ pub(super) struct RawDesign {
     pub assist_rating_kw: RawVar,
     pub droop_gain_w_per_pa: RawVar,
     pub assist_law: RawLaw,
+    pub speed_kp: Option<RawGainRange>,
+    pub speed_ki_per_s: Option<RawGainRange>,
+    pub valve_kp: Option<RawGainRange>,
+    pub valve_ki_per_s: Option<RawGainRange>,
+}
+
+/// Bounds `{ min, max }` of a retunable controller gain (its start is the `[controllers]` value).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawGainRange {
+    pub min: Num,
+    pub max: Num,
 }
 
 /// One continuous design variable `{ start, min, max, fixed }`.
@@ -273,6 +285,7 @@ pub(super) struct RawOptimiser {
     pub nelder_mead_iterations: Num,
     pub surrogate_iterations: Num,
     pub map_points: Num,
+    pub gain_candidates: Option<Num>,
 }
 
 /// One `[[scenario]]` (MODEL.md §4.5).

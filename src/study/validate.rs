@@ -16,6 +16,7 @@ use super::{
     ControlMode, DesignSpace, DesignVar, Economics, Fuel, LawChoice, Objective, OptimiserSettings,
     Scenario, ScenarioKind, Study,
 };
+use crate::design::GAINS;
 use crate::evaluate::Policy;
 use crate::model::assist::AssistLaw;
 use crate::model::hull::{fit_condition, regression_speeds, wetted_surface};
@@ -145,6 +146,10 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let air = air_distribution(&raw.air_distribution, &c.table("air_distribution"), &design)?;
     let assist = assist(&raw.assist, &c.table("assist"), &design, &engine)?;
     let controllers = controllers(&raw.controllers, &c.table("controllers"), &engine)?;
+    let design = DesignSpace {
+        gains: gain_space(&raw.design, &c.table("design"), &controllers)?,
+        ..design
+    };
     let (limits, j_max) = limits(&raw.limits, &c.table("limits"), &design)?;
     let fuel = fuel(&raw.fuel, &c.table("fuel"))?;
     let economics = economics(&raw.economics, &c.table("economics"))?;
@@ -1151,6 +1156,15 @@ fn optimiser(r: &RawOptimiser, c: &Checker<'_>) -> Result<OptimiserSettings, Inp
             MAP_POINTS,
             "grid points per axis of the design maps",
         )?,
+        gain_candidates: match &r.gain_candidates {
+            Some(v) => count(
+                "gain_candidates",
+                v,
+                GAIN_CANDIDATES,
+                "candidate controller-gain sets of the control co-design",
+            )?,
+            None => DEFAULT_GAIN_CANDIDATES,
+        },
     };
     let budget = search_evaluations(&settings);
     if budget > MAX_SEARCH_EVALUATIONS {
@@ -1198,7 +1212,96 @@ fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
             &DROOP_GAIN,
         )?,
         assist_law: law_choice(&r.assist_law, &c.table("assist_law"))?,
+        gains: [None; 4],
     })
+}
+
+/// Allowed bounds of each retunable gain, in [`GAINS`] order, in the file's unit: above zero
+/// (the tuning search is on a logarithmic scale, and a loop with no gain is no loop) and no
+/// wider than the `[controllers]` ranges.
+const GAIN_DOMAINS: [(f64, f64, &str); 4] = [
+    (0.01, 100.0, "ship-speed proportional gain"),
+    (1e-4, 10.0, "ship-speed integral gain"),
+    (0.01, 100.0, "bypass-valve proportional gain"),
+    (0.01, 100.0, "bypass-valve integral gain"),
+];
+
+/// Allowed `[optimiser] gain_candidates`: each candidate costs one transient check of every
+/// design that fails with the study's gains, so more than 64 would make a search take hours.
+const GAIN_CANDIDATES: (f64, f64) = (0.0, 64.0);
+
+/// `gain_candidates` when the key is absent.
+const DEFAULT_GAIN_CANDIDATES: usize = 16;
+
+/// Largest ratio max/min of a retunable gain's bounds (four decades).
+const GAIN_MAX_RATIO: f64 = 1e4;
+
+/// The `[design]` bounds of the retunable controller gains (control co-design): each optional
+/// `{ min, max }` with 0 < min ≤ max, max/min ≤ 10⁴, containing the `[controllers]` value,
+/// which is the start.
+fn gain_space(
+    r: &RawDesign,
+    c: &Checker<'_>,
+    ctrl: &Controllers,
+) -> Result<[Option<DesignVar>; 4], InputError> {
+    let raws = [
+        &r.speed_kp,
+        &r.speed_ki_per_s,
+        &r.valve_kp,
+        &r.valve_ki_per_s,
+    ];
+    let mut out = [None; 4];
+    for (i, (raw, var)) in raws.iter().zip(GAINS).enumerate() {
+        let Some(raw) = raw else { continue };
+        let (lo, hi, what) = GAIN_DOMAINS[i];
+        let t = c.table(var.key);
+        let min = t.in_range(
+            "min",
+            &raw.min,
+            lo,
+            hi,
+            var.unit,
+            &format!("lower bound of the {what}"),
+        )?;
+        let max = t.in_range(
+            "max",
+            &raw.max,
+            min,
+            hi,
+            var.unit,
+            &format!("upper bound of the {what}; not below min"),
+        )?;
+        if max > GAIN_MAX_RATIO * min {
+            return Err(t.error_at(
+                "max",
+                raw.max.span(),
+                format!(
+                    "upper bound of the {what}: at most {} × min = {} (four decades)",
+                    format_number(GAIN_MAX_RATIO),
+                    format_number(GAIN_MAX_RATIO * min)
+                ),
+            ));
+        }
+        let start = (var.of_controllers)(ctrl);
+        if !(min..=max).contains(&start) {
+            return Err(t.error_at(
+                "min",
+                raw.min.span(),
+                format!(
+                    "bounds of the {what} that contain its [controllers] {} = {} (the start of the search)",
+                    var.key,
+                    format_number(start)
+                ),
+            ));
+        }
+        out[i] = Some(DesignVar {
+            start,
+            min,
+            max,
+            fixed: max == min,
+        });
+    }
+    Ok(out)
 }
 
 /// The physical domain of one continuous design variable, in the file's unit.

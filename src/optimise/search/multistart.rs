@@ -5,7 +5,7 @@ use super::rng::Rng;
 use super::{MultiStartSettings, NmSettings, Objective, Recorder, SearchError};
 
 /// The first `d` prime numbers (the Halton bases).
-fn primes(d: usize) -> Vec<u64> {
+pub(crate) fn primes(d: usize) -> Vec<u64> {
     let mut out = Vec::with_capacity(d);
     let mut n = 2u64;
     while out.len() < d {
@@ -31,7 +31,7 @@ fn radical_inverse(mut i: u64, b: u64) -> f64 {
 }
 
 /// Point `i` (1-based) of the Halton sequence in `d` dimensions.
-pub(super) fn halton(i: u64, bases: &[u64]) -> Vec<f64> {
+pub(crate) fn halton(i: u64, bases: &[u64]) -> Vec<f64> {
     bases.iter().map(|&b| radical_inverse(i, b)).collect()
 }
 
