@@ -147,7 +147,12 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let assist = assist(&raw.assist, &c.table("assist"), &design, &engine)?;
     let controllers = controllers(&raw.controllers, &c.table("controllers"), &engine)?;
     let design = DesignSpace {
-        gains: gain_space(&raw.design, &c.table("design"), &controllers)?,
+        gains: gain_space(
+            &raw.design,
+            &c.table("design"),
+            &raw.controllers,
+            &c.table("controllers"),
+        )?,
         ..design
     };
     let (limits, j_max) = limits(&raw.limits, &c.table("limits"), &design)?;
@@ -1237,13 +1242,20 @@ const DEFAULT_GAIN_CANDIDATES: usize = 16;
 const GAIN_MAX_RATIO: f64 = 1e4;
 
 /// The `[design]` bounds of the retunable controller gains (control co-design): each optional
-/// `{ min, max }` with 0 < min ≤ max, max/min ≤ 10⁴, containing the `[controllers]` value,
-/// which is the start.
+/// `{ min, max }` with 0 < min ≤ max, max/min ≤ 10⁴, containing the `[controllers]` value
+/// (checked against the `[controllers]` key, already validated), which is the start.
 fn gain_space(
     r: &RawDesign,
     c: &Checker<'_>,
-    ctrl: &Controllers,
+    rc: &RawControllers,
+    ctrl_checker: &Checker<'_>,
 ) -> Result<[Option<DesignVar>; 4], InputError> {
+    let ctrl_raw = [
+        &rc.speed_kp,
+        &rc.speed_ki_per_s,
+        &rc.valve_kp,
+        &rc.valve_ki_per_s,
+    ];
     let raws = [
         &r.speed_kp,
         &r.speed_ki_per_s,
@@ -1282,18 +1294,15 @@ fn gain_space(
                 ),
             ));
         }
-        let start = (var.of_controllers)(ctrl);
-        if !(min..=max).contains(&start) {
-            return Err(t.error_at(
-                "min",
-                raw.min.span(),
-                format!(
-                    "bounds of the {what} that contain its [controllers] {} = {} (the start of the search)",
-                    var.key,
-                    format_number(start)
-                ),
-            ));
-        }
+        // The [controllers] value is the search's start: it must lie within the bounds.
+        let start = ctrl_checker.in_range(
+            var.key,
+            ctrl_raw[i],
+            min,
+            max,
+            var.unit,
+            &format!("{what}, within its [design] bounds: the start of the co-design search"),
+        )?;
         out[i] = Some(DesignVar {
             start,
             min,
