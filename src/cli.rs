@@ -880,10 +880,7 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         return output_error(e);
     }
     let text = if args.json {
-        format!(
-            "{}\n",
-            summary_json(&study, &prof, &outcome, ex.checks.as_ref())
-        )
+        format!("{}\n", summary_json(&study, &prof, &outcome, &ex))
     } else {
         optimise_text(&study, &prof, &outcome, &ex, &out)
     };

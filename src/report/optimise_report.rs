@@ -118,8 +118,21 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
     frame(columns)
 }
 
-/// The `--json` summary and `summary.json`.
+/// The `--json` summary and `summary.json` (with the limit prices when they were computed).
 pub fn summary_json(
+    study: &Study,
+    profile: &Profile,
+    outcome: &Outcome,
+    ex: &Exploration,
+) -> Value {
+    let mut json = summary_core(study, profile, outcome, ex.checks.as_ref());
+    if let (Some(lp), Some(obj)) = (&ex.limit_prices, json.as_object_mut()) {
+        obj.insert("limit_prices".into(), json!(lp.prices));
+    }
+    json
+}
+
+fn summary_core(
     study: &Study,
     profile: &Profile,
     outcome: &Outcome,
@@ -861,10 +874,7 @@ pub fn write_report(
     };
     write("summary.md", md.as_bytes())?;
     write("index.html", html(&md, &figs, dir).as_bytes())?;
-    let mut json = summary_json(study, profile, outcome, ex.checks.as_ref());
-    if let (Some(lp), Some(obj)) = (&ex.limit_prices, json.as_object_mut()) {
-        obj.insert("limit_prices".into(), json!(lp.prices));
-    }
+    let json = summary_json(study, profile, outcome, ex);
     let text = serde_json::to_string_pretty(&json).map_err(|e| OutputError::InvalidData {
         path: dir.join("summary.json"),
         message: e.to_string(),
