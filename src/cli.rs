@@ -859,6 +859,23 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         }
         None => (Vec::new(), None),
     };
+    let study_gains = outcome.start.design.gains;
+    let study_gains_checks = match bin {
+        Some(b) if best.gains != study_gains => {
+            let with_study_gains = crate::design::Design {
+                gains: study_gains,
+                ..best
+            };
+            Some(problem::transient_checks(
+                &study,
+                &prof,
+                &with_study_gains,
+                b,
+                &validity,
+            ))
+        }
+        _ => None,
+    };
     bar.set_message("pricing the binding limits (each relaxed by 10 %)");
     let limit_prices =
         crate::optimise::limit_prices::limit_prices(&study, &prof, &outcome, checks.as_ref());
@@ -869,6 +886,7 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         sensitivity,
         transient_runs,
         checks,
+        study_gains_checks,
         limit_prices: Some(limit_prices),
     };
     bar.set_message(format!("writing the report to {}", out.display()));
@@ -938,6 +956,13 @@ fn optimise_text(
     );
     if let Some(line) = gains_line(d, &outcome.start.design) {
         let _ = writeln!(t, "{line}");
+        if let Some(c) = &ex.study_gains_checks {
+            let _ = writeln!(
+                t,
+                "  with the study's gains this design {}",
+                crate::report::optimise_report::codesign_sentence(c)
+            );
+        }
     }
     let _ = writeln!(
         t,

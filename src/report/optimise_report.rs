@@ -41,6 +41,9 @@ pub struct Exploration {
     pub transient_runs: Vec<Run>,
     /// The optimum's transient checks (key figures).
     pub checks: Option<TransientChecks>,
+    /// When the optimum's controller gains were retuned (control co-design): its transient
+    /// checks with the study's `[controllers]` gains instead.
+    pub study_gains_checks: Option<TransientChecks>,
     /// The price of each binding limit (relaxed by 10 %); `None` if not computed.
     pub limit_prices: Option<LimitPrices>,
 }
@@ -118,6 +121,16 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
     frame(columns)
 }
 
+/// What the optimum does with the study's gains: "passes every transient limit too" or
+/// "fails run: limit, …".
+pub fn codesign_sentence(c: &TransientChecks) -> String {
+    if c.passed {
+        "passes every transient limit too (the retuned gains have more margin)".into()
+    } else {
+        format!("fails {}", c.violated.join(", "))
+    }
+}
+
 /// The `--json` summary and `summary.json` (with the limit prices when they were computed).
 pub fn summary_json(
     study: &Study,
@@ -126,8 +139,16 @@ pub fn summary_json(
     ex: &Exploration,
 ) -> Value {
     let mut json = summary_core(study, profile, outcome, ex.checks.as_ref());
-    if let (Some(lp), Some(obj)) = (&ex.limit_prices, json.as_object_mut()) {
-        obj.insert("limit_prices".into(), json!(lp.prices));
+    if let Some(obj) = json.as_object_mut() {
+        if let Some(lp) = &ex.limit_prices {
+            obj.insert("limit_prices".into(), json!(lp.prices));
+        }
+        if let Some(c) = &ex.study_gains_checks {
+            obj.insert(
+                "study_gains_transients".into(),
+                json!({ "passed": c.passed, "violated": c.violated }),
+            );
+        }
     }
     json
 }
@@ -704,6 +725,13 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         ));
     }
     m.push_str(&format!("\nStart design: {}.\n", s.status));
+    if let Some(c) = &ex.study_gains_checks {
+        m.push_str(&format!(
+            "\nControl co-design: the optimiser retuned the controller gains. With the study's \
+             `[controllers]` gains this design {}.\n",
+            codesign_sentence(c)
+        ));
+    }
     m.push_str(&format!(
         "\nVariables on a bound: {}.\n",
         if outcome.bound_active.is_empty() {
