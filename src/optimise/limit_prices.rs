@@ -390,7 +390,8 @@ pub const LOCAL_ITERATIONS: usize = 2;
 pub const LOCAL_NELDER_MEAD: usize = 20;
 
 /// `study` set up for the local re-optimisation around `best`: the optimum's assist law only, the
-/// optimum as the start point, a small search budget ([`LOCAL_PARTICLES`]).
+/// optimum as the start point, its controller gains fixed, a small search budget
+/// ([`LOCAL_PARTICLES`]).
 pub fn local_study(study: &Study, best: &Design) -> Study {
     let mut s = study.clone();
     let d = &mut s.design;
@@ -400,12 +401,9 @@ pub fn local_study(study: &Study, best: &Design) -> Study {
     d.droop_gain.start = best.droop_gain_w_per_pa;
     d.assist_law.start = best.assist_law;
     d.assist_law.choices = vec![best.assist_law];
-    // The optimum's controller gains are the start of the local search's gains.
-    for (var, g) in d.gains.iter_mut().zip(&crate::design::GAINS) {
-        if let Some(v) = var {
-            v.start = (g.get)(&best.gains);
-        }
-    }
+    // The local search keeps the optimum's controller gains (no second co-design): a limit's
+    // price is what relaxing it gains at the gains chosen for the optimum.
+    d.gains = [None; 4];
     best.gains.apply(&mut s.plant.controllers);
     let o = &mut s.optimiser;
     o.particles = LOCAL_PARTICLES;
