@@ -9,6 +9,7 @@ pub mod hull;
 pub mod injector;
 pub mod pipe;
 pub mod propeller;
+pub mod resistance;
 pub mod valve;
 
 /// Reference data shared by the component unit tests (MODEL.md §3).
