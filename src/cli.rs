@@ -167,6 +167,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Resistance breakdown of a condition's method at one speed, or its calm-water speed–power
+    /// table (MODEL.md §1.4, §4.6).
+    Resistance {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Loading condition defined in the study.
+        #[arg(long)]
+        condition: String,
+        /// Ship speed [kn]: the breakdown of the method at this speed.
+        #[arg(long, conflicts_with = "speeds", required_unless_present = "speeds")]
+        speed_kn: Option<f64>,
+        /// Speeds a:b:step [kn]: effective power, delivered power and % MCR on the propeller
+        /// curve.
+        #[arg(long)]
+        speeds: Option<String>,
+        /// Print JSON (SI keys) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Solve one steady operating point of the plant (MODEL.md §1.12).
     Steady {
         /// Study file (TOML).
@@ -262,6 +281,13 @@ fn dispatch(command: Command) -> ExitCode {
             out.as_deref(),
             json,
         ),
+        Command::Resistance {
+            study,
+            condition,
+            speed_kn,
+            speeds,
+            json,
+        } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json),
         Command::Steady {
             study,
             condition,
@@ -403,6 +429,64 @@ fn warn_all(eval: &crate::evaluate::Evaluation) {
     for w in eval.warnings() {
         message(format!("warning: {w}"));
     }
+}
+
+/// `airlube resistance`: the breakdown of the condition's resistance method at `speed_kn`, or
+/// the speed–power table at the speeds of `speeds` (`a:b:step`).
+fn resistance_cmd(
+    path: &Path,
+    condition: &str,
+    speed_kn: Option<f64>,
+    speeds: Option<&str>,
+    json: bool,
+) -> ExitCode {
+    use crate::speed_power as sp;
+
+    let study = match study::load(path) {
+        Ok(s) => s,
+        Err(e) => return input_error(e),
+    };
+    let ship = match Ship::new(&study.plant, condition) {
+        Ok(s) => s,
+        Err(e) => return input_error(format!("{}: --condition: {e}", path.display())),
+    };
+    let speeds_kn = match (speed_kn, speeds) {
+        (Some(v), _) if v > 0.0 && v <= MAX_SPEED_KN => vec![v],
+        (Some(v), _) => {
+            return input_error(format!(
+                "--speed-kn {}: allowed: 0 < V ≤ {MAX_SPEED_KN} kn",
+                crate::study::input::format_number(v)
+            ))
+        }
+        (None, Some(spec)) => match sp::parse_speeds(spec, MAX_SPEED_KN) {
+            Ok(v) => v,
+            Err(e) => return input_error(e),
+        },
+        (None, None) => return input_error("give --speed-kn or --speeds"),
+    };
+    if let Some(e) = speeds_kn
+        .iter()
+        .find_map(|&v| sp::method_range(&ship, kn_to_mps(v)).err())
+    {
+        return input_error(format!("{}: {e}", path.display()));
+    }
+    let text = if speeds.is_some() {
+        let rows = sp::table(&ship, &speeds_kn);
+        if json {
+            format!("{}\n", sp::table_json(&rows))
+        } else {
+            sp::table_text(&ship, &rows)
+        }
+    } else {
+        let v = kn_to_mps(speeds_kn[0]);
+        let b = sp::at(&ship, v);
+        if json {
+            format!("{}\n", sp::breakdown_json(&ship, &b, v))
+        } else {
+            sp::breakdown_text(&ship, &b, v)
+        }
+    };
+    emit_then(&text, ExitCode::SUCCESS)
 }
 
 fn steady(

@@ -24,6 +24,7 @@ pub mod plant;
 pub mod profile;
 pub mod report;
 pub mod solve;
+pub mod speed_power;
 pub mod study;
 pub mod transient;
 pub mod units;

@@ -4,6 +4,8 @@
 //! (`crate::study`) after every value has been checked against its physical range; the model code
 //! never re-validates them.
 
+use crate::model::resistance::Method;
+
 /// Ambient and sea-water properties (MODEL.md §1.1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Environment {
@@ -40,18 +42,23 @@ pub struct Hull {
     pub m_add: f64,
 }
 
-/// Draft-dependent data of one loading condition (MODEL.md §3, `_laden` / `_ballast` keys).
+/// Draft-dependent data of one loading condition (MODEL.md §3, `_laden` / `_ballast` keys), with
+/// its resistance method (MODEL.md §1.4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadingCondition {
     /// Name used by the CLI and the profiles (e.g. `laden`).
     pub name: String,
-    /// Even-keel draft T [m].
+    /// Resistance method and its data (§1.4.1 regression, §1.4.4 Holtrop–Mennen, §1.4.5 table).
+    pub method: Method,
+    /// Even-keel draft T [m] (Holtrop–Mennen: the mean of T_F and T_A).
     pub draft: f64,
-    /// Block coefficient C_b [-].
+    /// Block coefficient C_b [-] (on L_pp; Holtrop–Mennen: ∇/(L_WL B T)).
     pub c_b: f64,
-    /// Form factor k [-] (the viscous resistance is (1 + k) C_F).
+    /// Form factor k [-] (the viscous resistance is (1 + k) C_F; Holtrop–Mennen: k₁; 0 for a
+    /// table).
     pub form_k: f64,
-    /// Residual (wave) resistance coefficient at Fn_ref, C_W,ref [-].
+    /// Residual (wave) resistance coefficient at Fn_ref, C_W,ref [-] (regression method only; 0
+    /// for the others).
     pub c_w_ref: f64,
     /// Transverse projected area above water A_T [m²].
     pub a_t: f64,
@@ -59,6 +66,10 @@ pub struct LoadingCondition {
     pub wake: f64,
     /// Thrust deduction fraction t_p [-].
     pub thrust_deduction: f64,
+    /// Relative rotative efficiency η_R of the propeller behind this condition's hull [-]: the
+    /// study's `relative_rotative_efficiency`, HM82 (25) for Holtrop–Mennen if none is given, else
+    /// the propeller's.
+    pub eta_r: f64,
     /// Resistance regression coefficients [k1, k2, k3] of (P19), fitted at validation.
     pub k: [f64; 3],
 }

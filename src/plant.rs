@@ -178,7 +178,7 @@ impl<'a> Ship<'a> {
         let k_t = self.screw.kt(j);
         let k_q = self.screw.kq(j);
         let thrust = propeller::thrust(k_t, pl.env.rho_w, n, prop.diameter);
-        let q_p = propeller::torque(k_q, pl.env.rho_w, n, prop.diameter, prop.eta_r);
+        let q_p = propeller::torque(k_q, pl.env.rho_w, n, prop.diameter, self.cond.eta_r);
         let r_t = hull::regression_resistance(&self.cond.k, v_s);
         let t_a = hull::air_layer_thickness(&pl.env, &pl.hull, self.cond, g_inj, v_s);
         let c_r = hull::resistance_ratio(&pl.env, &pl.hull, self.cond, &pl.als_drag, t_a, v_s);

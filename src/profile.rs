@@ -29,7 +29,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::model::hull::{fit_condition, regression_speeds, wetted_surface};
+use crate::model::hull::{fit_condition, fit_range, wetted_surface};
+use crate::model::resistance::Method;
 use crate::params::{LoadingCondition, Plant};
 use crate::study::input::{self, format_number, Bound, Checker, InputError, Interval};
 use crate::units::{kn_to_mps, mps_to_kn};
@@ -264,6 +265,14 @@ fn condition(
         ..base.clone()
     };
     if let Some(draft) = &r.draft_m {
+        if resolved.method != Method::Regression {
+            return Err(c.error_at(
+                "draft_m",
+                draft.span(),
+                "no draft override: the base condition's resistance method is not the regression \
+                 method (MODEL.md §1.4); give the study a condition at this draft",
+            ));
+        }
         resolved.draft = c.within(
             "draft_m",
             draft,
@@ -298,10 +307,11 @@ fn condition(
             )
         })?;
     }
+    let bins = bins(r, c, &resolved)?;
     Ok(ProfileCondition {
         name,
         condition: resolved,
-        bins: bins(r, c)?,
+        bins,
     })
 }
 
@@ -362,8 +372,12 @@ fn not_a_study_condition(e: InputError, allowed: &str) -> InputError {
     }
 }
 
-/// The speed bins of one condition, in file order.
-fn bins(r: &RawCondition, c: &Checker<'_>) -> Result<Vec<SpeedBin>, InputError> {
+/// The speed bins of one condition `cond`, in file order, within its regression's speeds.
+fn bins(
+    r: &RawCondition,
+    c: &Checker<'_>,
+    cond: &LoadingCondition,
+) -> Result<Vec<SpeedBin>, InputError> {
     let speeds = r.speed_kn.get_ref();
     if speeds.is_empty() {
         return Err(c.error_at(
@@ -376,9 +390,7 @@ fn bins(r: &RawCondition, c: &Checker<'_>) -> Result<Vec<SpeedBin>, InputError> 
     if let Some(margins) = &r.resistance_margin {
         same_length(c, "resistance_margin", margins, speeds.len())?;
     }
-    let regression = regression_speeds();
-    let lowest = regression.iter().copied().fold(f64::INFINITY, f64::min);
-    let highest = regression.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (lowest, highest) = fit_range(cond);
     let (lowest_kn, highest_kn) = (
         format_number(mps_to_kn(lowest)),
         format_number(mps_to_kn(highest)),
@@ -402,7 +414,7 @@ fn bins(r: &RawCondition, c: &Checker<'_>) -> Result<Vec<SpeedBin>, InputError> 
                 j,
             ));
         }
-        // Speeds are finite and ≥ 5 kn here, so equal speeds have equal bits.
+        // Speeds are finite and positive here, so equal speeds have equal bits.
         if let Some(first) = seen.insert(speed_kn.to_bits(), j) {
             return Err(at_element(
                 c.error_at(

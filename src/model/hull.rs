@@ -1,4 +1,6 @@
 //! Hull resistance, its regression (P19) and the air-layer drag reduction (P6, P9), MODEL.md §1.4.
+//! The resistance method of a condition (§1.4.1 regression, §1.4.4 Holtrop–Mennen, §1.4.5 table)
+//! sets its displacement, wetted surface, friction and the data the regression is fitted to.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -8,12 +10,18 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::gas::AIR;
 use crate::model::injector::outlet_pressure;
+use crate::model::resistance::holtrop_mennen as hm;
+use crate::model::resistance::{Breakdown, Method};
 use crate::params::{AlsDrag, Environment, Hull, LoadingCondition};
 use crate::units::kn_to_mps;
 
-/// Displacement volume ∇ = C_b L_pp B T [m³] (§1.4.1).
+/// Displacement volume ∇ [m³]: C_b L_pp B T (§1.4.1), or the Holtrop–Mennen condition's own
+/// (§1.4.4).
 pub fn displacement_volume(hull: &Hull, cond: &LoadingCondition) -> f64 {
-    cond.c_b * hull.l_pp * hull.beam * cond.draft
+    match &cond.method {
+        Method::HoltropMennen { hull: h, .. } => h.volume,
+        _ => cond.c_b * hull.l_pp * hull.beam * cond.draft,
+    }
 }
 
 /// Displacement mass Δ = ρ_w ∇ [kg] (P8).
@@ -26,9 +34,13 @@ pub fn surge_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f6
     displacement_mass(env, hull, cond) * (1.0 + hull.m_add)
 }
 
-/// Mumford wetted surface S = 1.7 L_pp T + ∇/T [m²] (§1.4.1).
+/// Wetted surface S [m²]: Mumford's 1.7 L_pp T + ∇/T (§1.4.1), or the Holtrop–Mennen
+/// condition's bare-hull S (given, or HM82 (11), §1.4.4).
 pub fn wetted_surface(hull: &Hull, cond: &LoadingCondition) -> f64 {
-    1.7 * hull.l_pp * cond.draft + displacement_volume(hull, cond) / cond.draft
+    match &cond.method {
+        Method::HoltropMennen { hull: h, .. } => h.wetted,
+        _ => 1.7 * hull.l_pp * cond.draft + displacement_volume(hull, cond) / cond.draft,
+    }
 }
 
 /// ITTC-1957 friction line C_F = 0.075/(log10 Re − 2)² with Re = V L_pp/ν_w (§1.4.1).
@@ -49,24 +61,96 @@ pub struct MethodResistance {
     pub r_method: f64,
 }
 
-/// The resistance method of §1.4.1 at ship speed `speed` [m/s] (> 0).
+/// The resistance of the condition's method at ship speed `speed` [m/s] (> 0): §1.4.1 for the
+/// regression method, R_total + R_wind of Holtrop–Mennen (§1.4.4), the P19 fit of a table
+/// (§1.4.5).
 pub fn method_resistance(
     env: &Environment,
     hull: &Hull,
     cond: &LoadingCondition,
     speed: f64,
 ) -> MethodResistance {
+    let b = breakdown(env, hull, cond, speed);
+    MethodResistance {
+        c_f: b.c_f,
+        r_f: b.r_f,
+        r_method: b.r_total,
+    }
+}
+
+/// The components of the condition's resistance at ship speed `speed` [m/s] (> 0); terms the
+/// method does not have are 0 (§1.4.1, §1.4.4, §1.4.5).
+pub fn breakdown(env: &Environment, hull: &Hull, cond: &LoadingCondition, speed: f64) -> Breakdown {
+    let r_wind = 0.5 * env.rho_air_amb * hull.c_da * cond.a_t * speed * speed;
+    match &cond.method {
+        Method::Regression => regression_method(env, hull, cond, speed, r_wind),
+        Method::HoltropMennen { hull: h, .. } => {
+            let r = hm::resistance(env, h, speed);
+            Breakdown {
+                c_f: r.c_f,
+                one_plus_k1: r.one_plus_k1,
+                r_f: r.r_f,
+                r_w: r.r_w,
+                r_app: r.r_app,
+                r_b: r.r_b,
+                r_tr: r.r_tr,
+                r_a: r.r_a,
+                r_wind,
+                r_total: r.r_total + r_wind,
+            }
+        }
+        Method::Table { .. } => {
+            let c_f = friction_coefficient(env, hull, speed);
+            Breakdown {
+                c_f,
+                r_f: 0.5 * env.rho_w * wetted_surface(hull, cond) * speed * speed * c_f,
+                r_total: regression_resistance(&cond.k, speed),
+                ..Breakdown::default()
+            }
+        }
+    }
+}
+
+/// The documented method of §1.4.1: R_method(V) = ½ ρ_w S V² [(1 + k) C_F + C_A + C_W] + R_wind,
+/// C_W = C_W,ref (Fn/Fn_ref)⁴.
+fn regression_method(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+    speed: f64,
+    r_wind: f64,
+) -> Breakdown {
     let s = wetted_surface(hull, cond);
     let c_f = friction_coefficient(env, hull, speed);
     let froude = speed / (env.g * hull.l_pp).sqrt();
     let c_w = cond.c_w_ref * (froude / hull.fn_ref).powi(4);
     let dyn_pressure = 0.5 * env.rho_w * s * speed * speed;
-    let r_wind = 0.5 * env.rho_air_amb * hull.c_da * cond.a_t * speed * speed;
-    MethodResistance {
+    Breakdown {
         c_f,
+        one_plus_k1: 1.0 + cond.form_k,
         r_f: dyn_pressure * c_f,
-        r_method: dyn_pressure * ((1.0 + cond.form_k) * c_f + hull.c_a + c_w) + r_wind,
+        r_w: dyn_pressure * c_w,
+        r_a: dyn_pressure * hull.c_a,
+        r_wind,
+        r_total: dyn_pressure * ((1.0 + cond.form_k) * c_f + hull.c_a + c_w) + r_wind,
+        ..Breakdown::default()
     }
+}
+
+/// Flat-plate friction of the whole hull R_F = ½ ρ_w S V² C_F [N] at `speed` [m/s] (> 0), C_F on
+/// L_pp (§1.4.1, table) or on L_WL (Holtrop–Mennen), the friction the air layer reduces (P9).
+pub fn friction_resistance(
+    env: &Environment,
+    hull: &Hull,
+    cond: &LoadingCondition,
+    speed: f64,
+) -> f64 {
+    let c_f = match &cond.method {
+        Method::HoltropMennen { hull: h, .. } => hm::friction_coefficient(env, h, speed),
+        _ => friction_coefficient(env, hull, speed),
+    };
+    let dyn_pressure = 0.5 * env.rho_w * wetted_surface(hull, cond) * speed * speed;
+    dyn_pressure * c_f
 }
 
 /// Regression resistance R_t(V) = k1 V + k2 V² + k3 V³ [N] (P19).
@@ -185,14 +269,45 @@ fn polish_active_set(a: &DMatrix<f64>, b: &DVector<f64>, z_ipm: &[f64]) -> Optio
     kkt_ok.then_some(z)
 }
 
-/// The regression coefficients of one condition: (P19) fitted to the method of §1.4.1 at the
-/// speeds of [`regression_speeds`].
+/// The speeds at which the regression (P19) of a condition is fitted [m/s]: those of
+/// [`regression_speeds`] (§1.4.2); 23 evenly spaced speeds over the fit range of a Holtrop–Mennen
+/// condition; a table's own speeds.
+pub fn fit_speeds(cond: &LoadingCondition) -> Vec<f64> {
+    match &cond.method {
+        Method::Regression => regression_speeds(),
+        Method::HoltropMennen {
+            fit_range: [lo, hi],
+            ..
+        } => (0..23).map(|i| lo + (hi - lo) * i as f64 / 22.0).collect(),
+        Method::Table { speeds, .. } => speeds.clone(),
+    }
+}
+
+/// Lowest and highest speed of [`fit_speeds`] [m/s]: the speeds at which the condition's
+/// regression (P19) is valid.
+pub fn fit_range(cond: &LoadingCondition) -> (f64, f64) {
+    let speeds = fit_speeds(cond);
+    (
+        speeds.iter().copied().fold(f64::INFINITY, f64::min),
+        speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+/// The regression coefficients of one condition: (P19) fitted to the condition's method at the
+/// speeds of [`fit_speeds`] (§1.4.2; a table's own resistances, §1.4.5).
 pub fn fit_condition(
     env: &Environment,
     hull: &Hull,
     cond: &LoadingCondition,
 ) -> Result<[f64; 3], FitError> {
-    let speeds = regression_speeds();
+    if let Method::Table {
+        speeds,
+        resistances,
+    } = &cond.method
+    {
+        return fit_nonnegative_cubic(speeds, resistances);
+    }
+    let speeds = fit_speeds(cond);
     let r: Vec<f64> = speeds
         .iter()
         .map(|&v| method_resistance(env, hull, cond, v).r_method)
@@ -233,6 +348,6 @@ pub fn resistance_ratio(
     }
     let v = speed.max(0.1);
     let a_cov = als.a_cov / wetted_surface(hull, cond);
-    let r_f = method_resistance(env, hull, cond, v).r_f;
+    let r_f = friction_resistance(env, hull, cond, v);
     1.0 - drag_reduction(als, t_a) * a_cov * r_f / regression_resistance(&cond.k, v)
 }

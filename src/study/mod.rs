@@ -11,7 +11,10 @@
 //! bar → Pa (× 1e5), MJ/kg → J/kg (× 1e6), g/kWh → kg/J (÷ 3.6e9), kn → m/s (× 1852/3600),
 //! USD/kW → USD/W (÷ 1e3). Prices stay in USD and fuel masses in t.
 
+mod condition;
+mod holtrop_mennen;
 pub mod input;
+pub mod plausibility;
 mod raw;
 mod validate;
 

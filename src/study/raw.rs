@@ -76,17 +76,74 @@ pub(super) struct RawHull {
     pub added_mass_fraction: Num,
 }
 
-/// `[condition.<name>]` (MODEL.md §3, `_laden` / `_ballast` keys).
+/// `[condition.<name>]` (MODEL.md §3, `_laden` / `_ballast` keys; §1.4 resistance methods).
+///
+/// `method` (default `"regression"`) picks the resistance method; which of the optional keys are
+/// required depends on it (checked in `validate.rs`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawCondition {
-    pub draft_m: Num,
-    pub block_coefficient: Num,
-    pub form_factor: Num,
-    pub wave_coefficient_ref: Num,
+    #[serde(default)]
+    pub method: Option<Text>,
+    #[serde(default)]
+    pub draft_m: Option<Num>,
+    #[serde(default)]
+    pub block_coefficient: Option<Num>,
+    #[serde(default)]
+    pub form_factor: Option<Num>,
+    #[serde(default)]
+    pub wave_coefficient_ref: Option<Num>,
     pub transverse_area_m2: Num,
-    pub wake_fraction: Num,
-    pub thrust_deduction: Num,
+    #[serde(default)]
+    pub wake_fraction: Option<Num>,
+    #[serde(default)]
+    pub thrust_deduction: Option<Num>,
+    #[serde(default)]
+    pub relative_rotative_efficiency: Option<Num>,
+    #[serde(default)]
+    pub holtrop_mennen: Option<Spanned<RawHoltropMennen>>,
+    #[serde(default)]
+    pub table: Option<Spanned<RawResistanceTable>>,
+}
+
+/// `[condition.<name>.holtrop_mennen]`: principal particulars for Holtrop–Mennen (MODEL.md
+/// §1.4.4); the breadth is `[hull] beam_m`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawHoltropMennen {
+    pub variant: Text,
+    pub length_wl_m: Num,
+    pub draft_fore_m: Num,
+    pub draft_aft_m: Num,
+    pub displacement_m3: Num,
+    pub lcb_percent_lwl: Num,
+    pub midship_coefficient: Num,
+    pub waterplane_coefficient: Num,
+    pub bulb_area_m2: Num,
+    pub bulb_centre_height_m: Num,
+    pub transom_area_m2: Num,
+    pub appendage_area_m2: Num,
+    pub appendage_form_factor: Num,
+    pub stern_coefficient: Num,
+    #[serde(default)]
+    pub wetted_surface_m2: Option<Num>,
+    #[serde(default)]
+    pub half_entrance_angle_deg: Option<Num>,
+    pub service_speed_kn: Num,
+    pub min_speed_kn: Num,
+    pub max_speed_kn: Num,
+}
+
+/// `[condition.<name>.table]`: a speed–resistance (or effective power) table from model tests or
+/// sea trials (MODEL.md §1.4.5); exactly one of `resistance_kn` and `effective_power_kw`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawResistanceTable {
+    pub speed_kn: Spanned<Vec<Num>>,
+    #[serde(default)]
+    pub resistance_kn: Option<Spanned<Vec<Num>>>,
+    #[serde(default)]
+    pub effective_power_kw: Option<Spanned<Vec<Num>>>,
 }
 
 /// `[als_drag]` (MODEL.md §1.4.3).

@@ -1,16 +1,16 @@
 //! Phase two of a study file: range checks and unit conversion of the raw structs into the SI
 //! parameters of `crate::params` (MODEL.md §3), the design space and the scenarios (MODEL.md §4.5).
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use toml::Spanned;
 
+use super::condition::RELATIVE_ROTATIVE_EFFICIENCY;
 use super::input::{format_number, Bound, Checker, InputError, Interval};
 use super::raw::{
-    RawAirDistribution, RawAlsDrag, RawAssist, RawCondition, RawControllers, RawDesign,
-    RawEconomics, RawEngine, RawEnvironment, RawFuel, RawHull, RawLaw, RawLimits, RawOptimiser,
-    RawPropeller, RawScenario, RawStudy, RawVar, Text,
+    RawAirDistribution, RawAlsDrag, RawAssist, RawControllers, RawDesign, RawEconomics, RawEngine,
+    RawEnvironment, RawFuel, RawHull, RawLaw, RawLimits, RawOptimiser, RawPropeller, RawScenario,
+    RawStudy, RawVar,
 };
 use super::{
     ControlMode, DesignSpace, DesignVar, Economics, Fuel, LawChoice, Objective, OptimiserSettings,
@@ -18,7 +18,7 @@ use super::{
 };
 use crate::evaluate::Policy;
 use crate::model::assist::AssistLaw;
-use crate::model::hull::{fit_condition, regression_speeds, wetted_surface};
+use crate::model::hull::{fit_range, wetted_surface};
 use crate::model::propeller::{EAR_RANGE, PD_RANGE, Z_RANGE};
 use crate::params::{
     AirDistribution, AlsDrag, Assist, Controllers, Engine, Environment, Hull, Limits,
@@ -36,18 +36,8 @@ const PA_PER_BAR: f64 = 1e5;
 const J_PER_MJ: f64 = 1e6;
 /// g/kWh per kg/J: J per kWh (3.6e6) × g per kg (1e3).
 const G_PER_KWH_PER_KG_PER_J: f64 = 3.6e9;
-/// Largest draft accepted, as a fraction of L_pp: the study has no depth key (for bulk carriers
-/// D ≈ 0.09 L_pp and T < D).
-const MAX_DRAFT_PER_LPP: f64 = 0.1;
 /// Largest magnitude of the correlation allowance C_A (ITTC values are of order ±5e-4).
 const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
-/// Upper limit of the relative rotative efficiency η_R (single-screw ships reach ≈ 1.05).
-const MAX_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.1;
-/// Lower limit of the relative rotative efficiency η_R (twin-screw ships ≈ 0.95–0.98).
-const MIN_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 0.9;
-/// Shallowest draft of a loading condition [m]: below it the wetted surface and the resistance
-/// regression of a seagoing ship of at least 50 m lose their meaning.
-const MIN_DRAFT_M: f64 = 1.0;
 /// Smallest air-covered area [m²]: a smaller one cannot host an injector row.
 const MIN_COVERED_AREA_M2: f64 = 1.0;
 /// Range of the number of cylinders of a two-stroke main engine (4 to 14 in production; 3 for
@@ -121,7 +111,8 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let description = raw
         .study
         .description
-        .map(Spanned::into_inner)
+        .as_ref()
+        .map(|d| d.get_ref().clone())
         .unwrap_or_default();
     let profile = match &raw.study.profile {
         Some(p) => {
@@ -138,9 +129,9 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let design = design(&raw.design, &c.table("design"))?;
     let env = environment(&raw.environment, &c.table("environment"))?;
     let hull = hull(&raw.hull, &c.table("hull"))?;
-    let conditions = conditions(&raw.condition, c, &env, &hull)?;
-    let als_drag = als_drag(&raw.als_drag, &c.table("als_drag"), &hull, &conditions)?;
     let propeller = propeller(&raw.propeller, &c.table("propeller"))?;
+    let conditions = super::condition::conditions(&raw.condition, c, &env, &hull, &propeller)?;
+    let als_drag = als_drag(&raw.als_drag, &c.table("als_drag"), &hull, &conditions)?;
     let engine = engine(&raw.engine, &c.table("engine"))?;
     let air = air_distribution(&raw.air_distribution, &c.table("air_distribution"), &design)?;
     let assist = assist(&raw.assist, &c.table("assist"), &design, &engine)?;
@@ -151,22 +142,24 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let optimiser = optimiser(&raw.optimiser, &c.table("optimiser"))?;
     let scenarios = scenarios(&raw.scenario, c, &conditions)?;
 
+    let plant = Plant {
+        env,
+        hull,
+        conditions,
+        als_drag,
+        propeller,
+        engine,
+        air,
+        assist,
+        controllers,
+        limits,
+    };
+    super::plausibility::check(&plant, j_max, &raw, c)?;
     Ok(Study {
         name,
         path: path.to_path_buf(),
         description,
-        plant: Plant {
-            env,
-            hull,
-            conditions,
-            als_drag,
-            propeller,
-            engine,
-            air,
-            assist,
-            controllers,
-            limits,
-        },
+        plant,
         design,
         profile,
         fuel,
@@ -286,106 +279,6 @@ fn hull(r: &RawHull, c: &Checker<'_>) -> Result<Hull, InputError> {
     })
 }
 
-/// `[condition.<name>]`, with the resistance regression k fitted (MODEL.md §1.4.2); `root` is the
-/// checker of the top level.
-fn conditions(
-    table: &Spanned<BTreeMap<Text, RawCondition>>,
-    root: &Checker<'_>,
-    env: &Environment,
-    hull: &Hull,
-) -> Result<Vec<LoadingCondition>, InputError> {
-    if table.get_ref().is_empty() {
-        return Err(root.key_error(
-            "condition",
-            table.span(),
-            "at least one loading condition [condition.<name>] (e.g. laden, ballast)",
-        ));
-    }
-    let parent = root.table("condition");
-    let max_draft = MAX_DRAFT_PER_LPP * hull.l_pp;
-    table
-        .get_ref()
-        .iter()
-        .map(|(name, r)| {
-            parent.non_empty(name.get_ref(), name, "loading condition name")?;
-            let c = parent.table(name.get_ref());
-            let mut cond = LoadingCondition {
-                name: name.get_ref().clone(),
-                draft: c.within(
-                    "draft_m",
-                    &r.draft_m,
-                    Interval {
-                        lo: Bound::Closed(MIN_DRAFT_M),
-                        hi: Bound::Closed(max_draft),
-                    },
-                    "m",
-                    "even-keel draft; at least 1 m and at most 0.1 length_pp_m, as the study has \
-                     no depth key",
-                )?,
-                c_b: c.within(
-                    "block_coefficient",
-                    &r.block_coefficient,
-                    Interval {
-                        lo: Bound::Open(0.3),
-                        hi: Bound::Closed(1.0),
-                    },
-                    "",
-                    "block coefficient C_b",
-                )?,
-                form_k: c.in_range(
-                    "form_factor",
-                    &r.form_factor,
-                    0.0,
-                    0.6,
-                    "",
-                    "form factor k of 1 + k",
-                )?,
-                c_w_ref: c.in_range(
-                    "wave_coefficient_ref",
-                    &r.wave_coefficient_ref,
-                    0.0,
-                    0.005,
-                    "",
-                    "residual resistance coefficient at froude_ref",
-                )?,
-                a_t: c.in_range(
-                    "transverse_area_m2",
-                    &r.transverse_area_m2,
-                    1.0,
-                    10000.0,
-                    "m2",
-                    "transverse area above water",
-                )?,
-                wake: c.in_range(
-                    "wake_fraction",
-                    &r.wake_fraction,
-                    0.0,
-                    0.6,
-                    "",
-                    "Taylor wake fraction w",
-                )?,
-                thrust_deduction: c.in_range(
-                    "thrust_deduction",
-                    &r.thrust_deduction,
-                    0.0,
-                    0.5,
-                    "",
-                    "thrust deduction fraction t_p",
-                )?,
-                k: [0.0; 3],
-            };
-            cond.k = fit_condition(env, hull, &cond).map_err(|e| {
-                parent.key_error(
-                    name.get_ref(),
-                    name.span(),
-                    format!("data from which the resistance regression (P19) can be fitted ({e})"),
-                )
-            })?;
-            Ok(cond)
-        })
-        .collect()
-}
-
 /// `[als_drag]` (MODEL.md §1.4.3).
 fn als_drag(
     r: &RawAlsDrag,
@@ -464,8 +357,8 @@ fn propeller(r: &RawPropeller, c: &Checker<'_>) -> Result<Propeller, InputError>
             "relative_rotative_efficiency",
             &r.relative_rotative_efficiency,
             Interval::closed(
-                MIN_RELATIVE_ROTATIVE_EFFICIENCY,
-                MAX_RELATIVE_ROTATIVE_EFFICIENCY,
+                RELATIVE_ROTATIVE_EFFICIENCY.0,
+                RELATIVE_ROTATIVE_EFFICIENCY.1,
             ),
             "",
             "relative rotative efficiency eta_R; may exceed 1 behind a single-screw hull",
@@ -1354,11 +1247,6 @@ fn scenarios(
     c: &Checker<'_>,
     conditions: &[LoadingCondition],
 ) -> Result<Vec<Scenario>, InputError> {
-    let regression = regression_speeds();
-    let speeds_kn = (
-        mps_to_kn(regression.iter().copied().fold(f64::INFINITY, f64::min)),
-        mps_to_kn(regression.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
-    );
     let mut out: Vec<Scenario> = Vec::with_capacity(raw.len());
     for (i, r) in raw.iter().enumerate() {
         let c = c.element("scenario", i);
@@ -1391,11 +1279,15 @@ fn scenarios(
             &names,
             "a loading condition of [condition]",
         )?;
+        let (lo, hi) = conditions
+            .iter()
+            .find(|k| k.name == condition)
+            .map_or((0.0, 0.0), fit_range);
         let speed = kn_to_mps(c.in_range(
             "speed_kn",
             &r.speed_kn,
-            speeds_kn.0,
-            speeds_kn.1,
+            mps_to_kn(lo),
+            mps_to_kn(hi),
             "kn",
             "initial ship speed; within the resistance regression's speeds (MODEL.md §1.4.2)",
         )?);

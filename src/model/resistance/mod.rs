@@ -4,3 +4,64 @@
 //! which the air layer acts (P9) the same way for every method.
 
 pub mod holtrop_mennen;
+
+use holtrop_mennen::HmHull;
+
+/// The resistance method of one loading condition (`method` of `[condition.<name>]`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Method {
+    /// The documented simple method of MODEL.md §1.4.1 on the condition's draft, block
+    /// coefficient, form factor and wave coefficient.
+    Regression,
+    /// Holtrop & Mennen (1982) / Holtrop (1984) from principal particulars (§1.4.4).
+    HoltropMennen {
+        /// The hull particulars and the variant.
+        hull: Box<HmHull>,
+        /// Lowest and highest speed of the P19 fit [m/s] (23 evenly spaced speeds).
+        fit_range: [f64; 2],
+    },
+    /// A speed–resistance table (§1.4.5), fitted by P19 at its own speeds.
+    Table {
+        /// Ship speeds [m/s], increasing.
+        speeds: Vec<f64>,
+        /// Calm-water resistance at each speed [N].
+        resistances: Vec<f64>,
+    },
+}
+
+impl Method {
+    /// The name used in study files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Regression => "regression",
+            Method::HoltropMennen { .. } => "holtrop_mennen",
+            Method::Table { .. } => "table",
+        }
+    }
+}
+
+/// The components of a condition's resistance at one speed, SI; terms a method does not have
+/// are 0 (MODEL.md §1.4).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Breakdown {
+    /// Friction coefficient C_F (ITTC-1957) [-].
+    pub c_f: f64,
+    /// Form factor 1 + k₁ [-] (1 + k of §1.4.1; 0 for a table).
+    pub one_plus_k1: f64,
+    /// Flat-plate friction of the bare hull R_F = ½ ρ_w S V² C_F [N] (the air layer acts on it).
+    pub r_f: f64,
+    /// Wave (residual) resistance R_W [N].
+    pub r_w: f64,
+    /// Appendage resistance R_APP [N].
+    pub r_app: f64,
+    /// Bulb resistance R_B [N].
+    pub r_b: f64,
+    /// Transom resistance R_TR [N].
+    pub r_tr: f64,
+    /// Correlation resistance R_A [N].
+    pub r_a: f64,
+    /// Wind resistance R_wind = ½ ρ_air C_DA A_T V² [N].
+    pub r_wind: f64,
+    /// Total calm-water resistance of the method R_total [N] (for a table: its P19 fit).
+    pub r_total: f64,
+}

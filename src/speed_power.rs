@@ -1,0 +1,222 @@
+//! `airlube resistance`: the resistance breakdown of a loading condition's method at one speed
+//! and its calm-water speed–power table (MODEL.md §1.4, §4.6). SI inside; kN, kW, kn and 1/min
+//! only in the printed text.
+
+use serde_json::{json, Value};
+
+use crate::model::hull::breakdown;
+use crate::model::resistance::holtrop_mennen::froude_number;
+use crate::model::resistance::{Breakdown, Method};
+use crate::plant::Ship;
+use crate::study::input::format_number;
+use crate::study::plausibility::at_speed_against;
+use crate::units::{kn_to_mps, mps_to_kn};
+
+/// Most rows of a `--speeds` table.
+pub const MAX_ROWS: usize = 1000;
+
+/// The speeds [kn] of `spec` = `a:b:step` (a > 0, b ≥ a, step > 0, at most [`MAX_ROWS`] rows,
+/// b ≤ `max_kn`); `Err` says what is allowed.
+pub fn parse_speeds(spec: &str, max_kn: f64) -> Result<Vec<f64>, String> {
+    let parts: Vec<Option<f64>> = spec.split(':').map(|p| p.trim().parse().ok()).collect();
+    let allowed = format!(
+        "--speeds {}: allowed: a:b:step in kn with 0 < a ≤ b ≤ {max_kn} and step > 0, at most \
+         {MAX_ROWS} speeds",
+        crate::report::atomic::clip(spec)
+    );
+    let [Some(a), Some(b), Some(step)] = parts[..] else {
+        return Err(allowed);
+    };
+    let ok = a > 0.0 && a <= b && b <= max_kn && step > 0.0;
+    let count = ((b - a) / step + 1e-9).floor() + 1.0;
+    if !(ok && count <= MAX_ROWS as f64) {
+        return Err(allowed);
+    }
+    Ok((0..count as usize).map(|i| a + step * i as f64).collect())
+}
+
+/// `Err` with the reason if ship speed `v` [m/s] is outside the method's stated range (the
+/// Froude number limit of a Holtrop–Mennen variant, MODEL.md §1.4.4).
+pub fn method_range(ship: &Ship<'_>, v: f64) -> Result<(), String> {
+    if let Method::HoltropMennen { hull, .. } = &ship.cond.method {
+        let fr = froude_number(&ship.plant.env, hull, v);
+        let max = hull.variant.max_froude();
+        if fr > max {
+            return Err(format!(
+                "{} kn: Froude number {fr:.3} above {} of Holtrop–Mennen variant {:?}",
+                format_number(mps_to_kn(v)),
+                format_number(max),
+                hull.variant.name()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The method of `ship`'s condition, for output (`holtrop_mennen 1982`).
+fn method_label(ship: &Ship<'_>) -> String {
+    match &ship.cond.method {
+        Method::HoltropMennen { hull, .. } => format!("holtrop_mennen {}", hull.variant.name()),
+        m => m.name().to_string(),
+    }
+}
+
+/// The breakdown of `ship`'s method at `v` [m/s].
+pub fn at(ship: &Ship<'_>, v: f64) -> Breakdown {
+    breakdown(&ship.plant.env, &ship.plant.hull, ship.cond, v)
+}
+
+/// The breakdown `b` at `v` [m/s] as one JSON object, SI: `R_total`, `R_F`, `one_plus_k1`,
+/// `R_W`, `R_APP`, `R_B`, `R_TR`, `R_A`, `R_wind` [N], `C_F` [-], with the condition, method,
+/// speed (`V_kn`, `V` m/s), effective power `P_E` [W] and the condition's `w`, `t`, `eta_R`.
+pub fn breakdown_json(ship: &Ship<'_>, b: &Breakdown, v: f64) -> Value {
+    json!({
+        "cond": ship.cond.name,
+        "method": method_label(ship),
+        "V_kn": mps_to_kn(v),
+        "V": v,
+        "R_total": b.r_total,
+        "R_F": b.r_f,
+        "one_plus_k1": b.one_plus_k1,
+        "R_W": b.r_w,
+        "R_APP": b.r_app,
+        "R_B": b.r_b,
+        "R_TR": b.r_tr,
+        "R_A": b.r_a,
+        "R_wind": b.r_wind,
+        "C_F": b.c_f,
+        "P_E": b.r_total * v,
+        "w": ship.cond.wake,
+        "t": ship.cond.thrust_deduction,
+        "eta_R": ship.cond.eta_r,
+    })
+}
+
+/// The breakdown `b` at `v` [m/s] as a table, forces in kN.
+pub fn breakdown_text(ship: &Ship<'_>, b: &Breakdown, v: f64) -> String {
+    let kn = |x: f64| format!("{:.2} kN", x / 1e3);
+    let rows = [
+        ("condition", ship.cond.name.clone()),
+        ("method", method_label(ship)),
+        ("ship speed", format!("{:.4} kn", mps_to_kn(v))),
+        ("friction coefficient C_F", format!("{:.6}", b.c_f)),
+        ("form factor 1 + k1", format!("{:.4}", b.one_plus_k1)),
+        ("friction R_F", kn(b.r_f)),
+        ("appendages R_APP", kn(b.r_app)),
+        ("wave R_W", kn(b.r_w)),
+        ("bulb R_B", kn(b.r_b)),
+        ("transom R_TR", kn(b.r_tr)),
+        ("correlation R_A", kn(b.r_a)),
+        ("wind R_wind", kn(b.r_wind)),
+        ("total R_total", kn(b.r_total)),
+        (
+            "effective power P_E",
+            format!("{:.1} kW", b.r_total * v / 1e3),
+        ),
+        ("wake fraction w", format!("{:.4}", ship.cond.wake)),
+        (
+            "thrust deduction t",
+            format!("{:.4}", ship.cond.thrust_deduction),
+        ),
+        (
+            "rel. rotative efficiency eta_R",
+            format!("{:.4}", ship.cond.eta_r),
+        ),
+    ];
+    rows.iter()
+        .map(|(k, v)| format!("{k:<32}{v:>22}\n"))
+        .collect()
+}
+
+/// One row of the calm-water speed–power table (β = 0, MODEL.md §4.6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedPower {
+    /// Ship speed V_s [m/s].
+    pub speed: f64,
+    /// The method's total resistance R_total [N].
+    pub r_total: f64,
+    /// Effective power P_E = R_total V [W].
+    pub p_e: f64,
+    /// The self-propulsion point against R_total: propeller speed [rev/s], advance ratio J [-]
+    /// and delivered power P_D [W]; `None` where no J in (0, J₀) carries R_total.
+    pub propeller: Option<(f64, f64, f64)>,
+    /// Brake power over P_MCR, P_D/(η_s P_MCR) [-].
+    pub mcr_fraction: Option<f64>,
+}
+
+/// The speed–power rows of `ship` at `speeds_kn`.
+pub fn table(ship: &Ship<'_>, speeds_kn: &[f64]) -> Vec<SpeedPower> {
+    let eta_s = ship.plant.propeller.eta_s;
+    speeds_kn
+        .iter()
+        .map(|&kn| {
+            let v = kn_to_mps(kn);
+            let r_total = at(ship, v).r_total;
+            let p = at_speed_against(ship, v, r_total);
+            SpeedPower {
+                speed: v,
+                r_total,
+                p_e: r_total * v,
+                propeller: p.map(|p| (p.n, p.j, p.p_d)),
+                mcr_fraction: p.map(|p| p.p_d / eta_s / ship.plant.engine.p_mcr),
+            }
+        })
+        .collect()
+}
+
+/// The rows as a text table (kn, kN, kW, 1/min, %).
+pub fn table_text(ship: &Ship<'_>, rows: &[SpeedPower]) -> String {
+    let mut out = format!(
+        "condition {} ({}), calm water, propeller curve at beta = 0\n{:>8} {:>11} {:>11} {:>11} \
+         {:>9} {:>7} {:>8}\n",
+        ship.cond.name,
+        method_label(ship),
+        "V [kn]",
+        "R_T [kN]",
+        "P_E [kW]",
+        "P_D [kW]",
+        "n [rpm]",
+        "J",
+        "% MCR"
+    );
+    for r in rows {
+        let (prop, pct) = match (r.propeller, r.mcr_fraction) {
+            (Some((n, j, p_d)), Some(f)) => (
+                format!("{:>11.1} {:>9.2} {:>7.4}", p_d / 1e3, 60.0 * n, j),
+                format!("{:>8.1}", 100.0 * f),
+            ),
+            _ => (
+                format!("{:>11} {:>9} {:>7}", "-", "-", "-"),
+                format!("{:>8}", "-"),
+            ),
+        };
+        out += &format!(
+            "{:>8.2} {:>11.2} {:>11.1} {prop} {pct}\n",
+            mps_to_kn(r.speed),
+            r.r_total / 1e3,
+            r.p_e / 1e3
+        );
+    }
+    out
+}
+
+/// The rows as a JSON array of objects, SI (`V_kn`, `V`, `R_total`, `P_E`, `P_D`, `n`, `J`,
+/// `mcr_fraction`; `null` where no self-propulsion point exists).
+pub fn table_json(rows: &[SpeedPower]) -> Value {
+    Value::Array(
+        rows.iter()
+            .map(|r| {
+                json!({
+                    "V_kn": mps_to_kn(r.speed),
+                    "V": r.speed,
+                    "R_total": r.r_total,
+                    "P_E": r.p_e,
+                    "P_D": r.propeller.map(|p| p.2),
+                    "n": r.propeller.map(|p| p.0),
+                    "J": r.propeller.map(|p| p.1),
+                    "mcr_fraction": r.mcr_fraction,
+                })
+            })
+            .collect(),
+    )
+}

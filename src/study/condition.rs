@@ -1,0 +1,479 @@
+//! `[condition.<name>]` tables: the draft-dependent data of each loading condition and its
+//! resistance method (MODEL.md §1.4, §3), validated into [`LoadingCondition`]s with the P19
+//! regression fitted (§1.4.2).
+//!
+//! `method = "regression"` (the default) takes the keys of MODEL.md §3; `"holtrop_mennen"` a
+//! `[condition.<name>.holtrop_mennen]` table of principal particulars (§1.4.4), refused outside
+//! the method's stated ranges; `"table"` a `[condition.<name>.table]` of speeds and resistances
+//! or effective powers (§1.4.5).
+
+use std::collections::BTreeMap;
+
+use toml::Spanned;
+
+use super::input::{format_number, Bound, Checker, InputError, Interval};
+use super::raw::{Num, RawCondition, RawHoltropMennen, RawResistanceTable, Text};
+use crate::model::hull::fit_condition;
+use crate::model::resistance::holtrop_mennen::{self as hm, block_coefficient};
+use crate::model::resistance::Method;
+use crate::params::{Environment, Hull, LoadingCondition, Propeller};
+use crate::units::{kn_to_mps, mps_to_kn};
+
+/// Largest draft accepted, as a fraction of L_pp: the study has no depth key (for bulk carriers
+/// D ≈ 0.09 L_pp and T < D).
+pub(super) const MAX_DRAFT_PER_LPP: f64 = 0.1;
+/// Shallowest draft of a loading condition [m]: below it the wetted surface and the resistance
+/// regression of a seagoing ship of at least 50 m lose their meaning.
+pub(super) const MIN_DRAFT_M: f64 = 1.0;
+/// Range of the relative rotative efficiency η_R (twin-screw ships ≈ 0.95–0.98, single-screw
+/// ships reach ≈ 1.05).
+pub(super) const RELATIVE_ROTATIVE_EFFICIENCY: (f64, f64) = (0.9, 1.1);
+/// Highest ship speed of a fit range or a table [kn] (the CLI's `--speed-kn` limit).
+const MAX_SPEED_KN: f64 = 40.0;
+/// Range of the prismatic coefficient C_P of the Holtrop–Mennen data (the envelope of the
+/// method's table of ranges by ship type, Holtrop 1977/1978 as used in HM82).
+pub(super) const HM_PRISMATIC: (f64, f64) = (0.55, 0.85);
+/// Range of L/B of the Holtrop–Mennen data (same table; 1984 adds L/B ≈ 4 fast hulls).
+pub(super) const HM_LENGTH_BEAM: (f64, f64) = (3.9, 9.5);
+/// Range of B/T of the Holtrop–Mennen data (same table).
+pub(super) const HM_BEAM_DRAFT: (f64, f64) = (2.1, 4.0);
+/// Highest bulb centre h_B as a fraction of T_F: H84 p. 273, "should not exceed the upper limit
+/// of 0.6 T_F".
+pub(super) const HM_MAX_BULB_HEIGHT: f64 = 0.6;
+/// Most table rows (a model test or trial has tens of speeds).
+const MAX_TABLE_ROWS: usize = 200;
+
+/// Every `[condition.<name>]`; `root` is the checker of the top level.
+pub(super) fn conditions(
+    table: &Spanned<BTreeMap<Text, RawCondition>>,
+    root: &Checker<'_>,
+    env: &Environment,
+    hull: &Hull,
+    prop: &Propeller,
+) -> Result<Vec<LoadingCondition>, InputError> {
+    if table.get_ref().is_empty() {
+        return Err(root.key_error(
+            "condition",
+            table.span(),
+            "at least one loading condition [condition.<name>] (e.g. laden, ballast)",
+        ));
+    }
+    let parent = root.table("condition");
+    table
+        .get_ref()
+        .iter()
+        .map(|(name, r)| {
+            parent.non_empty(name.get_ref(), name, "loading condition name")?;
+            let c = parent.table(name.get_ref());
+            let mut cond = condition(name, r, &c, env, hull, prop)?;
+            cond.k = fit_condition(env, hull, &cond).map_err(|e| {
+                parent.key_error(
+                    name.get_ref(),
+                    name.span(),
+                    format!("data from which the resistance regression (P19) can be fitted ({e})"),
+                )
+            })?;
+            Ok(cond)
+        })
+        .collect()
+}
+
+/// One condition by its method, `k` not yet fitted.
+fn condition(
+    name: &Text,
+    r: &RawCondition,
+    c: &Checker<'_>,
+    env: &Environment,
+    hull: &Hull,
+    prop: &Propeller,
+) -> Result<LoadingCondition, InputError> {
+    let methods = [("regression", 0), ("holtrop_mennen", 1), ("table", 2)];
+    let method = match &r.method {
+        Some(m) => c.choice("method", m, &methods, "resistance method")?,
+        None => 0,
+    };
+    let only = |key: &str, present: bool, wanted: &str| -> Result<(), InputError> {
+        if present {
+            Err(c.key_error(
+                key,
+                name.span(),
+                format!("only with method = {wanted:?} (this condition's method is another)"),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    only(
+        "holtrop_mennen",
+        r.holtrop_mennen.is_some() && method != 1,
+        "holtrop_mennen",
+    )?;
+    only("table", r.table.is_some() && method != 2, "table")?;
+    let a_t = c.in_range(
+        "transverse_area_m2",
+        &r.transverse_area_m2,
+        1.0,
+        10000.0,
+        "m2",
+        "transverse area above water",
+    )?;
+    let mut cond = match method {
+        1 => {
+            for (key, v) in [
+                ("draft_m", &r.draft_m),
+                ("block_coefficient", &r.block_coefficient),
+                ("form_factor", &r.form_factor),
+                ("wave_coefficient_ref", &r.wave_coefficient_ref),
+            ] {
+                only(key, v.is_some(), "regression")?;
+            }
+            let raw = required_table(c, name, "holtrop_mennen", &r.holtrop_mennen)?;
+            holtrop_mennen(r, raw, &c.table("holtrop_mennen"), c, env, hull, prop)?
+        }
+        _ => {
+            if method == 2 {
+                for (key, v) in [
+                    ("form_factor", &r.form_factor),
+                    ("wave_coefficient_ref", &r.wave_coefficient_ref),
+                ] {
+                    only(key, v.is_some(), "regression")?;
+                }
+            }
+            regression(name, r, c, hull, prop, method == 2)?
+        }
+    };
+    if method == 2 {
+        let raw = required_table(c, name, "table", &r.table)?;
+        cond.method = table(raw, &c.table("table"))?;
+    }
+    cond.name = name.get_ref().clone();
+    cond.a_t = a_t;
+    Ok(cond)
+}
+
+/// `key` of `c`, which the method requires.
+fn required<'r>(
+    c: &Checker<'_>,
+    name: &Text,
+    key: &str,
+    v: &'r Option<Num>,
+) -> Result<&'r Num, InputError> {
+    v.as_ref().ok_or_else(|| {
+        c.key_error(
+            key,
+            name.span(),
+            "required key for this condition's method, missing",
+        )
+    })
+}
+
+/// The sub-table `key` of `c`, which the method requires.
+fn required_table<'r, T>(
+    c: &Checker<'_>,
+    name: &Text,
+    key: &str,
+    v: &'r Option<Spanned<T>>,
+) -> Result<&'r T, InputError> {
+    v.as_ref().map(Spanned::get_ref).ok_or_else(|| {
+        c.key_error(
+            key,
+            name.span(),
+            format!(
+                "a [{}] table: required by this condition's method",
+                c.key(key)
+            ),
+        )
+    })
+}
+
+/// The regression method's keys (MODEL.md §1.4.1, §3); for a table only draft, block
+/// coefficient and the propulsion factors.
+fn regression(
+    name: &Text,
+    r: &RawCondition,
+    c: &Checker<'_>,
+    hull: &Hull,
+    prop: &Propeller,
+    for_table: bool,
+) -> Result<LoadingCondition, InputError> {
+    let req = |key: &str, v: &Option<Num>| required(c, name, key, v).cloned();
+    let draft = c.within(
+        "draft_m",
+        &req("draft_m", &r.draft_m)?,
+        Interval {
+            lo: Bound::Closed(MIN_DRAFT_M),
+            hi: Bound::Closed(MAX_DRAFT_PER_LPP * hull.l_pp),
+        },
+        "m",
+        "even-keel draft; at least 1 m and at most 0.1 length_pp_m, as the study has no depth key",
+    )?;
+    let c_b = c.within(
+        "block_coefficient",
+        &req("block_coefficient", &r.block_coefficient)?,
+        Interval {
+            lo: Bound::Open(0.3),
+            hi: Bound::Closed(1.0),
+        },
+        "",
+        "block coefficient C_b",
+    )?;
+    let (form_k, c_w_ref) = if for_table {
+        (0.0, 0.0)
+    } else {
+        (
+            c.in_range(
+                "form_factor",
+                &req("form_factor", &r.form_factor)?,
+                0.0,
+                0.6,
+                "",
+                "form factor k of 1 + k",
+            )?,
+            c.in_range(
+                "wave_coefficient_ref",
+                &req("wave_coefficient_ref", &r.wave_coefficient_ref)?,
+                0.0,
+                0.005,
+                "",
+                "residual resistance coefficient at froude_ref",
+            )?,
+        )
+    };
+    let wake = wake_fraction(c, &req("wake_fraction", &r.wake_fraction)?)?;
+    let thrust_deduction = thrust_deduction(c, &req("thrust_deduction", &r.thrust_deduction)?)?;
+    let eta_r = match &r.relative_rotative_efficiency {
+        Some(v) => relative_rotative_efficiency(c, v)?,
+        None => prop.eta_r,
+    };
+    Ok(LoadingCondition {
+        name: String::new(),
+        method: Method::Regression,
+        draft,
+        c_b,
+        form_k,
+        c_w_ref,
+        a_t: 0.0,
+        wake,
+        thrust_deduction,
+        eta_r,
+        k: [0.0; 3],
+    })
+}
+
+/// `wake_fraction` in [0, 0.6].
+fn wake_fraction(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
+    c.in_range("wake_fraction", v, 0.0, 0.6, "", "Taylor wake fraction w")
+}
+
+/// `thrust_deduction` in [0, 0.5].
+fn thrust_deduction(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
+    c.in_range(
+        "thrust_deduction",
+        v,
+        0.0,
+        0.5,
+        "",
+        "thrust deduction fraction t_p",
+    )
+}
+
+/// `relative_rotative_efficiency` in [0.9, 1.1].
+fn relative_rotative_efficiency(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
+    c.in_range(
+        "relative_rotative_efficiency",
+        v,
+        RELATIVE_ROTATIVE_EFFICIENCY.0,
+        RELATIVE_ROTATIVE_EFFICIENCY.1,
+        "",
+        "relative rotative efficiency eta_R behind this hull",
+    )
+}
+
+/// A Holtrop–Mennen condition (MODEL.md §1.4.4): `h` checks the sub-table, `c` the condition.
+fn holtrop_mennen(
+    r: &RawCondition,
+    raw: &RawHoltropMennen,
+    h: &Checker<'_>,
+    c: &Checker<'_>,
+    env: &Environment,
+    hull: &Hull,
+    prop: &Propeller,
+) -> Result<LoadingCondition, InputError> {
+    let hm_hull = super::holtrop_mennen::particulars(raw, h, hull)?;
+    let lo = kn_to_mps(h.in_range(
+        "min_speed_kn",
+        &raw.min_speed_kn,
+        1.0,
+        MAX_SPEED_KN,
+        "kn",
+        "lowest speed of the P19 fit",
+    )?);
+    let lo_kn = mps_to_kn(lo);
+    let hi = kn_to_mps(h.within(
+        "max_speed_kn",
+        &raw.max_speed_kn,
+        Interval {
+            lo: Bound::Open(lo_kn),
+            hi: Bound::Closed(MAX_SPEED_KN),
+        },
+        "kn",
+        "highest speed of the P19 fit, above min_speed_kn",
+    )?);
+    let fn_max = hm::froude_number(env, &hm_hull, hi);
+    let variant = hm_hull.variant;
+    if fn_max > variant.max_froude() {
+        return Err(h.error_at(
+            "max_speed_kn",
+            raw.max_speed_kn.span(),
+            format!(
+                "a Froude number at most {} for variant {:?} (Fn here {:.3})",
+                format_number(variant.max_froude()),
+                variant.name(),
+                fn_max
+            ),
+        ));
+    }
+    let service = kn_to_mps(h.in_range(
+        "service_speed_kn",
+        &raw.service_speed_kn,
+        lo_kn,
+        mps_to_kn(hi),
+        "kn",
+        "speed of the wake estimate, within the fit range",
+    )?);
+    let est = hm::propulsion_factors(env, &hm_hull, prop.diameter, prop.ear, service);
+    let wake = match &r.wake_fraction {
+        Some(v) => wake_fraction(c, v)?,
+        None => estimate(
+            h,
+            &raw.service_speed_kn,
+            "wake_fraction",
+            est.wake,
+            (0.0, 0.6),
+        )?,
+    };
+    let thrust_deduction = match &r.thrust_deduction {
+        Some(v) => thrust_deduction(c, v)?,
+        None => estimate(
+            h,
+            &raw.service_speed_kn,
+            "thrust_deduction",
+            est.thrust_deduction,
+            (0.0, 0.5),
+        )?,
+    };
+    let eta_r = match &r.relative_rotative_efficiency {
+        Some(v) => relative_rotative_efficiency(c, v)?,
+        None => estimate(
+            h,
+            &raw.service_speed_kn,
+            "relative_rotative_efficiency",
+            est.eta_r,
+            RELATIVE_ROTATIVE_EFFICIENCY,
+        )?,
+    };
+    Ok(LoadingCondition {
+        name: String::new(),
+        draft: hm::mean_draft(&hm_hull),
+        c_b: block_coefficient(&hm_hull),
+        form_k: hm::form_factor(&hm_hull) - 1.0,
+        c_w_ref: 0.0,
+        a_t: 0.0,
+        wake,
+        thrust_deduction,
+        eta_r,
+        k: [0.0; 3],
+        method: Method::HoltropMennen {
+            hull: Box::new(hm_hull),
+            fit_range: [lo, hi],
+        },
+    })
+}
+
+/// A propulsion factor estimated by HM82 (23)–(25), refused (at `at`) outside `range`.
+fn estimate(
+    h: &Checker<'_>,
+    at: &Num,
+    what: &str,
+    x: f64,
+    range: (f64, f64),
+) -> Result<f64, InputError> {
+    if (range.0..=range.1).contains(&x) {
+        Ok(x)
+    } else {
+        Err(h.error_at(
+            "service_speed_kn",
+            at.span(),
+            format!(
+                "a hull whose Holtrop–Mennen estimate of {what} lies in [{}, {}] (here {x:.4}); \
+                 or give {what} in the condition",
+                format_number(range.0),
+                format_number(range.1)
+            ),
+        ))
+    }
+}
+
+/// A speed–resistance table (MODEL.md §1.4.5): speeds increasing in (0, 40] kn, at least 3 rows,
+/// exactly one of resistances in [0, 50,000] kN and effective powers in [0, 500,000] kW.
+fn table(raw: &RawResistanceTable, c: &Checker<'_>) -> Result<Method, InputError> {
+    let rows = raw.speed_kn.get_ref();
+    if !(3..=MAX_TABLE_ROWS).contains(&rows.len()) {
+        return Err(c.error_at(
+            "speed_kn",
+            raw.speed_kn.span(),
+            format!("3 to {MAX_TABLE_ROWS} speeds (the P19 fit has three coefficients)"),
+        ));
+    }
+    let mut speeds = Vec::with_capacity(rows.len());
+    for (i, v) in rows.iter().enumerate() {
+        let last = speeds.last().copied().map_or(0.0, mps_to_kn);
+        let kn = c.element("speed_kn", i).within(
+            "",
+            v,
+            Interval {
+                lo: Bound::Open(last),
+                hi: Bound::Closed(MAX_SPEED_KN),
+            },
+            "kn",
+            "ship speed, increasing down the table",
+        )?;
+        speeds.push(kn_to_mps(kn));
+    }
+    // Effective power P_E [kW] at V [m/s] is the resistance P_E/V.
+    let (key, values, is_power) = match (&raw.resistance_kn, &raw.effective_power_kw) {
+        (Some(r), None) => ("resistance_kn", r, false),
+        (None, Some(p)) => ("effective_power_kw", p, true),
+        _ => {
+            return Err(c.key_error(
+                "resistance_kn",
+                raw.speed_kn.span(),
+                "exactly one of resistance_kn and effective_power_kw",
+            ))
+        }
+    };
+    if values.get_ref().len() != rows.len() {
+        return Err(c.error_at(
+            key,
+            values.span(),
+            format!("one value per speed ({} speeds)", rows.len()),
+        ));
+    }
+    let (hi, unit) = if is_power { (5e5, "kW") } else { (5e4, "kN") };
+    let resistances = values
+        .get_ref()
+        .iter()
+        .zip(&speeds)
+        .enumerate()
+        .map(|(i, (x, &v))| {
+            let y = c
+                .element(key, i)
+                .in_range("", x, 0.0, hi, unit, "calm-water value")?;
+            Ok(if is_power { y * 1e3 / v } else { y * 1e3 })
+        })
+        .collect::<Result<Vec<f64>, InputError>>()?;
+    Ok(Method::Table {
+        speeds,
+        resistances,
+    })
+}
