@@ -428,16 +428,18 @@ fn table(raw: &RawResistanceTable, c: &Checker<'_>) -> Result<Method, InputError
     let mut speeds = Vec::with_capacity(rows.len());
     for (i, v) in rows.iter().enumerate() {
         let last = speeds.last().copied().map_or(0.0, mps_to_kn);
-        let kn = c.element("speed_kn", i).within(
-            "",
-            v,
-            Interval {
-                lo: Bound::Open(last),
-                hi: Bound::Closed(MAX_SPEED_KN),
-            },
-            "kn",
-            "ship speed, increasing down the table",
-        )?;
+        let kn = c
+            .within(
+                "speed_kn",
+                v,
+                Interval {
+                    lo: Bound::Open(last),
+                    hi: Bound::Closed(MAX_SPEED_KN),
+                },
+                "kn",
+                "ship speed, increasing down the table",
+            )
+            .map_err(|e| at_element(e, i))?;
         speeds.push(kn_to_mps(kn));
     }
     // Effective power P_E [kW] at V [m/s] is the resistance P_E/V.
@@ -467,8 +469,8 @@ fn table(raw: &RawResistanceTable, c: &Checker<'_>) -> Result<Method, InputError
         .enumerate()
         .map(|(i, (x, &v))| {
             let y = c
-                .element(key, i)
-                .in_range("", x, 0.0, hi, unit, "calm-water value")?;
+                .in_range(key, x, 0.0, hi, unit, "calm-water value")
+                .map_err(|e| at_element(e, i))?;
             Ok(if is_power { y * 1e3 / v } else { y * 1e3 })
         })
         .collect::<Result<Vec<f64>, InputError>>()?;
@@ -476,4 +478,12 @@ fn table(raw: &RawResistanceTable, c: &Checker<'_>) -> Result<Method, InputError
         speeds,
         resistances,
     })
+}
+
+/// `error` about the array `key` moved to its element `index` (`key[index]`).
+fn at_element(error: InputError, index: usize) -> InputError {
+    InputError {
+        key: error.key.map(|k| format!("{k}[{index}]")),
+        ..error
+    }
 }
