@@ -136,3 +136,31 @@ fn bad_requests_are_input_errors() {
     let (code, _, _) = airlube(&["resistance", e, "--condition", "laden", "--speed-kn", "12"]);
     assert_eq!(code, 2);
 }
+
+/// The README's quoted `airlube resistance` lines are what the binary prints.
+#[test]
+fn the_readme_quotes_what_resistance_prints() {
+    let readme = std::fs::read_to_string(manifest("README.md")).unwrap();
+    let start = readme
+        .find("$ airlube resistance studies/examples/holtrop_mennen_1982.toml")
+        .expect("README block");
+    let study = manifest("studies/examples/holtrop_mennen_1982.toml");
+    let (code, printed, _) = airlube(&[
+        "resistance",
+        study.to_str().unwrap(),
+        "--condition",
+        "design",
+        "--speed-kn",
+        "25",
+    ]);
+    assert_eq!(code, 0);
+    let quoted: Vec<&str> = readme[start..]
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.starts_with("..."))
+        .collect();
+    assert!(quoted.len() > 10);
+    for line in quoted {
+        assert!(printed.contains(line), "README line not printed: {line:?}");
+    }
+}
