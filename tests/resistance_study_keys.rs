@@ -235,3 +235,65 @@ fn tables_must_cover_the_profile_and_be_well_formed() {
     refuse(both, "condition.laden.table.resistance_kn");
     assert!(mps_to_kn(kn_to_mps(11.0)) - 11.0 < 1e-12);
 }
+
+/// Every numeric key of the example's Holtrop–Mennen condition has a range with two finite
+/// ends: 1e308 and −1e308 are refused at that key, and 5e-324 is refused there too or gives
+/// finite parameters (as `tests/input_bounds.rs` requires of the reference study's keys).
+#[test]
+fn every_holtrop_mennen_key_has_a_finite_range_with_both_ends() {
+    let t = text(EXAMPLE);
+    let start = t.find("[condition.design]").unwrap();
+    let end = t.find("[als_drag]").unwrap();
+    let mut keys = 0;
+    let mut table = "condition.design".to_string();
+    for line in t[start..end].lines() {
+        if let Some(name) = line.strip_prefix('[') {
+            table = name.split(']').next().unwrap().to_string();
+            continue;
+        }
+        let Some((key, rest)) = line.split_once(" = ") else {
+            continue;
+        };
+        let value = rest.split_whitespace().next().unwrap();
+        if value.parse::<f64>().is_err() {
+            continue;
+        }
+        keys += 1;
+        let full = format!("{table}.{}", key.trim());
+        for bad in ["1e308", "-1e308", "5e-324"] {
+            let mutated = t.replacen(line, &line.replacen(value, bad, 1), 1);
+            match parse(&mutated) {
+                Err(e) => assert_eq!(e.key.as_deref(), Some(full.as_str()), "{bad}: {e}"),
+                Ok(s) => {
+                    assert_eq!(bad, "5e-324", "{full} = {bad} accepted");
+                    let all = format!("{:?}", s.plant);
+                    assert!(!all.contains("NaN") && !all.contains("inf"), "{full}");
+                }
+            }
+        }
+    }
+    assert!(keys >= 17, "{keys} keys");
+}
+
+/// `airlube resistance` on a table condition refuses speeds outside the table (11–14 kn here)
+/// and gives the table's P19 fit inside it.
+#[test]
+fn resistance_of_a_table_condition_stays_inside_the_table() {
+    let rows: Vec<(f64, f64)> = [11.0, 12.0, 13.0, 14.0]
+        .iter()
+        .map(|&kn: &f64| (kn, 3.0 * kn * kn))
+        .collect();
+    let s = parse(&with_laden_table("resistance_kn", &rows)).unwrap();
+    let ship = airlube::plant::Ship::new(&s.plant, "laden").unwrap();
+    use airlube::speed_power::{at, method_range};
+    assert!(method_range(&ship, kn_to_mps(11.0)).is_ok());
+    assert!(method_range(&ship, kn_to_mps(14.0)).is_ok());
+    let e = method_range(&ship, kn_to_mps(10.0)).unwrap_err();
+    assert!(e.contains("11–14 kn"), "{e}");
+    // R = 3 V_kn² kN is a pure V² law: the fit reproduces it (k1 = k3 = 0 up to rounding).
+    let r = at(&ship, kn_to_mps(12.5)).r_total;
+    assert!(
+        (r / (3.0 * 12.5 * 12.5 * 1e3) - 1.0).abs() < 1e-6,
+        "R = {r}"
+    );
+}
