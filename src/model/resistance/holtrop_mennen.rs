@@ -6,6 +6,12 @@
 //! "A statistical re-analysis of resistance and propulsion data", International Shipbuilding
 //! Progress 31(363), 1984, pp. 272–276 ("H84"). L is the waterline length, T the mean draft,
 //! lcb the centre of buoyancy forward of ½L in % of L. All functions take and return SI values.
+//!
+//! "HM82 (n)" numbers the formulas in the order of the paper's resistance (§2, (1)–(19)) and
+//! propulsion (§3, (23)–(25)) sections as transcribed here from secondary sources (public
+//! implementations and their transcriptions of both worked examples); the printed paper was not
+//! at hand, so a number may differ from its own. The formulas themselves are pinned by the two
+//! worked examples (`tests/resistance_holtrop_mennen.rs`).
 
 use crate::params::Environment;
 
