@@ -77,10 +77,7 @@ pub(super) fn particulars(
         "m3",
         "displacement volume: block coefficient in (0.3, 1] on L_WL, beam_m and the mean draft",
     )?;
-    let num = |k: &str, v: &Num, lo: f64, hi: f64, unit: &str, what: &str| {
-        c.in_range(k, v, lo, hi, unit, what)
-    };
-    let c_m = num(
+    let c_m = c.in_range(
         "midship_coefficient",
         &r.midship_coefficient,
         MIDSHIP.0,
@@ -95,7 +92,7 @@ pub(super) fn particulars(
         t_f,
         t_a,
         volume,
-        lcb_pct: num(
+        lcb_pct: c.in_range(
             "lcb_percent_lwl",
             &r.lcb_percent_lwl,
             LCB_PCT.0,
@@ -104,7 +101,7 @@ pub(super) fn particulars(
             "centre of buoyancy forward of 0.5 L_WL, % of L_WL",
         )?,
         c_m,
-        c_wp: num(
+        c_wp: c.in_range(
             "waterplane_coefficient",
             &r.waterplane_coefficient,
             WATERPLANE.0,
@@ -112,55 +109,27 @@ pub(super) fn particulars(
             "",
             "waterplane area coefficient C_WP",
         )?,
-        a_bt: num(
-            "bulb_area_m2",
-            &r.bulb_area_m2,
-            0.0,
-            MAX_BULB_AREA_PER_BT * hull.beam * t_f,
-            "m2",
-            "transverse bulb area at the forward perpendicular, at most 0.15 beam_m draft_fore_m",
-        )?,
-        h_b: num(
-            "bulb_centre_height_m",
-            &r.bulb_centre_height_m,
-            0.0,
-            HM_MAX_BULB_HEIGHT * t_f,
-            "m",
-            "height of the bulb area's centre above the keel; at most 0.6 draft_fore_m (Holtrop \
-             1984)",
-        )?,
-        a_transom: num(
-            "transom_area_m2",
-            &r.transom_area_m2,
-            0.0,
-            MAX_TRANSOM_PER_BTCM * hull.beam * t * c_m,
-            "m2",
-            "immersed transom area at rest, at most 0.5 beam_m T C_M",
-        )?,
+        a_bt: 0.0,
+        h_b: 0.0,
+        a_transom: 0.0,
         s_app: 0.0,
-        one_plus_k2: num(
-            "appendage_form_factor",
-            &r.appendage_form_factor,
-            APPENDAGE_FORM_FACTOR.0,
-            APPENDAGE_FORM_FACTOR.1,
-            "",
-            "equivalent appendage form factor 1 + k2",
-        )?,
-        c_stern: num(
-            "stern_coefficient",
-            &r.stern_coefficient,
-            STERN.0,
-            STERN.1,
-            "",
-            "stern shape coefficient C_stern: -25 pram, -10 V, 0 normal, 10 U sections",
-        )?,
+        one_plus_k2: 1.0,
+        c_stern: 0.0,
         wetted: 0.0,
         i_e_deg: 0.0,
     };
+    ends(r, c, &mut h)?;
     form_ratios(r, c, &h)?;
-    let estimate = wetted_surface_estimate(&h);
+    surfaces(r, c, &mut h)?;
+    Ok(h)
+}
+
+/// Wetted surfaces of hull (given or HM82 (11)) and appendages, and the half angle of entrance
+/// (given or HM82 (12)), of `r` into `h`.
+fn surfaces(r: &RawHoltropMennen, c: &Checker<'_>, h: &mut HmHull) -> Result<(), InputError> {
+    let estimate = wetted_surface_estimate(h);
     h.wetted = match &r.wetted_surface_m2 {
-        Some(v) => num(
+        Some(v) => c.in_range(
             "wetted_surface_m2",
             v,
             (1.0 - WETTED_VS_ESTIMATE) * estimate,
@@ -170,7 +139,7 @@ pub(super) fn particulars(
         )?,
         None => estimate,
     };
-    h.s_app = num(
+    h.s_app = c.in_range(
         "appendage_area_m2",
         &r.appendage_area_m2,
         0.0,
@@ -179,7 +148,7 @@ pub(super) fn particulars(
         "wetted area of the appendages, at most 0.2 of the hull's",
     )?;
     h.i_e_deg = match &r.half_entrance_angle_deg {
-        Some(v) => num(
+        Some(v) => c.in_range(
             "half_entrance_angle_deg",
             v,
             ENTRANCE_ANGLE_DEG.0,
@@ -187,9 +156,56 @@ pub(super) fn particulars(
             "deg",
             "half angle of entrance of the waterline",
         )?,
-        None => entrance_angle_estimate(&h),
+        None => entrance_angle_estimate(h),
     };
-    Ok(h)
+    Ok(())
+}
+
+/// Bulb, transom, appendage form factor and stern shape of `r` into `h` (whose main dimensions
+/// are set).
+fn ends(r: &RawHoltropMennen, c: &Checker<'_>, h: &mut HmHull) -> Result<(), InputError> {
+    let t = mean_draft(h);
+    h.a_bt = c.in_range(
+        "bulb_area_m2",
+        &r.bulb_area_m2,
+        0.0,
+        MAX_BULB_AREA_PER_BT * h.beam * h.t_f,
+        "m2",
+        "transverse bulb area at the forward perpendicular, at most 0.15 beam_m draft_fore_m",
+    )?;
+    h.h_b = c.in_range(
+        "bulb_centre_height_m",
+        &r.bulb_centre_height_m,
+        0.0,
+        HM_MAX_BULB_HEIGHT * h.t_f,
+        "m",
+        "height of the bulb area's centre above the keel; at most 0.6 draft_fore_m (Holtrop 1984)",
+    )?;
+    h.a_transom = c.in_range(
+        "transom_area_m2",
+        &r.transom_area_m2,
+        0.0,
+        MAX_TRANSOM_PER_BTCM * h.beam * t * h.c_m,
+        "m2",
+        "immersed transom area at rest, at most 0.5 beam_m T C_M",
+    )?;
+    h.one_plus_k2 = c.in_range(
+        "appendage_form_factor",
+        &r.appendage_form_factor,
+        APPENDAGE_FORM_FACTOR.0,
+        APPENDAGE_FORM_FACTOR.1,
+        "",
+        "equivalent appendage form factor 1 + k2",
+    )?;
+    h.c_stern = c.in_range(
+        "stern_coefficient",
+        &r.stern_coefficient,
+        STERN.0,
+        STERN.1,
+        "",
+        "stern shape coefficient C_stern: -25 pram, -10 V, 0 normal, 10 U sections",
+    )?;
+    Ok(())
 }
 
 /// C_P, L/B and B/T of `h` inside the method's ranges, each refused at the key that sets it.
