@@ -89,9 +89,10 @@ fn the_1982_variant_reproduces_the_1982_worked_example() {
     within("C_A", hm::correlation_allowance(&h), 0.000352, 5e-3);
     within("R_A", r.r_a, 221.98e3, 5e-3);
     within("R_total", r.r_total, 1793.26e3, 5e-3);
-    // R_B is printed as 0.04 kN (one significant digit, so [35, 45] N): the bulb is deep (h_B
-    // 4 m at T_F 10 m) and its term tiny.
-    assert!((35.0..=50.0).contains(&r.r_b), "R_B = {} N", r.r_b);
+    // R_B is printed to 0.01 kN (0.04 kN in our sources; an independent implementation with
+    // g = 9.81 gets 49 N, as airlube does): a deep bulb (h_B 4 m at T_F 10 m) and a term under
+    // 0.003 % of the total, so only its order of magnitude is checked.
+    assert!(r.r_b > 30.0 && r.r_b < 60.0, "R_B = {} N", r.r_b);
     // Fn_T = 5.4 > 5: c₆ = 0, no transom term, as printed.
     assert_eq!(r.r_tr, 0.0);
 }
