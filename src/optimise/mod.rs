@@ -276,8 +276,9 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
 }
 
 /// The local search of the control co-design: one compass search from `r`'s best with the
-/// gains retunable ([`GatedObjective::enable_tuning`]), over steps from 1/16 of each range, and
-/// its polish. The feasible set only grows when gains may be retuned, so the result is `r`
+/// gains retunable ([`GatedObjective::enable_tuning`]), over steps from 1/16 of each range down
+/// to the search's finest (no Nelder–Mead or axis-scan polish: the staircase was polished by
+/// the search itself). The feasible set only grows when gains may be retuned, so the result is `r`
 /// unless the local search finds better.
 fn codesign(
     obj: &GatedObjective,
@@ -289,9 +290,11 @@ fn codesign(
         start_points: 1,
         local_searches: 1,
         initial_step: CODESIGN_STEP,
+        scan_points: 0,
         ..ms
     };
-    match search::multistart(obj, local, nm, Some(&r.best_x)) {
+    let no_polish = NmSettings { max_iter: 0, ..nm };
+    match search::multistart(obj, local, no_polish, Some(&r.best_x)) {
         Ok(l) if l.best_value > r.best_value => search::SearchResult {
             evaluations: r.evaluations + l.evaluations,
             history: r.history.into_iter().chain(l.history).collect(),
