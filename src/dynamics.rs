@@ -111,6 +111,18 @@ impl<'a> DynamicPlant<'a> {
 
     /// Evaluates the right-hand side and the signals (§1.11 steps 1–6).
     pub fn evaluate(&self, y: &[f64], dydt: &mut [f64]) -> Signals {
+        self.compute(y, Some(dydt))
+    }
+
+    /// The signals alone, as [`DynamicPlant::evaluate`] returns them, without the rates: the
+    /// pipe's method of lines (a friction factor per segment, most of a right-hand side's cost)
+    /// is left out, since no signal depends on it.
+    pub fn signals(&self, y: &[f64]) -> Signals {
+        self.compute(y, None)
+    }
+
+    /// The signals, and the rates into `dydt` when it is given.
+    fn compute(&self, y: &[f64], dydt: Option<&mut [f64]>) -> Signals {
         let pl = self.ship.plant;
         let e = &pl.engine;
         let ctrl = &pl.controllers;
@@ -139,9 +151,6 @@ impl<'a> DynamicPlant<'a> {
                 filter: filter.map_or(0.0, |i| y[i]),
             },
         );
-        if let Some(i) = filter {
-            dydt[i] = gov.d_filter;
-        }
         // 3. Assist.
         let assist = assist_controller(
             set.law,
@@ -183,15 +192,6 @@ impl<'a> DynamicPlant<'a> {
             gov.u_unclamped,
             gov.u_unclamped - f_hi,
         ];
-        let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
-        mol_rates(
-            &pl.air,
-            e.t_s,
-            self.ship.p_out,
-            g_bp,
-            pipe,
-            &mut pipe_rates[..2 * m],
-        );
         let g_inj = pipe[2 * m - 1].max(0.0);
         // 2, 5. Core: engine, turbocharger, receivers, propeller and hull.
         let (rates, core) = self.ship.core(
@@ -204,17 +204,31 @@ impl<'a> DynamicPlant<'a> {
             },
         );
         // 6. Derivatives.
-        lumped[idx::N] = rates.n;
-        lumped[idx::V_S] = rates.v_s;
-        lumped[idx::P_S] = rates.p_s;
-        lumped[idx::M_ER] = rates.m_er;
-        lumped[idx::T_EXH] = rates.t_exh;
-        lumped[idx::W_C] = rates.w_c;
-        lumped[idx::I_N] = gov.d_integral;
-        lumped[idx::I_V] = speed.d_integral;
-        lumped[idx::I_VALVE] = valve.d_integral;
-        lumped[idx::U_V] = valve.d_u_v;
-        lumped[idx::I_A] = assist.d_integral;
+        if let Some(dydt) = dydt {
+            let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
+            mol_rates(
+                &pl.air,
+                e.t_s,
+                self.ship.p_out,
+                g_bp,
+                pipe,
+                &mut pipe_rates[..2 * m],
+            );
+            lumped[idx::N] = rates.n;
+            lumped[idx::V_S] = rates.v_s;
+            lumped[idx::P_S] = rates.p_s;
+            lumped[idx::M_ER] = rates.m_er;
+            lumped[idx::T_EXH] = rates.t_exh;
+            lumped[idx::W_C] = rates.w_c;
+            lumped[idx::I_N] = gov.d_integral;
+            lumped[idx::I_V] = speed.d_integral;
+            lumped[idx::I_VALVE] = valve.d_integral;
+            lumped[idx::U_V] = valve.d_u_v;
+            lumped[idx::I_A] = assist.d_integral;
+            if let Some(i) = filter {
+                dydt[i] = gov.d_filter;
+            }
+        }
         Signals {
             n_ref: speed.n_ref,
             f_p: gov.u,

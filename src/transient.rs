@@ -316,7 +316,6 @@ pub fn run_with_rtol(
     let mut y = initial_state(ship, &base);
     let mut stats = Stats::default();
     let mut series = Series::default();
-    let mut scratch = vec![0.0; y.len()];
     for (seg, &(t0, t1, g_set)) in bounds.iter().enumerate() {
         set.g_set = g_set;
         let plant = DynamicPlant::new(ship, set);
@@ -331,7 +330,7 @@ pub fn run_with_rtol(
         let sol = integrate_segment(&plant, &options, t0, &y, t1, &times)?;
         add_stats(&mut stats, &sol.stats);
         for (t, state) in sol.times.iter().zip(&sol.states) {
-            let sig = plant.evaluate(state, &mut scratch);
+            let sig = plant.signals(state);
             series.t.push(*t);
             series.n.push(state[idx::N]);
             series.n_ref.push(sig.n_ref);
@@ -427,8 +426,7 @@ fn integrate_segment(
     t1: f64,
     times: &[f64],
 ) -> Result<Solution, IntegrationError> {
-    let mut scratch = vec![0.0; y0.len()];
-    let mut switching = |y: &[f64]| plant.evaluate(y, &mut scratch).switching;
+    let switching = |y: &[f64]| plant.signals(y).switching;
     let mut stats = Stats::default();
     let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
     let mut sample = vec![0.0; y0.len()];
