@@ -254,7 +254,8 @@ pub fn filter_index(ship: &Ship) -> Option<usize> {
 
 /// Structural non-zeros of ∂f/∂y: the lumped block is dense; it sees the pipe through P_1 (valve)
 /// and Q_{N−1} (air layer); pipe node i couples to its neighbouring segments, segment j to its two
-/// nodes (the last one through the injector), node 1 to the valve's P_s and u_v.
+/// nodes (the last one through the injector), node 1 to the valve's P_s and u_v. The pipe is the
+/// pattern's band (tridiagonal), the lumped states its dense core.
 fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
     let m = ship.plant.air.nodes - 1;
     let p = |i: usize| PIPE_START + i;
@@ -289,7 +290,12 @@ fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
             nz.push((r, f));
         }
     }
-    JacobianPattern::new(dim, nz).expect("pattern indices are inside the state vector")
+    // Interleaved P_1, Q_1, P_2, Q_2, …: node i couples to its segments i − 1 and i, segment j
+    // to its nodes j and j + 1, so the pipe block is tridiagonal in this order.
+    let band = (0..m).flat_map(|i| [p(i), q(i)]).collect();
+    JacobianPattern::new(dim, nz)
+        .and_then(|pattern| pattern.with_band(band))
+        .expect("pattern indices are inside the state vector")
 }
 
 impl OdeSystem for DynamicPlant<'_> {

@@ -4,6 +4,7 @@ use std::cell::Cell;
 
 use nalgebra::DMatrix;
 
+use super::linear::Layout;
 use super::{IntegrationError, ModelFault, OdeSystem};
 
 /// √ε for f64 (2⁻²⁶), the relative forward-difference increment.
@@ -156,11 +157,17 @@ pub fn grouped_finite_difference_jacobian<S: OdeSystem + ?Sized>(
 /// Structural non-zeros of a Jacobian and a greedy Curtis–Powell–Reid grouping of its columns
 /// (no two columns of a group share a row), so a grouped finite-difference Jacobian costs one
 /// RHS evaluation per group instead of one per column.
+///
+/// A pattern may also name a *band* ([`JacobianPattern::with_band`]): states whose block of the
+/// Jacobian is banded in the given order. The integrator then factorises its iteration matrices
+/// by banded LU of that block and dense LU of the rest's Schur complement, and takes every entry
+/// outside the pattern as zero there too.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JacobianPattern {
     dim: usize,
     rows_of_column: Vec<Vec<usize>>,
     groups: Vec<Vec<usize>>,
+    band: Vec<usize>,
 }
 
 impl JacobianPattern {
@@ -206,7 +213,38 @@ impl JacobianPattern {
             dim,
             rows_of_column,
             groups,
+            band: Vec::new(),
         })
+    }
+
+    /// The same pattern with the states `band` (distinct indices, in band order) as its banded
+    /// block; the band's widths follow from the pattern. Worth it when the band is long and
+    /// narrow and couples to the other states through few rows and columns, as a pipe discretised
+    /// by the method of lines does.
+    pub fn with_band(mut self, band: Vec<usize>) -> Result<Self, IntegrationError> {
+        let mut seen = vec![false; self.dim];
+        for &j in &band {
+            if j >= self.dim || seen[j] {
+                return Err(IntegrationError::InvalidInput {
+                    reason: format!(
+                        "band state {j} is outside the {0}×{0} pattern or repeated",
+                        self.dim
+                    ),
+                });
+            }
+            seen[j] = true;
+        }
+        self.band = band;
+        Ok(self)
+    }
+
+    /// The split of the states into dense core and band for the iteration matrices.
+    pub(crate) fn layout(&self) -> Layout {
+        if self.band.is_empty() {
+            Layout::dense(self.dim)
+        } else {
+            Layout::banded(&self.rows_of_column, &self.band)
+        }
     }
 
     /// Dimension of the Jacobian.

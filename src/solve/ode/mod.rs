@@ -38,7 +38,10 @@
 //!
 //! * The collocation system is solved by simplified Newton iteration with the eigenvalue
 //!   transformation of the Radau matrix: one real n×n system (γ/h·I − J) and one complex n×n
-//!   system ((α + iβ)/h·I − J) per iteration, both LU-factorised once per step size.
+//!   system ((α + iβ)/h·I − J) per iteration, both LU-factorised once per step size. When the
+//!   Jacobian pattern names a band ([`JacobianPattern::with_band`], the plant's pipe) the
+//!   factorisation is banded LU of that block and dense LU of the Schur complement of the rest;
+//!   otherwise dense LU with partial pivoting.
 //!   The Newton start is the extrapolated collocation polynomial of the previous step.
 //! * The error estimate is the embedded order-3 estimate of RADAU5 with the (γ₀) term,
 //!   `err = (γ₀h)⁻¹·(I/(γ₀h) − J)⁻¹·(γ₀h·f(t,y) + e₁z₁ + e₂z₂ + e₃z₃)` in RADAU5's scaling, and a
@@ -71,6 +74,7 @@
 //! [`Radau5`] is the same integrator as a stepper (one accepted step per call).
 
 mod jacobian;
+mod linear;
 mod radau5;
 
 use nalgebra::DMatrix;

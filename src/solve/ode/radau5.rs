@@ -1,8 +1,8 @@
 //! The Radau IIA (order 5, three stages) stepper, following RADAU5 (Hairer & Wanner).
 
-use nalgebra::linalg::LU;
-use nalgebra::{Complex, DMatrix, DVector, Dyn};
+use nalgebra::{Complex, DMatrix};
 
+use super::linear::{IterationLu, Layout};
 use super::{IntegrationError, JacobianContext, ModelFault, OdeSystem, Options, Stats};
 
 /// √6.
@@ -75,8 +75,8 @@ const MAX_SINGULAR: usize = 5;
 /// The LU factors of γ/h·I − J and (α + iβ)/h·I − J for one step size.
 struct Factors {
     h: f64,
-    real: LU<f64, Dyn, Dyn>,
-    complex: LU<Complex<f64>, Dyn, Dyn>,
+    real: IterationLu<f64>,
+    complex: IterationLu<Complex<f64>>,
 }
 
 /// What ended a simplified Newton iteration.
@@ -134,6 +134,8 @@ pub struct Radau5<'a, S: OdeSystem + ?Sized> {
     jac_current: bool,
     need_jac: bool,
     factors: Option<Factors>,
+    /// Dense core and banded block of the iteration matrices (from the Jacobian pattern).
+    layout: Layout,
     first: bool,
     reject: bool,
     h_acc: f64,
@@ -149,8 +151,8 @@ pub struct Radau5<'a, S: OdeSystem + ?Sized> {
     ytmp: Vec<f64>,
     f_new: Vec<f64>,
     scale: Vec<f64>,
-    rhs_real: DVector<f64>,
-    rhs_complex: DVector<Complex<f64>>,
+    rhs_real: Vec<f64>,
+    rhs_complex: Vec<Complex<f64>>,
     stats: Stats,
 }
 
@@ -302,6 +304,9 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             jac_current: false,
             need_jac: true,
             factors: None,
+            layout: system
+                .jacobian_pattern()
+                .map_or_else(|| Layout::dense(n), |p| p.layout()),
             first: true,
             reject: false,
             h_acc: 0.0,
@@ -317,8 +322,8 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             ytmp: zeros(),
             f_new: zeros(),
             scale,
-            rhs_real: DVector::zeros(n),
-            rhs_complex: DVector::zeros(n),
+            rhs_real: vec![0.0; n],
+            rhs_complex: vec![Complex::new(0.0, 0.0); n],
             stats,
         })
     }
@@ -569,32 +574,14 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
 
     /// Factorises the iteration matrices for step `h`; false if one is exactly singular.
     fn factorize(&mut self, h: f64) -> bool {
-        let (fac1, alphn, betan) = (GAMMA / h, ALPHA / h, BETA / h);
-        let jac = &self.jac;
-        let real = DMatrix::from_fn(self.n, self.n, |i, j| {
-            if i == j {
-                fac1 - jac[(i, j)]
-            } else {
-                -jac[(i, j)]
-            }
-        })
-        .lu();
-        let complex = DMatrix::from_fn(self.n, self.n, |i, j| {
-            if i == j {
-                Complex::new(alphn - jac[(i, j)], betan)
-            } else {
-                Complex::new(-jac[(i, j)], 0.0)
-            }
-        })
-        .lu();
         self.stats.n_lu += 1;
-        if real.is_invertible() && complex.is_invertible() {
-            self.factors = Some(Factors { h, real, complex });
-            true
-        } else {
-            self.factors = None;
-            false
-        }
+        let real = IterationLu::new(&self.layout, &self.jac, GAMMA / h);
+        let complex = IterationLu::new(&self.layout, &self.jac, Complex::new(ALPHA / h, BETA / h));
+        self.factors = match (real, complex) {
+            (Some(real), Some(complex)) => Some(Factors { h, real, complex }),
+            _ => None,
+        };
+        self.factors.is_some()
     }
 
     /// Newton start: zero on the first step, else the previous collocation polynomial
@@ -655,13 +642,10 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             }
             let factors = self
                 .factors
-                .as_ref()
+                .as_mut()
                 .expect("iteration matrices are factorised before Newton");
-            if !(factors.real.solve_mut(&mut self.rhs_real)
-                && factors.complex.solve_mut(&mut self.rhs_complex))
-            {
-                return Newton::Diverged;
-            }
+            factors.real.solve(&self.layout, &mut self.rhs_real);
+            factors.complex.solve(&self.layout, &mut self.rhs_complex);
             let mut sum = 0.0;
             for i in 0..n {
                 let (d1, d2, d3) = (
@@ -723,7 +707,7 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
         let hee = DD.map(|d| d / h);
         let factors = self
             .factors
-            .as_ref()
+            .as_mut()
             .expect("iteration matrices are factorised before the error estimate");
         // fz[0] holds Σ e_k z_k / h, reused if the estimate is repeated.
         for i in 0..n {
@@ -731,7 +715,7 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             self.fz[0][i] = f2;
             self.rhs_real[i] = f2 + self.f0[i];
         }
-        factors.real.solve_mut(&mut self.rhs_real);
+        factors.real.solve(&self.layout, &mut self.rhs_real);
         for i in 0..n {
             let y_new = self.y[i] + self.z[2][i];
             self.fz[1][i] = self.atol[i] + self.rtol * self.y[i].abs().max(y_new.abs());
@@ -752,7 +736,7 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
                 for i in 0..n {
                     self.rhs_real[i] = self.fz[2][i] + self.fz[0][i];
                 }
-                factors.real.solve_mut(&mut self.rhs_real);
+                factors.real.solve(&self.layout, &mut self.rhs_real);
                 err = rms_scaled(self.rhs_real.iter().copied(), &self.fz[1]).max(1e-10);
             }
         }

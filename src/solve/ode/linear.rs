@@ -1,0 +1,425 @@
+//! LU factorisation of the iteration matrices `σ·I − J` (σ real or complex) with a banded block.
+//!
+//! The states are split into a dense *core* and a *band* (the order given by
+//! [`super::JacobianPattern::with_band`]) whose block of `J` is banded with `kl` sub- and `ku`
+//! super-diagonals; the core couples to the band only through a few columns. With the blocks
+//!
+//! ```text
+//!     σI − J = [ A  B ]   core rows
+//!              [ C  D ]   band rows
+//! ```
+//!
+//! the band block D is factorised by banded LU with partial pivoting (O(p·kl·(kl + ku)) for p band
+//! states), and the core by dense LU with partial pivoting of its Schur complement
+//! `S = A − B·D⁻¹·C`, formed from the core columns of C that are not zero. A system without a band
+//! is all core: plain dense LU. For the plant (11 core states, a tridiagonal pipe of 38) this is a
+//! few thousand operations per factorisation against ≈ 40,000 for dense LU of order 49.
+
+use std::ops::{Add, Div, Mul, Sub};
+
+use nalgebra::{Complex, DMatrix};
+
+/// The arithmetic the factorisations need: real and complex doubles.
+pub(crate) trait Scalar:
+    Copy + PartialEq + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+    /// The additive identity.
+    const ZERO: Self;
+    /// A real number as a scalar.
+    fn real(x: f64) -> Self;
+    /// |re| + |im|, the pivoting magnitude (as LINPACK and nalgebra use for complex pivots).
+    fn norm1(self) -> f64;
+}
+
+impl Scalar for f64 {
+    const ZERO: Self = 0.0;
+    fn real(x: f64) -> Self {
+        x
+    }
+    fn norm1(self) -> f64 {
+        self.abs()
+    }
+}
+
+impl Scalar for Complex<f64> {
+    const ZERO: Self = Complex::new(0.0, 0.0);
+    fn real(x: f64) -> Self {
+        Complex::new(x, 0.0)
+    }
+    fn norm1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
+/// How the states split into a dense core and a band, and where the two blocks couple.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Layout {
+    /// State indices of the core, ascending.
+    core: Vec<usize>,
+    /// State indices of the band block, in band order.
+    band: Vec<usize>,
+    /// Sub- and super-diagonals of the band block.
+    kl: usize,
+    ku: usize,
+    /// Band positions of the band columns with entries in core rows (the non-zero columns of B).
+    b_cols: Vec<usize>,
+    /// Core positions of the core columns with entries in band rows (the non-zero columns of C).
+    c_cols: Vec<usize>,
+}
+
+impl Layout {
+    /// All `n` states in the core: dense LU.
+    pub(crate) fn dense(n: usize) -> Self {
+        Self {
+            core: (0..n).collect(),
+            band: Vec::new(),
+            kl: 0,
+            ku: 0,
+            b_cols: Vec::new(),
+            c_cols: Vec::new(),
+        }
+    }
+
+    /// The split for the band `band` (state indices in band order, distinct) of a Jacobian
+    /// whose column `j` has its structural non-zeros in the rows `rows_of_column[j]`.
+    pub(crate) fn banded(rows_of_column: &[Vec<usize>], band: &[usize]) -> Self {
+        let n = rows_of_column.len();
+        // Position of each state: Ok(core position) or Err(band position).
+        let mut place: Vec<Result<usize, usize>> = vec![Ok(0); n];
+        for (pos, &j) in band.iter().enumerate() {
+            place[j] = Err(pos);
+        }
+        let core: Vec<usize> = (0..n).filter(|&j| place[j].is_ok()).collect();
+        for (pos, &j) in core.iter().enumerate() {
+            place[j] = Ok(pos);
+        }
+        let (mut kl, mut ku) = (0, 0);
+        let (mut b_cols, mut c_cols) = (Vec::new(), Vec::new());
+        for (j, rows) in rows_of_column.iter().enumerate() {
+            match place[j] {
+                Ok(cj) => {
+                    if rows.iter().any(|&i| place[i].is_err()) {
+                        c_cols.push(cj);
+                    }
+                }
+                Err(bj) => {
+                    for &i in rows {
+                        match place[i] {
+                            Ok(_) => {
+                                if b_cols.last() != Some(&bj) {
+                                    b_cols.push(bj);
+                                }
+                            }
+                            Err(bi) if bi > bj => kl = kl.max(bi - bj),
+                            Err(bi) => ku = ku.max(bj - bi),
+                        }
+                    }
+                }
+            }
+        }
+        b_cols.sort_unstable();
+        c_cols.sort_unstable();
+        Self {
+            core,
+            band: band.to_vec(),
+            kl,
+            ku,
+            b_cols,
+            c_cols,
+        }
+    }
+
+    /// Number of states.
+    fn dim(&self) -> usize {
+        self.core.len() + self.band.len()
+    }
+}
+
+/// Dense LU with partial pivoting of a row-major `k × k` matrix, in place; `false` if a pivot is
+/// exactly zero.
+fn dense_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], k: usize) -> bool {
+    for j in 0..k {
+        let p = (j..k)
+            .max_by(|&r, &s| a[r * k + j].norm1().total_cmp(&a[s * k + j].norm1()))
+            .unwrap_or(j);
+        piv[j] = p;
+        if a[p * k + j] == T::ZERO {
+            return false;
+        }
+        // Only the active columns: the multipliers stay where they were computed, as the
+        // solve applies each interchange just before its elimination step (LAPACK's order).
+        if p != j {
+            for c in j..k {
+                a.swap(p * k + c, j * k + c);
+            }
+        }
+        let pivot = a[j * k + j];
+        for i in j + 1..k {
+            let l = a[i * k + j] / pivot;
+            a[i * k + j] = l;
+            if l != T::ZERO {
+                for c in j + 1..k {
+                    a[i * k + c] = a[i * k + c] - l * a[j * k + c];
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves with the factors of [`dense_factor`], in place.
+fn dense_solve<T: Scalar>(a: &[T], piv: &[usize], k: usize, x: &mut [T]) {
+    for j in 0..k {
+        x.swap(j, piv[j]);
+        let xj = x[j];
+        for i in j + 1..k {
+            x[i] = x[i] - a[i * k + j] * xj;
+        }
+    }
+    for j in (0..k).rev() {
+        let mut s = x[j];
+        for c in j + 1..k {
+            s = s - a[j * k + c] * x[c];
+        }
+        x[j] = s / a[j * k + j];
+    }
+}
+
+/// Banded LU with partial pivoting (LAPACK's `gbtf2` order of operations) of a row-major
+/// `p × p` matrix with `kl` sub- and `ku` super-diagonals, in place: the row interchanges widen
+/// the upper factor to `kl + ku` super-diagonals. `false` if a pivot is exactly zero.
+fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], p: usize, kl: usize, ku: usize) -> bool {
+    for j in 0..p {
+        let last_row = (j + kl).min(p - 1);
+        let last_col = (j + kl + ku).min(p - 1);
+        let r = (j..=last_row)
+            .max_by(|&r, &s| a[r * p + j].norm1().total_cmp(&a[s * p + j].norm1()))
+            .unwrap_or(j);
+        piv[j] = r;
+        if a[r * p + j] == T::ZERO {
+            return false;
+        }
+        if r != j {
+            for c in j..=last_col {
+                a.swap(r * p + c, j * p + c);
+            }
+        }
+        let pivot = a[j * p + j];
+        for i in j + 1..=last_row {
+            let l = a[i * p + j] / pivot;
+            a[i * p + j] = l;
+            if l != T::ZERO {
+                for c in j + 1..=last_col {
+                    a[i * p + c] = a[i * p + c] - l * a[j * p + c];
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves with the factors of [`band_factor`], in place.
+fn band_solve<T: Scalar>(a: &[T], piv: &[usize], p: usize, kl: usize, ku: usize, x: &mut [T]) {
+    for j in 0..p {
+        x.swap(j, piv[j]);
+        let xj = x[j];
+        for i in j + 1..=(j + kl).min(p - 1) {
+            x[i] = x[i] - a[i * p + j] * xj;
+        }
+    }
+    for j in (0..p).rev() {
+        let mut s = x[j];
+        for c in j + 1..=(j + kl + ku).min(p - 1) {
+            s = s - a[j * p + c] * x[c];
+        }
+        x[j] = s / a[j * p + j];
+    }
+}
+
+/// The LU factors of `σ·I − J` in a [`Layout`].
+pub(crate) struct IterationLu<T> {
+    /// LU of the Schur complement S (row-major, core × core) and its pivots.
+    s: Vec<T>,
+    s_piv: Vec<usize>,
+    /// Banded LU of D (row-major, band × band) and its pivots.
+    d: Vec<T>,
+    d_piv: Vec<usize>,
+    /// B restricted to its non-zero columns: `b[r * nb + m]` = B(r, b_cols[m]).
+    b: Vec<T>,
+    /// D⁻¹·C for the non-zero columns of C: `x[m * p + i]` = (D⁻¹C)(i, c_cols[m]).
+    x: Vec<T>,
+    /// Scratch for the core and band parts of a right-hand side.
+    core_work: Vec<T>,
+    band_work: Vec<T>,
+}
+
+impl<T: Scalar> IterationLu<T> {
+    /// Factorises `sigma·I − jac` in `layout`; `None` if a pivot is exactly zero.
+    pub(crate) fn new(layout: &Layout, jac: &DMatrix<f64>, sigma: T) -> Option<Self> {
+        let (k, p) = (layout.core.len(), layout.band.len());
+        let (nb, nc) = (layout.b_cols.len(), layout.c_cols.len());
+        let entry = |i: usize, j: usize| {
+            let v = T::real(-jac[(i, j)]);
+            if i == j {
+                v + sigma
+            } else {
+                v
+            }
+        };
+        let mut d = vec![T::ZERO; p * p];
+        for (bi, &i) in layout.band.iter().enumerate() {
+            let lo = bi.saturating_sub(layout.kl);
+            let hi = (bi + layout.ku).min(p.saturating_sub(1));
+            for bj in lo..=hi {
+                d[bi * p + bj] = entry(i, layout.band[bj]);
+            }
+        }
+        let mut d_piv = vec![0; p];
+        if p > 0 && !band_factor(&mut d, &mut d_piv, p, layout.kl, layout.ku) {
+            return None;
+        }
+        let mut x = vec![T::ZERO; nc * p];
+        for (m, &cj) in layout.c_cols.iter().enumerate() {
+            let col = &mut x[m * p..(m + 1) * p];
+            for (bi, &i) in layout.band.iter().enumerate() {
+                col[bi] = entry(i, layout.core[cj]);
+            }
+            band_solve(&d, &d_piv, p, layout.kl, layout.ku, col);
+        }
+        let mut b = vec![T::ZERO; k * nb];
+        let mut s = vec![T::ZERO; k * k];
+        for (r, &i) in layout.core.iter().enumerate() {
+            for (m, &bj) in layout.b_cols.iter().enumerate() {
+                b[r * nb + m] = entry(i, layout.band[bj]);
+            }
+            for (c, &j) in layout.core.iter().enumerate() {
+                s[r * k + c] = entry(i, j);
+            }
+            for (m, &cj) in layout.c_cols.iter().enumerate() {
+                let bx = (0..nb).fold(T::ZERO, |acc, q| {
+                    acc + b[r * nb + q] * x[m * p + layout.b_cols[q]]
+                });
+                s[r * k + cj] = s[r * k + cj] - bx;
+            }
+        }
+        let mut s_piv = vec![0; k];
+        if !dense_factor(&mut s, &mut s_piv, k) {
+            return None;
+        }
+        Some(Self {
+            s,
+            s_piv,
+            d,
+            d_piv,
+            b,
+            x,
+            core_work: vec![T::ZERO; k],
+            band_work: vec![T::ZERO; p],
+        })
+    }
+
+    /// Overwrites `rhs` (all states, in state order) with the solution of `(σ·I − J)·v = rhs`.
+    pub(crate) fn solve(&mut self, layout: &Layout, rhs: &mut [T]) {
+        debug_assert_eq!(rhs.len(), layout.dim());
+        let (k, p) = (layout.core.len(), layout.band.len());
+        let nb = layout.b_cols.len();
+        let (r, z) = (&mut self.core_work, &mut self.band_work);
+        for (zi, &i) in z.iter_mut().zip(&layout.band) {
+            *zi = rhs[i];
+        }
+        if p > 0 {
+            band_solve(&self.d, &self.d_piv, p, layout.kl, layout.ku, z);
+        }
+        for (row, (ri, &i)) in r.iter_mut().zip(&layout.core).enumerate() {
+            let bz = (0..nb).fold(T::ZERO, |acc, q| {
+                acc + self.b[row * nb + q] * z[layout.b_cols[q]]
+            });
+            *ri = rhs[i] - bz;
+        }
+        dense_solve(&self.s, &self.s_piv, k, r);
+        for (m, &cj) in layout.c_cols.iter().enumerate() {
+            let xc = r[cj];
+            for (zi, xi) in z.iter_mut().zip(&self.x[m * p..(m + 1) * p]) {
+                *zi = *zi - *xi * xc;
+            }
+        }
+        for (ri, &i) in r.iter().zip(&layout.core) {
+            rhs[i] = *ri;
+        }
+        for (zi, &i) in z.iter().zip(&layout.band) {
+            rhs[i] = *zi;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 7-state system: core {0, 5}, band [1, 2, 3, 4, 6] tridiagonal, coupled through the
+    /// band's ends; σI − J solved by the structured LU matches the dense LU of nalgebra.
+    #[test]
+    fn structured_solve_matches_dense_lu() {
+        let n = 7;
+        let band = [1, 2, 3, 4, 6];
+        let mut nz = vec![
+            (0, 0),
+            (0, 5),
+            (5, 0),
+            (5, 5),
+            (0, 1),
+            (5, 6),
+            (1, 5),
+            (6, 0),
+        ];
+        for w in band.windows(2) {
+            nz.extend([(w[0], w[1]), (w[1], w[0])]);
+        }
+        nz.extend(band.iter().map(|&i| (i, i)));
+        let mut rows = vec![Vec::new(); n];
+        for &(i, j) in &nz {
+            rows[j].push(i);
+        }
+        let layout = Layout::banded(&rows, &band);
+        assert_eq!((layout.kl, layout.ku), (1, 1));
+        let mut jac = DMatrix::zeros(n, n);
+        for (k, &(i, j)) in nz.iter().enumerate() {
+            // Zero diagonal in the band: the pivoting has to swap rows.
+            jac[(i, j)] = if i == j && i != 0 {
+                0.0
+            } else {
+                1.0 + (k as f64).sin()
+            };
+        }
+        let sigma = Complex::new(0.3, 2.0);
+        let mut lu = IterationLu::new(&layout, &jac, sigma).unwrap();
+        let rhs: Vec<Complex<f64>> = (0..n)
+            .map(|i| Complex::new(i as f64 + 1.0, (i as f64).cos()))
+            .collect();
+        let mut v = rhs.clone();
+        lu.solve(&layout, &mut v);
+        let m = DMatrix::from_fn(n, n, |i, j| {
+            let d = if i == j {
+                sigma
+            } else {
+                Complex::new(0.0, 0.0)
+            };
+            d - Complex::new(jac[(i, j)], 0.0)
+        });
+        let residual = &m * nalgebra::DVector::from_vec(v) - nalgebra::DVector::from_vec(rhs);
+        assert!(residual.norm() < 1e-12, "{residual}");
+        let mut dense = IterationLu::new(&Layout::dense(n), &jac, 0.7).unwrap();
+        let mut w = vec![1.0; n];
+        dense.solve(&Layout::dense(n), &mut w);
+        let m = DMatrix::from_fn(n, n, |i, j| f64::from(i == j) * 0.7 - jac[(i, j)]);
+        let residual =
+            &m * nalgebra::DVector::from_vec(w) - nalgebra::DVector::from_element(n, 1.0);
+        assert!(residual.norm() < 1e-12, "{residual}");
+    }
+
+    #[test]
+    fn singular_matrices_are_reported() {
+        let jac = DMatrix::from_element(3, 3, 1.0);
+        assert!(IterationLu::new(&Layout::dense(3), &jac, 0.0).is_none());
+    }
+}
