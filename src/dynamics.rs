@@ -114,6 +114,13 @@ impl<'a> DynamicPlant<'a> {
         self.compute(y, Some(dydt))
     }
 
+    /// Typical magnitudes of the [`Signals::switching`] functions: the assist's W_as,max [W] for
+    /// the assist clamp, 1 for the valve and governor outputs (per unit).
+    pub fn switching_scales(&self) -> [f64; 6] {
+        let w = self.ship.plant.assist.w_as_max;
+        [w, w, 1.0, 1.0, 1.0, 1.0]
+    }
+
     /// The signals alone, as [`DynamicPlant::evaluate`] returns them, without the rates: the
     /// pipe's method of lines (a friction factor per segment, most of a right-hand side's cost)
     /// is left out, since no signal depends on it.

@@ -406,9 +406,18 @@ pub const MAX_EVENTS: usize = 50;
 /// Width to which a clamp event is located [s].
 const EVENT_TOL: f64 = 1e-9;
 
-/// Index of the first switching function whose sign differs between `a` and `b`.
-fn sign_change(a: &[f64; 6], b: &[f64; 6]) -> Option<usize> {
-    a.iter().zip(b).position(|(x, y)| (*x > 0.0) != (*y > 0.0))
+/// Switching functions within this fraction of their scale
+/// ([`DynamicPlant::switching_scales`]) are round-off: at the β = 0 rest point the astatic
+/// assist's unclamped output K_pa·(P_ref − P_s) + I_a is zero but for the round-off the integral
+/// collects, a few µW (1e-12 of W_as,max) that change sign from step to step.
+const SWITCHING_NOISE: f64 = 1e-9;
+
+/// Index of the first switching function whose sign differs between `a` and `b` and which is
+/// outside the round-off band `noise` at one of them at least: a clamp that engages and releases
+/// within round-off of its limit changes the right-hand side by round-off, and locating such
+/// "events" would only stall the run on a rest point.
+fn sign_change(a: &[f64; 6], b: &[f64; 6], noise: &[f64; 6]) -> Option<usize> {
+    (0..6).position(|i| (a[i] > 0.0) != (b[i] > 0.0) && a[i].abs().max(b[i].abs()) > noise[i])
 }
 
 /// Integrates one segment of constant set points like [`integrate`], but restarts the integrator
@@ -418,6 +427,7 @@ fn sign_change(a: &[f64; 6], b: &[f64; 6]) -> Option<usize> {
 /// to 1e-9 s by the Illinois method on fresh integrations from the step before it (which never
 /// step across the kink), and the integration restarts there. Without it a Radau step straddling
 /// the kink loses the method's order and the result depends on where the steps happen to fall.
+/// Sign changes within round-off of the limit ([`SWITCHING_NOISE`]) are not events.
 fn integrate_segment(
     plant: &DynamicPlant,
     options: &Options,
@@ -427,6 +437,7 @@ fn integrate_segment(
     times: &[f64],
 ) -> Result<Solution, IntegrationError> {
     let switching = |y: &[f64]| plant.signals(y).switching;
+    let noise = plant.switching_scales().map(|s| SWITCHING_NOISE * s);
     let mut stats = Stats::default();
     let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
     let mut sample = vec![0.0; y0.len()];
@@ -461,7 +472,7 @@ fn integrate_segment(
         while !stepper.is_finished() {
             stepper.step()?;
             let g = switching(stepper.y());
-            if let Some(i) = sign_change(&g_prev, &g) {
+            if let Some(i) = sign_change(&g_prev, &g, &noise) {
                 crossing = Some((i, stepper.t()));
                 break;
             }
