@@ -7,11 +7,11 @@
 
 use serde::Serialize;
 
-use crate::dynamics::{absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints};
+use crate::dynamics::{absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints, Signals};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::plant::Ship;
-use crate::solve::ode::{integrate, IntegrationError, Options, Radau5, Solution, Stats};
+use crate::solve::ode::{integrate, IntegrationError, Options, Radau5, Stats};
 use crate::solve::steady::{solve_point, Mode, PointRequest, SteadyError, SteadyPoint, Validity};
 use crate::units::mps_to_kn;
 
@@ -115,6 +115,33 @@ pub struct Series {
     pub t_a: Vec<f64>,
     /// Brake power [W].
     pub p_b: Vec<f64>,
+}
+
+impl Series {
+    /// Appends the sample at time `t` of the state `state` with its signals `sig`, at ALS flow
+    /// set point `g_set`.
+    fn push(&mut self, t: f64, state: &[f64], sig: &Signals, g_set: f64) {
+        self.t.push(t);
+        self.n.push(state[idx::N]);
+        self.n_ref.push(sig.n_ref);
+        self.v_s.push(state[idx::V_S]);
+        self.p_s.push(state[idx::P_S]);
+        self.p_exh.push(sig.core.p_exh);
+        self.t_exh.push(state[idx::T_EXH]);
+        self.w_c.push(state[idx::W_C]);
+        self.w_t.push(sig.core.w_t);
+        self.w_as.push(sig.w_as);
+        self.f_p.push(sig.f_p);
+        self.g_f.push(sig.core.cyl.g_f);
+        self.g_a.push(sig.core.g_a);
+        self.afr.push(sig.core.cyl.afr);
+        self.u_v.push(state[idx::U_V]);
+        self.g_bp.push(sig.g_bp);
+        self.g_set.push(g_set);
+        self.g_inj.push(sig.g_inj);
+        self.t_a.push(sig.core.hp.t_a);
+        self.p_b.push(sig.core.cyl.p_b);
+    }
 }
 
 /// A transient limit, its value, margin and verdict.
@@ -247,16 +274,6 @@ pub struct Run {
     pub stats: Stats,
 }
 
-fn add_stats(total: &mut Stats, s: &Stats) {
-    total.n_rhs += s.n_rhs;
-    total.n_rhs_jac += s.n_rhs_jac;
-    total.n_jac += s.n_jac;
-    total.n_lu += s.n_lu;
-    total.n_steps += s.n_steps;
-    total.n_accepted += s.n_accepted;
-    total.n_rejected += s.n_rejected;
-}
-
 /// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
 /// [t_off, t_end], sampled every 0.1 s, at the §0.4 tolerance [`RTOL`]. Steps are at most
 /// [`H_MAX`] long, and at most [`H_MAX_OFF`] after a switch-off.
@@ -327,32 +344,17 @@ pub fn run_with_rtol(
             .collect();
         // After a switch-off the pipe's acoustic modes ring almost undamped: cap the step.
         options.h_max = if seg == 2 { H_MAX_OFF } else { H_MAX };
-        let sol = integrate_segment(&plant, &options, t0, &y, t1, &times)?;
-        add_stats(&mut stats, &sol.stats);
-        for (t, state) in sol.times.iter().zip(&sol.states) {
-            let sig = plant.signals(state);
-            series.t.push(*t);
-            series.n.push(state[idx::N]);
-            series.n_ref.push(sig.n_ref);
-            series.v_s.push(state[idx::V_S]);
-            series.p_s.push(state[idx::P_S]);
-            series.p_exh.push(sig.core.p_exh);
-            series.t_exh.push(state[idx::T_EXH]);
-            series.w_c.push(state[idx::W_C]);
-            series.w_t.push(sig.core.w_t);
-            series.w_as.push(sig.w_as);
-            series.f_p.push(sig.f_p);
-            series.g_f.push(sig.core.cyl.g_f);
-            series.g_a.push(sig.core.g_a);
-            series.afr.push(sig.core.cyl.afr);
-            series.u_v.push(state[idx::U_V]);
-            series.g_bp.push(sig.g_bp);
-            series.g_set.push(g_set);
-            series.g_inj.push(sig.g_inj);
-            series.t_a.push(sig.core.hp.t_a);
-            series.p_b.push(sig.core.cyl.p_b);
-        }
-        y = sol.y_final;
+        let mut record =
+            |t: f64, state: &[f64]| series.push(t, state, &plant.signals(state), g_set);
+        y = integrate_segment(
+            &plant,
+            &options,
+            (t0, &y),
+            t1,
+            &times,
+            &mut stats,
+            &mut record,
+        )?;
     }
     let last = series.t.len() - 1;
     let t_change = spec.t_off.unwrap_or(spec.t_on);
@@ -431,85 +433,115 @@ fn sign_change(a: &[f64; 6], b: &[f64; 6], noise: &[f64; 6]) -> Option<usize> {
 fn integrate_segment(
     plant: &DynamicPlant,
     options: &Options,
-    t0: f64,
-    y0: &[f64],
+    (t0, y0): (f64, &[f64]),
     t1: f64,
     times: &[f64],
-) -> Result<Solution, IntegrationError> {
-    let switching = |y: &[f64]| plant.signals(y).switching;
+    stats: &mut Stats,
+    record: &mut dyn FnMut(f64, &[f64]),
+) -> Result<Vec<f64>, IntegrationError> {
     let noise = plant.switching_scales().map(|s| SWITCHING_NOISE * s);
-    let mut stats = Stats::default();
-    let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
-    let mut sample = vec![0.0; y0.len()];
+    let mut out = Samples {
+        plant,
+        options,
+        times,
+        done: 0,
+        stats,
+        record,
+    };
     let (mut t_start, mut y_start) = (t0, y0.to_vec());
-    let mut events = 0;
     let slack = 16.0 * f64::EPSILON * t0.abs().max(t1.abs());
     // Samples at the start of the segment are the initial state itself.
-    while states.len() < times.len() && times[states.len()] <= t0 + slack {
-        states.push(y0.to_vec());
+    while out.done < times.len() && times[out.done] <= t0 + slack {
+        (out.record)(times[out.done], y0);
+        out.done += 1;
     }
-    loop {
-        if events >= MAX_EVENTS || t_start >= t1 {
-            let rest: Vec<f64> = times[states.len()..]
-                .iter()
-                .map(|&t| t.clamp(t_start, t1))
-                .collect();
-            let sol = integrate(plant, options, t_start, &y_start, t1, &rest)?;
-            add_stats(&mut stats, &sol.stats);
-            states.extend(sol.states);
-            return Ok(Solution {
-                times: times.to_vec(),
-                states,
-                t_final: t1,
-                y_final: sol.y_final,
-                stats,
-            });
+    for _ in 0..MAX_EVENTS {
+        if t_start >= t1 {
+            break;
         }
         let mut stepper = Radau5::new(plant, options, t_start, &y_start, t1)?;
         let (mut t_prev, mut y_prev) = (t_start, y_start.clone());
-        let mut g_prev = switching(&y_prev);
+        let mut g_prev = plant.signals(&y_prev).switching;
+        let mut sample = vec![0.0; y0.len()];
         let mut crossing = None;
         while !stepper.is_finished() {
             stepper.step()?;
-            let g = switching(stepper.y());
+            let g = plant.signals(stepper.y()).switching;
             if let Some(i) = sign_change(&g_prev, &g, &noise) {
                 crossing = Some((i, stepper.t()));
                 break;
             }
-            while states.len() < times.len() && times[states.len()] <= stepper.t() {
-                stepper.interpolate(times[states.len()], &mut sample)?;
-                states.push(sample.clone());
+            while out.done < times.len() && times[out.done] <= stepper.t() {
+                stepper.interpolate(times[out.done], &mut sample)?;
+                (out.record)(times[out.done], &sample);
+                out.done += 1;
             }
             t_prev = stepper.t();
             y_prev.copy_from_slice(stepper.y());
             g_prev = g;
         }
-        add_stats(&mut stats, stepper.stats());
+        *out.stats += *stepper.stats();
         let Some((i, t_cross)) = crossing else {
-            return Ok(Solution {
-                times: times.to_vec(),
-                states,
-                t_final: t1,
-                y_final: stepper.y().to_vec(),
-                stats,
-            });
+            return Ok(stepper.y().to_vec());
         };
         drop(stepper);
-        // Locate the root of switching function i in (t_prev, t_cross] (Illinois), integrating
-        // afresh from the last accepted step before it.
+        let from = (t_prev, y_prev.as_slice(), g_prev[i]);
+        (t_start, y_start) = out.locate_event(from, i, t_cross)?;
+    }
+    // Past MAX_EVENTS (or at t1 already): plain stepping to the end.
+    let rest: Vec<f64> = times[out.done..]
+        .iter()
+        .map(|&t| t.clamp(t_start, t1))
+        .collect();
+    out.integrate((t_start, &y_start), t1, &rest)
+}
+
+/// The output samples of one segment: the grid, how many of it are recorded, and where to.
+struct Samples<'a, 'r> {
+    plant: &'a DynamicPlant<'a>,
+    options: &'a Options,
+    times: &'a [f64],
+    /// Samples recorded so far (`times[..done]`).
+    done: usize,
+    stats: &'a mut Stats,
+    record: &'a mut (dyn FnMut(f64, &[f64]) + 'r),
+}
+
+impl Samples<'_, '_> {
+    /// Integrates afresh from `(t, y)` to `t_end`, records the states at `at` (the next samples
+    /// of the grid, possibly clamped into the interval) and returns the final state.
+    fn integrate(
+        &mut self,
+        (t, y): (f64, &[f64]),
+        t_end: f64,
+        at: &[f64],
+    ) -> Result<Vec<f64>, IntegrationError> {
+        let sol = integrate(self.plant, self.options, t, y, t_end, at)?;
+        *self.stats += sol.stats;
+        for state in &sol.states {
+            (self.record)(self.times[self.done], state);
+            self.done += 1;
+        }
+        Ok(sol.y_final)
+    }
+
+    /// Locates the root of switching function `i` in (t_prev, t_cross] by the Illinois method,
+    /// integrating afresh from the last accepted step before it, `from = (t_prev, y_prev,
+    /// g_i(y_prev))`; records the samples up to it and returns the restart point.
+    fn locate_event(
+        &mut self,
+        (t_prev, y_prev, g_prev): (f64, &[f64], f64),
+        i: usize,
+        t_cross: f64,
+    ) -> Result<(f64, Vec<f64>), IntegrationError> {
         let mut reach = |t: f64| -> Result<(f64, Vec<f64>), IntegrationError> {
-            let sol = integrate(plant, options, t_prev, &y_prev, t, &[])?;
-            add_stats(&mut stats, &sol.stats);
-            let g = switching(&sol.y_final)[i];
-            Ok((g, sol.y_final))
+            let y = self.integrate((t_prev, y_prev), t, &[])?;
+            Ok((self.plant.signals(&y).switching[i], y))
         };
-        let (mut a, mut ga) = (t_prev, g_prev[i]);
+        let (mut a, mut ga) = (t_prev, g_prev);
         let (mut b, (mut gb, mut yb)) = (t_cross, reach(t_cross)?);
-        if (ga > 0.0) == (gb > 0.0) {
-            // The fresh integration does not confirm the crossing: take the step end as is.
-            t_start = b;
-            y_start = yb;
-        } else {
+        // If the fresh integration does not confirm the crossing the step end is taken as is.
+        if (ga > 0.0) != (gb > 0.0) {
             let mut side = 0;
             for _ in 0..100 {
                 if b - a <= EVENT_TOL {
@@ -519,16 +551,13 @@ fn integrate_segment(
                 let c = if c > a && c < b { c } else { 0.5 * (a + b) };
                 let (gc, yc) = reach(c)?;
                 if (gc > 0.0) == (gb > 0.0) {
-                    b = c;
-                    gb = gc;
-                    yb = yc;
+                    (b, gb, yb) = (c, gc, yc);
                     if side == -1 {
                         ga *= 0.5;
                     }
                     side = -1;
                 } else {
-                    a = c;
-                    ga = gc;
+                    (a, ga) = (c, gc);
                     if side == 1 {
                         gb *= 0.5;
                     }
@@ -536,33 +565,21 @@ fn integrate_segment(
                 }
             }
             // Samples up to the event, from a clean integration that ends there.
-            let upto: Vec<f64> = times[states.len()..]
+            let upto: Vec<f64> = self.times[self.done..]
                 .iter()
                 .copied()
                 .take_while(|&t| t <= b)
                 .collect();
             if !upto.is_empty() {
-                let sol = integrate(plant, options, t_prev, &y_prev, b, &upto)?;
-                add_stats(&mut stats, &sol.stats);
-                states.extend(sol.states);
+                self.integrate((t_prev, y_prev), b, &upto)?;
             }
-            t_start = b;
-            y_start = yb;
         }
         // Samples already due at the restart point (a crossing not confirmed above).
-        while states.len() < times.len() && times[states.len()] <= t_start {
-            let sol = integrate(
-                plant,
-                options,
-                t_prev,
-                &y_prev,
-                t_start,
-                &[times[states.len()]],
-            )?;
-            add_stats(&mut stats, &sol.stats);
-            states.extend(sol.states);
+        while self.done < self.times.len() && self.times[self.done] <= b {
+            let at = [self.times[self.done]];
+            self.integrate((t_prev, y_prev), b, &at)?;
         }
-        events += 1;
+        Ok((b, yb))
     }
 }
 
