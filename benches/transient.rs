@@ -1,5 +1,6 @@
-//! One 600 s switch-on transient of the 49-state plant (MODEL.md §4.5, laden 13 kn, β 0 → 0.2 at
-//! 20 s), modes N and V with droop. Prints the RHS and Jacobian counts once.
+//! 600 s transients of the 49-state plant (MODEL.md §4.5, laden 13 kn, β 0 → 0.2 at 20 s), modes
+//! N and V with droop: the switch-on alone, and a switch-on with a switch-off at 320 s (the run
+//! the optimiser's transient checks make). Prints the RHS and Jacobian counts once.
 //! `cargo bench --bench transient`
 
 use std::hint::black_box;
@@ -19,32 +20,35 @@ fn bench_transient(c: &mut Criterion) {
     let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let ship = Ship::new(&s.plant, "laden").expect("laden");
     let v = Validity { j_max: s.j_max };
-    for (label, mode) in [
-        ("n", ControlMode::EngineSpeed),
-        ("v", ControlMode::ShipSpeed),
-    ] {
-        let spec = ScenarioSpec {
-            name: format!("on_{label}_droop"),
-            mode,
-            law: AssistLaw::Droop,
-            speed: kn_to_mps(13.0),
-            beta: 0.2,
-            t_on: 20.0,
-            t_off: None,
-            t_end: 600.0,
-        };
-        let once = run(&ship, &spec, &v).expect("transient");
-        println!(
-            "{}: {} RHS evaluations ({} in finite-difference Jacobians), {} Jacobians, {} steps",
-            spec.name,
-            once.stats.n_rhs + once.stats.n_rhs_jac,
-            once.stats.n_rhs_jac,
-            once.stats.n_jac,
-            once.stats.n_accepted
-        );
-        c.bench_function(&format!("transient_switch_on_{label}_droop"), |b| {
-            b.iter(|| run(&ship, black_box(&spec), &v).expect("transient"))
-        });
+    for (kind, t_off) in [("switch_on", None), ("switch_on_off", Some(320.0))] {
+        for (label, mode) in [
+            ("n", ControlMode::EngineSpeed),
+            ("v", ControlMode::ShipSpeed),
+        ] {
+            let spec = ScenarioSpec {
+                name: format!("{kind}_{label}_droop"),
+                mode,
+                law: AssistLaw::Droop,
+                speed: kn_to_mps(13.0),
+                beta: 0.2,
+                t_on: 20.0,
+                t_off,
+                t_end: 600.0,
+            };
+            let once = run(&ship, &spec, &v).expect("transient");
+            println!(
+                "{}: {} RHS evaluations ({} in finite-difference Jacobians), {} Jacobians, {} LU pairs, {} steps",
+                spec.name,
+                once.stats.n_rhs + once.stats.n_rhs_jac,
+                once.stats.n_rhs_jac,
+                once.stats.n_jac,
+                once.stats.n_lu,
+                once.stats.n_accepted
+            );
+            c.bench_function(&format!("transient_{kind}_{label}_droop"), |b| {
+                b.iter(|| run(&ship, black_box(&spec), &v).expect("transient"))
+            });
+        }
     }
 }
 
