@@ -9,8 +9,8 @@
 //!              [ C  D ]   band rows
 //! ```
 //!
-//! the band block D is factorised by banded LU with partial pivoting (O(p·kl·(kl + ku)) for p band
-//! states), and the core by dense LU with partial pivoting of its Schur complement
+//! the band block D is factorised by banded LU with partial pivoting in compact band storage
+//! (O(p·kl·(kl + ku)) for p band states), and the core by dense LU with partial pivoting of its Schur complement
 //! `S = A − B·D⁻¹·C`, formed from the core columns of C that are not zero. A system without a band
 //! is all core: plain dense LU. For the plant (11 core states, a tridiagonal pipe of 38) this is a
 //! few thousand operations per factorisation against ≈ 40,000 for dense LU of order 49.
@@ -129,6 +129,15 @@ impl Layout {
         }
     }
 
+    /// The band block's shape.
+    fn shape(&self) -> BandShape {
+        BandShape {
+            p: self.band.len(),
+            kl: self.kl,
+            ku: self.ku,
+        }
+    }
+
     /// Number of states.
     fn dim(&self) -> usize {
         self.core.len() + self.band.len()
@@ -185,32 +194,60 @@ fn dense_solve<T: Scalar>(a: &[T], piv: &[usize], k: usize, x: &mut [T]) {
     }
 }
 
-/// Banded LU with partial pivoting (LAPACK's `gbtf2` order of operations) of a row-major
-/// `p × p` matrix with `kl` sub- and `ku` super-diagonals, in place: the row interchanges widen
-/// the upper factor to `kl + ku` super-diagonals. `false` if a pivot is exactly zero.
-fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], p: usize, kl: usize, ku: usize) -> bool {
+/// Compact storage of a `p × p` band matrix for [`band_factor`]: row i holds the columns
+/// i − kl ..= i + kl + ku (the upper factor's width after row interchanges) at
+/// `i·w + (j + kl − i)`, w = 2·kl + ku + 1.
+#[derive(Debug, Clone, Copy)]
+struct BandShape {
+    p: usize,
+    kl: usize,
+    ku: usize,
+}
+
+impl BandShape {
+    /// Stored entries per row.
+    fn width(self) -> usize {
+        2 * self.kl + self.ku + 1
+    }
+
+    /// Position of entry (i, j), for i − kl ≤ j ≤ i + kl + ku.
+    fn at(self, i: usize, j: usize) -> usize {
+        i * self.width() + j + self.kl - i
+    }
+}
+
+/// Banded LU with partial pivoting (LAPACK's `gbtf2` order of operations), in place in the
+/// compact storage of `shape`: the row interchanges widen the upper factor to `kl + ku`
+/// super-diagonals. `false` if a pivot is exactly zero.
+fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], shape: BandShape) -> bool {
+    let BandShape { p, kl, ku } = shape;
     for j in 0..p {
         let last_row = (j + kl).min(p - 1);
         let last_col = (j + kl + ku).min(p - 1);
         let r = (j..=last_row)
-            .max_by(|&r, &s| a[r * p + j].norm1().total_cmp(&a[s * p + j].norm1()))
+            .max_by(|&r, &s| {
+                a[shape.at(r, j)]
+                    .norm1()
+                    .total_cmp(&a[shape.at(s, j)].norm1())
+            })
             .unwrap_or(j);
         piv[j] = r;
-        if a[r * p + j] == T::ZERO {
+        if a[shape.at(r, j)] == T::ZERO {
             return false;
         }
         if r != j {
             for c in j..=last_col {
-                a.swap(r * p + c, j * p + c);
+                a.swap(shape.at(r, c), shape.at(j, c));
             }
         }
-        let pivot = a[j * p + j];
+        let pivot = a[shape.at(j, j)];
         for i in j + 1..=last_row {
-            let l = a[i * p + j] / pivot;
-            a[i * p + j] = l;
+            let l = a[shape.at(i, j)] / pivot;
+            a[shape.at(i, j)] = l;
             if l != T::ZERO {
                 for c in j + 1..=last_col {
-                    a[i * p + c] = a[i * p + c] - l * a[j * p + c];
+                    let (ic, jc) = (shape.at(i, c), shape.at(j, c));
+                    a[ic] = a[ic] - l * a[jc];
                 }
             }
         }
@@ -219,20 +256,27 @@ fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], p: usize, kl: usize, k
 }
 
 /// Solves with the factors of [`band_factor`], in place.
-fn band_solve<T: Scalar>(a: &[T], piv: &[usize], p: usize, kl: usize, ku: usize, x: &mut [T]) {
+fn band_solve<T: Scalar>(a: &[T], piv: &[usize], shape: BandShape, x: &mut [T]) {
+    let BandShape { p, kl, ku } = shape;
     for j in 0..p {
         x.swap(j, piv[j]);
         let xj = x[j];
         for i in j + 1..=(j + kl).min(p - 1) {
-            x[i] = x[i] - a[i * p + j] * xj;
+            x[i] = x[i] - a[shape.at(i, j)] * xj;
         }
     }
     for j in (0..p).rev() {
+        let row = &a[shape.at(j, j)..];
         let mut s = x[j];
-        for c in j + 1..=(j + kl + ku).min(p - 1) {
-            s = s - a[j * p + c] * x[c];
+        for (c, xc) in x
+            .iter()
+            .enumerate()
+            .take((j + kl + ku + 1).min(p))
+            .skip(j + 1)
+        {
+            s = s - row[c - j] * *xc;
         }
-        x[j] = s / a[j * p + j];
+        x[j] = s / row[0];
     }
 }
 
@@ -241,7 +285,7 @@ pub(crate) struct IterationLu<T> {
     /// LU of the Schur complement S (row-major, core × core) and its pivots.
     s: Vec<T>,
     s_piv: Vec<usize>,
-    /// Banded LU of D (row-major, band × band) and its pivots.
+    /// Banded LU of D (compact band storage) and its pivots.
     d: Vec<T>,
     d_piv: Vec<usize>,
     /// B restricted to its non-zero columns: `b[r * nb + m]` = B(r, b_cols[m]).
@@ -266,16 +310,17 @@ impl<T: Scalar> IterationLu<T> {
                 v
             }
         };
-        let mut d = vec![T::ZERO; p * p];
+        let shape = layout.shape();
+        let mut d = vec![T::ZERO; p * shape.width()];
         for (bi, &i) in layout.band.iter().enumerate() {
             let lo = bi.saturating_sub(layout.kl);
             let hi = (bi + layout.ku).min(p.saturating_sub(1));
             for bj in lo..=hi {
-                d[bi * p + bj] = entry(i, layout.band[bj]);
+                d[shape.at(bi, bj)] = entry(i, layout.band[bj]);
             }
         }
         let mut d_piv = vec![0; p];
-        if p > 0 && !band_factor(&mut d, &mut d_piv, p, layout.kl, layout.ku) {
+        if p > 0 && !band_factor(&mut d, &mut d_piv, shape) {
             return None;
         }
         let mut x = vec![T::ZERO; nc * p];
@@ -284,7 +329,7 @@ impl<T: Scalar> IterationLu<T> {
             for (bi, &i) in layout.band.iter().enumerate() {
                 col[bi] = entry(i, layout.core[cj]);
             }
-            band_solve(&d, &d_piv, p, layout.kl, layout.ku, col);
+            band_solve(&d, &d_piv, shape, col);
         }
         let mut b = vec![T::ZERO; k * nb];
         let mut s = vec![T::ZERO; k * k];
@@ -328,7 +373,7 @@ impl<T: Scalar> IterationLu<T> {
             *zi = rhs[i];
         }
         if p > 0 {
-            band_solve(&self.d, &self.d_piv, p, layout.kl, layout.ku, z);
+            band_solve(&self.d, &self.d_piv, layout.shape(), z);
         }
         for (row, (ri, &i)) in r.iter_mut().zip(&layout.core).enumerate() {
             let bz = (0..nb).fold(T::ZERO, |acc, q| {
