@@ -30,6 +30,13 @@ pub const RTOL: f64 = 1e-6;
 /// estimate no longer sees the error the damped-out pipe oscillation leaves on the slow states,
 /// and the switch-off key figures drifted by up to 4e-5 (P_s,max) against an rtol 1e-10 run.
 /// With h ≤ 0.2 s (h|λ| ≤ 14) they agree to 1e-6 of their signal scales.
+///
+/// Measured against the rtol 1e-10 run (2026-12-16, shipped switch-off scenarios): the error of
+/// the worst figure grows about as the cap cubed — 9.3e-7 at 0.2 s, 1.6e-5 at 0.5 s, 4.0e-5 at
+/// 1 s, 4.3e-5 uncapped (P_s,max in mode V). From ≈ 25 s after the switch-off the last segment's
+/// flow Q_N−1 oscillates about zero with a period of ≈ 2 s (≈ 240 sign changes up to 600 s), and
+/// the air into the sea G_inj = max(Q_N−1, 0) has a kink at each: a Radau step across one loses
+/// the method's order, and its error on the slow hull and speed states is what the cap bounds.
 pub const H_MAX_OFF: f64 = 0.2;
 
 /// Largest step size before a switch-off [s].
