@@ -57,6 +57,15 @@
 //! * Dense output is the collocation polynomial of each accepted step (order 3 uniformly,
 //!   exact at the step ends), used to fill the caller's output grid.
 //!
+//! # Cost on the plant
+//!
+//! Measured 2026-12-16 (CPU time per run, shipped study, laden 13 kn, β 0 → 0.2 at 20 s, droop):
+//! a 600 s switch-on takes ≈ 4 ms in either mode (1,395 / 1,532 RHS evaluations, 38 / 43
+//! Jacobians, 67 / 72 factorisation pairs, 134 / 138 steps), against ≈ 22 ms with dense complex LU
+//! of order 49; what is left is mostly the model itself (the right-hand side and the signals of
+//! the 6,001 output samples). With a switch-off at 320 s a run takes ≈ 20 ms (≈ 42 ms before):
+//! the step cap after the switch-off (`transient::H_MAX_OFF`) makes it ≈ 1,600 steps.
+//!
 //! # Model faults
 //!
 //! [`OdeSystem::rhs`] returns a [`ModelFault`] when the model cannot be evaluated (for the plant
