@@ -111,6 +111,25 @@ impl<'a> DynamicPlant<'a> {
 
     /// Evaluates the right-hand side and the signals (§1.11 steps 1–6).
     pub fn evaluate(&self, y: &[f64], dydt: &mut [f64]) -> Signals {
+        self.compute(y, Some(dydt))
+    }
+
+    /// Typical magnitudes of the [`Signals::switching`] functions: the assist's W_as,max [W] for
+    /// the assist clamp, 1 for the valve and governor outputs (per unit).
+    pub fn switching_scales(&self) -> [f64; 6] {
+        let w = self.ship.plant.assist.w_as_max;
+        [w, w, 1.0, 1.0, 1.0, 1.0]
+    }
+
+    /// The signals alone, as [`DynamicPlant::evaluate`] returns them, without the rates: the
+    /// pipe's method of lines (a friction factor per segment, most of a right-hand side's cost)
+    /// is left out, since no signal depends on it.
+    pub fn signals(&self, y: &[f64]) -> Signals {
+        self.compute(y, None)
+    }
+
+    /// The signals, and the rates into `dydt` when it is given.
+    fn compute(&self, y: &[f64], dydt: Option<&mut [f64]>) -> Signals {
         let pl = self.ship.plant;
         let e = &pl.engine;
         let ctrl = &pl.controllers;
@@ -139,9 +158,6 @@ impl<'a> DynamicPlant<'a> {
                 filter: filter.map_or(0.0, |i| y[i]),
             },
         );
-        if let Some(i) = filter {
-            dydt[i] = gov.d_filter;
-        }
         // 3. Assist.
         let assist = assist_controller(
             set.law,
@@ -183,15 +199,6 @@ impl<'a> DynamicPlant<'a> {
             gov.u_unclamped,
             gov.u_unclamped - f_hi,
         ];
-        let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
-        mol_rates(
-            &pl.air,
-            e.t_s,
-            self.ship.p_out,
-            g_bp,
-            pipe,
-            &mut pipe_rates[..2 * m],
-        );
         let g_inj = pipe[2 * m - 1].max(0.0);
         // 2, 5. Core: engine, turbocharger, receivers, propeller and hull.
         let (rates, core) = self.ship.core(
@@ -204,17 +211,31 @@ impl<'a> DynamicPlant<'a> {
             },
         );
         // 6. Derivatives.
-        lumped[idx::N] = rates.n;
-        lumped[idx::V_S] = rates.v_s;
-        lumped[idx::P_S] = rates.p_s;
-        lumped[idx::M_ER] = rates.m_er;
-        lumped[idx::T_EXH] = rates.t_exh;
-        lumped[idx::W_C] = rates.w_c;
-        lumped[idx::I_N] = gov.d_integral;
-        lumped[idx::I_V] = speed.d_integral;
-        lumped[idx::I_VALVE] = valve.d_integral;
-        lumped[idx::U_V] = valve.d_u_v;
-        lumped[idx::I_A] = assist.d_integral;
+        if let Some(dydt) = dydt {
+            let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
+            mol_rates(
+                &pl.air,
+                e.t_s,
+                self.ship.p_out,
+                g_bp,
+                pipe,
+                &mut pipe_rates[..2 * m],
+            );
+            lumped[idx::N] = rates.n;
+            lumped[idx::V_S] = rates.v_s;
+            lumped[idx::P_S] = rates.p_s;
+            lumped[idx::M_ER] = rates.m_er;
+            lumped[idx::T_EXH] = rates.t_exh;
+            lumped[idx::W_C] = rates.w_c;
+            lumped[idx::I_N] = gov.d_integral;
+            lumped[idx::I_V] = speed.d_integral;
+            lumped[idx::I_VALVE] = valve.d_integral;
+            lumped[idx::U_V] = valve.d_u_v;
+            lumped[idx::I_A] = assist.d_integral;
+            if let Some(i) = filter {
+                dydt[i] = gov.d_filter;
+            }
+        }
         Signals {
             n_ref: speed.n_ref,
             f_p: gov.u,
@@ -240,7 +261,8 @@ pub fn filter_index(ship: &Ship) -> Option<usize> {
 
 /// Structural non-zeros of ∂f/∂y: the lumped block is dense; it sees the pipe through P_1 (valve)
 /// and Q_{N−1} (air layer); pipe node i couples to its neighbouring segments, segment j to its two
-/// nodes (the last one through the injector), node 1 to the valve's P_s and u_v.
+/// nodes (the last one through the injector), node 1 to the valve's P_s and u_v. The pipe is the
+/// pattern's band (tridiagonal), the lumped states its dense core.
 fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
     let m = ship.plant.air.nodes - 1;
     let p = |i: usize| PIPE_START + i;
@@ -275,7 +297,12 @@ fn sparsity(ship: &Ship, dim: usize) -> JacobianPattern {
             nz.push((r, f));
         }
     }
-    JacobianPattern::new(dim, nz).expect("pattern indices are inside the state vector")
+    // Interleaved P_1, Q_1, P_2, Q_2, …: node i couples to its segments i − 1 and i, segment j
+    // to its nodes j and j + 1, so the pipe block is tridiagonal in this order.
+    let band = (0..m).flat_map(|i| [p(i), q(i)]).collect();
+    JacobianPattern::new(dim, nz)
+        .and_then(|pattern| pattern.with_band(band))
+        .expect("pattern indices are inside the state vector")
 }
 
 impl OdeSystem for DynamicPlant<'_> {

@@ -38,7 +38,10 @@
 //!
 //! * The collocation system is solved by simplified Newton iteration with the eigenvalue
 //!   transformation of the Radau matrix: one real n×n system (γ/h·I − J) and one complex n×n
-//!   system ((α + iβ)/h·I − J) per iteration, both LU-factorised once per step size.
+//!   system ((α + iβ)/h·I − J) per iteration, both LU-factorised once per step size. When the
+//!   Jacobian pattern names a band ([`JacobianPattern::with_band`], the plant's pipe) the
+//!   factorisation is banded LU of that block and dense LU of the Schur complement of the rest;
+//!   otherwise dense LU with partial pivoting.
 //!   The Newton start is the extrapolated collocation polynomial of the previous step.
 //! * The error estimate is the embedded order-3 estimate of RADAU5 with the (γ₀) term,
 //!   `err = (γ₀h)⁻¹·(I/(γ₀h) − J)⁻¹·(γ₀h·f(t,y) + e₁z₁ + e₂z₂ + e₃z₃)` in RADAU5's scaling, and a
@@ -53,6 +56,15 @@
 //!   order-5 solution roughly proportional to `rtol` (see the tests in `tests/ode_integrator.rs`).
 //! * Dense output is the collocation polynomial of each accepted step (order 3 uniformly,
 //!   exact at the step ends), used to fill the caller's output grid.
+//!
+//! # Cost on the plant
+//!
+//! Measured 2026-12-16 (CPU time per run, shipped study, laden 13 kn, β 0 → 0.2 at 20 s, droop):
+//! a 600 s switch-on takes ≈ 4 ms in either mode (1,395 / 1,532 RHS evaluations, 38 / 43
+//! Jacobians, 67 / 72 factorisation pairs, 134 / 138 steps), against ≈ 22 ms with dense complex LU
+//! of order 49; what is left is mostly the model itself (the right-hand side and the signals of
+//! the 6,001 output samples). With a switch-off at 320 s a run takes ≈ 20 ms (≈ 42 ms before):
+//! the step cap after the switch-off (`transient::H_MAX_OFF`) makes it ≈ 1,600 steps.
 //!
 //! # Model faults
 //!
@@ -71,6 +83,7 @@
 //! [`Radau5`] is the same integrator as a stepper (one accepted step per call).
 
 mod jacobian;
+mod linear;
 mod radau5;
 
 use nalgebra::DMatrix;
