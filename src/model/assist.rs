@@ -53,6 +53,11 @@ pub fn droop_command(assist: &Assist, p_ref: f64, p_s: f64) -> f64 {
     assist.k_d * (p_ref - p_s)
 }
 
+/// Slope dW_u/dP_s = −K_d of the droop command [W/Pa] (§1.9.4).
+pub fn droop_command_slope(assist: &Assist) -> f64 {
+    -assist.k_d
+}
+
 /// Electrical power drawn by the assist motor W_el = W_as/η_el [W] (§1.10).
 pub fn electrical_power(assist: &Assist, w_as: f64) -> f64 {
     w_as / assist.eta_el

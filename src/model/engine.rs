@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use crate::model::gas::{orifice_flow, AIR, EXHAUST};
+use crate::model::gas::{orifice_flow, orifice_flow_gradient, AIR, EXHAUST};
 use crate::params::{Engine, Environment, Propeller};
 
 /// Swept volume per cylinder V_c = (π/4) bore² stroke [m³] (§1.7.1).
@@ -66,6 +66,36 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
     g
 }
 
+/// Partial derivatives (∂G_c/∂W_c, ∂G_c/∂P_s) of [`compressor_flow`] at its root `g_c` (P14,
+/// implicit differentiation of F = G_c c_pa T_a (π^x − 1) − η_ic W_c, π = (P_s + ζ G_c²)/P_a,
+/// x = (k−1)/k): ∂G_c/∂W_c = η_ic/F_G, ∂G_c/∂P_s = −G_c c_pa T_a x π^(x−1)/(P_a F_G). Zero for
+/// W_c ≤ 0, where G_c = 0.
+pub fn compressor_flow_gradient(
+    e: &Engine,
+    env: &Environment,
+    w_c: f64,
+    p_s: f64,
+    g_c: f64,
+) -> (f64, f64) {
+    if w_c <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let cp_t = AIR.cp() * env.t_a;
+    let x = (AIR.k - 1.0) / AIR.k;
+    let zeta = cooler_loss(e);
+    let pr = (p_s + zeta * g_c * g_c) / env.p_a;
+    let pr_x = pr.powf(x);
+    let d_pr = g_c * cp_t * x * pr_x / pr / env.p_a; // ∂F/∂P_s; ∂F/∂G_c adds 2ζG_c times it
+    let f_g = cp_t * (pr_x - 1.0) + d_pr * 2.0 * zeta * g_c;
+    (e.eta_ic / f_g, -d_pr / f_g)
+}
+
+/// Partial derivatives [∂G_a/∂P_s, ∂G_a/∂P_exh] of [`cylinder_air_flow`] (P12, §1.7.4).
+pub fn cylinder_air_flow_gradient(e: &Engine, p_s: f64, p_exh: f64) -> [f64; 2] {
+    let [d_in, _, d_out] = orifice_flow_gradient(e.mu_a_e, p_s, e.t_s, p_exh, AIR);
+    [d_in, d_out]
+}
+
 /// Air flow through the cylinders (scavenging + trapped) G_a = orifice(μA_e; P_s, T_s → P_exh)
 /// [kg/s] (P12 applied to the cylinders, §1.7.4).
 pub fn cylinder_air_flow(e: &Engine, p_s: f64, p_exh: f64) -> f64 {
@@ -87,6 +117,12 @@ pub fn turbine_flow(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> f6
     orifice_flow(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST)
 }
 
+/// Partial derivatives [∂G_exh/∂P_exh, ∂G_exh/∂T_exh] of [`turbine_flow`] (§1.7.7).
+pub fn turbine_flow_gradient(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> [f64; 2] {
+    let [d_in, d_t, _] = orifice_flow_gradient(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST);
+    [d_in, d_t]
+}
+
 /// Turbine power W_T = c_pe T_exh G_exh η_iT [1 − (P_a/P_exh)^((k_e−1)/k_e)] [W] (P16).
 pub fn turbine_power(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64, g_exh: f64) -> f64 {
     let x = (EXHAUST.k - 1.0) / EXHAUST.k;
@@ -96,6 +132,29 @@ pub fn turbine_power(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64, g_ex
         0.0
     };
     EXHAUST.cp() * t_exh * g_exh * e.eta_it * expansion
+}
+
+/// Partial derivatives [∂W_T/∂P_exh, ∂W_T/∂T_exh, ∂W_T/∂G_exh] of [`turbine_power`] (P16).
+pub fn turbine_power_gradient(
+    e: &Engine,
+    env: &Environment,
+    p_exh: f64,
+    t_exh: f64,
+    g_exh: f64,
+) -> [f64; 3] {
+    let x = (EXHAUST.k - 1.0) / EXHAUST.k;
+    let (expansion, slope) = if p_exh > env.p_a {
+        let q = (env.p_a / p_exh).powf(x);
+        (1.0 - q, x * q / p_exh)
+    } else {
+        (0.0, 0.0)
+    };
+    let c = EXHAUST.cp() * e.eta_it;
+    [
+        c * t_exh * g_exh * slope,
+        c * g_exh * expansion,
+        c * t_exh * expansion,
+    ]
 }
 
 /// Global air–fuel ratio AFR = G_a/G_f, 1e3 when there is no fuel (§1.7.8).
@@ -168,6 +227,64 @@ pub fn cylinders(e: &Engine, n: f64, f_p: f64, g_a: f64) -> Cylinders {
     }
 }
 
+/// Partial derivatives of the cylinder process with respect to the rack F_p and the air flow G_a
+/// at fixed speed (P13, P17, P18, §1.7.8), of the outputs the plant balance uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylindersGradient {
+    /// [∂G_f/∂F_p, ∂G_f/∂G_a] [kg/s].
+    pub g_f: [f64; 2],
+    /// [∂Q_e/∂F_p, ∂Q_e/∂G_a] [N m].
+    pub q_e: [f64; 2],
+    /// [∂T_eo/∂F_p, ∂T_eo/∂G_a] [K].
+    pub t_eo: [f64; 2],
+}
+
+/// Derivatives of [`cylinders`] at (n, F_p, G_a), given its result `cyl` there (P13, P17, P18):
+/// the chain through AFR = G_a/G_f, η_c (slope e^(−(AFR−AFR_0)/AFR_s)/AFR_s = (1 − η_c)/AFR_s
+/// where not clipped), IMEP, FMEP, P_ind and the exhaust energy balance for T_eo.
+pub fn cylinders_gradient(
+    e: &Engine,
+    n: f64,
+    f_p: f64,
+    g_a: f64,
+    cyl: &Cylinders,
+) -> CylindersGradient {
+    let dgf = fuel_flow(e, 1.0, n); // G_f is linear in F_p
+    let d_afr = if cyl.g_f < 1e-9 {
+        [0.0, 0.0]
+    } else {
+        [-g_a / (cyl.g_f * cyl.g_f) * dgf, 1.0 / cyl.g_f]
+    };
+    let slope = if cyl.eta_c > e.eta_c_min {
+        (1.0 - cyl.eta_c) / e.afr_s
+    } else {
+        0.0
+    };
+    let d_imep = [
+        e.imep_mcr * (cyl.eta_c + slope * d_afr[0] * f_p),
+        e.imep_mcr * f_p * slope * d_afr[1],
+    ];
+    let vz = swept_volume(e) * e.cylinders;
+    let d_qe = [
+        vz / (2.0 * PI) * (d_imep[0] - e.fmep_f),
+        vz / (2.0 * PI) * d_imep[1],
+    ];
+    let heat = g_a * AIR.cp() * (e.t_s - e.t_ref) + cyl.g_f * e.lhv * (1.0 - e.xi_w) - cyl.p_ind;
+    let d_heat = [
+        dgf * e.lhv * (1.0 - e.xi_w) - vz * n * d_imep[0],
+        AIR.cp() * (e.t_s - e.t_ref) - vz * n * d_imep[1],
+    ];
+    let g_out = g_a + cyl.g_f;
+    let d_gout = if g_out > 1e-9 { [dgf, 1.0] } else { [0.0, 0.0] };
+    let g_out = g_out.max(1e-9);
+    let d_teo = [0, 1].map(|i| (d_heat[i] - heat * d_gout[i] / g_out) / (g_out * EXHAUST.cp()));
+    CylindersGradient {
+        g_f: [dgf, 0.0],
+        q_e: d_qe,
+        t_eo: d_teo,
+    }
+}
+
 /// Scavenge receiver pressure rate dP_s/dt = R_a T_s/V_ar (G_c − G_a − G_als) [Pa/s] (P10).
 pub fn scavenge_pressure_rate(e: &Engine, g_c: f64, g_a: f64, g_als: f64) -> f64 {
     AIR.r * e.t_s / e.v_ar * (g_c - g_a - g_als)
@@ -199,4 +316,113 @@ pub fn compressor_power_rate(e: &Engine, w_t: f64, w_as: f64, w_c: f64) -> f64 {
 /// Shaft speed rate dn/dt = (Q_e − Q_p/η_s)/(2π I_e) [rev/s²] (P7).
 pub fn shaft_acceleration(prop: &Propeller, q_e: f64, q_p: f64) -> f64 {
     (q_e - q_p / prop.eta_s) / (2.0 * PI * prop.inertia)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Plant;
+
+    fn plant() -> Plant {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml");
+        crate::study::load(&path).expect("shipped study").plant
+    }
+
+    /// Central difference of `f` in its argument `x` with relative step 1e-6.
+    fn fd(f: impl Fn(f64) -> f64, x: f64) -> f64 {
+        let h = 1e-6 * x.abs().max(1e-3);
+        (f(x + h) - f(x - h)) / (2.0 * h)
+    }
+
+    /// One output of the cylinder process.
+    type Output = fn(&Cylinders) -> f64;
+
+    fn close(analytic: f64, numeric: f64, what: &str) {
+        let scale = numeric.abs().max(analytic.abs()).max(1e-12);
+        assert!(
+            (analytic - numeric).abs() < 1e-5 * scale,
+            "{what}: analytic {analytic}, difference {numeric}"
+        );
+    }
+
+    /// The component derivatives match central differences of the component equations
+    /// (P12, P13–P18), on the subsonic and choked branches and with η_c clipped or not.
+    #[test]
+    fn gradients_match_differences() {
+        let pl = plant();
+        let (e, env) = (&pl.engine, &pl.env);
+        for (p_s, p_exh, t_exh) in [
+            (2.9e5, 2.6e5, 610.0),
+            (1.3e5, 1.2e5, 520.0),
+            (3.5e5, 3.4e5, 700.0),
+        ] {
+            let ga = cylinder_air_flow_gradient(e, p_s, p_exh);
+            close(
+                ga[0],
+                fd(|p| cylinder_air_flow(e, p, p_exh), p_s),
+                "dG_a/dP_s",
+            );
+            close(
+                ga[1],
+                fd(|p| cylinder_air_flow(e, p_s, p), p_exh),
+                "dG_a/dP_exh",
+            );
+            let gt = turbine_flow_gradient(e, env, p_exh, t_exh);
+            close(
+                gt[0],
+                fd(|p| turbine_flow(e, env, p, t_exh), p_exh),
+                "dG_exh/dP",
+            );
+            close(
+                gt[1],
+                fd(|t| turbine_flow(e, env, p_exh, t), t_exh),
+                "dG_exh/dT",
+            );
+            let g = turbine_flow(e, env, p_exh, t_exh);
+            let wt = turbine_power_gradient(e, env, p_exh, t_exh, g);
+            close(
+                wt[0],
+                fd(|p| turbine_power(e, env, p, t_exh, g), p_exh),
+                "dW_T/dP",
+            );
+            close(
+                wt[1],
+                fd(|t| turbine_power(e, env, p_exh, t, g), t_exh),
+                "dW_T/dT",
+            );
+            close(
+                wt[2],
+                fd(|x| turbine_power(e, env, p_exh, t_exh, x), g),
+                "dW_T/dG",
+            );
+            let w_c = 1.4e6 * p_s / 2.9e5;
+            let g_c = compressor_flow(e, env, w_c, p_s);
+            let (cw, cp) = compressor_flow_gradient(e, env, w_c, p_s, g_c);
+            close(
+                cw,
+                fd(|w| compressor_flow(e, env, w, p_s), w_c),
+                "dG_c/dW_c",
+            );
+            close(
+                cp,
+                fd(|p| compressor_flow(e, env, w_c, p), p_s),
+                "dG_c/dP_s",
+            );
+        }
+        // η_c unclipped (AFR 48) and clipped at η_c,min (AFR near AFR_0).
+        let n = 1.59;
+        for (f_p, g_a) in [(0.83, 11.7), (0.9, 0.05), (0.3, 4.0)] {
+            let cyl = cylinders(e, n, f_p, g_a);
+            let d = cylinders_gradient(e, n, f_p, g_a, &cyl);
+            let outputs: [(&str, Output, [f64; 2]); 3] = [
+                ("G_f", |c| c.g_f, d.g_f),
+                ("Q_e", |c| c.q_e, d.q_e),
+                ("T_eo", |c| c.t_eo, d.t_eo),
+            ];
+            for (name, out, grad) in outputs {
+                close(grad[0], fd(|f| out(&cylinders(e, n, f, g_a)), f_p), name);
+                close(grad[1], fd(|g| out(&cylinders(e, n, f_p, g)), g_a), name);
+            }
+        }
+    }
 }

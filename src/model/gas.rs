@@ -1,5 +1,7 @@
 //! Ideal-gas properties and the compressible orifice / nozzle flow (P12), MODEL.md §0.3 and §1.6.
 
+use std::sync::OnceLock;
+
 /// A perfect gas: gas constant and heat-capacity ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gas {
@@ -36,15 +38,60 @@ pub const PSI_DELTA: f64 = 1e-3;
 /// Flow function Ψ(r, k) of the isentropic nozzle (P12, §1.6), r = P_out/P_in ∈ [0, 1]:
 /// choked below r_c, subsonic branch up to 1 − δ, linear to zero on (1 − δ, 1].
 pub fn psi(r: f64, gas: Gas) -> f64 {
+    psi_with_slope(r, gas).0
+}
+
+/// Ψ(r, k) and its slope dΨ/dr (P12, §1.6), on the same branches as [`psi`]: 0 when choked,
+/// (k/(k − 1)) ((2/k) r^(2/k − 1) − ((k + 1)/k) r^(1/k))/Ψ on the subsonic branch, −Ψ(1 − δ)/δ on
+/// the linear one and 0 for r ≥ 1. The value is bit-identical to [`psi`].
+pub fn psi_with_slope(r: f64, gas: Gas) -> (f64, f64) {
     let k = gas.k;
-    if r <= gas.critical_ratio() {
-        (k * (2.0 / (k + 1.0)).powf((k + 1.0) / (k - 1.0))).sqrt()
+    let c = psi_constants(gas);
+    if r <= c.r_c {
+        (c.choked, 0.0)
     } else if r <= 1.0 - PSI_DELTA {
-        subsonic_psi(r, k)
+        let (a, b) = (r.powf(2.0 / k), r.powf((k + 1.0) / k));
+        let value = (2.0 * k / (k - 1.0) * (a - b)).sqrt();
+        let slope = k / (k - 1.0) * (2.0 / k * a - (k + 1.0) / k * b) / (r * value);
+        (value, slope)
     } else if r < 1.0 {
-        subsonic_psi(1.0 - PSI_DELTA, k) * (1.0 - r) / PSI_DELTA
+        (c.edge * (1.0 - r) / PSI_DELTA, -c.edge / PSI_DELTA)
     } else {
-        0.0
+        (0.0, 0.0)
+    }
+}
+
+/// The constant values of Ψ for one gas (§1.6): critical ratio r_c, choked value
+/// √(k (2/(k+1))^((k+1)/(k−1))) and subsonic value at 1 − δ.
+#[derive(Debug, Clone, Copy)]
+struct PsiConstants {
+    r_c: f64,
+    choked: f64,
+    edge: f64,
+}
+
+impl PsiConstants {
+    fn of(gas: Gas) -> PsiConstants {
+        let k = gas.k;
+        PsiConstants {
+            r_c: gas.critical_ratio(),
+            choked: (k * (2.0 / (k + 1.0)).powf((k + 1.0) / (k - 1.0))).sqrt(),
+            edge: subsonic_psi(1.0 - PSI_DELTA, k),
+        }
+    }
+}
+
+/// [`PsiConstants`] of `gas`, computed once for [`AIR`] and [`EXHAUST`] (the same `powf` calls,
+/// so the same values as computing them each time).
+fn psi_constants(gas: Gas) -> PsiConstants {
+    static AIR_PSI: OnceLock<PsiConstants> = OnceLock::new();
+    static EXHAUST_PSI: OnceLock<PsiConstants> = OnceLock::new();
+    if gas == AIR {
+        *AIR_PSI.get_or_init(|| PsiConstants::of(AIR))
+    } else if gas == EXHAUST {
+        *EXHAUST_PSI.get_or_init(|| PsiConstants::of(EXHAUST))
+    } else {
+        PsiConstants::of(gas)
     }
 }
 
@@ -64,6 +111,33 @@ pub fn orifice_flow(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> f6
         mu_a * p_in / root_rt * psi(p_out / p_in, gas)
     } else {
         -mu_a * p_out / root_rt * psi(p_in / p_out, gas)
+    }
+}
+
+/// Partial derivatives [∂G/∂P_in, ∂G/∂T_in, ∂G/∂P_out] of [`orifice_flow`] (P12, §1.6), branch
+/// by branch: forward flow ∂G/∂P_in = μA/√(R T_in) (Ψ − r Ψ'), ∂G/∂P_out = μA/√(R T_in) Ψ',
+/// mirrored for reverse flow; ∂G/∂T_in = −G/(2 T_in). Zero where the flow is clamped to zero.
+pub fn orifice_flow_gradient(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> [f64; 3] {
+    if p_in <= 0.0 || p_out <= 0.0 || t_in <= 0.0 {
+        return [0.0; 3];
+    }
+    let c = mu_a / (gas.r * t_in).sqrt();
+    if p_out <= p_in {
+        let r = p_out / p_in;
+        let (psi, slope) = psi_with_slope(r, gas);
+        [
+            c * (psi - r * slope),
+            -0.5 * c * p_in * psi / t_in,
+            c * slope,
+        ]
+    } else {
+        let r = p_in / p_out;
+        let (psi, slope) = psi_with_slope(r, gas);
+        [
+            -c * slope,
+            0.5 * c * p_out * psi / t_in,
+            -c * (psi - r * slope),
+        ]
     }
 }
 
@@ -113,6 +187,40 @@ mod tests {
             let b = 1.0 - PSI_DELTA;
             assert!((psi(b - 1e-12, gas) - psi(b + 1e-12, gas)).abs() < 1e-9);
             assert_eq!(psi(1.0, gas), 0.0);
+        }
+    }
+
+    /// The slope of Ψ and the orifice gradient match central differences on every branch.
+    #[test]
+    fn psi_slope_and_orifice_gradient_match_differences() {
+        for gas in [AIR, EXHAUST] {
+            for r in [0.3, 0.6, 0.75, 0.9, 0.99, 0.9985, 0.9995, 1.2] {
+                let h = 1e-7;
+                let fd = (psi(r + h, gas) - psi(r - h, gas)) / (2.0 * h);
+                let (value, slope) = psi_with_slope(r, gas);
+                assert_eq!(value, psi(r, gas));
+                assert!(
+                    (slope - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "r {r}: {slope} {fd}"
+                );
+            }
+            for (p_in, t_in, p_out) in [(3e5, 318.0, 2.7e5), (3e5, 600.0, 1e5), (2.7e5, 318.0, 3e5)]
+            {
+                let x = [p_in, t_in, p_out];
+                let grad = orifice_flow_gradient(0.01, p_in, t_in, p_out, gas);
+                for i in 0..3 {
+                    let h = 1e-6 * x[i];
+                    let (mut up, mut dn) = (x, x);
+                    up[i] += h;
+                    dn[i] -= h;
+                    let f = |y: [f64; 3]| orifice_flow(0.01, y[0], y[1], y[2], gas);
+                    let fd = (f(up) - f(dn)) / (2.0 * h);
+                    assert!(
+                        (grad[i] - fd).abs() < 1e-6 * fd.abs().max(1e-9),
+                        "{i}: {x:?}"
+                    );
+                }
+            }
         }
     }
 

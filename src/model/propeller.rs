@@ -207,6 +207,8 @@ fn in_range(value: f64, range: (f64, f64)) -> bool {
 pub struct BSeries {
     kt: [f64; J_COEFS],
     kq: [f64; J_COEFS],
+    /// The first zero of K_T, found once at construction ([`BSeries::j_zero_thrust`]).
+    j0: f64,
 }
 
 impl BSeries {
@@ -228,9 +230,11 @@ impl BSeries {
             return Err(PropellerRangeError::PitchRatio { value: pitch_ratio });
         }
         let t = table();
+        let kt = collapse(&t.kt, blades, ear, pitch_ratio);
         Ok(BSeries {
-            kt: collapse(&t.kt, blades, ear, pitch_ratio),
+            kt,
             kq: collapse(&t.kq, blades, ear, pitch_ratio),
+            j0: first_thrust_zero(&kt),
         })
     }
 
@@ -269,26 +273,33 @@ impl BSeries {
     /// The smallest J > 0 with K_T(J) = 0: the upper end of the model's validity (P20, MODEL.md
     /// §1.5; beyond it the propeller brakes and the model is out of scope).
     ///
-    /// Bracketed by a scan from J = 0 in steps of 0.05, then bisected to full precision. Over the
-    /// whole validity range K_T(0) > 0.17, the first zero lies in about [0.44, 1.56], K_T falls
-    /// through it with slope below −0.3, and any further zero is more than 1.2 beyond, so the
-    /// bracket is unique (checked over a grid of the validity range in the tests).
+    /// Found once when the propeller is set up: bracketed by a scan from J = 0 in steps of 0.05,
+    /// then bisected to full precision. Over the whole validity range K_T(0) > 0.17, the first zero
+    /// lies in about [0.44, 1.56], K_T falls through it with slope below −0.3, and any further zero
+    /// is more than 1.2 beyond, so the bracket is unique (checked over a grid of the validity range
+    /// in the tests).
     pub fn j_zero_thrust(&self) -> f64 {
-        let steps = (J_SCAN_MAX / J_SCAN_STEP).round() as usize;
-        let (mut lo, mut hi) = (1..=steps)
-            .map(|k| ((k - 1) as f64 * J_SCAN_STEP, k as f64 * J_SCAN_STEP))
-            .find(|&(_, hi)| self.kt(hi) <= 0.0)
-            .expect("B-series K_T has a zero in (0, 2.5] over its whole validity range");
-        for _ in 0..BISECTION_STEPS {
-            let mid = 0.5 * (lo + hi);
-            if self.kt(mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
+        self.j0
     }
+}
+
+/// The first zero of the thrust cubic `kt` on (0, 2.5] (P20): scan and bisection, see
+/// [`BSeries::j_zero_thrust`].
+fn first_thrust_zero(kt: &[f64; J_COEFS]) -> f64 {
+    let steps = (J_SCAN_MAX / J_SCAN_STEP).round() as usize;
+    let (mut lo, mut hi) = (1..=steps)
+        .map(|k| ((k - 1) as f64 * J_SCAN_STEP, k as f64 * J_SCAN_STEP))
+        .find(|&(_, hi)| poly(kt, hi) <= 0.0)
+        .expect("B-series K_T has a zero in (0, 2.5] over its whole validity range");
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if poly(kt, mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Propeller thrust T_p = K_T ρ_w n² D_p⁴ [N] (P20, MODEL.md §1.5), with `rho` ρ_w [kg/m³],

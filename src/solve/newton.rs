@@ -1,7 +1,8 @@
-//! Damped Newton's method with a finite-difference Jacobian and a backtracking line search, on
-//! nalgebra (the §1.12 engine balance). Residuals are expected scaled to order one.
+//! Damped Newton's method with a supplied (analytic) Jacobian and a backtracking line search, on
+//! fixed-size nalgebra vectors (the §1.12 engine balance; no heap allocation). Residuals are
+//! expected scaled to order one.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{SMatrix, SVector};
 
 /// Settings of the Newton iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -10,8 +11,6 @@ pub struct NewtonOptions {
     pub tol: f64,
     /// Iteration budget.
     pub max_iter: usize,
-    /// Relative finite-difference increment of the Jacobian columns.
-    pub fd_step: f64,
 }
 
 impl Default for NewtonOptions {
@@ -19,28 +18,27 @@ impl Default for NewtonOptions {
         NewtonOptions {
             tol: 1e-11,
             max_iter: 60,
-            fd_step: 1e-7,
         }
     }
 }
 
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]
-pub struct NewtonSolution {
+pub struct NewtonSolution<const N: usize> {
     /// The root.
-    pub x: DVector<f64>,
+    pub x: SVector<f64, N>,
     /// max |r_i| at the root.
     pub residual: f64,
-    /// Newton iterations taken.
+    /// Newton iterations taken (the polishing step not counted).
     pub iterations: usize,
-    /// Residual evaluations, Jacobian columns included.
+    /// Residual evaluations.
     pub evaluations: usize,
 }
 
 /// Why Newton stopped without a root.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NewtonError {
-    /// The residual function refused the point (non-finite or outside the model).
+    /// The residual function or its Jacobian refused the point (non-finite or outside the model).
     #[error("residual not finite at iteration {iteration}")]
     NotFinite {
         /// Iteration at which it happened.
@@ -70,88 +68,118 @@ pub enum NewtonError {
     },
 }
 
-fn max_abs(v: &DVector<f64>) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(x.abs()))
-}
-
-fn finite(v: &DVector<f64>) -> bool {
+fn finite<const R: usize, const C: usize>(v: &SMatrix<f64, R, C>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Solves r(x) = 0 from `x0`. Each iteration builds a forward-difference Jacobian, takes the Newton
-/// step and halves it (up to 30 times) until ‖r‖₂ decreases (Armijo, c = 1e-4).
-pub fn solve<F: FnMut(&DVector<f64>) -> DVector<f64>>(
-    mut residual: F,
-    x0: DVector<f64>,
+/// The Newton step −J⁻¹ r (Gaussian elimination with partial pivoting; an exactly zero pivot is a
+/// singular Jacobian).
+fn newton_step<const N: usize>(
+    mut jac: SMatrix<f64, N, N>,
+    r: &SVector<f64, N>,
+    iteration: usize,
+) -> Result<SVector<f64, N>, NewtonError> {
+    if !finite(&jac) {
+        return Err(NewtonError::NotFinite { iteration });
+    }
+    let mut b = -r;
+    for k in 0..N {
+        let p = (k..N)
+            .max_by(|&i, &j| jac[(i, k)].abs().total_cmp(&jac[(j, k)].abs()))
+            .unwrap_or(k);
+        if jac[(p, k)] == 0.0 {
+            return Err(NewtonError::Singular { iteration });
+        }
+        jac.swap_rows(k, p);
+        b.swap_rows(k, p);
+        for i in k + 1..N {
+            let f = jac[(i, k)] / jac[(k, k)];
+            for j in k + 1..N {
+                jac[(i, j)] -= f * jac[(k, j)];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let s: f64 = (k + 1..N).map(|j| jac[(k, j)] * b[j]).sum();
+        b[k] = (b[k] - s) / jac[(k, k)];
+    }
+    if finite(&b) {
+        Ok(b)
+    } else {
+        Err(NewtonError::Singular { iteration })
+    }
+}
+
+/// Solves r(x) = 0 from `x0`.
+///
+/// `residual` returns r(x) and any by-products `A` of its evaluation; `jacobian` gets x and those
+/// by-products and returns ∂r/∂x. Each iteration takes the Newton step and halves it (up to 30
+/// times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more Newton step is
+/// taken and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the returned
+/// root is then accurate to rounding rather than to `tol`, whatever the starting point.
+pub fn solve<const N: usize, A, R, J>(
+    mut residual: R,
+    mut jacobian: J,
+    x0: SVector<f64, N>,
     opts: &NewtonOptions,
-) -> Result<NewtonSolution, NewtonError> {
-    let n = x0.len();
+) -> Result<NewtonSolution<N>, NewtonError>
+where
+    R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
+    J: FnMut(&SVector<f64, N>, &A) -> SMatrix<f64, N, N>,
+{
     let mut x = x0;
-    let mut r = residual(&x);
+    let (mut r, mut aux) = residual(&x);
     let mut evaluations = 1;
     if !finite(&r) {
         return Err(NewtonError::NotFinite { iteration: 0 });
     }
     for iteration in 0..opts.max_iter {
-        let rmax = max_abs(&r);
+        let rmax = r.amax();
         if rmax <= opts.tol {
-            return Ok(NewtonSolution {
+            let polish = newton_step(jacobian(&x, &aux), &r, iteration);
+            return Ok(polished(
+                &mut residual,
                 x,
-                residual: rmax,
-                iterations: iteration,
+                r,
+                polish,
+                iteration,
                 evaluations,
-            });
+            ));
         }
-        let mut jac = DMatrix::zeros(n, n);
-        for j in 0..n {
-            let h = opts.fd_step * x[j].abs().max(1.0);
-            let mut xp = x.clone();
-            xp[j] += h;
-            let rp = residual(&xp);
-            evaluations += 1;
-            if !finite(&rp) {
-                return Err(NewtonError::NotFinite { iteration });
-            }
-            jac.set_column(j, &((rp - &r) / h));
-        }
-        let step = jac
-            .lu()
-            .solve(&(-&r))
-            .ok_or(NewtonError::Singular { iteration })?;
+        let step = newton_step(jacobian(&x, &aux), &r, iteration)?;
         let norm0 = r.norm_squared();
         let mut lambda = 1.0;
-        let mut accepted = None;
+        let mut accepted = false;
         for _ in 0..30 {
-            let xt = &x + &step * lambda;
-            let rt = residual(&xt);
+            let xt = x + step * lambda;
+            let (rt, at) = residual(&xt);
             evaluations += 1;
             if finite(&rt) && rt.norm_squared() <= (1.0 - 2e-4 * lambda) * norm0 {
-                accepted = Some((xt, rt));
+                (x, r, aux) = (xt, rt, at);
+                accepted = true;
                 break;
             }
             lambda *= 0.5;
         }
-        match accepted {
-            Some((xt, rt)) => {
-                x = xt;
-                r = rt;
-            }
-            None => {
-                return Err(NewtonError::LineSearch {
-                    iteration,
-                    residual: rmax,
-                })
-            }
+        if !accepted {
+            return Err(NewtonError::LineSearch {
+                iteration,
+                residual: rmax,
+            });
         }
     }
-    let rmax = max_abs(&r);
+    let rmax = r.amax();
     if rmax <= opts.tol {
-        return Ok(NewtonSolution {
+        let polish = newton_step(jacobian(&x, &aux), &r, opts.max_iter);
+        return Ok(polished(
+            &mut residual,
             x,
-            residual: rmax,
-            iterations: opts.max_iter,
+            r,
+            polish,
+            opts.max_iter,
             evaluations,
-        });
+        ));
     }
     Err(NewtonError::MaxIterations {
         iterations: opts.max_iter,
@@ -159,35 +187,73 @@ pub fn solve<F: FnMut(&DVector<f64>) -> DVector<f64>>(
     })
 }
 
+/// The converged solution after the polishing step `step` (kept only if it does not increase
+/// ‖r‖₂; a failed step leaves the converged point).
+fn polished<const N: usize, A, R>(
+    residual: &mut R,
+    x: SVector<f64, N>,
+    r: SVector<f64, N>,
+    step: Result<SVector<f64, N>, NewtonError>,
+    iterations: usize,
+    evaluations: usize,
+) -> NewtonSolution<N>
+where
+    R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
+{
+    let (mut x, mut r, mut evaluations) = (x, r, evaluations);
+    if let Ok(step) = step {
+        let xt = x + step;
+        let (rt, _) = residual(&xt);
+        evaluations += 1;
+        if finite(&rt) && rt.norm_squared() <= r.norm_squared() {
+            (x, r) = (xt, rt);
+        }
+    }
+    NewtonSolution {
+        x,
+        residual: r.amax(),
+        iterations,
+        evaluations,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix1, Matrix2, Vector1, Vector2};
 
     /// Rosenbrock's gradient system and a coupled exponential system converge to the known roots.
     #[test]
     fn converges_on_known_systems() {
         let sol = solve(
-            |x| DVector::from_vec(vec![10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]]),
-            DVector::from_vec(vec![-1.2, 1.0]),
+            |x: &Vector2<f64>| (Vector2::new(10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]), ()),
+            |x, _| Matrix2::new(-20.0 * x[0], 10.0, -1.0, 0.0),
+            Vector2::new(-1.2, 1.0),
             &NewtonOptions::default(),
         )
         .unwrap();
         assert!((sol.x[0] - 1.0).abs() < 1e-10 && (sol.x[1] - 1.0).abs() < 1e-10);
         let sol = solve(
-            |x| DVector::from_vec(vec![x[0].exp() - 2.0, x[0] + x[1] * x[1] * x[1] - 1.0]),
-            DVector::from_vec(vec![0.0, 0.5]),
+            |x: &Vector2<f64>| {
+                let r = Vector2::new(x[0].exp() - 2.0, x[0] + x[1] * x[1] * x[1] - 1.0);
+                (r, x[0].exp())
+            },
+            |x, ex: &f64| Matrix2::new(*ex, 0.0, 1.0, 3.0 * x[1] * x[1]),
+            Vector2::new(0.0, 0.5),
             &NewtonOptions::default(),
         )
         .unwrap();
-        assert!((sol.x[0] - 2f64.ln()).abs() < 1e-11);
-        assert!((sol.x[1] - (1.0 - 2f64.ln()).cbrt()).abs() < 1e-9);
+        // The polishing step leaves the root accurate to rounding, not to the tolerance.
+        assert!((sol.x[0] - 2f64.ln()).abs() < 1e-15);
+        assert!((sol.x[1] - (1.0 - 2f64.ln()).cbrt()).abs() < 1e-15);
     }
 
     #[test]
     fn reports_failure() {
         let err = solve(
-            |x| DVector::from_vec(vec![x[0] * x[0] + 1.0]),
-            DVector::from_vec(vec![0.5]),
+            |x: &Vector1<f64>| (Vector1::new(x[0] * x[0] + 1.0), ()),
+            |x, _| Matrix1::new(2.0 * x[0]),
+            Vector1::new(0.5),
             &NewtonOptions::default(),
         )
         .unwrap_err();

@@ -7,10 +7,12 @@
 //! (P8 = 0) is solved first by a bracketed scalar solve, then the valve and pipe are sized for the
 //! flow (they decide feasibility only).
 
-use nalgebra::DVector;
+use nalgebra::{Matrix4, Vector4};
 use serde::Serialize;
 
-use crate::model::assist::{droop_command, electrical_power, genset_fuel, AssistLaw};
+use crate::model::assist::{
+    droop_command, droop_command_slope, electrical_power, genset_fuel, AssistLaw,
+};
 use crate::model::engine;
 use crate::model::gas::AIR;
 use crate::model::injector::last_node_pressure;
@@ -325,29 +327,83 @@ fn steady_core(
     (state, inputs)
 }
 
-/// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates.
-fn residuals(
-    ship: &Ship,
+/// The operating point of one engine balance: speeds, bleed flow and assist law, fixed while
+/// Newton solves for the engine unknowns.
+#[derive(Clone, Copy)]
+struct Balance<'s, 'a> {
+    ship: &'s Ship<'a>,
     n: f64,
     v_s: f64,
     g_als: f64,
     law: AssistLaw,
     p_ref: f64,
-    x: &EngineState,
-) -> [f64; 4] {
-    let pl = ship.plant;
-    let e = &pl.engine;
-    let (state, inputs) = steady_core(ship, n, v_s, g_als, x);
-    let (rates, _) = ship.core(&state, &inputs);
-    let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
-    let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
-    let r3 = rates.m_er / e.g_nom;
-    let r4 = match (law, g_als > 0.0) {
-        (AssistLaw::Droop, true) => (x.w_as - droop_command(&pl.assist, p_ref, x.p_s)) / 1e5,
-        (AssistLaw::Astatic, true) => (x.p_s - p_ref) / 1e5,
-        _ => x.w_as / 1e5,
-    };
-    [r1, r2, r3, r4]
+}
+
+/// Scale of the unknowns: x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] (§1.12 step 2).
+const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
+
+impl Balance<'_, '_> {
+    /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates, with the steady core
+    /// state and signals they were computed from.
+    fn residuals(&self, x: &EngineState) -> ([f64; 4], CoreState, CoreSignals) {
+        let pl = self.ship.plant;
+        let e = &pl.engine;
+        let (state, inputs) = steady_core(self.ship, self.n, self.v_s, self.g_als, x);
+        let (rates, sig) = self.ship.core(&state, &inputs);
+        let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
+        let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
+        let r3 = rates.m_er / e.g_nom;
+        let r4 = match (self.law, self.g_als > 0.0) {
+            (AssistLaw::Droop, true) => {
+                (x.w_as - droop_command(&pl.assist, self.p_ref, x.p_s)) / 1e5
+            }
+            (AssistLaw::Astatic, true) => (x.p_s - self.p_ref) / 1e5,
+            _ => x.w_as / 1e5,
+        };
+        ([r1, r2, r3, r4], state, sig)
+    }
+
+    /// ∂r/∂x of [`Balance::residuals`] in the scaled unknowns, by the chain rule through the
+    /// component derivatives (P12, P13–P18): G_a(P_s, P_exh); G_f, Q_e, T_eo(F_p, G_a); T_exh = T_eo;
+    /// G_exh, W_T(P_exh, T_exh); G_c(W_T + W_as, P_s). `state` and `sig` are those of the residual
+    /// evaluation at `x`.
+    fn jacobian(&self, x: &EngineState, state: &CoreState, sig: &CoreSignals) -> Matrix4<f64> {
+        let pl = self.ship.plant;
+        let (e, env) = (&pl.engine, &pl.env);
+        let unit = |j: usize| [0, 1, 2, 3].map(|i| f64::from(u8::from(i == j)));
+        let [ga_ps, ga_pexh] = engine::cylinder_air_flow_gradient(e, x.p_s, sig.p_exh);
+        let d_ga = [0.0, ga_ps, ga_pexh, 0.0];
+        let cyl = engine::cylinders_gradient(e, self.n, x.f_p, sig.g_a, &sig.cyl);
+        // d/dx of a cylinder output h(F_p, G_a(x)).
+        let via_cyl = |h: [f64; 2]| [0, 1, 2, 3].map(|j| h[0] * unit(0)[j] + h[1] * d_ga[j]);
+        let d_t = via_cyl(cyl.t_eo);
+        let [ge_p, ge_t] = engine::turbine_flow_gradient(e, env, sig.p_exh, state.t_exh);
+        let d_ge = [0, 1, 2, 3].map(|j| ge_p * unit(2)[j] + ge_t * d_t[j]);
+        let [wt_p, wt_t, wt_g] =
+            engine::turbine_power_gradient(e, env, sig.p_exh, state.t_exh, sig.g_exh);
+        let d_wc =
+            [0, 1, 2, 3].map(|j| wt_p * unit(2)[j] + wt_t * d_t[j] + wt_g * d_ge[j] + unit(3)[j]);
+        let (gc_w, gc_p) = engine::compressor_flow_gradient(e, env, state.w_c, x.p_s, sig.g_c);
+        let d_gc = [0, 1, 2, 3].map(|j| gc_w * d_wc[j] + gc_p * unit(1)[j]);
+        let (d_qe, d_gf) = (via_cyl(cyl.q_e), via_cyl(cyl.g_f));
+        let d_r4 = match (self.law, self.g_als > 0.0) {
+            (AssistLaw::Droop, true) => {
+                let slope = droop_command_slope(&pl.assist);
+                [0.0, -slope / 1e5, 0.0, 1e-5]
+            }
+            (AssistLaw::Astatic, true) => [0.0, 1e-5, 0.0, 0.0],
+            _ => [0.0, 0.0, 0.0, 1e-5],
+        };
+        Matrix4::from_fn(|i, j| {
+            let d = match i {
+                0 => d_qe[j] / self.ship.q_mcr,
+                1 => (d_gc[j] - d_ga[j]) / e.g_nom,
+                2 => (d_ga[j] + d_gf[j] - d_ge[j]) / e.g_nom,
+                _ => d_r4[j],
+            };
+            d * X_SCALE[j]
+        })
+    }
 }
 
 /// Initial guess of §1.12 with L = Q_req/Q_MCR.
@@ -387,13 +443,21 @@ fn solve_engine(
         )));
     }
     let x0 = x0.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let to_vec =
-        |x: &EngineState| DVector::from_vec(vec![x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5]);
+    let balance = Balance {
+        ship,
+        n,
+        v_s,
+        g_als,
+        law,
+        p_ref,
+    };
     let sol = newton::solve(
-        |v| {
-            let r = residuals(ship, n, v_s, g_als, law, p_ref, &from_vec(v));
-            DVector::from_vec(r.to_vec())
+        |v: &Vector4<f64>| {
+            let x = from_vec(v);
+            let (r, state, sig) = balance.residuals(&x);
+            (Vector4::from(r), (x, state, sig))
         },
+        |_, (x, state, sig)| balance.jacobian(x, state, sig),
         to_vec(&x0),
         &NewtonOptions::default(),
     )
@@ -411,7 +475,13 @@ fn solve_engine(
     })
 }
 
-fn from_vec(v: &DVector<f64>) -> EngineState {
+/// The scaled unknowns of an engine state.
+fn to_vec(x: &EngineState) -> Vector4<f64> {
+    Vector4::new(x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5)
+}
+
+/// The engine state of scaled unknowns.
+fn from_vec(v: &Vector4<f64>) -> EngineState {
     EngineState {
         f_p: v[0],
         p_s: v[1] * 1e5,
@@ -432,18 +502,63 @@ fn branch_jump(a: &EngineState, b: &EngineState) -> bool {
         || r(a.p_exh, b.p_exh) > CONTINUATION_MAX_CHANGE
 }
 
+/// The numeric §4.1 fields of a point with their names (all but `u_v`, which may be "∞").
+fn numeric_fields(p: &SteadyPoint) -> [(&'static str, f64); 44] {
+    [
+        ("beta", p.beta),
+        ("G_als", p.G_als),
+        ("V_s", p.V_s),
+        ("V_kn", p.V_kn),
+        ("n_e", p.n_e),
+        ("rpm", p.rpm),
+        ("J", p.J),
+        ("K_T", p.K_T),
+        ("K_Q", p.K_Q),
+        ("T_p", p.T_p),
+        ("Q_p", p.Q_p),
+        ("R_t", p.R_t),
+        ("C_r", p.C_r),
+        ("t_a", p.t_a),
+        ("Q_e", p.Q_e),
+        ("P_B", p.P_B),
+        ("load", p.load),
+        ("F_p", p.F_p),
+        ("P_s", p.P_s),
+        ("P_c", p.P_c),
+        ("P_exh", p.P_exh),
+        ("T_exh", p.T_exh),
+        ("G_a", p.G_a),
+        ("G_c", p.G_c),
+        ("G_f", p.G_f),
+        ("G_exh", p.G_exh),
+        ("AFR", p.AFR),
+        ("eta_c", p.eta_c),
+        ("IMEP", p.IMEP),
+        ("FMEP", p.FMEP),
+        ("W_T", p.W_T),
+        ("W_c", p.W_c),
+        ("W_as", p.W_as),
+        ("W_el", p.W_el),
+        ("SFOC", p.SFOC),
+        ("G_gen", p.G_gen),
+        ("FOC_total", p.FOC_total),
+        ("P_out", p.P_out),
+        ("P_N", p.P_N),
+        ("P_bp", p.P_bp),
+        ("u_pipe_max", p.u_pipe_max),
+        ("net_saving", p.net_saving),
+        ("P_ref", p.P_ref),
+        ("u_v", p.u_v.unwrap_or(0.0)),
+    ]
+}
+
 /// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
 fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
-    // serde_json writes a non-finite f64 as null; u_v is the one field that may be null.
-    match serde_json::to_value(p) {
-        Ok(serde_json::Value::Object(m)) => m
-            .iter()
-            .filter(|(k, v)| v.is_null() && k.as_str() != "u_v")
-            .map(|(k, _)| k.clone())
-            .chain(p.u_v.filter(|u| !u.is_finite()).map(|_| "u_v".to_string()))
-            .collect(),
-        _ => vec!["(record)".into()],
-    }
+    numeric_fields(p)
+        .iter()
+        .filter(|(_, v)| !v.is_finite())
+        .map(|(k, _)| k.to_string())
+        .collect()
 }
 
 /// Solves one steady point (§1.12).
@@ -747,4 +862,92 @@ pub fn solve_pair(
     )?;
     point.net_saving = net_saving(&baseline, &point);
     Ok(PointPair { baseline, point })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::kn_to_mps;
+
+    fn study() -> crate::study::Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml");
+        crate::study::load(&path).expect("shipped study")
+    }
+
+    /// The analytic Jacobian of the engine balance matches central differences of the residuals
+    /// for every assist law, with and without bleed, near and away from the solution.
+    #[test]
+    fn jacobian_matches_differences() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let v_s = kn_to_mps(13.0);
+        let (n, _) = propeller_balance(&ship, Mode::ShipSpeed(v_s), 0.0).unwrap();
+        let states = [
+            [0.8337, 2.876e5, 2.627e5, 0.0],
+            [0.9, 2.6e5, 2.5e5, 1.5e5],
+            [0.5, 1.8e5, 1.6e5, 3e4],
+        ];
+        for (law, g_als) in [
+            (AssistLaw::None, 0.0),
+            (AssistLaw::Droop, 2.0),
+            (AssistLaw::Astatic, 2.0),
+        ] {
+            let b = Balance {
+                ship: &ship,
+                n,
+                v_s,
+                g_als,
+                law,
+                p_ref: 2.9e5,
+            };
+            for x in states {
+                let x = from_vec(&Vector4::new(x[0], x[1] / 1e5, x[2] / 1e5, x[3] / 1e5));
+                let (_, state, sig) = b.residuals(&x);
+                let jac = b.jacobian(&x, &state, &sig);
+                for j in 0..4 {
+                    let h = 1e-6;
+                    let (mut up, mut dn) = (to_vec(&x), to_vec(&x));
+                    up[j] += h;
+                    dn[j] -= h;
+                    let (ru, _, _) = b.residuals(&from_vec(&up));
+                    let (rd, _, _) = b.residuals(&from_vec(&dn));
+                    for i in 0..4 {
+                        let fd = (ru[i] - rd[i]) / (2.0 * h);
+                        assert!(
+                            (jac[(i, j)] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                            "{law:?} x {x:?}: J[{i}][{j}] = {}, difference {fd}",
+                            jac[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every numeric field of the §4.1 record is checked for finiteness (the list of
+    /// [`numeric_fields`] is the record's numeric fields, as serialised).
+    #[test]
+    fn numeric_fields_cover_the_record() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let req = PointRequest {
+            mode: Mode::ShipSpeed(kn_to_mps(13.0)),
+            beta: 0.2,
+            law: AssistLaw::Droop,
+        };
+        let v = Validity { j_max: s.j_max };
+        let p = solve_pair(&ship, &req, None, &v).unwrap().point;
+        let serde_json::Value::Object(m) = serde_json::to_value(&p).unwrap() else {
+            panic!("a point serialises to a map");
+        };
+        let mut serialised: Vec<&str> = m
+            .iter()
+            .filter(|(_, v)| v.is_number())
+            .map(|(k, _)| k.as_str())
+            .collect();
+        let mut listed: Vec<&str> = numeric_fields(&p).iter().map(|(k, _)| *k).collect();
+        serialised.sort_unstable();
+        listed.sort_unstable();
+        assert_eq!(serialised, listed);
+    }
 }
