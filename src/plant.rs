@@ -219,10 +219,28 @@ impl<'a> Ship<'a> {
     pub fn core(&self, x: &CoreState, u: &CoreInputs) -> (CoreRates, CoreSignals) {
         let e = &self.plant.engine;
         let p_exh = engine::exhaust_pressure(e, x.m_er, x.t_exh);
-        let (g_a, cyl, g_exh, w_t) = self.gas_path(x.n, u.f_p, x.p_s, p_exh, x.t_exh);
+        let gas = self.gas_path(x.n, u.f_p, x.p_s, p_exh, x.t_exh);
+        let hp = self.hull_propeller(x.n, x.v_s, u.g_inj);
+        self.core_from(x, u, p_exh, gas, hp)
+    }
+
+    /// [`Ship::core`] with its first steps already done: `p_exh` = P_exh(m_er, T_exh) (P11),
+    /// `gas` = [`Ship::gas_path`] at the state and `hp` = [`Ship::hull_propeller`] at the state
+    /// (§1.11 steps 2–3). Computes the compressor (P14), the cooler and the rates (§1.11 steps 4–6).
+    /// Callers that hold these values (the steady solver, which keeps n and V_s fixed) save their
+    /// re-evaluation; given the same values the result is that of [`Ship::core`].
+    pub fn core_from(
+        &self,
+        x: &CoreState,
+        u: &CoreInputs,
+        p_exh: f64,
+        gas: (f64, Cylinders, f64, f64),
+        hp: HullPropeller,
+    ) -> (CoreRates, CoreSignals) {
+        let e = &self.plant.engine;
+        let (g_a, cyl, g_exh, w_t) = gas;
         let g_c = engine::compressor_flow(e, &self.plant.env, x.w_c, x.p_s);
         let p_c = engine::compressor_outlet_pressure(e, x.p_s, g_c);
-        let hp = self.hull_propeller(x.n, x.v_s, u.g_inj);
         let (dm, dt) =
             engine::exhaust_receiver_rates(x.m_er, x.t_exh, g_a + cyl.g_f, cyl.t_eo, g_exh);
         let rates = CoreRates {

@@ -13,12 +13,12 @@ use serde::Serialize;
 use crate::model::assist::{
     droop_command, droop_command_slope, electrical_power, genset_fuel, AssistLaw,
 };
-use crate::model::engine;
+use crate::model::engine::{self, Cylinders};
 use crate::model::gas::AIR;
 use crate::model::injector::last_node_pressure;
 use crate::model::pipe::{outlet_velocity, steady_inlet_pressure};
 use crate::model::valve::{required_opening, ValveLimit};
-use crate::plant::{CoreInputs, CoreSignals, CoreState, Ship};
+use crate::plant::{CoreInputs, CoreSignals, CoreState, HullPropeller, Ship};
 use crate::solve::newton::{self, NewtonOptions};
 use crate::solve::scalar::brent;
 use crate::units::{kg_per_j_to_g_per_kwh, mps_to_kn};
@@ -296,20 +296,26 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
     })
 }
 
-/// Steady core state and signals for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
-/// m_er from the ideal gas law.
-fn steady_core(
+/// The gas path of Ship::gas_path at steady state, (G_a, cylinders, G_exh, W_T).
+type GasPath = (f64, Cylinders, f64, f64);
+
+/// Steady core state and inputs for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
+/// m_er from the ideal gas law; with the gas path at P_exh and that T_exh.
+fn steady_gas(
     ship: &Ship,
     n: f64,
     v_s: f64,
     g_als: f64,
     x: &EngineState,
-) -> (CoreState, CoreInputs) {
+) -> (CoreState, CoreInputs, GasPath) {
     let e = &ship.plant.engine;
+    let env = &ship.plant.env;
     // T_exh follows from the cylinder balance, which itself needs no exhaust temperature.
-    let (_, cyl, _, _) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, e.t_s);
+    let g_a = engine::cylinder_air_flow(e, x.p_s, x.p_exh);
+    let cyl = engine::cylinders(e, n, x.f_p, g_a);
     let t_exh = cyl.t_eo;
-    let (_, _, _, w_t) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, t_exh);
+    let g_exh = engine::turbine_flow(e, env, x.p_exh, t_exh);
+    let w_t = engine::turbine_power(e, env, x.p_exh, t_exh, g_exh);
     let state = CoreState {
         n,
         v_s,
@@ -324,6 +330,19 @@ fn steady_core(
         g_bp: g_als,
         g_inj: g_als,
     };
+    (state, inputs, (g_a, cyl, g_exh, w_t))
+}
+
+/// Steady core state and inputs for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
+/// m_er from the ideal gas law.
+fn steady_core(
+    ship: &Ship,
+    n: f64,
+    v_s: f64,
+    g_als: f64,
+    x: &EngineState,
+) -> (CoreState, CoreInputs) {
+    let (state, inputs, _) = steady_gas(ship, n, v_s, g_als, x);
     (state, inputs)
 }
 
@@ -337,6 +356,8 @@ struct Balance<'s, 'a> {
     g_als: f64,
     law: AssistLaw,
     p_ref: f64,
+    /// The propeller–hull balance at (n, V_s, G_als).
+    hp: HullPropeller,
 }
 
 /// Scale of the unknowns: x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] (§1.12 step 2).
@@ -348,8 +369,17 @@ impl Balance<'_, '_> {
     fn residuals(&self, x: &EngineState) -> ([f64; 4], CoreState, CoreSignals) {
         let pl = self.ship.plant;
         let e = &pl.engine;
-        let (state, inputs) = steady_core(self.ship, self.n, self.v_s, self.g_als, x);
-        let (rates, sig) = self.ship.core(&state, &inputs);
+        let (state, inputs, gas) = steady_gas(self.ship, self.n, self.v_s, self.g_als, x);
+        // Ship::core at that state: it sees P_exh through m_er, so its gas path is the one above
+        // unless that round trip rounds; the propeller–hull balance is fixed at (n, V_s).
+        let p_exh = engine::exhaust_pressure(e, state.m_er, state.t_exh);
+        let gas = if p_exh == x.p_exh {
+            gas
+        } else {
+            let ship = self.ship;
+            ship.gas_path(self.n, x.f_p, x.p_s, p_exh, state.t_exh)
+        };
+        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, gas, self.hp);
         let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
         let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
         let r3 = rates.m_er / e.g_nom;
@@ -450,6 +480,7 @@ fn solve_engine(
         g_als,
         law,
         p_ref,
+        hp,
     };
     let sol = newton::solve(
         |v: &Vector4<f64>| {
@@ -899,6 +930,7 @@ mod tests {
                 g_als,
                 law,
                 p_ref: 2.9e5,
+                hp: ship.hull_propeller(n, v_s, g_als),
             };
             for x in states {
                 let x = from_vec(&Vector4::new(x[0], x[1] / 1e5, x[2] / 1e5, x[3] / 1e5));
@@ -920,6 +952,42 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    /// The residuals are Ship::core's rates at the steady state, bit for bit (the shortcut that
+    /// reuses the steady gas path and the fixed propeller–hull balance changes nothing).
+    #[test]
+    fn residuals_are_the_core_rates() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let (e, pl) = (&s.plant.engine, &s.plant);
+        for (n, v_s, g_als) in [(1.59, 6.69, 0.0), (1.2, 5.0, 2.5), (1.7, 7.5, 1.0)] {
+            let b = Balance {
+                ship: &ship,
+                n,
+                v_s,
+                g_als,
+                law: AssistLaw::Droop,
+                p_ref: 2.9e5,
+                hp: ship.hull_propeller(n, v_s, g_als),
+            };
+            for k in 0..200 {
+                let t = k as f64 / 200.0;
+                let x = EngineState {
+                    f_p: 0.3 + 0.6 * t,
+                    p_s: 1.3e5 + 1.9e5 * t + 1e3 * (7.0 * t).sin(),
+                    p_exh: 1.2e5 + 1.7e5 * t + 3e3 * (11.0 * t).cos(),
+                    w_as: 1e5 * t,
+                };
+                let (r, state, sig) = b.residuals(&x);
+                let (state_ref, inputs) = steady_core(&ship, n, v_s, g_als, &x);
+                let (rates, sig_ref) = ship.core(&state_ref, &inputs);
+                assert_eq!((state, sig), (state_ref, sig_ref));
+                let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
+                let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
+                assert_eq!([r[0], r[1], r[2]], [r1, r2, rates.m_er / e.g_nom]);
             }
         }
     }
