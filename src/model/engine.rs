@@ -68,8 +68,8 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
 
 /// Partial derivatives (∂G_c/∂W_c, ∂G_c/∂P_s) of [`compressor_flow`] at its root `g_c` (P14,
 /// implicit differentiation of F = G_c c_pa T_a (π^x − 1) − η_ic W_c, π = (P_s + ζ G_c²)/P_a,
-/// x = (k−1)/k): ∂G_c/∂W_c = η_ic/F_G, ∂G_c/∂P_s = −G_c c_pa T_a x π^(x−1)/(P_a F_G). Zero for
-/// W_c ≤ 0, where G_c = 0.
+/// x = (k−1)/k): ∂G_c/∂W_c = η_ic/F_G, ∂G_c/∂P_s = −G_c c_pa T_a x π^(x−1)/(P_a F_G), with
+/// π^x = 1 + η_ic W_c/(G_c c_pa T_a) from F = 0. Zero for W_c ≤ 0, where G_c = 0.
 pub fn compressor_flow_gradient(
     e: &Engine,
     env: &Environment,
@@ -77,14 +77,14 @@ pub fn compressor_flow_gradient(
     p_s: f64,
     g_c: f64,
 ) -> (f64, f64) {
-    if w_c <= 0.0 {
+    if w_c <= 0.0 || g_c <= 0.0 {
         return (0.0, 0.0);
     }
     let cp_t = AIR.cp() * env.t_a;
     let x = (AIR.k - 1.0) / AIR.k;
     let zeta = cooler_loss(e);
     let pr = (p_s + zeta * g_c * g_c) / env.p_a;
-    let pr_x = pr.powf(x);
+    let pr_x = 1.0 + e.eta_ic * w_c / (g_c * cp_t);
     let d_pr = g_c * cp_t * x * pr_x / pr / env.p_a; // ∂F/∂P_s; ∂F/∂G_c adds 2ζG_c times it
     let f_g = cp_t * (pr_x - 1.0) + d_pr * 2.0 * zeta * g_c;
     (e.eta_ic / f_g, -d_pr / f_g)

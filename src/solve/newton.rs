@@ -11,6 +11,8 @@ pub struct NewtonOptions {
     pub tol: f64,
     /// Iteration budget.
     pub max_iter: usize,
+    /// A root with max |r_i| above this (but within `tol`) gets one polishing Newton step.
+    pub polish_above: f64,
 }
 
 impl Default for NewtonOptions {
@@ -18,6 +20,7 @@ impl Default for NewtonOptions {
         NewtonOptions {
             tol: 1e-11,
             max_iter: 60,
+            polish_above: 1e-14,
         }
     }
 }
@@ -116,8 +119,9 @@ fn newton_step<const N: usize>(
 /// `residual` returns r(x) and any by-products `A` of its evaluation; `jacobian` gets x and those
 /// by-products and returns ∂r/∂x. Each iteration takes the Newton step and halves it (up to 30
 /// times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more Newton step is
-/// taken and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the returned
-/// root is then accurate to rounding rather than to `tol`, whatever the starting point.
+/// taken, unless max |r_i| ≤ `polish_above` already, and kept if it does not increase ‖r‖₂:
+/// Newton converges quadratically, so the returned root is then accurate to rounding rather than
+/// to `tol`, whatever the starting point.
 pub fn solve<const N: usize, A, R, J>(
     mut residual: R,
     mut jacobian: J,
@@ -137,7 +141,8 @@ where
     for iteration in 0..opts.max_iter {
         let rmax = r.amax();
         if rmax <= opts.tol {
-            let polish = newton_step(jacobian(&x, &aux), &r, iteration);
+            let polish =
+                (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, iteration));
             return Ok(polished(
                 &mut residual,
                 x,
@@ -171,7 +176,8 @@ where
     }
     let rmax = r.amax();
     if rmax <= opts.tol {
-        let polish = newton_step(jacobian(&x, &aux), &r, opts.max_iter);
+        let polish =
+            (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, opts.max_iter));
         return Ok(polished(
             &mut residual,
             x,
@@ -187,13 +193,13 @@ where
     })
 }
 
-/// The converged solution after the polishing step `step` (kept only if it does not increase
-/// ‖r‖₂; a failed step leaves the converged point).
+/// The converged solution after the polishing step `step`, if any (kept only if it does not
+/// increase ‖r‖₂; a failed step leaves the converged point).
 fn polished<const N: usize, A, R>(
     residual: &mut R,
     x: SVector<f64, N>,
     r: SVector<f64, N>,
-    step: Result<SVector<f64, N>, NewtonError>,
+    step: Option<Result<SVector<f64, N>, NewtonError>>,
     iterations: usize,
     evaluations: usize,
 ) -> NewtonSolution<N>
@@ -201,7 +207,7 @@ where
     R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
 {
     let (mut x, mut r, mut evaluations) = (x, r, evaluations);
-    if let Ok(step) = step {
+    if let Some(Ok(step)) = step {
         let xt = x + step;
         let (rt, _) = residual(&xt);
         evaluations += 1;
