@@ -7,16 +7,18 @@
 //! (P8 = 0) is solved first by a bracketed scalar solve, then the valve and pipe are sized for the
 //! flow (they decide feasibility only).
 
-use nalgebra::DVector;
+use nalgebra::{Matrix4, Vector4};
 use serde::Serialize;
 
-use crate::model::assist::{droop_command, electrical_power, genset_fuel, AssistLaw};
-use crate::model::engine;
+use crate::model::assist::{
+    droop_command, droop_command_slope, electrical_power, genset_fuel, AssistLaw,
+};
+use crate::model::engine::{self, Cylinders};
 use crate::model::gas::AIR;
 use crate::model::injector::last_node_pressure;
 use crate::model::pipe::{outlet_velocity, steady_inlet_pressure};
 use crate::model::valve::{required_opening, ValveLimit};
-use crate::plant::{CoreInputs, CoreSignals, CoreState, Ship};
+use crate::plant::{CoreInputs, CoreSignals, CoreState, HullPropeller, Ship};
 use crate::solve::newton::{self, NewtonOptions};
 use crate::solve::scalar::brent;
 use crate::units::{kg_per_j_to_g_per_kwh, mps_to_kn};
@@ -294,20 +296,26 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
     })
 }
 
-/// Steady core state and signals for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
-/// m_er from the ideal gas law.
-fn steady_core(
+/// The gas path of Ship::gas_path at steady state, (G_a, cylinders, G_exh, W_T).
+type GasPath = (f64, Cylinders, f64, f64);
+
+/// Steady core state and inputs for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
+/// m_er from the ideal gas law; with the gas path at P_exh and that T_exh.
+fn steady_gas(
     ship: &Ship,
     n: f64,
     v_s: f64,
     g_als: f64,
     x: &EngineState,
-) -> (CoreState, CoreInputs) {
+) -> (CoreState, CoreInputs, GasPath) {
     let e = &ship.plant.engine;
+    let env = &ship.plant.env;
     // T_exh follows from the cylinder balance, which itself needs no exhaust temperature.
-    let (_, cyl, _, _) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, e.t_s);
+    let g_a = engine::cylinder_air_flow(e, x.p_s, x.p_exh);
+    let cyl = engine::cylinders(e, n, x.f_p, g_a);
     let t_exh = cyl.t_eo;
-    let (_, _, _, w_t) = ship.gas_path(n, x.f_p, x.p_s, x.p_exh, t_exh);
+    let g_exh = engine::turbine_flow(e, env, x.p_exh, t_exh);
+    let w_t = engine::turbine_power(e, env, x.p_exh, t_exh, g_exh);
     let state = CoreState {
         n,
         v_s,
@@ -322,32 +330,110 @@ fn steady_core(
         g_bp: g_als,
         g_inj: g_als,
     };
+    (state, inputs, (g_a, cyl, g_exh, w_t))
+}
+
+/// Steady core state and inputs for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
+/// m_er from the ideal gas law.
+fn steady_core(
+    ship: &Ship,
+    n: f64,
+    v_s: f64,
+    g_als: f64,
+    x: &EngineState,
+) -> (CoreState, CoreInputs) {
+    let (state, inputs, _) = steady_gas(ship, n, v_s, g_als, x);
     (state, inputs)
 }
 
-/// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates.
-fn residuals(
-    ship: &Ship,
+/// The operating point of one engine balance: speeds, bleed flow and assist law, fixed while
+/// Newton solves for the engine unknowns.
+#[derive(Clone, Copy)]
+struct Balance<'s, 'a> {
+    ship: &'s Ship<'a>,
     n: f64,
     v_s: f64,
     g_als: f64,
     law: AssistLaw,
     p_ref: f64,
-    x: &EngineState,
-) -> [f64; 4] {
-    let pl = ship.plant;
-    let e = &pl.engine;
-    let (state, inputs) = steady_core(ship, n, v_s, g_als, x);
-    let (rates, _) = ship.core(&state, &inputs);
-    let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
-    let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
-    let r3 = rates.m_er / e.g_nom;
-    let r4 = match (law, g_als > 0.0) {
-        (AssistLaw::Droop, true) => (x.w_as - droop_command(&pl.assist, p_ref, x.p_s)) / 1e5,
-        (AssistLaw::Astatic, true) => (x.p_s - p_ref) / 1e5,
-        _ => x.w_as / 1e5,
-    };
-    [r1, r2, r3, r4]
+    /// The propeller–hull balance at (n, V_s, G_als).
+    hp: HullPropeller,
+}
+
+/// Scale of the unknowns: x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] (§1.12 step 2).
+const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
+
+impl Balance<'_, '_> {
+    /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates, with the steady core
+    /// state and signals they were computed from.
+    fn residuals(&self, x: &EngineState) -> ([f64; 4], CoreState, CoreSignals) {
+        let pl = self.ship.plant;
+        let e = &pl.engine;
+        let (state, inputs, gas) = steady_gas(self.ship, self.n, self.v_s, self.g_als, x);
+        // Ship::core at that state: it sees P_exh through m_er, so its gas path is the one above
+        // unless that round trip rounds; the propeller–hull balance is fixed at (n, V_s).
+        let p_exh = engine::exhaust_pressure(e, state.m_er, state.t_exh);
+        let gas = if p_exh == x.p_exh {
+            gas
+        } else {
+            let ship = self.ship;
+            ship.gas_path(self.n, x.f_p, x.p_s, p_exh, state.t_exh)
+        };
+        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, gas, self.hp);
+        let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
+        let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
+        let r3 = rates.m_er / e.g_nom;
+        let r4 = match (self.law, self.g_als > 0.0) {
+            (AssistLaw::Droop, true) => {
+                (x.w_as - droop_command(&pl.assist, self.p_ref, x.p_s)) / 1e5
+            }
+            (AssistLaw::Astatic, true) => (x.p_s - self.p_ref) / 1e5,
+            _ => x.w_as / 1e5,
+        };
+        ([r1, r2, r3, r4], state, sig)
+    }
+
+    /// ∂r/∂x of [`Balance::residuals`] in the scaled unknowns, by the chain rule through the
+    /// component derivatives (P12, P13–P18): G_a(P_s, P_exh); G_f, Q_e, T_eo(F_p, G_a); T_exh = T_eo;
+    /// G_exh, W_T(P_exh, T_exh); G_c(W_T + W_as, P_s). `state` and `sig` are those of the residual
+    /// evaluation at `x`.
+    fn jacobian(&self, x: &EngineState, state: &CoreState, sig: &CoreSignals) -> Matrix4<f64> {
+        let pl = self.ship.plant;
+        let (e, env) = (&pl.engine, &pl.env);
+        let unit = |j: usize| [0, 1, 2, 3].map(|i| f64::from(u8::from(i == j)));
+        let [ga_ps, ga_pexh] = engine::cylinder_air_flow_gradient(e, x.p_s, sig.p_exh);
+        let d_ga = [0.0, ga_ps, ga_pexh, 0.0];
+        let cyl = engine::cylinders_gradient(e, self.n, x.f_p, sig.g_a, &sig.cyl);
+        // d/dx of a cylinder output h(F_p, G_a(x)).
+        let via_cyl = |h: [f64; 2]| [0, 1, 2, 3].map(|j| h[0] * unit(0)[j] + h[1] * d_ga[j]);
+        let d_t = via_cyl(cyl.t_eo);
+        let [ge_p, ge_t] = engine::turbine_flow_gradient(e, env, sig.p_exh, state.t_exh);
+        let d_ge = [0, 1, 2, 3].map(|j| ge_p * unit(2)[j] + ge_t * d_t[j]);
+        let [wt_p, wt_t, wt_g] =
+            engine::turbine_power_gradient(e, env, sig.p_exh, state.t_exh, sig.g_exh);
+        let d_wc =
+            [0, 1, 2, 3].map(|j| wt_p * unit(2)[j] + wt_t * d_t[j] + wt_g * d_ge[j] + unit(3)[j]);
+        let (gc_w, gc_p) = engine::compressor_flow_gradient(e, env, state.w_c, x.p_s, sig.g_c);
+        let d_gc = [0, 1, 2, 3].map(|j| gc_w * d_wc[j] + gc_p * unit(1)[j]);
+        let (d_qe, d_gf) = (via_cyl(cyl.q_e), via_cyl(cyl.g_f));
+        let d_r4 = match (self.law, self.g_als > 0.0) {
+            (AssistLaw::Droop, true) => {
+                let slope = droop_command_slope(&pl.assist);
+                [0.0, -slope / 1e5, 0.0, 1e-5]
+            }
+            (AssistLaw::Astatic, true) => [0.0, 1e-5, 0.0, 0.0],
+            _ => [0.0, 0.0, 0.0, 1e-5],
+        };
+        Matrix4::from_fn(|i, j| {
+            let d = match i {
+                0 => d_qe[j] / self.ship.q_mcr,
+                1 => (d_gc[j] - d_ga[j]) / e.g_nom,
+                2 => (d_ga[j] + d_gf[j] - d_ge[j]) / e.g_nom,
+                _ => d_r4[j],
+            };
+            d * X_SCALE[j]
+        })
+    }
 }
 
 /// Initial guess of §1.12 with L = Q_req/Q_MCR.
@@ -387,13 +473,22 @@ fn solve_engine(
         )));
     }
     let x0 = x0.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let to_vec =
-        |x: &EngineState| DVector::from_vec(vec![x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5]);
+    let balance = Balance {
+        ship,
+        n,
+        v_s,
+        g_als,
+        law,
+        p_ref,
+        hp,
+    };
     let sol = newton::solve(
-        |v| {
-            let r = residuals(ship, n, v_s, g_als, law, p_ref, &from_vec(v));
-            DVector::from_vec(r.to_vec())
+        |v: &Vector4<f64>| {
+            let x = from_vec(v);
+            let (r, state, sig) = balance.residuals(&x);
+            (Vector4::from(r), (x, state, sig))
         },
+        |_, (x, state, sig)| balance.jacobian(x, state, sig),
         to_vec(&x0),
         &NewtonOptions::default(),
     )
@@ -411,7 +506,13 @@ fn solve_engine(
     })
 }
 
-fn from_vec(v: &DVector<f64>) -> EngineState {
+/// The scaled unknowns of an engine state.
+fn to_vec(x: &EngineState) -> Vector4<f64> {
+    Vector4::new(x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5)
+}
+
+/// The engine state of scaled unknowns.
+fn from_vec(v: &Vector4<f64>) -> EngineState {
     EngineState {
         f_p: v[0],
         p_s: v[1] * 1e5,
@@ -432,18 +533,63 @@ fn branch_jump(a: &EngineState, b: &EngineState) -> bool {
         || r(a.p_exh, b.p_exh) > CONTINUATION_MAX_CHANGE
 }
 
+/// The numeric §4.1 fields of a point with their names (all but `u_v`, which may be "∞").
+fn numeric_fields(p: &SteadyPoint) -> [(&'static str, f64); 44] {
+    [
+        ("beta", p.beta),
+        ("G_als", p.G_als),
+        ("V_s", p.V_s),
+        ("V_kn", p.V_kn),
+        ("n_e", p.n_e),
+        ("rpm", p.rpm),
+        ("J", p.J),
+        ("K_T", p.K_T),
+        ("K_Q", p.K_Q),
+        ("T_p", p.T_p),
+        ("Q_p", p.Q_p),
+        ("R_t", p.R_t),
+        ("C_r", p.C_r),
+        ("t_a", p.t_a),
+        ("Q_e", p.Q_e),
+        ("P_B", p.P_B),
+        ("load", p.load),
+        ("F_p", p.F_p),
+        ("P_s", p.P_s),
+        ("P_c", p.P_c),
+        ("P_exh", p.P_exh),
+        ("T_exh", p.T_exh),
+        ("G_a", p.G_a),
+        ("G_c", p.G_c),
+        ("G_f", p.G_f),
+        ("G_exh", p.G_exh),
+        ("AFR", p.AFR),
+        ("eta_c", p.eta_c),
+        ("IMEP", p.IMEP),
+        ("FMEP", p.FMEP),
+        ("W_T", p.W_T),
+        ("W_c", p.W_c),
+        ("W_as", p.W_as),
+        ("W_el", p.W_el),
+        ("SFOC", p.SFOC),
+        ("G_gen", p.G_gen),
+        ("FOC_total", p.FOC_total),
+        ("P_out", p.P_out),
+        ("P_N", p.P_N),
+        ("P_bp", p.P_bp),
+        ("u_pipe_max", p.u_pipe_max),
+        ("net_saving", p.net_saving),
+        ("P_ref", p.P_ref),
+        ("u_v", p.u_v.unwrap_or(0.0)),
+    ]
+}
+
 /// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
 fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
-    // serde_json writes a non-finite f64 as null; u_v is the one field that may be null.
-    match serde_json::to_value(p) {
-        Ok(serde_json::Value::Object(m)) => m
-            .iter()
-            .filter(|(k, v)| v.is_null() && k.as_str() != "u_v")
-            .map(|(k, _)| k.clone())
-            .chain(p.u_v.filter(|u| !u.is_finite()).map(|_| "u_v".to_string()))
-            .collect(),
-        _ => vec!["(record)".into()],
-    }
+    numeric_fields(p)
+        .iter()
+        .filter(|(_, v)| !v.is_finite())
+        .map(|(k, _)| k.to_string())
+        .collect()
 }
 
 /// Solves one steady point (§1.12).
@@ -813,4 +959,129 @@ pub fn solve_pair(
     )?;
     point.net_saving = net_saving(&baseline, &point);
     Ok(PointPair { baseline, point })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::kn_to_mps;
+
+    fn study() -> crate::study::Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml");
+        crate::study::load(&path).expect("shipped study")
+    }
+
+    /// The analytic Jacobian of the engine balance matches central differences of the residuals
+    /// for every assist law, with and without bleed, near and away from the solution.
+    #[test]
+    fn jacobian_matches_differences() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let v_s = kn_to_mps(13.0);
+        let (n, _) = propeller_balance(&ship, Mode::ShipSpeed(v_s), 0.0).unwrap();
+        let states = [
+            [0.8337, 2.876e5, 2.627e5, 0.0],
+            [0.9, 2.6e5, 2.5e5, 1.5e5],
+            [0.5, 1.8e5, 1.6e5, 3e4],
+        ];
+        for (law, g_als) in [
+            (AssistLaw::None, 0.0),
+            (AssistLaw::Droop, 2.0),
+            (AssistLaw::Astatic, 2.0),
+        ] {
+            let b = Balance {
+                ship: &ship,
+                n,
+                v_s,
+                g_als,
+                law,
+                p_ref: 2.9e5,
+                hp: ship.hull_propeller(n, v_s, g_als),
+            };
+            for x in states {
+                let x = from_vec(&Vector4::new(x[0], x[1] / 1e5, x[2] / 1e5, x[3] / 1e5));
+                let (_, state, sig) = b.residuals(&x);
+                let jac = b.jacobian(&x, &state, &sig);
+                for j in 0..4 {
+                    let h = 1e-6;
+                    let (mut up, mut dn) = (to_vec(&x), to_vec(&x));
+                    up[j] += h;
+                    dn[j] -= h;
+                    let (ru, _, _) = b.residuals(&from_vec(&up));
+                    let (rd, _, _) = b.residuals(&from_vec(&dn));
+                    for i in 0..4 {
+                        let fd = (ru[i] - rd[i]) / (2.0 * h);
+                        assert!(
+                            (jac[(i, j)] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                            "{law:?} x {x:?}: J[{i}][{j}] = {}, difference {fd}",
+                            jac[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The residuals are Ship::core's rates at the steady state, bit for bit (the shortcut that
+    /// reuses the steady gas path and the fixed propeller–hull balance changes nothing).
+    #[test]
+    fn residuals_are_the_core_rates() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let (e, pl) = (&s.plant.engine, &s.plant);
+        for (n, v_s, g_als) in [(1.59, 6.69, 0.0), (1.2, 5.0, 2.5), (1.7, 7.5, 1.0)] {
+            let b = Balance {
+                ship: &ship,
+                n,
+                v_s,
+                g_als,
+                law: AssistLaw::Droop,
+                p_ref: 2.9e5,
+                hp: ship.hull_propeller(n, v_s, g_als),
+            };
+            for k in 0..200 {
+                let t = k as f64 / 200.0;
+                let x = EngineState {
+                    f_p: 0.3 + 0.6 * t,
+                    p_s: 1.3e5 + 1.9e5 * t + 1e3 * (7.0 * t).sin(),
+                    p_exh: 1.2e5 + 1.7e5 * t + 3e3 * (11.0 * t).cos(),
+                    w_as: 1e5 * t,
+                };
+                let (r, state, sig) = b.residuals(&x);
+                let (state_ref, inputs) = steady_core(&ship, n, v_s, g_als, &x);
+                let (rates, sig_ref) = ship.core(&state_ref, &inputs);
+                assert_eq!((state, sig), (state_ref, sig_ref));
+                let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
+                let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
+                assert_eq!([r[0], r[1], r[2]], [r1, r2, rates.m_er / e.g_nom]);
+            }
+        }
+    }
+
+    /// Every numeric field of the §4.1 record is checked for finiteness (the list of
+    /// [`numeric_fields`] is the record's numeric fields, as serialised).
+    #[test]
+    fn numeric_fields_cover_the_record() {
+        let s = study();
+        let ship = Ship::new(&s.plant, "laden").unwrap();
+        let req = PointRequest {
+            mode: Mode::ShipSpeed(kn_to_mps(13.0)),
+            beta: 0.2,
+            law: AssistLaw::Droop,
+        };
+        let v = Validity { j_max: s.j_max };
+        let p = solve_pair(&ship, &req, None, &v).unwrap().point;
+        let serde_json::Value::Object(m) = serde_json::to_value(&p).unwrap() else {
+            panic!("a point serialises to a map");
+        };
+        let mut serialised: Vec<&str> = m
+            .iter()
+            .filter(|(_, v)| v.is_number())
+            .map(|(k, _)| k.as_str())
+            .collect();
+        let mut listed: Vec<&str> = numeric_fields(&p).iter().map(|(k, _)| *k).collect();
+        serialised.sort_unstable();
+        listed.sort_unstable();
+        assert_eq!(serialised, listed);
+    }
 }
