@@ -182,6 +182,19 @@ fn codesign_is_never_worse_than_fixed_gains() {
         without.best.capital_usd
     );
     assert!(with.best.fuel_saved_t >= without.best.fuel_saved_t * (1.0 - 5e-4));
+    // The README: "the same 100.0 t/yr be had with a 220 kW instead of a 263 kW assist motor".
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let sentence = format!(
+        "the same {:.1} t/yr be had with a\n{:.0} kW instead of a {:.0} kW assist motor",
+        with.best.fuel_saved_t,
+        with.best.design.assist_rating_w / 1e3,
+        without.best.design.assist_rating_w / 1e3
+    );
+    assert!(readme.contains(&sentence), "README lacks {sentence:?}");
+    assert_eq!(
+        format!("{:.1}", without.best.fuel_saved_t),
+        format!("{:.1}", with.best.fuel_saved_t)
+    );
     assert!(without.best.design.gains == Design::start(&s).gains);
     assert!(with.best.transient.as_ref().is_some_and(|t| t.passed));
 }

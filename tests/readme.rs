@@ -56,8 +56,9 @@ fn the_quoted_optimum_is_what_optimise_prints() {
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let readme = readme();
-    // The limit prices quoted in the prose: relaxing the settling limit gains nothing, a 10 %
-    // larger injector area 2.0 t/yr, and the valve pressure cannot be relaxed.
+    // The limit prices quoted in the prose: no transient limit gains anything (the tightest,
+    // the scavenge dip, keeps a 38.6 % margin), a 10 % larger injector area 2.0 t/yr, and the
+    // valve pressure cannot be relaxed.
     let prices = summary["limit_prices"].as_array().unwrap();
     let gain = |limit: &str| {
         prices
@@ -67,13 +68,25 @@ fn the_quoted_optimum_is_what_optimise_prints() {
             .as_f64()
             .unwrap()
     };
-    assert!(gain("settling_time").abs() < 1e-9);
+    assert!(gain("scavenge_dip").abs() < 1e-9);
+    let dip = prices
+        .iter()
+        .find(|p| p["limit"] == "scavenge_dip")
+        .unwrap();
+    assert!(
+        dip["where"]
+            .as_str()
+            .unwrap()
+            .contains("onoff_v/switch-off: margin 38.6 %"),
+        "{dip}"
+    );
+    assert!(!prices.iter().any(|p| p["limit"] == "settling_time"));
     assert_eq!(
         format!("{:.1}", gain("valve_pressure_proxy_injector_area")),
         "2.0"
     );
     assert!(readme.contains("a 10 % larger injector area would gain 2.0 t/yr"));
-    assert!(readme.contains("binds but relaxing it gains nothing"));
+    assert!(readme.contains("the mode-V switch-off scavenge dip, keeps a 38.6 % margin"));
     let quoted = block(&readme, "optimum (");
     let printed: Vec<&str> = text.lines().collect();
     assert_eq!(quoted.len(), printed.len(), "{printed:#?}");
