@@ -57,7 +57,7 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     let _ = std::fs::remove_dir_all(&dir);
     let readme = readme();
     // The limit prices quoted in the prose: no transient limit gains anything (the tightest,
-    // the scavenge dip, keeps a 38.6 % margin), a 10 % larger injector area 2.0 t/yr, and the
+    // the scavenge dip, keeps a 38.6 % margin), a 10 % larger injector area 1.9 t/yr, and the
     // valve pressure cannot be relaxed.
     let prices = summary["limit_prices"].as_array().unwrap();
     let gain = |limit: &str| {
@@ -83,9 +83,9 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     assert!(!prices.iter().any(|p| p["limit"] == "settling_time"));
     assert_eq!(
         format!("{:.1}", gain("valve_pressure_proxy_injector_area")),
-        "2.0"
+        "1.9"
     );
-    assert!(readme.contains("a 10 % larger injector area would gain 2.0 t/yr"));
+    assert!(readme.contains("a 10 % larger injector area would\ngain 1.9 t/yr"));
     assert!(readme.contains("the mode-V switch-off scavenge dip, keeps a 38.6 % margin"));
     let quoted = block(&readme, "optimum (");
     let printed: Vec<&str> = text.lines().collect();

@@ -37,7 +37,7 @@ use serde::Serialize;
 
 use super::problem::{demanding_bin, transient_checks, with_checks, DesignKpis, DesignMap};
 use super::problem::{PlantObjective, TransientChecks};
-use super::{optimise, Outcome};
+use super::{optimise_with, Outcome, Reach};
 use crate::design::Design;
 use crate::profile::Profile;
 use crate::study::Study;
@@ -381,17 +381,8 @@ pub struct LimitPrices {
     pub wall_s: f64,
 }
 
-/// Multi-start budget of the local re-optimisation: 12 start points, 2 local searches of at most
-/// 6 compass rounds, a 20-iteration Nelder–Mead polish.
-pub const LOCAL_PARTICLES: usize = 4;
-/// See [`LOCAL_PARTICLES`].
-pub const LOCAL_ITERATIONS: usize = 2;
-/// See [`LOCAL_PARTICLES`].
-pub const LOCAL_NELDER_MEAD: usize = 20;
-
-/// `study` set up for the local re-optimisation around `best`: the optimum's assist law only, the
-/// optimum as the start point, its controller gains fixed, a small search budget
-/// ([`LOCAL_PARTICLES`]).
+/// `study` set up for the local re-optimisation around `best` ([`Reach::Local`]): the optimum's
+/// assist law only, the optimum as the start point, its controller gains fixed.
 pub fn local_study(study: &Study, best: &Design) -> Study {
     let mut s = study.clone();
     let d = &mut s.design;
@@ -405,10 +396,6 @@ pub fn local_study(study: &Study, best: &Design) -> Study {
     // price is what relaxing it gains at the gains chosen for the optimum.
     d.gains = [None; 4];
     best.gains.apply(&mut s.plant.controllers);
-    let o = &mut s.optimiser;
-    o.particles = LOCAL_PARTICLES;
-    o.iterations = LOCAL_ITERATIONS;
-    o.nelder_mead_iterations = LOCAL_NELDER_MEAD;
     s
 }
 
@@ -438,7 +425,7 @@ fn best_around(
     let goal = study.optimiser.objective;
     let (again, local) = rayon::join(
         || reevaluate(study, profile, best),
-        || optimise(&local_study(study, best), profile, &|_| {}).ok(),
+        || optimise_with(&local_study(study, best), profile, &|_| {}, Reach::Local).ok(),
     );
     let mut pick = (reference.clone(), "no design does better");
     for (k, how) in [
@@ -543,7 +530,12 @@ pub fn price(
 pub fn reference(study: &Study, profile: &Profile, outcome: &Outcome) -> DesignKpis {
     let best = &outcome.best;
     let goal = study.optimiser.objective;
-    match optimise(&local_study(study, &best.design), profile, &|_| {}) {
+    match optimise_with(
+        &local_study(study, &best.design),
+        profile,
+        &|_| {},
+        Reach::Local,
+    ) {
         Ok(o) if o.best.objective(goal) > best.objective(goal) => o.best,
         _ => best.clone(),
     }

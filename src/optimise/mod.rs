@@ -276,9 +276,8 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
 }
 
 /// The local search of the control co-design: one compass search from `r`'s best with the
-/// gains retunable ([`GatedObjective::enable_tuning`]), over steps from 1/16 of each range down
-/// to the search's finest (no Nelder–Mead or axis-scan polish: the staircase was polished by
-/// the search itself). The feasible set only grows when gains may be retuned, so the result is `r`
+/// gains retunable ([`GatedObjective::enable_tuning`]), with [`local_settings`] (the staircase
+/// was polished by the search itself). The feasible set only grows when gains may be retuned, so the result is `r`
 /// unless the local search finds better.
 fn codesign(
     obj: &GatedObjective,
@@ -286,14 +285,7 @@ fn codesign(
     ms: MultiStartSettings,
     nm: NmSettings,
 ) -> search::SearchResult {
-    let local = MultiStartSettings {
-        start_points: 1,
-        local_searches: 1,
-        initial_step: CODESIGN_STEP,
-        scan_points: 0,
-        ..ms
-    };
-    let no_polish = NmSettings { max_iter: 0, ..nm };
+    let (local, no_polish) = local_settings((ms, nm));
     match search::multistart(obj, local, no_polish, Some(&r.best_x)) {
         Ok(l) if l.best_value > r.best_value => search::SearchResult {
             evaluations: r.evaluations + l.evaluations,
@@ -308,12 +300,40 @@ fn codesign(
     }
 }
 
-/// Initial compass step of the co-design local search (fraction of each range).
-pub const CODESIGN_STEP: f64 = 1.0 / 16.0;
+/// Initial compass step of a local search (fraction of each range).
+pub const LOCAL_STEP: f64 = 1.0 / 16.0;
+
+/// The settings of a local search from a known good point: one start point besides it, one
+/// compass search from [`LOCAL_STEP`] down to the global search's finest step, no Nelder–Mead or
+/// axis-scan polish.
+pub fn local_settings(
+    (ms, nm): (MultiStartSettings, NmSettings),
+) -> (MultiStartSettings, NmSettings) {
+    (
+        MultiStartSettings {
+            start_points: 1,
+            local_searches: 1,
+            initial_step: LOCAL_STEP,
+            scan_points: 0,
+            ..ms
+        },
+        NmSettings { max_iter: 0, ..nm },
+    )
+}
 
 /// At most this many designs are checked in transients for real when confirming a law's best
 /// (best first); in practice the first passes, the dominance screen having steered the search.
 pub const CONFIRM_CHECKS: usize = 12;
+
+/// How widely [`optimise_with`] searches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reach {
+    /// The whole design box: the multi-start search with the study's budget.
+    Global,
+    /// Around the study's start design only: one compass search from it ([`local_settings`]),
+    /// as when re-optimising a known optimum under a relaxed limit.
+    Local,
+}
 
 /// Runs the optimisation of `study` over `profile`; `progress` is told each law as it starts and
 /// the evaluation count after every batch.
@@ -321,6 +341,16 @@ pub fn optimise(
     study: &Study,
     profile: &Profile,
     progress: &(dyn Fn(&str) + Sync),
+) -> Result<Outcome, OptimiseError> {
+    optimise_with(study, profile, progress, Reach::Global)
+}
+
+/// [`optimise`] over the given reach.
+pub fn optimise_with(
+    study: &Study,
+    profile: &Profile,
+    progress: &(dyn Fn(&str) + Sync),
+    reach: Reach,
 ) -> Result<Outcome, OptimiseError> {
     let t0 = Instant::now();
     let goal = study.optimiser.objective;
@@ -336,7 +366,10 @@ pub fn optimise(
             problem::transient_checks(study, profile, &start_design, bin, &start_obj.validity);
         start = problem::with_checks(start, checks);
     }
-    let (ms, nm) = multistart_settings(study);
+    let (ms, nm) = match reach {
+        Reach::Global => multistart_settings(study),
+        Reach::Local => local_settings(multistart_settings(study)),
+    };
     let mut searches = Vec::new();
     let mut objectives: Vec<GatedObjective> = Vec::new();
     let mut best: Option<(DesignKpis, usize)> = None;
