@@ -623,7 +623,7 @@ fn pipe_nodes_above_the_limit_are_refused() {
     );
     let msg = String::from_utf8_lossy(&out.stderr);
     assert!(
-        msg.contains(&format!("[3, {PIPE_NODES_MAX}]")) && msg.contains("N³"),
+        msg.contains(&format!("[3, {PIPE_NODES_MAX}]")) && msg.contains("grows with N"),
         "{msg}"
     );
     assert!(took < Duration::from_secs(2));

@@ -160,6 +160,10 @@ fn poly_derivative(a: &[f64; J_COEFS], j: f64) -> f64 {
 /// A B-series input outside the regression's validity range (P20, MODEL.md §1.5).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum PropellerRangeError {
+    /// The collapsed thrust polynomial has no zero in (0, 2.5] (never inside the validity range,
+    /// checked over its grid in the tests; kept as an error rather than a panic).
+    #[error("the B-series K_T polynomial has no zero for J in (0, 2.5] (P20, MODEL.md §1.5)")]
+    NoThrustZero,
     /// Number of blades Z outside [`Z_RANGE`].
     #[error(
         "number of blades Z = {value} is outside the Wageningen B-series range [{lo}, {hi}] \
@@ -234,7 +238,7 @@ impl BSeries {
         Ok(BSeries {
             kt,
             kq: collapse(&t.kq, blades, ear, pitch_ratio),
-            j0: first_thrust_zero(&kt),
+            j0: first_thrust_zero(&kt).ok_or(PropellerRangeError::NoThrustZero)?,
         })
     }
 
@@ -284,13 +288,12 @@ impl BSeries {
 }
 
 /// The first zero of the thrust cubic `kt` on (0, 2.5] (P20): scan and bisection, see
-/// [`BSeries::j_zero_thrust`].
-fn first_thrust_zero(kt: &[f64; J_COEFS]) -> f64 {
+/// [`BSeries::j_zero_thrust`]; `None` if K_T stays positive.
+fn first_thrust_zero(kt: &[f64; J_COEFS]) -> Option<f64> {
     let steps = (J_SCAN_MAX / J_SCAN_STEP).round() as usize;
     let (mut lo, mut hi) = (1..=steps)
         .map(|k| ((k - 1) as f64 * J_SCAN_STEP, k as f64 * J_SCAN_STEP))
-        .find(|&(_, hi)| poly(kt, hi) <= 0.0)
-        .expect("B-series K_T has a zero in (0, 2.5] over its whole validity range");
+        .find(|&(_, hi)| poly(kt, hi) <= 0.0)?;
     for _ in 0..BISECTION_STEPS {
         let mid = 0.5 * (lo + hi);
         if poly(kt, mid) > 0.0 {
@@ -299,7 +302,7 @@ fn first_thrust_zero(kt: &[f64; J_COEFS]) -> f64 {
             hi = mid;
         }
     }
-    0.5 * (lo + hi)
+    Some(0.5 * (lo + hi))
 }
 
 /// Propeller thrust T_p = K_T ρ_w n² D_p⁴ [N] (P20, MODEL.md §1.5), with `rho` ρ_w [kg/m³],

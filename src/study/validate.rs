@@ -64,12 +64,12 @@ const MAX_SCENARIO_BLEED: f64 = 0.5;
 /// CO₂ of pure carbon, 44/12 kg per kg: no fuel emits more.
 const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
 /// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4). The upper limit
-/// bounds the run time of a transient: the Radau IIA integrator factors a dense complex matrix of
-/// the 11 + 2 (N − 1) states, O(N³) per factorisation. Measured on a 2-core CI-class machine, one
-/// 600 s scenario of the reference study at N = 20, 60, 100, 150, 200 takes 0.04, 0.2, 0.5, 1.1,
-/// 1.5 s switching on at constant engine speed, and 0.15, 0.8, 3.5, 9, 22 s switching on and off
-/// (tests/reliability_outputs.rs, `pipe_node_timings`); at N = 500 the switch-on took 19 s and
-/// the switch-off would take several minutes.
+/// bounds the run time of a transient, whose work grows with N: the Radau IIA integrator factors
+/// the banded pipe block and the Schur complement of the 11 lumped states (src/solve/ode/linear.rs),
+/// O(N) per factorisation, and each finite-difference Jacobian costs a fixed number of right-hand
+/// sides of O(N) each. Measured on a 2-core CI-class machine, the reference study's 600 s
+/// switch-on and switch-off at constant ship speed takes 0.21 s of CPU at N = 200 (about 10,600
+/// right-hand sides, 56 Jacobians); 200 nodes are far finer than the pipe's acoustics need.
 const PIPE_NODES: (f64, f64) = (3.0, 200.0);
 /// Shortest window after a set-point change that a scenario must simulate [s]: the key figures
 /// are evaluated on the 0.1 s output grid, so a window needs samples.
@@ -636,8 +636,8 @@ fn air_distribution(
             "pipe_nodes",
             &r.pipe_nodes,
             Interval::closed(PIPE_NODES.0, PIPE_NODES.1),
-            "pipe nodes N of the method of lines; at most 200 because the transient solver's \
-             dense Jacobian grows as N³ (a 600 s scenario takes up to ~20 s at N = 200)",
+            "pipe nodes N of the method of lines; at most 200, far finer than the pipe's \
+             acoustics need (the transient's work grows with N)",
         )? as usize,
         mu_v0,
         mu_v1: c.within(
