@@ -634,7 +634,7 @@ pub fn solve_point_from(
     validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
     let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
-    if !(from.beta <= req.beta) || from.mode != req.mode.label() {
+    if from.beta.partial_cmp(&req.beta).is_none_or(|o| o.is_gt()) || from.mode != req.mode.label() {
         return Err(SteadyError::Input(format!(
             "a continuation to mode {} β = {} cannot start from a mode {} point at β = {}",
             req.mode.label(),
