@@ -16,6 +16,7 @@
 pub mod cli;
 pub mod design;
 pub mod dynamics;
+pub mod emissions;
 pub mod evaluate;
 pub mod model;
 pub mod optimise;

@@ -273,6 +273,7 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
         "outside_envelope_hours": t.outside_envelope_hours,
         "unsolved_hours": t.unsolved_hours,
         "warnings": eval.warnings(),
+        "emissions": super::emissions_section::emissions_json(study, eval, None),
         "per_condition": per,
         "bins": bins,
     })

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{json, Value};
 
 use super::atomic::{write_atomic, OutputError};
+use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
 use super::figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
@@ -198,6 +199,11 @@ fn summary_core(
             "best_fuel_saved_t_per_yr": s.best.as_ref().map(|b| b.fuel_saved_t),
             "failure": s.failure,
         })).collect::<Vec<_>>(),
+        "emissions": emissions_json(
+            study,
+            &outcome.best_eval,
+            Some((b.capital_usd, b.fuel_saved_t)),
+        ),
         "evaluations": outcome.evaluations,
         "wall_s": outcome.wall_s,
     })
@@ -747,6 +753,12 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     {
         m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
     }
+    m.push_str(&emissions_md(
+        study,
+        &outcome.best_eval,
+        b.capital_usd,
+        b.fuel_saved_t,
+    ));
     m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
     match &ex.checks {
         Some(c) => {

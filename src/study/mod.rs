@@ -16,6 +16,7 @@ mod holtrop_mennen;
 pub mod input;
 pub mod plausibility;
 mod raw;
+mod regulation;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -52,6 +53,9 @@ pub struct Study {
     pub economics: Economics,
     /// Objective, operating policy and search budgets of the optimiser (`[optimiser]`).
     pub optimiser: OptimiserSettings,
+    /// Ship type, size, year and carbon price of the emissions and regulation report
+    /// (`[regulation]`, optional; [`crate::emissions`]).
+    pub regulation: Option<Regulation>,
     /// Transient scenarios (MODEL.md §4.5), in file order.
     pub scenarios: Vec<Scenario>,
     /// Highest propeller advance ratio J in scope of the B-series model (MODEL.md §1.5, §4.3 item
@@ -108,6 +112,23 @@ pub struct Fuel {
     pub name: String,
     /// CO₂ emitted per mass of fuel burnt C_F [t CO₂/t fuel = kg/kg].
     pub carbon_factor: f64,
+}
+
+/// The ship's data for the IMO CII and the EU ETS (`[regulation]`; [`crate::emissions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Regulation {
+    /// CII ship type (MEPC.353(78), Table 1).
+    pub ship_type: crate::emissions::ShipType,
+    /// Deadweight DWT [t], in [1000, 500000]: the CII capacity (MEPC.352(78), §4.2).
+    pub deadweight_t: f64,
+    /// Year of the CII rating, in [2023, 2026] (the years of MEPC.338(76), Table 1).
+    pub cii_year: u16,
+    /// EU ETS allowance price [USD/t CO₂], in [0, 1000].
+    pub carbon_price_per_t_co2: f64,
+    /// Share of the ship's CO₂ under the EU ETS [-], in [0, 1]: the voyage coverage (1 within
+    /// the EU, 0.5 into or out of it) × the phase-in of the year (0.4 for 2024, 0.7 for 2025,
+    /// 1 from 2026).
+    pub ets_share: f64,
 }
 
 /// The economic model of the optimiser (`[economics]`): capital cost of the installation, and the

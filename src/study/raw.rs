@@ -33,12 +33,15 @@ pub(super) struct RawStudy {
     pub economics: RawEconomics,
     pub optimiser: RawOptimiser,
     #[serde(default)]
+    pub regulation: Option<RawRegulation>,
+    #[serde(default)]
     pub scenario: Vec<RawScenario>,
 }
 
 /// The top-level table names, for messages.
 pub(super) const TABLES: &str = "study, environment, hull, condition, als_drag, propeller, \
-    engine, air_distribution, assist, controllers, limits, fuel, design, economics, optimiser, scenario";
+    engine, air_distribution, assist, controllers, limits, fuel, design, economics, optimiser, \
+    regulation, scenario";
 
 /// `[study]`.
 #[derive(Debug, Deserialize)]
@@ -263,6 +266,17 @@ pub(super) struct RawLimits {
 pub(super) struct RawFuel {
     pub name: Text,
     pub carbon_factor_t_co2_per_t: Num,
+}
+
+/// `[regulation]` (optional): ship type, deadweight, CII year and EU ETS data.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRegulation {
+    pub ship_type: Text,
+    pub deadweight_t: Num,
+    pub cii_year: Num,
+    pub carbon_price_usd_per_t_co2: Num,
+    pub ets_share: Num,
 }
 
 /// `[design]`: the optimiser variables.

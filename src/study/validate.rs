@@ -150,6 +150,10 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
     let fuel = fuel(&raw.fuel, &c.table("fuel"))?;
     let economics = economics(&raw.economics, &c.table("economics"))?;
     let optimiser = optimiser(&raw.optimiser, &c.table("optimiser"))?;
+    let regulation = match &raw.regulation {
+        Some(r) => Some(super::regulation::regulation(r, &c.table("regulation"))?),
+        None => None,
+    };
     let scenarios = scenarios(&raw.scenario, c, &conditions)?;
 
     let plant = Plant {
@@ -175,6 +179,7 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
         fuel,
         economics,
         optimiser,
+        regulation,
         scenarios,
         j_max,
     })
