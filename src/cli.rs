@@ -31,6 +31,9 @@ pub const EXIT_INPUT: u8 = 2;
 pub const EXIT_OUTPUT: u8 = 1;
 /// Exit code for a computation that failed (non-converged point, integrator stop).
 pub const EXIT_COMPUTE: u8 = 3;
+/// Exit code of `--strict` when a limit fails: a transient key-figure limit (`simulate`), or
+/// the optimum's transient checks, or no feasible ALS design (`optimise`).
+pub const EXIT_LIMIT: u8 = 4;
 /// Largest `--speed-kn` accepted: beyond any merchant ship (the resistance method's own validity
 /// is checked by the solver).
 const MAX_SPEED_KN: f64 = 40.0;
@@ -136,6 +139,10 @@ enum Command {
         /// where `[design]` gives gain bounds).
         #[arg(long)]
         fixed_gains: bool,
+        /// Exit 4 when the optimum fails its transient checks or no design runs the ALS
+        /// feasibly (the report is still written).
+        #[arg(long)]
+        strict: bool,
     },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
@@ -153,6 +160,9 @@ enum Command {
         /// Print the key figures as JSON (one object; an array with --all).
         #[arg(long)]
         json: bool,
+        /// Exit 4 when a run breaks a transient limit (the outputs are still written).
+        #[arg(long)]
+        strict: bool,
     },
     /// Evaluate the study's start design over a voyage operating profile (MODEL.md §4.4).
     Evaluate {
@@ -254,6 +264,7 @@ fn dispatch(command: Command) -> ExitCode {
             objective,
             policy,
             fixed_gains,
+            strict,
         } => {
             let opts = OptimiseArgs {
                 profile,
@@ -264,6 +275,7 @@ fn dispatch(command: Command) -> ExitCode {
                 objective: objective.map(Into::into),
                 policy: policy.map(Into::into),
                 fixed_gains,
+                strict,
             };
             optimise_cmd(&study, &opts)
         }
@@ -273,7 +285,14 @@ fn dispatch(command: Command) -> ExitCode {
             all,
             out,
             json,
-        } => simulate_cmd(&study, scenario.as_deref(), all, out.as_deref(), json),
+            strict,
+        } => simulate_cmd(
+            &study,
+            scenario.as_deref(),
+            all,
+            out.as_deref(),
+            (json, strict),
+        ),
         Command::Evaluate {
             study,
             profile,
@@ -726,7 +745,7 @@ fn simulate_cmd(
     scenario: Option<&str>,
     all: bool,
     out: Option<&Path>,
-    json: bool,
+    (json, strict): (bool, bool),
 ) -> ExitCode {
     use rayon::prelude::*;
     let study = match study::load(path) {
@@ -826,8 +845,19 @@ fn simulate_cmd(
             .map(|run| crate::transient::figures_text(&run.figures))
             .collect()
     };
+    let broken: Vec<String> = runs
+        .iter()
+        .filter(|r| !r.figures.passed)
+        .map(|r| format!("{}: {}", r.spec.name, r.figures.violated.join(", ")))
+        .collect();
     let code = if failed {
         ExitCode::from(EXIT_COMPUTE)
+    } else if strict && !broken.is_empty() {
+        message(format!(
+            "--strict: transient limits broken: {}",
+            broken.join("; ")
+        ));
+        ExitCode::from(EXIT_LIMIT)
     } else {
         ExitCode::SUCCESS
     };
@@ -843,6 +873,7 @@ struct OptimiseArgs {
     objective: Option<crate::study::Objective>,
     policy: Option<Policy>,
     fixed_gains: bool,
+    strict: bool,
 }
 
 fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
@@ -910,6 +941,10 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
                     return code;
                 }
             }
+            if args.strict {
+                message(format!("--strict: {e}"));
+                return ExitCode::from(EXIT_LIMIT);
+            }
             return compute_error(e);
         }
     };
@@ -972,6 +1007,10 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         checks,
         study_gains_checks,
         limit_prices: Some(limit_prices),
+        provenance: Some(crate::report::provenance::Provenance::collect(
+            Some(study.optimiser.seed),
+            &[("study", path), ("profile", &profile_path)],
+        )),
     };
     bar.set_message(format!("writing the report to {}", out.display()));
     let written = claimed.publish(Publish::Replace, |stage| {
@@ -986,7 +1025,31 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
     } else {
         optimise_text(&study, &prof, &outcome, &ex, &out)
     };
-    emit_then(&text, ExitCode::SUCCESS)
+    emit_then(&text, strict_code(args.strict, ex.checks.as_ref()))
+}
+
+/// The exit code of `optimise`: [`EXIT_LIMIT`] under `--strict` when the optimum's transient
+/// `checks` fail or there are none (no profile bin runs the ALS: no feasible ALS design), else
+/// success.
+fn strict_code(
+    strict: bool,
+    checks: Option<&crate::optimise::problem::TransientChecks>,
+) -> ExitCode {
+    match checks {
+        _ if !strict => ExitCode::SUCCESS,
+        Some(c) if c.passed => ExitCode::SUCCESS,
+        Some(c) => {
+            message(format!(
+                "--strict: the optimum breaks transient limits: {}",
+                c.violated.join(", ")
+            ));
+            ExitCode::from(EXIT_LIMIT)
+        }
+        None => {
+            message("--strict: no feasible ALS design: the optimum never runs the ALS");
+            ExitCode::from(EXIT_LIMIT)
+        }
+    }
 }
 
 /// "  controller gains K_pV …, K_iV … (retuned; study: …)" when the optimum's gains differ from

@@ -401,13 +401,13 @@ fn stop_and_check(dir: &Path, before: &[(String, Vec<u8>)], when: When, how: Sto
     false
 }
 
-/// summary.json without its `wall_s`, the one field that differs between identical runs.
+/// summary.json without its `wall_s` and `provenance` (date and command line), the fields that
+/// differ between identical runs.
 fn without_wall_time(bytes: &[u8]) -> String {
     let mut v: serde_json::Value = serde_json::from_slice(bytes).expect("summary.json parses");
-    v.as_object_mut()
-        .expect("an object")
-        .remove("wall_s")
-        .expect("wall_s");
+    let obj = v.as_object_mut().expect("an object");
+    obj.remove("wall_s").expect("wall_s");
+    obj.remove("provenance").expect("provenance");
     serde_json::to_string_pretty(&v).unwrap()
 }
 

@@ -10,6 +10,7 @@ pub mod evaluation;
 pub mod figure;
 pub mod optimise_report;
 pub mod outdir;
+pub mod provenance;
 pub mod table;
 pub mod transient_report;
 
@@ -19,4 +20,4 @@ pub use figure::{
     Series, SeriesStyle,
 };
 pub use outdir::{OutDir, Publish};
-pub use table::{frame, write_table, Column};
+pub use table::{frame, write_table, write_table_with_metadata, Column};

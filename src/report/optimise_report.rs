@@ -16,7 +16,8 @@ use super::figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
     SeriesStyle,
 };
-use super::table::{frame, write_table, Column};
+use super::provenance::Provenance;
+use super::table::{frame, write_table_with_metadata, Column};
 use super::transient_report::write_figures;
 use crate::design::GAINS;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
@@ -47,6 +48,9 @@ pub struct Exploration {
     pub study_gains_checks: Option<TransientChecks>,
     /// The price of each binding limit (relaxed by 10 %); `None` if not computed.
     pub limit_prices: Option<LimitPrices>,
+    /// Where the report comes from (version, commit, date, command line, seed, input hashes);
+    /// `None` leaves it out of the summaries and the Parquet metadata.
+    pub provenance: Option<Provenance>,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -149,6 +153,9 @@ pub fn summary_json(
                 "study_gains_transients".into(),
                 json!({ "passed": c.passed, "violated": c.violated }),
             );
+        }
+        if let Some(p) = &ex.provenance {
+            obj.insert("provenance".into(), json!(p));
         }
     }
     json
@@ -807,6 +814,9 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     if let Some(lp) = &ex.limit_prices {
         m.push_str(&limit_prices_md(lp));
     }
+    if let Some(p) = &ex.provenance {
+        m.push_str(&p.md());
+    }
     m
 }
 
@@ -875,6 +885,14 @@ pub fn write_report(
     ex: &Exploration,
     dir: &Path,
 ) -> Result<(), OutputError> {
+    let meta = ex
+        .provenance
+        .as_ref()
+        .map(Provenance::key_values)
+        .unwrap_or_default();
+    let write_table = |df: &mut polars::prelude::DataFrame, dir: &Path, stem: &str| {
+        write_table_with_metadata(df, dir, stem, &meta)
+    };
     let mut designs = designs_table(outcome)?;
     write_table(&mut designs, dir, "designs")?;
     let mut bins = bin_table(&outcome.best_eval)?;

@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use polars::prelude::{Column as PlColumn, CsvWriter, DataFrame, ParquetWriter, SerWriter};
+use polars::prelude::{
+    Column as PlColumn, CsvWriter, DataFrame, KeyValueMetadata, ParquetWriter, SerWriter,
+};
 
 use super::atomic::{one_line, output_path, write_atomic, OutputError};
 
@@ -83,6 +85,17 @@ pub fn frame(cols: Vec<Column>) -> Result<DataFrame, OutputError> {
 /// serialised in memory first, so a serialisation failure writes nothing; each file is then
 /// replaced atomically.
 pub fn write_table(df: &mut DataFrame, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    write_table_with_metadata(df, dir, stem, &[])
+}
+
+/// [`write_table`] with file-level key-value metadata `meta` in the Parquet file (e.g. the
+/// report's provenance); none when `meta` is empty. The CSV file has no metadata.
+pub fn write_table_with_metadata(
+    df: &mut DataFrame,
+    dir: &Path,
+    stem: &str,
+    meta: &[(String, String)],
+) -> Result<(), OutputError> {
     let csv_path = output_path(dir, stem, "csv")?;
     let parquet_path = output_path(dir, stem, "parquet")?;
 
@@ -95,7 +108,9 @@ pub fn write_table(df: &mut DataFrame, dir: &Path, stem: &str) -> Result<(), Out
             message: one_line(&e.to_string()),
         })?;
     let mut parquet = Vec::new();
+    let kv = (!meta.is_empty()).then(|| KeyValueMetadata::from_static(meta.to_vec()));
     ParquetWriter::new(&mut parquet)
+        .with_key_value_metadata(kv)
         .finish(df)
         .map_err(|e| OutputError::Serialise {
             path: parquet_path.clone(),
