@@ -125,5 +125,53 @@ fn optimise_report_has_provenance_and_emissions() {
             "{k}"
         );
     }
+    // The per-bin table: one row per profile bin (9 laden + 10 ballast), header cells in HTML;
+    // its ALS-on hours and fuel saved add up to the optimum's.
+    let rows: Vec<Vec<&str>> = md
+        .split("## The optimum bin by bin")
+        .nth(1)
+        .expect("per-bin section")
+        .lines()
+        .filter(|l| l.starts_with("| laden") || l.starts_with("| ballast"))
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(rows.len(), 19);
+    let on: f64 = rows
+        .iter()
+        .filter(|r| r[3] == "on")
+        .map(|r| r[2].parse::<f64>().unwrap())
+        .sum();
+    assert_eq!(Some(on), summary["als_on_hours"].as_f64());
+    let saved: f64 = rows.iter().map(|r| r[7].parse::<f64>().unwrap()).sum();
+    let total = summary["fuel_saved_t_per_yr"].as_f64().unwrap();
+    assert!((saved - total).abs() < 0.01 * 19.0, "{saved} vs {total}");
+    for r in &rows {
+        let why = r[4];
+        assert!(
+            (r[3] == "on") == (why == "feasible and saves fuel"),
+            "{r:?}"
+        );
+        assert!(!why.is_empty());
+    }
+    assert!(html.contains("<th>condition</th>"));
+    // The README's emissions sentence quotes this run.
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let quote = format!(
+        "the ALS saves {:.1} t CO₂/yr and the attained CII falls from {:.3} to {:.3} g CO₂/(t·nm), \
+         rating {} both ways (required {:.3} for 2026); the ETS saving would have to come at {:.0} \
+         USD/t CO₂",
+        f("co2_saved_t_per_yr"),
+        f("cii_attained_baseline"),
+        f("cii_attained_als"),
+        e["cii_rating_als"].as_str().unwrap(),
+        f("cii_required"),
+        f("break_even_carbon_price_usd_per_t_co2"),
+    );
+    assert!(readme.contains(&quote), "README lacks: {quote}");
+    assert_eq!(e["cii_rating_als"], e["cii_rating_baseline"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,6 +5,7 @@
 //! calls [`write_table`] / [`render`] / [`render_bars`] / [`render_heatmap`] for each output.
 
 pub mod atomic;
+pub mod bins_section;
 pub mod emissions_section;
 pub mod evaluation;
 pub mod figure;

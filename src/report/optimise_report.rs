@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{json, Value};
 
 use super::atomic::{write_atomic, OutputError};
+use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
 use super::figure::{
@@ -760,6 +761,7 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     {
         m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
     }
+    m.push_str(&bins_md(&outcome.best_eval));
     m.push_str(&emissions_md(
         study,
         &outcome.best_eval,
@@ -822,7 +824,8 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
 
 fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     let mut h = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>airlube report</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}</style></head><body>\n");
-    // Minimal Markdown: headings, tables, paragraphs.
+    // Minimal Markdown: headings, tables (first row as header cells, numbers grouped by
+    // thousands), paragraphs.
     let mut in_table = false;
     for line in md.lines() {
         let esc = line
@@ -838,6 +841,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
             if esc.starts_with("|---") {
                 continue;
             }
+            let tag = if in_table { "td" } else { "th" };
             if !in_table {
                 h.push_str("<table>\n");
                 in_table = true;
@@ -845,7 +849,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
             let cells: Vec<&str> = esc.trim_matches('|').split('|').map(str::trim).collect();
             h.push_str("<tr>");
             for c in cells {
-                h.push_str(&format!("<td>{c}</td>"));
+                h.push_str(&format!("<{tag}>{}</{tag}>", group_thousands(c)));
             }
             h.push_str("</tr>\n");
         } else {
