@@ -726,7 +726,11 @@ fn evaluate_cmd(
     warn_all(&eval);
     if let Some(dir) = claimed.as_mut() {
         let written = dir.publish(Publish::Replace, |stage| {
-            write_evaluation(&study, &prof, &eval, &validity, stage)
+            let provenance = crate::report::provenance::Provenance::collect(
+                None,
+                &[("study", path), ("profile", &profile_path)],
+            );
+            write_evaluation(&study, &prof, &eval, &validity, Some(&provenance), stage)
         });
         if let Err(e) = written {
             return output_error(e);

@@ -12,7 +12,8 @@ use super::figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
     SeriesStyle,
 };
-use super::table::{frame, write_table, Column};
+use super::provenance::Provenance;
+use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::Design;
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
@@ -392,19 +393,25 @@ fn short(name: &str) -> &str {
 }
 
 /// Writes tables (CSV + Parquet), `summary.json` and the figures into `dir` (which must exist;
-/// see [`super::atomic::prepare_out_dir`]). Every file is replaced atomically.
+/// see [`super::atomic::prepare_out_dir`]). Every file is replaced atomically. `provenance`, if
+/// given, goes into `summary.json` and the Parquet files' key-value metadata.
 pub fn write_evaluation(
     study: &Study,
     prof: &Profile,
     eval: &Evaluation,
     validity: &Validity,
+    provenance: Option<&Provenance>,
     dir: &Path,
 ) -> Result<(), OutputError> {
+    let meta = provenance.map(Provenance::key_values).unwrap_or_default();
     let mut bins = bin_table(eval)?;
     let mut conds = condition_table(&bins)?;
-    write_table(&mut bins, dir, "bins")?;
-    write_table(&mut conds, dir, "conditions")?;
-    let summary = summary_json(study, prof, eval);
+    write_table_with_metadata(&mut bins, dir, "bins", &meta)?;
+    write_table_with_metadata(&mut conds, dir, "conditions", &meta)?;
+    let mut summary = summary_json(study, prof, eval);
+    if let (Some(p), Value::Object(m)) = (provenance, &mut summary) {
+        m.insert("provenance".into(), json!(p));
+    }
     let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_atomic(&dir.join("summary.json"), text.as_bytes()).map_err(|source| OutputError::Io {
         path: dir.join("summary.json"),
