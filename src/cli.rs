@@ -1,7 +1,8 @@
 //! Command-line interface (clap): `airlube steady | …`. Thin: it parses arguments, loads the study,
 //! calls the library and prints. Exit codes: 0 success, 2 bad input (arguments, study or profile
 //! file, output directory), 3 the computation failed (e.g. a point that does not converge, a
-//! thread pool that cannot start), 1 output errors.
+//! thread pool that cannot start), 1 output errors, 4 a broken limit under `--strict`
+//! (`simulate`, `optimise`).
 //!
 //! Every byte printed goes through [`emit`], whose failure is an exit code, never a panic: a
 //! closed pipe ends the run quietly with exit 1 (ripgrep-style), any other write error (a full
