@@ -206,3 +206,31 @@ fn regulation_table_is_validated() {
     let s = parse(&format!("{}{}", &text[..start], &text[end..]), file).unwrap();
     assert!(s.regulation.is_none());
 }
+
+/// `evaluate --json` carries the start design's `emissions`: the profile's distance
+/// Σ hours × speed = 36,175 + 28,475 = 64,650 nm, CII_req 2026 = 4.50418, the attained CIIs
+/// CO₂ · 1e6 / (60,000 t · 64,650 nm) and CO₂ saved = fuel saved × 3.206.
+#[test]
+fn evaluate_reports_the_start_designs_emissions() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_airlube"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["evaluate", "studies/bulker60k.toml", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let e = &v["emissions"];
+    let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("emissions.{k}"));
+    assert_eq!(f("distance_nm_per_yr"), 64_650.0);
+    close("CII_req", f("cii_required"), 4.50418, 1e-5);
+    for (cii, co2) in [
+        ("cii_attained_baseline", "co2_baseline_t_per_yr"),
+        ("cii_attained_als", "co2_als_t_per_yr"),
+    ] {
+        close(cii, f(cii), f(co2) * 1e6 / (60_000.0 * 64_650.0), 1e-12);
+    }
+    let saved = v["fuel_saved_t"].as_f64().unwrap() * 3.206;
+    close("CO2 saved", f("co2_saved_t_per_yr"), saved, 1e-9);
+    assert_eq!(e["cii_year"], 2026);
+    assert_eq!(e["ship_type"], "bulk_carrier");
+}
