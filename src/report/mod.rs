@@ -5,10 +5,13 @@
 //! calls [`write_table`] / [`render`] / [`render_bars`] / [`render_heatmap`] for each output.
 
 pub mod atomic;
+pub mod bins_section;
+pub mod emissions_section;
 pub mod evaluation;
 pub mod figure;
 pub mod optimise_report;
 pub mod outdir;
+pub mod provenance;
 pub mod table;
 pub mod transient_report;
 
@@ -18,4 +21,4 @@ pub use figure::{
     Series, SeriesStyle,
 };
 pub use outdir::{OutDir, Publish};
-pub use table::{frame, write_table, Column};
+pub use table::{frame, write_table, write_table_with_metadata, Column};

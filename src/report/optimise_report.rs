@@ -10,12 +10,15 @@ use std::path::{Path, PathBuf};
 use serde_json::{json, Value};
 
 use super::atomic::{write_atomic, OutputError};
+use super::bins_section::{bins_md, group_thousands};
+use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
 use super::figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
     SeriesStyle,
 };
-use super::table::{frame, write_table, Column};
+use super::provenance::Provenance;
+use super::table::{frame, write_table_with_metadata, Column};
 use super::transient_report::write_figures;
 use crate::design::GAINS;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
@@ -46,6 +49,9 @@ pub struct Exploration {
     pub study_gains_checks: Option<TransientChecks>,
     /// The price of each binding limit (relaxed by 10 %); `None` if not computed.
     pub limit_prices: Option<LimitPrices>,
+    /// Where the report comes from (version, commit, date, command line, seed, input hashes);
+    /// `None` leaves it out of the summaries and the Parquet metadata.
+    pub provenance: Option<Provenance>,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -149,6 +155,9 @@ pub fn summary_json(
                 json!({ "passed": c.passed, "violated": c.violated }),
             );
         }
+        if let Some(p) = &ex.provenance {
+            obj.insert("provenance".into(), json!(p));
+        }
     }
     json
 }
@@ -198,6 +207,11 @@ fn summary_core(
             "best_fuel_saved_t_per_yr": s.best.as_ref().map(|b| b.fuel_saved_t),
             "failure": s.failure,
         })).collect::<Vec<_>>(),
+        "emissions": emissions_json(
+            study,
+            &outcome.best_eval,
+            Some((b.capital_usd, b.fuel_saved_t)),
+        ),
         "evaluations": outcome.evaluations,
         "wall_s": outcome.wall_s,
     })
@@ -747,6 +761,13 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     {
         m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
     }
+    m.push_str(&bins_md(&outcome.best_eval));
+    m.push_str(&emissions_md(
+        study,
+        &outcome.best_eval,
+        b.capital_usd,
+        b.fuel_saved_t,
+    ));
     m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
     match &ex.checks {
         Some(c) => {
@@ -795,12 +816,16 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     if let Some(lp) = &ex.limit_prices {
         m.push_str(&limit_prices_md(lp));
     }
+    if let Some(p) = &ex.provenance {
+        m.push_str(&p.md());
+    }
     m
 }
 
 fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     let mut h = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>airlube report</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}</style></head><body>\n");
-    // Minimal Markdown: headings, tables, paragraphs.
+    // Minimal Markdown: headings, tables (first row as header cells, numbers grouped by
+    // thousands), paragraphs.
     let mut in_table = false;
     for line in md.lines() {
         let esc = line
@@ -816,6 +841,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
             if esc.starts_with("|---") {
                 continue;
             }
+            let tag = if in_table { "td" } else { "th" };
             if !in_table {
                 h.push_str("<table>\n");
                 in_table = true;
@@ -823,7 +849,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
             let cells: Vec<&str> = esc.trim_matches('|').split('|').map(str::trim).collect();
             h.push_str("<tr>");
             for c in cells {
-                h.push_str(&format!("<td>{c}</td>"));
+                h.push_str(&format!("<{tag}>{}</{tag}>", group_thousands(c)));
             }
             h.push_str("</tr>\n");
         } else {
@@ -863,6 +889,14 @@ pub fn write_report(
     ex: &Exploration,
     dir: &Path,
 ) -> Result<(), OutputError> {
+    let meta = ex
+        .provenance
+        .as_ref()
+        .map(Provenance::key_values)
+        .unwrap_or_default();
+    let write_table = |df: &mut polars::prelude::DataFrame, dir: &Path, stem: &str| {
+        write_table_with_metadata(df, dir, stem, &meta)
+    };
     let mut designs = designs_table(outcome)?;
     write_table(&mut designs, dir, "designs")?;
     let mut bins = bin_table(&outcome.best_eval)?;
