@@ -169,6 +169,19 @@ fn kind_of(meta: &fs::Metadata) -> &'static str {
 
 /// SHA-256 and size of the regular file `path`.
 fn record_of(path: &Path) -> io::Result<FileRecord> {
+    let (bytes, sha256) = sha256_of_file(path)?;
+    Ok(FileRecord { bytes, sha256 })
+}
+
+/// Size and SHA-256 (lower-case hex) of the regular file `path`, read in 64 KiB blocks; anything
+/// but a regular file (after symlinks) is an error, so a FIFO never blocks the read.
+pub fn sha256_of_file(path: &Path) -> io::Result<(u64, String)> {
+    if !fs::metadata(path)?.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
     let mut file = File::open(path)?;
     let mut hasher = Sha256::new();
     let mut buf = vec![0u8; 1 << 16];
@@ -186,7 +199,7 @@ fn record_of(path: &Path) -> io::Result<FileRecord> {
         .iter()
         .map(|b| format!("{b:02x}"))
         .collect();
-    Ok(FileRecord { bytes, sha256 })
+    Ok((bytes, sha256))
 }
 
 /// Reads a small JSON record (manifest or journal) of at most [`MAX_RECORD_BYTES`].

@@ -6,7 +6,6 @@ use std::path::Path;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
 /// Seconds per day.
 const S_PER_DAY: u64 = 86_400;
@@ -39,13 +38,11 @@ pub struct Provenance {
     pub inputs: Vec<InputFile>,
 }
 
-/// SHA-256 of the bytes of `path` in lower-case hex, or `unreadable: <reason>`.
+/// SHA-256 of the bytes of `path` in lower-case hex ([`super::outdir::sha256_of_file`], the
+/// hash of the output manifests), or `unreadable: <reason>`.
 pub fn sha256_file(path: &Path) -> String {
-    match std::fs::read(path) {
-        Ok(bytes) => Sha256::digest(&bytes)
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect(),
+    match super::outdir::sha256_of_file(path) {
+        Ok((_, hex)) => hex,
         Err(e) => format!("unreadable: {e}"),
     }
 }
