@@ -696,3 +696,23 @@ fn thread_counts_are_bounded() {
     assert_eq!(names(&base), Vec::<String>::new());
     fs::remove_dir_all(&base).unwrap();
 }
+
+/// `write_new` (the single-file writer of `calibrate` and `new`) creates a missing file and
+/// refuses an existing one of any kind, leaving it and the folder untouched.
+#[test]
+fn write_new_never_replaces() {
+    let dir = scratch("write-new");
+    let target = dir.join("study.toml");
+    airlube::report::write_new(&target, b"a = 1\n").unwrap();
+    assert_eq!(fs::read(&target).unwrap(), b"a = 1\n");
+    let err = airlube::report::write_new(&target, b"b = 2\n").unwrap_err();
+    assert_eq!(err.kind(), std::io::ErrorKind::AlreadyExists);
+    assert_eq!(fs::read(&target).unwrap(), b"a = 1\n");
+    let sub = dir.join("folder");
+    fs::create_dir(&sub).unwrap();
+    assert!(airlube::report::write_new(&sub, b"x").is_err());
+    std::os::unix::fs::symlink(dir.join("absent"), dir.join("dangling")).unwrap();
+    assert!(airlube::report::write_new(&dir.join("dangling"), b"x").is_err());
+    assert!(!dir.join("absent").exists());
+    assert_eq!(names(&dir), ["dangling", "folder", "study.toml"]);
+}

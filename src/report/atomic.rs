@@ -174,6 +174,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     )
 }
 
+/// Writes `bytes` to the new file `path` atomically and without replacing anything: the bytes go
+/// to a temporary file beside `path`, fsynced, which is then hard-linked to `path` — the link
+/// fails if `path` exists (of any kind), so a file airlube did not make is never overwritten,
+/// even when one appears between a check and the write. The temporary name is removed in every
+/// case. Used by the commands that write one file (`calibrate`, `new`), which keep no manifest.
+pub fn write_new(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let tmp = temp_path(path, "")?;
+    let result = (|| {
+        let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::hard_link(&tmp, path)
+    })();
+    let _ = fs::remove_file(&tmp);
+    result
+}
+
 /// `dir/stem.ext`, refusing a stem that is empty or is not a plain file name.
 pub(crate) fn output_path(dir: &Path, stem: &str, ext: &str) -> Result<PathBuf, OutputError> {
     let plain = !stem.is_empty()

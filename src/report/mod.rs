@@ -15,7 +15,7 @@ pub mod provenance;
 pub mod table;
 pub mod transient_report;
 
-pub use atomic::{write_atomic, OutputError};
+pub use atomic::{write_atomic, write_new, OutputError};
 pub use figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
     Series, SeriesStyle,
