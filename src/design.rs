@@ -61,6 +61,8 @@ pub struct GainVar {
     pub label: &'static str,
     /// Unit ("" for per-unit gains).
     pub unit: &'static str,
+    /// Column name in the report tables: the key, with `_pu` for a per-unit gain.
+    pub column: &'static str,
     /// Value in a [`Gains`].
     pub get: fn(&Gains) -> f64,
     /// Sets the value in a [`Gains`].
@@ -77,6 +79,7 @@ pub const GAINS: [GainVar; 4] = [
         key: "speed_kp",
         label: "K_pV",
         unit: "",
+        column: "speed_kp_pu",
         get: |g| g.speed_kp,
         set: |g, v| g.speed_kp = v,
         of_controllers: |c| c.k_pvs,
@@ -86,6 +89,7 @@ pub const GAINS: [GainVar; 4] = [
         key: "speed_ki_per_s",
         label: "K_iV",
         unit: "1/s",
+        column: "speed_ki_per_s",
         get: |g| g.speed_ki_per_s,
         set: |g, v| g.speed_ki_per_s = v,
         of_controllers: |c| c.k_ivs,
@@ -95,6 +99,7 @@ pub const GAINS: [GainVar; 4] = [
         key: "valve_kp",
         label: "K_pv",
         unit: "",
+        column: "valve_kp_pu",
         get: |g| g.valve_kp,
         set: |g, v| g.valve_kp = v,
         of_controllers: |c| c.k_pv,
@@ -104,6 +109,7 @@ pub const GAINS: [GainVar; 4] = [
         key: "valve_ki_per_s",
         label: "K_iv",
         unit: "1/s",
+        column: "valve_ki_per_s",
         get: |g| g.valve_ki_per_s,
         set: |g, v| g.valve_ki_per_s = v,
         of_controllers: |c| c.k_iv,

@@ -22,38 +22,120 @@ use crate::solve::steady::{SteadyPoint, Validity};
 use crate::study::Study;
 use crate::units::S_PER_H;
 
-/// Columns of §4.1 fields for a list of points, prefixed (`base_`, `als_`); a missing point gives
-/// nulls. The field list and order come from the point record itself.
-fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Vec<Column> {
-    let values: Vec<Option<serde_json::Map<String, Value>>> = points
+/// Column name of each MODEL.md §4.1 field in the report tables: the field with its unit
+/// (`_frac` a fraction, `_nd` another dimensionless number; text and flags carry none). The
+/// JSON outputs keep the bare §4.1 names.
+const POINT_COLUMNS: [(&str, &str); 50] = [
+    ("cond", "cond"),
+    ("mode", "mode"),
+    ("assist", "assist"),
+    ("beta", "beta_frac"),
+    ("G_als", "G_als_kg_per_s"),
+    ("V_s", "V_s_m_per_s"),
+    ("V_kn", "V_kn"),
+    ("n_e", "n_e_rev_per_s"),
+    ("rpm", "n_rpm"),
+    ("J", "J_nd"),
+    ("K_T", "K_T_nd"),
+    ("K_Q", "K_Q_nd"),
+    ("T_p", "T_p_n"),
+    ("Q_p", "Q_p_n_m"),
+    ("R_t", "R_t_n"),
+    ("C_r", "C_r_frac"),
+    ("t_a", "t_a_m"),
+    ("Q_e", "Q_e_n_m"),
+    ("P_B", "P_B_w"),
+    ("load", "load_frac"),
+    ("F_p", "F_p_nd"),
+    ("P_s", "P_s_pa"),
+    ("P_c", "P_c_pa"),
+    ("P_exh", "P_exh_pa"),
+    ("T_exh", "T_exh_k"),
+    ("G_a", "G_a_kg_per_s"),
+    ("G_c", "G_c_kg_per_s"),
+    ("G_f", "G_f_kg_per_s"),
+    ("G_exh", "G_exh_kg_per_s"),
+    ("AFR", "AFR_nd"),
+    ("eta_c", "eta_c_nd"),
+    ("IMEP", "IMEP_pa"),
+    ("FMEP", "FMEP_pa"),
+    ("W_T", "W_T_w"),
+    ("W_c", "W_c_w"),
+    ("W_as", "W_as_w"),
+    ("W_el", "W_el_w"),
+    ("SFOC", "SFOC_g_per_kwh"),
+    ("G_gen", "G_gen_kg_per_s"),
+    ("FOC_total", "FOC_total_kg_per_s"),
+    ("P_out", "P_out_pa"),
+    ("P_N", "P_N_pa"),
+    ("P_bp", "P_bp_pa"),
+    ("u_v", "u_v_frac"),
+    ("u_pipe_max", "u_pipe_max_m_per_s"),
+    ("net_saving", "net_saving_frac"),
+    ("P_ref", "P_ref_pa"),
+    ("feasible", "feasible"),
+    ("violated", "violated"),
+    ("status", "status"),
+];
+
+/// The table column of §4.1 field `key` ([`POINT_COLUMNS`]); a field without an entry is an
+/// error, so a new field cannot reach a table without its unit.
+fn point_column_name(key: &str) -> Result<&'static str, OutputError> {
+    POINT_COLUMNS
         .iter()
-        .map(|p| {
-            p.and_then(|p| match serde_json::to_value(p) {
-                Ok(Value::Object(m)) => Some(m),
-                _ => None,
-            })
+        .find(|(k, _)| *k == key)
+        .map(|(_, c)| *c)
+        .ok_or_else(|| OutputError::Frame {
+            message: format!("steady-point field {key:?} has no table column name with its unit"),
         })
-        .collect();
+}
+
+/// Columns of §4.1 fields for a list of points, prefixed (`base_`, `als_`) and named with their
+/// units ([`POINT_COLUMNS`]); a missing point gives nulls. The field list and order come from
+/// the point record itself; numbers are `f64`, flags booleans, lists `;`-joined text.
+fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Result<Vec<Column>, OutputError> {
+    let mut values = Vec::with_capacity(points.len());
+    for p in points {
+        values.push(match p {
+            Some(p) => match serde_json::to_value(p) {
+                Ok(Value::Object(m)) => Some(m),
+                Ok(_) => None,
+                Err(e) => {
+                    return Err(OutputError::Frame {
+                        message: format!("steady point: {e}"),
+                    })
+                }
+            },
+            None => None,
+        });
+    }
     let Some(template) = values.iter().flatten().next().cloned() else {
-        return Vec::new();
+        return Ok(Vec::new());
+    };
+    let field = |key: &str| -> Vec<Option<&Value>> {
+        values
+            .iter()
+            .map(|m| m.as_ref().and_then(|m| m.get(key)))
+            .collect()
     };
     template
         .iter()
         .map(|(key, sample)| {
-            let name = format!("{prefix}{key}");
-            match sample {
+            let name = format!("{prefix}{}", point_column_name(key)?);
+            Ok(match sample {
                 Value::Number(_) | Value::Null => Column::OptF64(
                     name,
-                    values
-                        .iter()
-                        .map(|m| m.as_ref().and_then(|m| m.get(key)).and_then(Value::as_f64))
-                        .collect(),
+                    field(key).into_iter().map(|v| v.and_then(Value::as_f64)).collect(),
+                ),
+                Value::Bool(_) => Column::OptBool(
+                    name,
+                    field(key).into_iter().map(|v| v.and_then(Value::as_bool)).collect(),
                 ),
                 _ => Column::Str(
                     name,
-                    values
-                        .iter()
-                        .map(|m| match m.as_ref().and_then(|m| m.get(key)) {
+                    field(key)
+                        .into_iter()
+                        .map(|v| match v {
                             Some(Value::String(s)) => s.clone(),
                             Some(Value::Array(a)) => a
                                 .iter()
@@ -65,7 +147,7 @@ fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Vec<Column> {
                         })
                         .collect(),
                 ),
-            }
+            })
         })
         .collect()
 }
@@ -94,9 +176,9 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
             bins.iter().map(|b| b.condition.clone()).collect(),
         ),
         Column::F64("V_kn".into(), bins.iter().map(|b| b.speed_kn).collect()),
-        Column::F64("hours_h".into(), bins.iter().map(|b| b.hours).collect()),
+        Column::F64("hours_h_per_yr".into(), bins.iter().map(|b| b.hours).collect()),
         Column::F64(
-            "resistance_margin".into(),
+            "resistance_margin_frac".into(),
             bins.iter().map(|b| b.resistance_margin).collect(),
         ),
         Column::Str(
@@ -105,27 +187,27 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
                 .map(|_| eval.policy.label().to_string())
                 .collect(),
         ),
-        Column::F64("beta".into(), bins.iter().map(|b| b.beta).collect()),
+        Column::F64("beta_frac".into(), bins.iter().map(|b| b.beta).collect()),
         Column::Bool("als_on".into(), bins.iter().map(|b| b.als_on).collect()),
         Column::F64(
-            "net_saving".into(),
+            "net_saving_frac".into(),
             bins.iter().map(BinResult::net_saving).collect(),
         ),
         Column::OptF64(
-            "als_saving".into(),
+            "als_saving_frac".into(),
             bins.iter().map(BinResult::als_saving).collect(),
         ),
-        Column::F64("fuel_base_t".into(), fuel.iter().map(|f| f.0).collect()),
-        Column::F64("fuel_als_t".into(), fuel.iter().map(|f| f.1).collect()),
-        Column::F64("genset_fuel_t".into(), fuel.iter().map(|f| f.2).collect()),
+        Column::F64("fuel_base_t_per_yr".into(), fuel.iter().map(|f| f.0).collect()),
+        Column::F64("fuel_als_t_per_yr".into(), fuel.iter().map(|f| f.1).collect()),
+        Column::F64("genset_fuel_t_per_yr".into(), fuel.iter().map(|f| f.2).collect()),
         Column::F64(
-            "als_on_hours_h".into(),
+            "als_on_h_per_yr".into(),
             bins.iter()
                 .map(|b| if b.als_on { b.hours } else { 0.0 })
                 .collect(),
         ),
         Column::F64(
-            "outside_envelope_hours_h".into(),
+            "outside_envelope_h_per_yr".into(),
             bins.iter()
                 .map(|b| {
                     if b.is_outside_envelope() {
@@ -160,8 +242,8 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
         .iter()
         .map(|b| b.als.as_ref().and_then(|a| a.as_ref().ok()))
         .collect();
-    cols.extend(point_columns("base_", &base));
-    cols.extend(point_columns("als_", &als));
+    cols.extend(point_columns("base_", &base)?);
+    cols.extend(point_columns("als_", &als)?);
     frame(cols)
 }
 
@@ -172,12 +254,12 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
         message: e.to_string().replace('\n', " "),
     };
     let sums = [
-        "hours_h",
-        "fuel_base_t",
-        "fuel_als_t",
-        "genset_fuel_t",
-        "als_on_hours_h",
-        "outside_envelope_hours_h",
+        "hours_h_per_yr",
+        "fuel_base_t_per_yr",
+        "fuel_als_t_per_yr",
+        "genset_fuel_t_per_yr",
+        "als_on_h_per_yr",
+        "outside_envelope_h_per_yr",
     ];
     // Eager group_by: polars without its `lazy` feature (kept out for build time, DEPS.md) marks
     // it deprecated; it is the documented eager aggregation of this version.
@@ -203,13 +285,13 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
     let total = DataFrame::new(1, total_cols).map_err(err)?;
     let mut out = out.vstack(&total).map_err(err)?;
     let base = out
-        .column("fuel_base_t")
+        .column("fuel_base_t_per_yr")
         .map_err(err)?
         .f64()
         .map_err(err)?
         .clone();
     let als = out
-        .column("fuel_als_t")
+        .column("fuel_als_t_per_yr")
         .map_err(err)?
         .f64()
         .map_err(err)?
@@ -220,7 +302,7 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
             _ => 0.0,
         })
         .collect();
-    out.with_column(polars::prelude::Column::new("net_saving".into(), saving))
+    out.with_column(polars::prelude::Column::new("net_saving_frac".into(), saving))
         .map_err(err)?;
     Ok(out)
 }

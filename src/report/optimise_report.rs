@@ -75,7 +75,7 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
             d.iter().map(|k| k.design.d_pipe_m).collect(),
         ),
         Column::F64(
-            "bleed_limit".into(),
+            "bleed_limit_frac".into(),
             d.iter().map(|k| k.design.bleed_limit).collect(),
         ),
         Column::F64(
@@ -89,7 +89,7 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
     ];
     for g in &GAINS {
         columns.push(Column::F64(
-            g.key.into(),
+            g.column.into(),
             d.iter().map(|k| (g.get)(&k.design.gains)).collect(),
         ));
     }
@@ -99,11 +99,11 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
             d.iter().map(|k| k.fuel_saved_t).collect(),
         ),
         Column::F64(
-            "net_saving".into(),
+            "net_saving_frac".into(),
             d.iter().map(|k| k.net_saving).collect(),
         ),
         Column::F64(
-            "als_on_hours_h".into(),
+            "als_on_h_per_yr".into(),
             d.iter().map(|k| k.als_on_hours).collect(),
         ),
         Column::F64(
@@ -585,7 +585,7 @@ fn limit_prices_table(lp: &LimitPrices) -> Result<polars::prelude::DataFrame, Ou
             p.iter().map(|r| r.relaxed_to).collect(),
         ),
         Column::OptF64(
-            "net_saving_if_relaxed".into(),
+            "net_saving_if_relaxed_frac".into(),
             p.iter().map(|r| r.net_saving_if_relaxed).collect(),
         ),
         Column::OptF64(

@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use polars::prelude::{
-    Column as PlColumn, CsvWriter, DataFrame, KeyValueMetadata, ParquetWriter, SerWriter,
+    Column as PlColumn, CompatLevel, CsvWriter, DataFrame, KeyValueMetadata, ParquetWriter,
+    SchemaExt, SerWriter,
 };
 
 use super::atomic::{one_line, output_path, write_atomic, OutputError};
@@ -22,13 +23,20 @@ pub enum Column {
     /// value that does not exist (e.g. the opening of a valve that cannot pass the flow) is never
     /// a NaN or a silent zero.
     OptF64(String, Vec<Option<f64>>),
+    /// A nullable flag column (`None`: the record does not exist, e.g. a bin without an ALS
+    /// point).
+    OptBool(String, Vec<Option<bool>>),
 }
 
 impl Column {
     /// The column's name.
     fn name(&self) -> &str {
         match self {
-            Column::F64(n, _) | Column::Str(n, _) | Column::Bool(n, _) | Column::OptF64(n, _) => n,
+            Column::F64(n, _)
+            | Column::Str(n, _)
+            | Column::Bool(n, _)
+            | Column::OptF64(n, _)
+            | Column::OptBool(n, _) => n,
         }
     }
 
@@ -39,6 +47,7 @@ impl Column {
             Column::Str(_, v) => v.len(),
             Column::Bool(_, v) => v.len(),
             Column::OptF64(_, v) => v.len(),
+            Column::OptBool(_, v) => v.len(),
         }
     }
 
@@ -49,6 +58,7 @@ impl Column {
             Column::Str(n, v) => PlColumn::new(n.into(), v),
             Column::Bool(n, v) => PlColumn::new(n.into(), v),
             Column::OptF64(n, v) => PlColumn::new(n.into(), v),
+            Column::OptBool(n, v) => PlColumn::new(n.into(), v),
         }
     }
 }
@@ -89,7 +99,12 @@ pub fn write_table(df: &mut DataFrame, dir: &Path, stem: &str) -> Result<(), Out
 }
 
 /// [`write_table`] with file-level key-value metadata `meta` in the Parquet file (e.g. the
-/// report's provenance); none when `meta` is empty. The CSV file has no metadata.
+/// report's provenance). The CSV file has no metadata.
+///
+/// The Parquet footer's `ARROW:schema` entry (the Arrow types a reader restores) is written with
+/// the oldest Arrow types — text as `large_string`, not polars' default `string_view` — so every
+/// Arrow reader (pyarrow ≥ 10, pandas, polars) reads the file; the Parquet column types
+/// (UTF-8 byte arrays, booleans, doubles) are the same either way.
 pub fn write_table_with_metadata(
     df: &mut DataFrame,
     dir: &Path,
@@ -108,7 +123,12 @@ pub fn write_table_with_metadata(
             message: one_line(&e.to_string()),
         })?;
     let mut parquet = Vec::new();
-    let kv = (!meta.is_empty()).then(|| KeyValueMetadata::from_static(meta.to_vec()));
+    let arrow = polars_parquet::write::schema_to_metadata_key(
+        &df.schema().to_arrow(CompatLevel::oldest()),
+    );
+    let mut entries: Vec<(String, String)> = arrow.value.map(|v| (arrow.key, v)).into_iter().collect();
+    entries.extend_from_slice(meta);
+    let kv = Some(KeyValueMetadata::from_static(entries));
     ParquetWriter::new(&mut parquet)
         .with_key_value_metadata(kv)
         .finish(df)
