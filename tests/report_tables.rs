@@ -31,9 +31,30 @@ fn airlube(args: &[&str]) {
 /// Unit suffixes a numeric column may end with (`_frac` a fraction, `_nd` another
 /// dimensionless number, `_pu` a per-unit gain).
 const UNITS: [&str; 24] = [
-    "_m", "_m_per_s", "_kn", "_rev_per_s", "_rpm", "_n", "_n_m", "_w", "_kw", "_pa", "_k",
-    "_kg_per_s", "_g_per_kwh", "_frac", "_nd", "_pu", "_per_s", "_t_per_yr", "_h_per_yr", "_usd",
-    "_yr", "_s", "_w_per_pa", "_pct",
+    "_m",
+    "_m_per_s",
+    "_kn",
+    "_rev_per_s",
+    "_rpm",
+    "_n",
+    "_n_m",
+    "_w",
+    "_kw",
+    "_pa",
+    "_k",
+    "_kg_per_s",
+    "_g_per_kwh",
+    "_frac",
+    "_nd",
+    "_pu",
+    "_per_s",
+    "_t_per_yr",
+    "_h_per_yr",
+    "_usd",
+    "_yr",
+    "_s",
+    "_w_per_pa",
+    "_pct",
 ];
 
 /// Text and flag columns (no unit), and the long-format `value`/`relaxed_to` of the limit-price
@@ -103,7 +124,11 @@ fn parquet_schema(parquet: &Path) -> Vec<(String, String)> {
         .decode(encoded)
         .unwrap();
     // Arrow's legacy IPC framing: 0xFFFFFFFF, a 4-byte length, then the schema message.
-    let message = if bytes[..4] == [255; 4] { &bytes[8..] } else { &bytes[..] };
+    let message = if bytes[..4] == [255; 4] {
+        &bytes[8..]
+    } else {
+        &bytes[..]
+    };
     let (schema, _, _) = polars_arrow::io::ipc::read::deserialize_schema(message).unwrap();
     schema
         .iter_values()

@@ -93,7 +93,10 @@ fn point_column_name(key: &str) -> Result<&'static str, OutputError> {
 /// Columns of §4.1 fields for a list of points, prefixed (`base_`, `als_`) and named with their
 /// units ([`POINT_COLUMNS`]); a missing point gives nulls. The field list and order come from
 /// the point record itself; numbers are `f64`, flags booleans, lists `;`-joined text.
-fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Result<Vec<Column>, OutputError> {
+fn point_columns(
+    prefix: &str,
+    points: &[Option<&SteadyPoint>],
+) -> Result<Vec<Column>, OutputError> {
     let mut values = Vec::with_capacity(points.len());
     for p in points {
         values.push(match p {
@@ -125,11 +128,17 @@ fn point_columns(prefix: &str, points: &[Option<&SteadyPoint>]) -> Result<Vec<Co
             Ok(match sample {
                 Value::Number(_) | Value::Null => Column::OptF64(
                     name,
-                    field(key).into_iter().map(|v| v.and_then(Value::as_f64)).collect(),
+                    field(key)
+                        .into_iter()
+                        .map(|v| v.and_then(Value::as_f64))
+                        .collect(),
                 ),
                 Value::Bool(_) => Column::OptBool(
                     name,
-                    field(key).into_iter().map(|v| v.and_then(Value::as_bool)).collect(),
+                    field(key)
+                        .into_iter()
+                        .map(|v| v.and_then(Value::as_bool))
+                        .collect(),
                 ),
                 _ => Column::Str(
                     name,
@@ -176,7 +185,10 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
             bins.iter().map(|b| b.condition.clone()).collect(),
         ),
         Column::F64("V_kn".into(), bins.iter().map(|b| b.speed_kn).collect()),
-        Column::F64("hours_h_per_yr".into(), bins.iter().map(|b| b.hours).collect()),
+        Column::F64(
+            "hours_h_per_yr".into(),
+            bins.iter().map(|b| b.hours).collect(),
+        ),
         Column::F64(
             "resistance_margin_frac".into(),
             bins.iter().map(|b| b.resistance_margin).collect(),
@@ -197,9 +209,18 @@ pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
             "als_saving_frac".into(),
             bins.iter().map(BinResult::als_saving).collect(),
         ),
-        Column::F64("fuel_base_t_per_yr".into(), fuel.iter().map(|f| f.0).collect()),
-        Column::F64("fuel_als_t_per_yr".into(), fuel.iter().map(|f| f.1).collect()),
-        Column::F64("genset_fuel_t_per_yr".into(), fuel.iter().map(|f| f.2).collect()),
+        Column::F64(
+            "fuel_base_t_per_yr".into(),
+            fuel.iter().map(|f| f.0).collect(),
+        ),
+        Column::F64(
+            "fuel_als_t_per_yr".into(),
+            fuel.iter().map(|f| f.1).collect(),
+        ),
+        Column::F64(
+            "genset_fuel_t_per_yr".into(),
+            fuel.iter().map(|f| f.2).collect(),
+        ),
         Column::F64(
             "als_on_h_per_yr".into(),
             bins.iter()
@@ -302,8 +323,11 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
             _ => 0.0,
         })
         .collect();
-    out.with_column(polars::prelude::Column::new("net_saving_frac".into(), saving))
-        .map_err(err)?;
+    out.with_column(polars::prelude::Column::new(
+        "net_saving_frac".into(),
+        saving,
+    ))
+    .map_err(err)?;
     Ok(out)
 }
 

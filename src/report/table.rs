@@ -123,10 +123,10 @@ pub fn write_table_with_metadata(
             message: one_line(&e.to_string()),
         })?;
     let mut parquet = Vec::new();
-    let arrow = polars_parquet::write::schema_to_metadata_key(
-        &df.schema().to_arrow(CompatLevel::oldest()),
-    );
-    let mut entries: Vec<(String, String)> = arrow.value.map(|v| (arrow.key, v)).into_iter().collect();
+    let arrow =
+        polars_parquet::write::schema_to_metadata_key(&df.schema().to_arrow(CompatLevel::oldest()));
+    let mut entries: Vec<(String, String)> =
+        arrow.value.map(|v| (arrow.key, v)).into_iter().collect();
     entries.extend_from_slice(meta);
     let kv = Some(KeyValueMetadata::from_static(entries));
     ParquetWriter::new(&mut parquet)
