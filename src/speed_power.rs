@@ -38,6 +38,18 @@ pub fn parse_speeds(spec: &str, max_kn: f64) -> Result<Vec<f64>, String> {
 /// `Err` with the reason if ship speed `v` [m/s] is outside the method's stated range (the
 /// Froude number limit of a Holtrop–Mennen variant, MODEL.md §1.4.4; a table's speeds, §1.4.5).
 pub fn method_range(ship: &Ship<'_>, v: f64) -> Result<(), String> {
+    if let Method::Regression = &ship.cond.method {
+        let (lo, hi) = fit_range(ship.cond);
+        if v < lo * (1.0 - 1e-12) || v > hi * (1.0 + 1e-12) {
+            return Err(format!(
+                "{} kn: outside the resistance regression of condition {:?}, which covers {}–{} kn (MODEL.md §1.4.2)",
+                format_number(mps_to_kn(v)),
+                ship.cond.name,
+                format_number(mps_to_kn(lo)),
+                format_number(mps_to_kn(hi))
+            ));
+        }
+    }
     if let Method::Table { .. } = &ship.cond.method {
         let (lo, hi) = fit_range(ship.cond);
         // Within rounding of the kn → m/s conversion of the table's own speeds.

@@ -301,3 +301,32 @@ fn a_profile_with_no_sailable_bin_is_exit_3() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Requests the model cannot stand behind are explained in the user's terms: an engine speed
+/// above n_max = 1.05 · 105 = 110.25 rpm, a ship speed outside the regression's 5–16 kn
+/// (MODEL.md §1.4.2), negative numbers parsed as values and refused by their range, and a
+/// propeller–hull balance that does not exist named in knots, not as a bracket failure.
+#[test]
+fn out_of_envelope_requests_are_explained() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["steady", "studies/bulker60k.toml", "--condition", "laden"];
+        args.extend_from_slice(extra);
+        let out = airlube().args(&args).output().unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (code, err) = run(&["--engine-rpm", "200"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("the engine cannot reach 200 rpm: its highest speed n_max is 110.25 rpm"),
+        "{err}"
+    );
+    let (code, err) = run(&["--speed-kn", "30"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("which covers 5–16 kn"), "{err}");
+    let (code, err) = run(&["--speed-kn", "-3"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--speed-kn -3: allowed: 0 < V ≤ 40 kn"), "{err}");
+    let (code, err) = run(&["--engine-rpm", "5"]);
+    assert_eq!(code, Some(3));
+    assert!(err.contains("at 5.00 1/min no ship speed in"), "{err}");
+}

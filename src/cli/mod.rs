@@ -24,6 +24,7 @@ use crate::report::evaluation::{summary_json, write_evaluation};
 use crate::report::{OutDir, Publish};
 use crate::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
 use crate::study;
+use crate::study::overrides::Override;
 use crate::units::kn_to_mps;
 
 /// Exit code for bad input (arguments, study or profile files).
@@ -55,6 +56,16 @@ pub const MAX_THREADS: usize = 256;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Change a study key without editing the file, e.g. `--set engine.mcr_power_kw=8500` or
+    /// `--set condition.laden.draft_m=13.5` (repeatable, at most 64; validated exactly like the
+    /// file; recorded in the report's provenance).
+    #[arg(long = "set", value_name = "KEY=VALUE", global = true, value_parser = parse_set)]
+    set: Vec<Override>,
+}
+
+/// clap's parser of one `--set` (its form only; the study validates the value).
+fn parse_set(arg: &str) -> Result<Override, String> {
+    Override::parse(arg).map_err(|e| e.to_string())
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -191,7 +202,12 @@ enum Command {
         #[arg(long)]
         condition: String,
         /// Ship speed [kn]: the breakdown of the method at this speed.
-        #[arg(long, conflicts_with = "speeds", required_unless_present = "speeds")]
+        #[arg(
+            long,
+            conflicts_with = "speeds",
+            required_unless_present = "speeds",
+            allow_negative_numbers = true
+        )]
         speed_kn: Option<f64>,
         /// Speeds a:b:step [kn]: effective power, delivered power and % MCR on the propeller
         /// curve.
@@ -212,14 +228,15 @@ enum Command {
         #[arg(
             long,
             conflicts_with = "engine_rpm",
-            required_unless_present = "engine_rpm"
+            required_unless_present = "engine_rpm",
+            allow_negative_numbers = true
         )]
         speed_kn: Option<f64>,
         /// Engine speed [1/min] (mode N).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         engine_rpm: Option<f64>,
         /// Bleed fraction β of the nominal engine air flow G_nom [-].
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         bleed_fraction: f64,
         /// Assist law.
         #[arg(long, value_enum, default_value = "droop")]
@@ -246,13 +263,13 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         _ => None,
     };
     match thread_pool(threads) {
-        Ok(pool) => pool.install(|| dispatch(cli.command)),
+        Ok(pool) => pool.install(|| dispatch(cli.command, &cli.set)),
         Err(code) => code,
     }
 }
 
 /// Runs one parsed command.
-fn dispatch(command: Command) -> ExitCode {
+fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
     match command {
         Command::Optimise {
             study,
@@ -278,7 +295,7 @@ fn dispatch(command: Command) -> ExitCode {
                 fixed_gains,
                 strict,
             };
-            optimise_cmd(&study, &opts)
+            optimise_cmd(&study, &opts, sets)
         }
         Command::Simulate {
             study,
@@ -293,6 +310,7 @@ fn dispatch(command: Command) -> ExitCode {
             all,
             out.as_deref(),
             (json, strict),
+            sets,
         ),
         Command::Evaluate {
             study,
@@ -306,6 +324,7 @@ fn dispatch(command: Command) -> ExitCode {
             policy.into(),
             out.as_deref(),
             json,
+            sets,
         ),
         Command::Resistance {
             study,
@@ -313,7 +332,7 @@ fn dispatch(command: Command) -> ExitCode {
             speed_kn,
             speeds,
             json,
-        } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json),
+        } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json, sets),
         Command::Steady {
             study,
             condition,
@@ -330,6 +349,7 @@ fn dispatch(command: Command) -> ExitCode {
             bleed_fraction,
             assist.into(),
             json,
+            sets,
         ),
     }
 }
@@ -465,10 +485,11 @@ fn resistance_cmd(
     speed_kn: Option<f64>,
     speeds: Option<&str>,
     json: bool,
+    sets: &[Override],
 ) -> ExitCode {
     use crate::speed_power as sp;
 
-    let study = match study::load(path) {
+    let study = match study::load_with(path, sets) {
         Ok(s) => s,
         Err(e) => return input_error(e),
     };
@@ -523,8 +544,9 @@ fn steady(
     beta: f64,
     law: AssistLaw,
     json: bool,
+    sets: &[Override],
 ) -> ExitCode {
-    let study = match study::load(path) {
+    let study = match study::load_with(path, sets) {
         Ok(s) => s,
         Err(e) => return input_error(e),
     };
@@ -556,6 +578,9 @@ fn steady(
             num(beta)
         ));
     }
+    if let Err(e) = within_envelope(&ship, mode) {
+        return input_error(format!("{}: {e}", path.display()));
+    }
     let req = PointRequest { mode, beta, law };
     let validity = Validity { j_max: study.j_max };
     match solve_pair(&ship, &req, None, &validity) {
@@ -586,6 +611,21 @@ fn steady(
                 compute_error(format!("point not solved: {e}"))
             }
         }
+    }
+}
+
+/// Refuses, in the user's terms, a requested speed the model cannot stand behind: a ship speed
+/// outside the condition's resistance method (its regression range, table or Froude limit), an
+/// engine speed above the engine's highest speed n_max (MODEL.md §4.3 item 5).
+fn within_envelope(ship: &Ship<'_>, mode: Mode) -> Result<(), String> {
+    match mode {
+        Mode::ShipSpeed(v) => crate::speed_power::method_range(ship, v),
+        Mode::EngineSpeed(n) if n > ship.plant.controllers.n_max * (1.0 + 1e-12) => Err(format!(
+            "the engine cannot reach {} rpm: its highest speed n_max is {} rpm",
+            crate::study::input::format_number(n * 60.0),
+            crate::study::input::format_number(ship.plant.controllers.n_max * 60.0)
+        )),
+        Mode::EngineSpeed(_) => Ok(()),
     }
 }
 
@@ -687,8 +727,9 @@ pub fn steady_table(p: &SteadyPoint) -> String {
 fn load_study_and_profile(
     path: &Path,
     profile: Option<&Path>,
+    sets: &[Override],
 ) -> Result<(study::Study, crate::profile::Profile, PathBuf), ExitCode> {
-    let study = study::load(path).map_err(input_error)?;
+    let study = study::load_with(path, sets).map_err(input_error)?;
     let profile_path = match (profile, &study.profile) {
         (Some(p), _) => p.to_path_buf(),
         (None, Some(p)) => p.clone(),
@@ -709,8 +750,9 @@ fn evaluate_cmd(
     policy: Policy,
     out: Option<&Path>,
     json: bool,
+    sets: &[Override],
 ) -> ExitCode {
-    let (study, prof, profile_path) = match load_study_and_profile(path, profile) {
+    let (study, prof, profile_path) = match load_study_and_profile(path, profile, sets) {
         Ok(x) => x,
         Err(code) => return code,
     };
@@ -751,9 +793,10 @@ fn simulate_cmd(
     all: bool,
     out: Option<&Path>,
     (json, strict): (bool, bool),
+    sets: &[Override],
 ) -> ExitCode {
     use rayon::prelude::*;
-    let study = match study::load(path) {
+    let study = match study::load_with(path, sets) {
         Ok(s) => s,
         Err(e) => return input_error(e),
     };
@@ -881,14 +924,14 @@ struct OptimiseArgs {
     strict: bool,
 }
 
-fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
+fn optimise_cmd(path: &Path, args: &OptimiseArgs, sets: &[Override]) -> ExitCode {
     use std::io::IsTerminal;
 
     use crate::optimise::{explore, problem};
     use crate::report::optimise_report::{summary_json, write_report, Exploration};
 
     let (mut study, prof, profile_path) =
-        match load_study_and_profile(path, args.profile.as_deref()) {
+        match load_study_and_profile(path, args.profile.as_deref(), sets) {
             Ok(x) => x,
             Err(code) => return code,
         };

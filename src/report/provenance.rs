@@ -36,6 +36,22 @@ pub struct Provenance {
     pub seed: Option<u64>,
     /// The input files and their hashes.
     pub inputs: Vec<InputFile>,
+    /// The `--set KEY=VALUE` overrides of the study, in order ([`crate::study::overrides`]).
+    pub overrides: Vec<String>,
+}
+
+/// The values of every `--set VALUE` and `--set=VALUE` in `args`, in order.
+fn overrides_in(args: &[String]) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--set" {
+            out.extend(it.next().cloned());
+        } else if let Some(v) = a.strip_prefix("--set=") {
+            out.push(v.to_string());
+        }
+    }
+    out
 }
 
 /// SHA-256 of the bytes of `path` in lower-case hex ([`super::outdir::sha256_of_file`], the
@@ -76,13 +92,15 @@ impl Provenance {
         let secs = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());
+        let command_line: Vec<String> = std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
         Provenance {
             version: env!("CARGO_PKG_VERSION").to_string(),
             commit: env!("AIRLUBE_BUILD_COMMIT").to_string(),
             date_utc: rfc3339_utc(secs),
-            command_line: std::env::args_os()
-                .map(|a| a.to_string_lossy().into_owned())
-                .collect(),
+            overrides: overrides_in(&command_line),
+            command_line,
             seed,
             inputs: inputs
                 .iter()
@@ -111,8 +129,8 @@ impl Provenance {
     }
 
     /// Key-value pairs for file-level metadata (Parquet): `airlube.version`, `airlube.commit`,
-    /// `airlube.date_utc`, `airlube.command_line`, `airlube.seed`, `airlube.<role>` (path) and
-    /// `airlube.<role>.sha256`.
+    /// `airlube.date_utc`, `airlube.command_line`, `airlube.seed`, `airlube.<role>` (path),
+    /// `airlube.<role>.sha256` and `airlube.overrides` (space-separated, when there are any).
     pub fn key_values(&self) -> Vec<(String, String)> {
         let mut kv = vec![
             ("airlube.version".to_string(), self.version.clone()),
@@ -126,6 +144,9 @@ impl Provenance {
         for f in &self.inputs {
             kv.push((format!("airlube.{}", f.role), f.path.clone()));
             kv.push((format!("airlube.{}.sha256", f.role), f.sha256.clone()));
+        }
+        if !self.overrides.is_empty() {
+            kv.push(("airlube.overrides".to_string(), self.overrides.join(" ")));
         }
         kv
     }
@@ -146,6 +167,12 @@ impl Provenance {
             m.push_str(&format!(
                 "- {} `{}`: SHA-256 {}\n",
                 f.role, f.path, f.sha256
+            ));
+        }
+        if !self.overrides.is_empty() {
+            m.push_str(&format!(
+                "- study keys changed on the command line (--set): `{}`\n",
+                self.overrides.join("`, `")
             ));
         }
         m

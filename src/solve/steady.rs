@@ -68,7 +68,7 @@ pub enum SteadyError {
     #[error("no propeller–hull balance: {0}")]
     NoBalance(String),
     /// The engine balance did not converge.
-    #[error("engine balance did not converge: {0}")]
+    #[error("the engine and turbocharger reach no steady balance here (usually beyond the engine's envelope: overload, or too little air for the fuel): {0}")]
     NotConverged(String),
     /// The inputs are outside what the model accepts.
     #[error("invalid input: {0}")]
@@ -273,9 +273,22 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
         Mode::ShipSpeed(v) => (N_BRACKET.0.max(ratio * v / j0), N_BRACKET.1, "engine speed"),
         Mode::EngineSpeed(n) => (V_BRACKET.0, V_BRACKET.1.min(j0 * n / ratio), "ship speed"),
     };
+    // Messages in the user's terms (knots, 1/min), the numerical detail after them.
+    let given = match mode {
+        Mode::ShipSpeed(v) => format!("at {:.2} kn", crate::units::mps_to_kn(v)),
+        Mode::EngineSpeed(n) => format!("at {:.2} 1/min", n * 60.0),
+    };
+    let range = match mode {
+        Mode::ShipSpeed(_) => format!("{:.1}–{:.1} 1/min", lo * 60.0, hi * 60.0),
+        Mode::EngineSpeed(_) => format!(
+            "{:.1}–{:.1} kn",
+            crate::units::mps_to_kn(lo),
+            crate::units::mps_to_kn(hi)
+        ),
+    };
     if lo >= hi {
         return Err(SteadyError::NoBalance(format!(
-            "{what} bracket [{lo:.4}, {hi:.4}] is empty inside the B-series range J ≤ {j0:.4}"
+            "{given} the propeller would run beyond its open-water data (J ≤ {j0:.4}) at every {what}"
         )));
     }
     let surge = |x: f64| match mode {
@@ -288,7 +301,10 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
         } else {
             "m/s"
         };
-        SteadyError::NoBalance(format!("{what} in [{lo:.4}, {hi:.4}] {unit}: {e}"))
+        SteadyError::NoBalance(format!(
+            "{given} no {what} in {range} makes the propeller thrust equal the hull resistance \
+             ({what} in [{lo:.4}, {hi:.4}] {unit}: {e})"
+        ))
     })?;
     Ok(match mode {
         Mode::ShipSpeed(v) => (x, v),

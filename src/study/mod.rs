@@ -14,6 +14,7 @@
 mod condition;
 mod holtrop_mennen;
 pub mod input;
+pub mod overrides;
 pub mod plausibility;
 mod raw;
 mod regulation;
@@ -332,6 +333,20 @@ const COUNT_LIMITS: [input::CountLimit<'static>; 3] = [
 pub fn load(path: &Path) -> Result<Study, InputError> {
     let text = input::read_text(path, "study file", input::MAX_STUDY_BYTES)?;
     parse(&text, path)
+}
+
+/// [`load`] with the command line's `--set` overrides applied to the text before it is validated
+/// ([`overrides`]); error lines are those of the file (`None` on a line an override added).
+pub fn load_with(path: &Path, changes: &[overrides::Override]) -> Result<Study, InputError> {
+    let text = input::read_text(path, "study file", input::MAX_STUDY_BYTES)?;
+    if changes.is_empty() {
+        return parse(&text, path);
+    }
+    let (text, added) = overrides::apply(&text, path, changes)?;
+    parse(&text, path).map_err(|mut e| {
+        e.line = e.line.and_then(|l| overrides::shift_line(l, &added));
+        e
+    })
 }
 
 /// Validates the study `text`; `path` names it in errors and is the base of the relative
