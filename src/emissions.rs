@@ -6,7 +6,7 @@
 //!   the capacity of bulk carriers, tankers, container ships and general cargo ships is the
 //!   deadweight DWT.
 //! * Reference line (MEPC.353(78), G2, Table 1): CII_ref = a · Capacity^−c.
-//! * Required CII (MEPC.338(76), G3, Table 1 as amended): CII_req = (1 − Z/100) · CII_ref with
+//! * Required CII (MEPC.338(76), G3, Table 1 as amended by MEPC.400(83)): CII_req = (1 − Z/100) · CII_ref with
 //!   the reduction factor Z of the year relative to 2019.
 //! * Rating (MEPC.354(78), G4, Table 1): boundaries exp(d_i) · CII_req, i = 1…4; A below the
 //!   first, E at or above the fourth.
@@ -110,16 +110,22 @@ impl ShipType {
 }
 
 /// First and last year with a reduction factor Z ([`reduction_factor_percent`]).
-pub const CII_YEARS: (u16, u16) = (2023, 2026);
+pub const CII_YEARS: (u16, u16) = (2023, 2030);
 
 /// The reduction factor Z [%] of `year` relative to the 2019 reference line (MEPC.338(76), G3,
-/// Table 1): 5, 7, 9, 11 for 2023–2026; `None` for other years (not in the resolution).
+/// Table 1, as amended by MEPC.400(83)): 5, 7, 9, 11 for 2023–2026 (MEPC.338(76)); 13.625,
+/// 16.25, 18.875, 21.5 for 2027–2030 (MEPC.400(83)); `None` for other years (not in the
+/// resolutions).
 pub fn reduction_factor_percent(year: u16) -> Option<f64> {
     match year {
         2023 => Some(5.0),
         2024 => Some(7.0),
         2025 => Some(9.0),
         2026 => Some(11.0),
+        2027 => Some(13.625),
+        2028 => Some(16.25),
+        2029 => Some(18.875),
+        2030 => Some(21.5),
         _ => None,
     }
 }

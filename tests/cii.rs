@@ -45,9 +45,26 @@ fn bulk_carrier_reference_required_and_boundaries() {
     for (got, want) in b.iter().zip([3.87360, 4.23393, 4.77444, 5.31494]) {
         close("boundary", *got, want, 1e-5);
     }
-    // Z of 2023-2026: 5, 7, 9, 11 % (MEPC.338(76)); none for other years.
-    let z: Vec<_> = (2022..=2027).map(reduction_factor_percent).collect();
-    assert_eq!(z, [None, Some(5.0), Some(7.0), Some(9.0), Some(11.0), None]);
+    // Z of 2023-2026: 5, 7, 9, 11 % (MEPC.338(76)); 2027-2030: 13.625, 16.25, 18.875, 21.5 %
+    // (MEPC.400(83)); none for other years.
+    let z: Vec<_> = (2022..=2031).map(reduction_factor_percent).collect();
+    assert_eq!(
+        z,
+        [
+            None,
+            Some(5.0),
+            Some(7.0),
+            Some(9.0),
+            Some(11.0),
+            Some(13.625),
+            Some(16.25),
+            Some(18.875),
+            Some(21.5),
+            None
+        ]
+    );
+    // 2030: CII_req = (1 − 0.215) · 5.06088 = 3.97279.
+    close("CII_req 2030", required_cii(&bulker(2030)), 3.97279, 1e-5);
     close(
         "CII_req 2023",
         required_cii(&bulker(2023)),
@@ -169,7 +186,7 @@ fn regulation_table_is_validated() {
             "ship_type = \"ferry\"",
             "regulation.ship_type",
         ),
-        ("cii_year = 2026", "cii_year = 2027", "regulation.cii_year"),
+        ("cii_year = 2026", "cii_year = 2031", "regulation.cii_year"),
         (
             "cii_year = 2026",
             "cii_year = 2025.5",

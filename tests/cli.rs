@@ -312,7 +312,10 @@ fn out_of_envelope_requests_are_explained() {
         let mut args = vec!["steady", "studies/bulker60k.toml", "--condition", "laden"];
         args.extend_from_slice(extra);
         let out = airlube().args(&args).output().unwrap();
-        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     let (code, err) = run(&["--engine-rpm", "200"]);
     assert_eq!(code, Some(2));
@@ -325,7 +328,10 @@ fn out_of_envelope_requests_are_explained() {
     assert!(err.contains("which covers 5–16 kn"), "{err}");
     let (code, err) = run(&["--speed-kn", "-3"]);
     assert_eq!(code, Some(2));
-    assert!(err.contains("--speed-kn -3: allowed: 0 < V ≤ 40 kn"), "{err}");
+    assert!(
+        err.contains("--speed-kn -3: allowed: 0 < V ≤ 40 kn"),
+        "{err}"
+    );
     let (code, err) = run(&["--engine-rpm", "5"]);
     assert_eq!(code, Some(3));
     assert!(err.contains("at 5.00 1/min no ship speed in"), "{err}");

@@ -20,7 +20,7 @@ pub(super) fn regulation(r: &RawRegulation, c: &Checker<'_>) -> Result<Regulatio
         "cii_year",
         &r.cii_year,
         Interval::closed(f64::from(CII_YEARS.0), f64::from(CII_YEARS.1)),
-        "year of the CII rating, with a reduction factor in MEPC.338(76)",
+        "year of the CII rating, with a reduction factor in MEPC.338(76) / MEPC.400(83)",
     )?;
     Ok(Regulation {
         ship_type,
@@ -32,7 +32,7 @@ pub(super) fn regulation(r: &RawRegulation, c: &Checker<'_>) -> Result<Regulatio
             "t",
             "deadweight, the CII capacity",
         )?,
-        // A whole number in [2023, 2026], so the conversion is exact.
+        // A whole number in [2023, 2030], so the conversion is exact.
         cii_year: year as u16,
         carbon_price_per_t_co2: c.in_range(
             "carbon_price_usd_per_t_co2",
