@@ -633,27 +633,57 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
 }
 
-/// The plain-sentence verdict on the optimum at the study's prices: economic or not, its NPV,
-/// and the break-even fuel price (MODEL.md §4.2 saving; NPV per [`crate::study::Economics::npv`]).
+/// `x` rounded to a whole number with thousands separators (`-642182.4` → `-642,182`).
+fn thousands(x: f64) -> String {
+    super::bins_section::group_thousands(&format!("{x:.0}"))
+}
+
+/// The plain-sentence verdict on the optimum at the study's prices: what it saves (fuel per
+/// year, MODEL.md §4.2 saving, its value at the fuel price, CO₂), its capital cost, economic or
+/// not with NPV ([`crate::study::Economics::npv`]) and payback, the break-even fuel price, and
+/// the break-even carbon price where the study gives the EU ETS data and the fuel alone does
+/// not pay ([`crate::emissions::break_even_carbon_price`]).
+
 pub fn verdict(study: &Study, outcome: &Outcome) -> String {
     let b = &outcome.best;
     let e = &study.economics;
     let price = e.fuel_price_per_t;
     let life = format!("{:.0} yr at {:.1} %", e.life_yr, 100.0 * e.discount_rate);
-    match e.break_even_fuel_price(b.capital_usd, b.fuel_saved_t) {
+    let co2 = b.fuel_saved_t * study.fuel.carbon_factor;
+    let saves = format!(
+        "the optimum saves {:.1} t/yr of fuel ({:.2} %, {} USD/yr) and {:.1} t CO₂/yr for a capital cost of {} USD; ",
+        b.fuel_saved_t,
+        100.0 * b.net_saving,
+        thousands(b.fuel_saved_t * price),
+        co2,
+        thousands(b.capital_usd)
+    );
+    let carbon = study.regulation.as_ref().and_then(|reg| {
+        crate::emissions::break_even_carbon_price(e, reg, b.capital_usd, b.fuel_saved_t, co2)
+            .filter(|_| b.npv_usd < 0.0)
+            .map(|p| format!(" With the EU ETS ({:.0} % of the CO₂ covered) it would pay from {p:.0} USD/t CO₂.", 100.0 * reg.ets_share))
+    });
+    let economics = match e.break_even_fuel_price(b.capital_usd, b.fuel_saved_t) {
         None => format!(
             "not economic: the optimum saves no fuel over this profile, so no fuel price makes it pay (fuel at {price:.0} USD/t)."
         ),
         Some(p) if b.npv_usd >= 0.0 => format!(
-            "economic at {price:.0} USD/t: NPV {:.0} USD over {life}, payback {}; it pays from {p:.0} USD/t.",
-            b.npv_usd,
+            "economic at {price:.0} USD/t: NPV {} USD over {life}, payback {}; it pays from {p:.0} USD/t.",
+            thousands(b.npv_usd),
             b.payback_yr.map_or("never".into(), |y| format!("{y:.1} yr"))
         ),
         Some(p) => format!(
-            "not economic at {price:.0} USD/t: NPV {:.0} USD over {life}; the break-even fuel price is {p:.0} USD/t.",
-            b.npv_usd
+            "not economic at {price:.0} USD/t: NPV {} USD over {life}, payback {}; the break-even fuel price is {p:.0} USD/t.",
+            thousands(b.npv_usd),
+            b.payback_yr.map_or("never".into(), |y| format!("{y:.1} yr"))
         ),
-    }
+    };
+    let saves = if b.fuel_saved_t > 0.0 {
+        saves
+    } else {
+        String::new()
+    };
+    format!("{saves}{economics}{}", carbon.unwrap_or_default())
 }
 
 fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Exploration) -> String {
@@ -822,6 +852,60 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     m
 }
 
+/// The anchor of a section heading: lower-case letters and digits, other runs as `-`.
+fn slug(title: &str) -> String {
+    let mut out = String::new();
+    for c in title.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
+/// The report's table of contents (its sections and figures), links to its tables, and links
+/// to the other parts of the report folder when they are there: the start design over the
+/// profile (`profile/`, from `evaluate --out`) and the transient runs (`transients/`, from
+/// `simulate --all --out`). `dir` is the staging folder inside the report folder, so the parts
+/// are looked for beside it.
+fn contents(md: &str, dir: &Path) -> String {
+    let sections: Vec<String> = md
+        .lines()
+        .filter_map(|l| l.strip_prefix("## "))
+        .chain(["Figures"])
+        .map(|t| format!("<a href=\"#{}\">{t}</a>", slug(t)))
+        .collect();
+    let mut nav = format!("<nav><p>Contents: {}.</p>\n", sections.join(" · "));
+    let tables: Vec<String> = ["designs", "optimum_bins", "limit_prices", "sensitivity"]
+        .iter()
+        .filter(|t| dir.join(format!("{t}.csv")).exists())
+        .map(|t| format!("<a href=\"{t}.csv\">{t}</a> (<a href=\"{t}.parquet\">Parquet</a>)"))
+        .collect();
+    nav.push_str(&format!(
+        "<p>Tables: {}; <a href=\"summary.json\">summary.json</a>, <a href=\"summary.md\">summary.md</a>.</p>\n",
+        tables.join(", ")
+    ));
+    let folder = dir.parent().unwrap_or(dir);
+    let parts: Vec<String> = [
+        ("profile/summary.json", "the start design over the profile"),
+        ("transients/", "every transient scenario of the study"),
+    ]
+    .iter()
+    .filter(|(p, _)| folder.join(p).exists())
+    .map(|(p, what)| format!("<a href=\"{p}\">{what}</a> (<code>{p}</code>)"))
+    .collect();
+    if !parts.is_empty() {
+        nav.push_str(&format!(
+            "<p>Other parts of this report: {}.</p>\n",
+            parts.join("; ")
+        ));
+    }
+    nav.push_str("</nav>\n");
+    nav
+}
+
 fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     let mut h = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>airlube report</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}</style></head><body>\n");
     // Minimal Markdown: headings, tables (first row as header cells, numbers grouped by
@@ -836,7 +920,9 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
         if let Some(t) = esc.strip_prefix("# ") {
             h.push_str(&format!("<h1>{t}</h1>\n"));
         } else if let Some(t) = esc.strip_prefix("## ") {
-            h.push_str(&format!("<h2>{t}</h2>\n"));
+            h.push_str(&format!("<h2 id=\"{}\">{t}</h2>\n", slug(t)));
+        } else if esc.starts_with("Verdict:") {
+            h.push_str(&format!("<p>{esc}</p>\n{}", contents(md, dir)));
         } else if esc.starts_with('|') {
             if esc.starts_with("|---") {
                 continue;
@@ -865,7 +951,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     if in_table {
         h.push_str("</table>\n");
     }
-    h.push_str("<h2>Figures</h2>\n");
+    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for (stem, caption) in figures {
         let svg = fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap_or_default();
         let svg = svg.trim_start_matches(|c| c != '<');
