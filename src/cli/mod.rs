@@ -27,6 +27,8 @@ use crate::study;
 use crate::study::overrides::Override;
 use crate::units::kn_to_mps;
 
+mod progress;
+
 /// Exit code for bad input (arguments, study or profile files).
 pub const EXIT_INPUT: u8 = 2;
 /// Exit code for an output that could not be written.
@@ -831,18 +833,23 @@ fn simulate_cmd(
         ));
     }
     let validity = Validity { j_max: study.j_max };
+    let bar = progress::counter(progress::shown(json), chosen.len() as u64, "scenarios");
     let results: Vec<Result<crate::transient::Run, String>> = chosen
         .par_iter()
         .map(|sc| {
             let ship = Ship::new(&study.plant, &sc.condition).map_err(|e| e.to_string())?;
-            crate::transient::run(
+            let run = crate::transient::run(
                 &ship,
                 &crate::transient::ScenarioSpec::from_study(sc),
                 &validity,
             )
-            .map_err(|e| format!("{}: {e}", sc.name))
+            .map_err(|e| format!("{}: {e}", sc.name));
+            bar.inc(1);
+            bar.set_message(sc.name.clone());
+            run
         })
         .collect();
+    bar.finish_and_clear();
     let mut failed = false;
     let mut figures = Vec::new();
     let mut runs = Vec::new();
@@ -925,8 +932,6 @@ struct OptimiseArgs {
 }
 
 fn optimise_cmd(path: &Path, args: &OptimiseArgs, sets: &[Override]) -> ExitCode {
-    use std::io::IsTerminal;
-
     use crate::optimise::{explore, problem};
     use crate::report::optimise_report::{summary_json, write_report, Exploration};
 
@@ -971,13 +976,7 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs, sets: &[Override]) -> ExitCode
     if !args.json && !args.quiet {
         warn_all(&start_eval);
     }
-    let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
-    let bar = if show {
-        indicatif::ProgressBar::new_spinner()
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    let bar = progress::spinner(progress::shown(args.quiet || args.json));
     let progress = |msg: &str| bar.set_message(msg.to_string());
     let outcome = match crate::optimise::optimise(&study, &prof, &progress) {
         Ok(o) => o,
