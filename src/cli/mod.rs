@@ -346,8 +346,7 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
         } => steady(
             &study,
             &condition,
-            speed_kn,
-            engine_rpm,
+            (speed_kn, engine_rpm),
             bleed_fraction,
             assist.into(),
             json,
@@ -541,8 +540,7 @@ fn resistance_cmd(
 fn steady(
     path: &std::path::Path,
     condition: &str,
-    speed_kn: Option<f64>,
-    engine_rpm: Option<f64>,
+    (speed_kn, engine_rpm): (Option<f64>, Option<f64>),
     beta: f64,
     law: AssistLaw,
     json: bool,

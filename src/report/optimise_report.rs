@@ -643,7 +643,6 @@ fn thousands(x: f64) -> String {
 /// not with NPV ([`crate::study::Economics::npv`]) and payback, the break-even fuel price, and
 /// the break-even carbon price where the study gives the EU ETS data and the fuel alone does
 /// not pay ([`crate::emissions::break_even_carbon_price`]).
-
 pub fn verdict(study: &Study, outcome: &Outcome) -> String {
     let b = &outcome.best;
     let e = &study.economics;
