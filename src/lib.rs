@@ -21,6 +21,7 @@ pub mod evaluate;
 pub mod model;
 pub mod optimise;
 pub mod params;
+pub mod particulars;
 pub mod plant;
 pub mod profile;
 pub mod report;

@@ -26,6 +26,8 @@ use crate::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity
 use crate::study;
 use crate::units::kn_to_mps;
 
+mod new;
+
 /// Exit code for bad input (arguments, study or profile files).
 pub const EXIT_INPUT: u8 = 2;
 /// Exit code for an output that could not be written.
@@ -201,6 +203,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write a complete study from a short particulars file (ship type, dimensions, drafts, C_B,
+    /// design speed, engine, propeller); never replaces a file.
+    New {
+        /// Particulars file (TOML).
+        #[arg(long)]
+        particulars: PathBuf,
+        /// The study file to write (must not exist; its folder must).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Solve one steady operating point of the plant (MODEL.md §1.12).
     Steady {
         /// Study file (TOML).
@@ -314,6 +326,7 @@ fn dispatch(command: Command) -> ExitCode {
             speeds,
             json,
         } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json),
+        Command::New { particulars, out } => new::new_cmd(&particulars, &out),
         Command::Steady {
             study,
             condition,
