@@ -1,6 +1,9 @@
 //! `airlube resistance`: the resistance breakdown of a loading condition's method at one speed
-//! and its calm-water speed–power table (MODEL.md §1.4, §4.6). SI inside; kN, kW, kn and 1/min
-//! only in the printed text.
+//! and its calm-water speed–power table (MODEL.md §1.4, §4.6), printed and, with `--out`, written
+//! as a table (CSV, Parquet) and a figure (PNG, SVG). SI inside; kN, kW, kn and 1/min only in the
+//! printed text and the figure.
+
+use std::path::Path;
 
 use serde_json::{json, Value};
 
@@ -8,6 +11,10 @@ use crate::model::hull::{breakdown, fit_range};
 use crate::model::resistance::holtrop_mennen::froude_number;
 use crate::model::resistance::{Breakdown, Method};
 use crate::plant::Ship;
+use crate::report::{
+    frame, render, write_table, Colour, Column, Draw, Figure, OutputError, Panel, Series,
+    SeriesStyle,
+};
 use crate::study::input::format_number;
 use crate::study::plausibility::at_speed_against;
 use crate::units::{kn_to_mps, mps_to_kn};
@@ -232,4 +239,101 @@ pub fn table_json(rows: &[SpeedPower]) -> Value {
             })
             .collect(),
     )
+}
+
+/// The rows as report columns (`V_kn`, `R_total_N`, `P_E_W`, `P_D_W`, `n_rpm`, `J`,
+/// `mcr_fraction`; empty where no self-propulsion point exists), SI except the named units.
+pub fn table_columns(ship: &Ship<'_>, rows: &[SpeedPower]) -> Vec<Column> {
+    let prop = |f: fn(&(f64, f64, f64)) -> f64| -> Vec<Option<f64>> {
+        rows.iter().map(|r| r.propeller.as_ref().map(f)).collect()
+    };
+    vec![
+        Column::Str("condition".into(), vec![ship.cond.name.clone(); rows.len()]),
+        Column::F64("V_kn".into(), rows.iter().map(|r| mps_to_kn(r.speed)).collect()),
+        Column::F64("R_total_N".into(), rows.iter().map(|r| r.r_total).collect()),
+        Column::F64("P_E_W".into(), rows.iter().map(|r| r.p_e).collect()),
+        Column::OptF64("P_D_W".into(), prop(|p| p.2)),
+        Column::OptF64("n_rpm".into(), prop(|p| 60.0 * p.0)),
+        Column::OptF64("J".into(), prop(|p| p.1)),
+        Column::OptF64(
+            "mcr_fraction".into(),
+            rows.iter().map(|r| r.mcr_fraction).collect(),
+        ),
+    ]
+}
+
+/// The speed–power figure of the rows: effective and delivered power [kW] (left) and brake
+/// power in % MCR on the calm-water propeller curve (right) against ship speed.
+pub fn figure(ship: &Ship<'_>, rows: &[SpeedPower]) -> Figure {
+    let line = |label: &str, pts: Vec<(f64, f64)>, colour: usize| Series {
+        label: label.to_string(),
+        x: pts.iter().map(|p| p.0).collect(),
+        y: pts.iter().map(|p| p.1).collect(),
+        style: SeriesStyle {
+            draw: Draw::LineAndPoints,
+            colour: Colour::Palette(colour),
+        },
+    };
+    let kn = |r: &SpeedPower| mps_to_kn(r.speed);
+    let p_e = rows.iter().map(|r| (kn(r), r.p_e / 1e3)).collect();
+    let p_d = rows
+        .iter()
+        .filter_map(|r| r.propeller.map(|p| (kn(r), p.2 / 1e3)))
+        .collect();
+    let mcr = rows
+        .iter()
+        .filter_map(|r| r.mcr_fraction.map(|f| (kn(r), 100.0 * f)))
+        .collect();
+    let ends = rows
+        .first()
+        .zip(rows.last())
+        .map_or(Vec::new(), |(a, b)| vec![(kn(a), 100.0), (kn(b), 100.0)]);
+    let mcr_line = Series {
+        label: "MCR (100 %)".into(),
+        x: ends.iter().map(|p| p.0).collect(),
+        y: ends.iter().map(|p| p.1).collect(),
+        style: SeriesStyle {
+            draw: Draw::Line,
+            colour: Colour::Palette(7),
+        },
+    };
+    let panel = |title: &str, y_label: &str, series: Vec<Series>| Panel {
+        title: title.to_string(),
+        x_label: "ship speed [kn]".into(),
+        y_label: y_label.to_string(),
+        series,
+        y_range: None,
+    };
+    Figure {
+        title: format!(
+            "Calm-water speed–power, condition {} ({}), β = 0",
+            ship.cond.name,
+            method_label(ship)
+        ),
+        panels: vec![
+            panel(
+                "effective and delivered power",
+                "power [kW]",
+                vec![
+                    line("effective power P_E", p_e, 0),
+                    line("delivered power P_D", p_d, 1),
+                ],
+            ),
+            panel(
+                "brake power on the propeller curve",
+                "brake power P_D/η_s [% MCR]",
+                vec![line("brake power on the propeller curve", mcr, 2), mcr_line],
+            ),
+        ],
+        layout: (1, 2),
+        size: (1400, 650),
+    }
+}
+
+/// Writes `speed_power.csv`/`.parquet` and `speed_power.png`/`.svg` of the rows into `dir` (a
+/// staging folder of [`crate::report::OutDir::publish`]).
+pub fn write_outputs(ship: &Ship<'_>, rows: &[SpeedPower], dir: &Path) -> Result<(), OutputError> {
+    let mut df = frame(table_columns(ship, rows))?;
+    write_table(&mut df, dir, "speed_power")?;
+    render(&figure(ship, rows), dir, "speed_power")
 }

@@ -199,6 +199,10 @@ enum Command {
         /// curve.
         #[arg(long)]
         speeds: Option<String>,
+        /// Output directory for the speed–power table (CSV, Parquet) and figure (PNG, SVG);
+        /// with --speeds only.
+        #[arg(long, requires = "speeds")]
+        out: Option<PathBuf>,
         /// Print JSON (SI keys) instead of a table.
         #[arg(long)]
         json: bool,
@@ -324,8 +328,15 @@ fn dispatch(command: Command) -> ExitCode {
             condition,
             speed_kn,
             speeds,
+            out,
             json,
-        } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json),
+        } => resistance_cmd(
+            &study,
+            &condition,
+            (speed_kn, speeds.as_deref()),
+            out.as_deref(),
+            json,
+        ),
         Command::New { particulars, out } => new::new_cmd(&particulars, &out),
         Command::Steady {
             study,
@@ -471,12 +482,12 @@ fn warn_all(eval: &crate::evaluate::Evaluation) {
 }
 
 /// `airlube resistance`: the breakdown of the condition's resistance method at `speed_kn`, or
-/// the speed–power table at the speeds of `speeds` (`a:b:step`).
+/// the speed–power table at the speeds of `speeds` (`a:b:step`), also written into `out`.
 fn resistance_cmd(
     path: &Path,
     condition: &str,
-    speed_kn: Option<f64>,
-    speeds: Option<&str>,
+    (speed_kn, speeds): (Option<f64>, Option<&str>),
+    out: Option<&Path>,
     json: bool,
 ) -> ExitCode {
     use crate::speed_power as sp;
@@ -509,8 +520,20 @@ fn resistance_cmd(
     {
         return input_error(format!("{}: {e}", path.display()));
     }
+    let mut claimed = match claim_out(out, &[path], "resistance") {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
     let text = if speeds.is_some() {
         let rows = sp::table(&ship, &speeds_kn);
+        if let Some(dir) = claimed.as_mut() {
+            let written = dir.publish(Publish::Replace, |stage| {
+                sp::write_outputs(&ship, &rows, stage)
+            });
+            if let Err(e) = written {
+                return output_error(e);
+            }
+        }
         if json {
             format!("{}\n", sp::table_json(&rows))
         } else {
