@@ -249,7 +249,10 @@ pub fn table_columns(ship: &Ship<'_>, rows: &[SpeedPower]) -> Vec<Column> {
     };
     vec![
         Column::Str("condition".into(), vec![ship.cond.name.clone(); rows.len()]),
-        Column::F64("V_kn".into(), rows.iter().map(|r| mps_to_kn(r.speed)).collect()),
+        Column::F64(
+            "V_kn".into(),
+            rows.iter().map(|r| mps_to_kn(r.speed)).collect(),
+        ),
         Column::F64("R_total_N".into(), rows.iter().map(|r| r.r_total).collect()),
         Column::F64("P_E_W".into(), rows.iter().map(|r| r.p_e).collect()),
         Column::OptF64("P_D_W".into(), prop(|p| p.2)),

@@ -201,7 +201,7 @@ enum Command {
         speeds: Option<String>,
         /// Output directory for the speed–power table (CSV, Parquet) and figure (PNG, SVG);
         /// with --speeds only.
-        #[arg(long, requires = "speeds")]
+        #[arg(long)]
         out: Option<PathBuf>,
         /// Print JSON (SI keys) instead of a table.
         #[arg(long)]
@@ -519,6 +519,9 @@ fn resistance_cmd(
         .find_map(|&v| sp::method_range(&ship, kn_to_mps(v)).err())
     {
         return input_error(format!("{}: {e}", path.display()));
+    }
+    if out.is_some() && speeds.is_none() {
+        return input_error("--out: allowed only with --speeds (the speed–power table and figure)");
     }
     let mut claimed = match claim_out(out, &[path], "resistance") {
         Ok(c) => c,

@@ -200,7 +200,8 @@ pub fn round_sig(x: f64, digits: i32) -> f64 {
 pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64, f64, f64, f64) {
     let e = &p.engine;
     let power = e.p_mcr / r.p_mcr;
-    let swept = e.swept_volume() * e.cylinders / (crate::model::engine::swept_volume(r) * r.cylinders);
+    let swept =
+        e.swept_volume() * e.cylinders / (crate::model::engine::swept_volume(r) * r.cylinders);
     let port_area = e.bore * e.bore * e.cylinders / (r.bore * r.bore * r.cylinders);
     let mut n = Engine {
         cylinders: e.cylinders,
@@ -224,7 +225,14 @@ pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64, f64, f64, f64) {
 /// One loading condition of the plant for the pitch solve, as the study loader builds it from
 /// the written keys: draft, C_B, k₁ and the HM82 (23)–(25) propulsion factors at the design
 /// speed, the P19 fit over `fit` [m/s].
-fn condition(plant: &Plant, name: &str, h: &HmHull, a_t: f64, fit: [f64; 2], v_d: f64) -> Result<LoadingCondition, String> {
+fn condition(
+    plant: &Plant,
+    name: &str,
+    h: &HmHull,
+    a_t: f64,
+    fit: [f64; 2],
+    v_d: f64,
+) -> Result<LoadingCondition, String> {
     let prop = &plant.propeller;
     let est = hm::propulsion_factors(&plant.env, h, prop.diameter, prop.ear, v_d);
     let mut c = LoadingCondition {
@@ -243,8 +251,9 @@ fn condition(plant: &Plant, name: &str, h: &HmHull, a_t: f64, fit: [f64; 2], v_d
         eta_r: est.eta_r,
         k: [0.0; 3],
     };
-    c.k = fit_condition(&plant.env, &plant.hull, &c)
-        .map_err(|e| format!("condition {name}: the P19 fit of the Holtrop–Mennen resistance failed ({e})"))?;
+    c.k = fit_condition(&plant.env, &plant.hull, &c).map_err(|e| {
+        format!("condition {name}: the P19 fit of the Holtrop–Mennen resistance failed ({e})")
+    })?;
     Ok(c)
 }
 
@@ -278,8 +287,22 @@ pub fn derive(p: &Particulars, reference: &Study) -> Result<Derived, String> {
     plant.propeller.ear = EXPANDED_AREA_RATIO;
     let fit = [kn_to_mps(fit_kn.0), kn_to_mps(fit_kn.1)];
     plant.conditions = vec![
-        condition(&plant, "laden", &laden, transverse_area(p, &p.laden), fit, p.design_speed)?,
-        condition(&plant, "ballast", &ballast, transverse_area(p, &p.ballast), fit, p.design_speed)?,
+        condition(
+            &plant,
+            "laden",
+            &laden,
+            transverse_area(p, &p.laden),
+            fit,
+            p.design_speed,
+        )?,
+        condition(
+            &plant,
+            "ballast",
+            &ballast,
+            transverse_area(p, &p.ballast),
+            fit,
+            p.design_speed,
+        )?,
     ];
     let pitch_ratio = solve_pitch(&plant)?;
     Ok(Derived {
@@ -308,7 +331,11 @@ fn mcr_speed_excess(plant: &Plant, pd: f64) -> Option<f64> {
 fn solve_pitch(plant: &Plant) -> Result<f64, String> {
     let (lo, hi) = PD_RANGE;
     let ends = (mcr_speed_excess(plant, lo), mcr_speed_excess(plant, hi));
-    let show = |x: Option<f64>| x.map_or("nowhere".to_string(), |x| format!("{:.1} %", 100.0 * (1.0 + x)));
+    let show = |x: Option<f64>| {
+        x.map_or("nowhere".to_string(), |x| {
+            format!("{:.1} %", 100.0 * (1.0 + x))
+        })
+    };
     let bracketed = matches!(ends, (Some(a), Some(b)) if a > 0.0 && b < 0.0);
     if !bracketed {
         return Err(format!(
@@ -355,9 +382,12 @@ pub fn summary(s: &Study, p: &Particulars) -> Result<Summary, String> {
     let ballast = ship("ballast")?;
     let e = &s.plant.engine;
     let n_star = |sh: &Ship<'_>| {
-        mcr_propeller_speed(sh)
-            .map(|n| n / e.n_mcr)
-            .ok_or_else(|| format!("condition {}: no propeller speed absorbs P_MCR", sh.cond.name))
+        mcr_propeller_speed(sh).map(|n| n / e.n_mcr).ok_or_else(|| {
+            format!(
+                "condition {}: no propeller speed absorbs P_MCR",
+                sh.cond.name
+            )
+        })
     };
     let point = at_speed(&laden, p.design_speed)
         .ok_or("no self-propulsion point at the design speed laden")?;

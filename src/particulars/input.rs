@@ -162,8 +162,22 @@ pub fn parse(text: &str, path: &Path) -> Result<Particulars, InputError> {
         "m",
         "length between perpendiculars",
     )?;
-    let beam = h.in_range("beam_m", &raw.hull.beam_m, BEAM_M.0, BEAM_M.1, "m", "moulded breadth")?;
-    ratio(&h, "beam_m", &raw.hull.beam_m, l_pp / beam, LENGTH_BEAM, "L_pp/B")?;
+    let beam = h.in_range(
+        "beam_m",
+        &raw.hull.beam_m,
+        BEAM_M.0,
+        BEAM_M.1,
+        "m",
+        "moulded breadth",
+    )?;
+    ratio(
+        &h,
+        "beam_m",
+        &raw.hull.beam_m,
+        l_pp / beam,
+        LENGTH_BEAM,
+        "L_pp/B",
+    )?;
     let kn = h.in_range(
         "design_speed_kn",
         &raw.hull.design_speed_kn,
@@ -184,7 +198,11 @@ pub fn parse(text: &str, path: &Path) -> Result<Particulars, InputError> {
     )?;
     let laden = draft(&raw.laden, &c.table("laden"), l_pp, beam, LWL_PER_LPP_LADEN)?;
     let ballast = draft(&raw.ballast, &c.table("ballast"), l_pp, beam, 1.0)?;
-    let ballast_key = if raw.ballast.draft_m.is_some() { "draft_m" } else { "draft_aft_m" };
+    let ballast_key = if raw.ballast.draft_m.is_some() {
+        "draft_m"
+    } else {
+        "draft_aft_m"
+    };
     let ballast_span = raw
         .ballast
         .draft_m
@@ -325,7 +343,12 @@ fn draft(
     let (t_f, t_a, key, span) = match (&r.draft_m, &r.draft_fore_m, &r.draft_aft_m) {
         (Some(t), None, None) => {
             let t = one("draft_m", t)?;
-            (t, t, "draft_m", r.draft_m.as_ref().map_or(0..0, Spanned::span))
+            (
+                t,
+                t,
+                "draft_m",
+                r.draft_m.as_ref().map_or(0..0, Spanned::span),
+            )
         }
         (None, Some(f), Some(a)) => {
             let t_f = one("draft_fore_m", f)?;
@@ -362,7 +385,14 @@ fn draft(
         )?,
     };
     let raw_t = Spanned::new(span, d.mean());
-    ratio(c, key, &raw_t, beam / d.mean(), BEAM_DRAFT, "B/T (mean draft), Holtrop–Mennen data")?;
+    ratio(
+        c,
+        key,
+        &raw_t,
+        beam / d.mean(),
+        BEAM_DRAFT,
+        "B/T (mean draft), Holtrop–Mennen data",
+    )?;
     let c_b = hm_block_coefficient(d.c_b, lwl_per_lpp);
     ratio(
         c,
@@ -399,7 +429,14 @@ fn engine(r: &RawEngine, c: &Checker<'_>) -> Result<EngineParticulars, InputErro
         Interval::closed(CYLINDERS.0, CYLINDERS.1),
         "number of cylinders",
     )?;
-    let bore = c.in_range("bore_m", &r.bore_m, BORE_M.0, BORE_M.1, "m", "cylinder bore")?;
+    let bore = c.in_range(
+        "bore_m",
+        &r.bore_m,
+        BORE_M.0,
+        BORE_M.1,
+        "m",
+        "cylinder bore",
+    )?;
     let stroke = c.in_range(
         "stroke_m",
         &r.stroke_m,

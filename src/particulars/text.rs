@@ -7,9 +7,8 @@
 use std::fmt::Write as _;
 
 use super::derive::{
-    depth_per_draft, rudder_area, transverse_area, Derived, APPENDAGE_FORM_FACTOR,
-    BULB_AREA_RATIO, BULB_HEIGHT_PER_TF, EXPANDED_AREA_RATIO, LWL_PER_LPP_BALLAST,
-    LWL_PER_LPP_LADEN,
+    depth_per_draft, rudder_area, transverse_area, Derived, APPENDAGE_FORM_FACTOR, BULB_AREA_RATIO,
+    BULB_HEIGHT_PER_TF, EXPANDED_AREA_RATIO, LWL_PER_LPP_BALLAST, LWL_PER_LPP_LADEN,
 };
 use super::{Draft, Particulars, REFERENCE_PATH, REFERENCE_STUDY};
 use crate::model::resistance::holtrop_mennen::{self as hm, HmHull};
@@ -179,7 +178,11 @@ fn header(o: &mut Out, p: &Particulars) {
     };
     o.key("description", &quoted(&description), "P");
     if let Some(profile) = &p.profile {
-        o.key("profile", &quoted(profile), "P operating profile, relative to this file");
+        o.key(
+            "profile",
+            &quoted(profile),
+            "P operating profile, relative to this file",
+        );
     }
 }
 
@@ -193,7 +196,11 @@ fn hull(o: &mut Out, p: &Particulars) {
         "correlation_allowance",
         "R regression method only (Holtrop-Mennen has its own C_A)",
     );
-    o.copy_value("hull", "froude_ref", "R regression method only (not used here)");
+    o.copy_value(
+        "hull",
+        "froude_ref",
+        "R regression method only (not used here)",
+    );
     o.copy_key("hull", "wind_drag_coefficient");
     o.copy_key("hull", "added_mass_fraction");
 }
@@ -225,7 +232,10 @@ fn condition(
         o.0,
         "# D: wake fraction, thrust deduction and eta_R by HM82 (23)-(25) at the design speed (no keys)"
     );
-    o.table(&format!("condition.{name}.holtrop_mennen"), "HM82 input data");
+    o.table(
+        &format!("condition.{name}.holtrop_mennen"),
+        "HM82 input data",
+    );
     o.key("variant", &quoted("1982"), "C Holtrop & Mennen (1982)");
     o.key(
         "length_wl_m",
@@ -250,12 +260,18 @@ fn condition(
     o.key(
         "lcb_percent_lwl",
         &num(h.lcb_pct),
-        &format!("D 8.80 - 38.9 Fn (Schneekluth & Bertram), Fn {:.4} on L_WL at the design speed", froude),
+        &format!(
+            "D 8.80 - 38.9 Fn (Schneekluth & Bertram), Fn {:.4} on L_WL at the design speed",
+            froude
+        ),
     );
     o.key(
         "midship_coefficient",
         &num(h.c_m),
-        &format!("D 1.006 - 0.0056 C_B^-3.56 (Kerlen 1970), C_B {:.4} on L_WL", c_b),
+        &format!(
+            "D 1.006 - 0.0056 C_B^-3.56 (Kerlen 1970), C_B {:.4} on L_WL",
+            c_b
+        ),
     );
     o.key(
         "waterplane_coefficient",
@@ -273,7 +289,10 @@ fn condition(
     o.key(
         "bulb_centre_height_m",
         &num(h.h_b),
-        &format!("D {} T_F, as the HM82 example", format_number(BULB_HEIGHT_PER_TF)),
+        &format!(
+            "D {} T_F, as the HM82 example",
+            format_number(BULB_HEIGHT_PER_TF)
+        ),
     );
     o.key("transom_area_m2", "0.0", "C no immersed transom at rest");
     let a_r = rudder_area(p.laden.mean(), p.l_pp, p.beam);
@@ -297,7 +316,11 @@ fn condition(
         "C HM82: 10 U sections with Hogner stern (full forms), 0 normal sections",
     );
     let v_kn = mps_to_kn(p.design_speed);
-    o.key("service_speed_kn", &num(v_kn), "P design speed (wake estimate)");
+    o.key(
+        "service_speed_kn",
+        &num(v_kn),
+        "P design speed (wake estimate)",
+    );
     o.key(
         "min_speed_kn",
         &num(d.fit_kn.0),
@@ -361,7 +384,10 @@ fn propeller(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
     o.key(
         "rotating_inertia_kg_m2",
         &num(r.plant.propeller.inertia * d.scale.inertia),
-        &format!("R x {:.4}: propeller + entrained water ∝ rho D^5", d.scale.inertia),
+        &format!(
+            "R x {:.4}: propeller + entrained water ∝ rho D^5",
+            d.scale.inertia
+        ),
     );
 }
 
@@ -370,19 +396,28 @@ fn engine(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
     let e = &d.engine;
     let re = &r.plant.engine;
     let pe = &p.engine;
-    o.table("engine", "MODEL.md §1.7: scaled from the reference 6S50ME-C class");
+    o.table(
+        "engine",
+        "MODEL.md §1.7: scaled from the reference 6S50ME-C class",
+    );
     o.key("cylinders", &format_number(pe.cylinders), "P");
     o.key("bore_m", &num(pe.bore), "P");
     o.key(
         "stroke_m",
         &num(pe.stroke),
-        &format!("P (D swept volume {} m3 per cylinder)", num(pe.swept_volume())),
+        &format!(
+            "P (D swept volume {} m3 per cylinder)",
+            num(pe.swept_volume())
+        ),
     );
     o.key("mcr_speed_rpm", &num(pe.n_mcr * 60.0), "P");
     o.key(
         "mcr_power_kw",
         &num(pe.p_mcr / 1e3),
-        &format!("P (D BMEP_MCR = P/(V_c z n) = {} bar)", num(pe.bmep() / 1e5)),
+        &format!(
+            "P (D BMEP_MCR = P/(V_c z n) = {} bar)",
+            num(pe.bmep() / 1e5)
+        ),
     );
     o.key(
         "imep_mcr_bar",
@@ -421,12 +456,18 @@ fn engine(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
     o.key(
         "cylinder_flow_area_m2",
         &num(e.mu_a_e),
-        &format!("R x {:.4}: scavenge/exhaust port area ∝ bore^2 z", s.port_area),
+        &format!(
+            "R x {:.4}: scavenge/exhaust port area ∝ bore^2 z",
+            s.port_area
+        ),
     );
     o.key(
         "turbine_flow_area_m2",
         &num(e.mu_a_t),
-        &format!("R x {:.4}: turbocharger matched to the MCR air flow ∝ P_MCR", s.power),
+        &format!(
+            "R x {:.4}: turbocharger matched to the MCR air flow ∝ P_MCR",
+            s.power
+        ),
     );
     for key in [
         "compressor_efficiency",
@@ -451,7 +492,10 @@ fn engine(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
 /// `[air_distribution]` (pipe ∝ L_pp, injectors ∝ B) and `[assist]` (gains ∝ P_MCR).
 fn air_and_assist(o: &mut Out, r: &Study, d: &Derived) {
     let s = &d.scale;
-    o.table("air_distribution", "MODEL.md §1.8 (pipe diameter: [design] d_pipe_m)");
+    o.table(
+        "air_distribution",
+        "MODEL.md §1.8 (pipe diameter: [design] d_pipe_m)",
+    );
     o.key(
         "pipe_length_m",
         &num(r.plant.air.length * s.length),
@@ -471,13 +515,19 @@ fn air_and_assist(o: &mut Out, r: &Study, d: &Derived) {
         &num(r.plant.air.cda_inj * s.beam),
         &format!("R x {:.4}: injector row across the bottom ∝ B", s.beam),
     );
-    o.table("assist", "MODEL.md §1.9.4, §1.10 (rating, droop gain: [design])");
+    o.table(
+        "assist",
+        "MODEL.md §1.9.4, §1.10 (rating, droop gain: [design])",
+    );
     o.copy_key("assist", "motor_efficiency");
     o.copy_key("assist", "genset_sfoc_g_per_kwh");
     o.key(
         "astatic_kp_w_per_pa",
         &num(r.plant.assist.k_pa * s.power),
-        &format!("R x {:.4}: assist power per pressure error ∝ P_MCR", s.power),
+        &format!(
+            "R x {:.4}: assist power per pressure error ∝ P_MCR",
+            s.power
+        ),
     );
     o.key(
         "astatic_ki_w_per_pa_s",
@@ -504,12 +554,18 @@ fn controllers(o: &mut Out, p: &Particulars, r: &Study) {
     }
     let c = &r.plant.controllers;
     let n_ref = r.plant.engine.n_mcr;
-    for (key, n, what) in [("min_speed_rpm", c.n_min, "n_min"), ("max_speed_rpm", c.n_max, "n_max")] {
+    for (key, n, what) in [
+        ("min_speed_rpm", c.n_min, "n_min"),
+        ("max_speed_rpm", c.n_max, "n_max"),
+    ] {
         let f = n / n_ref;
         o.key(
             key,
             &num(f * p.engine.n_mcr * 60.0),
-            &format!("{what} = {} n_MCR (as R)", format_number((f * 1e4).round() / 1e4)),
+            &format!(
+                "{what} = {} n_MCR (as R)",
+                format_number((f * 1e4).round() / 1e4)
+            ),
         );
     }
     o.copy_key("controllers", "scavenge_limiter");
@@ -518,7 +574,12 @@ fn controllers(o: &mut Out, p: &Particulars, r: &Study) {
 /// `{ start = …, min = …, max = … }` of `v` scaled by `k`, rounded to `digits` significant digits.
 fn scaled_var(v: &crate::study::DesignVar, k: f64, unit: f64, digits: i32) -> String {
     let r = |x: f64| float(super::derive::round_sig(x * k / unit, digits));
-    format!("{{ start = {}, min = {}, max = {} }}", r(v.start), r(v.min), r(v.max))
+    format!(
+        "{{ start = {}, min = {}, max = {} }}",
+        r(v.start),
+        r(v.min),
+        r(v.max)
+    )
 }
 
 /// `[design]`: pipe diameter ∝ √G_nom (same velocity at the same bleed fraction), assist rating
@@ -538,11 +599,17 @@ fn design(o: &mut Out, r: &Study, d: &Derived) {
     );
     o.copy_key("design", "bleed_limit");
     o.with_comment(
-        &format!("assist_rating_kw = {}", scaled_var(&ds.assist_rating, s.power, 1e3, 3)),
+        &format!(
+            "assist_rating_kw = {}",
+            scaled_var(&ds.assist_rating, s.power, 1e3, 3)
+        ),
         &format!("R x {:.4}: ∝ P_MCR", s.power),
     );
     o.with_comment(
-        &format!("droop_gain_w_per_pa = {}", scaled_var(&ds.droop_gain, s.power, 1.0, 3)),
+        &format!(
+            "droop_gain_w_per_pa = {}",
+            scaled_var(&ds.droop_gain, s.power, 1.0, 3)
+        ),
         &format!("R x {:.4}: ∝ P_MCR", s.power),
     );
     o.copy_key("design", "assist_law");
