@@ -151,6 +151,7 @@ fn derived_values_are_the_stated_relations() {
     close(&t, "controllers.max_speed_rpm", 1.05 * 95.0);
     assert_eq!(t["study"]["name"].as_str(), Some("kamsarmax82k"));
     assert_eq!(t["regulation"]["ship_type"].as_str(), Some("bulk_carrier"));
+    assert_eq!(value(&t, "regulation.deadweight_t"), 82000.0);
 }
 
 /// The shipped study is byte for byte what `airlube new` writes from the shipped particulars,
@@ -256,7 +257,7 @@ fn bad_particulars_are_refused_with_key_and_range() {
     refused(
         &variant("draft_aft_m = 9.5 ", "draft_aft_m = 7.0 "),
         "ballast.draft_aft_m",
-        &["B/T"],
+        &["B/T", "[2.1, 4]"],
     );
     refused(
         &variant("stroke_m = 2.40", "stroke_m = 4.0"),
@@ -413,4 +414,38 @@ fn resistance_out_writes_table_and_figure() {
     ]);
     assert_eq!(code, 2, "--out without --speeds");
     let _ = fs::remove_dir_all(&dir);
+}
+
+/// The README's "Your own ship" block is what `airlube new` prints (but for the output path),
+/// and its prose figure: more than 90 % MCR at 14 kn laden.
+#[test]
+fn the_readme_walkthrough_is_what_new_prints() {
+    let readme = fs::read_to_string(manifest("README.md")).unwrap();
+    let start = readme
+        .find("```text\n$ airlube new --particulars")
+        .expect("README block");
+    let body = &readme[start + "```text\n".len()..];
+    let quoted: Vec<&str> = body[..body.find("```").unwrap()].lines().skip(1).collect();
+    let dir = temp_dir("readme");
+    let out = dir.join("my_kamsarmax.toml");
+    let part = particulars_file();
+    let (code, stdout, err) = airlube(&[
+        "new",
+        "--particulars",
+        part.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let printed: Vec<&str> = stdout.lines().collect();
+    assert_eq!(printed.len(), quoted.len());
+    let n = printed.len() - 1;
+    assert_eq!(printed[..n], quoted[..n]);
+    assert!(quoted[n].starts_with("  written to ") && printed[n].starts_with("  written to "));
+    let _ = fs::remove_dir_all(&dir);
+    let study = airlube::study::load(&manifest("studies/kamsarmax82k.toml")).unwrap();
+    let laden = Ship::new(&study.plant, "laden").unwrap();
+    let p = at_speed(&laden, 14.0 * KN).unwrap();
+    let load = p.p_d / study.plant.propeller.eta_s / study.plant.engine.p_mcr;
+    assert!(load > 0.9, "14 kn laden at {load} MCR");
 }

@@ -81,7 +81,7 @@ impl Out {
             };
             let comment = comment.trim_start_matches("TU ").trim_start_matches("T ");
             let comment = comment.trim_start_matches("C ");
-            self.key(key, &value, &format!("R {comment}").trim_end().to_string());
+            self.key(key, &value, format!("R {comment}").trim_end());
         }
     }
 
@@ -142,7 +142,7 @@ pub fn study_text(p: &Particulars, r: &Study, d: &Derived) -> String {
     ] {
         condition(&mut o, p, d, name, draft, h, lwl);
     }
-    als(&mut o, p, r, d);
+    als(&mut o, r, d);
     propeller(&mut o, p, r, d);
     engine(&mut o, p, r, d);
     air_and_assist(&mut o, r, d);
@@ -256,7 +256,7 @@ fn condition(
         ),
     );
     let c_b = hm::block_coefficient(h);
-    let froude = p.design_speed / (9.80665 * h.l_wl).sqrt();
+    let froude = p.design_speed / (super::input::GRAVITY * h.l_wl).sqrt();
     o.key(
         "lcb_percent_lwl",
         &num(h.lcb_pct),
@@ -278,6 +278,12 @@ fn condition(
         &num(h.c_wp),
         "D (1 + 2 C_B)/3 (Schneekluth & Bertram, average sections)",
     );
+    hm_ends(o, p, d, draft, h);
+}
+
+/// The bulb, transom, appendage, stern and speed keys of a `holtrop_mennen` table, and the
+/// estimated wetted surface and entrance angle.
+fn hm_ends(o: &mut Out, p: &Particulars, d: &Derived, draft: &Draft, h: &HmHull) {
     o.key(
         "bulb_area_m2",
         &num(h.a_bt),
@@ -338,7 +344,7 @@ fn condition(
 }
 
 /// `[als_drag]`: the covered area ∝ the flat bottom L_pp B.
-fn als(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
+fn als(o: &mut Out, r: &Study, d: &Derived) {
     o.table("als_drag", "MODEL.md §1.4.3");
     o.key(
         "covered_area_m2",
@@ -350,7 +356,6 @@ fn als(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
     );
     o.copy_key("als_drag", "max_drag_reduction");
     o.copy_key("als_drag", "saturation_thickness_m");
-    let _ = p;
 }
 
 /// `[propeller]`: diameter and blades given, pitch ratio solved.
