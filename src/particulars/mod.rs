@@ -167,7 +167,7 @@ pub fn from_particulars(p: &Particulars, out: &Path) -> Result<NewStudy, NewErro
     let text = text::study_text(p, &reference, &derived);
     let study = crate::study::parse(&text, out).map_err(|e| {
         NewError::Derive(format!(
-            "the study derived from the particulars fails the study checks: {e}"
+            "the study derived from the particulars fails the study checks (nothing written): {e}"
         ))
     })?;
     let summary = derive::summary(&study, p).map_err(NewError::Derive)?;
