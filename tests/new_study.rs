@@ -449,3 +449,26 @@ fn the_readme_walkthrough_is_what_new_prints() {
     let load = p.p_d / study.plant.propeller.eta_s / study.plant.engine.p_mcr;
     assert!(load > 0.9, "14 kn laden at {load} MCR");
 }
+
+/// `optimise` runs the shipped study end to end and writes its report (about 15 s on 2 cores).
+#[test]
+fn the_shipped_study_optimises() {
+    let dir = temp_dir("opt");
+    let out = dir.join("report");
+    let s = manifest("studies/kamsarmax82k.toml");
+    let (code, _, err) = airlube(&[
+        "optimise",
+        s.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary.is_object());
+    for f in ["index.html", "summary.md", "optimum_bins.csv", "pareto.png"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let _ = fs::remove_dir_all(&dir);
+}
