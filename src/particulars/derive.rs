@@ -190,19 +190,26 @@ pub fn round_sig(x: f64, digits: i32) -> f64 {
     }
 }
 
+/// The engine scale factors new/reference: P_MCR, total swept volume V_c z_c and bore² z_c.
+pub fn engine_ratios(p: &Particulars, r: &Engine) -> (f64, f64, f64) {
+    let e = &p.engine;
+    (
+        e.p_mcr / r.p_mcr,
+        e.swept_volume() * e.cylinders / (crate::model::engine::swept_volume(r) * r.cylinders),
+        e.bore * e.bore * e.cylinders / (r.bore * r.bore * r.cylinders),
+    )
+}
+
 /// The engine scaled from the reference engine `r` (MODEL.md §1.7): bore, stroke, cylinders,
 /// n_MCR and P_MCR from the particulars; IMEP_MCR = BMEP_MCR + FMEP(MCR) rounded up to 0.1 bar
 /// (the reference's rule: 16.588 + 1.30 → 17.9 bar) with the reference's FMEP coefficients;
 /// receivers ∝ V_c z_c; cylinder flow area μA_e ∝ bore² z_c (port area); turbine area μA_T and
 /// G_nom ∝ P_MCR (turbocharger matched to the same specific air flow and pressure ratio); every
-/// efficiency, temperature, AFR and time constant the reference's. Returns the engine, FMEP at
-/// MCR [Pa] and the scale factors of the engine (`power`, `swept`, `port_area`).
-pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64, f64, f64, f64) {
+/// efficiency, temperature, AFR and time constant the reference's ([`engine_ratios`]). Returns
+/// the engine and FMEP at MCR [Pa].
+pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64) {
     let e = &p.engine;
-    let power = e.p_mcr / r.p_mcr;
-    let swept =
-        e.swept_volume() * e.cylinders / (crate::model::engine::swept_volume(r) * r.cylinders);
-    let port_area = e.bore * e.bore * e.cylinders / (r.bore * r.bore * r.cylinders);
+    let (power, swept, port_area) = engine_ratios(p, r);
     let mut n = Engine {
         cylinders: e.cylinders,
         bore: e.bore,
@@ -219,7 +226,7 @@ pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64, f64, f64, f64) {
     let fmep = friction_mep(&n, n.n_mcr, 1.0);
     // Up to the next 0.1 bar (1e4 Pa), in bar steps so that the written value is exact.
     n.imep_mcr = ((e.bmep() + fmep) / 1e4 - 1e-9).ceil() * 1e4;
-    (n, fmep, power, swept, port_area)
+    (n, fmep)
 }
 
 /// One loading condition of the plant for the pitch solve, as the study loader builds it from
@@ -263,7 +270,8 @@ pub fn derive(p: &Particulars, reference: &Study) -> Result<Derived, String> {
     let g = plant.env.g;
     let laden = hm_hull(p, &p.laden, LWL_PER_LPP_LADEN, g);
     let ballast = hm_hull(p, &p.ballast, LWL_PER_LPP_BALLAST, g);
-    let (engine, fmep_mcr, power, swept, port_area) = engine(p, &plant.engine);
+    let (engine, fmep_mcr) = engine(p, &plant.engine);
+    let (power, swept, port_area) = engine_ratios(p, &plant.engine);
     let r = &reference.plant;
     let scale = Scale {
         power,

@@ -152,7 +152,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Particulars, InputError> {
         &[],
     )?;
     let c = Checker::new(path, text);
-    let (name, description, profile, ship_type, deadweight_t) = ship(&raw.ship, &c.table("ship"))?;
+    let head = ship(&raw.ship, &c.table("ship"))?;
     let h = c.table("hull");
     let l_pp = h.in_range(
         "length_pp_m",
@@ -222,11 +222,11 @@ pub fn parse(text: &str, path: &Path) -> Result<Particulars, InputError> {
     let engine = engine(&raw.engine, &c.table("engine"))?;
     let propeller = propeller(&raw.propeller, &c.table("propeller"), &laden, &ballast)?;
     Ok(Particulars {
-        name,
-        description,
-        profile,
-        ship_type,
-        deadweight_t,
+        name: head.name,
+        description: head.description,
+        profile: head.profile,
+        ship_type: head.ship_type,
+        deadweight_t: head.deadweight_t,
         l_pp,
         beam,
         design_speed: v,
@@ -274,12 +274,17 @@ fn plain_text(c: &Checker<'_>, key: &str, v: &Text, what: &str) -> Result<String
     Ok(s)
 }
 
+/// The checked `[ship]` table.
+struct Ship {
+    name: String,
+    description: String,
+    profile: Option<String>,
+    ship_type: ShipType,
+    deadweight_t: f64,
+}
+
 /// `[ship]`: name, description, profile, ship type, deadweight.
-#[allow(clippy::type_complexity)]
-fn ship(
-    r: &RawShip,
-    c: &Checker<'_>,
-) -> Result<(String, String, Option<String>, ShipType, f64), InputError> {
+fn ship(r: &RawShip, c: &Checker<'_>) -> Result<Ship, InputError> {
     let name = r.name.get_ref();
     let ok = (1..=MAX_NAME_CHARS).contains(&name.len())
         && name
@@ -318,7 +323,13 @@ fn ship(
         "t",
         "summer deadweight, the CII capacity",
     )?;
-    Ok((name.clone(), description, profile, ship_type, dwt))
+    Ok(Ship {
+        name: name.clone(),
+        description,
+        profile,
+        ship_type,
+        deadweight_t: dwt,
+    })
 }
 
 /// One loading condition's drafts and block coefficient; `lwl_per_lpp` is the condition's
