@@ -172,6 +172,9 @@ pub struct Derived {
     pub scale: Scale,
     /// Pitch ratio P/D [-].
     pub pitch_ratio: f64,
+    /// Brake power at the design speed laden on the calm-water propeller curve with this pitch,
+    /// over P_MCR [-].
+    pub design_mcr_fraction: f64,
     /// Fit range of both conditions [kn].
     pub fit_kn: (f64, f64),
 }
@@ -313,6 +316,11 @@ pub fn derive(p: &Particulars, reference: &Study) -> Result<Derived, String> {
         )?,
     ];
     let pitch_ratio = solve_pitch(&plant)?;
+    plant.propeller.pitch_ratio = pitch_ratio;
+    let ship = Ship::with_condition(&plant, &plant.conditions[0]).map_err(|e| e.to_string())?;
+    let point = at_speed(&ship, p.design_speed)
+        .ok_or("no self-propulsion point at the design speed laden")?;
+    let design_mcr_fraction = point.p_d / plant.propeller.eta_s / plant.engine.p_mcr;
     Ok(Derived {
         laden,
         ballast,
@@ -320,6 +328,7 @@ pub fn derive(p: &Particulars, reference: &Study) -> Result<Derived, String> {
         fmep_mcr,
         scale,
         pitch_ratio,
+        design_mcr_fraction,
         fit_kn,
     })
 }

@@ -378,7 +378,12 @@ fn propeller(o: &mut Out, p: &Particulars, r: &Study, d: &Derived) {
     o.key(
         "pitch_ratio",
         &format!("{:.4}", d.pitch_ratio),
-        "D laden calm-water propeller curve absorbs P_MCR at n_MCR (MODEL.md §4.6)",
+        &format!(
+            "D laden calm-water propeller curve absorbs P_MCR at n_MCR (MODEL.md §4.6); on it the \
+             design speed {} kn laden needs {:.1} % MCR",
+            format_number(mps_to_kn(p.design_speed)),
+            100.0 * d.design_mcr_fraction
+        ),
     );
     o.key(
         "relative_rotative_efficiency",
