@@ -151,6 +151,18 @@ fn every_command_takes_set() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("engine.mcr_power_kw = 100"), "{cmd:?}: {err}");
     }
+    // A command that reads no study refuses --set rather than ignoring it.
+    let out = run(&[
+        "new",
+        "--particulars",
+        "studies/particulars/kamsarmax82k.toml",
+        "--out",
+        "/nonexistent/x.toml",
+        "--set",
+        "engine.cylinders=6",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("reads none"));
     let dir =
         Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("overrides-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

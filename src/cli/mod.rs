@@ -27,6 +27,7 @@ use crate::study;
 use crate::study::overrides::Override;
 use crate::units::kn_to_mps;
 
+mod new;
 mod progress;
 
 /// Exit code for bad input (arguments, study or profile files).
@@ -215,9 +216,23 @@ enum Command {
         /// curve.
         #[arg(long)]
         speeds: Option<String>,
+        /// Output directory for the speed–power table (CSV, Parquet) and figure (PNG, SVG);
+        /// with --speeds only.
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Print JSON (SI keys) instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Write a complete study from a short particulars file (ship type, dimensions, drafts, C_B,
+    /// design speed, engine, propeller); never replaces a file.
+    New {
+        /// Particulars file (TOML).
+        #[arg(long)]
+        particulars: PathBuf,
+        /// The study file to write (must not exist; its folder must).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Solve one steady operating point of the plant (MODEL.md §1.12).
     Steady {
@@ -333,8 +348,20 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
             condition,
             speed_kn,
             speeds,
+            out,
             json,
-        } => resistance_cmd(&study, &condition, speed_kn, speeds.as_deref(), json, sets),
+        } => resistance_cmd(
+            &study,
+            &condition,
+            (speed_kn, speeds.as_deref()),
+            out.as_deref(),
+            json,
+            sets,
+        ),
+        Command::New { particulars, out } => match no_overrides(sets, "new") {
+            Ok(()) => new::new_cmd(&particulars, &out),
+            Err(code) => code,
+        },
         Command::Steady {
             study,
             condition,
@@ -352,6 +379,17 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
             json,
             sets,
         ),
+    }
+}
+
+/// Refuses `--set` on a command that reads no study (exit 2): an override would be ignored.
+fn no_overrides(sets: &[Override], command: &str) -> Result<(), ExitCode> {
+    if sets.is_empty() {
+        Ok(())
+    } else {
+        Err(input_error(format!(
+            "--set changes keys of a study file; `airlube {command}` reads none"
+        )))
     }
 }
 
@@ -479,12 +517,12 @@ fn warn_all(eval: &crate::evaluate::Evaluation) {
 }
 
 /// `airlube resistance`: the breakdown of the condition's resistance method at `speed_kn`, or
-/// the speed–power table at the speeds of `speeds` (`a:b:step`).
+/// the speed–power table at the speeds of `speeds` (`a:b:step`), also written into `out`.
 fn resistance_cmd(
     path: &Path,
     condition: &str,
-    speed_kn: Option<f64>,
-    speeds: Option<&str>,
+    (speed_kn, speeds): (Option<f64>, Option<&str>),
+    out: Option<&Path>,
     json: bool,
     sets: &[Override],
 ) -> ExitCode {
@@ -518,8 +556,23 @@ fn resistance_cmd(
     {
         return input_error(format!("{}: {e}", path.display()));
     }
+    if out.is_some() && speeds.is_none() {
+        return input_error("--out: allowed only with --speeds (the speed–power table and figure)");
+    }
+    let mut claimed = match claim_out(out, &[path], "resistance") {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
     let text = if speeds.is_some() {
         let rows = sp::table(&ship, &speeds_kn);
+        if let Some(dir) = claimed.as_mut() {
+            let written = dir.publish(Publish::Replace, |stage| {
+                sp::write_outputs(&ship, &rows, stage)
+            });
+            if let Err(e) = written {
+                return output_error(e);
+            }
+        }
         if json {
             format!("{}\n", sp::table_json(&rows))
         } else {
