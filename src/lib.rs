@@ -27,5 +27,6 @@ pub mod report;
 pub mod solve;
 pub mod speed_power;
 pub mod study;
+pub mod sweep;
 pub mod transient;
 pub mod units;

@@ -41,7 +41,7 @@ const MAX_BINS: usize = 10_000;
 /// Most `[[condition]]` tables of a profile, counted before they are deserialized.
 const MAX_CONDITIONS: usize = 64;
 /// Most hours at sea in one year: 366 days × 24 h.
-const MAX_HOURS_PER_YEAR: f64 = 8784.0;
+pub const MAX_HOURS_PER_YEAR: f64 = 8784.0;
 /// Largest draft override, as a fraction of L_pp: the rule of the study's conditions (the study
 /// has no depth key; for bulk carriers D ≈ 0.09 L_pp and T < D).
 const MAX_DRAFT_PER_LPP: f64 = 0.1;

@@ -9,6 +9,9 @@
 //! disk, `/dev/full`) is exit 1 with a message. Messages on standard error ignore their own
 //! write errors: there is nowhere left to report them.
 
+mod merge;
+mod sweep;
+
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -106,6 +109,11 @@ impl From<ObjectiveArg> for crate::study::Objective {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Evaluate many designs (a grid, or Sobol'/Latin-hypercube samples) over the profile,
+    /// optionally with transient checks and uncertain inputs; one shard K/N per run.
+    Sweep(sweep::SweepArgs),
+    /// Combine the shard folders of one sweep into the results of the unsharded run.
+    Merge(merge::MergeArgs),
     /// Find the ALS design with the highest net fuel saving (or NPV) over the profile, subject to
     /// the transient checks, and write the report.
     Optimise {
@@ -243,6 +251,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     };
     let threads = match &cli.command {
         Command::Optimise { threads, .. } => *threads,
+        Command::Sweep(a) => a.threads,
         _ => None,
     };
     match thread_pool(threads) {
@@ -254,6 +263,8 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
 /// Runs one parsed command.
 fn dispatch(command: Command) -> ExitCode {
     match command {
+        Command::Sweep(args) => sweep::sweep_cmd(&args),
+        Command::Merge(args) => merge::merge_cmd(&args),
         Command::Optimise {
             study,
             profile,

@@ -55,7 +55,7 @@ mod multistart;
 pub(crate) use multistart::{halton, primes};
 mod nelder_mead;
 mod pso;
-mod rng;
+pub(crate) mod rng;
 mod surrogate;
 
 /// Cost given to an infeasible point inside the argmin solvers (particle swarm, Nelder–Mead),

@@ -4,13 +4,13 @@
 //! external crate's version.
 
 /// xoshiro256** state.
-pub(super) struct Rng {
+pub(crate) struct Rng {
     s: [u64; 4],
 }
 
 impl Rng {
     /// Generator whose state is four SplitMix64 outputs from `seed` (never all zero).
-    pub(super) fn new(seed: u64) -> Self {
+    pub(crate) fn new(seed: u64) -> Self {
         let mut z = seed;
         let mut next = || {
             z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -37,7 +37,7 @@ impl Rng {
     }
 
     /// Uniform integer in `0..n` (`n ≥ 1`), by the multiply-shift reduction.
-    pub(super) fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         ((u128::from(self.next_u64()) * n as u128) >> 64) as usize
     }
 }

@@ -1,0 +1,259 @@
+//! Design sweeps: many designs evaluated over the study's operating profile (MODEL.md §4.4),
+//! optionally with the transient checks of §4.5 and under uncertain inputs, split into shards
+//! that run anywhere and merge into exactly the result of one unsharded run.
+//!
+//! * Designs ([`spec::DesignSet`]): a full-factorial grid over the `[design]` variables, or
+//!   Sobol' ([`sobol`]) or Latin-hypercube ([`lhs`]) samples of the free ones; the assist law and
+//!   the controller gains are the study's start values.
+//! * Uncertain inputs ([`spec::Vary`]): DR_max, t_0 (the §1.4.3 closure), a factor on the
+//!   profile hours and the fuel price, each uniform on a range, sampled by one Latin hypercube of
+//!   M points shared by every design (common random numbers).
+//! * Evaluation: the β = 0 baselines of the profile do not depend on the design nor on DR_max and
+//!   t_0 (no air, no drag reduction), so they are solved once per run
+//!   ([`crate::evaluate::Baselines`]); each design is evaluated against them with
+//!   [`crate::evaluate::evaluate_with_baselines`] once per (DR_max, t_0) sample, or once in all
+//!   when neither varies. The hours factor scales the bins' hours of that evaluation and the fuel
+//!   price enters the NPV only. The transient checks of a design are the optimiser's
+//!   (`optimise::problem::transient_checks` at its most demanding ALS-on bin, nominal inputs,
+//!   study gains), run for every design — never inferred by the optimiser gate's dominance
+//!   screen, whose answer would depend on which designs a shard happened to check before.
+//! * Shards ([`Shard`]): design i belongs to shard i mod N. Each design's numbers depend on the
+//!   design and the spec only (deterministic solves from the same baselines), so the union of
+//!   the shards' rows is the unsharded run's rows, whatever the thread count.
+
+pub mod lhs;
+pub mod merge;
+pub mod robust;
+pub mod rows;
+pub mod sobol;
+pub mod spec;
+
+use rayon::prelude::*;
+
+use crate::design::Design;
+use crate::evaluate::aggregate::totals;
+use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
+use crate::optimise::problem::{demanding_bin, transient_checks};
+use crate::params::Plant;
+use crate::profile::Profile;
+use crate::solve::steady::Validity;
+use crate::study::Study;
+use rows::{values_of, Row};
+use spec::{InputSample, SweepSpec};
+
+/// Most points on one grid axis.
+pub const MAX_GRID_COUNT: usize = 10_000;
+/// Most designs in one sweep (all shards).
+pub const MAX_DESIGNS: usize = 1_000_000;
+/// Most uncertain samples per design.
+pub const MAX_UNCERTAIN_SAMPLES: usize = 1_000;
+/// Most result rows (designs × uncertain samples) in one sweep: what `merge` holds in memory.
+pub const MAX_ROWS: usize = 2_000_000;
+/// Most profile evaluations in one shard: at about 0.25 ms (reference policy) to 0.6 ms
+/// (best-bleed) per evaluation of the shipped profile on one core, at most 2–5 minutes per core.
+/// Larger sweeps are split into shards.
+pub const MAX_EVALUATIONS_PER_SHARD: usize = 500_000;
+/// Most transient checks (two 600 s runs each, about 25 ms) in one shard: about a minute on two
+/// cores.
+pub const MAX_TRANSIENT_CHECKS_PER_SHARD: usize = 2_000;
+/// Most shards of one sweep.
+pub const MAX_SHARDS: usize = 10_000;
+
+/// One shard K of N (`--shard K/N`): the designs i with i mod N = K.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// K, 0-based.
+    pub index: usize,
+    /// N ≥ 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep (0/1).
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N` (0 ≤ K < N ≤ [`MAX_SHARDS`]).
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let bad = || format!("--shard {text}: expected K/N with 0 ≤ K < N ≤ {MAX_SHARDS}");
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            k.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
+        if index < count && count <= MAX_SHARDS {
+            Ok(Shard { index, count })
+        } else {
+            Err(bad())
+        }
+    }
+
+    /// The indices of this shard's designs among `total`.
+    pub fn designs(&self, total: usize) -> impl Iterator<Item = usize> {
+        (self.index..total).step_by(self.count)
+    }
+}
+
+/// The number of profile evaluations and transient checks shard `shard` of `spec` makes, or why
+/// it would take too long.
+pub fn check_work(spec: &SweepSpec, shard: Shard) -> Result<(usize, usize), String> {
+    let mine = shard.designs(spec.design_count()).count();
+    let per_design = if spec.varies_plant() {
+        spec.uncertain_samples + usize::from(spec.transients)
+    } else {
+        1
+    };
+    let evaluations = mine.saturating_mul(per_design);
+    let checks = if spec.transients { mine } else { 0 };
+    if evaluations > MAX_EVALUATIONS_PER_SHARD {
+        return Err(format!(
+            "this shard would make {evaluations} profile evaluations ({mine} designs × {per_design}): allowed at most {MAX_EVALUATIONS_PER_SHARD} per shard (minutes, not hours); split the sweep with --shard K/N"
+        ));
+    }
+    if checks > MAX_TRANSIENT_CHECKS_PER_SHARD {
+        return Err(format!(
+            "this shard would run the transient checks of {checks} designs: allowed at most {MAX_TRANSIENT_CHECKS_PER_SHARD} per shard; split the sweep with --shard K/N or drop --transients"
+        ));
+    }
+    Ok((evaluations, checks))
+}
+
+/// The plant with the closure inputs of `s` (DR_max, t_0).
+fn plant_of(study: &Study, s: &InputSample) -> Plant {
+    let mut p = study.plant.clone();
+    p.als_drag.dr_max = s.dr_max;
+    p.als_drag.t_0 = s.t_0;
+    p
+}
+
+/// `eval` with every bin's hours scaled by `factor` (the solved points do not depend on hours).
+fn scaled(eval: &Evaluation, factor: f64) -> Evaluation {
+    let mut e = eval.clone();
+    for b in &mut e.bins {
+        b.hours *= factor;
+    }
+    e
+}
+
+/// The transient verdict of `design` from its evaluation at the nominal inputs.
+fn transient_verdict(
+    study: &Study,
+    profile: &Profile,
+    design: &Design,
+    nominal: &Evaluation,
+) -> String {
+    let validity = Validity { j_max: study.j_max };
+    match demanding_bin(nominal, profile) {
+        None => "not needed: the ALS never runs".into(),
+        Some(bin) => {
+            let c = transient_checks(study, profile, design, bin, &validity);
+            if c.passed {
+                "passed".into()
+            } else {
+                format!("failed: {}", c.violated.join("; "))
+            }
+        }
+    }
+}
+
+/// The rows of one design: one per uncertain sample, in sample order.
+fn design_rows(
+    ctx: &Context<'_>,
+    index: usize,
+    design: &Design,
+    baselines: &Baselines,
+) -> Vec<Row> {
+    let (study, profile, spec) = (ctx.study, ctx.profile, ctx.spec);
+    let validity = Validity { j_max: study.j_max };
+    let policy = spec.policy;
+    let eval_with = |plant: &Plant| {
+        evaluate_with_baselines(plant, profile, design, policy, &validity, baselines)
+    };
+    let evals: Vec<Evaluation> = if spec.varies_plant() {
+        ctx.samples
+            .iter()
+            .map(|s| eval_with(&plant_of(study, s)))
+            .collect()
+    } else {
+        vec![eval_with(&study.plant)]
+    };
+    let transients = if spec.transients {
+        let nominal = if spec.varies_plant() {
+            eval_with(&study.plant)
+        } else {
+            evals[0].clone()
+        };
+        transient_verdict(study, profile, design, &nominal)
+    } else {
+        "not checked".to_string()
+    };
+    let econ = &study.economics;
+    let capital = econ.capital_cost(
+        study.plant.air.length,
+        design.d_pipe_m,
+        design.assist_rating_w,
+    );
+    ctx.samples
+        .iter()
+        .enumerate()
+        .map(|(j, s)| {
+            let eval = &evals[if spec.varies_plant() { j } else { 0 }];
+            let t = totals(&scaled(eval, s.hours_scale), study.fuel.carbon_factor);
+            let mut e = econ.clone();
+            e.fuel_price_per_t = s.fuel_price_per_t;
+            Row {
+                design: index as u64,
+                sample: j as u64,
+                values: values_of(design),
+                assist_law: design.assist_law.name().to_string(),
+                dr_max: s.dr_max,
+                t_0: s.t_0,
+                hours_scale: s.hours_scale,
+                fuel_price_per_t: s.fuel_price_per_t,
+                fuel_saved_t: t.fuel_saved_t,
+                net_saving: t.net_saving,
+                als_on_hours: t.als_on_hours,
+                capital_usd: capital,
+                npv_usd: e.npv(capital, t.fuel_saved_t),
+                transients: transients.clone(),
+            }
+        })
+        .collect()
+}
+
+/// What every design of a run shares.
+struct Context<'a> {
+    study: &'a Study,
+    profile: &'a Profile,
+    spec: &'a SweepSpec,
+    samples: Vec<InputSample>,
+}
+
+/// Runs shard `shard` of `spec` on `study` over `profile`: its designs in parallel (rayon), the
+/// rows in design, sample order; `tick` is called once per finished design.
+pub fn run(
+    study: &Study,
+    profile: &Profile,
+    spec: &SweepSpec,
+    shard: Shard,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Row> {
+    let validity = Validity { j_max: study.j_max };
+    let baselines = Baselines::solve(&study.plant, profile, &validity);
+    let ctx = Context {
+        study,
+        profile,
+        spec,
+        samples: spec.input_samples(study),
+    };
+    let all = spec.designs(study);
+    let mine: Vec<usize> = shard.designs(all.len()).collect();
+    let rows: Vec<Vec<Row>> = mine
+        .par_iter()
+        .map(|&i| {
+            let r = design_rows(&ctx, i, &all[i], &baselines);
+            tick();
+            r
+        })
+        .collect();
+    rows.into_iter().flatten().collect()
+}
