@@ -165,7 +165,7 @@ pub fn write_results(
     let f = |name: &str, get: fn(&DesignView) -> f64| {
         Column::F64(name.to_string(), views.iter().map(get).collect())
     };
-    let mut cols = vec![f("design", |v| v.design as f64)];
+    let mut cols = Vec::new();
     let getters: [fn(&DesignView) -> f64; 4] = [
         |v| v.d_pipe_m,
         |v| v.bleed_limit,
@@ -193,7 +193,13 @@ pub fn write_results(
         "transients".into(),
         views.iter().map(|v| v.transients.clone()).collect(),
     ));
-    write_table(&mut frame(cols)?, dir, "designs")?;
+    let mut df = frame(cols)?;
+    let index: Vec<u64> = views.iter().map(|v| v.design).collect();
+    df.insert_column(0, polars::prelude::Column::new("design".into(), index))
+        .map_err(|e| OutputError::Frame {
+            message: crate::report::atomic::one_line(&e.to_string()),
+        })?;
+    write_table(&mut df, dir, "designs")?;
     let text = serde_json::to_string_pretty(&summary_json(spec, spec_hash, rows)).map_err(|e| {
         OutputError::Frame {
             message: e.to_string(),
