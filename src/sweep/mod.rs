@@ -14,8 +14,9 @@
 //!   [`crate::evaluate::evaluate_with_baselines`] once per (DR_max, t_0) sample, or once in all
 //!   when neither varies. The hours factor scales the bins' hours of that evaluation and the fuel
 //!   price enters the NPV only. The transient checks of a design are the optimiser's
-//!   (`optimise::problem::transient_checks` at its most demanding ALS-on bin, nominal inputs,
-//!   study gains), run for every design — never inferred by the optimiser gate's dominance
+//!   (`optimise::problem::transient_checks` at its most demanding ALS-on bin at the nominal
+//!   inputs — or in the first uncertain sample where the ALS runs, if it never does at the
+//!   nominal ones — on the nominal plant with the study's gains), run for every design — never inferred by the optimiser gate's dominance
 //!   screen, whose answer would depend on which designs a shard happened to check before.
 //! * Shards ([`Shard`]): design i belongs to shard i mod N. Each design's numbers depend on the
 //!   design and the spec only (deterministic solves from the same baselines), so the union of
@@ -134,15 +135,17 @@ fn scaled(eval: &Evaluation, factor: f64) -> Evaluation {
     e
 }
 
-/// The transient verdict of `design` from its evaluation at the nominal inputs.
+/// The transient verdict of `design`: the checks at the most demanding ALS-on bin of its
+/// evaluation at the nominal inputs, or, if the ALS never runs there, of the first uncertain
+/// sample's evaluation in which it runs (run on the nominal plant either way).
 fn transient_verdict(
     study: &Study,
     profile: &Profile,
     design: &Design,
-    nominal: &Evaluation,
+    evals: &[&Evaluation],
 ) -> String {
     let validity = Validity { j_max: study.j_max };
-    match demanding_bin(nominal, profile) {
+    match evals.iter().find_map(|e| demanding_bin(e, profile)) {
         None => "not needed: the ALS never runs".into(),
         Some(bin) => {
             let c = transient_checks(study, profile, design, bin, &validity);
@@ -177,12 +180,9 @@ fn design_rows(
         vec![eval_with(&study.plant)]
     };
     let transients = if spec.transients {
-        let nominal = if spec.varies_plant() {
-            eval_with(&study.plant)
-        } else {
-            evals[0].clone()
-        };
-        transient_verdict(study, profile, design, &nominal)
+        let nominal = spec.varies_plant().then(|| eval_with(&study.plant));
+        let order: Vec<&Evaluation> = nominal.iter().chain(&evals).collect();
+        transient_verdict(study, profile, design, &order)
     } else {
         "not checked".to_string()
     };
