@@ -500,3 +500,87 @@ fn slurm_array_is_consistent() {
     assert!(text.contains("--shard \"$K/$SHARDS\""));
     assert!(text.contains("--out \"$OUT_ROOT/shard-$K\""));
 }
+
+/// The README's sweep section: the quoted example is what the binary prints (but for the results
+/// folder), its prose figures are in the example's designs table, and its limits are the code's.
+#[test]
+fn readme_sweep_section_is_current() {
+    use airlube::sweep as sw;
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = readme.find("## Sweeps on a cluster").unwrap();
+    let section = &readme[start..start + readme[start..].find("\n## Benchmarks").unwrap()];
+    let block_start = section.find("```text\n$ airlube sweep").unwrap() + "```text\n$ ".len();
+    let block = &section[block_start..];
+    let block = &block[..block.find("```").unwrap()];
+    let mut lines = block.lines();
+    let command = lines.next().unwrap();
+    let dir = scratch("readme");
+    let args: Vec<String> = command
+        .split(' ')
+        .skip(1)
+        .map(|a| {
+            if a == "sweeps/grid" {
+                dir.to_str().unwrap().to_string()
+            } else {
+                a.to_string()
+            }
+        })
+        .collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let printed = ok(&args).replace(dir.to_str().unwrap(), "sweeps/grid");
+    assert_eq!(
+        printed.lines().collect::<Vec<_>>(),
+        lines.collect::<Vec<_>>()
+    );
+    // Prose: the largest P10 of a design failing its transients is 72.2 t/yr, at pipes of
+    // 0.4 m and more, and at a bleed limit of 0.1 every pipe saves the same.
+    let rows = sw::rows::read_rows(&dir.join("samples.parquet")).unwrap();
+    let views = sw::robust::designs(&rows);
+    let failing: Vec<&DesignView> = views
+        .iter()
+        .filter(|v| v.transients.starts_with("failed"))
+        .collect();
+    let best = failing
+        .iter()
+        .map(|v| v.fuel_saved_t_per_yr.p10)
+        .fold(f64::MIN, f64::max);
+    assert_eq!(format!("{best:.1}"), "72.2");
+    assert!(section.contains(&format!("up to {best:.1} t/yr")));
+    let at_best: Vec<f64> = failing
+        .iter()
+        .filter(|v| v.fuel_saved_t_per_yr.p10 == best)
+        .map(|v| v.d_pipe_m)
+        .collect();
+    assert_eq!(at_best, vec![0.4, 0.5]);
+    let low: Vec<f64> = views
+        .iter()
+        .filter(|v| v.bleed_limit == 0.1)
+        .map(|v| v.fuel_saved_t_per_yr.mean)
+        .collect();
+    assert_eq!(low.len(), 4);
+    assert!(low.iter().all(|&x| x == low[0]));
+    for (n, what) in [
+        (sw::MAX_DESIGNS, "designs"),
+        (sw::MAX_ROWS, "rows (designs × M)"),
+        (sw::MAX_EVALUATIONS_PER_SHARD, "profile evaluations"),
+        (sw::MAX_TRANSIENT_CHECKS_PER_SHARD, "designs'"),
+    ] {
+        assert!(section.contains(&format!("{n} {what}")), "{n} {what}");
+    }
+    assert!(section.contains(&format!("M ≤ {}", sw::MAX_UNCERTAIN_SAMPLES)));
+    assert!(section.contains(&format!("N ≤ {}", sw::MAX_SHARDS)));
+    assert!(section.contains(&format!("`count` is 1–{}", sw::MAX_GRID_COUNT)));
+    // The shard counts quoted for the manifests are theirs.
+    let sbatch = std::fs::read_to_string(root().join("deploy/slurm/sweep.sbatch")).unwrap();
+    let n = sbatch
+        .lines()
+        .find_map(|l| l.strip_prefix("SHARDS="))
+        .unwrap();
+    assert!(section.contains(&format!(
+        "`#SBATCH --array=0-{}`, `SHARDS={n}`",
+        n.parse::<usize>().unwrap() - 1
+    )));
+    let job = std::fs::read_to_string(root().join("deploy/k8s/sweep-job.yaml")).unwrap();
+    assert!(job.contains(&format!("completions: {n}\n")));
+    assert!(section.contains(&format!("`SHARDS` = {n}")));
+}
