@@ -379,6 +379,7 @@ fn merged_shards_are_the_unsharded_run() {
         let err = String::from_utf8_lossy(&r.stderr);
         assert_eq!(r.status.code(), Some(2), "{err}");
         assert!(err.contains(want), "{err}");
+        assert!(!out.exists(), "a refused merge creates no folder");
     };
     refused(&dirs[..2], "missing shards: 2/3");
     refused(

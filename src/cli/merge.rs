@@ -8,7 +8,7 @@ use clap::Args;
 
 use super::{emit_then, input_error, output_error};
 use crate::report::{OutDir, Publish};
-use crate::sweep::merge::merge;
+use crate::sweep::merge::{merge, records};
 use crate::sweep::robust::{summary_json, write_results};
 
 /// Arguments of `airlube merge`.
@@ -38,11 +38,15 @@ pub fn merge_cmd(args: &MergeArgs) -> ExitCode {
         ));
     }
     let inputs: Vec<&Path> = args.dirs.iter().map(PathBuf::as_path).collect();
+    let shards = match records(&inputs) {
+        Ok(r) => r,
+        Err(e) => return input_error(e),
+    };
     let mut claimed = match OutDir::claim(&args.out, &inputs, "merge", false) {
         Ok(c) => c,
         Err(e) => return input_error(e),
     };
-    let merged = match merge(&inputs) {
+    let merged = match merge(&inputs, &shards) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };

@@ -103,10 +103,10 @@ pub struct Merged {
     pub rows: Vec<Row>,
 }
 
-/// Reads the shards in `dirs` and merges them, refusing shards of different sweeps (spec hash,
-/// shard count or design count), a shard given twice, a missing shard, and a partition whose
-/// rows are not exactly its designs × the uncertain samples.
-pub fn merge(dirs: &[&Path]) -> Result<Merged, String> {
+/// Reads and checks the records of the shards in `dirs` (cheap: no partition is read), refusing
+/// shards of different sweeps (spec hash, shard count or design count), a shard given twice and
+/// a missing shard.
+pub fn records(dirs: &[&Path]) -> Result<Vec<ShardRecord>, String> {
     let records: Vec<ShardRecord> = dirs
         .iter()
         .map(|d| read_record(d))
@@ -142,6 +142,14 @@ pub fn merge(dirs: &[&Path]) -> Result<Merged, String> {
     if !missing.is_empty() {
         return Err(format!("missing shards: {}", missing.join(", ")));
     }
+    Ok(records)
+}
+
+/// Merges the shards in `dirs` whose `records` [`records`] checked, refusing a partition whose
+/// rows are not exactly its designs × the uncertain samples.
+pub fn merge(dirs: &[&Path], records: &[ShardRecord]) -> Result<Merged, String> {
+    let first = records.first().ok_or("merge: no shard folders given")?;
+    let n = first.shards;
     let m = first.spec.uncertain_samples as u64;
     let mut rows = Vec::new();
     for (r, d) in records.iter().zip(dirs) {

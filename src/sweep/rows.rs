@@ -137,9 +137,19 @@ pub fn write_rows(rows: &[Row], dir: &Path, stem: &str) -> Result<(), OutputErro
     write_table(&mut frame(rows)?, dir, stem)
 }
 
-/// Reads the rows of a partition written by [`write_rows`]; any other schema is refused.
+/// Largest partition read (bytes): far above [`super::MAX_ROWS`] rows of this schema.
+const MAX_PARTITION_BYTES: u64 = 1 << 32;
+
+/// Reads the rows of a partition written by [`write_rows`]; anything but a regular Parquet file
+/// of at most 4 GiB with this schema is refused.
 pub fn read_rows(path: &Path) -> Result<Vec<Row>, String> {
     let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let meta = std::fs::metadata(path).map_err(|e| at(&e))?;
+    if !meta.is_file() || meta.len() > MAX_PARTITION_BYTES {
+        return Err(at(&format!(
+            "not a sweep partition (a regular file of at most {MAX_PARTITION_BYTES} bytes)"
+        )));
+    }
     let file = std::fs::File::open(path).map_err(|e| at(&e))?;
     let df = ParquetReader::new(file).finish().map_err(|e| at(&e))?;
     let u64s = |name: &str| -> Result<Vec<u64>, String> {
