@@ -43,23 +43,27 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// The first eight unscrambled 2-D Sobol' points (Joe & Kuo direction numbers, Gray-code
-/// order) as published, e.g. by `scipy.stats.qmc.Sobol(d=2, scramble=False)`.
+/// The first ten unscrambled 3-D Sobol' points of the example on Joe & Kuo's Sobol' page
+/// (web.maths.unsw.edu.au/~fkuo/sobol/, direction numbers new-joe-kuo-6.21201, Gray-code order
+/// from the origin).
 #[test]
 fn first_sobol_points_are_the_published_ones() {
     let published = [
-        [0.0, 0.0],
-        [0.5, 0.5],
-        [0.75, 0.25],
-        [0.25, 0.75],
-        [0.375, 0.375],
-        [0.875, 0.875],
-        [0.625, 0.125],
-        [0.125, 0.625],
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.5],
+        [0.75, 0.25, 0.25],
+        [0.25, 0.75, 0.75],
+        [0.375, 0.375, 0.625],
+        [0.875, 0.875, 0.125],
+        [0.625, 0.125, 0.875],
+        [0.125, 0.625, 0.375],
+        [0.1875, 0.3125, 0.9375],
+        [0.6875, 0.8125, 0.4375],
     ];
-    let p = sobol::points(2, 8);
+    let p = sobol::points(3, 10);
+    assert_eq!(p.len(), 10);
     for (got, want) in p.iter().zip(published) {
-        // Dyadic rationals with three bits: exact in f64.
+        // Dyadic rationals of at most four bits: exact in f64.
         assert_eq!(got.as_slice(), want.as_slice());
     }
 }
