@@ -589,3 +589,85 @@ fn readme_sweep_section_is_current() {
     assert!(job.contains(&format!("completions: {n}\n")));
     assert!(section.contains(&format!("`SHARDS` = {n}")));
 }
+
+/// A sweep row is the optimiser's steady evaluation of the same design (one set of equations):
+/// the study's start design gridded alone gives the fuel saved, capital and NPV of
+/// `PlantObjective::steady_kpis`, bit for bit.
+#[test]
+fn a_sweep_row_is_the_optimisers_evaluation() {
+    use airlube::optimise::problem::{DesignMap, PlantObjective};
+    let dir = scratch("start-design");
+    ok(&[
+        "sweep",
+        study().to_str().unwrap(),
+        "--design-grid",
+        "d_pipe_m=0.3:0.3:1,bleed_limit=0.2:0.2:1",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let row = &airlube::sweep::rows::read_rows(&dir.join("samples.parquet")).unwrap()[0];
+    let s = airlube::study::load(&study()).unwrap();
+    let p =
+        airlube::profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap();
+    let start = airlube::design::Design::start(&s);
+    let map = DesignMap::new(&s, start.assist_law);
+    let (k, _) = PlantObjective::new(&s, &p, map).steady_kpis(&start);
+    assert_eq!(row.values, [0.3, 0.2, 800.0, 10.0]);
+    assert_eq!(row.fuel_saved_t, k.fuel_saved_t);
+    assert_eq!(row.net_saving, k.net_saving);
+    assert_eq!(row.capital_usd, k.capital_usd);
+    assert_eq!(row.npv_usd, k.npv_usd);
+}
+
+/// Latin-hypercube and Sobol' sweeps do not depend on the thread count, and two shards of one
+/// merge into the unsharded run.
+#[test]
+fn sampled_sweeps_are_deterministic() {
+    for method in ["lhs", "sobol"] {
+        let run = |name: &str, extra: &[&str]| {
+            let d = scratch(&format!("{method}-{name}"));
+            let study = study();
+            let mut args = vec![
+                "sweep",
+                study.to_str().unwrap(),
+                "--samples",
+                "8",
+                "--method",
+                method,
+                "--vary",
+                "saturation_thickness_m=0.003:0.008",
+                "--uncertain-samples",
+                "3",
+                "--quiet",
+                "--out",
+                d.to_str().unwrap(),
+            ];
+            args.extend_from_slice(extra);
+            ok(&args);
+            d
+        };
+        let one = run("t1", &["--threads", "1"]);
+        let two = run("t2", &["--threads", "2"]);
+        let a = run("s0", &["--shard", "0/2"]);
+        let b = run("s1", &["--shard", "1/2"]);
+        let m = scratch(&format!("{method}-merged"));
+        ok(&[
+            "merge",
+            m.to_str().unwrap(),
+            b.to_str().unwrap(),
+            a.to_str().unwrap(),
+        ]);
+        for f in ["samples.parquet", "designs.parquet", "summary.json"] {
+            let x = std::fs::read(one.join(f)).unwrap();
+            assert!(
+                x == std::fs::read(two.join(f)).unwrap(),
+                "{method} {f}: threads"
+            );
+            assert!(
+                x == std::fs::read(m.join(f)).unwrap(),
+                "{method} {f}: merge"
+            );
+        }
+    }
+}
