@@ -671,3 +671,41 @@ fn sampled_sweeps_are_deterministic() {
         }
     }
 }
+
+/// Output folders go through the output policy: a folder holding the study (or any folder with
+/// files airlube did not write) is refused for `sweep` and for `merge`'s OUT, exit 2.
+#[test]
+fn output_folders_follow_the_policy() {
+    let s = study();
+    for out in ["studies", "."] {
+        let r = airlube(&[
+            "sweep",
+            s.to_str().unwrap(),
+            "--design-grid",
+            "d_pipe_m=0.3:0.3:1",
+            "--out",
+            out,
+        ]);
+        assert_eq!(r.status.code(), Some(2), "{out}");
+    }
+    let shard = scratch("policy-shard");
+    ok(&[
+        "sweep",
+        s.to_str().unwrap(),
+        "--design-grid",
+        "d_pipe_m=0.3:0.3:1",
+        "--out",
+        shard.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let r = airlube(&["merge", "studies", shard.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(2));
+    let names: Vec<String> = std::fs::read_dir(root().join("studies"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        names.iter().all(|n| !n.starts_with(".airlube")),
+        "{names:?}"
+    );
+}
