@@ -469,6 +469,30 @@ fn k8s_indexed_job_is_consistent() {
     );
     assert!(text.contains("--shard \"${JOB_COMPLETION_INDEX}/${SHARDS}\""));
     assert!(text.contains("--out \"/data/sweep/shard-${JOB_COMPLETION_INDEX}\""));
+    // The container's sweep, as completion index 0 would run it (the volume's /data being this
+    // repository), is accepted and runs.
+    let start = text.find("exec airlube sweep").unwrap() + "exec airlube ".len();
+    let mut lines = text[start..].lines();
+    let command: String = lines
+        .next()
+        .into_iter()
+        .chain(lines.take_while(|l| l.starts_with("              ")))
+        .map(str::trim)
+        .collect::<Vec<_>>()
+        .join(" ");
+    let out = scratch("k8s-index-0");
+    let args: Vec<String> = command
+        .split_whitespace()
+        .map(|a| match a {
+            "\"${JOB_COMPLETION_INDEX}/${SHARDS}\"" => format!("0/{n}"),
+            "\"/data/sweep/shard-${JOB_COMPLETION_INDEX}\"" => out.to_str().unwrap().to_string(),
+            other => other.replace("/data/", &format!("{}/", root().display())),
+        })
+        .collect();
+    assert!(args.iter().all(|a| !a.contains('$')), "{args:?}");
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    ok(&args);
+    assert!(out.join("partition.parquet").is_file());
 }
 
 /// The SLURM job array: `#SBATCH --array=0-(N-1)` with N = SHARDS, the shard argument is
@@ -504,6 +528,30 @@ fn slurm_array_is_consistent() {
     assert!(text.contains("K=${SLURM_ARRAY_TASK_ID"));
     assert!(text.contains("--shard \"$K/$SHARDS\""));
     assert!(text.contains("--out \"$OUT_ROOT/shard-$K\""));
+    // The script's sweep, as array task 0 would run it, is accepted and runs.
+    let start = text.find("exec airlube sweep").unwrap() + "exec airlube ".len();
+    let command: String = text[start..]
+        .lines()
+        .take_while(|l| !l.is_empty())
+        .map(|l| l.trim_end_matches('\\').trim())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let out = scratch("sbatch-task-0");
+    let study = study();
+    let args: Vec<String> = command
+        .split_whitespace()
+        .map(|a| match a {
+            "\"$STUDY\"" => study.to_str().unwrap().to_string(),
+            "\"$K/$SHARDS\"" => format!("0/{n}"),
+            "\"${SLURM_CPUS_PER_TASK:-1}\"" => "2".to_string(),
+            "\"$OUT_ROOT/shard-$K\"" => out.to_str().unwrap().to_string(),
+            other => other.to_string(),
+        })
+        .collect();
+    assert!(args.iter().all(|a| !a.contains('$')), "{args:?}");
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    ok(&args);
+    assert!(out.join("partition.parquet").is_file());
 }
 
 /// The README's sweep section: the quoted example is what the binary prints (but for the results
