@@ -30,7 +30,8 @@ fn airlube(args: &[&str]) {
 
 /// Unit suffixes a numeric column may end with (`_frac` a fraction, `_nd` another
 /// dimensionless number, `_pu` a per-unit gain).
-const UNITS: [&str; 24] = [
+const UNITS: [&str; 25] = [
+    "_usd_per_t",
     "_m",
     "_m_per_s",
     "_kn",
@@ -59,7 +60,10 @@ const UNITS: [&str; 24] = [
 
 /// Text and flag columns (no unit), and the long-format `value`/`relaxed_to` of the limit-price
 /// table, whose unit is in its `unit` column.
-const UNITLESS: [&str; 22] = [
+const UNITLESS: [&str; 25] = [
+    "design",
+    "sample",
+    "transients",
     "condition",
     "policy",
     "outside_envelope",
@@ -97,6 +101,11 @@ fn bare(name: &str) -> &str {
 }
 
 fn has_unit(name: &str) -> bool {
+    // Statistics of a sweep column keep the column's unit before their own suffix.
+    let name = ["_mean", "_p10", "_p90"]
+        .iter()
+        .find_map(|s| name.strip_suffix(s))
+        .unwrap_or(name);
     let b = bare(name);
     UNITLESS.contains(&b) || UNITS.iter().any(|u| b.ends_with(u))
 }
@@ -228,6 +237,21 @@ fn tables_have_units_and_old_readers_read_the_parquet() {
         "--out",
         t,
     ]);
+    let sweep = dir.join("sweep");
+    airlube(&[
+        "sweep",
+        "studies/bulker60k.toml",
+        "--design-grid",
+        "d_pipe_m=0.3:0.5:2,bleed_limit=0.1:0.2:2",
+        "--vary",
+        "max_drag_reduction=0.5:0.7",
+        "--uncertain-samples",
+        "2",
+        "--out",
+        sweep.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(check_tables(&sweep) >= 2, "sweep samples, designs");
     assert_eq!(check_tables(&eval), 2, "bins and conditions");
     assert_eq!(check_tables(&tr), 1, "one series");
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/bulker60k");

@@ -187,7 +187,7 @@ pub fn write_results(
         f("npv_usd_mean", |v| v.npv_usd.mean),
         f("npv_usd_p10", |v| v.npv_usd.p10),
         f("npv_usd_p90", |v| v.npv_usd.p90),
-        f("net_saving_mean", |v| v.net_saving_mean),
+        f("net_saving_frac_mean", |v| v.net_saving_mean),
     ]);
     cols.push(Column::Str(
         "transients".into(),

@@ -53,19 +53,19 @@ impl Row {
 /// Names of the design-value columns, in [`Row::values`] order.
 pub const VALUE_COLUMNS: [&str; 4] = [
     "d_pipe_m",
-    "bleed_limit",
+    "bleed_limit_frac",
     "assist_rating_kw",
     "droop_gain_w_per_pa",
 ];
 
 /// Names of the scalar `f64` columns after the design values, in [`Row`] order.
 const F64_COLUMNS: [&str; 9] = [
-    "max_drag_reduction",
+    "max_drag_reduction_frac",
     "saturation_thickness_m",
-    "hours_scale",
+    "hours_scale_nd",
     "fuel_price_usd_per_t",
     "fuel_saved_t_per_yr",
-    "net_saving",
+    "net_saving_frac",
     "als_on_h_per_yr",
     "capital_usd",
     "npv_usd",
