@@ -123,6 +123,8 @@ pub struct Engine {
     pub lhv: f64,
     /// Nominal indicated efficiency η_i0 [-].
     pub eta_i0: f64,
+    /// Part-load efficiency curvature κ [-] of φ(F_p) (§1.7.8); 0: none.
+    pub eta_curv: f64,
     /// Constant friction mean effective pressure FMEP_0 [Pa].
     pub fmep_0: f64,
     /// Speed-squared FMEP coefficient FMEP_n [Pa].

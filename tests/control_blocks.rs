@@ -65,6 +65,7 @@ fn engine() -> Engine {
         imep_mcr: 17.9e5,
         lhv: 42.7e6,
         eta_i0: 0.535,
+        eta_curv: 0.0,
         fmep_0: 0.50e5,
         fmep_n: 0.50e5,
         fmep_f: 0.30e5,

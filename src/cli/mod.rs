@@ -16,6 +16,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod calibrate;
+
 use crate::design::Design;
 use crate::evaluate::{evaluate, Policy};
 use crate::model::assist::AssistLaw;
@@ -144,6 +146,27 @@ enum Command {
         /// feasibly (the report is still written).
         #[arg(long)]
         strict: bool,
+    },
+    /// Fit the engine's tuned parameters to a shop-test load table (and the propeller pitch to a
+    /// design point) and write the calibrated study as a new file (MODEL.md §1.13).
+    Calibrate {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Load table (CSV): load_pct, speed_rpm, power_kw and measured columns.
+        #[arg(long)]
+        engine_data: PathBuf,
+        /// New study file (must not exist).
+        #[arg(long)]
+        out: PathBuf,
+        /// Fit the pitch ratio so that CONDITION:SPEED_KN:PCT_MCR lies on the propeller curve.
+        #[arg(long)]
+        design_point: Option<String>,
+        /// Folder for the measured-vs-model figures and calibration.json.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
@@ -280,6 +303,21 @@ fn dispatch(command: Command) -> ExitCode {
             };
             optimise_cmd(&study, &opts)
         }
+        Command::Calibrate {
+            study,
+            engine_data,
+            out,
+            design_point,
+            report,
+            json,
+        } => calibrate::calibrate_cmd(&calibrate::CalibrateArgs {
+            study,
+            engine_data,
+            out,
+            design_point,
+            report,
+            json,
+        }),
         Command::Simulate {
             study,
             scenario,

@@ -171,6 +171,26 @@ pub fn relative_efficiency(e: &Engine, afr: f64) -> f64 {
     (1.0 - (-(afr - e.afr_0) / e.afr_s).exp()).max(e.eta_c_min)
 }
 
+/// Allowed part-load efficiency curvature κ (`[engine] part_load_efficiency_curvature`): at 0.5
+/// the indicated efficiency at the peak rack is 3 % above the MCR value and φ stays above 0.75
+/// down to zero rack (§1.7.8).
+pub const EFFICIENCY_CURVATURE: (f64, f64) = (0.0, 0.5);
+
+/// Rack of the part-load efficiency peak F_κ [-] (§1.7.8 closure, C).
+pub const EFFICIENCY_PEAK_RACK: f64 = 0.75;
+
+/// Part-load indicated-efficiency factor φ(F_p) = 1 − κ[(F_p − F_κ)² − (1 − F_κ)²] and its slope
+/// dφ/dF_p (§1.7.8 closure): 1 at the MCR rack F_p = 1, highest at F_κ; κ = 0 (the default) gives
+/// exactly (1, 0).
+pub fn part_load_factor(e: &Engine, f_p: f64) -> (f64, f64) {
+    if e.eta_curv == 0.0 {
+        return (1.0, 0.0);
+    }
+    let d = f_p - EFFICIENCY_PEAK_RACK;
+    let d1 = 1.0 - EFFICIENCY_PEAK_RACK;
+    (1.0 - e.eta_curv * (d * d - d1 * d1), -2.0 * e.eta_curv * d)
+}
+
 /// Friction mean effective pressure FMEP = FMEP_0 + FMEP_n (n/n_MCR)² + FMEP_F F_p [Pa] (§1.7.8).
 pub fn friction_mep(e: &Engine, n: f64, f_p: f64) -> f64 {
     let nr = n / e.n_mcr;
@@ -201,13 +221,14 @@ pub struct Cylinders {
 }
 
 /// The cylinder process at speed `n`, rack `f_p` and air flow `g_a` (P13, P17, P18, §1.7.8):
-/// IMEP = η_c IMEP_MCR F_p, Q_e = V_c z_c/(2π) (IMEP − FMEP), and the exhaust temperature from the
+/// IMEP = η_c φ(F_p) IMEP_MCR F_p ([`part_load_factor`]), Q_e = V_c z_c/(2π) (IMEP − FMEP), and the exhaust temperature from the
 /// energy balance T_eo = T_ref + [G_a c_pa (T_s − T_ref) + G_f LHV (1 − ξ_w) − P_ind]/((G_a + G_f) c_pe).
 pub fn cylinders(e: &Engine, n: f64, f_p: f64, g_a: f64) -> Cylinders {
     let g_f = fuel_flow(e, f_p, n);
     let afr = air_fuel_ratio(g_a, g_f);
     let eta_c = relative_efficiency(e, afr);
-    let imep = eta_c * e.imep_mcr * f_p;
+    let (phi, _) = part_load_factor(e, f_p);
+    let imep = eta_c * e.imep_mcr * f_p * phi;
     let fmep = friction_mep(e, n, f_p);
     let vz = swept_volume(e) * e.cylinders;
     let q_e = vz / (2.0 * PI) * (imep - fmep);
@@ -240,7 +261,7 @@ pub struct CylindersGradient {
 }
 
 /// Derivatives of [`cylinders`] at (n, F_p, G_a), given its result `cyl` there (P13, P17, P18):
-/// the chain through AFR = G_a/G_f, η_c (slope e^(−(AFR−AFR_0)/AFR_s)/AFR_s = (1 − η_c)/AFR_s
+/// the chain through AFR = G_a/G_f, φ(F_p), η_c (slope e^(−(AFR−AFR_0)/AFR_s)/AFR_s = (1 − η_c)/AFR_s
 /// where not clipped), IMEP, FMEP, P_ind and the exhaust energy balance for T_eo.
 pub fn cylinders_gradient(
     e: &Engine,
@@ -260,9 +281,10 @@ pub fn cylinders_gradient(
     } else {
         0.0
     };
+    let (phi, d_phi) = part_load_factor(e, f_p);
     let d_imep = [
-        e.imep_mcr * (cyl.eta_c + slope * d_afr[0] * f_p),
-        e.imep_mcr * f_p * slope * d_afr[1],
+        e.imep_mcr * (cyl.eta_c * phi + slope * d_afr[0] * f_p * phi + cyl.eta_c * f_p * d_phi),
+        e.imep_mcr * f_p * slope * d_afr[1] * phi,
     ];
     let vz = swept_volume(e) * e.cylinders;
     let d_qe = [

@@ -482,6 +482,20 @@ fn solve_engine(
         p_ref,
         hp,
     };
+    let (x, iterations) = newton_balance(&balance, &x0)?;
+    Ok(EngineSolve {
+        n,
+        v_s,
+        x,
+        iterations,
+    })
+}
+
+/// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: the unknowns and the iterations.
+fn newton_balance(
+    balance: &Balance<'_, '_>,
+    x0: &EngineState,
+) -> Result<(EngineState, usize), SteadyError> {
     let sol = newton::solve(
         |v: &Vector4<f64>| {
             let x = from_vec(v);
@@ -489,7 +503,7 @@ fn solve_engine(
             (Vector4::from(r), (x, state, sig))
         },
         |_, (x, state, sig)| balance.jacobian(x, state, sig),
-        to_vec(&x0),
+        to_vec(x0),
         &NewtonOptions::default(),
     )
     .map_err(|err| match err {
@@ -498,12 +512,59 @@ fn solve_engine(
         }
         _ => SteadyError::NotConverged(err.to_string()),
     })?;
-    Ok(EngineSolve {
+    Ok((from_vec(&sol.x), sol.iterations))
+}
+
+/// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` [W], without
+/// ALS bleed or assist (§1.12 step 2 with Q_req = P_B/(2π n) in place of the propeller torque):
+/// the same residuals, Jacobian and Newton as [`solve_point`], started from the §1.12 guess or
+/// `warm`. Returns the unknowns and the plant's signals there (G_a, G_f, P_exh, cylinder process);
+/// T_exh = T_eo. Used to fit the engine to a shop-test load table (MODEL.md §1.13).
+pub fn solve_engine_at_power(
+    ship: &Ship,
+    n: f64,
+    p_b: f64,
+    warm: Option<&EngineState>,
+) -> Result<(EngineState, CoreSignals), SteadyError> {
+    if !(n.is_finite() && n > 0.0 && p_b.is_finite() && p_b > 0.0) {
+        return Err(SteadyError::Input(format!(
+            "test-bed point n = {n} rev/s, P_B = {p_b} W (both must be finite and > 0)"
+        )));
+    }
+    let q_b = p_b / (2.0 * std::f64::consts::PI * n);
+    // The shaft balance r1 sees the load as a propeller torque Q_p with Q_p/η_s = Q_B.
+    let hp = HullPropeller {
+        j: 0.0,
+        k_t: 0.0,
+        k_q: 0.0,
+        thrust: 0.0,
+        q_p: q_b * ship.plant.propeller.eta_s,
+        r_t: 0.0,
+        c_r: 1.0,
+        t_a: 0.0,
+        surge_force: 0.0,
+    };
+    let balance = Balance {
+        ship,
         n,
-        v_s,
-        x: from_vec(&sol.x),
-        iterations: sol.iterations,
-    })
+        v_s: 0.0,
+        g_als: 0.0,
+        law: AssistLaw::None,
+        p_ref: f64::NAN,
+        hp,
+    };
+    let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
+    let (x, _) = newton_balance(&balance, &x0)?;
+    let (r, _, sig) = balance.residuals(&x);
+    let values = [x.f_p, x.p_s, x.p_exh, sig.g_a, sig.cyl.g_f, sig.cyl.t_eo];
+    if r.iter().chain(values.iter()).any(|v| !v.is_finite()) {
+        return Err(SteadyError::NonFinite(format!(
+            "test-bed point at {:.2} rpm, {:.0} kW",
+            n * 60.0,
+            p_b / 1e3
+        )));
+    }
+    Ok((x, sig))
 }
 
 /// The scaled unknowns of an engine state.

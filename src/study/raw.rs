@@ -183,6 +183,7 @@ pub(super) struct RawEngine {
     pub imep_mcr_bar: Num,
     pub fuel_lhv_mj_per_kg: Num,
     pub indicated_efficiency: Num,
+    pub part_load_efficiency_curvature: Option<Num>,
     pub fmep_constant_bar: Num,
     pub fmep_speed_bar: Num,
     pub fmep_rack_bar: Num,

@@ -448,6 +448,17 @@ fn engine(r: &RawEngine, c: &Checker<'_>) -> Result<Engine, InputError> {
             "",
             "nominal indicated efficiency",
         )?,
+        eta_curv: match &r.part_load_efficiency_curvature {
+            Some(v) => c.in_range(
+                "part_load_efficiency_curvature",
+                v,
+                crate::model::engine::EFFICIENCY_CURVATURE.0,
+                crate::model::engine::EFFICIENCY_CURVATURE.1,
+                "",
+                "part-load indicated-efficiency curvature kappa (MODEL.md §1.7.8)",
+            )?,
+            None => 0.0,
+        },
         fmep_0: c.in_range(
             "fmep_constant_bar",
             &r.fmep_constant_bar,

@@ -1,0 +1,250 @@
+//! `airlube calibrate STUDY --engine-data FILE.csv --out NEW.toml [--design-point C:V:L]
+//! [--report DIR] [--json]`: the engine's TU parameters fitted to a load table and the pitch ratio
+//! to a design point (MODEL.md §1.13), written as a new study file.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use super::{claim_out, compute_error, emit_then, input_error, output_error};
+use crate::calibrate::pitch::parse_design_point;
+use crate::calibrate::study_file::calibrated_text;
+use crate::calibrate::table;
+use crate::calibrate::{calibrate, CalibrateError, Calibration, Outcome};
+use crate::report::atomic::OutputError;
+use crate::report::figure::{self, Colour, Draw, Figure, Panel, Series, SeriesStyle};
+use crate::report::outdir::sha256_of_file;
+use crate::report::{write_new, Publish};
+use crate::study;
+
+/// Arguments of `airlube calibrate`.
+pub(super) struct CalibrateArgs {
+    /// Study file.
+    pub study: PathBuf,
+    /// Load table (CSV).
+    pub engine_data: PathBuf,
+    /// New study file to write.
+    pub out: PathBuf,
+    /// `CONDITION:SPEED_KN:PCT_MCR`.
+    pub design_point: Option<String>,
+    /// Report folder for the figures.
+    pub report: Option<PathBuf>,
+    /// JSON on stdout.
+    pub json: bool,
+}
+
+/// Runs `airlube calibrate`.
+pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> ExitCode {
+    let study = match study::load(&a.study) {
+        Ok(s) => s,
+        Err(e) => return input_error(e),
+    };
+    let table = match table::load(&a.engine_data) {
+        Ok(t) => t,
+        Err(e) => return input_error(e),
+    };
+    let design = match a
+        .design_point
+        .as_deref()
+        .map(parse_design_point)
+        .transpose()
+    {
+        Ok(d) => d,
+        Err(e) => return input_error(e),
+    };
+    if std::fs::symlink_metadata(&a.out).is_ok() {
+        return input_error(format!(
+            "{}: already exists; calibrate writes a new study file and never replaces one",
+            a.out.display()
+        ));
+    }
+    let profile = match (&design, &study.profile) {
+        (Some(_), Some(p)) => match crate::profile::load(p, &study.plant) {
+            Ok(prof) => Some(prof),
+            Err(e) => return input_error(e),
+        },
+        _ => None,
+    };
+    let mut report = match claim_out(
+        a.report.as_deref(),
+        &[&a.study, &a.engine_data],
+        "calibrate",
+    ) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    let (_, sha) = match sha256_of_file(&a.engine_data) {
+        Ok(h) => h,
+        Err(e) => return input_error(format!("{}: {e}", a.engine_data.display())),
+    };
+    let cal = match calibrate(
+        &study.plant,
+        &table,
+        design.as_ref(),
+        profile.as_ref(),
+        study.j_max,
+    ) {
+        Ok(c) => c,
+        Err(CalibrateError::Input(e)) => return input_error(e),
+        Err(CalibrateError::Compute(e)) => return compute_error(e),
+    };
+    let text = match std::fs::read_to_string(&a.study) {
+        Ok(t) => t,
+        Err(e) => return input_error(format!("{}: {e}", a.study.display())),
+    };
+    let name = a
+        .engine_data
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let new_text = match calibrated_text(&text, &cal, &name, &sha) {
+        Ok(t) => t,
+        Err(e) => return input_error(format!("{}: {e}", a.study.display())),
+    };
+    // The written study must load as it stands (profile path relative to its own folder).
+    if let Err(e) = study::parse(&new_text, &a.out) {
+        return compute_error(format!("the calibrated study would not load: {e}"));
+    }
+    if let Err(e) = write_new(&a.out, new_text.as_bytes()) {
+        return output_error(format!("{}: {e}", a.out.display()));
+    }
+    if let Some(dir) = report.as_mut() {
+        let json = serde_json::to_string_pretty(&cal).unwrap_or_default();
+        let written = dir.publish(Publish::Replace, |stage| {
+            write_report(&cal, &name, stage)?;
+            let path = stage.join("calibration.json");
+            crate::report::atomic::write_atomic(&path, json.as_bytes())
+                .map_err(|source| OutputError::Io { path, source })
+        });
+        if let Err(e) = written {
+            return output_error(e);
+        }
+    }
+    let out = if a.json {
+        serde_json::to_string_pretty(&cal).unwrap_or_default() + "\n"
+    } else {
+        summary_text(&cal, &a.out)
+    };
+    emit_then(&out, ExitCode::SUCCESS)
+}
+
+/// Axis label of a measured column.
+fn axis_label(m: &str) -> &'static str {
+    match m {
+        "sfoc_g_per_kwh" => "SFOC [g/kWh]",
+        "scavenge_pressure_bar_abs" => "scavenge pressure [bar abs]",
+        "exhaust_temperature_before_turbine_k" => "exhaust temperature before turbine [K]",
+        _ => "engine air flow [kg/s]",
+    }
+}
+
+/// `calibration.png/svg`: measured against model, one panel per measured column.
+fn write_report(cal: &Calibration, table_name: &str, dir: &Path) -> Result<(), OutputError> {
+    let panels: Vec<Panel> = cal
+        .columns
+        .iter()
+        .map(|c| Panel {
+            title: format!("{} (σ = {})", axis_label(c.column), c.sigma),
+            x_label: "engine load [% MCR]".into(),
+            y_label: axis_label(c.column).into(),
+            series: vec![
+                Series {
+                    label: format!("measured ({table_name})"),
+                    x: cal.load_pct.clone(),
+                    y: c.measured.clone(),
+                    style: SeriesStyle {
+                        draw: Draw::Points,
+                        colour: Colour::Palette(1),
+                    },
+                },
+                Series {
+                    label: "calibrated model".into(),
+                    x: cal.load_pct.clone(),
+                    y: c.model.clone(),
+                    style: SeriesStyle {
+                        draw: Draw::LineAndPoints,
+                        colour: Colour::Palette(0),
+                    },
+                },
+            ],
+            y_range: None,
+        })
+        .collect();
+    let cols = if panels.len() > 1 { 2 } else { 1 };
+    let rows = panels.len().div_ceil(cols);
+    let fig = Figure {
+        title: format!("Engine calibration: measured vs model ({table_name})"),
+        panels,
+        layout: (rows, cols),
+        size: (1200, 450 * rows as u32),
+    };
+    figure::render(&fig, dir, "calibration")
+}
+
+/// The human-readable summary.
+fn summary_text(cal: &Calibration, out: &Path) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "calibrated study written: {}", out.display());
+    let _ = writeln!(
+        s,
+        "fit: Σ((model − measured)/σ)² = {:.4}, {} degrees of freedom, s² = {:.4}, {} iterations",
+        cal.cost, cal.dof, cal.s2, cal.iterations
+    );
+    let _ = writeln!(
+        s,
+        "\n{:<34} {:>14} {:>14} {:>12}  outcome",
+        "parameter", "study", "fitted", "std. error"
+    );
+    for e in &cal.estimates {
+        let se = e.standard_error.map_or("-".into(), |v| format!("{v:.3e}"));
+        let outcome = match &e.outcome {
+            Outcome::Fitted => "fitted".to_string(),
+            Outcome::AtBound => "fitted, at a bound".to_string(),
+            Outcome::Held { reason } => format!("held: {reason}"),
+        };
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6} {:>14.6} {:>12}  {outcome}",
+            e.key, e.start, e.value, se
+        );
+    }
+    let _ = writeln!(s, "\nderived");
+    for d in &cal.derived {
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6} {:>14.6}  {}",
+            d.key, d.start, d.value, d.rule
+        );
+    }
+    if !cal.correlation_keys.is_empty() {
+        let _ = writeln!(s, "\ncorrelation");
+        for (k, row) in cal.correlation_keys.iter().zip(&cal.correlation) {
+            let cells: Vec<String> = row.iter().map(|v| format!("{v:>6.3}")).collect();
+            let _ = writeln!(s, "{k:<34} {}", cells.join(" "));
+        }
+    }
+    for c in &cal.columns {
+        let _ = writeln!(s, "\n{} (σ = {})", c.column, c.sigma);
+        for ((l, m), v) in cal.load_pct.iter().zip(&c.measured).zip(&c.model) {
+            let _ = writeln!(
+                s,
+                "  {l:>6.1} %  measured {m:>10.3}  model {v:>10.3}  residual {:>+8.3}",
+                v - m
+            );
+        }
+    }
+    if let Some(p) = &cal.pitch {
+        let _ = writeln!(
+            s,
+            "\npitch ratio {:.4} (study {}): design point {} at {:.2} rpm (propeller curve {:.2} rpm), {:.0} kW = {:.1} % MCR, J = {:.4}",
+            p.value, p.start, p.design_point, p.rpm, p.target_rpm, p.power_kw, p.power_pct_mcr, p.j
+        );
+        let jmax = p.profile.iter().map(|a| a.j).fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "profile: {} speeds, largest J = {jmax:.4} (limit {})",
+            p.profile.len(),
+            p.j_max
+        );
+    }
+    s
+}
