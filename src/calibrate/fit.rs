@@ -64,7 +64,9 @@ pub fn rating_air_flow(plant: &Plant, table: &EngineTable) -> Result<f64, String
         .first()
         .ok_or_else(|| "the study defines no loading condition".to_string())?;
     let ship = Ship::with_condition(plant, cond).map_err(|e| e.to_string())?;
-    let r = table.rating();
+    let r = table
+        .rating()
+        .ok_or_else(|| format!("{}: no 100 % row", table.path.display()))?;
     solve_engine_at_power(&ship, r.n, r.p_b, None)
         .map(|(_, sig)| sig.g_a)
         .map_err(|e| format!("rating point: {e}"))

@@ -124,11 +124,10 @@ pub struct Calibration {
     pub plant: Plant,
 }
 
-/// The study plant with the table's rating (100 % row: n_MCR, P_MCR) and the speed-reference
+/// The study plant with the table's rating `r` (100 % row: n_MCR, P_MCR) and the speed-reference
 /// limits scaled with n_MCR.
-fn rated(plant: &Plant, table: &EngineTable) -> Plant {
+fn rated(plant: &Plant, r: &table::LoadPoint) -> Plant {
     let mut p = plant.clone();
-    let r = table.rating();
     let ratio = r.n / p.engine.n_mcr;
     p.engine.n_mcr = r.n;
     p.engine.p_mcr = r.p_b;
@@ -153,6 +152,21 @@ pub fn calibrate(
             Measured::ALL.map(Measured::column).join(", ")
         )));
     }
+    if table.rows.len() < table::MIN_ROWS || table.rows.len() > table::MAX_ROWS {
+        return Err(CalibrateError::Input(format!(
+            "{}: {} load points (allowed: {}–{})",
+            table.path.display(),
+            table.rows.len(),
+            table::MIN_ROWS,
+            table::MAX_ROWS
+        )));
+    }
+    if table.rating().is_none() {
+        return Err(CalibrateError::Input(format!(
+            "{}: no row with load_pct = 100 (the rating: MCR speed and power)",
+            table.path.display()
+        )));
+    }
     fit_engine(plant, table)
         .map_err(CalibrateError::Compute)
         .and_then(|mut cal| {
@@ -168,7 +182,13 @@ pub fn calibrate(
 /// The engine part of [`calibrate`]: identifiability, the bounded fit with the G_nom fixed point,
 /// standard errors and correlations.
 fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String> {
-    let base = rated(plant, table);
+    let rating = table.rating().ok_or_else(|| {
+        format!(
+            "{}: no row with load_pct = 100 (the rating: MCR speed and power)",
+            table.path.display()
+        )
+    })?;
+    let base = rated(plant, rating);
     let starts: Vec<f64> = Param::ALL.iter().map(|p| p.get(&base.engine)).collect();
     let scales: Vec<f64> = Param::ALL
         .iter()

@@ -38,13 +38,14 @@ fn set(table: &mut Table, key: &str, v: f64, note: &str) {
     let new_len = new.to_string().trim().len();
     match table.get_mut(key).and_then(Item::as_value_mut) {
         Some(val) => {
-            let old_len = val.to_string().trim().len();
             let prefix = val
                 .decor()
                 .prefix()
                 .and_then(|p| p.as_str())
                 .map(String::from);
             let suffix = val.decor().suffix().and_then(|p| p.as_str()).unwrap_or("");
+            let whole = val.to_string().len();
+            let old_len = whole - suffix.len() - prefix.as_deref().map_or(0, str::len);
             let gap = suffix.len() - suffix.trim_start().len();
             let pad = (old_len + gap).saturating_sub(new_len).max(2);
             let mut replaced = new;
@@ -72,16 +73,37 @@ fn table<'d>(doc: &'d mut DocumentMut, name: &str) -> Result<&'d mut Table, Stri
 }
 
 /// The calibrated study text: `study_text` with the values of `cal` written in, the table named
-/// `table_name` with SHA-256 `sha256`.
+/// `table_name` with SHA-256 `sha256`, and `[study] profile` set to `profile` (the same file, as
+/// seen from the new study's folder) if given; `[study] name` gets the suffix `_calibrated`.
 pub fn calibrated_text(
     study_text: &str,
     cal: &Calibration,
     table_name: &str,
     sha256: &str,
+    profile: Option<&str>,
 ) -> Result<String, String> {
     let mut doc: DocumentMut = study_text
         .parse()
         .map_err(|e| format!("the study is not TOML: {e}"))?;
+    {
+        // A new name, so that the calibrated study's default report folder is not the input's.
+        let study = table(&mut doc, "study")?;
+        if let Some(val) = study.get_mut("name").and_then(Item::as_value_mut) {
+            if let Some(old) = val.as_str() {
+                let decor = val.decor().clone();
+                *val = Value::from(format!("{old}_calibrated"));
+                *val.decor_mut() = decor;
+            }
+        }
+    }
+    if let Some(path) = profile {
+        let study = table(&mut doc, "study")?;
+        if let Some(val) = study.get_mut("profile").and_then(Item::as_value_mut) {
+            let decor = val.decor().clone();
+            *val = Value::from(path);
+            *val.decor_mut() = decor;
+        }
+    }
     let source = format!("fitted to {table_name}");
     let (mut fitted, mut held) = (Vec::new(), Vec::new());
     {

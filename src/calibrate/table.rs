@@ -100,13 +100,9 @@ pub struct EngineTable {
 }
 
 impl EngineTable {
-    /// The 100 % load row (the rating: MCR speed and power).
-    pub fn rating(&self) -> &LoadPoint {
-        // `parse` refuses a table without one.
-        self.rows
-            .iter()
-            .find(|r| r.load_pct == 100.0)
-            .unwrap_or(&self.rows[0])
+    /// The 100 % load row (the rating: MCR speed and power); [`parse`] refuses a table without.
+    pub fn rating(&self) -> Option<&LoadPoint> {
+        self.rows.iter().find(|r| r.load_pct == 100.0)
     }
 
     /// The measured values of column `m` (column units), one per row, if the table has it.

@@ -96,7 +96,11 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> ExitCode {
         .engine_data
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let new_text = match calibrated_text(&text, &cal, &name, &sha) {
+    let profile_rel = study
+        .profile
+        .as_deref()
+        .and_then(|p| relative_path(p, &a.out));
+    let new_text = match calibrated_text(&text, &cal, &name, &sha, profile_rel.as_deref()) {
         Ok(t) => t,
         Err(e) => return input_error(format!("{}: {e}", a.study.display())),
     };
@@ -125,6 +129,26 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> ExitCode {
         summary_text(&cal, &a.out)
     };
     emit_then(&out, ExitCode::SUCCESS)
+}
+
+/// The path of `target` as seen from the folder of the new file `file` ('/'-separated), if both
+/// resolve.
+fn relative_path(target: &Path, file: &Path) -> Option<String> {
+    let target = target.canonicalize().ok()?;
+    let parent = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let base = parent.canonicalize().ok()?;
+    let (t, b): (Vec<_>, Vec<_>) = (target.components().collect(), base.components().collect());
+    let common = t.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut parts: Vec<String> = vec!["..".to_string(); b.len() - common];
+    parts.extend(
+        t[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    Some(parts.join("/"))
 }
 
 /// Axis label of a measured column.

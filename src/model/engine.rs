@@ -371,6 +371,14 @@ mod tests {
     /// (P12, P13–P18), on the subsonic and choked branches and with η_c clipped or not.
     #[test]
     fn gradients_match_differences() {
+        // φ(F_p) of the §1.7.8 closure by hand: κ = 0.3, F_κ = 0.75: φ(1) = 1,
+        // φ(0.75) = 1 + 0.3 × 0.0625 = 1.01875, φ(0.5) = 1 − 0.3 × (0.0625 − 0.0625) = 1.
+        let mut k = plant().engine;
+        assert_eq!(part_load_factor(&k, 0.6), (1.0, 0.0));
+        k.eta_curv = 0.3;
+        for (f, want) in [(1.0, 1.0), (0.75, 1.01875), (0.5, 1.0)] {
+            assert!((part_load_factor(&k, f).0 - want).abs() < 1e-15);
+        }
         let pl = plant();
         let (e, env) = (&pl.engine, &pl.env);
         for (p_s, p_exh, t_exh) in [
@@ -431,9 +439,15 @@ mod tests {
                 "dG_c/dP_s",
             );
         }
-        // η_c unclipped (AFR 48) and clipped at η_c,min (AFR near AFR_0).
+        // η_c unclipped (AFR 48) and clipped at η_c,min (AFR near AFR_0); without and with the
+        // part-load curvature φ(F_p).
         let n = 1.59;
-        for (f_p, g_a) in [(0.83, 11.7), (0.9, 0.05), (0.3, 4.0)] {
+        let mut curved = e.clone();
+        curved.eta_curv = 0.3;
+        for (e, (f_p, g_a)) in [e, &curved]
+            .into_iter()
+            .flat_map(|e| [(0.83, 11.7), (0.9, 0.05), (0.3, 4.0)].map(|c| (e, c)))
+        {
             let cyl = cylinders(e, n, f_p, g_a);
             let d = cylinders_gradient(e, n, f_p, g_a, &cyl);
             let outputs: [(&str, Output, [f64; 2]); 3] = [
