@@ -393,3 +393,45 @@ fn command_writes_a_new_study_and_never_replaces_one() {
     assert_eq!(run(&csv).status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The constants the README and MODEL.md §1.13 quote: the stated measurement uncertainties and the
+/// identifiability limit; and the example table's measured SFOC minimum at 75 % load.
+#[test]
+fn documented_constants() {
+    let sig: Vec<f64> = Measured::ALL.iter().map(|m| m.sigma()).collect();
+    assert_eq!(sig, [1.0, 0.02, 5.0, 0.25]);
+    assert_eq!(airlube::calibrate::fit::MAX_RELATIVE_SE, 0.2);
+    let data = table::load(&root().join("studies/examples/engine_6s50mec.csv")).expect("table");
+    let sfoc = data.column(Measured::Sfoc).unwrap();
+    let k = (0..sfoc.len())
+        .min_by(|&a, &b| sfoc[a].total_cmp(&sfoc[b]))
+        .unwrap();
+    assert_eq!(data.rows[k].load_pct, 75.0);
+}
+
+/// The shipped calibrated example is exactly what `calibrate` writes for the example table (so the
+/// file in the repository is the command's output, not a hand edit).
+#[test]
+fn shipped_example_is_the_command_output() {
+    let s = shipped();
+    let csv = root().join("studies/examples/engine_6s50mec.csv");
+    let data = table::load(&csv).expect("table");
+    let dp = parse_design_point("laden:14:75").unwrap();
+    let prof = airlube::profile::load(s.profile.as_ref().unwrap(), &s.plant).unwrap();
+    let cal = calibrate(&s.plant, &data, Some(&dp), Some(&prof), s.j_max).expect("calibration");
+    let (_, sha) = airlube::report::outdir::sha256_of_file(&csv).unwrap();
+    let text = std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap();
+    let new = airlube::calibrate::study_file::calibrated_text(
+        &text,
+        &cal,
+        "engine_6s50mec.csv",
+        &sha,
+        Some("../../profiles/bulker60k_sample.toml"),
+    )
+    .unwrap();
+    let shipped =
+        std::fs::read_to_string(root().join("studies/examples/bulker60k_6s50mec.toml")).unwrap();
+    assert_eq!(new, shipped);
+    let loaded = study::load(&root().join("studies/examples/bulker60k_6s50mec.toml")).unwrap();
+    assert_eq!(loaded.plant.engine.p_mcr, 8500e3);
+}
