@@ -79,7 +79,7 @@ fn generated(
     table
 }
 
-fn estimate<'a>(cal: &'a Calibration, p: Param) -> &'a airlube::calibrate::Estimate {
+fn estimate(cal: &Calibration, p: Param) -> &airlube::calibrate::Estimate {
     cal.estimates
         .iter()
         .find(|e| e.key == p.key())
@@ -293,7 +293,7 @@ fn bad_tables_are_refused() {
         e.contains("t.csv: line 1: unknown column `fuel_rack` (allowed: load_pct"),
         "{e}"
     );
-    let e = refused(&format!("load_pct,power_kw\n25,1710\n50,3420\n100,6840\n"));
+    let e = refused("load_pct,power_kw\n25,1710\n50,3420\n100,6840\n");
     assert!(e.contains("missing required column `speed_rpm`"), "{e}");
     let e = refused(&format!(
         "{HEADER}\n25,66.1,1710,abc\n50,83.3,3420,170\n100,105,6840,169\n"
