@@ -391,6 +391,31 @@ fn command_writes_a_new_study_and_never_replaces_one() {
     assert_eq!(new.name, "bulker60k_calibrated");
     assert!(new.profile.unwrap().canonicalize().is_ok());
     assert_eq!(run(&csv).status.code(), Some(2));
+    // --json and --report: one JSON object on stdout, the figure (PNG + SVG) and calibration.json
+    // in the claimed report folder.
+    let report = dir.join("report");
+    let out2 = dir.join("new2.toml");
+    let r = Command::new(bin)
+        .args(["calibrate", study.to_str().unwrap(), "--engine-data"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(&out2)
+        .arg("--report")
+        .arg(&report)
+        .args(["--design-point", "laden:14:75", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        r.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&r.stdout).expect("JSON");
+    assert_eq!(json["estimates"].as_array().unwrap().len(), 8);
+    for f in ["calibration.png", "calibration.svg", "calibration.json"] {
+        assert!(report.join(f).is_file(), "{f}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
