@@ -204,37 +204,8 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
     };
     let (mut free, held0) = identifiable(&problem.jacobian(&theta0)?, &(0..8).collect::<Vec<_>>());
     let mut held: Vec<(usize, f64)> = held0;
-    let mut iterations = 0;
-    let mut rounds = 0;
-    let (solution, jac) = loop {
-        problem.params = free.iter().map(|&k| Param::ALL[k]).collect();
-        problem.scales = free.iter().map(|&k| scales[k]).collect();
-        let mut theta: Vec<f64> = free.iter().map(|&k| theta0[k]).collect();
-        let mut sol = None;
-        for _ in 0..MAX_NOMINAL_PASSES {
-            let s = levenberg_marquardt(&problem, &theta)?;
-            iterations += s.iterations;
-            theta = s.theta.clone();
-            let g = rating_air_flow(&problem.plant_at(&theta), table)?;
-            let g_old = problem.base.engine.g_nom;
-            sol = Some(s);
-            if ((g - g_old) / g_old).abs() <= 1e-12 {
-                break;
-            }
-            problem.base.engine.g_nom = g;
-        }
-        let sol = sol.ok_or_else(|| "no fit pass ran".to_string())?;
-        let jac = problem.jacobian(&sol.theta)?;
-        let cols: Vec<usize> = (0..free.len()).collect();
-        let (_, newly) = identifiable(&jac, &cols);
-        if newly.is_empty() || rounds == MAX_ROUNDS {
-            break (sol, jac);
-        }
-        rounds += 1;
-        let drop: Vec<usize> = newly.iter().map(|(c, _)| free[*c]).collect();
-        held.extend(newly.iter().map(|(c, se)| (free[*c], *se)));
-        free.retain(|k| !drop.contains(k));
-    };
+    let (solution, jac, iterations) =
+        fit_rounds(&mut problem, &theta0, &scales, &mut free, &mut held)?;
     let plant_fit = problem.plant_at(&solution.theta);
     let m = table.rows.len() * table.measured.len();
     let dof = m.saturating_sub(free.len());
@@ -257,11 +228,9 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
                 Some(c) => {
                     let v = solution.theta[c] * scales[k] * ff;
                     match (with_se.iter().position(|&w| w == c), &cov) {
-                        (Some(w), Some(cv)) => (
-                            v,
-                            Some(cv[(w, w)].sqrt() * scales[k] * ff),
-                            Outcome::Fitted,
-                        ),
+                        (Some(w), Some(cv)) => {
+                            (v, Some(cv[(w, w)].sqrt() * scales[k] * ff), Outcome::Fitted)
+                        }
                         (Some(_), None) => (v, None, Outcome::Fitted),
                         (None, _) => (v, None, Outcome::AtBound),
                     }
@@ -272,12 +241,7 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
                         start,
                         None,
                         Outcome::Held {
-                            reason: format!(
-                                "not determined by {}: its a-priori standard error would be {:.0} % of its value (allowed {:.0} %) at the stated measurement uncertainty; kept at the study value",
-                                table.path.file_name().map_or_else(|| table.path.display().to_string(), |n| n.to_string_lossy().into_owned()),
-                                100.0 * se,
-                                100.0 * fit::MAX_RELATIVE_SE
-                            ),
+                            reason: held_reason(table, se),
                         },
                     )
                 }
@@ -291,20 +255,7 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
             }
         })
         .collect();
-    let correlation = cov.as_ref().map_or_else(Vec::new, |cv| {
-        (0..with_se.len())
-            .map(|i| {
-                (0..with_se.len())
-                    .map(|j| cv[(i, j)] / (cv[(i, i)] * cv[(j, j)]).sqrt())
-                    .collect()
-            })
-            .collect()
-    });
-    let correlation_keys = if cov.is_some() {
-        with_se.iter().map(|&c| Param::ALL[free[c]].key()).collect()
-    } else {
-        Vec::new()
-    };
+    let (correlation_keys, correlation) = correlations(cov.as_ref(), &with_se, &free);
     let model = fit::model_values(&plant_fit, table)?;
     let columns = table
         .measured
@@ -332,6 +283,84 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
         pitch: None,
         plant: plant_fit,
     })
+}
+
+/// The fit over the parameters `free` from θ0 (full-vector scaled start), with the G_nom fixed
+/// point, repeated without the parameters found undetermined at the fitted point (moved from
+/// `free` to `held`, at most [`MAX_ROUNDS`] times): the solution, its Jacobian and the
+/// Levenberg–Marquardt iterations of all passes.
+fn fit_rounds(
+    problem: &mut Problem<'_>,
+    theta0: &[f64],
+    scales: &[f64],
+    free: &mut Vec<usize>,
+    held: &mut Vec<(usize, f64)>,
+) -> Result<(fit::Solution, nalgebra::DMatrix<f64>, usize), String> {
+    let mut iterations = 0;
+    let mut rounds = 0;
+    loop {
+        problem.params = free.iter().map(|&k| Param::ALL[k]).collect();
+        problem.scales = free.iter().map(|&k| scales[k]).collect();
+        let mut theta: Vec<f64> = free.iter().map(|&k| theta0[k]).collect();
+        let mut sol = None;
+        for _ in 0..MAX_NOMINAL_PASSES {
+            let s = levenberg_marquardt(problem, &theta)?;
+            iterations += s.iterations;
+            theta = s.theta.clone();
+            let g = rating_air_flow(&problem.plant_at(&theta), problem.table)?;
+            let g_old = problem.base.engine.g_nom;
+            sol = Some(s);
+            if ((g - g_old) / g_old).abs() <= 1e-12 {
+                break;
+            }
+            problem.base.engine.g_nom = g;
+        }
+        let sol = sol.ok_or_else(|| "no fit pass ran".to_string())?;
+        let jac = problem.jacobian(&sol.theta)?;
+        let cols: Vec<usize> = (0..free.len()).collect();
+        let (_, newly) = identifiable(&jac, &cols);
+        if newly.is_empty() || rounds == MAX_ROUNDS {
+            return Ok((sol, jac, iterations));
+        }
+        rounds += 1;
+        let drop: Vec<usize> = newly.iter().map(|(c, _)| free[*c]).collect();
+        held.extend(newly.iter().map(|(c, se)| (free[*c], *se)));
+        free.retain(|k| !drop.contains(k));
+    }
+}
+
+/// Why a parameter with a-priori relative standard error `se` is held.
+fn held_reason(table: &EngineTable, se: f64) -> String {
+    let name = table.path.file_name().map_or_else(
+        || table.path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    format!(
+        "not determined by {name}: its a-priori standard error would be {:.0} % of its value (allowed {:.0} %) at the stated measurement uncertainty; kept at the study value",
+        100.0 * se,
+        100.0 * fit::MAX_RELATIVE_SE
+    )
+}
+
+/// The keys and the correlation matrix of the parameters with a standard error (columns
+/// `with_se` of the fitted set `free`), from their covariance `cov`.
+fn correlations(
+    cov: Option<&nalgebra::DMatrix<f64>>,
+    with_se: &[usize],
+    free: &[usize],
+) -> (Vec<&'static str>, Vec<Vec<f64>>) {
+    let Some(cv) = cov else {
+        return (Vec::new(), Vec::new());
+    };
+    let keys = with_se.iter().map(|&c| Param::ALL[free[c]].key()).collect();
+    let matrix = (0..with_se.len())
+        .map(|i| {
+            (0..with_se.len())
+                .map(|j| cv[(i, j)] / (cv[(i, i)] * cv[(j, j)]).sqrt())
+                .collect()
+        })
+        .collect();
+    (keys, matrix)
 }
 
 /// The values taken from the table or derived from the fit (study-file units).

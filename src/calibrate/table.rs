@@ -145,35 +145,8 @@ pub fn parse(text: &str, path: &Path) -> Result<EngineTable, String> {
     let (header_line, header) = lines
         .next()
         .ok_or_else(|| format!("{shown}: empty table (needs a header and {MIN_ROWS} rows)"))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let allowed: Vec<&str> = [LOAD.0, SPEED.0, POWER.0]
-        .into_iter()
-        .chain(Measured::ALL.iter().map(|m| m.column()))
-        .collect();
-    for (k, name) in names.iter().enumerate() {
-        if !allowed.contains(name) {
-            return Err(format!(
-                "{shown}: line {header_line}: unknown column `{name}` (allowed: {})",
-                allowed.join(", ")
-            ));
-        }
-        if names[..k].contains(name) {
-            return Err(format!(
-                "{shown}: line {header_line}: column `{name}` appears twice"
-            ));
-        }
-    }
+    let (names, required, measured) = columns(&shown, header_line, header)?;
     let index = |name: &str| names.iter().position(|n| *n == name);
-    let mut required = [0usize; 3];
-    for (slot, (name, _, _)) in required.iter_mut().zip([LOAD, SPEED, POWER]) {
-        *slot = index(name).ok_or_else(|| {
-            format!("{shown}: line {header_line}: missing required column `{name}`")
-        })?;
-    }
-    let measured: Vec<Measured> = Measured::ALL
-        .into_iter()
-        .filter(|m| index(m.column()).is_some())
-        .collect();
     let mut rows = Vec::new();
     for (line, l) in lines {
         if rows.len() == MAX_ROWS {
@@ -238,6 +211,56 @@ pub fn parse(text: &str, path: &Path) -> Result<EngineTable, String> {
             rows.len()
         ));
     }
+    check_loads(&shown, &rows)?;
+    Ok(EngineTable {
+        path: path.to_path_buf(),
+        measured,
+        rows: rows.into_iter().map(|(_, r)| r).collect(),
+    })
+}
+
+/// The header's column names, the positions of `load_pct, speed_rpm, power_kw` among them, and
+/// the measured columns present.
+type Columns<'h> = (Vec<&'h str>, [usize; 3], Vec<Measured>);
+
+/// The header's column names, the positions of the required columns and the measured columns
+/// present; unknown, duplicate or missing required columns are refused.
+fn columns<'h>(shown: &str, header_line: usize, header: &'h str) -> Result<Columns<'h>, String> {
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let allowed: Vec<&str> = [LOAD.0, SPEED.0, POWER.0]
+        .into_iter()
+        .chain(Measured::ALL.iter().map(|m| m.column()))
+        .collect();
+    for (k, name) in names.iter().enumerate() {
+        if !allowed.contains(name) {
+            return Err(format!(
+                "{shown}: line {header_line}: unknown column `{name}` (allowed: {})",
+                allowed.join(", ")
+            ));
+        }
+        if names[..k].contains(name) {
+            return Err(format!(
+                "{shown}: line {header_line}: column `{name}` appears twice"
+            ));
+        }
+    }
+    let index = |name: &str| names.iter().position(|n| *n == name);
+    let mut required = [0usize; 3];
+    for (slot, (name, _, _)) in required.iter_mut().zip([LOAD, SPEED, POWER]) {
+        *slot = index(name).ok_or_else(|| {
+            format!("{shown}: line {header_line}: missing required column `{name}`")
+        })?;
+    }
+    let measured: Vec<Measured> = Measured::ALL
+        .into_iter()
+        .filter(|m| index(m.column()).is_some())
+        .collect();
+    Ok((names, required, measured))
+}
+
+/// Refuses a table without a 100 % row, or a row whose power is not load_pct/100 of it within
+/// [`LOAD_TOLERANCE`] (`rows` carry their line numbers).
+fn check_loads(shown: &str, rows: &[(usize, LoadPoint)]) -> Result<(), String> {
     let rating = rows
         .iter()
         .find(|r| r.1.load_pct == 100.0)
@@ -245,7 +268,7 @@ pub fn parse(text: &str, path: &Path) -> Result<EngineTable, String> {
         .ok_or_else(|| {
             format!("{shown}: no row with load_pct = 100 (the rating: MCR speed and power)")
         })?;
-    for (line, r) in &rows {
+    for (line, r) in rows {
         let expected = rating * r.load_pct / 100.0;
         if ((r.p_b - expected) / expected).abs() > LOAD_TOLERANCE {
             return Err(format!(
@@ -259,9 +282,5 @@ pub fn parse(text: &str, path: &Path) -> Result<EngineTable, String> {
             ));
         }
     }
-    Ok(EngineTable {
-        path: path.to_path_buf(),
-        measured,
-        rows: rows.into_iter().map(|(_, r)| r).collect(),
-    })
+    Ok(())
 }
