@@ -162,7 +162,7 @@ fn every_command_takes_set() {
         "engine.cylinders=6",
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("reads none"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("it reads no study"));
     let dir =
         Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("overrides-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -19,6 +19,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod calibrate;
+
 use crate::design::Design;
 use crate::evaluate::{evaluate, Policy};
 use crate::model::assist::AssistLaw;
@@ -167,6 +169,27 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
+    /// Fit the engine's tuned parameters to a shop-test load table (and the propeller pitch to a
+    /// design point) and write the calibrated study as a new file (MODEL.md §1.13).
+    Calibrate {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Load table (CSV): load_pct, speed_rpm, power_kw and measured columns.
+        #[arg(long)]
+        engine_data: PathBuf,
+        /// New study file (must not exist).
+        #[arg(long)]
+        out: PathBuf,
+        /// Fit the pitch ratio so that CONDITION:SPEED_KN:PCT_MCR lies on the propeller curve.
+        #[arg(long)]
+        design_point: Option<String>,
+        /// Folder for the measured-vs-model figures and calibration.json.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run transient scenarios of the study (MODEL.md §4.5) as constraint checks.
     Simulate {
         /// Study file (TOML).
@@ -298,7 +321,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
 fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
     match command {
         Command::Sweep(args) => sweep::sweep_cmd(&args, sets),
-        Command::Merge(args) => match no_overrides(sets, "merge") {
+        Command::Merge(args) => match no_overrides(sets, "merge", "it reads no study, only shard folders") {
             Ok(()) => merge::merge_cmd(&args),
             Err(code) => code,
         },
@@ -328,6 +351,28 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
             };
             optimise_cmd(&study, &opts, sets)
         }
+        Command::Calibrate {
+            study,
+            engine_data,
+            out,
+            design_point,
+            report,
+            json,
+        } => match no_overrides(
+            sets,
+            "calibrate",
+            "the calibrated study is written from the study file's own text; edit the file, or --set on the calibrated study",
+        ) {
+            Ok(()) => calibrate::calibrate_cmd(&calibrate::CalibrateArgs {
+                study,
+                engine_data,
+                out,
+                design_point,
+                report,
+                json,
+            }),
+            Err(code) => code,
+        },
         Command::Simulate {
             study,
             scenario,
@@ -372,7 +417,7 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
             json,
             sets,
         ),
-        Command::New { particulars, out } => match no_overrides(sets, "new") {
+        Command::New { particulars, out } => match no_overrides(sets, "new", "it reads no study, only a particulars file") {
             Ok(()) => new::new_cmd(&particulars, &out),
             Err(code) => code,
         },
@@ -396,13 +441,14 @@ fn dispatch(command: Command, sets: &[Override]) -> ExitCode {
     }
 }
 
-/// Refuses `--set` on a command that reads no study (exit 2): an override would be ignored.
-fn no_overrides(sets: &[Override], command: &str) -> Result<(), ExitCode> {
+/// Refuses `--set` on a command it would not reach (exit 2) rather than ignoring it; `why`
+/// completes "`--set` does not apply to `airlube COMMAND`: …".
+fn no_overrides(sets: &[Override], command: &str, why: &str) -> Result<(), ExitCode> {
     if sets.is_empty() {
         Ok(())
     } else {
         Err(input_error(format!(
-            "--set changes keys of a study file; `airlube {command}` reads none"
+            "--set does not apply to `airlube {command}`: {why}"
         )))
     }
 }
