@@ -1,0 +1,374 @@
+//! Axes: data extents and margins, tick values and their format, the chart frame (label
+//! areas, mesh) and pixel geometry of data boxes.
+
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::VPos;
+
+use super::backend::{de, DrawResult, Nudge};
+use super::fonts::{font, px, text_size};
+use super::GRID_GREY;
+
+/// `(low, high)` of the values, or `None` if there are none.
+pub(super) fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// The extent widened by 5 % of its span on each side; a single value is widened by 5 % of its
+/// magnitude (±1 for zero); no values give `(0, 1)`.
+pub(super) fn padded(ext: Option<(f64, f64)>) -> (f64, f64) {
+    match ext {
+        None => (0.0, 1.0),
+        Some((lo, hi)) if hi > lo => {
+            let m = 0.05 * (hi - lo);
+            (lo - m, hi + m)
+        }
+        Some((v, _)) => {
+            let m = if v == 0.0 { 1.0 } else { 0.05 * v.abs() };
+            (v - m, v + m)
+        }
+    }
+}
+
+/// Checks that a range can be drawn (finite, non-empty, finite span).
+pub(super) fn drawable_range(what: &str, (lo, hi): (f64, f64)) -> DrawResult {
+    if lo.is_finite() && hi.is_finite() && (hi - lo).is_finite() && hi > lo {
+        Ok(())
+    } else {
+        Err(format!("{what} range {lo}..{hi} cannot be drawn"))
+    }
+}
+
+/// How tick values are printed: a fixed number of decimals, in plain or scientific notation.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct TickFormat {
+    /// Digits after the decimal point (of the mantissa, in scientific notation).
+    decimals: usize,
+    /// Scientific notation, for magnitudes ≥ 1e6 or < 1e-3.
+    scientific: bool,
+}
+
+impl TickFormat {
+    /// The fewest decimals that print every tick to within 1e-6 of the tick spacing.
+    pub(super) fn for_ticks(ticks: &[f64]) -> Self {
+        let mag = ticks.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+        let scientific = mag >= 1e6 || (mag > 0.0 && mag < 1e-3);
+        let spacing = ticks
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(f64::INFINITY, f64::min);
+        let tol = if spacing.is_finite() && spacing > 0.0 {
+            1e-6 * spacing
+        } else {
+            1e-6 * mag.max(f64::MIN_POSITIVE)
+        };
+        let decimals = (0..=12)
+            .find(|&decimals| {
+                let f = TickFormat {
+                    decimals,
+                    scientific,
+                };
+                ticks.iter().all(|&t| {
+                    f.format(t)
+                        .parse::<f64>()
+                        .is_ok_and(|p| (p - t).abs() <= tol)
+                })
+            })
+            .unwrap_or(12);
+        TickFormat {
+            decimals,
+            scientific,
+        }
+    }
+
+    /// `v` printed; values that print as zero print as `0`.
+    pub(super) fn format(self, v: f64) -> String {
+        let s = if self.scientific {
+            format!("{:.*e}", self.decimals, v)
+        } else {
+            format!("{:.*}", self.decimals, v)
+        };
+        if s.parse::<f64>() == Ok(0.0) {
+            "0".to_string()
+        } else {
+            s
+        }
+    }
+}
+
+/// An axis with explicit tick positions and tick labels, used for every axis here (numeric,
+/// categorical, cell centres), so label widths are known before the chart is laid out.
+#[derive(Debug, Clone)]
+pub(super) struct Axis {
+    /// Low end of the range.
+    pub(super) lo: f64,
+    /// High end of the range.
+    pub(super) hi: f64,
+    /// Tick positions.
+    pub(super) ticks: Vec<f64>,
+    /// Tick labels, one per tick.
+    pub(super) labels: Vec<String>,
+}
+
+impl Axis {
+    /// A numeric axis over `lo..hi` with at most `max_ticks` "nice" ticks (plotters' choice).
+    pub(super) fn numeric(lo: f64, hi: f64, max_ticks: usize) -> Self {
+        let ticks = RangedCoordf64::from(lo..hi).key_points(max_ticks.max(2));
+        let f = TickFormat::for_ticks(&ticks);
+        let labels = ticks.iter().map(|&t| f.format(t)).collect();
+        Axis {
+            lo,
+            hi,
+            ticks,
+            labels,
+        }
+    }
+
+    /// Categories at 0, 1, …, n − 1 over −0.5..n − 0.5, labelled by name.
+    pub(super) fn categories(names: &[String]) -> Self {
+        Axis {
+            lo: -0.5,
+            hi: names.len() as f64 - 0.5,
+            ticks: (0..names.len()).map(|i| i as f64).collect(),
+            labels: names.to_vec(),
+        }
+    }
+
+    /// Ticks at the given cell centres over `lo..hi`, keeping every k-th so there are at most
+    /// `max_ticks`.
+    pub(super) fn centres(lo: f64, hi: f64, centres: &[f64], max_ticks: usize) -> Self {
+        let k = centres.len().div_ceil(max_ticks.max(1)).max(1);
+        let ticks: Vec<f64> = centres.iter().copied().step_by(k).collect();
+        let f = TickFormat::for_ticks(&ticks);
+        let labels = ticks.iter().map(|&t| f.format(t)).collect();
+        Axis {
+            lo,
+            hi,
+            ticks,
+            labels,
+        }
+    }
+
+    /// The label of the tick at `v`.
+    pub(super) fn label(&self, v: f64) -> String {
+        let tol = 1e-9 * (self.hi - self.lo);
+        self.ticks
+            .iter()
+            .position(|t| (t - v).abs() <= tol)
+            .map(|i| self.labels[i].clone())
+            .unwrap_or_default()
+    }
+}
+
+impl Ranged for Axis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let t = (value - self.lo) / (self.hi - self.lo);
+        let length = f64::from(limit.1 - limit.0);
+        limit.0 + (length * t + 1e-3).floor() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        // plotters asks twice: with a "light" hint for the fine grid, which these figures do not
+        // draw, and with a "bold" one for the ticks and their labels.
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// A chart over two [`Axis`].
+pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
+
+/// Fonts and label-area sizes shared by every chart of a figure.
+pub(super) struct Frame<'t> {
+    /// Text scale.
+    pub(super) s: f64,
+    /// Text correction of the backend.
+    pub(super) nudge: Nudge,
+    /// Tick label size of the horizontal axis, in pixels.
+    pub(super) x_tick_size: f64,
+    /// Tick label size of the vertical axis, in pixels.
+    pub(super) y_tick_size: f64,
+    /// Axis label font.
+    pub(super) desc: TextStyle<'static>,
+    /// Horizontal axis label.
+    pub(super) x_desc: &'t str,
+    /// Vertical axis label.
+    pub(super) y_desc: &'t str,
+}
+
+/// Tick label size at scale 1, in pixels.
+pub(super) const TICK_PX: f64 = 16.0;
+
+/// Axis label size at scale 1, in pixels.
+pub(super) const DESC_PX: f64 = 19.0;
+
+impl<'t> Frame<'t> {
+    /// Fonts at scale `s` for the given axis labels.
+    pub(super) fn new(s: f64, nudge: Nudge, x_desc: &'t str, y_desc: &'t str) -> Self {
+        Frame {
+            s,
+            nudge,
+            x_tick_size: TICK_PX * s,
+            y_tick_size: TICK_PX * s,
+            desc: font(DESC_PX * s, false),
+            x_desc,
+            y_desc,
+        }
+    }
+
+    /// Tick mark length; plotters puts tick labels at twice this from the axis.
+    pub(super) fn tick_len(&self) -> i32 {
+        px(self.s, 5.0)
+    }
+
+    /// Height of the label area under the plot: ticks, tick labels, axis label.
+    pub(super) fn x_area(&self) -> i32 {
+        let desc = if self.x_desc.is_empty() {
+            0
+        } else {
+            px(self.s, 8.0 + DESC_PX * 1.15)
+        };
+        2 * self.tick_len() + (self.x_tick_size * 1.15).round() as i32 + desc + px(self.s, 4.0)
+    }
+
+    /// Width of a vertical axis' label area for these tick labels and axis label.
+    pub(super) fn y_area<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        labels: &[String],
+        y_desc: &str,
+    ) -> DrawResult<i32> {
+        let style = font(self.y_tick_size, false);
+        let mut widest = 0;
+        for l in labels {
+            widest = widest.max(text_size(area, l, &style)?.0);
+        }
+        let desc = if y_desc.is_empty() {
+            0
+        } else {
+            px(self.s, 10.0 + DESC_PX * 1.15)
+        };
+        Ok(2 * self.tick_len() + widest + desc + px(self.s, 4.0))
+    }
+
+    /// Margins around the chart (top, bottom, left, right).
+    pub(super) fn margins(&self) -> (i32, i32, i32, i32) {
+        (
+            px(self.s, 12.0),
+            px(self.s, 4.0),
+            px(self.s, 4.0),
+            px(self.s, 24.0),
+        )
+    }
+
+    /// Lays out a chart on `area` (draws nothing), with `extra_right` more pixels of margin on
+    /// the right (room for a legend).
+    pub(super) fn build<'a, DB: DrawingBackend>(
+        &self,
+        area: &'a DrawingArea<DB, Shift>,
+        x: Axis,
+        y: Axis,
+        extra_right: i32,
+    ) -> DrawResult<Chart<'a, DB>> {
+        let (top, bottom, left, right) = self.margins();
+        let y_area = self.y_area(area, &y.labels, self.y_desc)?;
+        ChartBuilder::on(area)
+            .margin_top(top)
+            .margin_bottom(bottom)
+            .margin_left(left)
+            .margin_right(right.max(extra_right))
+            .x_label_area_size(self.x_area())
+            .y_label_area_size(y_area)
+            .build_cartesian_2d(x, y)
+            .map_err(de)
+    }
+
+    /// Draws axes, tick labels, axis labels and (optionally) the grid of `chart`.
+    pub(super) fn mesh<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart<'_, DB>,
+        x_grid: bool,
+        y_grid: bool,
+    ) -> DrawResult {
+        let x_axis = chart.as_coord_spec().x_spec().clone();
+        let y_axis = chart.as_coord_spec().y_spec().clone();
+        let (nx, ny) = (x_axis.ticks.len().max(1), y_axis.ticks.len().max(1));
+        let x_fmt = move |v: &f64| x_axis.label(*v);
+        let y_fmt = move |v: &f64| y_axis.label(*v);
+        let mut mesh = chart.configure_mesh();
+        mesh.x_labels(nx)
+            .y_labels(ny)
+            .max_light_lines(0)
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .x_label_style(font(self.x_tick_size, false))
+            .y_label_style(font(self.y_tick_size, false))
+            .y_label_offset(self.nudge.dy(self.y_tick_size, VPos::Center))
+            .axis_desc_style(self.desc.clone())
+            .set_all_tick_mark_size(self.tick_len())
+            .bold_line_style(GRID_GREY)
+            .axis_style(BLACK);
+        if !self.x_desc.is_empty() {
+            mesh.x_desc(self.x_desc);
+        }
+        if !self.y_desc.is_empty() {
+            mesh.y_desc(self.y_desc);
+        }
+        if !x_grid {
+            mesh.disable_x_mesh();
+        }
+        if !y_grid {
+            mesh.disable_y_mesh();
+        }
+        mesh.draw().map_err(de)
+    }
+}
+
+/// Number of ticks that fits `pixels` at one tick per `spacing` pixels (at scale `s`).
+pub(super) fn tick_count(pixels: u32, spacing: f64, s: f64) -> usize {
+    ((f64::from(pixels) / (spacing * s)) as usize).clamp(2, 12)
+}
+
+/// A pixel rectangle `(x0, y0, x1, y1)`, inclusive, relative to the plotting area.
+pub(super) type PixRect = (i32, i32, i32, i32);
+
+/// Pixel rectangle of a data-space box (corners in either order) relative to the plotting area.
+pub(super) fn pix_rect<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    a: (f64, f64),
+    b: (f64, f64),
+) -> PixRect {
+    let base = chart.plotting_area().get_base_pixel();
+    let (ax, ay) = chart.backend_coord(&a);
+    let (bx, by) = chart.backend_coord(&b);
+    (
+        ax.min(bx) - base.0,
+        ay.min(by) - base.1,
+        ax.max(bx) - base.0,
+        ay.max(by) - base.1,
+    )
+}
+
+/// Overlap of two inclusive rectangles in pixels (a degenerate rectangle inside counts 1).
+pub(super) fn overlap(a: PixRect, b: PixRect) -> i64 {
+    let w = i64::from(a.2.min(b.2) - a.0.max(b.0) + 1).max(0);
+    let h = i64::from(a.3.min(b.3) - a.1.max(b.1) + 1).max(0);
+    w * h
+}

@@ -1,0 +1,138 @@
+//! Grouped bar charts.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::axes::{
+    drawable_range, extent, pix_rect, tick_count, Axis, Chart, Frame, PixRect, TICK_PX,
+};
+use super::backend::{de, DrawResult, Nudge, Plot};
+use super::fonts::{fit_size, font, px, scale, text_size, titled};
+use super::legend::{Legend, Sample};
+use super::BarChart;
+
+impl Plot for BarChart {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if self.categories.is_empty() {
+            return Err("bar chart has no categories".to_string());
+        }
+        if self.groups.is_empty() {
+            return Err("bar chart has no groups".to_string());
+        }
+        for g in &self.groups {
+            if g.values.len() != self.categories.len() {
+                return Err(format!(
+                    "bar group {:?} has {} values for {} categories",
+                    g.label,
+                    g.values.len(),
+                    self.categories.len()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
+        let s = scale(self.size);
+        root.fill(&WHITE).map_err(de)?;
+        let pad = px(s, 10.0);
+        let area = root.margin(pad, pad, pad, pad);
+        let body = titled(&area, &self.title, 28.0 * s, px(s, 4.0), nudge)?;
+
+        let n = self.categories.len();
+        let finite = || {
+            self.groups
+                .iter()
+                .flat_map(|g| g.values.iter().copied())
+                .filter(|v| v.is_finite())
+        };
+        let (vmin, vmax) = extent(finite()).unwrap_or((0.0, 0.0));
+        let (lo, hi) = (vmin.min(0.0), vmax.max(0.0));
+        let (lo, hi) = if hi > lo { (lo, hi) } else { (0.0, 1.0) };
+        let m = 0.05 * (hi - lo);
+        let yr = (
+            if lo < 0.0 { lo - m } else { lo },
+            if hi > 0.0 { hi + m } else { hi },
+        );
+        drawable_range("value", yr)?;
+
+        let mut frame = Frame::new(s, nudge, &self.x_label, &self.y_label);
+        // Category names shrink (to 10 px at scale 1) to fit their slot.
+        let (bw, bh) = body.dim_in_pixel();
+        let slot = (0.85 * f64::from(bw) / n as f64) as i32;
+        let tick = font(frame.x_tick_size, false);
+        let mut widest = (0, "");
+        for c in &self.categories {
+            widest = widest.max((text_size(&body, c, &tick)?.0, c.as_str()));
+        }
+        frame.x_tick_size = fit_size(&body, widest.1, (TICK_PX * s, 10.0 * s), false, slot)?;
+        let ny = tick_count(bh, 42.0, s);
+        let entries = self
+            .groups
+            .iter()
+            .map(|g| (g.label.clone(), Sample::Swatch(g.colour.rgb())))
+            .collect();
+        let legend = Legend::measure(&body, entries, s)?;
+
+        let xa = Axis::categories(&self.categories);
+        let gw = 0.8 / self.groups.len() as f64;
+        let bar = |i: usize, g: usize, v: f64| {
+            let x0 = i as f64 - 0.4 + g as f64 * gw;
+            [(x0, 0.0), (x0 + 0.92 * gw, v)]
+        };
+        let bars = |chart: &Chart<'_, DB>| -> Vec<PixRect> {
+            self.groups
+                .iter()
+                .enumerate()
+                .flat_map(|(g, grp)| {
+                    grp.values
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, v)| v.is_finite())
+                        .map(move |(i, &v)| bar(i, g, v))
+                })
+                .map(|[a, b]| pix_rect(chart, a, b))
+                .collect()
+        };
+        let build = |yr: (f64, f64), extra: i32| {
+            frame.build(&body, xa.clone(), Axis::numeric(yr.0, yr.1, ny), extra)
+        };
+        let (mut chart, yr, place) = match &legend {
+            None => (build(yr, 0)?, yr, None),
+            Some(lg) => {
+                let (chart, yr, place) = lg.fit(yr, Some(hi), build, bars)?;
+                (chart, yr, Some(place))
+            }
+        };
+        frame.mesh(&mut chart, false, true)?;
+
+        for (g, grp) in self.groups.iter().enumerate() {
+            let colour = grp.colour.rgb();
+            chart
+                .draw_series(
+                    grp.values
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, v)| v.is_finite())
+                        .map(|(i, &v)| Rectangle::new(bar(i, g, v), colour.filled())),
+                )
+                .map_err(de)?;
+        }
+        if yr.0 < 0.0 {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(-0.5, 0.0), (n as f64 - 0.5, 0.0)],
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(de)?;
+        }
+        if let (Some(lg), Some(place)) = (legend, place) {
+            lg.draw(&body, &chart, place, nudge)?;
+        }
+        Ok(())
+    }
+}

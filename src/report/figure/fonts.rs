@@ -1,0 +1,126 @@
+//! Text: the figure's scale, fonts, measured text, shrinking and wrapping to fit, titles.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{FontDesc, FontFamily, FontStyle};
+
+use super::backend::{de, DrawResult, Nudge};
+
+/// Text scale of a figure: 1 for 1200 × 800, proportional otherwise, within 0.75..=3.
+pub(super) fn scale((w, h): (u32, u32)) -> f64 {
+    (f64::from(w) / 1200.0)
+        .min(f64::from(h) / 800.0)
+        .clamp(0.75, 3.0)
+}
+
+/// `v` pixels at scale `s`.
+pub(super) fn px(s: f64, v: f64) -> i32 {
+    (v * s).round() as i32
+}
+
+/// The sans-serif font at `size` pixels.
+pub(super) fn font(size: f64, bold: bool) -> TextStyle<'static> {
+    let style = if bold {
+        FontStyle::Bold
+    } else {
+        FontStyle::Normal
+    };
+    TextStyle::from(FontDesc::new(FontFamily::SansSerif, size, style))
+}
+
+/// Width and height of `text` in `style`, in pixels.
+pub(super) fn text_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    style: &TextStyle,
+) -> DrawResult<(i32, i32)> {
+    let (w, h) = area.estimate_text_size(text, style).map_err(de)?;
+    Ok((w as i32, h as i32))
+}
+
+/// The largest font size from `size` down to `min` (1 px steps) at which `text` is at most
+/// `max_w` wide; `min` if none is.
+pub(super) fn fit_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    (size, min): (f64, f64),
+    bold: bool,
+    max_w: i32,
+) -> DrawResult<f64> {
+    let mut size = size.max(min);
+    loop {
+        if size <= min || text_size(area, text, &font(size, bold))?.0 <= max_w {
+            return Ok(size);
+        }
+        size = (size - 1.0).max(min);
+    }
+}
+
+/// Draws `text` centred at the top of `area` and returns the area below it (`area` itself for an
+/// empty title). The font shrinks (to 60 %) to fit the width.
+pub(super) fn titled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    size: f64,
+    pad: i32,
+    nudge: Nudge,
+) -> DrawResult<DrawingArea<DB, Shift>> {
+    if text.is_empty() {
+        return Ok(area.clone());
+    }
+    let (aw, _) = area.dim_in_pixel();
+    let fitted = fit_size(area, text, (size, 0.6 * size), true, aw as i32 - 2 * pad)?;
+    area.draw_text(
+        text,
+        &font(fitted, true).pos(Pos::new(HPos::Center, VPos::Top)),
+        (aw as i32 / 2, pad + nudge.dy(fitted, VPos::Top)),
+    )
+    .map_err(de)?;
+    Ok(area.split_vertically(size.round() as i32 + 2 * pad).1)
+}
+
+/// `text` broken at spaces into lines at most `max_w` wide in `style` (a single word wider than
+/// that stays on its own line).
+pub(super) fn wrap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    style: &TextStyle,
+    max_w: i32,
+) -> DrawResult<Vec<String>> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        if let Some(last) = lines.last_mut() {
+            let joined = format!("{last} {word}");
+            if text_size(area, &joined, style)?.0 <= max_w {
+                *last = joined;
+                continue;
+            }
+        }
+        lines.push(word.to_string());
+    }
+    Ok(lines)
+}
+
+/// The largest font from `size` down to `min` at which `text`, wrapped, fits `max_w × max_h`,
+/// with its lines; the smallest size if nothing fits.
+pub(super) fn fit_box<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    (size, min): (f64, f64),
+    (max_w, max_h): (i32, i32),
+) -> DrawResult<(TextStyle<'static>, f64, Vec<String>)> {
+    let mut size = size.max(min);
+    loop {
+        let style = font(size, false);
+        let lines = wrap(area, text, &style, max_w)?;
+        let mut fits = (lines.len() as f64 * 1.15 * size) <= f64::from(max_h);
+        for l in &lines {
+            fits &= text_size(area, l, &style)?.0 <= max_w;
+        }
+        if fits || size <= min {
+            return Ok((style, size, lines));
+        }
+        size = (size - 1.0).max(min);
+    }
+}

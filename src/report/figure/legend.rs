@@ -1,0 +1,248 @@
+//! Legends: measured boxes placed where they hide no data.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axes::{overlap, Chart, PixRect};
+use super::backend::{de, DrawResult, Nudge};
+use super::fonts::{font, px, text_size};
+use super::Draw;
+
+/// The sample drawn left of a legend entry's text.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Sample {
+    /// A series: line, markers or both, in its styles.
+    Series(Draw, ShapeStyle, ShapeStyle, i32),
+    /// A filled swatch (bar groups).
+    Swatch(RGBColor),
+}
+
+/// Where a legend goes.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Placement {
+    /// Inside the plot at a corner.
+    Corner(Corner),
+    /// Right of the plot, top-aligned (the chart was laid out with room for it).
+    Outside,
+}
+
+/// A corner of the plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Corner {
+    /// Top right.
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+/// Corners tried for the legend, in order of preference.
+pub(super) const CORNERS: [Corner; 4] = [
+    Corner::UpperRight,
+    Corner::UpperLeft,
+    Corner::LowerRight,
+    Corner::LowerLeft,
+];
+
+/// A legend: entries and box geometry in pixels.
+pub(super) struct Legend {
+    /// Entries: text and sample.
+    entries: Vec<(String, Sample)>,
+    /// Label font.
+    font: TextStyle<'static>,
+    /// Label font size in pixels.
+    size: f64,
+    /// Box width.
+    w: i32,
+    /// Box height.
+    h: i32,
+    /// Width of the sample column.
+    sample: i32,
+    /// Inner margin.
+    margin: i32,
+    /// Height of one entry.
+    row: i32,
+    /// Distance kept from the plot's edges and from data.
+    gap: i32,
+}
+
+impl Legend {
+    /// The legend for these entries (entries with empty text are dropped); `None` if none is
+    /// left.
+    pub(super) fn measure<DB: DrawingBackend>(
+        area: &DrawingArea<DB, Shift>,
+        entries: Vec<(String, Sample)>,
+        s: f64,
+    ) -> DrawResult<Option<Self>> {
+        let entries: Vec<(String, Sample)> =
+            entries.into_iter().filter(|(t, _)| !t.is_empty()).collect();
+        if entries.is_empty() {
+            return Ok(None);
+        }
+        let size = 16.0 * s;
+        let font = font(size, false);
+        let mut widest = 0;
+        for (t, _) in &entries {
+            widest = widest.max(text_size(area, t, &font)?.0);
+        }
+        let sample = px(s, 30.0);
+        let margin = px(s, 8.0);
+        let row = (1.4 * size).round() as i32;
+        Ok(Some(Legend {
+            w: 2 * margin + sample + px(s, 8.0) + widest,
+            h: 2 * margin + row * entries.len() as i32,
+            entries,
+            font,
+            size,
+            sample,
+            margin,
+            row,
+            gap: px(s, 6.0),
+        }))
+    }
+
+    /// The box at `corner` of a plotting area of `dims`, relative to the plotting area.
+    pub(super) fn rect(&self, corner: Corner, (aw, ah): (u32, u32)) -> PixRect {
+        let (aw, ah) = (aw as i32, ah as i32);
+        let x = match corner {
+            Corner::UpperLeft | Corner::LowerLeft => self.gap,
+            Corner::UpperRight | Corner::LowerRight => aw - self.w - self.gap,
+        };
+        let y = match corner {
+            Corner::UpperLeft | Corner::UpperRight => self.gap,
+            Corner::LowerLeft | Corner::LowerRight => ah - self.h - self.gap,
+        };
+        (x, y, x + self.w, y + self.h)
+    }
+
+    /// The corner hiding the least of `obstacles`, and how much it hides.
+    pub(super) fn best<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        obstacles: &[PixRect],
+    ) -> (Corner, i64) {
+        let dims = chart.plotting_area().dim_in_pixel();
+        let g = self.gap;
+        CORNERS
+            .into_iter()
+            .map(|c| {
+                let r = self.rect(c, dims);
+                let r = (r.0 - g, r.1 - g, r.2 + g, r.3 + g);
+                (c, obstacles.iter().map(|&o| overlap(o, r)).sum())
+            })
+            .min_by_key(|&(_, cost)| cost)
+            .expect("four corners")
+    }
+
+    /// The high end of a value axis over `lo..` that leaves room for the legend above `top` (the
+    /// highest datum), or `None` if the legend would take more than 40 % of the plot's height.
+    pub(super) fn headroom<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        lo: f64,
+        top: f64,
+    ) -> Option<f64> {
+        let (_, ah) = chart.plotting_area().dim_in_pixel();
+        let f = f64::from(self.h + 3 * self.gap) / f64::from(ah.max(1));
+        (f < 0.4 && top > lo).then(|| (top - f * lo) / (1.0 - f))
+    }
+
+    /// Lays out a chart so that the legend hides no data: in a free corner; else, for an
+    /// automatic value axis (`auto_top` is the highest datum), with the axis extended upwards;
+    /// else right of the plot if the plot keeps at least half its width; else in the corner
+    /// hiding least. `build(y_range, extra_right_margin)` lays out the chart.
+    pub(super) fn fit<'a, DB, B, O>(
+        &self,
+        yr: (f64, f64),
+        auto_top: Option<f64>,
+        build: B,
+        obstacles: O,
+    ) -> DrawResult<(Chart<'a, DB>, (f64, f64), Placement)>
+    where
+        DB: DrawingBackend + 'a,
+        B: Fn((f64, f64), i32) -> DrawResult<Chart<'a, DB>>,
+        O: Fn(&Chart<'a, DB>) -> Vec<PixRect>,
+    {
+        let chart = build(yr, 0)?;
+        let (corner, hidden) = self.best(&chart, &obstacles(&chart));
+        if hidden == 0 {
+            return Ok((chart, yr, Placement::Corner(corner)));
+        }
+        if let Some(hi) = auto_top.and_then(|top| self.headroom(&chart, yr.0, top)) {
+            let taller = build((yr.0, hi), 0)?;
+            let (c, hidden) = self.best(&taller, &obstacles(&taller));
+            if hidden == 0 {
+                return Ok((taller, (yr.0, hi), Placement::Corner(c)));
+            }
+        }
+        let extra = self.w + 2 * self.gap;
+        if 2 * extra <= chart.plotting_area().dim_in_pixel().0 as i32 {
+            return Ok((build(yr, extra)?, yr, Placement::Outside));
+        }
+        Ok((chart, yr, Placement::Corner(corner)))
+    }
+
+    /// Draws the legend of `chart` (laid out on `area`) at `place`.
+    pub(super) fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        chart: &Chart<'_, DB>,
+        place: Placement,
+        nudge: Nudge,
+    ) -> DrawResult {
+        let base = area.get_base_pixel();
+        let plot = chart.plotting_area().get_base_pixel();
+        let (pw, _) = chart.plotting_area().dim_in_pixel();
+        let (dx, dy) = (plot.0 - base.0, plot.1 - base.1);
+        let (x0, y0, x1, y1) = match place {
+            Placement::Corner(c) => {
+                let r = self.rect(c, chart.plotting_area().dim_in_pixel());
+                (r.0 + dx, r.1 + dy, r.2 + dx, r.3 + dy)
+            }
+            Placement::Outside => {
+                let x = dx + pw as i32 + 2 * self.gap;
+                (x, dy, x + self.w, dy + self.h)
+            }
+        };
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
+            .map_err(de)?;
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
+            .map_err(de)?;
+        let text = self.font.pos(Pos::new(HPos::Left, VPos::Center));
+        let sx = x0 + self.margin;
+        for (i, (label, sample)) in self.entries.iter().enumerate() {
+            let cy = y0 + self.margin + self.row * i as i32 + self.row / 2;
+            match *sample {
+                Sample::Series(draw, line, marker, radius) => {
+                    if draw.line() {
+                        area.draw(&PathElement::new(
+                            vec![(sx, cy), (sx + self.sample, cy)],
+                            line,
+                        ))
+                        .map_err(de)?;
+                    }
+                    if draw.points() {
+                        area.draw(&Circle::new((sx + self.sample / 2, cy), radius, marker))
+                            .map_err(de)?;
+                    }
+                }
+                Sample::Swatch(colour) => {
+                    let half = self.row / 3;
+                    area.draw(&Rectangle::new(
+                        [(sx, cy - half), (sx + self.sample, cy + half)],
+                        colour.filled(),
+                    ))
+                    .map_err(de)?;
+                }
+            }
+            let tx = sx + self.sample + self.margin;
+            area.draw_text(label, &text, (tx, cy + nudge.dy(self.size, VPos::Center)))
+                .map_err(de)?;
+        }
+        Ok(())
+    }
+}

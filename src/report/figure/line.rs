@@ -1,0 +1,289 @@
+//! Line / point figures: panels of series on a grid, lines clipped to the axes.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axes::{
+    drawable_range, extent, padded, pix_rect, tick_count, Axis, Chart, Frame, PixRect,
+};
+use super::backend::{de, DrawResult, Nudge, Plot};
+use super::fonts::{px, scale, titled};
+use super::legend::{Legend, Sample};
+use super::{Figure, Panel};
+
+impl Plot for Figure {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let (rows, cols) = self.layout;
+        if rows == 0 || cols == 0 {
+            return Err(format!("layout {rows}×{cols} has no cells"));
+        }
+        if self.panels.len() > rows * cols {
+            return Err(format!(
+                "{} panels do not fit a {rows}×{cols} layout",
+                self.panels.len()
+            ));
+        }
+        for (i, p) in self.panels.iter().enumerate() {
+            for se in &p.series {
+                if se.x.len() != se.y.len() {
+                    return Err(format!(
+                        "panel {i} ({:?}), series {:?}: {} x values but {} y values",
+                        p.title,
+                        se.label,
+                        se.x.len(),
+                        se.y.len()
+                    ));
+                }
+            }
+            if let Some(r) = p.y_range {
+                drawable_range(&format!("panel {i} ({:?}): y", p.title), r)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
+        let s = scale(self.size);
+        root.fill(&WHITE).map_err(de)?;
+        let body = titled(root, &self.title, 28.0 * s, px(s, 10.0), nudge)?;
+        let cells = body.split_evenly(self.layout);
+        for (panel, cell) in self.panels.iter().zip(&cells) {
+            draw_panel(cell, panel, s, nudge)?;
+        }
+        Ok(())
+    }
+}
+
+/// The runs of consecutive finite points of a series.
+pub(super) fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = Vec::new();
+    let mut run = Vec::new();
+    for (&a, &b) in x.iter().zip(y) {
+        if a.is_finite() && b.is_finite() {
+            run.push((a, b));
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    runs
+}
+
+/// Parameters `(t0, t1)` of the part of segment `p`–`q` inside the box (Liang–Barsky), if any.
+pub(super) fn clip_segment(
+    p: (f64, f64),
+    q: (f64, f64),
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Option<(f64, f64)> {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (pk, qk) in [
+        (-dx, p.0 - x0),
+        (dx, x1 - p.0),
+        (-dy, p.1 - y0),
+        (dy, y1 - p.1),
+    ] {
+        if pk == 0.0 {
+            if qk < 0.0 {
+                return None;
+            }
+        } else {
+            let r = qk / pk;
+            if pk < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
+/// The parts of a polyline inside the box, as polylines.
+pub(super) fn clip_polyline(
+    run: &[(f64, f64)],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
+    let at = |p: (f64, f64), q: (f64, f64), t: f64| (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+    let mut out = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for w in run.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        match clip_segment(p, q, xr, yr) {
+            Some((t0, t1)) => {
+                // A segment that starts inside continues the current polyline.
+                if t0 > 0.0 || cur.is_empty() {
+                    if cur.len() >= 2 {
+                        out.push(std::mem::take(&mut cur));
+                    }
+                    cur.clear();
+                    cur.push(if t0 > 0.0 { at(p, q, t0) } else { p });
+                }
+                cur.push(if t1 < 1.0 { at(p, q, t1) } else { q });
+                if t1 < 1.0 {
+                    out.push(std::mem::take(&mut cur));
+                }
+            }
+            None => {
+                if cur.len() >= 2 {
+                    out.push(std::mem::take(&mut cur));
+                }
+                cur.clear();
+            }
+        }
+    }
+    if cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
+/// Whether `p` lies in the box.
+pub(super) fn inside(p: (f64, f64), (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> bool {
+    (x0..=x1).contains(&p.0) && (y0..=y1).contains(&p.1)
+}
+
+/// Pixel footprints of a panel's data for legend placement: markers, and samples every few
+/// pixels along the lines.
+pub(super) fn series_obstacles<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    runs: &[Vec<Vec<(f64, f64)>>],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Vec<PixRect> {
+    let mut out = Vec::new();
+    for run in runs.iter().flatten() {
+        for p in run.iter().filter(|p| inside(**p, xr, yr)) {
+            let r = pix_rect(chart, *p, *p);
+            out.push((r.0 - 4, r.1 - 4, r.2 + 4, r.3 + 4));
+        }
+        for line in clip_polyline(run, xr, yr) {
+            for w in line.windows(2) {
+                let a = pix_rect(chart, w[0], w[0]);
+                let b = pix_rect(chart, w[1], w[1]);
+                let len = f64::from((b.0 - a.0).abs() + (b.1 - a.1).abs());
+                let n = (len / 4.0).ceil().max(1.0) as i32;
+                for k in 0..=n {
+                    let x = a.0 + (b.0 - a.0) * k / n;
+                    let y = a.1 + (b.1 - a.1) * k / n;
+                    out.push((x, y, x, y));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Draws one panel into `cell`.
+pub(super) fn draw_panel<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    s: f64,
+    nudge: Nudge,
+) -> DrawResult {
+    let pad = px(s, 8.0);
+    let area = cell.margin(pad, pad, pad, pad);
+    let body = titled(&area, &panel.title, 24.0 * s, px(s, 4.0), nudge)?;
+    let runs: Vec<Vec<Vec<(f64, f64)>>> = panel
+        .series
+        .iter()
+        .map(|se| finite_runs(&se.x, &se.y))
+        .collect();
+    let points = || runs.iter().flatten().flatten();
+    let x_data = extent(points().map(|p| p.0));
+    let y_data = extent(points().map(|p| p.1));
+    let xr = padded(x_data);
+    let yr = panel.y_range.unwrap_or_else(|| padded(y_data));
+    drawable_range("x", xr)?;
+    drawable_range("y", yr)?;
+
+    let frame = Frame::new(s, nudge, &panel.x_label, &panel.y_label);
+    let (bw, bh) = body.dim_in_pixel();
+    let ny = tick_count(bh, 42.0, s);
+    let width = px(s, 2.0).max(1) as u32;
+    let radius = px(s, 4.0).max(2);
+    let styles: Vec<(ShapeStyle, ShapeStyle)> = panel
+        .series
+        .iter()
+        .map(|se| {
+            let c = se.style.colour.rgb();
+            (c.stroke_width(width), c.filled())
+        })
+        .collect();
+    let entries = panel
+        .series
+        .iter()
+        .zip(&styles)
+        .map(|(se, &(line, marker))| {
+            (
+                se.label.clone(),
+                Sample::Series(se.style.draw, line, marker, radius),
+            )
+        })
+        .collect();
+    let legend = Legend::measure(&body, entries, s)?;
+
+    let build = |yr: (f64, f64), extra: i32| {
+        let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 80.0, s);
+        frame.build(
+            &body,
+            Axis::numeric(xr.0, xr.1, nx),
+            Axis::numeric(yr.0, yr.1, ny),
+            extra,
+        )
+    };
+    let (mut chart, yr, place) = match &legend {
+        None => (build(yr, 0)?, yr, None),
+        Some(lg) => {
+            let auto_top = y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
+            let obstacles = |c: &Chart<'_, DB>| series_obstacles(c, &runs, xr, yr);
+            let (chart, yr, place) = lg.fit(yr, auto_top, build, obstacles)?;
+            (chart, yr, Some(place))
+        }
+    };
+    frame.mesh(&mut chart, true, true)?;
+
+    for ((se, runs), &(line, marker)) in panel.series.iter().zip(&runs).zip(&styles) {
+        // Lines first, markers on top.
+        if se.style.draw.line() {
+            let lines: Vec<Vec<(f64, f64)>> =
+                runs.iter().flat_map(|r| clip_polyline(r, xr, yr)).collect();
+            chart
+                .draw_series(lines.into_iter().map(|l| PathElement::new(l, line)))
+                .map_err(de)?;
+        }
+        if se.style.draw.points() {
+            let dots: Vec<(f64, f64)> = runs
+                .iter()
+                .flatten()
+                .copied()
+                .filter(|p| inside(*p, xr, yr))
+                .collect();
+            chart
+                .draw_series(dots.into_iter().map(|p| Circle::new(p, radius, marker)))
+                .map_err(de)?;
+        }
+    }
+
+    if y_data.is_none() {
+        let (x, y) = chart.backend_coord(&((xr.0 + xr.1) / 2.0, (yr.0 + yr.1) / 2.0));
+        let base = body.get_base_pixel();
+        let style = frame.desc.pos(Pos::new(HPos::Center, VPos::Center));
+        let dy = nudge.dy(19.0 * s, VPos::Center);
+        body.draw_text("no finite data", &style, (x - base.0, y - base.1 + dy))
+            .map_err(de)?;
+    }
+    if let (Some(lg), Some(place)) = (legend, place) {
+        lg.draw(&body, &chart, place, nudge)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! Figures: line/point panels, grouped bar charts and heat maps, each written as `stem.png` and
+//! `stem.svg` from the same drawing code (generic over the plotters backend).
+//!
+//! Everything here is data-driven: callers hand over numbers, labels (axis labels carry their
+//! units, e.g. `"ship speed [kn]"`) and colours; nothing knows about the plant.
+//!
+//! * Non-finite values never fail a render. A NaN or infinite point of a [`Series`] is skipped
+//!   and breaks its line (so a point whose neighbours are both non-finite draws nothing in
+//!   [`Draw::Line`] style); a panel without any finite point is drawn empty with the note
+//!   "no finite data". A non-finite bar is not drawn. A non-finite heat-map value is drawn like a
+//!   missing one (grey).
+//! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
+//!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
+//!   data outside it is clipped.
+//! * Legends (white box, black border) go where they hide no data: a free corner of the plot;
+//!   else, for an automatic value axis, a corner freed by extending the axis upwards (if the
+//!   legend takes at most 40 % of the height); else right of the plot; else (a plot too narrow
+//!   for that) the corner hiding least.
+//! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
+//!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75
+//!   to ×3).
+//! * PNG text is rasterised from the embedded DejaVu Sans (registered once as "sans-serif");
+//!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
+//! * PNG files are encoded by plotters' bitmap encoder from an in-memory RGB buffer into a
+//!   temporary `.png` file beside the target, then renamed over it; SVG is built in memory and
+//!   written with [`write_atomic`](super::write_atomic).
+
+mod axes;
+mod backend;
+mod bars;
+mod fonts;
+mod heatmap;
+mod legend;
+mod line;
+
+use std::path::Path;
+
+use plotters::style::RGBColor;
+
+use super::atomic::OutputError;
+use backend::write_png_svg;
+
+/// The Tableau 10 palette, indexed by [`Colour::Palette`].
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// Fill of heat-map cells without a (finite) value.
+const MISSING_GREY: RGBColor = RGBColor(200, 200, 200);
+
+/// Grid lines.
+const GRID_GREY: RGBColor = RGBColor(225, 225, 225);
+
+/// A colour: an entry of the built-in Tableau 10 palette or an explicit RGB triple.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Colour {
+    /// Palette entry `i % 10` of Tableau 10 (blue, orange, green, red, purple, brown, pink, grey,
+    /// olive, cyan).
+    Palette(usize),
+    /// An explicit colour.
+    Rgb(u8, u8, u8),
+}
+
+impl Colour {
+    /// The plotters colour.
+    fn rgb(self) -> RGBColor {
+        match self {
+            Colour::Palette(i) => PALETTE[i % PALETTE.len()],
+            Colour::Rgb(r, g, b) => RGBColor(r, g, b),
+        }
+    }
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Draw {
+    /// A line through the points, in order.
+    Line,
+    /// A marker at each point.
+    Points,
+    /// A line and a marker at each point.
+    LineAndPoints,
+}
+
+impl Draw {
+    /// Whether a line is drawn.
+    fn line(self) -> bool {
+        matches!(self, Draw::Line | Draw::LineAndPoints)
+    }
+
+    /// Whether markers are drawn.
+    fn points(self) -> bool {
+        matches!(self, Draw::Points | Draw::LineAndPoints)
+    }
+}
+
+/// The look of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SeriesStyle {
+    /// Line, markers or both.
+    pub draw: Draw,
+    /// Line and marker colour.
+    pub colour: Colour,
+}
+
+/// One data series of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text; an empty label gives no legend entry.
+    pub label: String,
+    /// Abscissae (same length as `y`).
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+    /// How it is drawn.
+    pub style: SeriesStyle,
+}
+
+/// One plot of a [`Figure`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Title above the plot (may be empty).
+    pub title: String,
+    /// Horizontal axis label, with its unit, e.g. `"ship speed [kn]"`.
+    pub x_label: String,
+    /// Vertical axis label, with its unit.
+    pub y_label: String,
+    /// The data.
+    pub series: Vec<Series>,
+    /// A fixed value-axis range `(low, high)`; `None` for automatic.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// A figure of panels on a grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Title above all panels (may be empty).
+    pub title: String,
+    /// Panels, filling the grid row by row; fewer than `rows × cols` leaves cells blank.
+    pub panels: Vec<Panel>,
+    /// Grid `(rows, cols)`.
+    pub layout: (usize, usize),
+    /// Image size `(width, height)` in pixels.
+    pub size: (u32, u32),
+}
+
+impl Figure {
+    /// A figure of one panel without its own title: axis labels with units, the series, the size.
+    pub fn single(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series>,
+        size: (u32, u32),
+    ) -> Self {
+        Figure {
+            title: title.into(),
+            panels: vec![Panel {
+                title: String::new(),
+                x_label: x_label.into(),
+                y_label: y_label.into(),
+                series,
+                y_range: None,
+            }],
+            layout: (1, 1),
+            size,
+        }
+    }
+}
+
+/// One group of a [`BarChart`]: a value for every category, drawn in one colour.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarGroup {
+    /// Legend text, e.g. `"baseline"`; an empty label gives no legend entry.
+    pub label: String,
+    /// One value per category, in the order of [`BarChart::categories`].
+    pub values: Vec<f64>,
+    /// Bar colour.
+    pub colour: Colour,
+}
+
+/// A grouped bar chart: for each category, one bar per group side by side (a histogram is one
+/// group over bin categories).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarChart {
+    /// Title (may be empty).
+    pub title: String,
+    /// Category axis label, e.g. `"consumer"`.
+    pub x_label: String,
+    /// Value axis label, with its unit, e.g. `"fuel [t/day]"`.
+    pub y_label: String,
+    /// Category names along the horizontal axis; they shrink (down to 10 px) to fit their
+    /// slot, so keep them short when there are many.
+    pub categories: Vec<String>,
+    /// The groups.
+    pub groups: Vec<BarGroup>,
+    /// Image size `(width, height)` in pixels.
+    pub size: (u32, u32),
+}
+
+/// A heat map over an `x × y` grid of cells, coloured by value (viridis) with a colour bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Heatmap {
+    /// Title (may be empty).
+    pub title: String,
+    /// Horizontal axis label, with its unit.
+    pub x_label: String,
+    /// Vertical axis label, with its unit.
+    pub y_label: String,
+    /// Colour-bar label, with its unit, e.g. `"net saving [%]"`.
+    pub value_label: String,
+    /// Cell centres along the horizontal axis, strictly increasing.
+    pub x: Vec<f64>,
+    /// Cell centres along the vertical axis, strictly increasing.
+    pub y: Vec<f64>,
+    /// `values[iy][ix]` for the cell at `(x[ix], y[iy])`; `None` (or a non-finite value) is drawn
+    /// grey.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// Optional per-cell text, same shape as `values`; an empty string draws nothing. The text is
+    /// shrunk and wrapped at spaces to fit its cell.
+    pub labels: Option<Vec<Vec<String>>>,
+    /// Legend text under the colour bar for the grey cells, e.g. `"infeasible"`; empty for none.
+    pub missing_label: String,
+    /// Image size `(width, height)` in pixels.
+    pub size: (u32, u32),
+}
+
+/// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
+pub fn render(fig: &Figure, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    write_png_svg(fig, dir, stem)
+}
+
+/// Renders a grouped bar chart to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
+pub fn render_bars(chart: &BarChart, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    write_png_svg(chart, dir, stem)
+}
+
+/// Renders a heat map to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
+pub fn render_heatmap(map: &Heatmap, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    write_png_svg(map, dir, stem)
+}
