@@ -8,15 +8,11 @@ use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
 use serde_json::{json, Value};
 
 use super::atomic::{write_atomic, OutputError};
-use super::figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
-    SeriesStyle,
-};
 use super::provenance::Provenance;
 use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::Design;
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
-use crate::evaluate::{feasibility_map, BinResult, Evaluation};
+use crate::evaluate::{BinResult, Evaluation};
 use crate::profile::Profile;
 use crate::solve::steady::{SteadyPoint, Validity};
 use crate::study::Study;
@@ -369,29 +365,6 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
     s
 }
 
-/// Short label of a binding constraint for a map cell.
-fn short(name: &str) -> &str {
-    match name {
-        "afr_min" => "AFR",
-        "t_exh_max" => "T exh",
-        "scavenge_deficit" => "dPs",
-        "torque_limit" => "torque",
-        "power_limit" => "power",
-        "overspeed" => "n max",
-        "valve_pressure" => "valve dp",
-        "valve_opening" => "valve",
-        "pipe_velocity" => "u pipe",
-        "bleed_limit" => "beta lim",
-        "assist_negative" => "W_as<0",
-        "assist_rating" => "W_as max",
-        "advance_ratio" => "J",
-        "fuel_rack" => "F max",
-        "underspeed" => "n min",
-        "outside_envelope" => "envelope",
-        _ => "fail",
-    }
-}
-
 /// Writes tables (CSV + Parquet), `summary.json` and the figures into `dir` (which must exist;
 /// see [`super::atomic::prepare_out_dir`]). Every file is replaced atomically. `provenance`, if
 /// given, goes into `summary.json` and the Parquet files' key-value metadata.
@@ -417,164 +390,5 @@ pub fn write_evaluation(
         path: dir.join("summary.json"),
         source,
     })?;
-    let label = eval.policy.label();
-    // Profile histogram per condition.
-    let mut speeds: Vec<f64> = eval.bins.iter().map(|b| b.speed_kn).collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
-    let cond_names: Vec<String> = prof.conditions.iter().map(|c| c.name.clone()).collect();
-    let groups: Vec<BarGroup> = cond_names
-        .iter()
-        .enumerate()
-        .map(|(i, c)| BarGroup {
-            label: c.clone(),
-            values: speeds
-                .iter()
-                .map(|v| {
-                    eval.bins
-                        .iter()
-                        .filter(|b| &b.condition == c && b.speed_kn == *v)
-                        .map(|b| b.hours)
-                        .sum()
-                })
-                .collect(),
-            colour: Colour::Palette(i),
-        })
-        .collect();
-    render_bars(
-        &BarChart {
-            title: format!("Operating profile {}: hours at sea per year", prof.name),
-            x_label: "ship speed [kn]".into(),
-            y_label: "time at sea [h/yr]".into(),
-            categories: speeds.iter().map(|v| format!("{v:.1}")).collect(),
-            groups,
-            size: (1200, 700),
-        },
-        dir,
-        "profile_hours",
-    )?;
-    // Net saving vs speed, ALS-on bins marked.
-    let mut series = Vec::new();
-    for (i, c) in cond_names.iter().enumerate() {
-        let pts: Vec<&BinResult> = eval.bins.iter().filter(|b| &b.condition == c).collect();
-        let with: Vec<(f64, f64)> = pts
-            .iter()
-            .filter_map(|b| b.als_saving().map(|s| (b.speed_kn, 100.0 * s)))
-            .collect();
-        series.push(Series {
-            label: format!("{c}: ALS point (any feasibility)"),
-            x: with.iter().map(|p| p.0).collect(),
-            y: with.iter().map(|p| p.1).collect(),
-            style: SeriesStyle {
-                draw: Draw::Line,
-                colour: Colour::Palette(i),
-            },
-        });
-        let on: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|b| b.als_on)
-            .map(|b| (b.speed_kn, 100.0 * b.net_saving()))
-            .collect();
-        series.push(Series {
-            label: format!("{c}: ALS on (feasible, saves)"),
-            x: on.iter().map(|p| p.0).collect(),
-            y: on.iter().map(|p| p.1).collect(),
-            style: SeriesStyle {
-                draw: Draw::Points,
-                colour: Colour::Palette(i),
-            },
-        });
-    }
-    render(
-        &Figure::single(
-            format!("Net fuel saving of the ALS point vs speed ({label} policy)"),
-            "ship speed [kn]",
-            "net fuel saving [%]",
-            series,
-            (1200, 750),
-        ),
-        dir,
-        "saving_vs_speed",
-    )?;
-    // Feasibility map per condition over speed × bleed fraction.
-    let betas: Vec<f64> = (1..=12).map(|k| 0.025 * k as f64).collect();
-    for pc in &prof.conditions {
-        let sp: Vec<f64> = pc.bins.iter().map(|b| b.speed_kn).collect();
-        let map = feasibility_map(
-            &study.plant,
-            &pc.condition,
-            &eval.design,
-            &sp,
-            &betas,
-            validity,
-        );
-        render_heatmap(
-            &Heatmap {
-                title: format!(
-                    "{}: net saving over speed × bleed fraction ({} assist, {:.0} kW); grey cells name the binding constraint",
-                    pc.name,
-                    eval.design.assist_law.name(),
-                    eval.design.assist_rating_w / 1e3
-                ),
-                x_label: "ship speed [kn]".into(),
-                y_label: "bleed fraction β [-]".into(),
-                value_label: "net saving [%]".into(),
-                x: sp.clone(),
-                y: betas.clone(),
-                values: map
-                    .iter()
-                    .map(|row| row.iter().map(|c| c.net_saving.map(|s| 100.0 * s)).collect())
-                    .collect(),
-                labels: Some(
-                    map.iter()
-                        .map(|row| {
-                            row.iter()
-                                .map(|c| c.binding.as_deref().map(short).unwrap_or("").to_string())
-                                .collect()
-                        })
-                        .collect(),
-                ),
-                missing_label: "infeasible".into(),
-                size: (1300, 800),
-            },
-            dir,
-            &format!("feasibility_{}", pc.name),
-        )?;
-    }
-    // Fuel breakdown, baseline vs ALS.
-    let t = totals(eval, study.fuel.carbon_factor);
-    render_bars(
-        &BarChart {
-            title: format!(
-                "Annual fuel: {:.0} t/yr baseline, {:.0} t/yr with ALS (net saving {:.2} %, {label} policy)",
-                t.fuel_base_t,
-                t.fuel_als_t,
-                100.0 * t.net_saving
-            ),
-            x_label: "operation".into(),
-            y_label: "fuel [t/yr]".into(),
-            categories: vec!["baseline (no ALS)".into(), "with ALS".into()],
-            groups: vec![
-                BarGroup {
-                    label: "main engine".into(),
-                    values: vec![t.fuel_base_t, t.engine_fuel_als_t],
-                    colour: Colour::Palette(0),
-                },
-                BarGroup {
-                    label: "gensets (assist)".into(),
-                    values: vec![0.0, t.genset_fuel_t],
-                    colour: Colour::Palette(1),
-                },
-                BarGroup {
-                    label: "total".into(),
-                    values: vec![t.fuel_base_t, t.fuel_als_t],
-                    colour: Colour::Palette(7),
-                },
-            ],
-            size: (1100, 700),
-        },
-        dir,
-        "fuel_breakdown",
-    )?;
-    Ok(())
+    super::evaluation_figures::write_figures(study, prof, eval, validity, dir)
 }

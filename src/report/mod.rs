@@ -8,6 +8,7 @@ pub mod atomic;
 pub mod bins_section;
 pub mod emissions_section;
 pub mod evaluation;
+pub mod evaluation_figures;
 pub mod figure;
 pub mod optimise_report;
 pub mod outdir;
@@ -17,8 +18,8 @@ pub mod transient_report;
 
 pub use atomic::{write_atomic, write_new, OutputError};
 pub use figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Panel,
-    Series, SeriesStyle,
+    render, render_bars, render_heatmap, render_heatmap_with, BarChart, BarGroup, Colour, Draw, Figure,
+    Heatmap, MapExtras, MapMark, Marker, Panel, Series, SeriesStyle, Stroke,
 };
 pub use outdir::{OutDir, Publish};
 pub use table::{frame, write_table, write_table_with_metadata, Column};

@@ -141,21 +141,6 @@ impl Axis {
         }
     }
 
-    /// Ticks at the given cell centres over `lo..hi`, keeping every k-th so there are at most
-    /// `max_ticks`.
-    pub(super) fn centres(lo: f64, hi: f64, centres: &[f64], max_ticks: usize) -> Self {
-        let k = centres.len().div_ceil(max_ticks.max(1)).max(1);
-        let ticks: Vec<f64> = centres.iter().copied().step_by(k).collect();
-        let f = TickFormat::for_ticks(&ticks);
-        let labels = ticks.iter().map(|&t| f.format(t)).collect();
-        Axis {
-            lo,
-            hi,
-            ticks,
-            labels,
-        }
-    }
-
     /// The label of the tick at `v`.
     pub(super) fn label(&self, v: f64) -> String {
         let tol = 1e-9 * (self.hi - self.lo);

@@ -1,21 +1,27 @@
 //! Legends: measured boxes placed where they hide no data.
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::{overlap, Chart, PixRect};
 use super::backend::{de, DrawResult, Nudge};
 use super::fonts::{font, px, text_size};
-use super::Draw;
+use super::marks::Look;
+use super::{Stroke, MISSING_GREY};
 
 /// The sample drawn left of a legend entry's text.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum Sample {
-    /// A series: line, markers or both, in its styles.
-    Series(Draw, ShapeStyle, ShapeStyle, i32),
+    /// A series: its line and marker.
+    Series(Look),
     /// A filled swatch (bar groups).
     Swatch(RGBColor),
+    /// A limit: a dashed line over a light band.
+    Band(Look),
+    /// Hatched grey (heat-map cells without a value).
+    Hatched,
 }
 
 /// Where a legend goes.
@@ -198,16 +204,29 @@ impl Legend {
         let plot = chart.plotting_area().get_base_pixel();
         let (pw, _) = chart.plotting_area().dim_in_pixel();
         let (dx, dy) = (plot.0 - base.0, plot.1 - base.1);
-        let (x0, y0, x1, y1) = match place {
+        let corner = match place {
             Placement::Corner(c) => {
                 let r = self.rect(c, chart.plotting_area().dim_in_pixel());
-                (r.0 + dx, r.1 + dy, r.2 + dx, r.3 + dy)
+                (r.0 + dx, r.1 + dy)
             }
-            Placement::Outside => {
-                let x = dx + pw as i32 + 2 * self.gap;
-                (x, dy, x + self.w, dy + self.h)
-            }
+            Placement::Outside => (dx + pw as i32 + 2 * self.gap, dy),
         };
+        self.draw_at(area, corner, nudge)
+    }
+
+    /// Width and height of the box in pixels.
+    pub(super) fn dims(&self) -> (i32, i32) {
+        (self.w, self.h)
+    }
+
+    /// Draws the legend with its top-left corner at `(x0, y0)` of `area`.
+    pub(super) fn draw_at<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        (x0, y0): (i32, i32),
+        nudge: Nudge,
+    ) -> DrawResult {
+        let (x1, y1) = (x0 + self.w, y0 + self.h);
         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
             .map_err(de)?;
         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
@@ -216,33 +235,134 @@ impl Legend {
         let sx = x0 + self.margin;
         for (i, (label, sample)) in self.entries.iter().enumerate() {
             let cy = y0 + self.margin + self.row * i as i32 + self.row / 2;
-            match *sample {
-                Sample::Series(draw, line, marker, radius) => {
-                    if draw.line() {
-                        area.draw(&PathElement::new(
-                            vec![(sx, cy), (sx + self.sample, cy)],
-                            line,
-                        ))
-                        .map_err(de)?;
-                    }
-                    if draw.points() {
-                        area.draw(&Circle::new((sx + self.sample / 2, cy), radius, marker))
-                            .map_err(de)?;
-                    }
-                }
-                Sample::Swatch(colour) => {
-                    let half = self.row / 3;
-                    area.draw(&Rectangle::new(
-                        [(sx, cy - half), (sx + self.sample, cy + half)],
-                        colour.filled(),
-                    ))
-                    .map_err(de)?;
-                }
-            }
+            self.sample(area, *sample, (sx, cy))?;
             let tx = sx + self.sample + self.margin;
             area.draw_text(label, &text, (tx, cy + nudge.dy(self.size, VPos::Center)))
                 .map_err(de)?;
         }
         Ok(())
     }
+
+    /// Draws one sample with its left end at `(sx, cy)` (vertically centred).
+    fn sample<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        sample: Sample,
+        (sx, cy): (i32, i32),
+    ) -> DrawResult {
+        let half = self.row / 3;
+        let ex = sx + self.sample;
+        match sample {
+            Sample::Series(look) => {
+                stroke_sample(area, look, (sx, ex), cy, half)?;
+                if let Some(m) = look.marker((sx + self.sample / 2, cy)) {
+                    area.draw(&m).map_err(de)?;
+                }
+            }
+            Sample::Swatch(colour) => {
+                area.draw(&Rectangle::new(
+                    [(sx, cy - half), (ex, cy + half)],
+                    colour.filled(),
+                ))
+                .map_err(de)?;
+            }
+            Sample::Band(look) => {
+                area.draw(&Rectangle::new(
+                    [(sx, cy - half), (ex, cy)],
+                    look.colour.mix(BAND_ALPHA).filled(),
+                ))
+                .map_err(de)?;
+                stroke_sample(area, look, (sx, ex), cy, half)?;
+            }
+            Sample::Hatched => {
+                hatch_box(area, (sx, cy - half, ex, cy + half), px_hatch(self.size))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Opacity of a limit's band.
+pub(super) const BAND_ALPHA: f64 = 0.12;
+
+/// Hatch spacing for a legend of text size `size`.
+fn px_hatch(size: f64) -> i32 {
+    (0.45 * size).round().max(4.0) as i32
+}
+
+/// A legend's line sample for `look` from `sx` to `ex` at height `cy` (steps rise by `half`).
+fn stroke_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    look: Look,
+    (sx, ex): (i32, i32),
+    cy: i32,
+    half: i32,
+) -> DrawResult {
+    let style = look.line();
+    match look.stroke {
+        Stroke::None => Ok(()),
+        Stroke::Solid => area
+            .draw(&PathElement::new(vec![(sx, cy), (ex, cy)], style))
+            .map_err(de),
+        Stroke::Dashed => area
+            .draw(&DashedPathElement::new(
+                vec![(sx, cy), (ex, cy)],
+                6,
+                4,
+                style,
+            ))
+            .map_err(de),
+        Stroke::Steps => {
+            let m = (sx + ex) / 2;
+            let h = half / 2;
+            area.draw(&PathElement::new(
+                vec![(sx, cy + h), (m, cy + h), (m, cy - h), (ex, cy - h)],
+                style,
+            ))
+            .map_err(de)
+        }
+    }
+}
+
+/// Grey box `(x0, y0, x1, y1)` with dark diagonal hatching every `step` pixels and a black edge.
+pub(super) fn hatch_box<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x0, y0, x1, y1): PixRect,
+    step: i32,
+) -> DrawResult {
+    area.draw(&Rectangle::new([(x0, y0), (x1, y1)], MISSING_GREY.filled()))
+        .map_err(de)?;
+    for (a, b) in hatch_lines((x0, y0, x1, y1), step) {
+        area.draw(&PathElement::new(vec![a, b], HATCH_INK.stroke_width(1)))
+            .map_err(de)?;
+    }
+    area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
+        .map_err(de)
+}
+
+/// Colour of hatch lines.
+pub(super) const HATCH_INK: RGBColor = RGBColor(110, 110, 110);
+
+/// Diagonal hatch segments (lower left to upper right) across a pixel box, `step` apart.
+pub(super) fn hatch_lines((x0, y0, x1, y1): PixRect, step: i32) -> Vec<((i32, i32), (i32, i32))> {
+    let (w, h) = (x1 - x0, y1 - y0);
+    let step = step.max(2);
+    let mut out = Vec::new();
+    let mut k = step;
+    while k < w + h {
+        // The line x + (y1 - y) = k from the lower-left corner, clipped to the box.
+        let a = if k <= h {
+            (x0, y1 - k)
+        } else {
+            (x0 + k - h, y0)
+        };
+        let b = if k <= w {
+            (x0 + k, y1)
+        } else {
+            (x1, y1 - (k - w))
+        };
+        out.push((a, b));
+        k += step;
+    }
+    out
 }

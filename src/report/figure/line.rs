@@ -1,6 +1,7 @@
 //! Line / point figures: panels of series on a grid, lines clipped to the axes.
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -9,8 +10,9 @@ use super::axes::{
 };
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::fonts::{px, scale, titled};
-use super::legend::{Legend, Sample};
-use super::{Figure, Panel};
+use super::legend::{Legend, Sample, BAND_ALPHA};
+use super::marks::{steps, Look};
+use super::{Draw, Figure, Marker, Panel, Stroke};
 
 impl Plot for Figure {
     fn size(&self) -> (u32, u32) {
@@ -156,16 +158,17 @@ pub(super) fn inside(p: (f64, f64), (x0, x1): (f64, f64), (y0, y1): (f64, f64)) 
 /// pixels along the lines.
 pub(super) fn series_obstacles<DB: DrawingBackend>(
     chart: &Chart<'_, DB>,
-    runs: &[Vec<Vec<(f64, f64)>>],
+    lines: &[Vec<Vec<(f64, f64)>>],
+    dots: &[Vec<(f64, f64)>],
     xr: (f64, f64),
     yr: (f64, f64),
 ) -> Vec<PixRect> {
     let mut out = Vec::new();
-    for run in runs.iter().flatten() {
-        for p in run.iter().filter(|p| inside(**p, xr, yr)) {
-            let r = pix_rect(chart, *p, *p);
-            out.push((r.0 - 4, r.1 - 4, r.2 + 4, r.3 + 4));
-        }
+    for p in dots.iter().flatten().filter(|p| inside(**p, xr, yr)) {
+        let r = pix_rect(chart, *p, *p);
+        out.push((r.0 - 4, r.1 - 4, r.2 + 4, r.3 + 4));
+    }
+    for run in lines.iter().flatten() {
         for line in clip_polyline(run, xr, yr) {
             for w in line.windows(2) {
                 let a = pix_rect(chart, w[0], w[0]);
@@ -183,8 +186,112 @@ pub(super) fn series_obstacles<DB: DrawingBackend>(
     out
 }
 
+/// A panel's series resolved for drawing: the looks, the lines (in data space, before
+/// clipping) and the marker positions, plus the data extents.
+struct Resolved {
+    /// Look of each series.
+    looks: Vec<Look>,
+    /// Polylines of each series (steps expanded; limits and events become lines once the axes
+    /// are known, so they are empty here).
+    lines: Vec<Vec<Vec<(f64, f64)>>>,
+    /// Marker positions of each series.
+    dots: Vec<Vec<(f64, f64)>>,
+    /// Extent of the abscissae of data and events.
+    x_data: Option<(f64, f64)>,
+    /// Extent of the ordinates of data and limits.
+    y_data: Option<(f64, f64)>,
+}
+
+impl Resolved {
+    /// Resolves `panel`'s series at scale `s`.
+    fn new(panel: &Panel, s: f64) -> Self {
+        let width = px(s, 2.0).max(1) as u32;
+        let radius = px(s, 4.0).max(2);
+        let mut looks = Vec::new();
+        let (mut lines, mut dots) = (Vec::new(), Vec::new());
+        let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        for se in &panel.series {
+            let (stroke, marker) = se.style.draw.look();
+            looks.push(Look {
+                stroke,
+                marker,
+                colour: se.style.colour.rgb(),
+                width,
+                radius,
+                outline: false,
+            });
+            let runs = finite_runs(&se.x, &se.y);
+            match se.style.draw {
+                Draw::Events => {
+                    xs.extend(se.x.iter().copied().filter(|v| v.is_finite()));
+                    lines.push(Vec::new());
+                    dots.push(Vec::new());
+                    continue;
+                }
+                Draw::UpperLimit | Draw::LowerLimit => {
+                    ys.extend(se.y.iter().copied().filter(|v| v.is_finite()).take(1));
+                    lines.push(Vec::new());
+                    dots.push(Vec::new());
+                    continue;
+                }
+                _ => {}
+            }
+            for p in runs.iter().flatten() {
+                xs.push(p.0);
+                ys.push(p.1);
+            }
+            let line: Vec<Vec<(f64, f64)>> = match stroke {
+                Stroke::None => Vec::new(),
+                Stroke::Steps => runs.iter().map(|r| steps(r)).collect(),
+                Stroke::Solid | Stroke::Dashed => runs.clone(),
+            };
+            if stroke == Stroke::Steps {
+                for l in &line {
+                    xs.extend(l.iter().map(|p| p.0));
+                }
+            }
+            lines.push(line);
+            dots.push(if marker == Marker::None {
+                Vec::new()
+            } else {
+                runs.into_iter().flatten().collect()
+            });
+        }
+        Resolved {
+            looks,
+            lines,
+            dots,
+            x_data: extent(xs.into_iter()),
+            y_data: extent(ys.into_iter()),
+        }
+    }
+
+    /// The reference lines (limits, events) of `panel` over the axes' box, per series.
+    fn references(&self, panel: &Panel, xr: (f64, f64), yr: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+        let mut out = Vec::new();
+        for se in &panel.series {
+            match se.style.draw {
+                Draw::Events => out.extend(
+                    se.x.iter()
+                        .filter(|v| v.is_finite())
+                        .map(|&x| vec![(x, yr.0), (x, yr.1)]),
+                ),
+                Draw::UpperLimit | Draw::LowerLimit => out.extend(
+                    se.y.iter()
+                        .copied()
+                        .filter(|v| v.is_finite())
+                        .take(1)
+                        .map(|y| vec![(xr.0, y), (xr.1, y)]),
+                ),
+                _ => {}
+            }
+        }
+        out
+    }
+}
+
 /// Draws one panel into `cell`.
-pub(super) fn draw_panel<DB: DrawingBackend>(
+fn draw_panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
     panel: &Panel,
     s: f64,
@@ -193,41 +300,25 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     let pad = px(s, 8.0);
     let area = cell.margin(pad, pad, pad, pad);
     let body = titled(&area, &panel.title, 24.0 * s, px(s, 4.0), nudge)?;
-    let runs: Vec<Vec<Vec<(f64, f64)>>> = panel
-        .series
-        .iter()
-        .map(|se| finite_runs(&se.x, &se.y))
-        .collect();
-    let points = || runs.iter().flatten().flatten();
-    let x_data = extent(points().map(|p| p.0));
-    let y_data = extent(points().map(|p| p.1));
-    let xr = padded(x_data);
-    let yr = panel.y_range.unwrap_or_else(|| padded(y_data));
+    let res = Resolved::new(panel, s);
+    let xr = padded(res.x_data);
+    let yr = panel.y_range.unwrap_or_else(|| padded(res.y_data));
     drawable_range("x", xr)?;
     drawable_range("y", yr)?;
 
     let frame = Frame::new(s, nudge, &panel.x_label, &panel.y_label);
     let (bw, bh) = body.dim_in_pixel();
     let ny = tick_count(bh, 42.0, s);
-    let width = px(s, 2.0).max(1) as u32;
-    let radius = px(s, 4.0).max(2);
-    let styles: Vec<(ShapeStyle, ShapeStyle)> = panel
-        .series
-        .iter()
-        .map(|se| {
-            let c = se.style.colour.rgb();
-            (c.stroke_width(width), c.filled())
-        })
-        .collect();
     let entries = panel
         .series
         .iter()
-        .zip(&styles)
-        .map(|(se, &(line, marker))| {
-            (
-                se.label.clone(),
-                Sample::Series(se.style.draw, line, marker, radius),
-            )
+        .zip(&res.looks)
+        .map(|(se, &look)| {
+            let sample = match se.style.draw {
+                Draw::UpperLimit | Draw::LowerLimit => Sample::Band(look),
+                _ => Sample::Series(look),
+            };
+            (se.label.clone(), sample)
         })
         .collect();
     let legend = Legend::measure(&body, entries, s)?;
@@ -244,37 +335,22 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     let (mut chart, yr, place) = match &legend {
         None => (build(yr, 0)?, yr, None),
         Some(lg) => {
-            let auto_top = y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
-            let obstacles = |c: &Chart<'_, DB>| series_obstacles(c, &runs, xr, yr);
+            let auto_top = res.y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
+            let refs = vec![res.references(panel, xr, yr)];
+            let obstacles = |c: &Chart<'_, DB>| {
+                let mut o = series_obstacles(c, &res.lines, &res.dots, xr, yr);
+                o.extend(series_obstacles(c, &refs, &[], xr, yr));
+                o
+            };
             let (chart, yr, place) = lg.fit(yr, auto_top, build, obstacles)?;
             (chart, yr, Some(place))
         }
     };
     frame.mesh(&mut chart, true, true)?;
+    draw_references(&chart, panel, &res.looks, xr, yr)?;
+    draw_data(&chart, &res, xr, yr)?;
 
-    for ((se, runs), &(line, marker)) in panel.series.iter().zip(&runs).zip(&styles) {
-        // Lines first, markers on top.
-        if se.style.draw.line() {
-            let lines: Vec<Vec<(f64, f64)>> =
-                runs.iter().flat_map(|r| clip_polyline(r, xr, yr)).collect();
-            chart
-                .draw_series(lines.into_iter().map(|l| PathElement::new(l, line)))
-                .map_err(de)?;
-        }
-        if se.style.draw.points() {
-            let dots: Vec<(f64, f64)> = runs
-                .iter()
-                .flatten()
-                .copied()
-                .filter(|p| inside(*p, xr, yr))
-                .collect();
-            chart
-                .draw_series(dots.into_iter().map(|p| Circle::new(p, radius, marker)))
-                .map_err(de)?;
-        }
-    }
-
-    if y_data.is_none() {
+    if res.y_data.is_none() {
         let (x, y) = chart.backend_coord(&((xr.0 + xr.1) / 2.0, (yr.0 + yr.1) / 2.0));
         let base = body.get_base_pixel();
         let style = frame.desc.pos(Pos::new(HPos::Center, VPos::Center));
@@ -284,6 +360,78 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     }
     if let (Some(lg), Some(place)) = (legend, place) {
         lg.draw(&body, &chart, place, nudge)?;
+    }
+    Ok(())
+}
+
+/// Draws the limits (band, then dashed line) and events (dashed vertical lines) of `panel`.
+fn draw_references<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    panel: &Panel,
+    looks: &[Look],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> DrawResult {
+    let area = chart.plotting_area();
+    let dash = |l: Vec<(f64, f64)>, look: &Look| {
+        let w = look.width.max(2);
+        DashedPathElement::new(l, 3 * w, 2 * w, look.line())
+    };
+    for (se, look) in panel.series.iter().zip(looks) {
+        let first = se.y.iter().copied().find(|v| v.is_finite());
+        match (se.style.draw, first) {
+            (Draw::UpperLimit | Draw::LowerLimit, Some(y)) if y >= yr.0 && y <= yr.1 => {
+                let (lo, hi) = if se.style.draw == Draw::UpperLimit {
+                    (y, yr.1)
+                } else {
+                    (yr.0, y)
+                };
+                let band = look.colour.mix(BAND_ALPHA).filled();
+                area.draw(&Rectangle::new([(xr.0, lo), (xr.1, hi)], band))
+                    .map_err(de)?;
+                area.draw(&dash(vec![(xr.0, y), (xr.1, y)], look))
+                    .map_err(de)?;
+            }
+            (Draw::Events, _) => {
+                for &x in
+                    se.x.iter()
+                        .filter(|x| x.is_finite() && **x >= xr.0 && **x <= xr.1)
+                {
+                    area.draw(&dash(vec![(x, yr.0), (x, yr.1)], look))
+                        .map_err(de)?;
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Draws the data series: all lines first, then the markers on top.
+fn draw_data<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    res: &Resolved,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> DrawResult {
+    let area = chart.plotting_area();
+    for (runs, look) in res.lines.iter().zip(&res.looks) {
+        for l in runs.iter().flat_map(|r| clip_polyline(r, xr, yr)) {
+            if look.stroke == Stroke::Dashed {
+                let w = look.width.max(2);
+                area.draw(&DashedPathElement::new(l, 4 * w, 3 * w, look.line()))
+                    .map_err(de)?;
+            } else {
+                area.draw(&PathElement::new(l, look.line())).map_err(de)?;
+            }
+        }
+    }
+    for (dots, look) in res.dots.iter().zip(&res.looks) {
+        for p in dots.iter().filter(|p| inside(**p, xr, yr)) {
+            if let Some(m) = look.marker(*p) {
+                area.draw(&m).map_err(de)?;
+            }
+        }
     }
     Ok(())
 }

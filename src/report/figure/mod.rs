@@ -28,10 +28,12 @@
 mod axes;
 mod backend;
 mod bars;
+mod colour_bar;
 mod fonts;
 mod heatmap;
 mod legend;
 mod line;
+mod marks;
 
 use std::path::Path;
 
@@ -89,17 +91,63 @@ pub enum Draw {
     Points,
     /// A line and a marker at each point.
     LineAndPoints,
+    /// A line of the given stroke and the given marker at each point.
+    Styled(Stroke, Marker),
+    /// Events: a dashed vertical line across the plot at each abscissa (the ordinates are
+    /// ignored and do not enter the value axis).
+    Events,
+    /// An upper limit: a dashed horizontal line at the first ordinate across the whole plot and a
+    /// light band above it (the abscissae are ignored).
+    UpperLimit,
+    /// A lower limit: as [`Draw::UpperLimit`], with the band below the line.
+    LowerLimit,
+}
+
+/// The line of a [`Draw::Styled`] series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    /// No line.
+    None,
+    /// A solid line through the points.
+    Solid,
+    /// A dashed line through the points.
+    Dashed,
+    /// Steps: a horizontal segment over each point's bin (half-way to its neighbours), joined
+    /// by vertical risers; a non-finite point breaks the steps.
+    Steps,
+}
+
+/// The marker of a [`Draw::Styled`] series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// No marker.
+    None,
+    /// A filled circle.
+    Circle,
+    /// A filled square.
+    Square,
+    /// A filled upward triangle.
+    Triangle,
+    /// A filled diamond.
+    Diamond,
+    /// An open circle (ring).
+    Ring,
+    /// A diagonal cross.
+    Cross,
+    /// A filled five-pointed star, drawn larger (for an optimum).
+    Star,
 }
 
 impl Draw {
-    /// Whether a line is drawn.
-    fn line(self) -> bool {
-        matches!(self, Draw::Line | Draw::LineAndPoints)
-    }
-
-    /// Whether markers are drawn.
-    fn points(self) -> bool {
-        matches!(self, Draw::Points | Draw::LineAndPoints)
+    /// The stroke and marker of a data series (limits and events: their line only).
+    fn look(self) -> (Stroke, Marker) {
+        match self {
+            Draw::Line => (Stroke::Solid, Marker::None),
+            Draw::Points => (Stroke::None, Marker::Circle),
+            Draw::LineAndPoints => (Stroke::Solid, Marker::Circle),
+            Draw::Styled(stroke, marker) => (stroke, marker),
+            Draw::Events | Draw::UpperLimit | Draw::LowerLimit => (Stroke::Dashed, Marker::None),
+        }
     }
 }
 
@@ -234,6 +282,31 @@ pub struct Heatmap {
     pub size: (u32, u32),
 }
 
+/// A marked point of a heat map (e.g. the optimum or the start design), with a legend entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapMark {
+    /// Legend text.
+    pub label: String,
+    /// Horizontal position (data units of the map's axis).
+    pub x: f64,
+    /// Vertical position.
+    pub y: f64,
+    /// Marker shape.
+    pub marker: Marker,
+    /// Marker colour (drawn with a black outline over the cells).
+    pub colour: Colour,
+}
+
+/// Additions to a [`Heatmap`]: a fixed colour scale (shared by a set of maps) and marked points.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MapExtras {
+    /// The colour scale's `(low, high)`; `None` for the map's own value range. Values outside
+    /// are drawn in the end colours.
+    pub value_range: Option<(f64, f64)>,
+    /// Points marked on top of the cells, listed in the legend under the colour bar.
+    pub marks: Vec<MapMark>,
+}
+
 /// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
 pub fn render(fig: &Figure, dir: &Path, stem: &str) -> Result<(), OutputError> {
     write_png_svg(fig, dir, stem)
@@ -246,5 +319,16 @@ pub fn render_bars(chart: &BarChart, dir: &Path, stem: &str) -> Result<(), Outpu
 
 /// Renders a heat map to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
 pub fn render_heatmap(map: &Heatmap, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    write_png_svg(map, dir, stem)
+    render_heatmap_with(map, &MapExtras::default(), dir, stem)
+}
+
+/// Renders a heat map with a fixed colour scale and marked points to `dir/stem.png` and
+/// `dir/stem.svg`, each replaced atomically.
+pub fn render_heatmap_with(
+    map: &Heatmap,
+    extras: &MapExtras,
+    dir: &Path,
+    stem: &str,
+) -> Result<(), OutputError> {
+    write_png_svg(&heatmap::WithExtras { map, extras }, dir, stem)
 }
