@@ -827,8 +827,16 @@ fn simulate_cmd(
                 runs.iter().filter(|r| r.spec.t_off.is_none()).collect();
             let onoff: Vec<&crate::transient::Run> =
                 runs.iter().filter(|r| r.spec.t_off.is_some()).collect();
+            let info = crate::report::transient_report::SetInfo::new(
+                &study.plant,
+                chosen
+                    .iter()
+                    .map(|s| (s.name.clone(), s.condition.clone()))
+                    .collect(),
+                crate::report::transient_report::plant_design_tag(&study.plant),
+            );
             for (set, prefix) in [(on, "switch_on"), (onoff, "switch_off")] {
-                crate::report::transient_report::write_figures(&set, prefix, stage)?;
+                crate::report::transient_report::write_figures(&set, &info, prefix, stage)?;
             }
             Ok(())
         });
@@ -963,7 +971,15 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs) -> ExitCode {
         },
     ));
     let best = outcome.best.design;
-    let maps = explore::design_maps(&study, &prof, &map, &best, points);
+    let maps: Vec<explore::DesignGrid> = outcome
+        .searches
+        .iter()
+        .filter_map(|s| s.best.as_ref().map(|b| (s.law, b.design)))
+        .flat_map(|(law, d)| {
+            let m = problem::DesignMap::new(&study, law);
+            explore::design_maps(&study, &prof, &m, &d, points)
+        })
+        .collect();
     let rating_sweep = explore::rating_sweep(&study, &prof, &map, &best, 2 * points);
     let mut candidates = outcome.evaluated.clone();
     candidates.extend(rating_sweep.iter().cloned());

@@ -144,7 +144,13 @@ pub(crate) fn write_figures(
     let label = eval.policy.label();
     let mut series = Vec::new();
     for (i, c) in condition_names(eval).iter().enumerate() {
-        series.extend(saving_series(eval, c, c, Colour::Palette(i), Marker::Circle));
+        series.extend(saving_series(
+            eval,
+            c,
+            c,
+            Colour::Palette(i),
+            Marker::Circle,
+        ));
     }
     render(
         &Figure::single(
@@ -237,7 +243,11 @@ fn feasibility_maps(
                 y: betas.clone(),
                 values: map
                     .iter()
-                    .map(|row| row.iter().map(|c| c.net_saving.map(|s| 100.0 * s)).collect())
+                    .map(|row| {
+                        row.iter()
+                            .map(|c| c.net_saving.map(|s| 100.0 * s))
+                            .collect()
+                    })
                     .collect(),
                 labels: Some(
                     map.iter()
@@ -349,4 +359,3 @@ pub(crate) fn short(name: &str) -> &str {
         _ => "fail",
     }
 }
-

@@ -10,6 +10,7 @@ pub mod emissions_section;
 pub mod evaluation;
 pub mod evaluation_figures;
 pub mod figure;
+pub mod optimise_figures;
 pub mod optimise_report;
 pub mod outdir;
 pub mod provenance;
@@ -18,8 +19,9 @@ pub mod transient_report;
 
 pub use atomic::{write_atomic, write_new, OutputError};
 pub use figure::{
-    render, render_bars, render_heatmap, render_heatmap_with, BarChart, BarGroup, Colour, Draw, Figure,
-    Heatmap, MapExtras, MapMark, Marker, Panel, Series, SeriesStyle, Stroke,
+    render, render_bars, render_heatmap, render_heatmap_with, render_tornado, BarChart, BarGroup,
+    Colour, Draw, Figure, Heatmap, MapExtras, MapMark, Marker, Panel, Series, SeriesStyle, Stroke,
+    Tornado, TornadoRow,
 };
 pub use outdir::{OutDir, Publish};
 pub use table::{frame, write_table, write_table_with_metadata, Column};

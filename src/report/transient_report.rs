@@ -6,10 +6,11 @@
 use std::path::Path;
 
 use super::atomic::{write_atomic, OutputError};
-use super::figure::{render, Colour, Draw, Figure, Panel, Series, SeriesStyle};
+use super::figure::{render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke};
 use super::table::{frame, write_table, Column};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
+use crate::params::Plant;
 use crate::transient::Run;
 use crate::units::mps_to_kn;
 
@@ -49,45 +50,332 @@ pub fn write_run(run: &Run, dir: &Path) -> Result<(), OutputError> {
     write_atomic(&path, json.as_bytes()).map_err(|source| OutputError::Io { path, source })
 }
 
-/// One quantity of a figure panel: label with unit, and how to get it from a run.
+/// What the figures of a set of runs say about them beyond the runs themselves: the loading
+/// condition of each scenario, the design and the plant's limits drawn as bands.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetInfo {
+    /// `(scenario name, loading condition)` of every run.
+    pub conditions: Vec<(String, String)>,
+    /// The design in a few words (assist rating, gains), for the titles.
+    pub design: String,
+    /// Engine speed at MCR n_MCR [1/min] (for the transient speed-deviation band).
+    pub n_mcr_rpm: f64,
+    /// Maximum transient relative engine-speed deviation |n − n_ref|/n_MCR [-] (MODEL.md §4.5).
+    pub dn_max_tr: f64,
+    /// Maximum fuel-rack index F_max [-].
+    pub f_max: f64,
+    /// Assist rating W_as,max [kW].
+    pub w_as_max_kw: f64,
+    /// Minimum transient air–fuel ratio [-] (MODEL.md §4.5).
+    pub afr_min_tr: f64,
+    /// Maximum exhaust receiver temperature T_exh,max [°C].
+    pub t_exh_max_c: f64,
+}
+
+impl SetInfo {
+    /// The limits of `plant` with the given scenario conditions and design description.
+    pub fn new(plant: &Plant, conditions: Vec<(String, String)>, design: String) -> Self {
+        SetInfo {
+            conditions,
+            design,
+            n_mcr_rpm: 60.0 * plant.engine.n_mcr,
+            dn_max_tr: plant.limits.dn_max_tr,
+            f_max: plant.engine.f_max,
+            w_as_max_kw: plant.assist.w_as_max / 1e3,
+            afr_min_tr: plant.limits.afr_min_tr,
+            t_exh_max_c: plant.limits.t_exh_max - 273.15,
+        }
+    }
+
+    /// The loading condition of scenario `name` ("" if not listed).
+    fn condition(&self, name: &str) -> &str {
+        self.conditions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or("", |(_, c)| c.as_str())
+    }
+}
+
+/// The assist power and gains of `plant` in a few words, for transient titles.
+pub fn plant_design_tag(plant: &Plant) -> String {
+    let a = &plant.assist;
+    format!(
+        "W_as,max {:.0} kW, K_d {:.3} W/Pa, K_pa {:.3} W/Pa, K_ia {:.3} W/(Pa s)",
+        a.w_as_max / 1e3,
+        a.k_d,
+        a.k_pa,
+        a.k_ia
+    )
+}
+
+/// A limit of a quantity, drawn as a band.
+#[derive(Debug, Clone, Copy)]
+enum Limit {
+    /// No limit drawn.
+    None,
+    /// An upper limit at a fixed value.
+    Upper(f64),
+    /// A lower limit at a fixed value.
+    Lower(f64),
+    /// The engine-speed band n_ref(0) ± dn_max_tr·n_MCR (mode N only).
+    SpeedBand,
+}
+
+/// A set point of a quantity, drawn as a thin dashed line.
+#[derive(Debug, Clone, Copy)]
+enum SetPoint {
+    /// None.
+    None,
+    /// The engine-speed reference n_ref [1/min] (mode N).
+    EngineSpeed,
+    /// The initial ship speed (mode V) [kn].
+    ShipSpeed,
+}
+
+/// One quantity of a figure panel: label with unit, how to get it from a run, its limit and
+/// its set point.
 struct Quantity {
     label: &'static str,
     get: fn(&Run) -> Vec<f64>,
+    limit: fn(&SetInfo) -> Limit,
+    set_point: SetPoint,
 }
 
-fn line(label: String, x: &[f64], y: Vec<f64>, colour: usize) -> Series {
+fn mode_title(mode: ControlMode) -> &'static str {
+    match mode {
+        ControlMode::EngineSpeed => "constant engine speed (mode N)",
+        ControlMode::ShipSpeed => "constant ship speed (mode V)",
+    }
+}
+
+/// Colour and dash of a law's runs: droop solid blue, astatic dashed red, none dotted grey.
+fn law_style(law: AssistLaw) -> (usize, Stroke) {
+    match law {
+        AssistLaw::Droop => (0, Stroke::Solid),
+        AssistLaw::Astatic => (3, Stroke::Dashed),
+        AssistLaw::None => (7, Stroke::Dashed),
+    }
+}
+
+/// A series drawn with the given stroke, no markers.
+fn line(label: String, x: &[f64], y: Vec<f64>, colour: usize, stroke: Stroke) -> Series {
     Series {
         label,
         x: x.to_vec(),
         y,
         style: SeriesStyle {
-            draw: Draw::Line,
+            draw: Draw::Styled(stroke, Marker::None),
             colour: Colour::Palette(colour),
         },
     }
 }
 
-fn mode_title(mode: ControlMode) -> &'static str {
-    match mode {
-        ControlMode::EngineSpeed => "constant engine speed",
-        ControlMode::ShipSpeed => "constant ship speed",
+/// A reference series (limit or events) in black or grey.
+fn reference(label: String, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: Colour) -> Series {
+    Series {
+        label,
+        x,
+        y,
+        style: SeriesStyle { draw, colour },
     }
 }
 
-fn law_colour(law: AssistLaw) -> usize {
-    match law {
-        AssistLaw::Droop => 0,
-        AssistLaw::Astatic => 3,
-        AssistLaw::None => 7,
+/// `(low, high)` of the finite values of the series.
+fn data_extent(series: &[Series]) -> Option<(f64, f64)> {
+    series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// Limit series of one panel. A limit farther from the data than the data's own span would
+/// flatten the response: it is named in the panel title as off scale instead of drawn.
+fn limit_series(
+    limit: Limit,
+    runs: &[&Run],
+    info: &SetInfo,
+    data: &[Series],
+    note: &mut Vec<String>,
+) -> Vec<Series> {
+    let lines: Vec<(String, Draw, f64)> = match limit {
+        Limit::None => Vec::new(),
+        Limit::Upper(v) => vec![(format!("upper limit {}", level(v)), Draw::UpperLimit, v)],
+        Limit::Lower(v) => vec![(format!("lower limit {}", level(v)), Draw::LowerLimit, v)],
+        Limit::SpeedBand => match runs.first().and_then(|r| r.series.n_ref.first()) {
+            Some(&n0) => {
+                let d = info.dn_max_tr * info.n_mcr_rpm;
+                let n = 60.0 * n0;
+                vec![
+                    (format!("n_ref ± {d:.2} 1/min"), Draw::UpperLimit, n + d),
+                    (String::new(), Draw::LowerLimit, n - d),
+                ]
+            }
+            None => Vec::new(),
+        },
+    };
+    let Some((lo, hi)) = data_extent(data) else {
+        return Vec::new();
+    };
+    let reach = hi - lo;
+    let mut out = Vec::new();
+    for (label, draw, v) in lines {
+        if v >= lo - reach && v <= hi + reach {
+            out.push(reference(
+                label,
+                vec![0.0],
+                vec![v],
+                draw,
+                Colour::Palette(7),
+            ));
+        } else if !label.is_empty() {
+            note.push(format!("{label} off scale"));
+        }
+    }
+    out
+}
+
+/// A limit's value printed to about four significant digits.
+fn level(v: f64) -> String {
+    let a = v.abs();
+    if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
     }
 }
 
-/// A figure of two quantities (columns) × the control modes present (rows: N above V), with every
-/// run of that mode overlaid (droop vs astatic).
+/// The events of the runs (switch-on and switch-off times), one series per kind.
+fn events(runs: &[&Run]) -> Vec<Series> {
+    let mut on: Vec<f64> = runs.iter().map(|r| r.spec.t_on).collect();
+    let mut off: Vec<f64> = runs.iter().filter_map(|r| r.spec.t_off).collect();
+    for v in [&mut on, &mut off] {
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+    }
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|t| format!("{t:.0}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut out = vec![reference(
+        format!("ALS switch-on t = {} s", fmt(&on)),
+        on.clone(),
+        vec![0.0; on.len()],
+        Draw::Events,
+        Colour::Rgb(0, 0, 0),
+    )];
+    if !off.is_empty() {
+        out.push(reference(
+            format!("ALS switch-off t = {} s", fmt(&off)),
+            off.clone(),
+            vec![0.0; off.len()],
+            Draw::Events,
+            Colour::Palette(4),
+        ));
+    }
+    out
+}
+
+/// The set-point series of one panel, from the first run of the mode.
+fn set_point(sp: SetPoint, mode: ControlMode, runs: &[&Run]) -> Option<Series> {
+    let r = runs.first()?;
+    let (label, y) = match (sp, mode) {
+        (SetPoint::EngineSpeed, ControlMode::EngineSpeed) => (
+            "set point n_ref",
+            r.series.n_ref.iter().map(|n| 60.0 * n).collect(),
+        ),
+        (SetPoint::ShipSpeed, ControlMode::ShipSpeed) => (
+            "set point V_ref",
+            vec![mps_to_kn(r.spec.speed); r.series.t.len()],
+        ),
+        _ => return None,
+    };
+    Some(Series {
+        label: label.into(),
+        x: r.series.t.clone(),
+        y,
+        style: SeriesStyle {
+            draw: Draw::Styled(Stroke::Dashed, Marker::None),
+            colour: Colour::Rgb(90, 90, 90),
+        },
+    })
+}
+
+/// One panel: the runs of `mode` overlaid, the events, the set point and the limit band.
+fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Panel {
+    let mine: Vec<&Run> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.spec.mode == mode)
+        .collect();
+    let data: Vec<Series> = mine
+        .iter()
+        .map(|r| {
+            let (colour, stroke) = law_style(r.spec.law);
+            line(
+                format!("{} ({})", r.spec.law.name(), r.spec.name),
+                &r.series.t,
+                (q.get)(r),
+                colour,
+                stroke,
+            )
+        })
+        .collect();
+    let limit = match (q.limit)(info) {
+        Limit::SpeedBand if mode != ControlMode::EngineSpeed => Limit::None,
+        l => l,
+    };
+    let mut note = Vec::new();
+    let mut series = limit_series(limit, &mine, info, &data, &mut note);
+    series.extend(events(&mine));
+    series.extend(set_point(q.set_point, mode, &mine));
+    series.extend(data);
+    let title = if note.is_empty() {
+        mode_title(mode).to_string()
+    } else {
+        format!("{} ({})", mode_title(mode), note.join(", "))
+    };
+    Panel {
+        title,
+        x_label: "time [s]".into(),
+        y_label: q.label.into(),
+        series,
+        y_range: None,
+    }
+}
+
+/// The title's description of a set: the scenarios' conditions, speeds and bleed fractions (each
+/// distinct value once), and the design.
+fn set_description(runs: &[&Run], info: &SetInfo) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for r in runs {
+        let p = format!(
+            "{} at {:.1} kn, β {:.3}",
+            info.condition(&r.spec.name),
+            mps_to_kn(r.spec.speed),
+            r.spec.beta
+        );
+        if !parts.contains(&p) {
+            parts.push(p);
+        }
+    }
+    format!("{}; {}", parts.join(" / "), info.design)
+}
+
+/// A figure of the quantities (columns) × the control modes present (rows: N above V), with
+/// every run of that mode overlaid (droop solid vs astatic dashed).
 fn figure(
     runs: &[&Run],
     title: &str,
     quantities: &[Quantity],
+    info: &SetInfo,
     dir: &Path,
     stem: &str,
 ) -> Result<(), OutputError> {
@@ -98,123 +386,147 @@ fn figure(
     let mut panels = Vec::new();
     for mode in &modes {
         for q in quantities {
-            let series = runs
-                .iter()
-                .filter(|r| r.spec.mode == *mode)
-                .map(|r| {
-                    line(
-                        format!("{} ({})", r.spec.law.name(), r.spec.name),
-                        &r.series.t,
-                        (q.get)(r),
-                        law_colour(r.spec.law),
-                    )
-                })
-                .collect();
-            panels.push(Panel {
-                title: mode_title(*mode).to_string(),
-                x_label: "time [s]".into(),
-                y_label: q.label.into(),
-                series,
-                y_range: None,
-            });
+            panels.push(panel(runs, *mode, q, info));
         }
     }
     render(
         &Figure {
-            title: title.into(),
+            title: format!("{title}: {}", set_description(runs, info)),
             panels,
             layout: (modes.len(), quantities.len()),
-            size: (650 * quantities.len() as u32, 450 * modes.len() as u32 + 80),
+            size: (700 * quantities.len() as u32, 500 * modes.len() as u32 + 80),
         },
         dir,
         stem,
     )
 }
 
-/// Writes the four figure sets for `runs` under `dir/<prefix>_*.{png,svg}`:
-/// ship speed and air layer; valve and assist; engine speed, rack and fuel; turbocharger power and
-/// scavenge pressure.
-pub fn write_figures(runs: &[&Run], prefix: &str, dir: &Path) -> Result<(), OutputError> {
+/// The stem of a set's figures: `<prefix>_<scenario names joined by '-'>`, so that runs of
+/// other scenarios written later into the same folder do not replace them; with more than four
+/// scenarios, the first two and the count of the others.
+pub fn set_stem(runs: &[&Run], prefix: &str) -> String {
+    let names: Vec<&str> = runs.iter().map(|r| r.spec.name.as_str()).collect();
+    let joined = if names.len() <= 4 {
+        names.join("-")
+    } else {
+        format!("{}-and-{}-more", names[..2].join("-"), names.len() - 2)
+    };
+    format!("{prefix}_{joined}")
+}
+
+/// The four figure kinds of a set: file-name suffix, title and caption.
+pub const FIGURE_KINDS: [(&str, &str); 4] = [
+    ("speed_airlayer", "Ship speed and air-layer thickness"),
+    ("valve_assist", "Bypass valve and turbocharger assist"),
+    ("engine", "Engine speed, fuel rack and fuel consumption"),
+    (
+        "turbocharger",
+        "Turbocharger power, scavenge pressure, air–fuel ratio and exhaust temperature",
+    ),
+];
+
+/// Writes the four figure sets for `runs` under `dir/<stem>_*.{png,svg}` with
+/// `stem = set_stem(runs, prefix)`: ship speed and air layer; valve and assist; engine speed,
+/// rack and fuel; turbocharger power, scavenge pressure, AFR and exhaust temperature. Returns
+/// the stems written with their titles (none for no runs).
+pub fn write_figures(
+    runs: &[&Run],
+    info: &SetInfo,
+    prefix: &str,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
     if runs.is_empty() {
-        return Ok(());
+        return Ok(Vec::new());
     }
-    let what = runs
-        .iter()
-        .map(|r| r.spec.name.as_str())
-        .collect::<Vec<_>>()
-        .join(", ");
-    let title = |t: &str| format!("{t} — {what}");
-    figure(
-        runs,
-        &title("Ship speed and air-layer thickness"),
-        &[
+    let stem = set_stem(runs, prefix);
+    let none = |_: &SetInfo| Limit::None;
+    let sets: [Vec<Quantity>; 4] = [
+        vec![
             Quantity {
                 label: "ship speed [kn]",
                 get: |r| r.series.v_s.iter().map(|&v| mps_to_kn(v)).collect(),
+                limit: none,
+                set_point: SetPoint::ShipSpeed,
             },
             Quantity {
                 label: "air-layer thickness [mm]",
                 get: |r| r.series.t_a.iter().map(|t| t * 1e3).collect(),
+                limit: none,
+                set_point: SetPoint::None,
             },
         ],
-        dir,
-        &format!("{prefix}_speed_airlayer"),
-    )?;
-    figure(
-        runs,
-        &title("Bypass valve and turbocharger assist"),
-        &[
+        vec![
             Quantity {
                 label: "valve opening u_v [-]",
                 get: |r| r.series.u_v.clone(),
+                limit: none,
+                set_point: SetPoint::None,
             },
             Quantity {
                 label: "ALS air flow G_bp [kg/s]",
                 get: |r| r.series.g_bp.clone(),
+                limit: none,
+                set_point: SetPoint::None,
             },
             Quantity {
                 label: "assist power W_as [kW]",
                 get: |r| r.series.w_as.iter().map(|w| w / 1e3).collect(),
+                limit: |i| Limit::Upper(i.w_as_max_kw),
+                set_point: SetPoint::None,
             },
         ],
-        dir,
-        &format!("{prefix}_valve_assist"),
-    )?;
-    figure(
-        runs,
-        &title("Engine speed, fuel rack and fuel consumption"),
-        &[
+        vec![
             Quantity {
                 label: "engine speed [1/min]",
                 get: |r| r.series.n.iter().map(|n| n * 60.0).collect(),
+                limit: |_| Limit::SpeedBand,
+                set_point: SetPoint::EngineSpeed,
             },
             Quantity {
                 label: "fuel rack F_p [-]",
                 get: |r| r.series.f_p.clone(),
+                limit: |i| Limit::Upper(i.f_max),
+                set_point: SetPoint::None,
             },
             Quantity {
                 label: "fuel flow [kg/h]",
                 get: |r| r.series.g_f.iter().map(|g| g * 3600.0).collect(),
+                limit: none,
+                set_point: SetPoint::None,
             },
         ],
-        dir,
-        &format!("{prefix}_engine"),
-    )?;
-    figure(
-        runs,
-        &title("Turbocharger power and scavenge pressure"),
-        &[
+        vec![
             Quantity {
                 label: "turbine power W_T [kW]",
                 get: |r| r.series.w_t.iter().map(|w| w / 1e3).collect(),
+                limit: none,
+                set_point: SetPoint::None,
             },
             Quantity {
                 label: "scavenge pressure P_s [bar]",
                 get: |r| r.series.p_s.iter().map(|p| p / 1e5).collect(),
+                limit: none,
+                set_point: SetPoint::None,
+            },
+            Quantity {
+                label: "air–fuel ratio AFR [-]",
+                get: |r| r.series.afr.clone(),
+                limit: |i| Limit::Lower(i.afr_min_tr),
+                set_point: SetPoint::None,
+            },
+            Quantity {
+                label: "exhaust temperature T_exh [°C]",
+                get: |r| r.series.t_exh.iter().map(|t| t - 273.15).collect(),
+                limit: |i| Limit::Upper(i.t_exh_max_c),
+                set_point: SetPoint::None,
             },
         ],
-        dir,
-        &format!("{prefix}_turbocharger"),
-    )?;
-    Ok(())
+    ];
+    let mut written = Vec::new();
+    for ((suffix, title), quantities) in FIGURE_KINDS.iter().zip(&sets) {
+        let name = format!("{stem}_{suffix}");
+        figure(runs, title, quantities, info, dir, &name)?;
+        written.push((name, (*title).to_string()));
+    }
+    Ok(written)
 }

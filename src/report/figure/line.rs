@@ -266,27 +266,16 @@ impl Resolved {
         }
     }
 
-    /// The reference lines (limits, events) of `panel` over the axes' box, per series.
-    fn references(&self, panel: &Panel, xr: (f64, f64), yr: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
-        let mut out = Vec::new();
-        for se in &panel.series {
-            match se.style.draw {
-                Draw::Events => out.extend(
-                    se.x.iter()
-                        .filter(|v| v.is_finite())
-                        .map(|&x| vec![(x, yr.0), (x, yr.1)]),
-                ),
-                Draw::UpperLimit | Draw::LowerLimit => out.extend(
-                    se.y.iter()
-                        .copied()
-                        .filter(|v| v.is_finite())
-                        .take(1)
-                        .map(|y| vec![(xr.0, y), (xr.1, y)]),
-                ),
-                _ => {}
-            }
-        }
-        out
+    /// The limit lines of `panel` across the axes' box (legend obstacles; event lines are not:
+    /// a legend may cover part of a dashed event line but no data or limit).
+    fn limit_lines(&self, panel: &Panel, xr: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+        panel
+            .series
+            .iter()
+            .filter(|se| matches!(se.style.draw, Draw::UpperLimit | Draw::LowerLimit))
+            .filter_map(|se| se.y.iter().copied().find(|v| v.is_finite()))
+            .map(|y| vec![(xr.0, y), (xr.1, y)])
+            .collect()
     }
 }
 
@@ -336,7 +325,7 @@ fn draw_panel<DB: DrawingBackend>(
         None => (build(yr, 0)?, yr, None),
         Some(lg) => {
             let auto_top = res.y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
-            let refs = vec![res.references(panel, xr, yr)];
+            let refs = vec![res.limit_lines(panel, xr)];
             let obstacles = |c: &Chart<'_, DB>| {
                 let mut o = series_obstacles(c, &res.lines, &res.dots, xr, yr);
                 o.extend(series_obstacles(c, &refs, &[], xr, yr));

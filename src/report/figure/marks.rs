@@ -40,7 +40,8 @@ impl Look {
             _ => self.radius,
         };
         let fill = self.colour.filled();
-        let edge = if self.outline {
+        // A star (an optimum) is always outlined so it stands out over other markers.
+        let edge = if self.outline || self.marker == Marker::Star {
             BLACK.stroke_width(1)
         } else {
             self.colour.stroke_width(1)

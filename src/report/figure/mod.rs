@@ -34,6 +34,7 @@ mod heatmap;
 mod legend;
 mod line;
 mod marks;
+mod tornado;
 
 use std::path::Path;
 
@@ -282,6 +283,58 @@ pub struct Heatmap {
     pub size: (u32, u32),
 }
 
+/// One parameter of a [`Tornado`]: the change of the output at its low and high value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TornadoRow {
+    /// Row label, e.g. `"max. friction reduction DR_max = 0.30 [-]"`.
+    pub label: String,
+    /// Change of the output at the low value (non-finite: no bar).
+    pub low: f64,
+    /// Change of the output at the high value.
+    pub high: f64,
+}
+
+/// A tornado chart: one row per parameter, horizontal bars of the output's change at the low
+/// and high value, rows sorted by effect (largest `max(|low|, |high|)` on top; rows without a
+/// finite change last, in their given order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tornado {
+    /// Title (may be empty).
+    pub title: String,
+    /// Horizontal axis label, with its unit, e.g. `"change of fuel saved [t/yr]"`.
+    pub value_label: String,
+    /// The rows, in any order.
+    pub rows: Vec<TornadoRow>,
+    /// Legend text of the low bars, e.g. `"parameter −20 %"`.
+    pub low_label: String,
+    /// Legend text of the high bars.
+    pub high_label: String,
+    /// Image size `(width, height)` in pixels.
+    pub size: (u32, u32),
+}
+
+impl Tornado {
+    /// The rows sorted by effect, largest first (the order drawn top to bottom).
+    pub fn sorted_rows(&self) -> Vec<&TornadoRow> {
+        let effect = |r: &TornadoRow| {
+            [r.low, r.high]
+                .into_iter()
+                .filter(|v| v.is_finite())
+                .map(f64::abs)
+                .fold(f64::NAN, f64::max)
+        };
+        let mut rows: Vec<&TornadoRow> = self.rows.iter().collect();
+        rows.sort_by(|a, b| {
+            let (ea, eb) = (effect(a), effect(b));
+            match (ea.is_nan(), eb.is_nan()) {
+                (false, false) => eb.total_cmp(&ea),
+                (a_nan, b_nan) => a_nan.cmp(&b_nan),
+            }
+        });
+        rows
+    }
+}
+
 /// A marked point of a heat map (e.g. the optimum or the start design), with a legend entry.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapMark {
@@ -314,6 +367,11 @@ pub fn render(fig: &Figure, dir: &Path, stem: &str) -> Result<(), OutputError> {
 
 /// Renders a grouped bar chart to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
 pub fn render_bars(chart: &BarChart, dir: &Path, stem: &str) -> Result<(), OutputError> {
+    write_png_svg(chart, dir, stem)
+}
+
+/// Renders a tornado chart to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
+pub fn render_tornado(chart: &Tornado, dir: &Path, stem: &str) -> Result<(), OutputError> {
     write_png_svg(chart, dir, stem)
 }
 

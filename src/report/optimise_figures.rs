@@ -1,0 +1,579 @@
+//! Figures of the optimisation report: convergence, design maps per assist law, Pareto fronts
+//! (fuel saved vs assist rating and vs capital cost), saving per speed bin, sensitivity tornados,
+//! the optimum's transient checks and the price of each binding limit.
+
+use std::path::Path;
+
+use super::atomic::OutputError;
+use super::evaluation_figures::{condition_names, design_tag, saving_series, short};
+use super::figure::{
+    render, render_bars, render_heatmap_with, render_tornado, BarChart, BarGroup, Colour, Draw,
+    Figure, Heatmap, MapExtras, MapMark, Marker, Series, SeriesStyle, Stroke, Tornado, TornadoRow,
+};
+use super::optimise_report::Exploration;
+use super::transient_report::{write_figures, SetInfo};
+use crate::design::Design;
+use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, DISPLAY_SCALE, LABELS};
+use crate::optimise::limit_prices::LimitPrices;
+use crate::optimise::problem::{DesignKpis, VARIABLES};
+use crate::optimise::Outcome;
+use crate::study::Study;
+use crate::transient::Run;
+
+/// Short symbols and units of the design variables, for titles.
+const SYMBOLS: [(&str, &str); 4] = [
+    ("d_p", "m"),
+    ("β_lim", "-"),
+    ("W_as,max", "kW"),
+    ("K_d", "W/Pa"),
+];
+
+/// A series of one style.
+fn series(label: &str, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: Colour) -> Series {
+    Series {
+        label: label.into(),
+        x,
+        y,
+        style: SeriesStyle { draw, colour },
+    }
+}
+
+/// Colour and marker of an assist law, the same in every figure.
+fn law_look(law: &str) -> (Colour, Marker) {
+    match law {
+        "droop" => (Colour::Palette(0), Marker::Circle),
+        "astatic" => (Colour::Palette(2), Marker::Triangle),
+        _ => (Colour::Palette(7), Marker::Square),
+    }
+}
+
+/// The design's variables as `[d_p, β_lim, W_as,max, K_d]` in display units.
+fn display(d: &Design) -> [f64; 4] {
+    let v = [
+        d.d_pipe_m,
+        d.bleed_limit,
+        d.assist_rating_w,
+        d.droop_gain_w_per_pa,
+    ];
+    std::array::from_fn(|i| v[i] * DISPLAY_SCALE[i])
+}
+
+/// Writes every figure of the report into `dir`; returns `(stem, caption)` per figure, in the
+/// order of the report.
+pub(crate) fn figures(
+    study: &Study,
+    outcome: &Outcome,
+    ex: &Exploration,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
+    let mut list: Vec<(String, String)> = Vec::new();
+    list.push(convergence(study, outcome, dir)?);
+    list.extend(design_maps(study, outcome, &ex.maps, dir)?);
+    list.extend(pareto(outcome, ex, dir)?);
+    list.push(saving_vs_speed(outcome, dir)?);
+    list.extend(tornados(outcome, &ex.sensitivity, dir)?);
+    let runs: Vec<&Run> = ex.transient_runs.iter().collect();
+    let condition = ex
+        .checks
+        .as_ref()
+        .map(|c| c.condition.clone())
+        .unwrap_or_default();
+    let info = SetInfo::new(
+        &study.plant,
+        runs.iter()
+            .map(|r| (r.spec.name.clone(), condition.clone()))
+            .collect(),
+        format!(
+            "optimum: {}",
+            design_tag(&outcome.best.design).replace(", K_d", "; K_d")
+        ),
+    );
+    for (stem, title) in write_figures(&runs, &info, "optimum_transient", dir)? {
+        list.push((stem, format!("Optimum's transient check: {title}")));
+    }
+    if let Some(lp) = &ex.limit_prices {
+        list.extend(limit_prices_figure(lp, dir)?);
+    }
+    Ok(list)
+}
+
+/// Convergence history per law: best feasible objective against designs evaluated.
+fn convergence(
+    study: &Study,
+    outcome: &Outcome,
+    dir: &Path,
+) -> Result<(String, String), OutputError> {
+    let conv: Vec<Series> = outcome
+        .searches
+        .iter()
+        .map(|s| {
+            let (colour, marker) = law_look(s.law.name());
+            series(
+                &format!("{} law", s.law.name()),
+                s.history.iter().map(|h| h.evaluation as f64).collect(),
+                s.history.iter().map(|h| h.best_value).collect(),
+                Draw::Styled(Stroke::Solid, marker),
+                colour,
+            )
+        })
+        .collect();
+    render(
+        &Figure::single(
+            "Convergence: best feasible design so far (start set → local searches → polish)",
+            "designs evaluated over the profile [-]",
+            objective_label(study.optimiser.objective),
+            conv,
+            (1200, 700),
+        ),
+        dir,
+        "convergence",
+    )?;
+    Ok((
+        "convergence".into(),
+        "Convergence history of the searches".into(),
+    ))
+}
+
+/// The colour scale shared by all maps: the extent of their feasible cells.
+fn shared_range(maps: &[DesignGrid]) -> Option<(f64, f64)> {
+    let mut it = maps.iter().flat_map(|g| {
+        g.values
+            .iter()
+            .flatten()
+            .zip(g.infeasible.iter().flatten())
+            .filter(|(v, lim)| v.is_finite() && lim.is_none())
+            .map(|(v, _)| *v)
+    });
+    let first = it.next()?;
+    let (lo, hi) = it.fold((first, first), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    (hi > lo).then_some((lo, hi))
+}
+
+/// Design maps of every law searched: one colour scale, infeasible cells hatched with their
+/// binding limit, the law's best design and the start design marked, the fixed variables in the
+/// title.
+fn design_maps(
+    study: &Study,
+    outcome: &Outcome,
+    maps: &[DesignGrid],
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
+    let ylab = objective_label(study.optimiser.objective);
+    let range = shared_range(maps);
+    let best_law = outcome.best.design.assist_law.name();
+    let mut list = Vec::new();
+    for g in maps {
+        let stem = format!(
+            "map_{}_{}_{}",
+            g.law, VARIABLES[g.x_var], VARIABLES[g.y_var]
+        );
+        let fixed = g
+            .fixed
+            .iter()
+            .map(|&(v, x)| format!("{} = {} {}", SYMBOLS[v].0, round4(x), SYMBOLS[v].1))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let optimum = g.law == best_law;
+        let law_best = outcome
+            .searches
+            .iter()
+            .find(|s| s.law.name() == g.law)
+            .and_then(|s| s.best.as_ref())
+            .map(|b| b.design);
+        let mut marks = Vec::new();
+        if study_law(outcome) == g.law {
+            let st = display(&outcome.start.design);
+            marks.push(MapMark {
+                label: "start design".into(),
+                x: st[g.x_var],
+                y: st[g.y_var],
+                marker: Marker::Diamond,
+                colour: Colour::Rgb(255, 255, 255),
+            });
+        }
+        if let Some(b) = law_best {
+            let b = display(&b);
+            marks.push(MapMark {
+                label: if optimum {
+                    "optimum".into()
+                } else {
+                    format!("best {} design", g.law)
+                },
+                x: b[g.x_var],
+                y: b[g.y_var],
+                marker: Marker::Star,
+                colour: Colour::Palette(3),
+            });
+        }
+        let held = if fixed.is_empty() {
+            String::new()
+        } else {
+            format!("; {fixed} held at the law's best")
+        };
+        let map = Heatmap {
+            title: format!(
+                "Design map, {} law{}{held}; steady evaluation",
+                g.law,
+                if optimum { " (optimum's law)" } else { "" }
+            ),
+            x_label: LABELS[g.x_var].into(),
+            y_label: LABELS[g.y_var].into(),
+            value_label: ylab.into(),
+            x: g.x.clone(),
+            y: g.y.clone(),
+            values: g
+                .values
+                .iter()
+                .zip(&g.infeasible)
+                .map(|(r, l)| {
+                    r.iter()
+                        .zip(l)
+                        .map(|(v, l)| l.is_none().then_some(*v))
+                        .collect()
+                })
+                .collect(),
+            labels: Some(
+                g.infeasible
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|l| l.as_deref().map(short).unwrap_or("").to_string())
+                            .collect()
+                    })
+                    .collect(),
+            ),
+            missing_label: "ALS runs in no bin: limit named".into(),
+            size: (1250, 850),
+        };
+        let extras = MapExtras {
+            value_range: range,
+            marks,
+        };
+        render_heatmap_with(&map, &extras, dir, &stem)?;
+        list.push((
+            stem,
+            format!(
+                "Design map ({} law): {} × {}",
+                g.law, LABELS[g.x_var], LABELS[g.y_var]
+            ),
+        ));
+    }
+    Ok(list)
+}
+
+/// The start design's law name.
+fn study_law(outcome: &Outcome) -> &'static str {
+    outcome.start.design.assist_law.name()
+}
+
+/// `v` to four significant digits, without trailing zeros.
+fn round4(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Non-dominated designs of (fuel saved ↑, capital cost ↓), sorted by capital cost.
+fn capital_front<'a>(designs: &[&'a DesignKpis]) -> Vec<&'a DesignKpis> {
+    let mut front: Vec<&DesignKpis> = designs
+        .iter()
+        .copied()
+        .filter(|d| {
+            !designs.iter().any(|o| {
+                o.capital_usd <= d.capital_usd
+                    && o.fuel_saved_t >= d.fuel_saved_t
+                    && (o.capital_usd < d.capital_usd || o.fuel_saved_t > d.fuel_saved_t)
+            })
+        })
+        .collect();
+    front.sort_by(|a, b| a.capital_usd.total_cmp(&b.capital_usd));
+    front.dedup_by(|a, b| a.capital_usd == b.capital_usd);
+    front
+}
+
+/// Pareto figures: fuel saved against the assist rating and against the capital cost; laws in
+/// colour and marker, transient failures crossed, the start design and (on top) the optimum.
+fn pareto(
+    outcome: &Outcome,
+    ex: &Exploration,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
+    let failed_check = |k: &&DesignKpis| k.transient.as_ref().is_some_and(|t| !t.passed);
+    let passed: Vec<&DesignKpis> = outcome
+        .evaluated
+        .iter()
+        .filter(|k| !failed_check(k))
+        .collect();
+    let failed: Vec<&DesignKpis> = outcome.evaluated.iter().filter(failed_check).collect();
+    let mut laws: Vec<&str> = Vec::new();
+    for k in &passed {
+        let n = k.design.assist_law.name();
+        if !laws.contains(&n) {
+            laws.push(n);
+        }
+    }
+    let rating = |k: &DesignKpis| k.design.assist_rating_w / 1e3;
+    let capital = |k: &DesignKpis| k.capital_usd / 1e3;
+    let mut list = Vec::new();
+    for (stem, x_label, x_of, what) in [
+        (
+            "pareto",
+            "assist rating W_as,max [kW]",
+            &rating as &dyn Fn(&DesignKpis) -> f64,
+            "assist rating",
+        ),
+        (
+            "pareto_capital",
+            "capital cost [kUSD]",
+            &capital as &dyn Fn(&DesignKpis) -> f64,
+            "capital cost",
+        ),
+    ] {
+        let mut s: Vec<Series> = laws
+            .iter()
+            .map(|law| {
+                let (colour, marker) = law_look(law);
+                let mine: Vec<&&DesignKpis> = passed
+                    .iter()
+                    .filter(|k| k.design.assist_law.name() == *law)
+                    .collect();
+                series(
+                    &format!("evaluated, {law} law"),
+                    mine.iter().map(|k| x_of(k)).collect(),
+                    mine.iter().map(|k| k.fuel_saved_t).collect(),
+                    Draw::Styled(Stroke::None, marker),
+                    colour,
+                )
+            })
+            .collect();
+        s.push(series(
+            "failed a transient check",
+            failed.iter().map(|k| x_of(k)).collect(),
+            failed.iter().map(|k| k.fuel_saved_t).collect(),
+            Draw::Styled(Stroke::None, Marker::Cross),
+            Colour::Rgb(0, 0, 0),
+        ));
+        if stem == "pareto" {
+            s.push(series(
+                "rating sweep at the optimum",
+                ex.rating_sweep.iter().map(rating).collect(),
+                ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
+                Draw::Styled(Stroke::Dashed, Marker::None),
+                Colour::Palette(1),
+            ));
+        }
+        let front: Vec<&DesignKpis> = if stem == "pareto" {
+            ex.pareto.iter().collect()
+        } else {
+            capital_front(&passed)
+        };
+        s.push(series(
+            "Pareto front (transient-failed designs excluded)",
+            front.iter().map(|k| x_of(k)).collect(),
+            front.iter().map(|k| k.fuel_saved_t).collect(),
+            Draw::Styled(Stroke::Solid, Marker::None),
+            Colour::Rgb(0, 0, 0),
+        ));
+        s.push(series(
+            "start design",
+            vec![x_of(&outcome.start)],
+            vec![outcome.start.fuel_saved_t],
+            Draw::Styled(Stroke::None, Marker::Diamond),
+            Colour::Palette(4),
+        ));
+        s.push(series(
+            "optimum",
+            vec![x_of(&outcome.best)],
+            vec![outcome.best.fuel_saved_t],
+            Draw::Styled(Stroke::None, Marker::Star),
+            Colour::Palette(3),
+        ));
+        render(
+            &Figure::single(
+                format!("Fuel saving vs {what}: evaluated designs per law and Pareto front"),
+                x_label,
+                "annual fuel saved [t/yr]",
+                s,
+                (1200, 750),
+            ),
+            dir,
+            stem,
+        )?;
+        list.push((
+            stem.to_string(),
+            format!("Pareto front of fuel saving vs {what}"),
+        ));
+    }
+    Ok(list)
+}
+
+/// Saving per speed bin, optimum (circles, steps) vs start design (squares).
+fn saving_vs_speed(outcome: &Outcome, dir: &Path) -> Result<(String, String), OutputError> {
+    let mut sv = Vec::new();
+    for (i, c) in condition_names(&outcome.best_eval).iter().enumerate() {
+        for (eval, what, marker, shade) in [
+            (&outcome.best_eval, "optimum", Marker::Circle, 0),
+            (&outcome.start_eval, "start design", Marker::Square, 1),
+        ] {
+            sv.extend(saving_series(
+                eval,
+                c,
+                &format!("{c}, {what}"),
+                Colour::Palette(2 * i + shade),
+                marker,
+            ));
+        }
+    }
+    render(
+        &Figure::single(
+            "Net fuel saving per speed bin as operated: optimum vs start design",
+            "ship speed [kn]",
+            "net fuel saving [%]",
+            sv,
+            (1300, 800),
+        ),
+        dir,
+        "saving_vs_speed",
+    )?;
+    Ok((
+        "saving_vs_speed".into(),
+        "Saving vs speed: optimum vs start design (steps over ALS-on bins; off bins marked by why)"
+            .into(),
+    ))
+}
+
+/// A sensitivity row's label: name, study value and unit, step.
+fn sens_label(s: &Sensitivity) -> String {
+    let unit = if s.unit == "-" {
+        String::new()
+    } else {
+        format!(" {}", s.unit)
+    };
+    format!(
+        "{} = {}{unit} (±{:.0} %)",
+        s.parameter,
+        round4(s.base_value),
+        100.0 * s.step
+    )
+}
+
+/// Tornados of the optimum's fuel saved (parameters that can move it) and NPV.
+fn tornados(
+    outcome: &Outcome,
+    sens: &[Sensitivity],
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
+    let base = outcome.best.fuel_saved_t;
+    let npv = outcome.best.npv_usd;
+    let fuel_rows: Vec<TornadoRow> = sens
+        .iter()
+        .filter(|s| s.moves_fuel)
+        .map(|s| TornadoRow {
+            label: sens_label(s),
+            low: s.fuel_saved_low_t - base,
+            high: s.fuel_saved_high_t - base,
+        })
+        .collect();
+    let npv_rows: Vec<TornadoRow> = sens
+        .iter()
+        .map(|s| TornadoRow {
+            label: sens_label(s),
+            low: (s.npv_low_usd - npv) / 1e3,
+            high: (s.npv_high_usd - npv) / 1e3,
+        })
+        .collect();
+    let mut list = Vec::new();
+    for (stem, title, label, rows, caption) in [
+        (
+            "sensitivity",
+            format!("Sensitivity of the optimum's fuel saving ({base:.1} t/yr); the fuel price moves only the NPV"),
+            "change of annual fuel saved [t/yr]",
+            fuel_rows,
+            "Sensitivity (tornado) of the optimum's saving",
+        ),
+        (
+            "sensitivity_npv",
+            format!("Sensitivity of the optimum's NPV ({:.0} kUSD)", npv / 1e3),
+            "change of net present value [kUSD]",
+            npv_rows,
+            "Sensitivity (tornado) of the optimum's NPV",
+        ),
+    ] {
+        if rows.is_empty() {
+            continue;
+        }
+        render_tornado(
+            &Tornado {
+                title,
+                value_label: label.into(),
+                rows,
+                low_label: "parameter lowered".into(),
+                high_label: "parameter raised".into(),
+                size: (1300, 800),
+            },
+            dir,
+            stem,
+        )?;
+        list.push((stem.to_string(), caption.to_string()));
+    }
+    Ok(list)
+}
+
+/// The short label of a limit-price row: the limit and, for a transient limit, its first run.
+fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
+    let name = match p.limit.as_str() {
+        "valve_pressure_proxy_injector_area" => "valve_pressure (proxy: injector area)",
+        other => other,
+    };
+    let first = p.location.split("; ").next().unwrap_or_default();
+    let at = match first.split(", ").nth(1) {
+        Some(run) if p.kind == "transient" => run.split(':').next().unwrap_or(run).to_string(),
+        _ => p.kind.clone(),
+    };
+    format!("{name} ({at}): +{:.2} t/yr", p.fuel_gain_t_per_yr)
+}
+
+/// Bar chart of the fuel gained by relaxing each binding limit by 10 % (relaxable ones only).
+fn limit_prices_figure(
+    lp: &LimitPrices,
+    dir: &Path,
+) -> Result<Option<(String, String)>, OutputError> {
+    let rows: Vec<_> = lp
+        .prices
+        .iter()
+        .filter(|p| p.relaxed_to.is_some())
+        .collect();
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    render_bars(
+        &BarChart {
+            title: format!(
+                "Price of each binding limit: fuel gained by relaxing it by 10 % (optimum {:.1} t/yr)",
+                lp.reference_fuel_saved_t_per_yr
+            ),
+            x_label: "limit relaxed by 10 % (where it binds)".into(),
+            y_label: "annual fuel gained [t/yr]".into(),
+            categories: rows.iter().map(|p| limit_label(p)).collect(),
+            groups: vec![BarGroup {
+                label: String::new(),
+                values: rows.iter().map(|p| p.fuel_gain_t_per_yr).collect(),
+                colour: Colour::Palette(2),
+            }],
+            size: (1100, 700),
+        },
+        dir,
+        "limit_prices",
+    )?;
+    Ok(Some((
+        "limit_prices".into(),
+        "Price of each binding limit: annual fuel gained if it is relaxed by 10 %".into(),
+    )))
+}

@@ -1,0 +1,373 @@
+//! Figures of the reports: the files each command writes, and what their SVG text says (titles
+//! with condition and speed, legends naming the optimum and the start design, transient file
+//! names carrying their scenarios, tornado rows in order of effect).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use airlube::report::{
+    render, render_tornado, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke,
+    Tornado, TornadoRow,
+};
+
+fn airlube() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_airlube"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// A fresh, not yet existing scratch path.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("airlube_figs_{}_{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) {
+    let out = airlube().args(args).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn svg(dir: &Path, stem: &str) -> String {
+    fs::read_to_string(dir.join(format!("{stem}.svg")))
+        .unwrap_or_else(|e| panic!("{stem}.svg in {}: {e}", dir.display()))
+}
+
+/// File stems of `dir` with extension `ext`.
+fn stems(dir: &Path, ext: &str) -> Vec<String> {
+    let mut v: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == ext).then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The `(y, text)` of every `<text>` element of an SVG, text trimmed and `&apos;` unescaped.
+fn texts(svg: &str) -> Vec<(f64, String)> {
+    let mut out = Vec::new();
+    for part in svg.split("<text ").skip(1) {
+        let Some(close) = part.find('>') else {
+            continue;
+        };
+        let attrs = &part[..close];
+        let y = attrs
+            .split("y=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN);
+        let body = part[close + 1..].split("</text>").next().unwrap_or("");
+        out.push((y, body.trim().replace("&apos;", "'")));
+    }
+    out
+}
+
+/// The optimisation report: a map for every law searched with the optimum / best design and the
+/// start design marked and the fixed variables named; two Pareto figures; tornados whose rows
+/// run in order of effect (from `sensitivity.csv`); one index entry per figure.
+#[test]
+fn optimise_report_figures() {
+    let dir = scratch("opt");
+    run(&[
+        "optimise",
+        "studies/bulker60k.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let svgs = stems(&dir, "svg");
+    assert_eq!(svgs, stems(&dir, "png"), "every figure as PNG and SVG");
+
+    let best_law = summary["design"]["assist_law"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    for s in summary["searches"].as_array().unwrap() {
+        if s["best_fuel_saved_t_per_yr"].is_null() {
+            continue;
+        }
+        let law = s["assist_law"].as_str().unwrap();
+        let maps: Vec<&String> = svgs
+            .iter()
+            .filter(|n| n.starts_with(&format!("map_{law}_")))
+            .collect();
+        assert!(!maps.is_empty(), "no design map of the {law} law: {svgs:?}");
+        for m in maps {
+            let text = svg(&dir, m);
+            let mark = if law == best_law {
+                "optimum".to_string()
+            } else {
+                format!("best {law} design")
+            };
+            assert!(text.contains(&mark), "{m}: no {mark:?} mark");
+            assert!(
+                text.contains("held at the law"),
+                "{m}: fixed variables not named"
+            );
+        }
+    }
+    let start_law = summary["start"]["design"]["assist_law"].as_str().unwrap();
+    let start_map = svgs
+        .iter()
+        .find(|n| n.starts_with(&format!("map_{start_law}_")))
+        .unwrap();
+    assert!(svg(&dir, start_map).contains("start design"));
+
+    for stem in ["pareto", "pareto_capital"] {
+        let text = svg(&dir, stem);
+        for label in ["optimum", "start design", "evaluated, droop law"] {
+            assert!(text.contains(label), "{stem}: no {label:?}");
+        }
+        // The optimum is drawn last, on top of every other marker: its legend entry is last.
+        let legend: Vec<String> = texts(&text).into_iter().map(|t| t.1).collect();
+        assert_eq!(legend.last().map(String::as_str), Some("optimum"), "{stem}");
+    }
+    assert!(svg(&dir, "pareto_capital").contains("capital cost [kUSD]"));
+    assert!(svg(&dir, "saving_vs_speed").contains("ALS on (achieved)"));
+
+    // Tornado rows: top to bottom (increasing SVG y) in order of decreasing effect.
+    let base = summary["fuel_saved_t_per_yr"].as_f64().unwrap();
+    let npv = summary["npv"].as_f64().unwrap();
+    let csv = fs::read_to_string(dir.join("sensitivity.csv")).unwrap();
+    let rows: Vec<(String, f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let v = |i: usize| f[i].parse::<f64>().unwrap();
+            let fuel = (v(1) - base).abs().max((v(2) - base).abs());
+            let money = (v(3) - npv).abs().max((v(4) - npv).abs());
+            (f[0].to_string(), fuel, money)
+        })
+        .collect();
+    assert!(
+        rows.len() >= 9,
+        "only {} sensitivity parameters",
+        rows.len()
+    );
+    for (stem, fuel) in [("sensitivity", true), ("sensitivity_npv", false)] {
+        let t = texts(&svg(&dir, stem));
+        let mut placed: Vec<(f64, f64, String)> = rows
+            .iter()
+            .filter(|r| !(fuel && r.0 == "fuel price"))
+            .map(|r| {
+                let y = t
+                    .iter()
+                    .find(|(_, s)| s.starts_with(&format!("{} = ", r.0)))
+                    .unwrap_or_else(|| panic!("{stem}: no row {:?}", r.0))
+                    .0;
+                (y, if fuel { r.1 } else { r.2 }, r.0.clone())
+            })
+            .collect();
+        placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for w in placed.windows(2) {
+            assert!(w[0].1 >= w[1].1, "{stem}: {:?} above {:?}", w[0].2, w[1].2);
+        }
+        // Every row has a bar: no parameter group is empty.
+        assert!(placed.iter().all(|p| p.1 > 0.0), "{stem}: {placed:?}");
+    }
+    assert!(!svg(&dir, "sensitivity").contains("fuel price = "));
+
+    // index.html shows every figure once, the optimum's transients named by scenario.
+    let index = fs::read_to_string(dir.join("index.html")).unwrap();
+    assert_eq!(index.matches("<figure>").count(), svgs.len());
+    let transients: Vec<&String> = svgs
+        .iter()
+        .filter(|n| n.starts_with("optimum_transient_"))
+        .collect();
+    assert_eq!(transients.len(), 4, "{svgs:?}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Transient figures: file names carry the scenarios (a later run of another scenario into the
+/// same folder leaves them alone); titles carry condition, speed and design, panels the mode;
+/// the switch-on and switch-off events are drawn.
+#[test]
+fn transient_figures_carry_their_scenarios() {
+    let dir = scratch("tr");
+    let out = dir.to_str().unwrap();
+    run(&["simulate", "studies/bulker60k.toml", "--all", "--out", out]);
+    let on = "switch_on_on_n_droop-on_n_astatic-on_v_droop-on_v_astatic";
+    let off = "switch_off_onoff_n_droop-onoff_v_droop";
+    for kind in ["speed_airlayer", "valve_assist", "engine", "turbocharger"] {
+        for set in [on, off] {
+            let text = svg(&dir, &format!("{set}_{kind}"));
+            let title = &texts(&text)[0].1;
+            // The study's scenarios run the laden condition at 13 kn, β = 0.2.
+            for part in ["laden at 13.0 kn", "β 0.200", "W_as,max 800 kW"] {
+                assert!(
+                    title.contains(part),
+                    "{set}_{kind}: title {title:?} lacks {part:?}"
+                );
+            }
+            assert!(text.contains("(mode N)") && text.contains("(mode V)"));
+            assert!(text.contains("ALS switch-on t = 20 s"), "{set}_{kind}");
+        }
+        assert!(svg(&dir, &format!("{off}_{kind}")).contains("ALS switch-off t = 320 s"));
+    }
+    let engine = svg(&dir, &format!("{on}_engine"));
+    assert!(engine.contains("droop (on_n_droop)") && engine.contains("astatic (on_n_astatic)"));
+    assert!(engine.contains("set point n_ref"));
+
+    let before = fs::read(dir.join(format!("{on}_engine.png"))).unwrap();
+    run(&[
+        "simulate",
+        "studies/bulker60k.toml",
+        "--scenario",
+        "on_n_droop",
+        "--out",
+        out,
+    ]);
+    assert!(dir.join("switch_on_on_n_droop_engine.svg").is_file());
+    assert_eq!(
+        fs::read(dir.join(format!("{on}_engine.png"))).unwrap(),
+        before,
+        "a later run replaced another set's figure"
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Evaluation figures: saving per bin says which bins achieve it and which break a limit, the
+/// fuel difference has its own figure, the feasibility maps name their grey cells.
+#[test]
+fn evaluation_figures() {
+    let dir = scratch("eval");
+    run(&[
+        "evaluate",
+        "studies/bulker60k.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let saving = svg(&dir, "saving_vs_speed");
+    // The study design runs the ALS at 13–14 kn laden and breaks the valve pressure drop below.
+    assert!(saving.contains("laden: ALS on (achieved)"));
+    assert!(saving.contains("laden: ALS off, point breaks a limit (would-be saving)"));
+    assert!(texts(&saving)[0]
+        .1
+        .contains("droop law, d_p 0.300 m, β_lim 0.200"));
+    let diff = svg(&dir, "fuel_difference");
+    assert!(texts(&diff)[0]
+        .1
+        .starts_with("Fuel with ALS minus baseline"));
+    for c in ["laden", "ballast"] {
+        assert!(svg(&dir, &format!("feasibility_{c}")).contains("infeasible (binding limit"));
+    }
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Tornado rows are drawn largest effect first whatever their given order; a row without a
+/// finite change goes last.
+#[test]
+fn tornado_sorts_rows_by_effect() {
+    let row = |label: &str, low: f64, high: f64| TornadoRow {
+        label: label.into(),
+        low,
+        high,
+    };
+    let t = Tornado {
+        title: "tornado".into(),
+        value_label: "change [t/yr]".into(),
+        rows: vec![
+            row("a", 1.0, -0.5),
+            row("none", f64::NAN, f64::NAN),
+            row("b", -5.0, 2.0),
+            row("c", 0.1, 3.0),
+        ],
+        low_label: "lowered".into(),
+        high_label: "raised".into(),
+        size: (900, 600),
+    };
+    let order: Vec<&str> = t.sorted_rows().iter().map(|r| r.label.as_str()).collect();
+    assert_eq!(order, ["b", "c", "a", "none"]);
+    let dir = scratch("tornado");
+    fs::create_dir_all(&dir).unwrap();
+    render_tornado(&t, &dir, "t").unwrap();
+    let txt = texts(&svg(&dir, "t"));
+    let y = |l: &str| txt.iter().find(|(_, s)| s == l).unwrap().0;
+    assert!(y("b") < y("c") && y("c") < y("a") && y("a") < y("none"));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every marker, stroke, event line and limit band renders, with its legend entry; the
+/// subscript labels render (written to `$AIRLUBE_FIGS_DEMO` for a look when it is set).
+#[test]
+fn markers_strokes_and_references_render() {
+    let x: Vec<f64> = (0..8).map(f64::from).collect();
+    let markers = [
+        Marker::Circle,
+        Marker::Square,
+        Marker::Triangle,
+        Marker::Diamond,
+        Marker::Ring,
+        Marker::Cross,
+        Marker::Star,
+    ];
+    let strokes = [Stroke::Solid, Stroke::Dashed, Stroke::Steps, Stroke::None];
+    let mut series: Vec<Series> = markers
+        .iter()
+        .enumerate()
+        .map(|(i, &m)| Series {
+            label: format!("{m:?} {:?}", strokes[i % 4]),
+            x: x.clone(),
+            y: x.iter().map(|v| v + 2.0 * i as f64).collect(),
+            style: SeriesStyle {
+                draw: Draw::Styled(strokes[i % 4], m),
+                colour: Colour::Palette(i),
+            },
+        })
+        .collect();
+    for (label, draw, v) in [
+        ("upper limit", Draw::UpperLimit, 20.0),
+        ("lower limit", Draw::LowerLimit, -1.0),
+        ("event", Draw::Events, 3.5),
+    ] {
+        series.push(Series {
+            label: label.into(),
+            x: vec![v],
+            y: vec![v],
+            style: SeriesStyle {
+                draw,
+                colour: Colour::Rgb(0, 0, 0),
+            },
+        });
+    }
+    let fig = Figure {
+        title: "bleed limit β_lim, η_i0, W_as,max".into(),
+        panels: vec![Panel {
+            title: "markers".into(),
+            x_label: "bleed limit β_lim [-]".into(),
+            y_label: "efficiency η_iT [-]".into(),
+            series,
+            y_range: None,
+        }],
+        layout: (1, 1),
+        size: (1200, 800),
+    };
+    let dir = std::env::var("AIRLUBE_FIGS_DEMO").map_or_else(|_| scratch("markers"), PathBuf::from);
+    fs::create_dir_all(&dir).unwrap();
+    render(&fig, &dir, "markers").unwrap();
+    let text = svg(&dir, "markers");
+    for l in [
+        "Star Steps",
+        "Circle Solid",
+        "upper limit",
+        "event",
+        "β_lim",
+    ] {
+        assert!(text.contains(l), "no {l:?}");
+    }
+    if std::env::var("AIRLUBE_FIGS_DEMO").is_err() {
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}
