@@ -6,6 +6,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use airlube::report::figure::subscripted;
 use airlube::report::{
     render, render_tornado, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke,
     Tornado, TornadoRow,
@@ -164,7 +165,7 @@ fn optimise_report_figures() {
             .map(|r| {
                 let y = t
                     .iter()
-                    .find(|(_, s)| s.starts_with(&format!("{} = ", r.0)))
+                    .find(|(_, s)| s.starts_with(&format!("{} = ", subscripted(&r.0))))
                     .unwrap_or_else(|| panic!("{stem}: no row {:?}", r.0))
                     .0;
                 (y, if fuel { r.1 } else { r.2 }, r.0.clone())
@@ -206,8 +207,9 @@ fn transient_figures_carry_their_scenarios() {
             let title = &texts(&text)[0].1;
             // The study's scenarios run the laden condition at 13 kn, β = 0.2.
             for part in ["laden at 13.0 kn", "β 0.200", "W_as,max 800 kW"] {
+                let part = subscripted(part);
                 assert!(
-                    title.contains(part),
+                    title.contains(&part),
                     "{set}_{kind}: title {title:?} lacks {part:?}"
                 );
             }
@@ -255,7 +257,7 @@ fn evaluation_figures() {
     assert!(saving.contains("laden: ALS off, point breaks a limit (would-be saving)"));
     assert!(texts(&saving)[0]
         .1
-        .contains("droop law, d_p 0.300 m, β_lim 0.200"));
+        .contains(&subscripted("droop law, d_p 0.300 m, β_lim 0.200")));
     let diff = svg(&dir, "fuel_difference");
     assert!(texts(&diff)[0]
         .1
@@ -357,17 +359,34 @@ fn markers_strokes_and_references_render() {
     let dir = std::env::var("AIRLUBE_FIGS_DEMO").map_or_else(|_| scratch("markers"), PathBuf::from);
     fs::create_dir_all(&dir).unwrap();
     render(&fig, &dir, "markers").unwrap();
+    if std::env::var("AIRLUBE_FIGS_DEMO").is_ok() {
+        for (w, h) in [(1200u32, 850u32), (1250, 850), (1300, 800)] {
+            let mut f = fig.clone();
+            f.size = (w, h);
+            render(&f, &dir, &format!("markers_{w}x{h}")).unwrap();
+        }
+    }
     let text = svg(&dir, "markers");
-    for l in [
-        "Star Steps",
-        "Circle Solid",
-        "upper limit",
-        "event",
-        "β_lim",
-    ] {
+    for l in ["Star Steps", "Circle Solid", "upper limit", "event", "βₗᵢₘ"] {
         assert!(text.contains(l), "no {l:?}");
     }
     if std::env::var("AIRLUBE_FIGS_DEMO").is_err() {
         fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// Short subscripts become Unicode subscripts; identifiers and runs without subscript letters
+/// keep their underscore.
+#[test]
+fn subscripts_of_labels() {
+    assert_eq!(subscripted("bleed limit β_lim [-]"), "bleed limit βₗᵢₘ [-]");
+    assert_eq!(subscripted("W_as,max [kW]"), "Wₐₛ,ₘₐₓ [kW]");
+    assert_eq!(subscripted("η_i0 = 0.535"), "ηᵢ₀ = 0.535");
+    assert_eq!(
+        subscripted("droop gain K_d [W/Pa]"),
+        "droop gain K_d [W/Pa]"
+    );
+    assert_eq!(subscripted("t_exh_max (steady)"), "t_exh_max (steady)");
+    assert_eq!(subscripted("valve_pressure"), "valve_pressure");
+    assert_eq!(subscripted("(d_p)"), "(dₚ)");
 }

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::VPos;
 
 use super::backend::{de, DrawResult, Nudge};
-use super::fonts::{font, px, text_size};
+use super::fonts::{font, px, subscripted, text_size};
 use super::GRID_GREY;
 
 /// `(low, high)` of the values, or `None` if there are none.
@@ -137,7 +137,7 @@ impl Axis {
             lo: -0.5,
             hi: names.len() as f64 - 0.5,
             ticks: (0..names.len()).map(|i| i as f64).collect(),
-            labels: names.to_vec(),
+            labels: names.iter().map(|n| subscripted(n)).collect(),
         }
     }
 
@@ -193,9 +193,11 @@ pub(super) struct Frame<'t> {
     /// Axis label font.
     pub(super) desc: TextStyle<'static>,
     /// Horizontal axis label.
-    pub(super) x_desc: &'t str,
+    pub(super) x_desc: String,
     /// Vertical axis label.
-    pub(super) y_desc: &'t str,
+    pub(super) y_desc: String,
+    /// Ties the frame to the labels it was made for.
+    _text: std::marker::PhantomData<&'t str>,
 }
 
 /// Tick label size at scale 1, in pixels.
@@ -213,8 +215,9 @@ impl<'t> Frame<'t> {
             x_tick_size: TICK_PX * s,
             y_tick_size: TICK_PX * s,
             desc: font(DESC_PX * s, false),
-            x_desc,
-            y_desc,
+            x_desc: subscripted(x_desc),
+            y_desc: subscripted(y_desc),
+            _text: std::marker::PhantomData,
         }
     }
 
@@ -273,7 +276,7 @@ impl<'t> Frame<'t> {
         extra_right: i32,
     ) -> DrawResult<Chart<'a, DB>> {
         let (top, bottom, left, right) = self.margins();
-        let y_area = self.y_area(area, &y.labels, self.y_desc)?;
+        let y_area = self.y_area(area, &y.labels, &self.y_desc)?;
         ChartBuilder::on(area)
             .margin_top(top)
             .margin_bottom(bottom)
@@ -311,10 +314,10 @@ impl<'t> Frame<'t> {
             .bold_line_style(GRID_GREY)
             .axis_style(BLACK);
         if !self.x_desc.is_empty() {
-            mesh.x_desc(self.x_desc);
+            mesh.x_desc(self.x_desc.as_str());
         }
         if !self.y_desc.is_empty() {
-            mesh.y_desc(self.y_desc);
+            mesh.y_desc(self.y_desc.as_str());
         }
         if !x_grid {
             mesh.disable_x_mesh();

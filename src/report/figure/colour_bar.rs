@@ -6,7 +6,7 @@ use plotters::style::text_anchor::VPos;
 
 use super::axes::{Axis, Chart, Frame};
 use super::backend::{de, DrawResult};
-use super::fonts::{font, px};
+use super::fonts::{font, px, subscripted};
 use super::heatmap::{cells_missing, viridis};
 use super::legend::{Legend, Sample};
 use super::marks::Look;
@@ -128,8 +128,9 @@ impl ColourBar {
             .axis_desc_style(frame.desc.clone())
             .set_all_tick_mark_size(frame.tick_len())
             .axis_style(BLACK);
-        if !map.value_label.is_empty() {
-            mesh.y_desc(map.value_label.as_str());
+        let value_label = subscripted(&map.value_label);
+        if !value_label.is_empty() {
+            mesh.y_desc(value_label.as_str());
         }
         mesh.draw().map_err(de)?;
         if let Some(lg) = &self.legend {

@@ -69,6 +69,7 @@ pub(super) fn titled<DB: DrawingBackend>(
     if text.is_empty() {
         return Ok(area.clone());
     }
+    let text = &subscripted(text);
     let (aw, _) = area.dim_in_pixel();
     let fitted = fit_size(area, text, (size, 0.6 * size), true, aw as i32 - 2 * pad)?;
     area.draw_text(
@@ -123,4 +124,61 @@ pub(super) fn fit_box<DB: DrawingBackend>(
         }
         size = (size - 1.0).max(min);
     }
+}
+
+/// The subscript form of `c`, if Unicode has one that DejaVu Sans draws.
+fn subscript(c: char) -> Option<char> {
+    const FROM: &str = "0123456789aehijklmnoprstuvx";
+    const TO: &str = "₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ";
+    FROM.chars()
+        .position(|f| f == c)
+        .and_then(|i| TO.chars().nth(i))
+}
+
+/// `text` with each short subscript `x_run` (up to four letters or digits per comma-separated
+/// part, e.g. `β_lim`, `W_as,max`) written in Unicode subscripts where every character of the run
+/// has one (`β_lim` → `βₗᵢₘ`, `W_as,max` → `Wₐₛ,ₘₐₓ`). Other runs, and words with more than one
+/// underscore (identifiers such as `t_exh_max`), are left alone (`K_d`). plotters' PNG text drops
+/// each glyph's side bearing, which pushes an underscore under its neighbour; subscripts avoid
+/// that and read better in PNG and SVG alike.
+pub fn subscripted(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let boundary = |c: char| c.is_whitespace() || "([".contains(c);
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < chars.len() {
+        if chars[i] == '_' {
+            let mut j = i + 1;
+            while j < chars.len()
+                && (chars[j].is_ascii_alphanumeric()
+                    || (chars[j] == ','
+                        && chars.get(j + 1).is_some_and(char::is_ascii_alphanumeric)))
+            {
+                j += 1;
+            }
+            let start = chars[..i]
+                .iter()
+                .rposition(|&c| boundary(c))
+                .map_or(0, |k| k + 1);
+            let end = chars[j..]
+                .iter()
+                .position(|&c| boundary(c))
+                .map_or(chars.len(), |k| j + k);
+            let lone = chars[start..end].iter().filter(|&&c| c == '_').count() == 1;
+            let run = &chars[i + 1..j];
+            let short = run.split(|&c| c == ',').all(|p| (1..=4).contains(&p.len()));
+            let sub: Option<String> = run
+                .iter()
+                .map(|&c| if c == ',' { Some(',') } else { subscript(c) })
+                .collect();
+            if let (true, true, Some(sub)) = (lone, short, sub) {
+                out.push_str(&sub);
+                i = j;
+                continue;
+            }
+        }
+        out.push(chars[i]);
+        i += 1;
+    }
+    out
 }

@@ -42,6 +42,7 @@ use plotters::style::RGBColor;
 
 use super::atomic::OutputError;
 use backend::write_png_svg;
+pub use fonts::subscripted;
 
 /// The Tableau 10 palette, indexed by [`Colour::Palette`].
 const PALETTE: [RGBColor; 10] = [
