@@ -267,7 +267,7 @@ fn study_law(outcome: &Outcome) -> &'static str {
 }
 
 /// `v` to four significant digits, without trailing zeros.
-fn round4(v: f64) -> String {
+pub(crate) fn round4(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }

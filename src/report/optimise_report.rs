@@ -450,11 +450,18 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         "\n{} designs evaluated over the profile in {:.1} s.\n",
         outcome.evaluations, outcome.wall_s
     ));
-    m.push_str("\n## Sensitivity of the optimum (±20 %, one at a time)\n\n| parameter | fuel saved −20 % [t/yr] | +20 % [t/yr] | NPV −20 % [USD] | NPV +20 % [USD] |\n|---|---|---|---|---|\n");
+    m.push_str("\n## Sensitivity of the optimum (one at a time: ±20 %, efficiencies ±5 %)\n\n| parameter | study value | step | fuel saved low [t/yr] | high [t/yr] | NPV low [USD] | NPV high [USD] |\n|---|---|---|---|---|---|---|\n");
     for s in &ex.sensitivity {
         m.push_str(&format!(
-            "| {} | {:.1} | {:.1} | {:.0} | {:.0} |\n",
-            s.parameter, s.fuel_saved_low_t, s.fuel_saved_high_t, s.npv_low_usd, s.npv_high_usd
+            "| {} | {} {} | ±{:.0} % | {:.1} | {:.1} | {:.0} | {:.0} |\n",
+            s.parameter,
+            super::optimise_figures::round4(s.base_value),
+            if s.unit == "-" { "" } else { s.unit.as_str() },
+            100.0 * s.step,
+            s.fuel_saved_low_t,
+            s.fuel_saved_high_t,
+            s.npv_low_usd,
+            s.npv_high_usd
         ));
     }
     if let Some(lp) = &ex.limit_prices {

@@ -394,7 +394,7 @@ fn figure(
             title: format!("{title}: {}", set_description(runs, info)),
             panels,
             layout: (modes.len(), quantities.len()),
-            size: (700 * quantities.len() as u32, 500 * modes.len() as u32 + 80),
+            size: (700 * quantities.len() as u32, 540 * modes.len() as u32 + 80),
         },
         dir,
         stem,

@@ -148,7 +148,7 @@ impl Legend {
     }
 
     /// The high end of a value axis over `lo..` that leaves room for the legend above `top` (the
-    /// highest datum), or `None` if the legend would take more than 40 % of the plot's height.
+    /// highest datum), or `None` if the legend would take more than half of the plot's height.
     pub(super) fn headroom<DB: DrawingBackend>(
         &self,
         chart: &Chart<'_, DB>,
@@ -157,7 +157,7 @@ impl Legend {
     ) -> Option<f64> {
         let (_, ah) = chart.plotting_area().dim_in_pixel();
         let f = f64::from(self.h + 3 * self.gap) / f64::from(ah.max(1));
-        (f < 0.4 && top > lo).then(|| (top - f * lo) / (1.0 - f))
+        (f < 0.5 && top > lo).then(|| (top - f * lo) / (1.0 - f))
     }
 
     /// Lays out a chart so that the legend hides no data: in a free corner; else, for an

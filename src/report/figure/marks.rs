@@ -36,7 +36,7 @@ impl Look {
         C: Clone + 'a,
     {
         let r = match self.marker {
-            Marker::Star => (1.6 * f64::from(self.radius)).round() as i32,
+            Marker::Star => (2.2 * f64::from(self.radius)).round() as i32,
             _ => self.radius,
         };
         let fill = self.colour.filled();

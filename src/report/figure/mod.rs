@@ -1,5 +1,7 @@
-//! Figures: line/point panels, grouped bar charts and heat maps, each written as `stem.png` and
-//! `stem.svg` from the same drawing code (generic over the plotters backend).
+//! Figures: line/point panels, grouped bar charts, tornado charts and heat maps, each written as
+//! `stem.png` and `stem.svg` from the same drawing code (generic over the plotters backend).
+//! Submodules: `backend` (PNG/SVG output), `fonts` (text, subscripts), `axes` (ticks, frame),
+//! `legend`, `marks` (markers, strokes), `line`, `bars`, `tornado`, `heatmap` and `colour_bar`.
 //!
 //! Everything here is data-driven: callers hand over numbers, labels (axis labels carry their
 //! units, e.g. `"ship speed [kn]"`) and colours; nothing knows about the plant.
@@ -8,13 +10,20 @@
 //!   and breaks its line (so a point whose neighbours are both non-finite draws nothing in
 //!   [`Draw::Line`] style); a panel without any finite point is drawn empty with the note
 //!   "no finite data". A non-finite bar is not drawn. A non-finite heat-map value is drawn like a
-//!   missing one (grey).
+//!   missing one (grey, hatched).
+//! * Series are drawn as lines (solid, dashed or steps over each point's bin) with markers
+//!   ([`Draw::Styled`]); [`Draw::Events`] draws dashed vertical lines, [`Draw::UpperLimit`] and
+//!   [`Draw::LowerLimit`] a dashed limit with a light band beyond it. Markers are drawn over
+//!   every line, in series order, so the last series is on top.
+//! * Heat-map axes carry round ticks over the cells' span; [`render_heatmap_with`] adds a shared
+//!   colour scale and marked points. Short subscripts in any text (`β_lim`) are written in
+//!   Unicode subscripts ([`subscripted`]).
 //! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
 //!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
 //!   data outside it is clipped.
 //! * Legends (white box, black border) go where they hide no data: a free corner of the plot;
 //!   else, for an automatic value axis, a corner freed by extending the axis upwards (if the
-//!   legend takes at most 40 % of the height); else right of the plot; else (a plot too narrow
+//!   legend takes at most half the height); else right of the plot; else (a plot too narrow
 //!   for that) the corner hiding least.
 //! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
 //!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75

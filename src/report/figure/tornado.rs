@@ -14,6 +14,9 @@ const LOW: Colour = Colour::Palette(0);
 /// Colour of the high bars.
 const HIGH: Colour = Colour::Palette(1);
 
+/// A bar: its value, its data-space corners and its colour.
+type Bar = (f64, [(f64, f64); 2], Colour);
+
 /// Half the height of a bar, in rows.
 const HALF: f64 = 0.38;
 
@@ -52,7 +55,7 @@ impl Plot for Tornado {
 
         let frame = Frame::new(s, nudge, &self.value_label, "");
         let (bw, _) = body.dim_in_pixel();
-        let bars: Vec<(f64, [(f64, f64); 2], Colour)> = rows
+        let bars: Vec<Bar> = rows
             .iter()
             .enumerate()
             .flat_map(|(k, r)| {
