@@ -389,4 +389,6 @@ fn subscripts_of_labels() {
     assert_eq!(subscripted("t_exh_max (steady)"), "t_exh_max (steady)");
     assert_eq!(subscripted("valve_pressure"), "valve_pressure");
     assert_eq!(subscripted("(d_p)"), "(dₚ)");
+    assert_eq!(subscripted("droop (onoff_n)"), "droop (onoff_n)");
+    assert_eq!(subscripted("DR_max = 0.6"), "DRₘₐₓ = 0.6");
 }

@@ -137,8 +137,9 @@ fn subscript(c: char) -> Option<char> {
 
 /// `text` with each short subscript `x_run` (up to four letters or digits per comma-separated
 /// part, e.g. `β_lim`, `W_as,max`) written in Unicode subscripts where every character of the run
-/// has one (`β_lim` → `βₗᵢₘ`, `W_as,max` → `Wₐₛ,ₘₐₓ`). Other runs, and words with more than one
-/// underscore (identifiers such as `t_exh_max`), are left alone (`K_d`). plotters' PNG text drops
+/// has one (`β_lim` → `βₗᵢₘ`, `W_as,max` → `Wₐₛ,ₘₐₓ`). Other runs, words with more than one
+/// underscore (`t_exh_max`) and names (a lower-case stem of three or more letters: `onoff_n`,
+/// `afr_min`) are left alone, as is `K_d` (no subscript d). plotters' PNG text drops
 /// each glyph's side bearing, which pushes an underscore under its neighbour; subscripts avoid
 /// that and read better in PNG and SVG alike.
 pub fn subscripted(text: &str) -> String {
@@ -165,13 +166,16 @@ pub fn subscripted(text: &str) -> String {
                 .position(|&c| boundary(c))
                 .map_or(chars.len(), |k| j + k);
             let lone = chars[start..end].iter().filter(|&&c| c == '_').count() == 1;
+            // A symbol is short or capitalised (d_p, DR_max, η_i0); `onoff_n` is a name.
+            let stem = &chars[start..i];
+            let symbol = stem.len() <= 2 || stem.iter().all(|c| !c.is_ascii_lowercase());
             let run = &chars[i + 1..j];
             let short = run.split(|&c| c == ',').all(|p| (1..=4).contains(&p.len()));
             let sub: Option<String> = run
                 .iter()
                 .map(|&c| if c == ',' { Some(',') } else { subscript(c) })
                 .collect();
-            if let (true, true, Some(sub)) = (lone, short, sub) {
+            if let (true, true, true, Some(sub)) = (lone, symbol, short, sub) {
                 out.push_str(&sub);
                 i = j;
                 continue;
