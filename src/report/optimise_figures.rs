@@ -174,37 +174,7 @@ fn design_maps(
             .collect::<Vec<_>>()
             .join(", ");
         let optimum = g.law == best_law;
-        let law_best = outcome
-            .searches
-            .iter()
-            .find(|s| s.law.name() == g.law)
-            .and_then(|s| s.best.as_ref())
-            .map(|b| b.design);
-        let mut marks = Vec::new();
-        if study_law(outcome) == g.law {
-            let st = display(&outcome.start.design);
-            marks.push(MapMark {
-                label: "start design".into(),
-                x: st[g.x_var],
-                y: st[g.y_var],
-                marker: Marker::Diamond,
-                colour: Colour::Rgb(255, 255, 255),
-            });
-        }
-        if let Some(b) = law_best {
-            let b = display(&b);
-            marks.push(MapMark {
-                label: if optimum {
-                    "optimum".into()
-                } else {
-                    format!("best {} design", g.law)
-                },
-                x: b[g.x_var],
-                y: b[g.y_var],
-                marker: Marker::Star,
-                colour: Colour::Palette(3),
-            });
-        }
+        let marks = map_marks(outcome, g, optimum);
         let held = if fixed.is_empty() {
             String::new()
         } else {
@@ -261,6 +231,43 @@ fn design_maps(
     Ok(list)
 }
 
+/// The marks of map `g`: the start design (if of the map's law) and the law's best design
+/// (`optimum` when it is the overall optimum's law).
+fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
+    let law_best = outcome
+        .searches
+        .iter()
+        .find(|s| s.law.name() == g.law)
+        .and_then(|s| s.best.as_ref())
+        .map(|b| b.design);
+    let mut marks = Vec::new();
+    if study_law(outcome) == g.law {
+        let st = display(&outcome.start.design);
+        marks.push(MapMark {
+            label: "start design".into(),
+            x: st[g.x_var],
+            y: st[g.y_var],
+            marker: Marker::Diamond,
+            colour: Colour::Rgb(255, 255, 255),
+        });
+    }
+    if let Some(b) = law_best {
+        let b = display(&b);
+        marks.push(MapMark {
+            label: if optimum {
+                "optimum".into()
+            } else {
+                format!("best {} design", g.law)
+            },
+            x: b[g.x_var],
+            y: b[g.y_var],
+            marker: Marker::Star,
+            colour: Colour::Palette(3),
+        });
+    }
+    marks
+}
+
 /// The start design's law name.
 fn study_law(outcome: &Outcome) -> &'static str {
     outcome.start.design.assist_law.name()
@@ -296,6 +303,30 @@ fn capital_front<'a>(designs: &[&'a DesignKpis]) -> Vec<&'a DesignKpis> {
     front.sort_by(|a, b| a.capital_usd.total_cmp(&b.capital_usd));
     front.dedup_by(|a, b| a.capital_usd == b.capital_usd);
     front
+}
+
+/// One marker series of evaluated designs per law, against `x_of`.
+fn law_series(
+    laws: &[&str],
+    passed: &[&DesignKpis],
+    x_of: &dyn Fn(&DesignKpis) -> f64,
+) -> Vec<Series> {
+    laws.iter()
+        .map(|law| {
+            let (colour, marker) = law_look(law);
+            let mine: Vec<&&DesignKpis> = passed
+                .iter()
+                .filter(|k| k.design.assist_law.name() == *law)
+                .collect();
+            series(
+                &format!("evaluated, {law} law"),
+                mine.iter().map(|k| x_of(k)).collect(),
+                mine.iter().map(|k| k.fuel_saved_t).collect(),
+                Draw::Styled(Stroke::None, marker),
+                colour,
+            )
+        })
+        .collect()
 }
 
 /// Pareto figures: fuel saved against the assist rating and against the capital cost; laws in
@@ -336,23 +367,7 @@ fn pareto(
             "capital cost",
         ),
     ] {
-        let mut s: Vec<Series> = laws
-            .iter()
-            .map(|law| {
-                let (colour, marker) = law_look(law);
-                let mine: Vec<&&DesignKpis> = passed
-                    .iter()
-                    .filter(|k| k.design.assist_law.name() == *law)
-                    .collect();
-                series(
-                    &format!("evaluated, {law} law"),
-                    mine.iter().map(|k| x_of(k)).collect(),
-                    mine.iter().map(|k| k.fuel_saved_t).collect(),
-                    Draw::Styled(Stroke::None, marker),
-                    colour,
-                )
-            })
-            .collect();
+        let mut s = law_series(&laws, &passed, x_of);
         s.push(series(
             "failed a transient check",
             failed.iter().map(|k| x_of(k)).collect(),

@@ -425,22 +425,10 @@ pub const FIGURE_KINDS: [(&str, &str); 4] = [
     ),
 ];
 
-/// Writes the four figure sets for `runs` under `dir/<stem>_*.{png,svg}` with
-/// `stem = set_stem(runs, prefix)`: ship speed and air layer; valve and assist; engine speed,
-/// rack and fuel; turbocharger power, scavenge pressure, AFR and exhaust temperature. Returns
-/// the stems written with their titles (none for no runs).
-pub fn write_figures(
-    runs: &[&Run],
-    info: &SetInfo,
-    prefix: &str,
-    dir: &Path,
-) -> Result<Vec<(String, String)>, OutputError> {
-    if runs.is_empty() {
-        return Ok(Vec::new());
-    }
-    let stem = set_stem(runs, prefix);
+/// The quantities of each figure kind, in the order of [`FIGURE_KINDS`].
+fn quantity_sets() -> [Vec<Quantity>; 4] {
     let none = |_: &SetInfo| Limit::None;
-    let sets: [Vec<Quantity>; 4] = [
+    [
         vec![
             Quantity {
                 label: "ship speed [kn]",
@@ -521,7 +509,24 @@ pub fn write_figures(
                 set_point: SetPoint::None,
             },
         ],
-    ];
+    ]
+}
+
+/// Writes the four figure sets for `runs` under `dir/<stem>_*.{png,svg}` with
+/// `stem = set_stem(runs, prefix)`: ship speed and air layer; valve and assist; engine speed,
+/// rack and fuel; turbocharger power, scavenge pressure, AFR and exhaust temperature. Returns
+/// the stems written with their titles (none for no runs).
+pub fn write_figures(
+    runs: &[&Run],
+    info: &SetInfo,
+    prefix: &str,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let stem = set_stem(runs, prefix);
+    let sets = quantity_sets();
     let mut written = Vec::new();
     for ((suffix, title), quantities) in FIGURE_KINDS.iter().zip(&sets) {
         let name = format!("{stem}_{suffix}");
