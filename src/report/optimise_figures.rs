@@ -170,7 +170,13 @@ fn design_maps(
         let fixed = g
             .fixed
             .iter()
-            .map(|&(v, x)| format!("{} = {} {}", SYMBOLS[v].0, round4(x), SYMBOLS[v].1))
+            .map(|&(v, x)| {
+                let unit = match SYMBOLS[v].1 {
+                    "-" => String::new(),
+                    u => format!(" {u}"),
+                };
+                format!("{} = {}{unit}", SYMBOLS[v].0, round4(x))
+            })
             .collect::<Vec<_>>()
             .join(", ");
         let optimum = g.law == best_law;
