@@ -119,8 +119,34 @@ pub(super) struct Axis {
 
 impl Axis {
     /// A numeric axis over `lo..hi` with at most `max_ticks` "nice" ticks (plotters' choice).
+    /// A tick that plotters leaves out although it lies on the axis (its key points can stop one
+    /// step short of either end) is added back, so the top of a panel always carries a label.
     pub(super) fn numeric(lo: f64, hi: f64, max_ticks: usize) -> Self {
-        let ticks = RangedCoordf64::from(lo..hi).key_points(max_ticks.max(2));
+        let mut ticks = RangedCoordf64::from(lo..hi).key_points(max_ticks.max(2));
+        if let [a, b, ..] = ticks[..] {
+            let step = b - a;
+            if !(step > 0.0 && step.is_finite()) {
+                return Axis::labelled(lo, hi, ticks);
+            }
+            let tol = 1e-9 * (hi - lo).abs();
+            // Multiples of the step, as plotters places its own.
+            let at = |k: f64| k * step;
+            let mut k = ((ticks[ticks.len() - 1]) / step).round() + 1.0;
+            while at(k) <= hi + tol && ticks.len() < 2 * max_ticks.max(2) {
+                ticks.push(at(k));
+                k += 1.0;
+            }
+            let mut k = (ticks[0] / step).round() - 1.0;
+            while at(k) >= lo - tol && ticks.len() < 2 * max_ticks.max(2) {
+                ticks.insert(0, at(k));
+                k -= 1.0;
+            }
+        }
+        Axis::labelled(lo, hi, ticks)
+    }
+
+    /// An axis over `lo..hi` with these ticks, labelled in their common format.
+    fn labelled(lo: f64, hi: f64, ticks: Vec<f64>) -> Self {
         let f = TickFormat::for_ticks(&ticks);
         let labels = ticks.iter().map(|&t| f.format(t)).collect();
         Axis {

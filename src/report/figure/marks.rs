@@ -73,7 +73,7 @@ impl Look {
                 polygon(vec![(0, -h), (h, h * 3 / 4), (-h, h * 3 / 4)])
             }
             Marker::Diamond => {
-                let h = (1.2 * f64::from(r)).round() as i32;
+                let h = (1.6 * f64::from(r)).round() as i32;
                 polygon(vec![(0, -h), (h, 0), (0, h), (-h, 0)])
             }
             Marker::Star => polygon(star(r)),
