@@ -13,17 +13,12 @@ use super::atomic::{write_atomic, OutputError};
 use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
-use super::figure::{
-    render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Series,
-    SeriesStyle,
-};
 use super::provenance::Provenance;
 use super::table::{frame, write_table_with_metadata, Column};
-use super::transient_report::write_figures;
 use crate::design::GAINS;
-use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, LABELS};
+use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::limit_prices::LimitPrices;
-use crate::optimise::problem::{DesignKpis, TransientChecks, VARIABLES};
+use crate::optimise::problem::{DesignKpis, TransientChecks};
 use crate::optimise::Outcome;
 use crate::profile::Profile;
 use crate::study::Study;
@@ -215,357 +210,6 @@ fn summary_core(
         "evaluations": outcome.evaluations,
         "wall_s": outcome.wall_s,
     })
-}
-
-fn series(label: &str, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: usize) -> Series {
-    Series {
-        label: label.into(),
-        x,
-        y,
-        style: SeriesStyle {
-            draw,
-            colour: Colour::Palette(colour),
-        },
-    }
-}
-
-fn figures(
-    study: &Study,
-    outcome: &Outcome,
-    ex: &Exploration,
-    dir: &Path,
-) -> Result<Vec<(String, String)>, OutputError> {
-    let goal = study.optimiser.objective;
-    let ylab = objective_label(goal);
-    let mut list: Vec<(String, String)> = Vec::new();
-    // Convergence history per law.
-    let conv: Vec<Series> = outcome
-        .searches
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            series(
-                &format!("{} law", s.law.name()),
-                s.history.iter().map(|h| h.evaluation as f64).collect(),
-                s.history.iter().map(|h| h.best_value).collect(),
-                Draw::LineAndPoints,
-                i,
-            )
-        })
-        .collect();
-    render(
-        &Figure::single(
-            "Convergence: best feasible design so far (start set → local searches → polish)",
-            "designs evaluated over the profile [-]",
-            ylab,
-            conv,
-            (1200, 700),
-        ),
-        dir,
-        "convergence",
-    )?;
-    list.push((
-        "convergence".into(),
-        "Convergence history of the searches".into(),
-    ));
-    // Design maps.
-    for g in &ex.maps {
-        let stem = format!("map_{}_{}", VARIABLES[g.x_var], VARIABLES[g.y_var]);
-        render_heatmap(
-            &Heatmap {
-                title: format!(
-                    "Design map ({} law), other variables at the optimum; steady evaluation",
-                    outcome.best.design.assist_law.name()
-                ),
-                x_label: LABELS[g.x_var].into(),
-                y_label: LABELS[g.y_var].into(),
-                value_label: ylab.into(),
-                x: g.x.clone(),
-                y: g.y.clone(),
-                values: g
-                    .values
-                    .iter()
-                    .map(|r| r.iter().map(|v| Some(*v)).collect())
-                    .collect(),
-                labels: None,
-                missing_label: String::new(),
-                size: (1200, 850),
-            },
-            dir,
-            &stem,
-        )?;
-        list.push((
-            stem,
-            format!("Design map: {} × {}", LABELS[g.x_var], LABELS[g.y_var]),
-        ));
-    }
-    // Pareto front.
-    let failed_check = |k: &&DesignKpis| k.transient.as_ref().is_some_and(|t| !t.passed);
-    let failed: Vec<&DesignKpis> = outcome.evaluated.iter().filter(failed_check).collect();
-    let passed: Vec<&DesignKpis> = outcome
-        .evaluated
-        .iter()
-        .filter(|k| !failed_check(k))
-        .collect();
-    render(
-        &Figure::single(
-            "Fuel saving vs assist rating: evaluated designs and Pareto front",
-            "assist rating W_as,max [kW]",
-            "annual fuel saved [t/yr]",
-            vec![
-                series(
-                    "evaluated designs",
-                    passed
-                        .iter()
-                        .map(|k| k.design.assist_rating_w / 1e3)
-                        .collect(),
-                    passed.iter().map(|k| k.fuel_saved_t).collect(),
-                    Draw::Points,
-                    7,
-                ),
-                series(
-                    "failed a transient check",
-                    failed
-                        .iter()
-                        .map(|k| k.design.assist_rating_w / 1e3)
-                        .collect(),
-                    failed.iter().map(|k| k.fuel_saved_t).collect(),
-                    Draw::Points,
-                    5,
-                ),
-                series(
-                    "rating sweep at the optimum",
-                    ex.rating_sweep
-                        .iter()
-                        .map(|k| k.design.assist_rating_w / 1e3)
-                        .collect(),
-                    ex.rating_sweep.iter().map(|k| k.fuel_saved_t).collect(),
-                    Draw::Line,
-                    1,
-                ),
-                series(
-                    "Pareto front (transient-failed designs excluded)",
-                    ex.pareto
-                        .iter()
-                        .map(|k| k.design.assist_rating_w / 1e3)
-                        .collect(),
-                    ex.pareto.iter().map(|k| k.fuel_saved_t).collect(),
-                    Draw::LineAndPoints,
-                    0,
-                ),
-                series(
-                    "optimum",
-                    vec![outcome.best.design.assist_rating_w / 1e3],
-                    vec![outcome.best.fuel_saved_t],
-                    Draw::Points,
-                    3,
-                ),
-            ],
-            (1200, 750),
-        ),
-        dir,
-        "pareto",
-    )?;
-    list.push((
-        "pareto".into(),
-        "Pareto front of fuel saving vs assist rating".into(),
-    ));
-    // Saving vs speed, optimum vs start design.
-    let mut sv = Vec::new();
-    let conds: Vec<String> = {
-        let mut c: Vec<String> = Vec::new();
-        for b in &outcome.best_eval.bins {
-            if !c.contains(&b.condition) {
-                c.push(b.condition.clone());
-            }
-        }
-        c
-    };
-    for (i, c) in conds.iter().enumerate() {
-        for (eval, what, draw) in [
-            (&outcome.best_eval, "optimum", Draw::LineAndPoints),
-            (&outcome.start_eval, "start design", Draw::Line),
-        ] {
-            let pts: Vec<(f64, f64)> = eval
-                .bins
-                .iter()
-                .filter(|b| &b.condition == c)
-                .map(|b| (b.speed_kn, 100.0 * b.net_saving()))
-                .collect();
-            sv.push(series(
-                &format!("{c}: {what}"),
-                pts.iter().map(|p| p.0).collect(),
-                pts.iter().map(|p| p.1).collect(),
-                draw,
-                2 * i + usize::from(what != "optimum"),
-            ));
-        }
-    }
-    render(
-        &Figure::single(
-            "Net fuel saving per speed bin as operated (0 where the ALS is off)",
-            "ship speed [kn]",
-            "net fuel saving [%]",
-            sv,
-            (1200, 750),
-        ),
-        dir,
-        "saving_vs_speed",
-    )?;
-    list.push((
-        "saving_vs_speed".into(),
-        "Saving vs speed: optimum vs start design".into(),
-    ));
-    // Sensitivity tornado.
-    let base = outcome.best.fuel_saved_t;
-    render_bars(
-        &BarChart {
-            title: format!(
-                "Sensitivity of the optimum's fuel saving ({base:.1} t/yr) to ±20 % (the fuel price moves only the NPV)"
-            ),
-            x_label: "parameter".into(),
-            y_label: "change of fuel saved [t/yr]".into(),
-            categories: ex.sensitivity.iter().map(|s| s.parameter.clone()).collect(),
-            groups: vec![
-                BarGroup {
-                    label: "−20 %".into(),
-                    values: ex
-                        .sensitivity
-                        .iter()
-                        .map(|s| s.fuel_saved_low_t - base)
-                        .collect(),
-                    colour: Colour::Palette(0),
-                },
-                BarGroup {
-                    label: "+20 %".into(),
-                    values: ex
-                        .sensitivity
-                        .iter()
-                        .map(|s| s.fuel_saved_high_t - base)
-                        .collect(),
-                    colour: Colour::Palette(1),
-                },
-            ],
-            size: (1100, 700),
-        },
-        dir,
-        "sensitivity",
-    )?;
-    list.push((
-        "sensitivity".into(),
-        "Sensitivity (tornado) of the optimum's saving".into(),
-    ));
-    let npv = outcome.best.npv_usd;
-    render_bars(
-        &BarChart {
-            title: format!(
-                "Sensitivity of the optimum's NPV ({:.0} kUSD) to ±20 %",
-                npv / 1e3
-            ),
-            x_label: "parameter".into(),
-            y_label: "change of net present value [kUSD]".into(),
-            categories: ex.sensitivity.iter().map(|s| s.parameter.clone()).collect(),
-            groups: vec![
-                BarGroup {
-                    label: "−20 %".into(),
-                    values: ex
-                        .sensitivity
-                        .iter()
-                        .map(|s| (s.npv_low_usd - npv) / 1e3)
-                        .collect(),
-                    colour: Colour::Palette(0),
-                },
-                BarGroup {
-                    label: "+20 %".into(),
-                    values: ex
-                        .sensitivity
-                        .iter()
-                        .map(|s| (s.npv_high_usd - npv) / 1e3)
-                        .collect(),
-                    colour: Colour::Palette(1),
-                },
-            ],
-            size: (1100, 700),
-        },
-        dir,
-        "sensitivity_npv",
-    )?;
-    list.push((
-        "sensitivity_npv".into(),
-        "Sensitivity (tornado) of the optimum's NPV".into(),
-    ));
-    // Transient checks of the optimum.
-    let runs: Vec<&Run> = ex.transient_runs.iter().collect();
-    write_figures(&runs, "optimum_transient", dir)?;
-    for (stem, what) in [
-        ("speed_airlayer", "ship speed and air layer"),
-        ("valve_assist", "valve and assist"),
-        ("engine", "engine speed, rack and fuel"),
-        ("turbocharger", "turbocharger and scavenge pressure"),
-    ] {
-        if !runs.is_empty() {
-            list.push((
-                format!("optimum_transient_{stem}"),
-                format!("Optimum's transient check: {what}"),
-            ));
-        }
-    }
-    if let Some(lp) = &ex.limit_prices {
-        list.extend(limit_prices_figure(lp, dir)?);
-    }
-    Ok(list)
-}
-
-/// The short label of a limit-price row: the limit and, for a transient limit, its first run.
-fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
-    let name = match p.limit.as_str() {
-        "valve_pressure_proxy_injector_area" => "valve_pressure (proxy: injector area)",
-        other => other,
-    };
-    let first = p.location.split("; ").next().unwrap_or_default();
-    let at = match first.split(", ").nth(1) {
-        Some(run) if p.kind == "transient" => run.split(':').next().unwrap_or(run).to_string(),
-        _ => p.kind.clone(),
-    };
-    format!("{name} ({at}): +{:.2} t/yr", p.fuel_gain_t_per_yr)
-}
-
-/// Bar chart of the fuel gained by relaxing each binding limit by 10 % (relaxable ones only).
-fn limit_prices_figure(
-    lp: &LimitPrices,
-    dir: &Path,
-) -> Result<Option<(String, String)>, OutputError> {
-    let rows: Vec<_> = lp
-        .prices
-        .iter()
-        .filter(|p| p.relaxed_to.is_some())
-        .collect();
-    if rows.is_empty() {
-        return Ok(None);
-    }
-    render_bars(
-        &BarChart {
-            title: format!(
-                "Price of each binding limit: fuel gained by relaxing it by 10 % (optimum {:.1} t/yr)",
-                lp.reference_fuel_saved_t_per_yr
-            ),
-            x_label: "limit relaxed by 10 % (where it binds)".into(),
-            y_label: "annual fuel gained [t/yr]".into(),
-            categories: rows.iter().map(|p| limit_label(p)).collect(),
-            groups: vec![BarGroup {
-                label: String::new(),
-                values: rows.iter().map(|p| p.fuel_gain_t_per_yr).collect(),
-                colour: Colour::Palette(2),
-            }],
-            size: (1100, 700),
-        },
-        dir,
-        "limit_prices",
-    )?;
-    Ok(Some((
-        "limit_prices".into(),
-        "Price of each binding limit: annual fuel gained if it is relaxed by 10 %".into(),
-    )))
 }
 
 /// The `limit_prices` table (CSV + Parquet).
@@ -835,11 +479,18 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         "\n{} designs evaluated over the profile in {:.1} s.\n",
         outcome.evaluations, outcome.wall_s
     ));
-    m.push_str("\n## Sensitivity of the optimum (±20 %, one at a time)\n\n| parameter | fuel saved −20 % [t/yr] | +20 % [t/yr] | NPV −20 % [USD] | NPV +20 % [USD] |\n|---|---|---|---|---|\n");
+    m.push_str("\n## Sensitivity of the optimum (one at a time: ±20 %, efficiencies ±5 %)\n\n| parameter | study value | step | fuel saved low [t/yr] | high [t/yr] | NPV low [USD] | NPV high [USD] |\n|---|---|---|---|---|---|---|\n");
     for s in &ex.sensitivity {
         m.push_str(&format!(
-            "| {} | {:.1} | {:.1} | {:.0} | {:.0} |\n",
-            s.parameter, s.fuel_saved_low_t, s.fuel_saved_high_t, s.npv_low_usd, s.npv_high_usd
+            "| {} | {} {} | ±{:.0} % | {:.1} | {:.1} | {:.0} | {:.0} |\n",
+            s.parameter,
+            super::optimise_figures::round4(s.base_value),
+            if s.unit == "-" { "" } else { s.unit.as_str() },
+            100.0 * s.step,
+            s.fuel_saved_low_t,
+            s.fuel_saved_high_t,
+            s.npv_low_usd,
+            s.npv_high_usd
         ));
     }
     if let Some(lp) = &ex.limit_prices {
@@ -1013,7 +664,7 @@ pub fn write_report(
     if let Some(lp) = &ex.limit_prices {
         write_table(&mut limit_prices_table(lp)?, dir, "limit_prices")?;
     }
-    let figs = figures(study, outcome, ex, dir)?;
+    let figs = super::optimise_figures::figures(study, outcome, ex, dir)?;
     let md = summary_md(study, profile, outcome, ex);
     let write = |name: &str, bytes: &[u8]| {
         let p: PathBuf = dir.join(name);

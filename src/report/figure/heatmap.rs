@@ -1,0 +1,311 @@
+//! Heat maps: cells coloured by value (viridis), optional cell text, a colour bar and the grey
+//! swatch for cells without a value.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axes::{drawable_range, extent, padded, pix_rect, tick_count, Axis, Chart, Frame};
+use super::backend::{de, DrawResult, Nudge, Plot};
+use super::colour_bar::ColourBar;
+use super::fonts::{fit_box, px, scale, subscripted, titled};
+use super::legend::{hatch_lines, HATCH_INK};
+use super::marks::Look;
+use super::{Heatmap, MapExtras, Stroke, MISSING_GREY};
+
+/// Cell edges for strictly increasing centres: midpoints between neighbours, and half a
+/// neighbour spacing beyond the ends (±0.5 for a single centre).
+pub(super) fn cell_edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        return vec![c[0] - 0.5, c[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(c.len() + 1);
+    e.push(c[0] - 0.5 * (c[1] - c[0]));
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    let k = c.len() - 1;
+    e.push(c[k] + 0.5 * (c[k] - c[k - 1]));
+    e
+}
+
+/// Viridis (matplotlib's samples at eighths, interpolated linearly) at `t` in 0..=1. (plotters'
+/// own colour maps need its `colormaps` feature, which this crate does not enable.)
+pub(super) fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 82, 139),
+        (44, 113, 142),
+        (33, 145, 140),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    let u = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let k = (u.floor() as usize).min(STOPS.len() - 2);
+    let f = u - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Black or white, whichever reads better on `bg`.
+pub(super) fn text_colour(bg: RGBColor) -> RGBColor {
+    let l = 0.2126 * f64::from(bg.0) + 0.7152 * f64::from(bg.1) + 0.0722 * f64::from(bg.2);
+    if l > 140.0 {
+        BLACK
+    } else {
+        WHITE
+    }
+}
+
+impl Heatmap {
+    /// Image size in pixels.
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// Checks the data's shape; the message says what is wrong.
+    fn check(&self) -> Result<(), String> {
+        for (name, c) in [("x", &self.x), ("y", &self.y)] {
+            if c.is_empty() {
+                return Err(format!("heat map has no {name} cells"));
+            }
+            if c.iter().any(|v| !v.is_finite()) || c.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(format!(
+                    "heat map {name} centres must be finite and strictly increasing"
+                ));
+            }
+        }
+        let (nx, ny) = (self.x.len(), self.y.len());
+        if self.values.len() != ny || self.values.iter().any(|r| r.len() != nx) {
+            return Err(format!(
+                "heat map values must be {ny} rows (y) of {nx} values (x)"
+            ));
+        }
+        if let Some(labels) = &self.labels {
+            if labels.len() != ny || labels.iter().any(|r| r.len() != nx) {
+                return Err(format!(
+                    "heat map labels must be {ny} rows (y) of {nx} labels (x)"
+                ));
+            }
+        }
+        let ex = cell_edges(&self.x);
+        let ey = cell_edges(&self.y);
+        drawable_range("x", (ex[0], ex[ex.len() - 1]))?;
+        drawable_range("y", (ey[0], ey[ey.len() - 1]))
+    }
+}
+
+/// A heat map with its extras, as drawn.
+pub(super) struct WithExtras<'a> {
+    /// The map.
+    pub(super) map: &'a Heatmap,
+    /// Its colour scale and marks.
+    pub(super) extras: &'a MapExtras,
+}
+
+impl Plot for WithExtras<'_> {
+    fn size(&self) -> (u32, u32) {
+        self.map.size()
+    }
+
+    fn check(&self) -> Result<(), String> {
+        self.map.check()?;
+        if let Some(r) = self.extras.value_range {
+            drawable_range("colour scale", r)?;
+        }
+        for m in &self.extras.marks {
+            if !(m.x.is_finite() && m.y.is_finite()) {
+                return Err(format!(
+                    "heat map mark {:?} is not at a finite point",
+                    m.label
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, nudge: Nudge) -> DrawResult {
+        let map = self.map;
+        let s = scale(map.size);
+        root.fill(&WHITE).map_err(de)?;
+        let pad = px(s, 10.0);
+        let area = root.margin(pad, pad, pad, pad);
+        let body = titled(&area, &map.title, 28.0 * s, px(s, 4.0), nudge)?;
+        let (bw, bh) = body.dim_in_pixel();
+
+        let vr = self.extras.value_range.unwrap_or_else(|| map.value_range());
+        drawable_range("value", vr)?;
+        let frame = Frame::new(s, nudge, &map.x_label, &map.y_label);
+        let ny = tick_count(bh, 42.0, s);
+        let looks = self.mark_looks(s);
+        let bar = ColourBar::measure(
+            map,
+            &body,
+            &frame,
+            Axis::numeric(vr.0, vr.1, ny),
+            &looks,
+            self.extras,
+        )?;
+        let (main, side) = body.split_horizontally(bw as i32 - bar.side_w);
+
+        let ex = cell_edges(&map.x);
+        let ey = cell_edges(&map.y);
+        let (mw, _) = main.dim_in_pixel();
+        // Round ticks over the cells' span (the cell centres are rarely round numbers).
+        let xa = Axis::numeric(ex[0], ex[ex.len() - 1], tick_count(mw, 90.0, s));
+        let ya = Axis::numeric(ey[0], ey[ey.len() - 1], ny);
+        let mut chart = frame.build(&main, xa, ya, 0)?;
+        let edges = (ex.as_slice(), ey.as_slice());
+        map.draw_cells(&chart, edges, vr, s)?;
+        frame.mesh(&mut chart, false, false)?;
+        map.draw_labels(&chart, edges, vr, s, nudge)?;
+        for (m, look) in self.extras.marks.iter().zip(&looks) {
+            if let Some(el) = look.marker((m.x, m.y)) {
+                chart.plotting_area().draw(&el).map_err(de)?;
+            }
+        }
+        bar.draw(map, &side, &chart, &frame, vr)
+    }
+}
+
+impl WithExtras<'_> {
+    /// The marks' looks at scale `s`: large, outlined in black.
+    fn mark_looks(&self, s: f64) -> Vec<Look> {
+        self.extras
+            .marks
+            .iter()
+            .map(|m| Look {
+                stroke: Stroke::None,
+                marker: m.marker,
+                colour: m.colour.rgb(),
+                width: px(s, 2.0).max(1) as u32,
+                radius: px(s, 9.0).max(4),
+                outline: true,
+            })
+            .collect()
+    }
+}
+
+impl Heatmap {
+    /// The colour scale's `(low, high)`: the finite values' extent, padded if it is a point.
+    fn value_range(&self) -> (f64, f64) {
+        match extent(
+            self.values
+                .iter()
+                .flatten()
+                .flatten()
+                .copied()
+                .filter(|v| v.is_finite()),
+        ) {
+            Some((a, b)) if b > a => (a, b),
+            other => padded(other),
+        }
+    }
+
+    /// The cell at `(ix, iy)`'s value, if finite.
+    fn value(&self, ix: usize, iy: usize) -> Option<f64> {
+        self.values[iy][ix].filter(|v| v.is_finite())
+    }
+
+    /// The cell at `(ix, iy)`'s fill: viridis over `(vlo, vhi)` (clamped), grey without a
+    /// finite value.
+    fn fill(&self, ix: usize, iy: usize, (vlo, vhi): (f64, f64)) -> RGBColor {
+        self.value(ix, iy)
+            .map_or(MISSING_GREY, |v| viridis((v - vlo) / (vhi - vlo)))
+    }
+
+    /// Every cell as `(ix, iy)`, row by row.
+    fn cells(&self) -> impl Iterator<Item = (usize, usize)> + Clone {
+        let nx = self.x.len();
+        (0..self.y.len()).flat_map(move |iy| (0..nx).map(move |ix| (ix, iy)))
+    }
+
+    /// Fills the cells (grey and hatched without a value) and, for at most 2 500 cells, outlines
+    /// them in white.
+    fn draw_cells<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        (ex, ey): (&[f64], &[f64]),
+        vr: (f64, f64),
+        s: f64,
+    ) -> DrawResult {
+        let area = chart.plotting_area();
+        for (ix, iy) in self.cells() {
+            area.draw(&Rectangle::new(
+                [(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])],
+                self.fill(ix, iy, vr).filled(),
+            ))
+            .map_err(de)?;
+        }
+        let pixels = area.strip_coord_spec();
+        for (ix, iy) in self
+            .cells()
+            .filter(|&(ix, iy)| self.value(ix, iy).is_none())
+        {
+            let r = pix_rect(chart, (ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1]));
+            for (a, b) in hatch_lines(r, px(s, 9.0)) {
+                pixels
+                    .draw(&PathElement::new(vec![a, b], HATCH_INK.stroke_width(1)))
+                    .map_err(de)?;
+            }
+        }
+        if self.x.len() * self.y.len() <= 2500 {
+            for (ix, iy) in self.cells() {
+                area.draw(&Rectangle::new(
+                    [(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])],
+                    WHITE.stroke_width(1),
+                ))
+                .map_err(de)?;
+            }
+        }
+        Ok(())
+    }
+    /// Writes each cell's text, shrunk and wrapped to fit, in black or white for contrast.
+    fn draw_labels<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        (ex, ey): (&[f64], &[f64]),
+        vr: (f64, f64),
+        s: f64,
+        nudge: Nudge,
+    ) -> DrawResult {
+        let Some(labels) = &self.labels else {
+            return Ok(());
+        };
+        let plot = chart.plotting_area().strip_coord_spec();
+        for (ix, iy) in self.cells() {
+            let text = &subscripted(labels[iy][ix].trim());
+            if text.is_empty() {
+                continue;
+            }
+            let r = pix_rect(chart, (ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1]));
+            let (cw, ch) = (r.2 - r.0, r.3 - r.1);
+            let (style, size, lines) = fit_box(
+                &plot,
+                text,
+                (15.0 * s, 9.0 * s),
+                (cw - px(s, 6.0), ch - px(s, 4.0)),
+            )?;
+            let ink = text_colour(self.fill(ix, iy, vr));
+            let style = style.color(&ink).pos(Pos::new(HPos::Center, VPos::Center));
+            let step = 1.15 * size;
+            let y0 = f64::from(r.1 + r.3) / 2.0 - step * (lines.len() as f64 - 1.0) / 2.0;
+            for (k, line) in lines.iter().enumerate() {
+                let y = (y0 + k as f64 * step).round() as i32 + nudge.dy(size, VPos::Center);
+                plot.draw_text(line, &style, ((r.0 + r.2) / 2, y))
+                    .map_err(de)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether any cell of `map` is drawn grey.
+pub(super) fn cells_missing(map: &Heatmap) -> bool {
+    map.values
+        .iter()
+        .flatten()
+        .any(|v| !v.is_some_and(f64::is_finite))
+}
