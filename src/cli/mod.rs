@@ -1128,6 +1128,9 @@ fn optimise_cmd(path: &Path, args: &OptimiseArgs, sets: &[Override]) -> ExitCode
         .searches
         .iter()
         .filter_map(|s| s.best.as_ref().map(|b| (s.law, b.design)))
+        // The optimum's law is mapped around the optimum itself (after the tie-break to the
+        // cheapest design of equal saving and the gain choice), the other laws around their best.
+        .map(|(law, d)| (law, if law == best.assist_law { best } else { d }))
         .flat_map(|(law, d)| {
             let m = problem::DesignMap::new(&study, law);
             explore::design_maps(&study, &prof, &m, &d, points)

@@ -184,7 +184,12 @@ fn design_maps(
         let held = if fixed.is_empty() {
             String::new()
         } else {
-            format!("; {fixed} held at the law's best")
+            let at = if optimum {
+                "the optimum"
+            } else {
+                "the law's best"
+            };
+            format!("; {fixed} held at {at}")
         };
         let map = Heatmap {
             title: format!(
@@ -237,15 +242,20 @@ fn design_maps(
     Ok(list)
 }
 
-/// The marks of map `g`: the start design (if of the map's law) and the law's best design
-/// (`optimum` when it is the overall optimum's law).
+/// The marks of map `g`: the start design (if of the map's law) and the law's best design —
+/// for the optimum's law the optimum itself (after the tie-break to the cheapest design of equal
+/// saving, so it can differ from the search's best).
 fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
-    let law_best = outcome
-        .searches
-        .iter()
-        .find(|s| s.law.name() == g.law)
-        .and_then(|s| s.best.as_ref())
-        .map(|b| b.design);
+    let law_best = if optimum {
+        Some(outcome.best.design)
+    } else {
+        outcome
+            .searches
+            .iter()
+            .find(|s| s.law.name() == g.law)
+            .and_then(|s| s.best.as_ref())
+            .map(|b| b.design)
+    };
     let mut marks = Vec::new();
     if study_law(outcome) == g.law {
         let st = display(&outcome.start.design);

@@ -233,7 +233,7 @@ fn limit_prices_table(lp: &LimitPrices) -> Result<polars::prelude::DataFrame, Ou
             p.iter().map(|r| r.net_saving_if_relaxed).collect(),
         ),
         Column::OptF64(
-            "fuel_saved_t_per_yr_if_relaxed".into(),
+            "fuel_saved_if_relaxed_t_per_yr".into(),
             p.iter().map(|r| r.fuel_saved_t_per_yr_if_relaxed).collect(),
         ),
         Column::F64(
