@@ -112,9 +112,15 @@ fn optimise_report_figures() {
                 format!("best {law} design")
             };
             assert!(text.contains(&mark), "{m}: no {mark:?} mark");
+            // The optimum's law is mapped around the optimum, the others around their best.
+            let held = if law == best_law {
+                "held at the optimum"
+            } else {
+                "held at the law"
+            };
             assert!(
-                text.contains("held at the law"),
-                "{m}: fixed variables not named"
+                text.contains(held),
+                "{m}: fixed variables not named ({held:?})"
             );
         }
     }
