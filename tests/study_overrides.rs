@@ -97,6 +97,11 @@ fn overrides_are_validated_like_the_file() {
     for bad in ["foo", "=1", "a..b=1", "engine.mcr_power_kw=", "a b=1"] {
         assert!(Override::parse(bad).is_err(), "{bad}");
     }
+    // A whole table is not replaced by a value.
+    for whole in ["engine=5", "condition.laden=5", "design.d_pipe_m=0.3"] {
+        let e = load_with(&path, &[set(whole)]).unwrap_err();
+        assert!(e.to_string().contains("is a table"), "{whole}: {e}");
+    }
     let e = load_with(&path, &[set("condition.laden.nope=3")]).unwrap_err();
     assert!(e.to_string().contains("condition.laden"), "{e}");
     let e = load_with(&path, &[set("condition.tropical.draft_m=3")]).unwrap_err();

@@ -168,6 +168,20 @@ fn locate(text: &str, key: &str) -> Result<Edit, String> {
             }
         }
         if last {
+            // A whole table (or array of tables) is not replaced by one value: the edit would
+            // cut the file's section apart.
+            let table = match value.get_ref() {
+                DeValue::Table(_) => true,
+                DeValue::Array(items) => {
+                    matches!(items.first().map(Spanned::get_ref), Some(DeValue::Table(_)))
+                }
+                _ => false,
+            };
+            if table {
+                return Err(format!(
+                    "{key} is a table: give one of its keys, e.g. {key}.KEY"
+                ));
+            }
             return Ok(Edit::Replace(value.span()));
         }
         match value.get_ref() {
