@@ -5,10 +5,10 @@
 
 use std::path::PathBuf;
 
-use airlube::evaluate::Policy;
 use airlube::optimise::optimise;
 use airlube::profile;
 use airlube::study;
+use airlube::study::Policy;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const PROFILES: [&str; 3] = [

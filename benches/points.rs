@@ -12,12 +12,12 @@
 use std::hint::black_box;
 use std::path::PathBuf;
 
-use airlube::evaluate::Policy;
 use airlube::model::assist::AssistLaw;
+use airlube::plant::steady::{solve_point, Mode, PointRequest, SteadyPoint};
 use airlube::plant::Ship;
 use airlube::profile;
-use airlube::solve::steady::{solve_point, Mode, PointRequest, SteadyPoint, Validity};
 use airlube::study;
+use airlube::study::Policy;
 use airlube::sweep::spec::{parse_grid, DesignSet, SweepSpec};
 use airlube::sweep::{run, Shard};
 use airlube::units::kn_to_mps;
@@ -35,7 +35,6 @@ fn bench_points(c: &mut Criterion) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let p = profile::load(&root.join("profiles/bulker60k_sample.toml"), &s.plant).expect("profile");
-    let validity = Validity { j_max: s.j_max };
     let ships = [
         Ship::new(&s.plant, "laden").expect("laden"),
         Ship::new(&s.plant, "ballast").expect("ballast"),
@@ -51,7 +50,7 @@ fn bench_points(c: &mut Criterion) {
                 beta: 0.0,
                 law: AssistLaw::None,
             };
-            let base = solve_point(&ships[k], &req, None, None, &validity).expect("baseline");
+            let base = solve_point(&ships[k], &req, None, None).expect("baseline");
             (k, speed, base)
         })
         .collect();
@@ -69,14 +68,7 @@ fn bench_points(c: &mut Criterion) {
         })
         .collect();
     let solve = |(k, r, base): &(usize, PointRequest, &SteadyPoint)| {
-        solve_point(
-            &ships[*k],
-            r,
-            Some(base.P_s),
-            Some(&base.engine_state),
-            &validity,
-        )
-        .is_ok()
+        solve_point(&ships[*k], r, Some(base.P_s), Some(&base.engine_state)).is_ok()
     };
     let solved = requests.iter().filter(|q| solve(q)).count();
     eprintln!("{solved} of {} ALS points solved", requests.len());

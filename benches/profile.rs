@@ -5,10 +5,10 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use airlube::design::Design;
-use airlube::evaluate::{evaluate, Policy};
+use airlube::evaluate::evaluate;
 use airlube::profile;
-use airlube::solve::steady::Validity;
 use airlube::study;
+use airlube::study::Policy;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench_profile(c: &mut Criterion) {
@@ -16,10 +16,9 @@ fn bench_profile(c: &mut Criterion) {
     let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let p = profile::load(&root.join("profiles/bulker60k_sample.toml"), &s.plant).expect("profile");
     let design = Design::start(&s);
-    let v = Validity { j_max: s.j_max };
     for policy in [Policy::Reference, Policy::BestBleed] {
         c.bench_function(&format!("profile_sample_{}", policy.label()), |b| {
-            b.iter(|| evaluate(&s.plant, black_box(&p), &design, policy, &v))
+            b.iter(|| evaluate(&s.plant, black_box(&p), &design, policy))
         });
     }
 }

@@ -5,8 +5,8 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use airlube::model::assist::AssistLaw;
+use airlube::plant::steady::{solve_point, Mode, PointRequest};
 use airlube::plant::Ship;
-use airlube::solve::steady::{solve_point, Mode, PointRequest, Validity};
 use airlube::study;
 use airlube::units::kn_to_mps;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -15,7 +15,6 @@ fn bench_steady(c: &mut Criterion) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml");
     let s = study::load(&path).expect("shipped study");
     let ship = Ship::new(&s.plant, "laden").expect("laden");
-    let validity = Validity { j_max: s.j_max };
     for (label, mode, neighbour) in [
         (
             "V",
@@ -33,16 +32,14 @@ fn bench_steady(c: &mut Criterion) {
             mode: neighbour,
             ..req
         };
-        let warm = solve_point(&ship, &near, None, None, &validity)
+        let warm = solve_point(&ship, &near, None, None)
             .expect("neighbour")
             .engine_state;
         c.bench_function(&format!("steady_cold_mode_{label}"), |b| {
-            b.iter(|| solve_point(&ship, black_box(&req), None, None, &validity).expect("point"))
+            b.iter(|| solve_point(&ship, black_box(&req), None, None).expect("point"))
         });
         c.bench_function(&format!("steady_warm_mode_{label}"), |b| {
-            b.iter(|| {
-                solve_point(&ship, black_box(&req), None, Some(&warm), &validity).expect("point")
-            })
+            b.iter(|| solve_point(&ship, black_box(&req), None, Some(&warm)).expect("point"))
         });
     }
 }

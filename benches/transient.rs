@@ -9,7 +9,6 @@ use std::path::PathBuf;
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
 use airlube::plant::Ship;
-use airlube::solve::steady::Validity;
 use airlube::study;
 use airlube::transient::{run, ScenarioSpec};
 use airlube::units::kn_to_mps;
@@ -19,7 +18,6 @@ fn bench_transient(c: &mut Criterion) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let ship = Ship::new(&s.plant, "laden").expect("laden");
-    let v = Validity { j_max: s.j_max };
     for (kind, t_off) in [("switch_on", None), ("switch_on_off", Some(320.0))] {
         for (label, mode) in [
             ("n", ControlMode::EngineSpeed),
@@ -35,7 +33,7 @@ fn bench_transient(c: &mut Criterion) {
                 t_off,
                 t_end: 600.0,
             };
-            let once = run(&ship, &spec, &v).expect("transient");
+            let once = run(&ship, &spec).expect("transient");
             println!(
                 "{}: {} RHS evaluations ({} in finite-difference Jacobians), {} Jacobians, {} LU pairs, {} steps",
                 spec.name,
@@ -46,7 +44,7 @@ fn bench_transient(c: &mut Criterion) {
                 once.stats.n_accepted
             );
             c.bench_function(&format!("transient_{kind}_{label}_droop"), |b| {
-                b.iter(|| run(&ship, black_box(&spec), &v).expect("transient"))
+                b.iter(|| run(&ship, black_box(&spec)).expect("transient"))
             });
         }
     }

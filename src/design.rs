@@ -10,8 +10,105 @@
 use serde::Serialize;
 
 use crate::model::assist::AssistLaw;
-use crate::params::{Controllers, Plant};
-use crate::study::Study;
+use crate::params::gains::Gains;
+use crate::params::Plant;
+use crate::study::{DesignSpace, DesignVar, Study};
+
+/// Number of continuous design variables ([`VARIABLES`]).
+pub const N_VARIABLES: usize = 4;
+
+/// One continuous design variable, declared once: its key, label and file unit, where it lives
+/// in a [`Design`], in the study's [`DesignSpace`] and in the [`Plant`], and which assist law
+/// uses it. The design space, the search's unit box and cache keys, the maps, tables, sweep
+/// axes and labels are all derived from [`VARIABLES`].
+#[derive(Debug, Clone, Copy)]
+pub struct Variable {
+    /// Key in tables, sweep axes and the terminal, with the file unit in its name.
+    pub key: &'static str,
+    /// Column name in the report tables (units in the name, `_frac` for a fraction).
+    pub column: &'static str,
+    /// Axis label with the display (file) unit.
+    pub label: &'static str,
+    /// SI units per file unit (1e3 for a rating in kW); values are shown in file units.
+    pub si_per_file: f64,
+    /// Value in a [`Design`] [SI].
+    pub get: fn(&Design) -> f64,
+    /// Sets the value in a [`Design`] [SI].
+    pub set: fn(&mut Design, f64),
+    /// Its bounds and start in the study's design space.
+    pub space: fn(&DesignSpace) -> &DesignVar,
+    /// Its bounds and start in the study's design space, to change them.
+    pub space_mut: fn(&mut DesignSpace) -> &mut DesignVar,
+    /// Puts the value into the plant's parameters.
+    pub apply: fn(&mut Plant, f64),
+    /// The only assist law that uses the variable (`None`: every law); for other laws it stays
+    /// at its start value.
+    pub law: Option<AssistLaw>,
+}
+
+impl Variable {
+    /// `si` in the file unit, for tables, JSON and sweep axes: si / (SI per file unit).
+    pub fn to_file(&self, si: f64) -> f64 {
+        si / self.si_per_file
+    }
+
+    /// `si` in the file unit for figures and maps, as si · (file units per SI unit).
+    pub fn display(&self, si: f64) -> f64 {
+        si * self.si_per_file.recip()
+    }
+}
+
+/// The continuous design variables, in [`Design`] order (MODEL.md §1.8, §4.3, §1.9.4).
+pub const VARIABLES: [Variable; N_VARIABLES] = [
+    Variable {
+        key: "d_pipe_m",
+        column: "d_pipe_m",
+        label: "pipe diameter d_p [m]",
+        si_per_file: 1.0,
+        get: |d| d.d_pipe_m,
+        set: |d, v| d.d_pipe_m = v,
+        space: |s| &s.d_pipe,
+        space_mut: |s| &mut s.d_pipe,
+        apply: |p, v| p.air.diameter = v,
+        law: None,
+    },
+    Variable {
+        key: "bleed_limit",
+        column: "bleed_limit_frac",
+        label: "bleed limit β_lim [-]",
+        si_per_file: 1.0,
+        get: |d| d.bleed_limit,
+        set: |d, v| d.bleed_limit = v,
+        space: |s| &s.bleed_limit,
+        space_mut: |s| &mut s.bleed_limit,
+        apply: |p, v| p.limits.beta_lim = v,
+        law: None,
+    },
+    Variable {
+        key: "assist_rating_kw",
+        column: "assist_rating_kw",
+        label: "assist rating W_as,max [kW]",
+        si_per_file: 1e3,
+        get: |d| d.assist_rating_w,
+        set: |d, v| d.assist_rating_w = v,
+        space: |s| &s.assist_rating,
+        space_mut: |s| &mut s.assist_rating,
+        apply: |p, v| p.assist.w_as_max = v,
+        law: None,
+    },
+    Variable {
+        key: "droop_gain_w_per_pa",
+        column: "droop_gain_w_per_pa",
+        label: "droop gain K_d [W/Pa]",
+        si_per_file: 1.0,
+        get: |d| d.droop_gain_w_per_pa,
+        set: |d, v| d.droop_gain_w_per_pa = v,
+        space: |s| &s.droop_gain,
+        space_mut: |s| &mut s.droop_gain,
+        apply: |p, v| p.assist.k_d = v,
+        law: Some(AssistLaw::Droop),
+    },
+];
 
 /// One point of the design space (the study's `[design]` variables), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -36,149 +133,44 @@ fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S
     s.serialize_str(law.name())
 }
 
-/// The controller gains a design may retune (MODEL.md §1.9.2, §1.9.3), SI; serialised under
-/// their study keys.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Gains {
-    /// Ship-speed PI proportional gain K_pV [-] (per unit speed error → per unit n_MCR).
-    pub speed_kp: f64,
-    /// Ship-speed PI integral gain K_iV [1/s].
-    pub speed_ki_per_s: f64,
-    /// Bypass-valve PI proportional gain K_pv [-] (per unit of G_nom).
-    pub valve_kp: f64,
-    /// Bypass-valve PI integral gain K_iv [1/s].
-    pub valve_ki_per_s: f64,
-}
-
-/// One retunable controller gain: its study key (in `[controllers]` and `[design]`), label,
-/// unit, and where it lives in [`Gains`] and in the plant's [`Controllers`]. Every use of the
-/// gains (bounds, the tuning search, tables, JSON, the terminal) is derived from [`GAINS`].
-#[derive(Debug, Clone, Copy)]
-pub struct GainVar {
-    /// Study key.
-    pub key: &'static str,
-    /// Symbol for tables and figures.
-    pub label: &'static str,
-    /// Unit ("" for per-unit gains).
-    pub unit: &'static str,
-    /// Column name in the report tables: the key, with `_pu` for a per-unit gain.
-    pub column: &'static str,
-    /// Value in a [`Gains`].
-    pub get: fn(&Gains) -> f64,
-    /// Sets the value in a [`Gains`].
-    pub set: fn(&mut Gains, f64),
-    /// Value in the plant's controllers.
-    pub of_controllers: fn(&Controllers) -> f64,
-    /// Sets the value in the plant's controllers.
-    pub to_controllers: fn(&mut Controllers, f64),
-}
-
-/// The retunable gains, in [`Gains`] order.
-pub const GAINS: [GainVar; 4] = [
-    GainVar {
-        key: "speed_kp",
-        label: "K_pV",
-        unit: "",
-        column: "speed_kp_pu",
-        get: |g| g.speed_kp,
-        set: |g, v| g.speed_kp = v,
-        of_controllers: |c| c.k_pvs,
-        to_controllers: |c, v| c.k_pvs = v,
-    },
-    GainVar {
-        key: "speed_ki_per_s",
-        label: "K_iV",
-        unit: "1/s",
-        column: "speed_ki_per_s",
-        get: |g| g.speed_ki_per_s,
-        set: |g, v| g.speed_ki_per_s = v,
-        of_controllers: |c| c.k_ivs,
-        to_controllers: |c, v| c.k_ivs = v,
-    },
-    GainVar {
-        key: "valve_kp",
-        label: "K_pv",
-        unit: "",
-        column: "valve_kp_pu",
-        get: |g| g.valve_kp,
-        set: |g, v| g.valve_kp = v,
-        of_controllers: |c| c.k_pv,
-        to_controllers: |c, v| c.k_pv = v,
-    },
-    GainVar {
-        key: "valve_ki_per_s",
-        label: "K_iv",
-        unit: "1/s",
-        column: "valve_ki_per_s",
-        get: |g| g.valve_ki_per_s,
-        set: |g, v| g.valve_ki_per_s = v,
-        of_controllers: |c| c.k_iv,
-        to_controllers: |c, v| c.k_iv = v,
-    },
-];
-
-impl GainVar {
-    /// "label value unit" for tables and the terminal, the value to 3 significant digits.
-    pub fn show(&self, g: &Gains) -> String {
-        let x = (self.get)(g);
-        let digits = if x > 0.0 {
-            (2 - x.log10().floor() as i32).clamp(0, 8) as usize
-        } else {
-            2
-        };
-        let unit = if self.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", self.unit)
-        };
-        format!("{} {x:.digits$}{unit}", self.label)
-    }
-}
-
-impl Gains {
-    /// The gains of the plant's controllers.
-    pub fn of(controllers: &Controllers) -> Gains {
-        let mut g = Gains {
-            speed_kp: 0.0,
-            speed_ki_per_s: 0.0,
-            valve_kp: 0.0,
-            valve_ki_per_s: 0.0,
-        };
-        for v in &GAINS {
-            (v.set)(&mut g, (v.of_controllers)(controllers));
-        }
-        g
-    }
-
-    /// `controllers` with these gains.
-    pub fn apply(&self, controllers: &mut Controllers) {
-        for v in &GAINS {
-            (v.to_controllers)(controllers, (v.get)(self));
-        }
-    }
-}
-
 impl Design {
+    /// The design of variable values `v` [SI], assist law `law` and controller gains `gains`.
+    pub fn from_values(v: [f64; N_VARIABLES], assist_law: AssistLaw, gains: Gains) -> Design {
+        let mut d = Design {
+            d_pipe_m: 0.0,
+            bleed_limit: 0.0,
+            assist_rating_w: 0.0,
+            droop_gain_w_per_pa: 0.0,
+            assist_law,
+            gains,
+        };
+        for (var, x) in VARIABLES.iter().zip(v) {
+            (var.set)(&mut d, x);
+        }
+        d
+    }
+
+    /// The values of the continuous variables [SI], in [`VARIABLES`] order.
+    pub fn values(&self) -> [f64; N_VARIABLES] {
+        VARIABLES.map(|v| (v.get)(self))
+    }
+
     /// The study's start design (the `start` values of `[design]`, the `[controllers]` gains).
     pub fn start(study: &Study) -> Design {
         let d = &study.design;
-        Design {
-            d_pipe_m: d.d_pipe.start,
-            bleed_limit: d.bleed_limit.start,
-            assist_rating_w: d.assist_rating.start,
-            droop_gain_w_per_pa: d.droop_gain.start,
-            assist_law: d.assist_law.start,
-            gains: Gains::of(&study.plant.controllers),
-        }
+        Design::from_values(
+            VARIABLES.map(|v| (v.space)(d).start),
+            d.assist_law.start,
+            Gains::of(&study.plant.controllers),
+        )
     }
 
     /// The plant with this design's values in place of the study's start values.
     pub fn apply(&self, plant: &Plant) -> Plant {
         let mut p = plant.clone();
-        p.air.diameter = self.d_pipe_m;
-        p.limits.beta_lim = self.bleed_limit;
-        p.assist.w_as_max = self.assist_rating_w;
-        p.assist.k_d = self.droop_gain_w_per_pa;
+        for v in &VARIABLES {
+            (v.apply)(&mut p, (v.get)(self));
+        }
         self.gains.apply(&mut p.controllers);
         p
     }

@@ -4,35 +4,34 @@
 //! The physics follows the project's specification `docs/MODEL.md` (derived from "Assessment of
 //! Propulsion System Integration via Process Modeling"); "MODEL.md §x" and the paper's equation
 //! numbers (Pn) in doc comments refer to it.
-//! Modules, roughly bottom up (docs/MODEL.md sections in brackets):
-//! * [`units`] — unit conversions at the file boundary;
-//! * [`model`] — one module per physical component, pure functions of SI values (§1);
-//! * [`params`] — validated SI parameters of the plant;
-//! * [`plant`] — the assembled plant: the one set of balance equations (rates) used by both
-//!   solvers (§1.12);
-//! * [`dynamics`] — the state vector of the transient model and its right-hand side (§1.11);
-//! * [`solve`] — scalar and Newton solvers, the steady-state solve, the stiff integrator;
-//! * [`study`] — study files: raw serde structs → validated [`params::Plant`], `--set`
+//! Modules, in layers bottom up (ARCHITECTURE.md: a module uses only lower layers; docs/MODEL.md
+//! sections in brackets):
+//! * 0 — [`units`] (conversions at the file boundary), [`solve`] (pure numerics: scalar roots,
+//!   damped Newton, the stiff integrator), [`params`] (validated SI parameter types) and [`cii`]
+//!   (the IMO CII data of the resolutions);
+//! * 1 — [`model`]: one module per physical component, pure functions of SI values (§1);
+//! * 2 — [`plant`]: the assembled plant, the one set of balance equations (§1.12), its dynamics
+//!   (§1.11) and its steady solve with the point record and limits (§1.12, §4.1, §4.3);
+//! * 3 — [`study`]: study files, raw serde structs → validated [`params::Plant`], `--set`
 //!   overrides (§3);
-//! * [`profile`] — voyage profiles (§4.4);
-//! * [`design`] — a point of the design space and the plant it makes;
-//! * [`evaluate`] — a design over a profile (§4.4);
-//! * [`transient`] — transient scenarios as constraint checks (§4.5);
-//! * [`emissions`] — CO₂, the IMO CII and the EU ETS over a profile;
-//! * [`speed_power`] — resistance breakdowns and speed–power tables (§1.4);
-//! * [`optimise`] — the design optimisation with its transient gate and limit prices;
-//! * [`sweep`] — design and uncertainty sweeps, shards and their merge;
-//! * [`calibrate`] — the engine fitted to a shop-test table, the pitch to a design point (§1.13);
-//! * [`particulars`] — a complete study from a ship's principal particulars;
-//! * [`report`] — output folders, tables, figures and reports;
-//! * [`cli`] — the command line.
+//! * 4 — [`profile`] (voyage profiles, §4.4), [`design`] (a point of the design space and the
+//!   plant it makes), [`transient`] (transient scenarios as constraint checks, §4.5);
+//! * 5 — [`evaluate`]: a design over a profile (§4.4);
+//! * 6 — [`emissions`] (CO₂, CII and EU ETS over a profile), [`optimise`] (the design
+//!   optimisation with its transient gate and limit prices);
+//! * 7 — [`report`]: output folders, tables, figures and reports;
+//! * 8 — [`speed_power`] (resistance breakdowns and speed–power tables, §1.4), [`sweep`] (design
+//!   and uncertainty sweeps, shards and their merge), [`calibrate`] (the engine fitted to a
+//!   shop-test table, the pitch to a design point, §1.13), [`particulars`] (a complete study from
+//!   a ship's principal particulars);
+//! * 9 — [`cli`]: the command line.
 
 #![warn(missing_docs)]
 
 pub mod calibrate;
+pub mod cii;
 pub mod cli;
 pub mod design;
-pub mod dynamics;
 pub mod emissions;
 pub mod evaluate;
 pub mod model;

@@ -2,6 +2,10 @@
 //! plant's own solver generated, holds what a table cannot determine, refuses bad tables, and the
 //! pitch fit recovers the shipped propeller from the shipped study's own operating point.
 
+mod common;
+
+use common::root;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -11,15 +15,11 @@ use airlube::calibrate::pitch::{fit_pitch, parse_design_point, DesignPoint};
 use airlube::calibrate::table::{self, EngineTable, LoadPoint, Measured};
 use airlube::calibrate::{calibrate, Calibration, Outcome};
 use airlube::params::Plant;
+use airlube::plant::steady::{propeller_balance, Mode};
 use airlube::plant::Ship;
-use airlube::solve::steady::{propeller_balance, Mode};
 use airlube::study::{self, Study};
 use airlube::units::kn_to_mps;
 use rand::{Rng, SeedableRng};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn shipped() -> Study {
     study::load(&root().join("studies/bulker60k.toml")).expect("shipped study")
@@ -95,7 +95,7 @@ fn round_trip_without_noise_recovers_the_parameters() {
     let sk = skeleton(&s.plant, &Measured::ALL);
     let t = truth(&s.plant, &sk);
     let data = generated(&t, sk, |_| 0.0);
-    let cal = calibrate(&s.plant, &data, None, None, s.j_max).expect("calibration");
+    let cal = calibrate(&s.plant, &data, None, None, s.plant.limits.j_max).expect("calibration");
     assert!(cal.cost < 1e-12, "cost {}", cal.cost);
     for p in Param::ALL {
         let est = estimate(&cal, p);
@@ -140,7 +140,7 @@ fn round_trip_with_noise_lies_within_three_standard_errors() {
     let t = truth(&s.plant, &sk);
     let rng = std::cell::RefCell::new(rand::rngs::StdRng::seed_from_u64(20_261_216));
     let data = generated(&t, sk, |m| m.sigma() * gaussian(&mut rng.borrow_mut()));
-    let cal = calibrate(&s.plant, &data, None, None, s.j_max).expect("calibration");
+    let cal = calibrate(&s.plant, &data, None, None, s.plant.limits.j_max).expect("calibration");
     assert!((0.39..=1.93).contains(&cal.s2), "s2 {}", cal.s2);
     let mut checked = 0;
     for p in Param::ALL {
@@ -177,7 +177,7 @@ fn held_parameters_are_reported() {
     let sk = skeleton(&s.plant, &[Measured::Sfoc]);
     let t = truth(&s.plant, &sk);
     let data = generated(&t, sk, |_| 0.0);
-    let cal = calibrate(&s.plant, &data, None, None, s.j_max).expect("calibration");
+    let cal = calibrate(&s.plant, &data, None, None, s.plant.limits.j_max).expect("calibration");
     for p in [Param::CylinderFlowArea, Param::TurbineFlowArea] {
         let est = estimate(&cal, p);
         let Outcome::Held { reason } = &est.outcome else {
@@ -208,7 +208,7 @@ fn example_table_fits_within_three_sigma() {
         &data,
         Some(&parse_design_point("laden:14:75").unwrap()),
         None,
-        s.j_max,
+        s.plant.limits.j_max,
     )
     .expect("calibration");
     assert!(start.elapsed().as_secs_f64() < 10.0);
@@ -250,13 +250,13 @@ fn pitch_fit_recovers_the_shipped_propeller() {
         speed_kn: 13.0,
         load_pct: load,
     };
-    let fit = fit_pitch(&s.plant, &dp, None, s.j_max).expect("pitch");
+    let fit = fit_pitch(&s.plant, &dp, None, s.plant.limits.j_max).expect("pitch");
     assert!((fit.value - 0.711).abs() < 1e-9, "{}", fit.value);
     let fit75 = fit_pitch(
         &s.plant,
         &parse_design_point("laden:13:75").unwrap(),
         None,
-        s.j_max,
+        s.plant.limits.j_max,
     )
     .expect("pitch");
     assert!((fit75.value - 0.711).abs() < 5e-4, "{}", fit75.value);
@@ -266,7 +266,7 @@ fn pitch_fit_recovers_the_shipped_propeller() {
         &s.plant,
         &parse_design_point("laden:5:100").unwrap(),
         None,
-        s.j_max,
+        s.plant.limits.j_max,
     )
     .unwrap_err();
     assert!(
@@ -349,7 +349,7 @@ fn bad_tables_are_refused() {
     )
     .unwrap();
     let s = shipped();
-    assert!(calibrate(&s.plant, &t, None, None, s.j_max).is_err());
+    assert!(calibrate(&s.plant, &t, None, None, s.plant.limits.j_max).is_err());
 }
 
 /// The command: bad table exit 2; the new study is written, loads, names the table's SHA-256 and
@@ -443,7 +443,14 @@ fn shipped_example_is_the_command_output() {
     let data = table::load(&csv).expect("table");
     let dp = parse_design_point("laden:14:75").unwrap();
     let prof = airlube::profile::load(s.profile.as_ref().unwrap(), &s.plant).unwrap();
-    let cal = calibrate(&s.plant, &data, Some(&dp), Some(&prof), s.j_max).expect("calibration");
+    let cal = calibrate(
+        &s.plant,
+        &data,
+        Some(&dp),
+        Some(&prof),
+        s.plant.limits.j_max,
+    )
+    .expect("calibration");
     let (_, sha) = airlube::report::outdir::sha256_of_file(&csv).unwrap();
     let text = std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap();
     let new = airlube::calibrate::study_file::calibrated_text(

@@ -1,13 +1,13 @@
-//! IMO CII and EU ETS (`airlube::emissions`) against values computed by hand from the published
+//! IMO CII and EU ETS (`airlube::cii`, `airlube::emissions`) against values computed by hand from the published
 //! constants: MEPC.353(78) Table 1 (reference line a, c), MEPC.338(76) Table 1 (reduction factor
 //! Z), MEPC.354(78) Table 1 (rating boundaries exp(d_i)); and the `[regulation]` study table.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use airlube::emissions::{
-    attained_cii, boundaries, break_even_carbon_price, npv_with_carbon, rating,
-    reduction_factor_percent, required_cii, Rating, ShipType,
-};
+use airlube::cii::{attained_cii, boundaries, rating, reduction_factor_percent, Rating, ShipType};
+use airlube::emissions::{break_even_carbon_price, npv_with_carbon, required_cii};
 use airlube::study::{load, parse, Regulation};
 
 fn shipped_path() -> PathBuf {
@@ -229,7 +229,7 @@ fn regulation_table_is_validated() {
 /// CO₂ · 1e6 / (60,000 t · 64,650 nm) and CO₂ saved = fuel saved × 3.206.
 #[test]
 fn evaluate_reports_the_start_designs_emissions() {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let o = common::airlube()
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["evaluate", "studies/bulker60k.toml", "--json"])
         .output()

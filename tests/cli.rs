@@ -1,19 +1,16 @@
 //! The command-line interface: JSON outputs, exit codes and one-line errors.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 fn airlube() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_airlube"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
+    common::airlube()
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlube_cli_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("cli", name)
 }
 
 /// `steady --json` prints exactly one JSON object with the MODEL.md §4.1 fields; the reference

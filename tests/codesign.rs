@@ -1,18 +1,18 @@
 //! Control co-design (the ship-speed and valve PI gains as design variables): the study keys and
 //! their bounds, the candidate gain sets, and that retuning can only widen what passes.
 
-use std::path::PathBuf;
+mod common;
 
-use airlube::design::{Design, GAINS};
+use common::root;
+
+use airlube::design::Design;
 use airlube::optimise::gains::GainTuner;
 use airlube::optimise::optimise;
 use airlube::optimise::problem::{demanding_bin, transient_checks, DesignMap, PlantObjective};
+use airlube::optimise::problem::{RunError, TransientFailure};
+use airlube::params::gains::GAINS;
 use airlube::profile::{self, Profile};
 use airlube::study::{self, Study};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn text() -> String {
     std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap()
@@ -106,7 +106,9 @@ fn candidate_gains_are_log_halton_points_after_the_studys_own() {
             speed_kn: 0.0,
             runs: Vec::new(),
             passed: false,
-            violated: vec!["test".into()],
+            violated: vec![TransientFailure::Stopped(RunError::UnknownCondition(
+                "test".into(),
+            ))],
         }
     });
     assert_eq!(
@@ -144,18 +146,17 @@ fn retuning_the_speed_loop_recovers_the_start_design() {
     let obj = PlantObjective::new(&s, &p, DesignMap::new(&s, start.assist_law));
     let (_, eval) = obj.steady_kpis(&start);
     let bin = demanding_bin(&eval, &p).expect("the ALS runs");
-    let with_study = transient_checks(&s, &p, &start, bin, &obj.validity);
+    let with_study = transient_checks(&s, &p, &start, bin);
     assert!(!with_study.passed);
     assert!(
-        with_study
-            .violated
-            .iter()
-            .any(|v| v.contains("settling_time")),
+        with_study.violated.iter().any(
+            |v| matches!(v, TransientFailure::Limit { limit, .. } if limit == "settling_time")
+        ),
         "{:?}",
         with_study.violated
     );
     let tuner = GainTuner::new(&s);
-    let (tuned, checks) = tuner.best(&start, |d| transient_checks(&s, &p, d, bin, &obj.validity));
+    let (tuned, checks) = tuner.best(&start, |d| transient_checks(&s, &p, d, bin));
     eprintln!("retuned gains {:?}: {:?}", tuned.gains, checks.violated);
     assert!(checks.passed, "{:?}", checks.violated);
     assert_ne!(tuned.gains, start.gains);

@@ -6,9 +6,10 @@
 //!
 //! The table-driven tests walk the parsed shipped files, so a key added later is covered too.
 
+mod common;
+
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use airlube::study::{self, InputError, Study};
 use toml::de::{DeTable, DeValue};
@@ -369,7 +370,7 @@ fn study_name_path_is_refused_by_the_binary_with_exit_2() {
     let path = dir.join("victim.toml");
     let text = shipped_text().replacen("name = \"bulker60k\"", "name = \"../victim\"", 1);
     std::fs::write(&path, text).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let out = common::airlube()
         .args(["optimise", path.to_str().unwrap(), "--quiet"])
         .current_dir(&dir)
         .output()
@@ -441,7 +442,7 @@ fn a_secrets_file_given_as_profile_is_not_echoed() {
     for (i, content) in files.iter().enumerate() {
         let path = dir.join(format!("secret{i}"));
         std::fs::write(&path, content).unwrap();
-        let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
+        let out = common::airlube()
             .args([
                 "evaluate",
                 manifest("studies/bulker60k.toml").to_str().unwrap(),

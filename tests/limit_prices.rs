@@ -2,7 +2,10 @@
 //! limits of the shipped study found from its transient margins, and a hand-checkable steady
 //! case.
 
-use std::path::PathBuf;
+mod common;
+
+use common::root;
+
 use std::sync::OnceLock;
 
 use airlube::design::Design;
@@ -15,12 +18,7 @@ use airlube::optimise::problem::{
 };
 use airlube::optimise::{optimise, Outcome};
 use airlube::profile::{self, Profile};
-use airlube::solve::steady::Validity;
 use airlube::study::{self, Study};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 struct Shipped {
     study: Study,
@@ -38,9 +36,8 @@ fn shipped() -> &'static Shipped {
         let profile =
             profile::load(&root().join("profiles/bulker60k_sample.toml"), &study.plant).unwrap();
         let outcome = optimise(&study, &profile, &|_| {}).unwrap();
-        let validity = Validity { j_max: study.j_max };
         let checks = demanding_bin(&outcome.best_eval, &profile)
-            .map(|b| transient_checks(&study, &profile, &outcome.best.design, b, &validity));
+            .map(|b| transient_checks(&study, &profile, &outcome.best.design, b));
         let prices = limit_prices(&study, &profile, &outcome, checks.as_ref());
         Shipped {
             study,
@@ -66,7 +63,7 @@ fn shipped_binding_limits_are_found() {
         .flat_map(|f| {
             f.limits
                 .iter()
-                .map(move |l| (f.scenario.clone(), l.name.clone(), l.margin / l.limit.abs()))
+                .map(move |l| (f.scenario.clone(), l.name, l.margin / l.limit.abs()))
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))
         .unwrap();
@@ -78,11 +75,11 @@ fn shipped_binding_limits_are_found() {
         .prices
         .prices
         .iter()
-        .find(|p| p.limit == name)
+        .find(|p| p.limit == name.name())
         .unwrap_or_else(|| panic!("{name} not listed: {:?}", s.prices.prices));
     assert_eq!(row.kind, "transient");
     assert!(row.location.contains(&run), "{}", row.location);
-    if name == "settling_time" {
+    if name.name() == "settling_time" {
         assert_eq!(row.value, Some(180.0));
         assert!((row.relaxed_to.unwrap() - 198.0).abs() < 1e-9);
     }
@@ -198,12 +195,9 @@ fn relaxed_exhaust_temperature_switches_one_bin_on() {
     let relaxed = Limit::TExhMax.relax(&tight).unwrap();
     assert!((relaxed.plant.limits.t_exh_max - 698.5).abs() < 1e-9);
     let d: Design = s.outcome.best.design;
-    let validity = Validity {
-        j_max: s.study.j_max,
-    };
     let policy = s.study.optimiser.policy;
-    let e_tight = evaluate(&tight.plant, &s.profile, &d, policy, &validity);
-    let e_relaxed = evaluate(&relaxed.plant, &s.profile, &d, policy, &validity);
+    let e_tight = evaluate(&tight.plant, &s.profile, &d, policy);
+    let e_relaxed = evaluate(&relaxed.plant, &s.profile, &d, policy);
     let mut switched = Vec::new();
     for (a, b) in e_tight.bins.iter().zip(&e_relaxed.bins) {
         if a.als_on != b.als_on {
@@ -262,4 +256,29 @@ fn prices_are_thread_count_independent() {
         one.reference_fuel_saved_t_per_yr.to_bits(),
         s.prices.reference_fuel_saved_t_per_yr.to_bits()
     );
+}
+
+/// A relaxation is held at the end of the range a study file may state for the limit
+/// (docs/STUDY_KEYS.md: max_exhaust_temperature_k ≤ 1000 K, min_afr ≥ 10): T_exh,max = 950 K
+/// relaxes to 1000 K, not 1045 K; AFR_min = 10.5 to 10, not 9.45; the shipped limits relax by
+/// the plain 10 %.
+#[test]
+fn relaxations_stay_inside_the_accepted_ranges() {
+    let path = root().join("studies/bulker60k.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let shipped = study::parse(&text, &path).unwrap();
+    assert_eq!(Limit::TExhMax.relaxed(&shipped), Some(723.15 * 1.1));
+    assert_eq!(Limit::AfrMin.relaxed(&shipped), Some(26.0 * 0.9));
+    assert_eq!(Limit::ScavengeDip.relaxed(&shipped), Some(50_000.0 * 1.1));
+    let edge = text
+        .replace(
+            "max_exhaust_temperature_k = 723.15",
+            "max_exhaust_temperature_k = 950.0",
+        )
+        .replace("min_afr = 26.0", "min_afr = 10.5");
+    assert_ne!(edge, text);
+    let s = study::parse(&edge, &path).unwrap();
+    assert_eq!(Limit::TExhMax.relaxed(&s), Some(1000.0));
+    assert_eq!(Limit::AfrMin.relaxed(&s), Some(10.0));
+    assert_eq!(Limit::ValvePressure.relaxed(&s), None);
 }

@@ -2,27 +2,28 @@
 //! code: the §4.5 and §5.8 reference values of the independent implementation, MODEL.md data-sheet
 //! limits, and hand calculations.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::root;
+
+use std::path::Path;
 
 use airlube::design::Design;
-use airlube::dynamics::{state_dim, DynamicPlant};
 use airlube::evaluate::aggregate::totals;
-use airlube::evaluate::{evaluate, Policy};
+use airlube::evaluate::evaluate;
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
+use airlube::plant::dynamics::{state_dim, DynamicPlant};
+use airlube::plant::steady::{
+    solve_pair, solve_point, Mode, PointRequest, SteadyError, SteadyPoint,
+};
 use airlube::plant::Ship;
 use airlube::profile::{self, Profile};
 use airlube::solve::ode::OdeSystem;
-use airlube::solve::steady::{
-    solve_pair, solve_point, Mode, PointRequest, SteadyError, SteadyPoint, Validity,
-};
+use airlube::study::Policy;
 use airlube::study::{self, Study};
 use airlube::transient::{run, run_with_rtol, ScenarioSpec};
 use airlube::units::kn_to_mps;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn reference() -> Study {
     study::load(&root().join("studies/bulker60k.toml")).expect("shipped study loads")
@@ -40,8 +41,7 @@ fn pair(
     law: AssistLaw,
 ) -> (SteadyPoint, SteadyPoint) {
     let ship = Ship::new(&s.plant, cond).unwrap();
-    let v = Validity { j_max: s.j_max };
-    let p = solve_pair(&ship, &PointRequest { mode, beta, law }, None, &v).unwrap();
+    let p = solve_pair(&ship, &PointRequest { mode, beta, law }, None).unwrap();
     (p.baseline, p.point)
 }
 
@@ -124,8 +124,7 @@ fn two_bin_profile(s: &Study) -> Profile {
 fn laden_14_5_kn_is_outside_the_engine_envelope() {
     let s = reference();
     let p = two_bin_profile(&s);
-    let v = Validity { j_max: s.j_max };
-    let eval = evaluate(&s.plant, &p, &Design::start(&s), Policy::Reference, &v);
+    let eval = evaluate(&s.plant, &p, &Design::start(&s), Policy::Reference);
     let fast = &eval.bins[1];
     assert_eq!(fast.speed_kn, 14.5);
     assert!(fast.is_outside_envelope());
@@ -159,14 +158,13 @@ fn laden_14_5_kn_is_outside_the_engine_envelope() {
 fn low_load_bleed_returns_the_physical_branch() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let solve = |law| {
         let req = PointRequest {
             mode: Mode::EngineSpeed(0.45),
             beta: 0.1,
             law,
         };
-        solve_pair(&ship, &req, None, &v)
+        solve_pair(&ship, &req, None)
     };
     let p = solve(AssistLaw::Droop).unwrap().point;
     assert!((p.AFR - 38.0).abs() < 0.5, "AFR {}", p.AFR);
@@ -195,13 +193,12 @@ fn non_finite_intermediate_is_a_failure() {
     let mut s = reference();
     s.plant.engine.xi_w = f64::NAN;
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let req = PointRequest {
         mode: Mode::ShipSpeed(kn_to_mps(13.0)),
         beta: 0.0,
         law: AssistLaw::None,
     };
-    let err = solve_point(&ship, &req, None, None, &v).unwrap_err();
+    let err = solve_point(&ship, &req, None, None).unwrap_err();
     assert!(matches!(err, SteadyError::NonFinite(_)), "{err:?}");
     assert!(err.to_string().contains("non-finite"));
 }
@@ -271,8 +268,7 @@ fn sample_profile_net_saving_5_8() {
     let p = profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap();
     let design = Design::start(&s);
     assert_eq!(design.assist_law, AssistLaw::Droop);
-    let v = Validity { j_max: s.j_max };
-    let eval = evaluate(&s.plant, &p, &design, Policy::Reference, &v);
+    let eval = evaluate(&s.plant, &p, &design, Policy::Reference);
     let t = totals(&eval, s.fuel.carbon_factor);
     assert_eq!(t.total_hours, 5350.0);
     assert_eq!(t.als_on_hours, 1600.0);
@@ -305,14 +301,13 @@ fn switch_on(name: &str, mode: ControlMode, law: AssistLaw, t_off: Option<f64>) 
 fn reference_settling_times_4_5() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     for (mode, law, want) in [
         (ControlMode::EngineSpeed, AssistLaw::Droop, 7.6),
         (ControlMode::EngineSpeed, AssistLaw::Astatic, 13.3),
         (ControlMode::ShipSpeed, AssistLaw::Droop, 125.6),
         (ControlMode::ShipSpeed, AssistLaw::Astatic, 13.3),
     ] {
-        let r = run(&ship, &switch_on("on", mode, law, None), &v).unwrap();
+        let r = run(&ship, &switch_on("on", mode, law, None)).unwrap();
         let f = &r.figures;
         let t = f.t_settle.expect("settled");
         assert!(
@@ -341,10 +336,9 @@ fn undersized_valve_reports_valve_saturated() {
     let mut s = reference();
     s.plant.air.diameter = 0.15;
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let mut sc = switch_on("small", ControlMode::EngineSpeed, AssistLaw::Droop, None);
     sc.beta = 0.3;
-    let r = run(&ship, &sc, &v).unwrap();
+    let r = run(&ship, &sc).unwrap();
     let f = &r.figures;
     assert!(f.valve_saturated_s > 10.0, "{}", f.valve_saturated_s);
     assert!(
@@ -373,15 +367,14 @@ fn undersized_valve_reports_valve_saturated() {
 #[test]
 fn switch_off_matches_a_tight_run() {
     let s = reference();
-    let v = Validity { j_max: s.j_max };
     let n_mcr = s.plant.engine.n_mcr;
     for name in ["onoff_n_droop", "onoff_v_droop"] {
         let sc = s.scenarios.iter().find(|x| x.name == name).unwrap();
         let spec = ScenarioSpec::from_study(sc);
         assert!(spec.t_off.is_some(), "{name}");
         let ship = Ship::new(&s.plant, &sc.condition).unwrap();
-        let a = run(&ship, &spec, &v).unwrap().figures;
-        let b = run_with_rtol(&ship, &spec, &v, 1e-10).unwrap().figures;
+        let a = run(&ship, &spec).unwrap().figures;
+        let b = run_with_rtol(&ship, &spec, 1e-10).unwrap().figures;
         let v_kn = airlube::units::mps_to_kn(spec.speed);
         for (what, err) in [
             ("dn_final/n_MCR", (a.dn_final - b.dn_final).abs() / n_mcr),
@@ -406,18 +399,17 @@ fn governor_derivative_filter_is_a_state() {
     let s = reference();
     let mut sd = reference();
     sd.plant.controllers.k_dn = 0.5;
-    let v = Validity { j_max: s.j_max };
     let ship = Ship::new(&s.plant, "laden").unwrap();
     let ship_d = Ship::new(&sd.plant, "laden").unwrap();
     assert_eq!(state_dim(&ship), 49);
     assert_eq!(state_dim(&ship_d), 50);
     // Rest point: all derivatives vanish at the β = 0 steady state (§5.7: ≤ 1e-8 relative).
     let sc = switch_on("d", ControlMode::EngineSpeed, AssistLaw::Droop, None);
-    let r = run(&ship_d, &sc, &v).unwrap();
+    let r = run(&ship_d, &sc).unwrap();
     let base = &r.series;
     let plant = DynamicPlant::new(
         &ship_d,
-        airlube::dynamics::SetPoints {
+        airlube::plant::dynamics::SetPoints {
             mode: ControlMode::EngineSpeed,
             law: AssistLaw::Droop,
             n_ref0: base.n[0],
@@ -436,15 +428,14 @@ fn governor_derivative_filter_is_a_state() {
             },
             None,
             None,
-            &v,
         )
         .unwrap();
-        airlube::dynamics::initial_state(&ship_d, &bp)
+        airlube::plant::dynamics::initial_state(&ship_d, &bp)
     };
     let mut d = vec![0.0; y0.len()];
     plant.rhs(0.0, &y0, &mut d).unwrap();
     assert_eq!(d[49], 0.0);
-    let pi = run(&ship, &sc, &v).unwrap();
+    let pi = run(&ship, &sc).unwrap();
     assert!(rel(r.figures.max_dn_rel, pi.figures.max_dn_rel) > 1e-3);
     let k = r.series.t.len() - 1;
     assert!(rel(r.series.p_s[k], pi.series.p_s[k]) < 1e-6);

@@ -2,9 +2,10 @@
 //! against hand calculations, refusals, never-overwrite, the shipped Kamsarmax study equal to what
 //! `new` writes from the shipped particulars, and its design point in a plausible band.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use airlube::particulars::{self, NewError};
 use airlube::plant::Ship;
@@ -32,10 +33,7 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn airlube(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
-        .args(args)
-        .output()
-        .expect("run airlube");
+    let out = common::airlube().args(args).output().expect("run airlube");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -1,14 +1,14 @@
 //! The plant optimiser: bounds, fixed variables, transient constraints and determinism.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::root;
+
+use std::path::Path;
 
 use airlube::optimise::{optimise, Outcome};
 use airlube::profile;
 use airlube::study::{self, Study};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// The shipped study with a small search budget (the tests are about properties, not optima),
 /// and `edit` applied to its text.
@@ -108,7 +108,7 @@ fn transient_failure_is_never_the_optimum() {
     assert!(best.design.assist_rating_w <= 150e3);
     let dip_failures = failed
         .iter()
-        .filter(|k| k.status.contains("scavenge_dip"))
+        .filter(|k| k.status.to_string().contains("scavenge_dip"))
         .count();
     assert!(dip_failures > 0, "expected scavenge-dip failures");
 }

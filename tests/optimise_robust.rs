@@ -2,17 +2,15 @@
 //! a brute-force grid on a small case, and the capital tie-break. The 20-seed spread study is an
 //! ignored test (`cargo test --release --test optimise_robust -- --ignored --nocapture`).
 
-use std::path::PathBuf;
+mod common;
+
+use common::root;
 
 use airlube::optimise::problem::{self, DesignMap, PlantObjective};
 use airlube::optimise::{optimise, Outcome, TIE_TOLERANCE};
 use airlube::profile::{self, Profile};
 use airlube::study::{self, Study};
 use rayon::prelude::*;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// The shipped study with `edit` applied to its text.
 fn study_with(edit: &[(&str, &str)]) -> Study {
@@ -142,7 +140,7 @@ fn search_matches_or_beats_a_full_grid() {
         .find(|(_, d)| {
             let (_, eval) = obj.steady_kpis(d);
             problem::demanding_bin(&eval, &p)
-                .is_none_or(|bin| problem::transient_checks(&s, &p, d, bin, &obj.validity).passed)
+                .is_none_or(|bin| problem::transient_checks(&s, &p, d, bin).passed)
         })
         .expect("a grid design passes");
     eprintln!(

@@ -5,26 +5,21 @@
 //! user folders named like old temporary siblings; concurrent runs; output errors (/dev/full,
 //! closed pipes) and thread counts that used to panic or hang.
 
+mod common;
+
 use std::fs;
 use std::io::Read;
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use airlube::report::{OutDir, OutputError, Publish};
 
 fn scratch(name: &str) -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
-        "output-policy-{name}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir.canonicalize().unwrap()
+    common::scratch_dir("output-policy", name)
+        .canonicalize()
+        .unwrap()
 }
 
 fn study_path() -> PathBuf {
@@ -368,7 +363,7 @@ fn a_crafted_journal_cannot_remove_or_overwrite_a_users_file() {
 // Through the binary.
 
 fn airlube() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airlube"))
+    common::airlube()
 }
 
 fn run_in(cwd: &Path, args: &[&str]) -> (Output, Duration) {

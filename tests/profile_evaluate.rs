@@ -1,19 +1,20 @@
 //! The quasi-steady profile evaluator (MODEL.md §4.4) against independent sums of steady points.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::root;
+
+use std::path::Path;
 
 use airlube::design::Design;
 use airlube::evaluate::aggregate::{per_condition, totals};
-use airlube::evaluate::{evaluate, Policy};
+use airlube::evaluate::evaluate;
+use airlube::plant::steady::{solve_pair, Mode, PointRequest};
 use airlube::plant::Ship;
 use airlube::profile::{self, Profile};
-use airlube::solve::steady::{solve_pair, Mode, PointRequest, Validity};
+use airlube::study::Policy;
 use airlube::study::{self, Study};
 use airlube::units::kn_to_mps;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn reference() -> (Study, Profile) {
     let s = study::load(&root().join("studies/bulker60k.toml")).unwrap();
@@ -28,8 +29,7 @@ fn reference() -> (Study, Profile) {
 fn sample_profile_totals_equal_independent_sum() {
     let (s, p) = reference();
     let design = Design::start(&s);
-    let v = Validity { j_max: s.j_max };
-    let eval = evaluate(&s.plant, &p, &design, Policy::Reference, &v);
+    let eval = evaluate(&s.plant, &p, &design, Policy::Reference);
     let t = totals(&eval, s.fuel.carbon_factor);
     let (mut f_base, mut f_als, mut gen, mut on_hours) = (0.0, 0.0, 0.0, 0.0);
     for pc in &p.conditions {
@@ -40,7 +40,7 @@ fn sample_profile_totals_equal_independent_sum() {
                 beta: design.bleed_limit,
                 law: design.assist_law,
             };
-            let pair = solve_pair(&ship, &req, None, &v).unwrap();
+            let pair = solve_pair(&ship, &req, None).unwrap();
             let sec = b.hours * 3600.0;
             f_base += sec * pair.baseline.G_f;
             let on = pair.point.feasible && pair.point.net_saving > 0.0;
@@ -80,8 +80,7 @@ fn two_bin_hand_example() {
         bleed_limit: 0.0,
         ..Design::start(&s)
     };
-    let v = Validity { j_max: s.j_max };
-    let eval = evaluate(&s.plant, &p, &design, Policy::Reference, &v);
+    let eval = evaluate(&s.plant, &p, &design, Policy::Reference);
     let g: Vec<f64> = eval
         .bins
         .iter()
@@ -104,8 +103,7 @@ fn two_bin_hand_example() {
 #[test]
 fn ballast_saves_more_than_laden() {
     let (s, p) = reference();
-    let v = Validity { j_max: s.j_max };
-    let eval = evaluate(&s.plant, &p, &Design::start(&s), Policy::Reference, &v);
+    let eval = evaluate(&s.plant, &p, &Design::start(&s), Policy::Reference);
     for speed in [10.0, 11.0, 12.0, 13.0, 14.0] {
         let find = |c: &str| {
             eval.bins
@@ -125,13 +123,12 @@ fn ballast_saves_more_than_laden() {
 #[test]
 fn deterministic_across_thread_counts() {
     let (s, p) = reference();
-    let v = Validity { j_max: s.j_max };
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| evaluate(&s.plant, &p, &Design::start(&s), Policy::BestBleed, &v))
+        pool.install(|| evaluate(&s.plant, &p, &Design::start(&s), Policy::BestBleed))
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(a, b);

@@ -2,19 +2,18 @@
 //! line by line, and its prose figures against the values they quote. The steady figures are
 //! themselves pinned to MODEL.md §5.7/§5.8 (tests/steady_plant.rs, tests/model_revisions.rs).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use common::root;
+
+use std::path::Path;
 
 fn readme() -> String {
     std::fs::read_to_string(root().join("README.md")).unwrap()
 }
 
 fn airlube(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let out = common::airlube()
         .current_dir(root())
         .args(args)
         .output()

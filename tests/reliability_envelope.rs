@@ -18,14 +18,13 @@ use std::path::{Path, PathBuf};
 
 use airlube::design::Design;
 use airlube::evaluate::aggregate::totals;
-use airlube::evaluate::{evaluate, Policy};
+use airlube::evaluate::evaluate;
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
+use airlube::plant::steady::{solve_pair, Limit, Mode, PointRequest, SteadyError, SteadyPoint};
 use airlube::plant::Ship;
 use airlube::profile::Profile;
-use airlube::solve::steady::{
-    solve_pair, Mode, PointRequest, SteadyError, SteadyPoint, Validity, CONSTRAINTS,
-};
+use airlube::study::Policy;
 use airlube::study::{DesignVar, Study};
 use airlube::transient::{run, ScenarioSpec, TransientError};
 use airlube::units::kn_to_mps;
@@ -150,16 +149,17 @@ fn check_point(p: &SteadyPoint, what: &str) {
         p.feasible,
         p.violated
     );
-    for name in &p.violated {
-        assert!(
-            CONSTRAINTS.contains(&name.as_str()),
-            "{what}: unknown constraint {name}"
-        );
+    // As serialised: every violated limit under a MODEL.md §4.3 name, the status one of the two.
+    let json = serde_json::to_value(p).expect("a point serialises");
+    let names: Vec<&str> = Limit::ALL.iter().map(|l| l.name()).collect();
+    for name in json["violated"].as_array().expect("violated is a list") {
+        let name = name.as_str().expect("a limit name");
+        assert!(names.contains(&name), "{what}: unknown constraint {name}");
     }
+    let status = json["status"].as_str().expect("status is text");
     assert!(
-        p.status == "converged" || p.status.starts_with("outside validity"),
-        "{what}: status {:?}",
-        p.status
+        status == "converged" || status.starts_with("outside validity"),
+        "{what}: status {status:?}"
     );
 }
 
@@ -168,7 +168,8 @@ fn check_error(e: &SteadyError, what: &str) {
         SteadyError::NoBalance(r)
         | SteadyError::NotConverged(r)
         | SteadyError::Input(r)
-        | SteadyError::NonFinite(r) => r,
+        | SteadyError::NonFinite(r) => r.clone(),
+        SteadyError::Ship(s) => s.to_string(),
     };
     assert!(!reason.trim().is_empty(), "{what}: empty reason: {e:?}");
     assert!(!e.to_string().contains('\n'), "{what}: reason not one line");
@@ -185,7 +186,7 @@ struct Tally {
 }
 
 impl Tally {
-    fn add(&mut self, r: &Result<airlube::solve::steady::PointPair, SteadyError>) {
+    fn add(&mut self, r: &Result<airlube::plant::steady::PointPair, SteadyError>) {
         match r {
             Ok(pair) => {
                 self.ok += 1;
@@ -211,10 +212,9 @@ impl Tally {
 fn solve_checked(
     ship: &Ship,
     req: &PointRequest,
-    validity: &Validity,
     what: &str,
-) -> Result<airlube::solve::steady::PointPair, SteadyError> {
-    let r = solve_pair(ship, req, None, validity);
+) -> Result<airlube::plant::steady::PointPair, SteadyError> {
+    let r = solve_pair(ship, req, None);
     match &r {
         Ok(pair) => {
             check_point(&pair.baseline, &format!("{what} (baseline)"));
@@ -244,7 +244,6 @@ fn solve_checked(
 #[test]
 fn steady_points_across_and_beyond_the_design_bounds() {
     let (study, prof) = reference();
-    let validity = Validity { j_max: study.j_max };
     let n_designs = env_count("AIRLUBE_ENVELOPE_DESIGNS", 8);
     let mut rng = Rng::new(SEED ^ 0xABCD);
     let mut tally = Tally::default();
@@ -260,7 +259,7 @@ fn steady_points_across_and_beyond_the_design_bounds() {
                     beta: d.bleed_limit,
                     law: d.assist_law,
                 };
-                let v = solve_checked(&ship, &req, &validity, &what);
+                let v = solve_checked(&ship, &req, &what);
                 tally.add(&v);
                 // Mode N at the engine speed of the β = 0 mode-V baseline.
                 if let Ok(pair) = &v {
@@ -272,7 +271,7 @@ fn steady_points_across_and_beyond_the_design_bounds() {
                         mode: Mode::EngineSpeed(pair.baseline.n_e),
                         ..req
                     };
-                    tally.add(&solve_checked(&ship, &req, &validity, &what));
+                    tally.add(&solve_checked(&ship, &req, &what));
                 }
             }
             // Mode N at a few arbitrary engine speeds, 40..115 rpm (beyond n_max = 110.25 rpm).
@@ -284,7 +283,7 @@ fn steady_points_across_and_beyond_the_design_bounds() {
                     beta: d.bleed_limit,
                     law: d.assist_law,
                 };
-                tally.add(&solve_checked(&ship, &req, &validity, &what));
+                tally.add(&solve_checked(&ship, &req, &what));
             }
         }
     }
@@ -301,7 +300,6 @@ fn steady_points_across_and_beyond_the_design_bounds() {
 #[test]
 fn profile_totals_of_random_designs_are_finite() {
     let (study, prof) = reference();
-    let validity = Validity { j_max: study.j_max };
     let cf = study.fuel.carbon_factor;
     let started = std::time::Instant::now();
     for (k, d) in designs(&study, 20, SEED ^ 0x77).iter().enumerate() {
@@ -310,7 +308,7 @@ fn profile_totals_of_random_designs_are_finite() {
         } else {
             Policy::Reference
         };
-        let eval = evaluate(&study.plant, &prof, d, policy, &validity);
+        let eval = evaluate(&study.plant, &prof, d, policy);
         let what = format!("design {k} {d:?} ({})", policy.label());
         assert_eq!(eval.bins.len(), prof.bin_count(), "{what}");
         let t = totals(&eval, cf);
@@ -348,7 +346,6 @@ fn profile_totals_of_random_designs_are_finite() {
 #[test]
 fn switch_on_transients_of_random_designs_complete_or_say_when_they_stopped() {
     let (study, _) = reference();
-    let validity = Validity { j_max: study.j_max };
     // Design 1 is the high corner, 10 % beyond every upper bound.
     let count = env_count("AIRLUBE_ENVELOPE_TRANSIENTS", 6);
     let all = designs(&study, count, SEED ^ 0x55);
@@ -374,7 +371,7 @@ fn switch_on_transients_of_random_designs_complete_or_say_when_they_stopped() {
             t_end: 600.0,
         };
         let what = format!("design {k} {d:?}, {mode:?}");
-        match run(&ship, &spec, &validity) {
+        match run(&ship, &spec) {
             Ok(r) => {
                 completed += 1;
                 let v = serde_json::to_value(&r.figures).expect("figures serialise");

@@ -556,10 +556,7 @@ impl Drop for Scratch {
 }
 
 fn airlube(args: &[&std::ffi::OsStr]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_airlube"))
-        .args(args)
-        .output()
-        .expect("run airlube")
+    common::airlube().args(args).output().expect("run airlube")
 }
 
 /// Checks the process result of a mutant run: 0 (finite JSON), 2 (one line naming the file) or
@@ -839,7 +836,7 @@ fn within_timeout<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> 
 
 /// Runs the binary with `args`, killing it after [`IO_TIMEOUT_S`]; `None` on a hang.
 fn airlube_within_timeout(args: &[&std::ffi::OsStr]) -> Option<Output> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let mut child = common::airlube()
         .args(args)
         .stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::piped())

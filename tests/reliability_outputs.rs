@@ -13,7 +13,6 @@ use common::assert_finite_json;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The validated upper limit of `air_distribution.pipe_nodes` (src/study/validate.rs).
@@ -29,19 +28,11 @@ fn study_path() -> PathBuf {
 
 /// A fresh, empty directory under cargo's per-target temp dir, unique per test and process.
 fn scratch(name: &str) -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
-        "reliability-outputs-{name}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("reliability-outputs", name)
 }
 
 fn airlube() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airlube"))
+    common::airlube()
 }
 
 fn run(args: &[&str]) -> (Output, Duration) {

@@ -2,6 +2,8 @@
 //! with condition and speed, legends naming the optimum and the start design, transient file
 //! names carrying their scenarios, tornado rows in order of effect).
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -13,16 +15,12 @@ use airlube::report::{
 };
 
 fn airlube() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_airlube"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
+    common::airlube()
 }
 
 /// A fresh, not yet existing scratch path.
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlube_figs_{}_{name}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    d
+    common::scratch_path("report-figures", name)
 }
 
 fn run(args: &[&str]) {
@@ -147,14 +145,23 @@ fn optimise_report_figures() {
     let base = summary["fuel_saved_t_per_yr"].as_f64().unwrap();
     let npv = summary["npv"].as_f64().unwrap();
     let csv = fs::read_to_string(dir.join("sensitivity.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let cols = [
+        "fuel_saved_low_t_per_yr",
+        "fuel_saved_high_t_per_yr",
+        "npv_low_usd",
+        "npv_high_usd",
+    ]
+    .map(col);
     let rows: Vec<(String, f64, f64)> = csv
         .lines()
         .skip(1)
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            let v = |i: usize| f[i].parse::<f64>().unwrap();
-            let fuel = (v(1) - base).abs().max((v(2) - base).abs());
-            let money = (v(3) - npv).abs().max((v(4) - npv).abs());
+            let v = |i: usize| f[cols[i]].parse::<f64>().unwrap();
+            let fuel = (v(0) - base).abs().max((v(1) - base).abs());
+            let money = (v(2) - npv).abs().max((v(3) - npv).abs());
             (f[0].to_string(), fuel, money)
         })
         .collect();

@@ -1,9 +1,10 @@
 //! Report output: atomic writes, tables and figures on disk (the output-directory policy:
 //! tests/output_policy.rs).
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use airlube::report::{
     frame, render, render_bars, render_heatmap, write_atomic, write_table, BarChart, BarGroup,
@@ -12,15 +13,7 @@ use airlube::report::{
 
 /// A fresh, empty directory under the system temp dir, unique per test and process.
 fn scratch(name: &str) -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "airlube-report-{name}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("report-output", name)
 }
 
 /// Names of the entries of `dir`, sorted.

@@ -3,18 +3,15 @@
 //! summary.md, index.html and the Parquet metadata; the date conversion and SHA-256 against
 //! published values.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use airlube::report::provenance::{rfc3339_utc, sha256_file};
 use airlube::report::{frame, write_table, write_table_with_metadata, Column};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("report-provenance-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("report-provenance", name)
 }
 
 /// Days-from-civil by hand: 1970-01-01 is 0 s; 2000-02-29 (a leap day of a century leap year)
@@ -65,7 +62,7 @@ fn parquet_key_value_metadata() {
 fn optimise_report_has_provenance_and_emissions() {
     let dir = scratch("optimise");
     let out = dir.join("bulker60k");
-    let o = Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let o = common::airlube()
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["optimise", "studies/bulker60k.toml", "--quiet", "--strict"])
         .arg("--out")

@@ -2,11 +2,13 @@
 //! breaks its settling limit and one that holds every limit, `optimise` on a study whose ALS can
 //! never run (bleed limit pinned at 0: no feasible ALS design).
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn airlube(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_airlube"))
+    common::airlube()
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(args)
         .output()
@@ -14,11 +16,7 @@ fn airlube(args: &[&str]) -> Output {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("report-strict-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("report-strict", name)
 }
 
 /// The shipped `onoff_v_droop` breaks the 180 s settling limit after switch-off (README): a

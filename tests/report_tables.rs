@@ -4,19 +4,18 @@
 //! Python with the oldest pyarrow the project supports (`AIRLUBE_PYARROW_PYTHON`, set by
 //! `.ci/run`), pyarrow itself reads every table.
 
+mod common;
+
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("report-tables-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::scratch_path("report-tables", name)
 }
 
 fn airlube(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
+    let out = common::airlube()
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -59,8 +58,9 @@ const UNITS: [&str; 25] = [
 ];
 
 /// Text and flag columns (no unit), and the long-format `value`/`relaxed_to` of the limit-price
-/// table, whose unit is in its `unit` column.
-const UNITLESS: [&str; 25] = [
+/// table and `value`/`low_value`/`high_value` of the sensitivity table, whose unit is in their
+/// `unit` column.
+const UNITLESS: [&str; 27] = [
     "design",
     "sample",
     "transients",
@@ -85,6 +85,8 @@ const UNITLESS: [&str; 25] = [
     "parameter",
     "value",
     "relaxed_to",
+    "low_value",
+    "high_value",
     "scenario",
 ];
 

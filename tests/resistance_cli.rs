@@ -2,18 +2,16 @@
 //! Holtrop–Mennen example study against the 1982 paper's printed components, the regression
 //! method against MODEL.md §5.5, and the speed–power table against §5.7.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 fn manifest(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
 fn airlube(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airlube"))
-        .args(args)
-        .output()
-        .expect("run airlube");
+    let out = common::airlube().args(args).output().expect("run airlube");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use airlube::model::assist::AssistLaw;
 use airlube::model::hull;
+use airlube::plant::steady::{solve_pair, Mode, PointRequest, SteadyPoint};
 use airlube::plant::Ship;
-use airlube::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
 use airlube::study::{self, plausibility, Study};
 use airlube::units::kn_to_mps;
 
@@ -28,9 +28,7 @@ fn point(s: &Study, beta: f64, law: AssistLaw) -> SteadyPoint {
         beta,
         law,
     };
-    solve_pair(&ship, &req, None, &Validity { j_max: s.j_max })
-        .unwrap()
-        .point
+    solve_pair(&ship, &req, None).unwrap().point
 }
 
 /// At 13 kn and β = 0 the engine's steady point is the hull–propeller balance of the condition:

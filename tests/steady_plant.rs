@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use airlube::model::assist::AssistLaw;
 use airlube::model::{engine, hull};
+use airlube::plant::steady::{solve_pair, Limit, Mode, PointRequest, SteadyPoint};
 use airlube::plant::Ship;
-use airlube::solve::steady::{solve_pair, Mode, PointRequest, SteadyPoint, Validity};
 use airlube::study::{self, Study};
 use airlube::units::kn_to_mps;
 use proptest::prelude::*;
@@ -22,8 +22,7 @@ fn rel(a: f64, b: f64) -> f64 {
 
 fn point(s: &Study, cond: &str, mode: Mode, beta: f64, law: AssistLaw) -> SteadyPoint {
     let ship = Ship::new(&s.plant, cond).unwrap();
-    let v = Validity { j_max: s.j_max };
-    solve_pair(&ship, &PointRequest { mode, beta, law }, None, &v)
+    solve_pair(&ship, &PointRequest { mode, beta, law }, None)
         .unwrap()
         .point
 }
@@ -97,7 +96,7 @@ fn mcr_point_mode_n() {
     }
     assert!((p.AFR - 44.335).abs() < 1e-3);
     assert!((p.load - 1.0036).abs() < 1e-4);
-    assert!(p.violated.contains(&"power_limit".to_string()));
+    assert!(p.violated.contains(&Limit::PowerLimit));
 }
 
 /// Mass and power balances at steady state (P10, P11, P15): G_c = G_a + G_als,
@@ -264,13 +263,12 @@ fn engine_closures() {
 fn unreachable_point_is_a_reason() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let req = PointRequest {
         mode: Mode::EngineSpeed(0.01),
         beta: 0.0,
         law: AssistLaw::None,
     };
-    let err = solve_pair(&ship, &req, None, &v).unwrap_err();
+    let err = solve_pair(&ship, &req, None).unwrap_err();
     assert!(
         err.to_string().contains("no propeller–hull balance"),
         "{err}"

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use airlube::evaluate::Policy;
 use airlube::model::assist::AssistLaw;
+use airlube::study::Policy;
 use airlube::study::{
     load, parse, ControlMode, Economics, InputError, Objective, OptimiserSettings, ScenarioKind,
     Study,
@@ -177,7 +177,7 @@ fn shipped_study_reproduces_model_md_section_3() {
     close("dPs_max_tr", l.dps_max_tr, 0.50e5, EXACT);
     close("dn_max_tr", l.dn_max_tr, 0.03, EXACT);
     close("t_settle_max", l.t_settle_max, 180.0, EXACT);
-    close("J_max", s.j_max, 0.75, EXACT);
+    close("J_max", s.plant.limits.j_max, 0.75, EXACT);
 
     assert_eq!(s.fuel.name, "MDO");
     close("C_F", s.fuel.carbon_factor, 3.206, EXACT);

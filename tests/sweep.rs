@@ -2,22 +2,22 @@
 //! statistics, input bounds, shards run as separate processes merged byte-for-byte into the
 //! unsharded run, and the SLURM / Kubernetes manifests checked against the shard argument.
 
+mod common;
+
+use common::root;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use airlube::sweep::robust::{quantile, robust, spread, DesignView, Spread};
 use airlube::sweep::{lhs, sobol};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn study() -> PathBuf {
     root().join("studies/bulker60k.toml")
 }
 
 fn airlube(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_airlube"))
+    common::airlube()
         .current_dir(root())
         .args(args)
         .output()
@@ -36,11 +36,7 @@ fn ok(args: &[&str]) -> String {
 
 /// A fresh scratch folder (its parent exists; the folder itself does not).
 fn scratch(name: &str) -> PathBuf {
-    let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&base).unwrap();
-    let d = base.join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::scratch_path("sweep", name)
 }
 
 /// The first ten unscrambled 3-D Sobol' points of the example on Joe & Kuo's Sobol' page
@@ -166,7 +162,7 @@ fn bad_specs_are_refused() {
     let s = s.to_str().unwrap();
     let out = scratch("refused");
     let o = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (
             &["--design-grid", "pipe=0.2:0.3:2"],
             "unknown design variable",
@@ -213,6 +209,30 @@ fn bad_specs_are_refused() {
                 "max_drag_reduction=0.5:1.5",
             ],
             "0 ≤ lo ≤ hi ≤ 1",
+        ),
+        // The ranges of `[als_drag] saturation_thickness_m` and `[economics]
+        // fuel_price_usd_per_t` in docs/STUDY_KEYS.md.
+        (
+            &[
+                "--samples",
+                "8",
+                "--method",
+                "sobol",
+                "--vary",
+                "saturation_thickness_m=0.00005:0.01",
+            ],
+            "0.0001 ≤ lo ≤ hi ≤ 0.05",
+        ),
+        (
+            &[
+                "--samples",
+                "8",
+                "--method",
+                "sobol",
+                "--vary",
+                "fuel_price_usd_per_t=300:6000",
+            ],
+            "100 ≤ lo ≤ hi ≤ 5000",
         ),
         (
             &[
@@ -311,7 +331,7 @@ const SHARD_SPEC: [&str; 10] = [
 ];
 
 fn sweep_into(dir: &Path, extra: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_airlube"));
+    let mut c = common::airlube();
     c.current_dir(root())
         .arg("sweep")
         .arg(study())
@@ -756,4 +776,50 @@ fn output_folders_follow_the_policy() {
         names.iter().all(|n| !n.starts_with(".airlube")),
         "{names:?}"
     );
+}
+
+/// A sweep that draws nothing at random (a grid without `--vary`) records no seed, so its
+/// shards merge whatever `--seed` each was given; a sweep with `--vary` keeps its seed.
+#[test]
+fn the_seed_is_part_of_a_sweep_only_where_it_is_used() {
+    let study = study();
+    let study_str = || study.to_str().unwrap();
+    let grid = ["--design-grid", "d_pipe_m=0.25:0.45:3", "--quiet"];
+    let dirs: Vec<PathBuf> = [("0/2", "1"), ("1/2", "2")]
+        .iter()
+        .map(|(shard, seed)| {
+            let d = scratch(&format!("unseeded-{}", &shard[..1]));
+            let mut args = vec!["sweep", study_str(), "--shard", shard, "--seed", seed];
+            args.extend(grid);
+            args.extend(["--out", d.to_str().unwrap()]);
+            let o = airlube(&args);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            d
+        })
+        .collect();
+    let out = scratch("unseeded-merged");
+    let o = airlube(&[
+        "merge",
+        out.to_str().unwrap(),
+        dirs[0].to_str().unwrap(),
+        dirs[1].to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["spec"]["seed"].is_null(), "{}", summary["spec"]);
+    let seeded = scratch("seeded");
+    let mut args = vec!["sweep", study_str(), "--seed", "5"];
+    args.extend(grid);
+    args.extend([
+        "--vary",
+        "max_drag_reduction=0.5:0.7",
+        "--out",
+        seeded.to_str().unwrap(),
+    ]);
+    let o = airlube(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(seeded.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["spec"]["seed"], 5, "{}", summary["spec"]);
 }

@@ -6,15 +6,15 @@ use std::path::PathBuf;
 
 use nalgebra::DMatrix;
 
-use airlube::dynamics::{absolute_tolerances, initial_state, DynamicPlant, SetPoints};
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
+use airlube::plant::dynamics::{absolute_tolerances, initial_state, DynamicPlant, SetPoints};
+use airlube::plant::steady::{solve_point, Mode, PointRequest};
 use airlube::plant::Ship;
 use airlube::solve::ode::{
     finite_difference_jacobian, grouped_finite_difference_jacobian, integrate, JacobianContext,
     ModelFault, OdeSystem, Options,
 };
-use airlube::solve::steady::{solve_point, Mode, PointRequest, Validity};
 use airlube::study::{self, Study};
 use airlube::units::kn_to_mps;
 
@@ -33,7 +33,7 @@ fn switched_on(s: &mut Study, k_dn: f64) -> (Ship<'_>, SetPoints, Vec<f64>) {
         beta: 0.0,
         law: AssistLaw::None,
     };
-    let base = solve_point(&ship, &req, None, None, &Validity { j_max: s.j_max }).unwrap();
+    let base = solve_point(&ship, &req, None, None).unwrap();
     let set = SetPoints {
         mode: ControlMode::EngineSpeed,
         law: AssistLaw::Droop,

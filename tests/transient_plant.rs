@@ -4,19 +4,19 @@ use std::path::PathBuf;
 
 use nalgebra::DMatrix;
 
-use airlube::dynamics::{
-    absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints, PIPE_START,
-};
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
 use airlube::model::injector::last_node_pressure;
 use airlube::model::pipe::{mol_rates, steady_inlet_pressure};
 use airlube::params::AirDistribution;
+use airlube::plant::dynamics::{
+    absolute_tolerances, idx, initial_state, DynamicPlant, SetPoints, PIPE_START,
+};
+use airlube::plant::steady::{solve_pair, solve_point, Mode, PointRequest};
 use airlube::plant::Ship;
 use airlube::solve::ode::{
     finite_difference_jacobian, integrate, JacobianContext, ModelFault, OdeSystem, Options,
 };
-use airlube::solve::steady::{solve_pair, solve_point, Mode, PointRequest, Validity};
 use airlube::study::{self, Study};
 use airlube::transient::{run, ScenarioSpec};
 use airlube::units::kn_to_mps;
@@ -26,13 +26,13 @@ fn reference() -> Study {
     study::load(&path).expect("shipped study loads")
 }
 
-fn base_point(s: &Study, ship: &Ship) -> airlube::solve::steady::SteadyPoint {
+fn base_point(ship: &Ship) -> airlube::plant::steady::SteadyPoint {
     let req = PointRequest {
         mode: Mode::ShipSpeed(kn_to_mps(13.0)),
         beta: 0.0,
         law: AssistLaw::None,
     };
-    solve_point(ship, &req, None, None, &Validity { j_max: s.j_max }).unwrap()
+    solve_point(ship, &req, None, None).unwrap()
 }
 
 /// Started at the β = 0 steady state the plant stays at rest: every derivative ≤ 1e-8 relative to
@@ -41,7 +41,7 @@ fn base_point(s: &Study, ship: &Ship) -> airlube::solve::steady::SteadyPoint {
 fn steady_state_is_a_rest_point() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let base = base_point(&s, &ship);
+    let base = base_point(&ship);
     let y = initial_state(&ship, &base);
     let atol = absolute_tolerances(&ship);
     for (mode, law) in [
@@ -141,7 +141,6 @@ fn spec(name: &str, mode: ControlMode, law: AssistLaw, t_off: Option<f64>) -> Sc
 fn switch_on_reaches_the_steady_als_point() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let pair = solve_pair(
         &ship,
         &PointRequest {
@@ -150,14 +149,13 @@ fn switch_on_reaches_the_steady_als_point() {
             law: AssistLaw::Droop,
         },
         None,
-        &v,
     )
     .unwrap();
     let p = &pair.point;
     for (t_end, tol) in [(600.0, 1e-2), (4000.0, 1e-6)] {
         let mut sc = spec("on_v_droop", ControlMode::ShipSpeed, AssistLaw::Droop, None);
         sc.t_end = t_end;
-        let r = run(&ship, &sc, &v).unwrap();
+        let r = run(&ship, &sc).unwrap();
         let y = &r.y_final;
         let last = r.series.t.len() - 1;
         for (name, dynamic, steady) in [
@@ -189,7 +187,6 @@ fn switch_on_reaches_the_steady_als_point() {
 fn droop_versus_astatic() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let v = Validity { j_max: s.j_max };
     let droop = run(
         &ship,
         &spec(
@@ -198,7 +195,6 @@ fn droop_versus_astatic() {
             AssistLaw::Droop,
             None,
         ),
-        &v,
     )
     .unwrap();
     let astatic = run(
@@ -209,7 +205,6 @@ fn droop_versus_astatic() {
             AssistLaw::Astatic,
             None,
         ),
-        &v,
     )
     .unwrap();
     let k = droop.series.t.len() - 1;
@@ -229,7 +224,7 @@ fn droop_versus_astatic() {
 /// Jacobian with |Im λ| between 50 and 100 s⁻¹.
 fn least_damped_acoustic_mode(
     ship: &Ship,
-    base: &airlube::solve::steady::SteadyPoint,
+    base: &airlube::plant::steady::SteadyPoint,
     g_set: f64,
     y: &[f64],
 ) -> (f64, f64) {
@@ -270,13 +265,11 @@ fn least_damped_acoustic_mode(
 fn acoustic_modes_are_nearly_undamped_after_switch_off() {
     let s = reference();
     let ship = Ship::new(&s.plant, "laden").unwrap();
-    let base = base_point(&s, &ship);
-    let v = Validity { j_max: s.j_max };
+    let base = base_point(&ship);
     let g_on = 0.2 * s.plant.engine.g_nom;
     let on = run(
         &ship,
         &spec("on", ControlMode::EngineSpeed, AssistLaw::Droop, None),
-        &v,
     )
     .unwrap();
     let off = run(
@@ -287,7 +280,6 @@ fn acoustic_modes_are_nearly_undamped_after_switch_off() {
             AssistLaw::Droop,
             Some(320.0),
         ),
-        &v,
     )
     .unwrap();
     let (re_on, im_on) = least_damped_acoustic_mode(&ship, &base, g_on, &on.y_final);

@@ -10,8 +10,8 @@ use nalgebra::{DMatrix, DVector};
 use super::params::{defined_imep_mcr, Param};
 use super::table::{EngineTable, Measured};
 use crate::params::Plant;
+use crate::plant::steady::solve_engine_at_power;
 use crate::plant::Ship;
-use crate::solve::steady::solve_engine_at_power;
 use crate::units::kg_per_j_to_g_per_kwh;
 
 /// Largest a-priori standard error of a fitted parameter, as a fraction of its scale, for the

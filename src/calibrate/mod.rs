@@ -256,18 +256,7 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
         })
         .collect();
     let (correlation_keys, correlation) = correlations(cov.as_ref(), &with_se, &free);
-    let model = fit::model_values(&plant_fit, table)?;
-    let columns = table
-        .measured
-        .iter()
-        .enumerate()
-        .map(|(k, m)| ColumnFit {
-            column: m.column(),
-            sigma: m.sigma(),
-            measured: table.rows.iter().map(|r| r.values[k]).collect(),
-            model: model.iter().map(|v| v[k]).collect(),
-        })
-        .collect();
+    let columns = column_fits(table, &fit::model_values(&plant_fit, table)?);
     let derived = derived_values(plant, &plant_fit);
     Ok(Calibration {
         load_pct: table.rows.iter().map(|r| r.load_pct).collect(),
@@ -283,6 +272,22 @@ fn fit_engine(plant: &Plant, table: &EngineTable) -> Result<Calibration, String>
         pitch: None,
         plant: plant_fit,
     })
+}
+
+/// Measured and fitted values of each measured column of `table` (`model`: per row, in the
+/// table's column order).
+fn column_fits(table: &EngineTable, model: &[Vec<f64>]) -> Vec<ColumnFit> {
+    table
+        .measured
+        .iter()
+        .enumerate()
+        .map(|(k, m)| ColumnFit {
+            column: m.column(),
+            sigma: m.sigma(),
+            measured: table.rows.iter().map(|r| r.values[k]).collect(),
+            model: model.iter().map(|v| v[k]).collect(),
+        })
+        .collect()
 }
 
 /// The fit over the parameters `free` from θ0 (full-vector scaled start), with the G_nom fixed

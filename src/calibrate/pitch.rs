@@ -8,10 +8,10 @@ use serde::Serialize;
 
 use crate::model::propeller::PD_RANGE;
 use crate::params::{LoadingCondition, Plant};
+use crate::plant::steady::{propeller_balance, Mode};
 use crate::plant::Ship;
 use crate::profile::Profile;
 use crate::solve::scalar::brent;
-use crate::solve::steady::{propeller_balance, Mode};
 use crate::units::kn_to_mps;
 
 /// Accepted design-point loads [% MCR]: where a propeller curve is specified.

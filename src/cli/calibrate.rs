@@ -6,92 +6,93 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::{claim_out, compute_error, emit_then, input_error, output_error};
-use crate::calibrate::pitch::parse_design_point;
+use super::args::CalibrateArgs;
+use super::claim_out;
+use super::output::{emit, CliError};
+use crate::calibrate::pitch::{parse_design_point, DesignPoint};
 use crate::calibrate::study_file::calibrated_text;
-use crate::calibrate::table;
+use crate::calibrate::table::{self, EngineTable};
 use crate::calibrate::{calibrate, CalibrateError, Calibration, Outcome};
+use crate::profile::Profile;
 use crate::report::atomic::OutputError;
 use crate::report::figure::{self, Colour, Draw, Figure, Panel, Series, SeriesStyle};
 use crate::report::outdir::sha256_of_file;
-use crate::report::{write_new, Publish};
-use crate::study;
+use crate::report::{write_new, OutDir, Publish};
+use crate::study::{self, Study};
 
-/// Arguments of `airlube calibrate`.
-pub(super) struct CalibrateArgs {
-    /// Study file.
-    pub study: PathBuf,
-    /// Load table (CSV).
-    pub engine_data: PathBuf,
-    /// New study file to write.
-    pub out: PathBuf,
-    /// `CONDITION:SPEED_KN:PCT_MCR`.
-    pub design_point: Option<String>,
-    /// Report folder for the figures.
-    pub report: Option<PathBuf>,
-    /// JSON on stdout.
-    pub json: bool,
+/// The checked inputs of `calibrate`: the study, the load table, the design point (with the
+/// study's profile, whose speeds the pitch must keep within J_max), the claimed report folder and
+/// the table's hash.
+struct CalibrateRun {
+    /// The study.
+    study: Study,
+    /// The shop-test load table.
+    table: EngineTable,
+    /// `--design-point`, parsed.
+    design: Option<DesignPoint>,
+    /// The study's profile, read when a design point is given.
+    profile: Option<Profile>,
+    /// The claimed `--report` folder.
+    report: Option<OutDir>,
+    /// SHA-256 of the load table.
+    sha: String,
 }
 
-/// Runs `airlube calibrate`.
-pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> ExitCode {
-    let study = match study::load(&a.study) {
-        Ok(s) => s,
-        Err(e) => return input_error(e),
-    };
-    let table = match table::load(&a.engine_data) {
-        Ok(t) => t,
-        Err(e) => return input_error(e),
-    };
-    let design = match a
+/// Reads and checks the inputs of `calibrate` and claims its report folder; the new study file
+/// must not exist.
+fn check(a: &CalibrateArgs) -> Result<CalibrateRun, CliError> {
+    let study = study::load(&a.study)?;
+    let table = table::load(&a.engine_data).map_err(CliError::input)?;
+    let design = a
         .design_point
         .as_deref()
         .map(parse_design_point)
         .transpose()
-    {
-        Ok(d) => d,
-        Err(e) => return input_error(e),
-    };
+        .map_err(CliError::input)?;
     if std::fs::symlink_metadata(&a.out).is_ok() {
-        return input_error(format!(
+        return Err(CliError::Input(format!(
             "{}: already exists; calibrate writes a new study file and never replaces one",
             a.out.display()
-        ));
+        )));
     }
     let profile = match (&design, &study.profile) {
-        (Some(_), Some(p)) => match crate::profile::load(p, &study.plant) {
-            Ok(prof) => Some(prof),
-            Err(e) => return input_error(e),
-        },
+        (Some(_), Some(p)) => Some(crate::profile::load(p, &study.plant)?),
         _ => None,
     };
-    let mut report = match claim_out(
+    let report = claim_out(
         a.report.as_deref(),
         &[&a.study, &a.engine_data],
         "calibrate",
-    ) {
-        Ok(r) => r,
-        Err(code) => return code,
-    };
-    let (_, sha) = match sha256_of_file(&a.engine_data) {
-        Ok(h) => h,
-        Err(e) => return input_error(format!("{}: {e}", a.engine_data.display())),
-    };
-    let cal = match calibrate(
+    )?;
+    let (_, sha) = sha256_of_file(&a.engine_data)
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.engine_data.display())))?;
+    Ok(CalibrateRun {
+        study,
+        table,
+        design,
+        profile,
+        report,
+        sha,
+    })
+}
+
+/// Runs `airlube calibrate`.
+pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> Result<ExitCode, CliError> {
+    let mut run = check(a)?;
+    let study = &run.study;
+    let cal = calibrate(
         &study.plant,
-        &table,
-        design.as_ref(),
-        profile.as_ref(),
-        study.j_max,
-    ) {
-        Ok(c) => c,
-        Err(CalibrateError::Input(e)) => return input_error(e),
-        Err(CalibrateError::Compute(e)) => return compute_error(e),
-    };
-    let text = match std::fs::read_to_string(&a.study) {
-        Ok(t) => t,
-        Err(e) => return input_error(format!("{}: {e}", a.study.display())),
-    };
+        &run.table,
+        run.design.as_ref(),
+        run.profile.as_ref(),
+        study.plant.limits.j_max,
+    )
+    .map_err(|e| match e {
+        CalibrateError::Input(e) => CliError::input(e),
+        CalibrateError::Compute(e) => CliError::compute(e),
+    })?;
+    let text = std::fs::read_to_string(&a.study)
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.study.display())))?;
     let name = a
         .engine_data
         .file_name()
@@ -100,35 +101,31 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> ExitCode {
         .profile
         .as_deref()
         .and_then(|p| relative_path(p, &a.out));
-    let new_text = match calibrated_text(&text, &cal, &name, &sha, profile_rel.as_deref()) {
-        Ok(t) => t,
-        Err(e) => return input_error(format!("{}: {e}", a.study.display())),
-    };
+    let new_text = calibrated_text(&text, &cal, &name, &run.sha, profile_rel.as_deref())
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.study.display())))?;
     // The written study must load as it stands (profile path relative to its own folder).
-    if let Err(e) = study::parse(&new_text, &a.out) {
-        return compute_error(format!("the calibrated study would not load: {e}"));
-    }
-    if let Err(e) = write_new(&a.out, new_text.as_bytes()) {
-        return output_error(format!("{}: {e}", a.out.display()));
-    }
-    if let Some(dir) = report.as_mut() {
-        let json = serde_json::to_string_pretty(&cal).unwrap_or_default();
-        let written = dir.publish(Publish::Replace, |stage| {
+    study::parse(&new_text, &a.out)
+        .map_err(|e| CliError::Compute(format!("the calibrated study would not load: {e}")))?;
+    // Serialised before anything is written, so a failure leaves no new study behind.
+    let json = serde_json::to_string_pretty(&cal).map_err(CliError::output)?;
+    write_new(&a.out, new_text.as_bytes())
+        .map_err(|e| CliError::Output(format!("{}: {e}", a.out.display())))?;
+    if let Some(dir) = run.report.as_mut() {
+        dir.publish(Publish::Replace, |stage| {
             write_report(&cal, &name, stage)?;
             let path = stage.join("calibration.json");
             crate::report::atomic::write_atomic(&path, json.as_bytes())
                 .map_err(|source| OutputError::Io { path, source })
-        });
-        if let Err(e) = written {
-            return output_error(e);
-        }
+        })
+        .map_err(CliError::Write)?;
     }
     let out = if a.json {
-        serde_json::to_string_pretty(&cal).unwrap_or_default() + "\n"
+        json + "\n"
     } else {
         summary_text(&cal, &a.out)
     };
-    emit_then(&out, ExitCode::SUCCESS)
+    emit(&out)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The path of `target` as seen from the folder of the new file `file` ('/'-separated), if both

@@ -4,89 +4,22 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Args, ValueEnum};
-
-use super::{
-    compute_error, emit_then, input_error, load_study_and_profile, output_error,
-    require_sailable_bins, PolicyArg,
-};
+use super::args::{MethodArg, SweepArgs};
+use super::output::{emit, CliError};
+use super::{load_study_and_profile, require_sailable_bins};
 use crate::design::Design;
 use crate::evaluate::evaluate;
+use crate::profile::Profile;
 use crate::report::{OutDir, Publish};
-use crate::solve::steady::Validity;
 use crate::study::overrides::Override;
+use crate::study::Study;
 use crate::sweep::merge::{spec_hash, write_shard, ShardRecord};
 use crate::sweep::robust::{designs, robust, summary_json, write_results, DesignView};
 use crate::sweep::spec::{parse_grid, parse_vary, DesignSet, SweepSpec};
 use crate::sweep::{check_work, run, Shard};
 
-/// Sampling method of `--samples`.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum MethodArg {
-    /// Unscrambled Sobol' points (Joe–Kuo direction numbers).
-    Sobol,
-    /// Latin hypercube from the seed.
-    Lhs,
-}
-
-/// Arguments of `airlube sweep`.
-#[derive(Debug, Args)]
-pub struct SweepArgs {
-    /// Study file (TOML).
-    study: PathBuf,
-    /// Profile file overriding the study's `[study] profile`.
-    #[arg(long)]
-    profile: Option<PathBuf>,
-    /// Grid over design variables: KEY=lo:hi:count,… (keys d_pipe_m, bleed_limit,
-    /// assist_rating_kw, droop_gain_w_per_pa; within the study's [design] ranges).
-    #[arg(long, conflicts_with = "samples", required_unless_present = "samples")]
-    design_grid: Option<String>,
-    /// Number of sampled designs over the free design variables.
-    #[arg(long, requires = "method")]
-    samples: Option<usize>,
-    /// Sampling method of --samples.
-    #[arg(long, value_enum, requires = "samples")]
-    method: Option<MethodArg>,
-    /// Uncertain input KEY=lo:hi, uniform (keys max_drag_reduction, saturation_thickness_m,
-    /// hours_scale, fuel_price_usd_per_t); repeatable.
-    #[arg(long)]
-    vary: Vec<String>,
-    /// Uncertain samples per design M, 1–1000 (default 16 with --vary, else 1).
-    #[arg(long)]
-    uncertain_samples: Option<usize>,
-    /// Check every design's transients (MODEL.md §4.5) at its most demanding ALS-on bin.
-    #[arg(long)]
-    transients: bool,
-    /// Operating policy (overrides `[optimiser] policy`).
-    #[arg(long, value_enum)]
-    policy: Option<PolicyArg>,
-    /// This run's part of the sweep, K/N: the designs i with i mod N = K.
-    #[arg(long, default_value = "0/1")]
-    shard: String,
-    /// Output directory.
-    #[arg(long)]
-    out: PathBuf,
-    /// Print the summary (or, for a shard of several, its record) as JSON.
-    #[arg(long)]
-    json: bool,
-    /// Worker threads, 1–256 (default: all cores, or RAYON_NUM_THREADS). Results do not
-    /// depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Seed of the Latin hypercubes (overrides `[optimiser] seed`).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-}
-
 /// The sweep spec of `args` for `study` over `profile`, bounded.
-fn build_spec(
-    args: &SweepArgs,
-    study: &crate::study::Study,
-    profile: &crate::profile::Profile,
-) -> Result<SweepSpec, String> {
+fn build_spec(args: &SweepArgs, study: &Study, profile: &Profile) -> Result<SweepSpec, String> {
     let designs = match (&args.design_grid, args.samples, args.method) {
         (Some(g), _, _) => DesignSet::Grid(parse_grid(g, study)?),
         (None, Some(n), Some(m)) => {
@@ -156,31 +89,56 @@ pub(super) fn summary_text(rows: &[crate::sweep::rows::Row], out: &Path) -> Stri
     )
 }
 
+/// The checked arguments of `sweep`: the study and profile, this run's shard of the spec, and
+/// the claimed output folder.
+struct SweepRun {
+    /// The study.
+    study: Study,
+    /// The voyage profile.
+    prof: Profile,
+    /// Where the profile was read.
+    profile_path: PathBuf,
+    /// This run's part of the sweep.
+    shard: Shard,
+    /// What the sweep evaluates.
+    spec: SweepSpec,
+    /// The claimed `--out` folder.
+    claimed: OutDir,
+}
+
+/// Loads the study and profile of `args` and checks the shard, the spec and its amount of work,
+/// then claims the output folder.
+fn check(args: &SweepArgs, sets: &[Override]) -> Result<SweepRun, CliError> {
+    let (study, prof, profile_path) =
+        load_study_and_profile(&args.study, args.profile.as_deref(), sets)?;
+    let shard = Shard::parse(&args.shard).map_err(CliError::input)?;
+    let spec = build_spec(args, &study, &prof)
+        .map_err(|e| CliError::Input(format!("{}: {e}", args.study.display())))?;
+    check_work(&spec, shard).map_err(CliError::input)?;
+    let claimed = OutDir::claim(&args.out, &[&args.study, &profile_path], "sweep", false)
+        .map_err(CliError::Refused)?;
+    Ok(SweepRun {
+        study,
+        prof,
+        profile_path,
+        shard,
+        spec,
+        claimed,
+    })
+}
+
 /// Runs `airlube sweep`.
-pub fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> ExitCode {
+pub(super) fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> Result<ExitCode, CliError> {
     use std::io::IsTerminal;
 
-    let (study, prof, profile_path) =
-        match load_study_and_profile(&args.study, args.profile.as_deref(), sets) {
-            Ok(x) => x,
-            Err(code) => return code,
-        };
-    let shard = match Shard::parse(&args.shard) {
-        Ok(s) => s,
-        Err(e) => return input_error(e),
-    };
-    let spec = match build_spec(args, &study, &prof) {
-        Ok(s) => s,
-        Err(e) => return input_error(format!("{}: {e}", args.study.display())),
-    };
-    if let Err(e) = check_work(&spec, shard) {
-        return input_error(e);
-    }
-    let mut claimed = match OutDir::claim(&args.out, &[&args.study, &profile_path], "sweep", false)
-    {
-        Ok(c) => c,
-        Err(e) => return input_error(e),
-    };
+    let SweepRun {
+        study,
+        prof,
+        profile_path,
+        shard,
+        spec,
+        mut claimed,
+    } = check(args, sets)?;
     let hashes = (
         crate::report::provenance::sha256_file(&args.study),
         crate::report::provenance::sha256_file(&profile_path),
@@ -190,18 +148,9 @@ pub fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> ExitCode {
         .map(|o| format!("{}={}", o.key, o.value))
         .collect();
     let record = spec.record(&study, &prof, hashes, overrides);
-    let hash = spec_hash(&record);
-    let validity = Validity { j_max: study.j_max };
-    let start = evaluate(
-        &study.plant,
-        &prof,
-        &Design::start(&study),
-        spec.policy,
-        &validity,
-    );
-    if let Err(code) = require_sailable_bins(&start, &profile_path) {
-        return code;
-    }
+    let hash = spec_hash(&record).map_err(CliError::compute)?;
+    let start = evaluate(&study.plant, &prof, &Design::start(&study), spec.policy);
+    require_sailable_bins(&start, &profile_path)?;
     let mine = shard.designs(spec.design_count()).count();
     let bar = if !args.quiet && !args.json && std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(mine as u64)
@@ -211,7 +160,7 @@ pub fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> ExitCode {
     let rows = run(&study, &prof, &spec, shard, &|| bar.inc(1));
     bar.finish_and_clear();
     if rows.len() != mine * spec.uncertain_samples {
-        return compute_error("the sweep lost rows: internal error");
+        return Err(CliError::compute("the sweep lost rows: internal error"));
     }
     let shard_record = ShardRecord {
         format: crate::sweep::merge::FORMAT.into(),
@@ -223,20 +172,21 @@ pub fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> ExitCode {
         rows: rows.len(),
     };
     let whole = shard.count == 1;
-    let written = claimed.publish(Publish::Replace, |stage| {
-        write_shard(&shard_record, &rows, stage)?;
-        if whole {
-            write_results(&record, &hash, &rows, stage)?;
-        }
-        Ok(())
-    });
-    if let Err(e) = written {
-        return output_error(e);
-    }
+    claimed
+        .publish(Publish::Replace, |stage| {
+            write_shard(&shard_record, &rows, stage)?;
+            if whole {
+                write_results(&record, &hash, &rows, stage)?;
+            }
+            Ok(())
+        })
+        .map_err(CliError::Write)?;
     let text = match (whole, args.json) {
         (true, true) => format!("{}\n", summary_json(&record, &hash, &rows)),
         (true, false) => summary_text(&rows, &args.out),
-        (false, true) => format!("{}\n", serde_json::to_string(&shard_record).unwrap_or_default()),
+        (false, true) => {
+            format!("{}\n", serde_json::to_string(&shard_record).map_err(CliError::output)?)
+        }
         (false, false) => format!(
             "shard {}/{}: {} designs written to {}; combine the shards with `airlube merge OUT DIR...`\n",
             shard.index,
@@ -245,5 +195,6 @@ pub fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> ExitCode {
             args.out.display()
         ),
     };
-    emit_then(&text, ExitCode::SUCCESS)
+    emit(&text)?;
+    Ok(ExitCode::SUCCESS)
 }

@@ -16,33 +16,13 @@ use serde::Serialize;
 use crate::design::Design;
 use crate::model::assist::AssistLaw;
 use crate::params::{LoadingCondition, Plant};
+use crate::plant::steady::{
+    net_saving, solve_point, solve_point_from, EngineState, Limit, Mode, PointRequest, SteadyError,
+    SteadyPoint,
+};
 use crate::plant::Ship;
 use crate::profile::Profile;
-use crate::solve::steady::{
-    net_saving, solve_point, solve_point_from, EngineState, Mode, PointRequest, SteadyError,
-    SteadyPoint, Validity,
-};
-
-/// How the ALS is run in a bin (MODEL.md §4.4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum Policy {
-    /// Reference policy: ALS at β = β_lim, ON iff that point is feasible and saves fuel.
-    #[serde(rename = "reference")]
-    Reference,
-    /// Richer policy: the largest feasible β ≤ β_lim per bin (bounded 1-D search), ON iff it saves.
-    #[serde(rename = "best-bleed")]
-    BestBleed,
-}
-
-impl Policy {
-    /// The label used in every output.
-    pub fn label(self) -> &'static str {
-        match self {
-            Policy::Reference => "reference",
-            Policy::BestBleed => "best-bleed",
-        }
-    }
-}
+use crate::study::Policy;
 
 /// The result of one profile bin.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,15 +83,15 @@ impl BinResult {
                 self.outside_envelope.join(", ")
             ),
             (Ok(_), Some(Err(e))) => format!("ALS point: {e}"),
-            (Ok(_), Some(Ok(a))) if a.status != "converged" => a.status.clone(),
-            (Ok(b), _) => b.status.clone(),
+            (Ok(_), Some(Ok(a))) if !a.status.is_converged() => a.status.to_string(),
+            (Ok(b), _) => b.status.to_string(),
         }
     }
 
     /// Violated constraint names of the ALS point (or "converged" if it failed).
     pub fn violated(&self) -> Vec<String> {
         match &self.als {
-            Some(Ok(p)) => p.violated.clone(),
+            Some(Ok(p)) => Limit::names(&p.violated),
             Some(Err(_)) => vec!["converged".into()],
             None => Vec::new(),
         }
@@ -197,7 +177,6 @@ fn best_bleed(
     speed: f64,
     law: AssistLaw,
     base: &SteadyPoint,
-    validity: &Validity,
 ) -> (f64, Result<SteadyPoint, SteadyError>) {
     let beta_lim = ship.plant.limits.beta_lim;
     let request = |beta: f64| PointRequest {
@@ -216,7 +195,6 @@ fn best_bleed(
         &request(beta_lim),
         Some(base.P_s),
         Some(&base.engine_state),
-        validity,
     ));
     if matches!(&top, Ok(p) if p.feasible) {
         return (beta_lim, top);
@@ -226,13 +204,7 @@ fn best_bleed(
     while hi - lo > 1e-4 * beta_lim {
         let mid = 0.5 * (lo + hi);
         let from = best.as_ref().map_or(base, |(_, p)| p);
-        match with_saving(solve_point_from(
-            ship,
-            &request(mid),
-            Some(base.P_s),
-            from,
-            validity,
-        )) {
+        match with_saving(solve_point_from(ship, &request(mid), Some(base.P_s), from)) {
             Ok(p) if p.feasible => {
                 lo = mid;
                 best = Some((mid, p));
@@ -250,17 +222,15 @@ fn best_bleed(
 fn solve_baseline(
     task: &BinTask,
     plant: &Plant,
-    validity: &Validity,
     warm: Option<&EngineState>,
 ) -> Result<SteadyPoint, SteadyError> {
-    let ship =
-        Ship::with_condition(plant, &task.cond).map_err(|e| SteadyError::Input(e.to_string()))?;
+    let ship = Ship::with_condition(plant, &task.cond)?;
     let base_req = PointRequest {
         mode: Mode::ShipSpeed(task.speed),
         beta: 0.0,
         law: AssistLaw::None,
     };
-    solve_point(&ship, &base_req, None, warm, validity)
+    solve_point(&ship, &base_req, None, warm)
 }
 
 /// The profile's bins (condition with the bin's resistance margin, speed, hours), in order.
@@ -296,11 +266,11 @@ pub struct Baselines {
 
 impl Baselines {
     /// Solves the baselines of `profile` on `plant`.
-    pub fn solve(plant: &Plant, profile: &Profile, validity: &Validity) -> Baselines {
+    pub fn solve(plant: &Plant, profile: &Profile) -> Baselines {
         let tasks = tasks(profile);
         let mut points: Vec<Result<SteadyPoint, SteadyError>> = tasks
             .par_iter()
-            .map(|t| solve_baseline(t, plant, validity, None))
+            .map(|t| solve_baseline(t, plant, None))
             .collect();
         for i in 0..points.len() {
             if points[i].is_ok() {
@@ -316,7 +286,7 @@ impl Baselines {
                         .then(tasks[*a].speed.total_cmp(&tasks[*b].speed))
                 });
             if let Some((_, warm)) = donor {
-                let retry = solve_baseline(&tasks[i], plant, validity, Some(&warm));
+                let retry = solve_baseline(&tasks[i], plant, Some(&warm));
                 if retry.is_ok() {
                     points[i] = retry;
                 }
@@ -332,7 +302,6 @@ fn solve_bin(
     plant: &Plant,
     design: &Design,
     policy: Policy,
-    validity: &Validity,
     baseline: &Result<SteadyPoint, SteadyError>,
 ) -> BinResult {
     let mut result = BinResult {
@@ -349,14 +318,14 @@ fn solve_bin(
     let Ok(base) = baseline else {
         return result;
     };
-    result.outside_envelope = base.envelope_violations();
+    result.outside_envelope = Limit::names(&base.envelope_violations());
     if design.bleed_limit <= 0.0 || !result.outside_envelope.is_empty() {
         return result;
     }
     let ship = match Ship::with_condition(plant, &task.cond) {
         Ok(s) => s,
         Err(e) => {
-            result.als = Some(Err(SteadyError::Input(e.to_string())));
+            result.als = Some(Err(SteadyError::from(e)));
             return result;
         }
     };
@@ -367,20 +336,14 @@ fn solve_bin(
                 beta: design.bleed_limit,
                 law: design.assist_law,
             };
-            let p = solve_point(
-                &ship,
-                &req,
-                Some(base.P_s),
-                Some(&base.engine_state),
-                validity,
-            )
-            .map(|mut p| {
-                p.net_saving = net_saving(base, &p);
-                p
-            });
+            let p =
+                solve_point(&ship, &req, Some(base.P_s), Some(&base.engine_state)).map(|mut p| {
+                    p.net_saving = net_saving(base, &p);
+                    p
+                });
             (design.bleed_limit, p)
         }
-        Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, base, validity),
+        Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, base),
     };
     result.als_on = matches!(&als, Ok(p) if p.feasible && p.net_saving > 0.0);
     result.beta = beta;
@@ -389,25 +352,18 @@ fn solve_bin(
 }
 
 /// Evaluates `design` over `profile` with `policy` (MODEL.md §4.4).
-pub fn evaluate(
-    plant: &Plant,
-    profile: &Profile,
-    design: &Design,
-    policy: Policy,
-    validity: &Validity,
-) -> Evaluation {
-    let baselines = Baselines::solve(plant, profile, validity);
-    evaluate_with_baselines(plant, profile, design, policy, validity, &baselines)
+pub fn evaluate(plant: &Plant, profile: &Profile, design: &Design, policy: Policy) -> Evaluation {
+    let baselines = Baselines::solve(plant, profile);
+    evaluate_with_baselines(plant, profile, design, policy, &baselines)
 }
 
-/// As [`evaluate`], against `baselines` solved by [`Baselines::solve`] for the same `plant`,
-/// `profile` and `validity`.
+/// As [`evaluate`], against `baselines` solved by [`Baselines::solve`] for the same `plant` and
+/// `profile`.
 pub fn evaluate_with_baselines(
     plant: &Plant,
     profile: &Profile,
     design: &Design,
     policy: Policy,
-    validity: &Validity,
     baselines: &Baselines,
 ) -> Evaluation {
     let tasks = tasks(profile);
@@ -416,14 +372,14 @@ pub fn evaluate_with_baselines(
         baselines
     } else {
         // Baselines of another profile: solve this one's rather than misalign the bins.
-        fresh = Baselines::solve(plant, profile, validity);
+        fresh = Baselines::solve(plant, profile);
         &fresh
     };
     let plant = design.apply(plant);
     let bins: Vec<BinResult> = tasks
         .par_iter()
         .zip(baselines.points.par_iter())
-        .map(|(t, b)| solve_bin(t, &plant, design, policy, validity, b))
+        .map(|(t, b)| solve_bin(t, &plant, design, policy, b))
         .collect();
     Evaluation {
         policy,
@@ -455,7 +411,6 @@ pub fn feasibility_map(
     design: &Design,
     speeds_kn: &[f64],
     betas: &[f64],
-    validity: &Validity,
 ) -> Vec<Vec<MapCell>> {
     let plant = design.apply(plant);
     let cells: Vec<(f64, f64)> = betas
@@ -480,12 +435,12 @@ pub fn feasibility_map(
                 beta,
                 law: design.assist_law,
             };
-            match crate::solve::steady::solve_pair(&ship, &req, None, validity) {
+            match crate::plant::steady::solve_pair(&ship, &req, None) {
                 Ok(pair) if !pair.baseline.envelope_violations().is_empty() => {
                     cell(None, Some("outside_envelope".into()))
                 }
                 Ok(pair) if pair.point.feasible => cell(Some(pair.point.net_saving), None),
-                Ok(pair) => cell(None, pair.point.violated.first().cloned()),
+                Ok(pair) => cell(None, pair.point.violated.first().map(|l| l.to_string())),
                 Err(_) => cell(None, Some("converged".into())),
             }
         })

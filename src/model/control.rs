@@ -376,6 +376,14 @@ impl ControlMode {
             ControlMode::ShipSpeed => "v",
         }
     }
+
+    /// The label of steady points and transient outputs: `N` or `V` (MODEL.md §4.1).
+    pub fn label(self) -> &'static str {
+        match self {
+            ControlMode::EngineSpeed => "N",
+            ControlMode::ShipSpeed => "V",
+        }
+    }
 }
 
 /// Output of the ship-speed loop [`speed_loop`].

@@ -9,21 +9,10 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::problem::{DesignKpis, DesignMap, PlantObjective, VARIABLES};
-use crate::design::Design;
-use crate::profile::Profile;
-use crate::study::{Objective as Goal, Study};
-
-/// Display scale of each variable (the rating is shown in kW).
-pub const DISPLAY_SCALE: [f64; 4] = [1.0, 1.0, 1e-3, 1.0];
-
-/// Axis labels with units of the variables.
-pub const LABELS: [&str; 4] = [
-    "pipe diameter d_p [m]",
-    "bleed limit β_lim [-]",
-    "assist rating W_as,max [kW]",
-    "droop gain K_d [W/Pa]",
-];
+use super::problem::{DesignKpis, DesignMap, PlantObjective};
+use crate::design::{Design, VARIABLES};
+use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
+use crate::study::{ranges, Objective as Goal, Study};
 
 /// A grid sweep of two variables, the others at the optimum.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -73,12 +62,7 @@ fn binding_limit(eval: &crate::evaluate::Evaluation) -> Option<String> {
 
 fn with_value(d: &Design, var: usize, v: f64) -> Design {
     let mut d = *d;
-    match var {
-        0 => d.d_pipe_m = v,
-        1 => d.bleed_limit = v,
-        2 => d.assist_rating_w = v,
-        _ => d.droop_gain_w_per_pa = v,
-    }
+    (VARIABLES[var].set)(&mut d, v);
     d
 }
 
@@ -125,22 +109,17 @@ pub fn design_maps(
                     (k.objective(goal), binding_limit(&eval))
                 })
                 .collect();
-            let at_best = [
-                best.d_pipe_m,
-                best.bleed_limit,
-                best.assist_rating_w,
-                best.droop_gain_w_per_pa,
-            ];
+            let at_best = best.values();
             grids.push(DesignGrid {
                 x_var: xi,
                 y_var: yi,
                 x: xs
                     .iter()
-                    .map(|v| round_sig(v * DISPLAY_SCALE[xi]))
+                    .map(|&v| round_sig(VARIABLES[xi].display(v)))
                     .collect(),
                 y: ys
                     .iter()
-                    .map(|v| round_sig(v * DISPLAY_SCALE[yi]))
+                    .map(|&v| round_sig(VARIABLES[yi].display(v)))
                     .collect(),
                 values: vals
                     .chunks(points)
@@ -155,7 +134,7 @@ pub fn design_maps(
                     .free
                     .iter()
                     .filter(|&&v| v != xi && v != yi)
-                    .map(|&v| (v, at_best[v] * DISPLAY_SCALE[v]))
+                    .map(|&v| (v, VARIABLES[v].display(at_best[v])))
                     .collect(),
             });
         }
@@ -218,6 +197,15 @@ pub struct Sensitivity {
     pub unit: String,
     /// Relative change applied down and up [-] (0.2 for ±20 %).
     pub step: f64,
+    /// The value at the low step, in `unit`: base · (1 − step), or the accepted range's lower
+    /// end if that lies outside it.
+    pub low_value: f64,
+    /// The value at the high step, in `unit`: base · (1 + step), or the accepted range's upper
+    /// end if that lies outside it.
+    pub high_value: f64,
+    /// Whether a step was held at an end of the accepted range (then `low_value`/`high_value`
+    /// say where).
+    pub clamped: bool,
     /// Whether the parameter can move the fuel saved (the fuel price moves only the NPV).
     pub moves_fuel: bool,
     /// Fuel saved at the low value [t/yr].
@@ -230,6 +218,22 @@ pub struct Sensitivity {
     pub npv_high_usd: f64,
 }
 
+impl Sensitivity {
+    /// The step as shown: `±20 %`, or the relative changes applied down and up when a step was
+    /// held at the accepted range (`-5.0 % / +2.0 %, held at the range end`).
+    pub fn step_text(&self) -> String {
+        if !self.clamped || self.base_value == 0.0 {
+            return format!("±{:.0} %", 100.0 * self.step);
+        }
+        let rel = |v: f64| 100.0 * (v / self.base_value - 1.0);
+        format!(
+            "{:+.1} % / {:+.1} %, held at the range end",
+            rel(self.low_value),
+            rel(self.high_value)
+        )
+    }
+}
+
 /// A parameter of the sensitivity study: name, unit, display scale of its study value, relative
 /// step, and how to scale it in a study and profile.
 struct Knob {
@@ -239,10 +243,34 @@ struct Knob {
     unit: &'static str,
     /// Display value of the study's parameter.
     value: fn(&Study, &Profile) -> f64,
-    /// Relative step: ±20 %, efficiencies ±5 % (they stay below 1).
+    /// Relative step: ±20 %, efficiencies ±5 %.
     step: f64,
+    /// The range a study (or profile) may state for the parameter, in the displayed unit
+    /// ([`crate::study::ranges`]): a step never leaves it.
+    range: fn(&Study, &Profile) -> (f64, f64),
     /// Multiplies the parameter by `f`.
     apply: fn(&mut Study, &mut Profile, f64),
+}
+
+impl Knob {
+    /// The factor that steps the parameter by `f`: `f` itself when base · f lies in the
+    /// accepted range, else the factor that puts it on the range's nearer end (never past it).
+    fn factor(&self, study: &Study, profile: &Profile, f: f64) -> f64 {
+        let base = (self.value)(study, profile);
+        let (lo, hi) = (self.range)(study, profile);
+        let x = base * f;
+        if (lo..=hi).contains(&x) || base <= 0.0 {
+            return f;
+        }
+        let mut g = x.clamp(lo, hi) / base;
+        while base * g > hi {
+            g = g.next_down();
+        }
+        while base * g < lo {
+            g = g.next_up();
+        }
+        g
+    }
 }
 
 /// Total hours of the profile [h/yr].
@@ -262,6 +290,7 @@ const KNOBS: [Knob; 10] = [
         unit: "-",
         value: |s, _| s.plant.als_drag.dr_max,
         step: 0.2,
+        range: |_, _| ranges::max_drag_reduction(),
         apply: |s, _, f| s.plant.als_drag.dr_max *= f,
     },
     Knob {
@@ -269,6 +298,10 @@ const KNOBS: [Knob; 10] = [
         unit: "mm",
         value: |s, _| 1e3 * s.plant.als_drag.t_0,
         step: 0.2,
+        range: |_, _| {
+            let (lo, hi) = ranges::saturation_thickness();
+            (1e3 * lo, 1e3 * hi)
+        },
         apply: |s, _, f| s.plant.als_drag.t_0 *= f,
     },
     Knob {
@@ -276,6 +309,7 @@ const KNOBS: [Knob; 10] = [
         unit: "m²",
         value: |s, _| s.plant.als_drag.a_cov,
         step: 0.2,
+        range: |s, _| ranges::covered_area(&s.plant),
         apply: |s, _, f| s.plant.als_drag.a_cov *= f,
     },
     Knob {
@@ -283,6 +317,7 @@ const KNOBS: [Knob; 10] = [
         unit: "-",
         value: |s, _| s.plant.engine.eta_i0,
         step: 0.05,
+        range: |_, _| ranges::indicated_efficiency(),
         apply: |s, _, f| s.plant.engine.eta_i0 *= f,
     },
     Knob {
@@ -290,6 +325,7 @@ const KNOBS: [Knob; 10] = [
         unit: "-",
         value: |s, _| s.plant.engine.eta_ic,
         step: 0.05,
+        range: |_, _| ranges::compressor_efficiency(),
         apply: |s, _, f| s.plant.engine.eta_ic *= f,
     },
     Knob {
@@ -297,6 +333,7 @@ const KNOBS: [Knob; 10] = [
         unit: "-",
         value: |s, _| s.plant.engine.eta_it,
         step: 0.05,
+        range: |_, _| ranges::turbine_efficiency(),
         apply: |s, _, f| s.plant.engine.eta_it *= f,
     },
     Knob {
@@ -304,6 +341,7 @@ const KNOBS: [Knob; 10] = [
         unit: "-",
         value: |s, _| s.plant.assist.eta_el,
         step: 0.05,
+        range: |_, _| ranges::motor_efficiency(),
         apply: |s, _, f| s.plant.assist.eta_el *= f,
     },
     Knob {
@@ -311,6 +349,10 @@ const KNOBS: [Knob; 10] = [
         unit: "g/kWh",
         value: |s, _| s.plant.assist.sfoc_gen * 3.6e9,
         step: 0.2,
+        range: |s, _| {
+            let (lo, hi) = ranges::genset_sfoc(s.plant.engine.lhv);
+            (lo * 3.6e9, hi * 3.6e9)
+        },
         apply: |s, _, f| s.plant.assist.sfoc_gen *= f,
     },
     Knob {
@@ -318,6 +360,7 @@ const KNOBS: [Knob; 10] = [
         unit: "h/yr",
         value: |_, p| profile_hours(p),
         step: 0.2,
+        range: |_, _| (0.0, MAX_HOURS_PER_YEAR),
         apply: |_, p, f| {
             for c in &mut p.conditions {
                 for b in &mut c.bins {
@@ -331,13 +374,16 @@ const KNOBS: [Knob; 10] = [
         unit: "USD/t",
         value: |s, _| s.economics.fuel_price_per_t,
         step: 0.2,
+        range: |_, _| ranges::fuel_price(),
         apply: |s, _, f| s.economics.fuel_price_per_t *= f,
     },
 ];
 
 /// Saving and NPV of `best` with each parameter of the sensitivity study (air-layer closures,
 /// engine and turbocharger efficiencies, assist motor and genset, profile hours, fuel price)
-/// moved down and up by its step, one at a time, in the order of [`KNOBS`].
+/// moved down and up by its step, one at a time, in the order of [`KNOBS`]. A step that would
+/// leave the range a study may state (an efficiency above 1, an air-covered area beyond the
+/// wetted surface, more hours than a year has) is held at the range's end and marked `clamped`.
 pub fn sensitivity(
     study: &Study,
     profile: &Profile,
@@ -346,6 +392,7 @@ pub fn sensitivity(
 ) -> Vec<Sensitivity> {
     let cases: Vec<(usize, f64)> = (0..KNOBS.len())
         .flat_map(|k| [(k, 1.0 - KNOBS[k].step), (k, 1.0 + KNOBS[k].step)])
+        .map(|(k, f)| (k, KNOBS[k].factor(study, profile, f)))
         .collect();
     let results: Vec<(f64, f64)> = cases
         .par_iter()
@@ -361,19 +408,38 @@ pub fn sensitivity(
         .collect();
     results
         .chunks(2)
+        .zip(cases.chunks(2))
         .zip(&KNOBS)
-        .map(|(r, knob)| Sensitivity {
-            parameter: knob.name.to_string(),
-            base_value: (knob.value)(study, profile),
-            unit: knob.unit.to_string(),
-            step: knob.step,
-            moves_fuel: knob.name != "fuel price",
-            fuel_saved_low_t: r[0].0,
-            fuel_saved_high_t: r[1].0,
-            npv_low_usd: r[0].1,
-            npv_high_usd: r[1].1,
+        .map(|((r, c), knob)| {
+            let base = (knob.value)(study, profile);
+            let (low, high) = (c[0].1, c[1].1);
+            sensitivity_row(knob, base, (low, high), r)
         })
         .collect()
+}
+
+/// The row of `knob` at study value `base`, stepped by the factors `(low, high)` to the results
+/// `r` (fuel saved, NPV at each).
+fn sensitivity_row(
+    knob: &Knob,
+    base: f64,
+    (low, high): (f64, f64),
+    r: &[(f64, f64)],
+) -> Sensitivity {
+    Sensitivity {
+        parameter: knob.name.to_string(),
+        base_value: base,
+        unit: knob.unit.to_string(),
+        step: knob.step,
+        low_value: base * low,
+        high_value: base * high,
+        clamped: low != 1.0 - knob.step || high != 1.0 + knob.step,
+        moves_fuel: knob.name != "fuel price",
+        fuel_saved_low_t: r[0].0,
+        fuel_saved_high_t: r[1].0,
+        npv_low_usd: r[0].1,
+        npv_high_usd: r[1].1,
+    }
 }
 
 /// The objective's name and unit, for labels.
@@ -384,7 +450,106 @@ pub fn objective_label(goal: Goal) -> &'static str {
     }
 }
 
-/// Name of variable `i`.
-pub fn variable_name(i: usize) -> &'static str {
-    VARIABLES[i]
+/// Everything computed around an optimum for its report: the design maps, the assist-rating
+/// sweep, the Pareto front, the sensitivity table, the transient runs and checks at the most
+/// demanding ALS-on bin (and with the study's gains, when co-design retuned them), and the prices
+/// of the binding limits.
+#[derive(Debug, Clone)]
+pub struct AroundOptimum {
+    /// Design maps: every pair of free variables of each law, around the law's best design (the
+    /// optimum itself for the optimum's law).
+    pub maps: Vec<DesignGrid>,
+    /// Assist-rating sweep at the optimum.
+    pub rating_sweep: Vec<DesignKpis>,
+    /// Pareto front of fuel saved against assist rating over the evaluated designs and the sweep.
+    pub pareto: Vec<DesignKpis>,
+    /// Sensitivity table.
+    pub sensitivity: Vec<Sensitivity>,
+    /// Transient runs of the optimum at its most demanding ALS-on bin (the runs that completed).
+    pub transient_runs: Vec<crate::transient::Run>,
+    /// The optimum's transient checks; `None` when no bin runs the ALS.
+    pub checks: Option<super::problem::TransientChecks>,
+    /// The optimum's transient checks with the study's `[controllers]` gains, when its gains
+    /// were retuned.
+    pub study_gains_checks: Option<super::problem::TransientChecks>,
+    /// The price of each binding limit (relaxed by 10 %).
+    pub limit_prices: super::limit_prices::LimitPrices,
+}
+
+/// Explores around the optimum of `outcome` (see [`AroundOptimum`]), telling `progress` each
+/// phase.
+pub fn around_optimum(
+    study: &Study,
+    profile: &Profile,
+    outcome: &super::Outcome,
+    progress: &dyn Fn(&str),
+) -> AroundOptimum {
+    let best = outcome.best.design;
+    let map = DesignMap::new(study, best.assist_law);
+    let points = study.optimiser.map_points;
+    let k = map.free.len();
+    progress(&format!(
+        "exploring around the optimum: {} design maps of {points}×{points} cells, rating sweep, sensitivity",
+        k * k.saturating_sub(1) / 2,
+    ));
+    let maps: Vec<DesignGrid> = outcome
+        .searches
+        .iter()
+        .filter_map(|s| s.best.as_ref().map(|b| (s.law, b.design)))
+        // The optimum's law is mapped around the optimum itself (after the tie-break to the
+        // cheapest design of equal saving and the gain choice), the other laws around their best.
+        .map(|(law, d)| (law, if law == best.assist_law { best } else { d }))
+        .flat_map(|(law, d)| design_maps(study, profile, &DesignMap::new(study, law), &d, points))
+        .collect();
+    let rating_sweep = rating_sweep(study, profile, &map, &best, 2 * points);
+    let mut candidates = outcome.evaluated.clone();
+    candidates.extend(rating_sweep.iter().cloned());
+    let pareto = pareto_front(&candidates);
+    let sensitivity = sensitivity(study, profile, &map, &best);
+    progress("transient checks of the optimum");
+    let (transient_runs, checks, study_gains_checks) = optimum_transients(study, profile, outcome);
+    progress("pricing the binding limits (each relaxed by 10 %)");
+    let limit_prices = super::limit_prices::limit_prices(study, profile, outcome, checks.as_ref());
+    AroundOptimum {
+        maps,
+        rating_sweep,
+        pareto,
+        sensitivity,
+        transient_runs,
+        checks,
+        study_gains_checks,
+        limit_prices,
+    }
+}
+
+/// The optimum's transient runs and checks at its most demanding ALS-on bin, and its checks with
+/// the study's gains when they differ (none of them when no bin runs the ALS).
+fn optimum_transients(
+    study: &Study,
+    profile: &Profile,
+    outcome: &super::Outcome,
+) -> (
+    Vec<crate::transient::Run>,
+    Option<super::problem::TransientChecks>,
+    Option<super::problem::TransientChecks>,
+) {
+    use super::problem::{demanding_bin, transient_checks, transient_runs};
+    let best = outcome.best.design;
+    let Some(bin) = demanding_bin(&outcome.best_eval, profile) else {
+        return (Vec::new(), None, None);
+    };
+    let runs = transient_runs(study, profile, &best, bin)
+        .into_iter()
+        .filter_map(Result::ok)
+        .collect();
+    let checks = transient_checks(study, profile, &best, bin);
+    let study_gains = outcome.start.design.gains;
+    let study_gains_checks = (best.gains != study_gains).then(|| {
+        let with_study_gains = Design {
+            gains: study_gains,
+            ..best
+        };
+        transient_checks(study, profile, &with_study_gains, bin)
+    });
+    (runs, Some(checks), study_gains_checks)
 }

@@ -22,7 +22,8 @@ use rayon::prelude::*;
 
 use super::problem::TransientChecks;
 use super::search::{halton, primes};
-use crate::design::{Design, GAINS};
+use crate::design::Design;
+use crate::params::gains::GAINS;
 use crate::study::{DesignVar, Study};
 
 /// Candidates checked together (in parallel) by [`GainTuner::first_passing`]: a constant, so that

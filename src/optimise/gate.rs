@@ -27,7 +27,7 @@ use super::problem::{
     demanding_bin, with_checks, DesignKpis, DesignMap, PlantObjective, CHECK_MARGIN,
 };
 use super::search::{Eval, Objective};
-use crate::design::Design;
+use crate::design::{Design, N_VARIABLES};
 use crate::profile::Profile;
 use crate::study::Study;
 
@@ -62,8 +62,8 @@ struct Entry {
 pub struct GatedObjective<'a> {
     /// Steady evaluations and transient checks.
     pub plant: PlantObjective<'a>,
-    entries: Mutex<HashMap<[u64; 4], Entry>>,
-    order: Mutex<Vec<[u64; 4]>>,
+    entries: Mutex<HashMap<[u64; N_VARIABLES], Entry>>,
+    order: Mutex<Vec<[u64; N_VARIABLES]>>,
     incumbent: Mutex<Option<f64>>,
     /// Transient runs made (checks).
     runs: Mutex<usize>,
@@ -75,7 +75,7 @@ pub struct GatedObjective<'a> {
     tuning: AtomicBool,
 }
 
-fn key(v: &[f64; 4]) -> [u64; 4] {
+fn key(v: &[f64; N_VARIABLES]) -> [u64; N_VARIABLES] {
     v.map(|x| (x + 0.0).to_bits())
 }
 
@@ -134,9 +134,9 @@ impl<'a> GatedObjective<'a> {
     }
 
     /// Steady evaluation of the designs of `xs` not yet known (in parallel), stored in order.
-    fn ensure(&self, xs: &[Vec<f64>]) -> Vec<[u64; 4]> {
+    fn ensure(&self, xs: &[Vec<f64>]) -> Vec<[u64; N_VARIABLES]> {
         let map = self.map();
-        let keys: Vec<[u64; 4]> = xs.iter().map(|x| key(&map.values(x))).collect();
+        let keys: Vec<[u64; N_VARIABLES]> = xs.iter().map(|x| key(&map.values(x))).collect();
         let todo: Vec<usize> = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
             let mut seen = Vec::new();
@@ -179,7 +179,7 @@ impl<'a> GatedObjective<'a> {
     }
 
     /// Runs the transient checks of the design under `k` (once).
-    fn check(&self, k: &[u64; 4]) -> bool {
+    fn check(&self, k: &[u64; N_VARIABLES]) -> bool {
         let (design, known) = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
             let e = &entries[k];
@@ -239,7 +239,7 @@ impl<'a> GatedObjective<'a> {
     }
 
     /// The transient verdict of `k` inferred from the checked designs, if any.
-    fn infer(&self, k: &[u64; 4]) -> Option<bool> {
+    fn infer(&self, k: &[u64; N_VARIABLES]) -> Option<bool> {
         let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
         let e = &entries[k];
         if e.bin.is_none() {
@@ -276,10 +276,10 @@ impl<'a> GatedObjective<'a> {
     /// `max_checks` failed checks, the best design that passed. `None` if none passed.
     pub fn confirm_best(&self, max_checks: usize) -> Option<DesignKpis> {
         let goal = self.plant.study.optimiser.objective;
-        let ranked: Vec<[u64; 4]> = {
+        let ranked: Vec<[u64; N_VARIABLES]> = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
             let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
-            let mut r: Vec<(usize, [u64; 4])> = order
+            let mut r: Vec<(usize, [u64; N_VARIABLES])> = order
                 .iter()
                 .enumerate()
                 .filter(|(_, k)| {
@@ -381,7 +381,7 @@ impl Objective for GatedObjective<'_> {
                 let e = &entries[k];
                 match e.gate {
                     Gate::Checked(false) => Eval::Infeasible {
-                        reason: e.kpis.status.clone(),
+                        reason: e.kpis.status.to_string(),
                     },
                     Gate::Inferred(false) => Eval::Infeasible {
                         reason: "transient limits (inferred from a checked design)".into(),

@@ -36,11 +36,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::problem::{demanding_bin, transient_checks, with_checks, DesignKpis, DesignMap};
-use super::problem::{PlantObjective, TransientChecks};
+use super::problem::{PlantObjective, TransientChecks, TransientFailure};
 use super::{optimise_with, Outcome, Reach};
-use crate::design::Design;
+use crate::design::{Design, VARIABLES};
 use crate::profile::Profile;
-use crate::study::Study;
+use crate::study::{ranges, Study};
+use crate::transient::TransientLimit;
 
 /// Relaxation of every limit: 10 %.
 pub const RELAX: f64 = 0.10;
@@ -86,6 +87,19 @@ pub const LIMITS: [Limit; 10] = [
     Limit::SettlingTime,
     Limit::ValveSaturated,
 ];
+
+impl From<TransientLimit> for Limit {
+    /// The priced limit of a §4.5 transient check (every transient limit can bind).
+    fn from(t: TransientLimit) -> Self {
+        match t {
+            TransientLimit::ScavengeDip => Limit::ScavengeDip,
+            TransientLimit::AfrMinTransient => Limit::AfrMinTransient,
+            TransientLimit::SpeedDeviation => Limit::SpeedDeviation,
+            TransientLimit::SettlingTime => Limit::SettlingTime,
+            TransientLimit::ValveSaturated => Limit::ValveSaturated,
+        }
+    }
+}
 
 impl Limit {
     /// The constraint name of the steady solver or the transient check.
@@ -153,14 +167,32 @@ impl Limit {
         })
     }
 
-    /// The value relaxed by [`RELAX`]: minima × 0.9, maxima × 1.1; `None` if the limit cannot be
-    /// relaxed.
+    /// The range a study may state for the limit ([`ranges`]); `None` for the two limits that
+    /// are not study values.
+    fn accepted(self) -> Option<ranges::Range> {
+        Some(match self {
+            Limit::AfrMin => ranges::min_afr(),
+            Limit::TExhMax => ranges::max_exhaust_temperature(),
+            Limit::ScavengeDeficit => ranges::max_scavenge_deficit(),
+            Limit::PipeVelocity => ranges::max_pipe_velocity(),
+            Limit::ValvePressureProxy => ranges::injector_effective_area(),
+            Limit::AfrMinTransient => ranges::min_afr_transient(),
+            Limit::ScavengeDip => ranges::max_scavenge_dip(),
+            Limit::SpeedDeviation => ranges::max_speed_deviation(),
+            Limit::SettlingTime => ranges::max_settling_time(),
+            Limit::ValvePressure | Limit::ValveSaturated => return None,
+        })
+    }
+
+    /// The value relaxed by [`RELAX`]: minima × 0.9, maxima × 1.1, held at the end of the range
+    /// a study may state for it (so a relaxed study is one a study file could state); `None` if
+    /// the limit cannot be relaxed.
     pub fn relaxed(self, study: &Study) -> Option<f64> {
         let v = self.value(study)?;
+        let (lo, hi) = self.accepted()?;
         match self {
-            Limit::ValvePressure | Limit::ValveSaturated => None,
-            Limit::AfrMin | Limit::AfrMinTransient => Some(v * (1.0 - RELAX)),
-            _ => Some(v * (1.0 + RELAX)),
+            Limit::AfrMin | Limit::AfrMinTransient => Some((v * (1.0 - RELAX)).clamp(lo, hi)),
+            _ => Some((v * (1.0 + RELAX)).clamp(lo, hi)),
         }
     }
 
@@ -217,7 +249,7 @@ pub struct Binding {
 fn steady_margin(
     limit: Limit,
     study: &Study,
-    p: &crate::solve::steady::SteadyPoint,
+    p: &crate::plant::steady::SteadyPoint,
 ) -> Option<f64> {
     let l = &study.plant.limits;
     match limit {
@@ -263,7 +295,7 @@ pub fn binding_limits(
         let at = format!("{} {:.1} kn", b.condition, b.speed_kn);
         if !b.als_on {
             for v in &p.violated {
-                if let Some(l) = Limit::from_name(v).filter(|l| l.kind() == "steady") {
+                if let Some(l) = Limit::from_name(v.name()).filter(|l| l.kind() == "steady") {
                     push(&mut found, l, format!("{at}: keeps the ALS off"));
                 }
             }
@@ -284,9 +316,7 @@ pub fn binding_limits(
         let mut smallest: Option<(f64, Limit, String)> = None;
         for f in &c.runs {
             for lc in &f.limits {
-                let Some(l) = Limit::from_name(&lc.name) else {
-                    continue;
-                };
+                let l = Limit::from(lc.name);
                 let m = lc.margin / lc.limit.abs().max(f64::MIN_POSITIVE);
                 let place = format!(
                     "{} {:.1} kn, {}: margin {:.1} %",
@@ -325,11 +355,10 @@ pub fn binding_limits(
             "rejected cheaper designs of equal saving"
         };
         for v in &t.violated {
-            let (run, name) = v.rsplit_once(": ").unwrap_or(("", v.as_str()));
-            if let Some(l) = Limit::from_name(name) {
+            if let TransientFailure::Limit { run, limit } = v {
                 push(
                     &mut found,
-                    l,
+                    Limit::from(*limit),
                     format!("{} {:.1} kn, {run}: {what}", t.condition, t.speed_kn),
                 );
             }
@@ -386,10 +415,9 @@ pub struct LimitPrices {
 pub fn local_study(study: &Study, best: &Design) -> Study {
     let mut s = study.clone();
     let d = &mut s.design;
-    d.d_pipe.start = best.d_pipe_m;
-    d.bleed_limit.start = best.bleed_limit;
-    d.assist_rating.start = best.assist_rating_w;
-    d.droop_gain.start = best.droop_gain_w_per_pa;
+    for v in &VARIABLES {
+        (v.space_mut)(d).start = (v.get)(best);
+    }
     d.assist_law.start = best.assist_law;
     d.assist_law.choices = vec![best.assist_law];
     // The local search keeps the optimum's controller gains (no second co-design): a limit's
@@ -405,10 +433,7 @@ pub fn reevaluate(study: &Study, profile: &Profile, design: &Design) -> Option<D
     let obj = PlantObjective::new(study, profile, DesignMap::new(study, design.assist_law));
     let (k, eval) = obj.steady_kpis(design);
     let k = match demanding_bin(&eval, profile) {
-        Some(bin) => with_checks(
-            k,
-            transient_checks(study, profile, design, bin, &obj.validity),
-        ),
+        Some(bin) => with_checks(k, transient_checks(study, profile, design, bin)),
         None => k,
     };
     k.transient.as_ref().is_none_or(|t| t.passed).then_some(k)

@@ -45,7 +45,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::design::Design;
+use crate::design::{Design, VARIABLES};
 use crate::evaluate::Evaluation;
 use crate::model::assist::AssistLaw;
 use crate::profile::Profile;
@@ -177,7 +177,7 @@ pub fn lowest_capital(designs: &[DesignKpis], threshold: f64) -> Option<&DesignK
         .iter()
         .filter(|k| k.fuel_saved_t >= threshold)
         .filter(|k| k.transient.as_ref().is_none_or(|t| t.passed))
-        .filter(|k| !k.status.starts_with("infeasible"))
+        .filter(|k| k.status.is_feasible())
         .fold(None, |best: Option<&DesignKpis>, k| match best {
             Some(b)
                 if b.capital_usd < k.capital_usd
@@ -362,8 +362,7 @@ pub fn optimise_with(
     );
     let (mut start, start_eval) = start_obj.steady_kpis(&start_design);
     if let Some(bin) = problem::demanding_bin(&start_eval, profile) {
-        let checks =
-            problem::transient_checks(study, profile, &start_design, bin, &start_obj.validity);
+        let checks = problem::transient_checks(study, profile, &start_design, bin);
         start = problem::with_checks(start, checks);
     }
     let (ms, nm) = match reach {
@@ -374,67 +373,14 @@ pub fn optimise_with(
     let mut objectives: Vec<GatedObjective> = Vec::new();
     let mut best: Option<(DesignKpis, usize)> = None;
     for &law in &study.design.assist_law.choices {
-        progress(&format!("searching the {} law", law.name()));
-        let map = DesignMap::new(study, law);
-        let obj = GatedObjective::new(study, profile, map.clone()).with_progress(progress);
-        let start_x = map.unit(&Design {
-            assist_law: law,
-            ..start_design
-        });
-        let result: Result<search::SearchResult, SearchError> = if map.free.is_empty() {
-            match obj.evaluate_batch(std::slice::from_ref(&start_x)).pop() {
-                Some(Eval::Feasible(v)) => Ok(search::SearchResult {
-                    best_x: start_x.clone(),
-                    best_value: v,
-                    evaluations: 1,
-                    history: Vec::new(),
-                }),
-                _ => Err(SearchError::NoFeasiblePoint { evaluations: 1 }),
+        let (entry, obj) = search_law(study, profile, progress, law, &start_design, (ms, nm));
+        if let Some(k) = &entry.best {
+            let better = best
+                .as_ref()
+                .is_none_or(|(b, _)| k.objective(goal) > b.objective(goal));
+            if better {
+                best = Some((k.clone(), objectives.len()));
             }
-        } else {
-            search::multistart(&obj, ms, nm, Some(&start_x))
-        };
-        let result = match result {
-            Ok(r) if obj.tuner.is_active() => {
-                progress(&format!(
-                    "{} law: retuning the controller gains around the best design",
-                    law.name()
-                ));
-                obj.enable_tuning();
-                Ok(codesign(&obj, r, ms, nm))
-            }
-            other => other,
-        };
-        let mut entry = LawSearch {
-            law,
-            free: map
-                .free
-                .iter()
-                .map(|&i| problem::VARIABLES[i].to_string())
-                .collect(),
-            history: Vec::new(),
-            evaluations: 0,
-            best: None,
-            failure: None,
-        };
-        match result {
-            Ok(r) => {
-                let kpis = obj.confirm_best(CONFIRM_CHECKS);
-                if kpis.is_none() {
-                    entry.failure = Some("no design passed the transient checks".into());
-                }
-                entry.history = r.history;
-                entry.best = kpis.clone();
-                if let Some(k) = kpis {
-                    let better = best
-                        .as_ref()
-                        .is_none_or(|(b, _)| k.objective(goal) > b.objective(goal));
-                    if better {
-                        best = Some((k, objectives.len()));
-                    }
-                }
-            }
-            Err(e) => entry.failure = Some(e.to_string()),
         }
         searches.push(entry);
         objectives.push(obj);
@@ -485,4 +431,72 @@ pub fn optimise_with(
         bound_active,
         wall_s: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// The search of one assist law from the start design (the multi-start, or the start design
+/// alone when no variable is free), with the controller gains retuned around its best when the
+/// study frees them; the best design confirmed by its transient checks.
+fn search_law<'a>(
+    study: &'a Study,
+    profile: &'a Profile,
+    progress: &'a (dyn Fn(&str) + Sync),
+    law: AssistLaw,
+    start_design: &Design,
+    (ms, nm): (MultiStartSettings, NmSettings),
+) -> (LawSearch, GatedObjective<'a>) {
+    progress(&format!("searching the {} law", law.name()));
+    let map = DesignMap::new(study, law);
+    let obj = GatedObjective::new(study, profile, map.clone()).with_progress(progress);
+    let start_x = map.unit(&Design {
+        assist_law: law,
+        ..*start_design
+    });
+    let result: Result<search::SearchResult, SearchError> = if map.free.is_empty() {
+        match obj.evaluate_batch(std::slice::from_ref(&start_x)).pop() {
+            Some(Eval::Feasible(v)) => Ok(search::SearchResult {
+                best_x: start_x.clone(),
+                best_value: v,
+                evaluations: 1,
+                history: Vec::new(),
+            }),
+            _ => Err(SearchError::NoFeasiblePoint { evaluations: 1 }),
+        }
+    } else {
+        search::multistart(&obj, ms, nm, Some(&start_x))
+    };
+    let result = match result {
+        Ok(r) if obj.tuner.is_active() => {
+            progress(&format!(
+                "{} law: retuning the controller gains around the best design",
+                law.name()
+            ));
+            obj.enable_tuning();
+            Ok(codesign(&obj, r, ms, nm))
+        }
+        other => other,
+    };
+    let mut entry = LawSearch {
+        law,
+        free: map
+            .free
+            .iter()
+            .map(|&i| VARIABLES[i].key.to_string())
+            .collect(),
+        history: Vec::new(),
+        evaluations: 0,
+        best: None,
+        failure: None,
+    };
+    match result {
+        Ok(r) => {
+            let kpis = obj.confirm_best(CONFIRM_CHECKS);
+            if kpis.is_none() {
+                entry.failure = Some("no design passed the transient checks".into());
+            }
+            entry.history = r.history;
+            entry.best = kpis;
+        }
+        Err(e) => entry.failure = Some(e.to_string()),
+    }
+    (entry, obj)
 }

@@ -16,16 +16,16 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::search::{Eval, Objective};
-use crate::design::{Design, Gains};
+use crate::design::{Design, N_VARIABLES, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, BinResult, Evaluation};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
-use crate::plant::Ship;
+use crate::params::gains::Gains;
+use crate::plant::{Ship, ShipError};
 use crate::profile::Profile;
-use crate::solve::steady::Validity;
 use crate::study::{DesignVar, Objective as Goal, Study};
-use crate::transient::{run, KeyFigures, Run, ScenarioSpec};
+use crate::transient::{run, KeyFigures, Run, ScenarioSpec, TransientError, TransientLimit};
 
 /// A candidate is checked in transients when it beats the incumbent by more than this fraction;
 /// closer ones stay "pending" and the search's final best is checked at the end
@@ -37,19 +37,11 @@ pub const CHECK_MARGIN: f64 = 1e-3;
 /// local searches approach a bound asymptotically through their box transform).
 pub const BOUND_TOL: f64 = 1e-2;
 
-/// Names of the continuous design variables, in [`Design`] order.
-pub const VARIABLES: [&str; 4] = [
-    "d_pipe_m",
-    "bleed_limit",
-    "assist_rating_kw",
-    "droop_gain_w_per_pa",
-];
-
 /// The continuous design variables of a study and the assist law of one search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignMap {
     /// Bounds and start of each variable (SI: the rating in W), in [`VARIABLES`] order.
-    pub vars: [DesignVar; 4],
+    pub vars: [DesignVar; N_VARIABLES],
     /// The assist law held by this search.
     pub law: AssistLaw,
     /// Indices of the free (not fixed) variables; the droop gain is fixed for the astatic law,
@@ -64,10 +56,10 @@ impl DesignMap {
     /// The map of `study` for assist law `law`.
     pub fn new(study: &Study, law: AssistLaw) -> Self {
         let d = &study.design;
-        let vars = [d.d_pipe, d.bleed_limit, d.assist_rating, d.droop_gain];
-        let free = (0..4)
+        let vars = VARIABLES.map(|v| *(v.space)(d));
+        let free = (0..N_VARIABLES)
             .filter(|&i| !vars[i].fixed && vars[i].max > vars[i].min)
-            .filter(|&i| !(i == 3 && law != AssistLaw::Droop))
+            .filter(|&i| VARIABLES[i].law.is_none_or(|only| only == law))
             .collect();
         DesignMap {
             vars,
@@ -77,8 +69,8 @@ impl DesignMap {
         }
     }
 
-    /// Physical values of all four variables at unit-box point `x` (fixed ones at their start).
-    pub fn values(&self, x: &[f64]) -> [f64; 4] {
+    /// Physical values of all the variables at unit-box point `x` (fixed ones at their start).
+    pub fn values(&self, x: &[f64]) -> [f64; N_VARIABLES] {
         let mut v = self.vars.map(|d| d.start);
         for (k, &i) in self.free.iter().enumerate() {
             let d = &self.vars[i];
@@ -89,25 +81,12 @@ impl DesignMap {
 
     /// The design at unit-box point `x`.
     pub fn design(&self, x: &[f64]) -> Design {
-        let v = self.values(x);
-        Design {
-            d_pipe_m: v[0],
-            bleed_limit: v[1],
-            assist_rating_w: v[2],
-            droop_gain_w_per_pa: v[3],
-            assist_law: self.law,
-            gains: self.gains,
-        }
+        Design::from_values(self.values(x), self.law, self.gains)
     }
 
     /// The unit-box point of a design's free variables.
     pub fn unit(&self, d: &Design) -> Vec<f64> {
-        let v = [
-            d.d_pipe_m,
-            d.bleed_limit,
-            d.assist_rating_w,
-            d.droop_gain_w_per_pa,
-        ];
+        let v = d.values();
         self.free
             .iter()
             .map(|&i| {
@@ -125,14 +104,63 @@ impl DesignMap {
             .zip(x)
             .filter_map(|(&i, &u)| {
                 if u <= BOUND_TOL {
-                    Some(format!("{} (lower)", VARIABLES[i]))
+                    Some(format!("{} (lower)", VARIABLES[i].key))
                 } else if u >= 1.0 - BOUND_TOL {
-                    Some(format!("{} (upper)", VARIABLES[i]))
+                    Some(format!("{} (upper)", VARIABLES[i].key))
                 } else {
                     None
                 }
             })
             .collect()
+    }
+}
+
+/// One failure of a design's transient checks, shown (and serialised) as `run: limit` or as the
+/// reason a run could not be made.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TransientFailure {
+    /// A §4.5 limit broken in one run.
+    Limit {
+        /// The run's scenario name (`…/switch-off` for the window after the switch-off).
+        run: String,
+        /// The limit broken.
+        limit: TransientLimit,
+    },
+    /// A run that could not be set up or completed.
+    Stopped(RunError),
+}
+
+/// Why one of a design's transient runs could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The bin's loading condition is not one of the profile's.
+    #[error("unknown condition {0}")]
+    UnknownCondition(String),
+    /// The plant cannot be set up in the condition.
+    #[error(transparent)]
+    Ship(#[from] ShipError),
+    /// The run stopped (its initial steady state or the integrator failed).
+    #[error("{run}: {source}")]
+    Stopped {
+        /// The run's scenario name.
+        run: String,
+        /// Why it stopped.
+        source: TransientError,
+    },
+}
+
+impl std::fmt::Display for TransientFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TransientFailure::Limit { run, limit } => write!(f, "{run}: {limit}"),
+            TransientFailure::Stopped(reason) => write!(f, "{reason}"),
+        }
+    }
+}
+
+impl Serialize for TransientFailure {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
     }
 }
 
@@ -147,8 +175,56 @@ pub struct TransientChecks {
     pub runs: Vec<KeyFigures>,
     /// Every limit held in every run.
     pub passed: bool,
-    /// `run: limit` for every limit broken (or the integrator's stop reason).
-    pub violated: Vec<String>,
+    /// Every limit broken, per run (or the reason a run could not be made).
+    pub violated: Vec<TransientFailure>,
+}
+
+impl TransientChecks {
+    /// The failures as text, `run: limit` joined by `sep`.
+    pub fn violations(&self, sep: &str) -> String {
+        let text: Vec<String> = self.violated.iter().map(ToString::to_string).collect();
+        text.join(sep)
+    }
+}
+
+/// What is known of a design's feasibility (the `status` column of the designs table).
+#[derive(Debug, Clone, PartialEq)]
+pub enum DesignStatus {
+    /// Feasible at every profile bin; its transients were not checked, because it did not beat
+    /// the incumbent.
+    SteadyFeasible,
+    /// Feasible, and every transient limit held.
+    TransientsPassed,
+    /// The transient checks failed.
+    TransientsFailed(Vec<TransientFailure>),
+}
+
+impl DesignStatus {
+    /// Whether the design may be reported (not rejected by its transient checks).
+    pub fn is_feasible(&self) -> bool {
+        !matches!(self, DesignStatus::TransientsFailed(_))
+    }
+}
+
+impl std::fmt::Display for DesignStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DesignStatus::SteadyFeasible => {
+                f.write_str("feasible (transients not checked: not above the incumbent)")
+            }
+            DesignStatus::TransientsPassed => f.write_str("feasible (transients passed)"),
+            DesignStatus::TransientsFailed(v) => {
+                let text: Vec<String> = v.iter().map(ToString::to_string).collect();
+                write!(f, "infeasible: transient {}", text.join("; "))
+            }
+        }
+    }
+}
+
+impl Serialize for DesignStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
 }
 
 /// Key performance indicators of one evaluated design (a row of the designs table).
@@ -170,8 +246,8 @@ pub struct DesignKpis {
     pub payback_yr: Option<f64>,
     /// Transient checks, if the design was a candidate incumbent.
     pub transient: Option<TransientChecks>,
-    /// "feasible", "feasible (transients not checked: below the incumbent)", or why not.
-    pub status: String,
+    /// Feasible with or without transient checks, or why not.
+    pub status: DesignStatus,
 }
 
 impl DesignKpis {
@@ -188,9 +264,9 @@ impl DesignKpis {
 pub fn with_checks(kpis: DesignKpis, checks: TransientChecks) -> DesignKpis {
     DesignKpis {
         status: if checks.passed {
-            "feasible (transients passed)".into()
+            DesignStatus::TransientsPassed
         } else {
-            format!("infeasible: transient {}", checks.violated.join("; "))
+            DesignStatus::TransientsFailed(checks.violated.clone())
         },
         transient: Some(checks),
         ..kpis
@@ -203,20 +279,18 @@ pub struct PlantObjective<'a> {
     pub study: &'a Study,
     /// The operating profile.
     pub profile: &'a Profile,
-    /// Model validity.
-    pub validity: Validity,
     /// Variables and law.
     pub map: DesignMap,
-    cache: Mutex<HashMap<[u64; 4], DesignKpis>>,
+    cache: Mutex<HashMap<[u64; N_VARIABLES], DesignKpis>>,
     incumbent: Mutex<Option<f64>>,
-    order: Mutex<Vec<[u64; 4]>>,
+    order: Mutex<Vec<[u64; N_VARIABLES]>>,
     progress: Option<&'a (dyn Fn(&str) + Sync)>,
     /// The profile's β = 0 baselines on the study plant, solved at the first evaluation (they do
     /// not depend on the design).
     baselines: OnceLock<Baselines>,
 }
 
-fn key(v: &[f64; 4]) -> [u64; 4] {
+fn key(v: &[f64; N_VARIABLES]) -> [u64; N_VARIABLES] {
     v.map(f64::to_bits)
 }
 
@@ -248,17 +322,16 @@ pub fn transient_runs(
     profile: &Profile,
     design: &Design,
     bin: &BinResult,
-    validity: &Validity,
-) -> Vec<Result<Run, String>> {
+) -> Vec<Result<Run, RunError>> {
     let plant = design.apply(&study.plant);
     let Some(pc) = profile.conditions.iter().find(|c| c.name == bin.condition) else {
-        return vec![Err(format!("unknown condition {}", bin.condition))];
+        return vec![Err(RunError::UnknownCondition(bin.condition.clone()))];
     };
     let mut cond = pc.condition.clone();
     cond.k = cond.k.map(|k| k * (1.0 + bin.resistance_margin));
     let ship = match Ship::with_condition(&plant, &cond) {
         Ok(s) => s,
-        Err(e) => return vec![Err(e.to_string())],
+        Err(e) => return vec![Err(e.into())],
     };
     [ControlMode::EngineSpeed, ControlMode::ShipSpeed]
         .par_iter()
@@ -273,7 +346,10 @@ pub fn transient_runs(
                 t_off: Some(320.0),
                 t_end: 600.0,
             };
-            run(&ship, &spec, validity).map_err(|e| format!("{}: {e}", spec.name))
+            run(&ship, &spec).map_err(|source| RunError::Stopped {
+                run: spec.name.clone(),
+                source,
+            })
         })
         .collect()
 }
@@ -285,7 +361,6 @@ pub fn transient_checks(
     profile: &Profile,
     design: &Design,
     bin: &BinResult,
-    validity: &Validity,
 ) -> TransientChecks {
     let mut checks = TransientChecks {
         condition: bin.condition.clone(),
@@ -294,19 +369,22 @@ pub fn transient_checks(
         passed: true,
         violated: Vec::new(),
     };
-    for r in transient_runs(study, profile, design, bin, validity) {
+    for r in transient_runs(study, profile, design, bin) {
         match r {
             Ok(run) => {
                 let mut off = run.figures;
                 off.scenario = format!("{}/switch-off", off.scenario);
                 for f in run.switch_on.into_iter().chain([off]) {
-                    for v in &f.violated {
-                        checks.violated.push(format!("{}: {v}", f.scenario));
+                    for &limit in &f.violated {
+                        checks.violated.push(TransientFailure::Limit {
+                            run: f.scenario.clone(),
+                            limit,
+                        });
                     }
                     checks.runs.push(f);
                 }
             }
-            Err(e) => checks.violated.push(e),
+            Err(e) => checks.violated.push(TransientFailure::Stopped(e)),
         }
     }
     checks.passed = checks.violated.is_empty();
@@ -319,7 +397,6 @@ impl<'a> PlantObjective<'a> {
         PlantObjective {
             study,
             profile,
-            validity: Validity { j_max: study.j_max },
             map,
             cache: Mutex::new(HashMap::new()),
             incumbent: Mutex::new(None),
@@ -343,13 +420,12 @@ impl<'a> PlantObjective<'a> {
         let s = self.study;
         let baselines = self
             .baselines
-            .get_or_init(|| Baselines::solve(&s.plant, self.profile, &self.validity));
+            .get_or_init(|| Baselines::solve(&s.plant, self.profile));
         let eval = evaluate_with_baselines(
             &s.plant,
             self.profile,
             design,
             s.optimiser.policy,
-            &self.validity,
             baselines,
         );
         let t = totals(&eval, s.fuel.carbon_factor);
@@ -365,7 +441,7 @@ impl<'a> PlantObjective<'a> {
             npv_usd: econ.npv(capital, t.fuel_saved_t),
             payback_yr: econ.payback_yr(capital, t.fuel_saved_t),
             transient: None,
-            status: "feasible (transients not checked: not above the incumbent)".into(),
+            status: DesignStatus::SteadyFeasible,
         };
         (kpis, eval)
     }
@@ -381,7 +457,7 @@ impl<'a> PlantObjective<'a> {
     /// design that never runs the ALS has nothing to check and passes.
     pub(crate) fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
         match demanding_bin(eval, self.profile) {
-            Some(bin) => transient_checks(self.study, self.profile, design, bin, &self.validity),
+            Some(bin) => transient_checks(self.study, self.profile, design, bin),
             None => TransientChecks {
                 condition: String::new(),
                 speed_kn: 0.0,
@@ -397,13 +473,7 @@ impl<'a> PlantObjective<'a> {
     /// `None` if no design passes.
     pub fn confirm(&self, best: &Design) -> Option<DesignKpis> {
         let goal = self.study.optimiser.objective;
-        let v = [
-            best.d_pipe_m,
-            best.bleed_limit,
-            best.assist_rating_w,
-            best.droop_gain_w_per_pa,
-        ];
-        let k = key(&v);
+        let k = key(&best.values());
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         let entry = cache.get(&k).cloned()?;
         if entry.transient.is_none() {
@@ -424,7 +494,7 @@ impl<'a> PlantObjective<'a> {
         let goal = self.study.optimiser.objective;
         match &k.transient {
             Some(t) if !t.passed => Eval::Infeasible {
-                reason: t.violated.join("; "),
+                reason: t.violations("; "),
             },
             _ => Eval::Feasible(k.objective(goal)),
         }
@@ -439,7 +509,7 @@ impl Objective for PlantObjective<'_> {
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Eval> {
         let goal = self.study.optimiser.objective;
         let designs: Vec<Design> = xs.iter().map(|x| self.map.design(x)).collect();
-        let keys: Vec<[u64; 4]> = xs.iter().map(|x| key(&self.map.values(x))).collect();
+        let keys: Vec<[u64; N_VARIABLES]> = xs.iter().map(|x| key(&self.map.values(x))).collect();
         // 1. Steady evaluation of the designs not yet cached (parallel).
         let fresh: Vec<(usize, DesignKpis, Evaluation)> = {
             let cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());

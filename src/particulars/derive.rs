@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use crate::emissions::ShipType;
+use crate::cii::ShipType;
 use crate::model::engine::friction_mep;
 use crate::model::hull::fit_condition;
 use crate::model::propeller::PD_RANGE;

@@ -10,7 +10,7 @@ use toml::Spanned;
 
 use super::derive::{hm_block_coefficient, midship_coefficient, LWL_PER_LPP_LADEN};
 use super::{Draft, EngineParticulars, Particulars, PropellerParticulars};
-use crate::emissions::ShipType;
+use crate::cii::ShipType;
 use crate::study::input::{self, format_number, Checker, InputError, Interval};
 use crate::units::kn_to_mps;
 

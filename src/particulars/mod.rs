@@ -26,7 +26,7 @@ pub mod text;
 use std::fmt;
 use std::path::Path;
 
-use crate::emissions::ShipType;
+use crate::cii::ShipType;
 use crate::study::InputError;
 
 pub use input::{load, parse};

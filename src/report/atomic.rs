@@ -77,6 +77,14 @@ pub enum OutputError {
         /// polars' message, as one line.
         message: String,
     },
+    /// A record could not be serialised as JSON.
+    #[error("{}: cannot serialise as JSON: {source}", .path.display())]
+    Json {
+        /// The file being produced.
+        path: PathBuf,
+        /// serde_json's error.
+        source: serde_json::Error,
+    },
     /// plotters failed while drawing a figure.
     #[error("{}: cannot draw figure: {message}", .path.display())]
     Draw {
@@ -91,6 +99,18 @@ pub enum OutputError {
         /// What failed.
         message: String,
     },
+}
+
+/// `value` as pretty-printed JSON for the file `path`; [`OutputError::Json`] if it cannot be
+/// serialised (a map with non-string keys, a failing `Serialize`).
+pub fn json_text<T: serde::Serialize + ?Sized>(
+    path: &Path,
+    value: &T,
+) -> Result<String, OutputError> {
+    serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Collapses a possibly multi-line message (polars and plotters produce some) into one line.
@@ -222,4 +242,28 @@ pub(crate) fn clip(text: &str) -> String {
         out.push('…');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A value serde_json refuses (a map keyed by pairs) is an error naming the file, with
+    /// serde_json's error as its source, never an empty file.
+    #[test]
+    fn unserialisable_json_is_an_error() {
+        let map = std::collections::BTreeMap::from([((1, 2), 3)]);
+        let e = json_text(Path::new("out/summary.json"), &map).unwrap_err();
+        assert!(matches!(e, OutputError::Json { .. }), "{e:?}");
+        assert!(
+            e.to_string()
+                .starts_with("out/summary.json: cannot serialise as JSON"),
+            "{e}"
+        );
+        assert!(std::error::Error::source(&e).is_some());
+        assert_eq!(
+            json_text(Path::new("a.json"), &[1, 2]).unwrap(),
+            "[\n  1,\n  2\n]"
+        );
+    }
 }

@@ -4,6 +4,7 @@
 //! and saving (MODEL.md §4.4). The same data as `optimum_bins.csv`.
 
 use crate::evaluate::{BinResult, Evaluation};
+use crate::plant::steady::Limit;
 use crate::units::S_PER_H;
 
 /// Why the policy runs the ALS in bin `b`, or why it does not.
@@ -16,10 +17,10 @@ pub fn bin_reason(b: &BinResult) -> String {
         Some(Err(e)) => format!("ALS point not solved: {e}"),
         Some(Ok(_)) if b.als_on => "feasible and saves fuel".into(),
         Some(Ok(p)) if !p.violated.is_empty() => {
-            format!("binding limit: {}", p.violated.join(", "))
+            format!("binding limit: {}", Limit::names(&p.violated).join(", "))
         }
         Some(Ok(p)) if p.net_saving <= 0.0 => "saves no fuel".into(),
-        Some(Ok(p)) => p.status.clone(),
+        Some(Ok(p)) => p.status.to_string(),
     }
 }
 

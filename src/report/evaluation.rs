@@ -7,14 +7,14 @@ use std::path::Path;
 use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
 use serde_json::{json, Value};
 
-use super::atomic::{write_atomic, OutputError};
+use super::atomic::{json_text, write_atomic, OutputError};
 use super::provenance::Provenance;
 use super::table::{frame, write_table_with_metadata, Column};
-use crate::design::Design;
+use crate::design::{Design, VARIABLES};
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
 use crate::evaluate::{BinResult, Evaluation};
+use crate::plant::steady::SteadyPoint;
 use crate::profile::Profile;
-use crate::solve::steady::{SteadyPoint, Validity};
 use crate::study::Study;
 use crate::units::S_PER_H;
 
@@ -384,19 +384,15 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
 
 /// A design with file-boundary units (kW for the rating).
 pub fn design_json(d: &Design) -> Value {
-    let mut v = json!({
-        "d_pipe_m": d.d_pipe_m,
-        "bleed_limit": d.bleed_limit,
-        "assist_rating_kw": d.assist_rating_w / 1e3,
-        "droop_gain_w_per_pa": d.droop_gain_w_per_pa,
-        "assist_law": d.assist_law.name(),
-    });
-    if let Value::Object(m) = &mut v {
-        for g in &crate::design::GAINS {
-            m.insert(g.key.into(), json!((g.get)(&d.gains)));
-        }
+    let mut m = serde_json::Map::new();
+    for v in &VARIABLES {
+        m.insert(v.key.into(), json!(v.to_file((v.get)(d))));
     }
-    v
+    m.insert("assist_law".into(), json!(d.assist_law.name()));
+    for g in &crate::params::gains::GAINS {
+        m.insert(g.key.into(), json!((g.get)(&d.gains)));
+    }
+    Value::Object(m)
 }
 
 /// A short readable summary for the terminal.
@@ -478,7 +474,6 @@ pub fn write_evaluation(
     study: &Study,
     prof: &Profile,
     eval: &Evaluation,
-    validity: &Validity,
     provenance: Option<&Provenance>,
     dir: &Path,
 ) -> Result<(), OutputError> {
@@ -491,10 +486,8 @@ pub fn write_evaluation(
     if let (Some(p), Value::Object(m)) = (provenance, &mut summary) {
         m.insert("provenance".into(), json!(p));
     }
-    let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
-    write_atomic(&dir.join("summary.json"), text.as_bytes()).map_err(|source| OutputError::Io {
-        path: dir.join("summary.json"),
-        source,
-    })?;
-    super::evaluation_figures::write_figures(study, prof, eval, validity, dir)
+    let path = dir.join("summary.json");
+    let text = json_text(&path, &summary)?;
+    write_atomic(&path, text.as_bytes()).map_err(|source| OutputError::Io { path, source })?;
+    super::evaluation_figures::write_figures(study, prof, eval, dir)
 }

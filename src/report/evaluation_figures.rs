@@ -13,7 +13,6 @@ use crate::design::Design;
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
 use crate::profile::Profile;
-use crate::solve::steady::Validity;
 use crate::study::Study;
 
 /// The design in a few words for titles: law, d_p, β_lim, W_as,max and (droop law) K_d.
@@ -137,7 +136,6 @@ pub(crate) fn write_figures(
     study: &Study,
     prof: &Profile,
     eval: &Evaluation,
-    validity: &Validity,
     dir: &Path,
 ) -> Result<(), OutputError> {
     profile_hours(prof, eval, dir)?;
@@ -166,7 +164,7 @@ pub(crate) fn write_figures(
         dir,
         "saving_vs_speed",
     )?;
-    feasibility_maps(study, prof, eval, validity, dir)?;
+    feasibility_maps(study, prof, eval, dir)?;
     fuel_breakdown(study, eval, dir)
 }
 
@@ -214,20 +212,12 @@ fn feasibility_maps(
     study: &Study,
     prof: &Profile,
     eval: &Evaluation,
-    validity: &Validity,
     dir: &Path,
 ) -> Result<(), OutputError> {
     let betas: Vec<f64> = (1..=12).map(|k| 0.025 * k as f64).collect();
     for pc in &prof.conditions {
         let sp: Vec<f64> = pc.bins.iter().map(|b| b.speed_kn).collect();
-        let map = feasibility_map(
-            &study.plant,
-            &pc.condition,
-            &eval.design,
-            &sp,
-            &betas,
-            validity,
-        );
+        let map = feasibility_map(&study.plant, &pc.condition, &eval.design, &sp, &betas);
         render_heatmap(
             &Heatmap {
                 title: format!(

@@ -12,10 +12,10 @@ use super::figure::{
 };
 use super::optimise_report::Exploration;
 use super::transient_report::{write_figures, SetInfo};
-use crate::design::Design;
-use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, DISPLAY_SCALE, LABELS};
+use crate::design::{Design, N_VARIABLES, VARIABLES};
+use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::limit_prices::LimitPrices;
-use crate::optimise::problem::{DesignKpis, VARIABLES};
+use crate::optimise::problem::DesignKpis;
 use crate::optimise::Outcome;
 use crate::study::Study;
 use crate::transient::Run;
@@ -48,14 +48,9 @@ fn law_look(law: &str) -> (Colour, Marker) {
 }
 
 /// The design's variables as `[d_p, β_lim, W_as,max, K_d]` in display units.
-fn display(d: &Design) -> [f64; 4] {
-    let v = [
-        d.d_pipe_m,
-        d.bleed_limit,
-        d.assist_rating_w,
-        d.droop_gain_w_per_pa,
-    ];
-    std::array::from_fn(|i| v[i] * DISPLAY_SCALE[i])
+fn display(d: &Design) -> [f64; N_VARIABLES] {
+    let v = d.values();
+    std::array::from_fn(|i| VARIABLES[i].display(v[i]))
 }
 
 /// Writes every figure of the report into `dir`; returns `(stem, caption)` per figure, in the
@@ -165,7 +160,7 @@ fn design_maps(
     for g in maps {
         let stem = format!(
             "map_{}_{}_{}",
-            g.law, VARIABLES[g.x_var], VARIABLES[g.y_var]
+            g.law, VARIABLES[g.x_var].key, VARIABLES[g.y_var].key
         );
         let fixed = g
             .fixed
@@ -197,8 +192,8 @@ fn design_maps(
                 g.law,
                 if optimum { " (optimum's law)" } else { "" }
             ),
-            x_label: LABELS[g.x_var].into(),
-            y_label: LABELS[g.y_var].into(),
+            x_label: VARIABLES[g.x_var].label.into(),
+            y_label: VARIABLES[g.y_var].label.into(),
             value_label: ylab.into(),
             x: g.x.clone(),
             y: g.y.clone(),
@@ -235,7 +230,7 @@ fn design_maps(
             stem,
             format!(
                 "Design map ({} law): {} × {}",
-                g.law, LABELS[g.x_var], LABELS[g.y_var]
+                g.law, VARIABLES[g.x_var].label, VARIABLES[g.y_var].label
             ),
         ));
     }
@@ -488,10 +483,10 @@ fn sens_label(s: &Sensitivity) -> String {
         format!(" {}", s.unit)
     };
     format!(
-        "{} = {}{unit} (±{:.0} %)",
+        "{} = {}{unit} ({})",
         s.parameter,
         round4(s.base_value),
-        100.0 * s.step
+        s.step_text()
     )
 }
 

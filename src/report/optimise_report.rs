@@ -9,17 +9,18 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 
-use super::atomic::{write_atomic, OutputError};
+use super::atomic::{json_text, write_atomic, OutputError};
 use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
 use super::provenance::Provenance;
 use super::table::{frame, write_table_with_metadata, Column};
-use crate::design::GAINS;
+use crate::design::VARIABLES;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::{DesignKpis, TransientChecks};
 use crate::optimise::Outcome;
+use crate::params::gains::GAINS;
 use crate::profile::Profile;
 use crate::study::Study;
 use crate::transient::Run;
@@ -58,30 +59,18 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 
 fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, OutputError> {
     let d = &outcome.evaluated;
-    let mut columns = vec![
-        Column::Str(
-            "assist_law".into(),
-            d.iter()
-                .map(|k| k.design.assist_law.name().to_string())
-                .collect(),
-        ),
-        Column::F64(
-            "d_pipe_m".into(),
-            d.iter().map(|k| k.design.d_pipe_m).collect(),
-        ),
-        Column::F64(
-            "bleed_limit_frac".into(),
-            d.iter().map(|k| k.design.bleed_limit).collect(),
-        ),
-        Column::F64(
-            "assist_rating_kw".into(),
-            d.iter().map(|k| k.design.assist_rating_w / 1e3).collect(),
-        ),
-        Column::F64(
-            "droop_gain_w_per_pa".into(),
-            d.iter().map(|k| k.design.droop_gain_w_per_pa).collect(),
-        ),
-    ];
+    let mut columns = vec![Column::Str(
+        "assist_law".into(),
+        d.iter()
+            .map(|k| k.design.assist_law.name().to_string())
+            .collect(),
+    )];
+    for v in &VARIABLES {
+        columns.push(Column::F64(
+            v.column.into(),
+            d.iter().map(|k| v.to_file((v.get)(&k.design))).collect(),
+        ));
+    }
     for g in &GAINS {
         columns.push(Column::F64(
             g.column.into(),
@@ -116,7 +105,7 @@ fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, Output
         ),
         Column::Str(
             "status".into(),
-            d.iter().map(|k| k.status.clone()).collect(),
+            d.iter().map(|k| k.status.to_string()).collect(),
         ),
     ]);
     frame(columns)
@@ -128,7 +117,7 @@ pub fn codesign_sentence(c: &TransientChecks) -> String {
     if c.passed {
         "passes every transient limit too (the retuned gains have more margin)".into()
     } else {
-        format!("fails {}", c.violated.join(", "))
+        format!("fails {}", c.violations(", "))
     }
 }
 
@@ -331,8 +320,6 @@ pub fn verdict(study: &Study, outcome: &Outcome) -> String {
 
 fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Exploration) -> String {
     let b = &outcome.best;
-    let s = &outcome.start;
-    let d = &b.design;
     let mut m = format!(
         "# ALS design optimisation: {}\n\n{}\n\nProfile **{}** ({:.0} h/yr), policy **{}**, objective **{}**.\n\n",
         study.name,
@@ -343,6 +330,32 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         objective_label(study.optimiser.objective)
     );
     m.push_str(&format!("**Verdict:** {}\n\n", verdict(study, outcome)));
+    m.push_str(&optimum_md(outcome, ex));
+    m.push_str(&bins_md(&outcome.best_eval));
+    m.push_str(&emissions_md(
+        study,
+        &outcome.best_eval,
+        b.capital_usd,
+        b.fuel_saved_t,
+    ));
+    m.push_str(&transients_md(ex));
+    m.push_str(&searches_md(outcome));
+    m.push_str(&sensitivity_md(ex));
+    if let Some(lp) = &ex.limit_prices {
+        m.push_str(&limit_prices_md(lp));
+    }
+    if let Some(p) = &ex.provenance {
+        m.push_str(&p.md());
+    }
+    m
+}
+
+/// The "Optimum" section: the optimum against the start design, its gains, active bounds.
+fn optimum_md(outcome: &Outcome, ex: &Exploration) -> String {
+    let b = &outcome.best;
+    let s = &outcome.start;
+    let d = &b.design;
+    let mut m = String::new();
     m.push_str("## Optimum\n\n| | optimum | start design |\n|---|---|---|\n");
     let rows = [
         (
@@ -434,13 +447,12 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     {
         m.push_str("In this model a larger pipe never costs fuel, so with the fuel objective the pipe diameter sits on its upper bound; the NPV objective prices the pipe.\n");
     }
-    m.push_str(&bins_md(&outcome.best_eval));
-    m.push_str(&emissions_md(
-        study,
-        &outcome.best_eval,
-        b.capital_usd,
-        b.fuel_saved_t,
-    ));
+    m
+}
+
+/// The transient checks of the optimum (MODEL.md §4.5).
+fn transients_md(ex: &Exploration) -> String {
+    let mut m = String::new();
     m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
     match &ex.checks {
         Some(c) => {
@@ -448,7 +460,7 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
                 "At the most demanding ALS-on bin ({} {:.1} kn): {}.\n\n| run | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|\n",
                 c.condition,
                 c.speed_kn,
-                if c.passed { "all limits hold".to_string() } else { format!("violated: {}", c.violated.join(", ")) }
+                if c.passed { "all limits hold".to_string() } else { format!("violated: {}", c.violations(", ")) }
             ));
             for f in &c.runs {
                 m.push_str(&format!(
@@ -464,6 +476,12 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         }
         None => m.push_str("The optimum never runs the ALS, so there is no transient to check.\n"),
     }
+    m
+}
+
+/// The searches run, one row per assist law.
+fn searches_md(outcome: &Outcome) -> String {
+    let mut m = String::new();
     m.push_str("\n## Searches\n\n| assist law | free variables | designs evaluated | best fuel saved [t/yr] | note |\n|---|---|---|---|---|\n");
     for s in &outcome.searches {
         m.push_str(&format!(
@@ -479,25 +497,25 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
         "\n{} designs evaluated over the profile in {:.1} s.\n",
         outcome.evaluations, outcome.wall_s
     ));
+    m
+}
+
+/// The one-at-a-time sensitivity of the optimum.
+fn sensitivity_md(ex: &Exploration) -> String {
+    let mut m = String::new();
     m.push_str("\n## Sensitivity of the optimum (one at a time: ±20 %, efficiencies ±5 %)\n\n| parameter | study value | step | fuel saved low [t/yr] | high [t/yr] | NPV low [USD] | NPV high [USD] |\n|---|---|---|---|---|---|---|\n");
     for s in &ex.sensitivity {
         m.push_str(&format!(
-            "| {} | {} {} | ±{:.0} % | {:.1} | {:.1} | {:.0} | {:.0} |\n",
+            "| {} | {} {} | {} | {:.1} | {:.1} | {:.0} | {:.0} |\n",
             s.parameter,
             super::optimise_figures::round4(s.base_value),
             if s.unit == "-" { "" } else { s.unit.as_str() },
-            100.0 * s.step,
+            s.step_text(),
             s.fuel_saved_low_t,
             s.fuel_saved_high_t,
             s.npv_low_usd,
             s.npv_high_usd
         ));
-    }
-    if let Some(lp) = &ex.limit_prices {
-        m.push_str(&limit_prices_md(lp));
-    }
-    if let Some(p) = &ex.provenance {
-        m.push_str(&p.md());
     }
     m
 }
@@ -556,7 +574,7 @@ fn contents(md: &str, dir: &Path) -> String {
     nav
 }
 
-fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
+fn html(md: &str, figures: &[(String, String)], dir: &Path) -> Result<String, OutputError> {
     let mut h = String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>airlube report</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}</style></head><body>\n");
     // Minimal Markdown: headings, tables (first row as header cells, numbers grouped by
     // thousands), paragraphs.
@@ -603,7 +621,8 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
     }
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for (stem, caption) in figures {
-        let svg = fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap_or_default();
+        let path = dir.join(format!("{stem}.svg"));
+        let svg = fs::read_to_string(&path).map_err(|source| OutputError::Io { path, source })?;
         let svg = svg.trim_start_matches(|c| c != '<');
         let svg = match svg.find("<svg") {
             Some(i) => &svg[i..],
@@ -614,7 +633,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> String {
         ));
     }
     h.push_str("</body></html>\n");
-    h
+    Ok(h)
 }
 
 /// Writes the whole report into `dir`, a staging folder of [`super::OutDir::publish`].
@@ -642,6 +661,13 @@ pub fn write_report(
         Column::Str(
             "parameter".into(),
             s.iter().map(|r| r.parameter.clone()).collect(),
+        ),
+        Column::Str("unit".into(), s.iter().map(|r| r.unit.clone()).collect()),
+        Column::F64("value".into(), s.iter().map(|r| r.base_value).collect()),
+        Column::F64("low_value".into(), s.iter().map(|r| r.low_value).collect()),
+        Column::F64(
+            "high_value".into(),
+            s.iter().map(|r| r.high_value).collect(),
         ),
         Column::F64(
             "fuel_saved_low_t_per_yr".into(),
@@ -671,12 +697,9 @@ pub fn write_report(
         write_atomic(&p, bytes).map_err(io_err(&p))
     };
     write("summary.md", md.as_bytes())?;
-    write("index.html", html(&md, &figs, dir).as_bytes())?;
+    write("index.html", html(&md, &figs, dir)?.as_bytes())?;
     let json = summary_json(study, profile, outcome, ex);
-    let text = serde_json::to_string_pretty(&json).map_err(|e| OutputError::InvalidData {
-        path: dir.join("summary.json"),
-        message: e.to_string(),
-    })?;
+    let text = json_text(&dir.join("summary.json"), &json)?;
     write("summary.json", text.as_bytes())?;
     Ok(())
 }

@@ -225,10 +225,7 @@ fn read_record<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, OutputErr
 
 /// Writes a JSON record atomically.
 fn write_record<T: Serialize>(path: &Path, record: &T) -> Result<(), OutputError> {
-    let text = serde_json::to_string_pretty(record).map_err(|e| OutputError::InvalidData {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let text = super::atomic::json_text(path, record)?;
     write_atomic(path, text.as_bytes()).map_err(io_at(path))
 }
 
@@ -564,6 +561,28 @@ fn check_journal_targets(dir: &Path, journal: &Journal) -> Result<(), OutputErro
     Ok(())
 }
 
+/// How long a claim waits for a held lock before it refuses the folder [s].
+///
+/// A lock is also held, for a moment, by a process this one is starting: between `fork` and
+/// `exec` the child shares every open file, the lock's too (close-on-exec closes it only at
+/// `exec`). A run that claims a folder just after an earlier claim in the same process would
+/// otherwise be refused while an unrelated child starts. A real concurrent run holds its lock
+/// for its whole duration, far longer than this.
+const LOCK_GRACE_S: f64 = 2.0;
+
+/// `try_lock` on `lock`, retried every 20 ms for up to [`LOCK_GRACE_S`] while it would block.
+fn lock_with_grace(lock: &File) -> Result<(), TryLockError> {
+    let start = std::time::Instant::now();
+    loop {
+        match lock.try_lock() {
+            Err(TryLockError::WouldBlock) if start.elapsed().as_secs_f64() < LOCK_GRACE_S => {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            other => return other,
+        }
+    }
+}
+
 /// Finishes what runs killed earlier left in `dir` (called with the lock held).
 fn recover(dir: &Path) -> Result<(), OutputError> {
     let journal_path = dir.join(JOURNAL);
@@ -637,7 +656,7 @@ impl OutDir {
                 path: requested.to_path_buf(),
                 source,
             })?;
-        match lock.try_lock() {
+        match lock_with_grace(&lock) {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 return Err(refused(

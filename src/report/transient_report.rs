@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::atomic::{write_atomic, OutputError};
+use super::atomic::{json_text, write_atomic, OutputError};
 use super::figure::{render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke};
 use super::table::{frame, write_table, Column};
 use crate::model::assist::AssistLaw;
@@ -45,8 +45,8 @@ pub fn write_run(run: &Run, dir: &Path) -> Result<(), OutputError> {
     ])?;
     let name = &run.spec.name;
     write_table(&mut df, dir, &format!("{name}_series"))?;
-    let json = serde_json::to_string_pretty(&run.figures).unwrap_or_default();
     let path = dir.join(format!("{name}_figures.json"));
+    let json = json_text(&path, &run.figures)?;
     write_atomic(&path, json.as_bytes()).map_err(|source| OutputError::Io { path, source })
 }
 

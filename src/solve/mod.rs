@@ -1,7 +1,6 @@
-//! Numerical solvers: bracketed scalar roots, damped Newton, the steady-state plant solve and the
-//! stiff integrator.
+//! Numerical solvers: bracketed scalar roots, damped Newton and the stiff integrator. Pure
+//! numerics: nothing here knows the plant (the plant's steady solve is [`crate::plant::steady`]).
 
 pub mod newton;
 pub mod ode;
 pub mod scalar;
-pub mod steady;

@@ -27,9 +27,12 @@ impl Default for NewtonOptions {
 
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]
-pub struct NewtonSolution<const N: usize> {
+pub struct NewtonSolution<const N: usize, A> {
     /// The root.
     pub x: SVector<f64, N>,
+    /// The by-products of the residual evaluation at the root (a caller that needs the quantities
+    /// the residuals were computed from need not evaluate them again).
+    pub aux: A,
     /// max |r_i| at the root.
     pub residual: f64,
     /// Newton iterations taken (the polishing step not counted).
@@ -117,7 +120,7 @@ fn newton_step<const N: usize>(
 /// Solves r(x) = 0 from `x0`.
 ///
 /// `residual` returns r(x) and any by-products `A` of its evaluation; `jacobian` gets x and those
-/// by-products and returns ∂r/∂x. Each iteration takes the Newton step and halves it (up to 30
+/// by-products and returns ∂r/∂x; the solution holds the by-products at the root. Each iteration takes the Newton step and halves it (up to 30
 /// times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more Newton step is
 /// taken, unless max |r_i| ≤ `polish_above` already, and kept if it does not increase ‖r‖₂:
 /// Newton converges quadratically, so the returned root is then accurate to rounding rather than
@@ -127,7 +130,7 @@ pub fn solve<const N: usize, A, R, J>(
     mut jacobian: J,
     x0: SVector<f64, N>,
     opts: &NewtonOptions,
-) -> Result<NewtonSolution<N>, NewtonError>
+) -> Result<NewtonSolution<N, A>, NewtonError>
 where
     R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
     J: FnMut(&SVector<f64, N>, &A) -> SMatrix<f64, N, N>,
@@ -145,8 +148,7 @@ where
                 (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, iteration));
             return Ok(polished(
                 &mut residual,
-                x,
-                r,
+                (x, r, aux),
                 polish,
                 iteration,
                 evaluations,
@@ -180,8 +182,7 @@ where
             (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, opts.max_iter));
         return Ok(polished(
             &mut residual,
-            x,
-            r,
+            (x, r, aux),
             polish,
             opts.max_iter,
             evaluations,
@@ -193,30 +194,30 @@ where
     })
 }
 
-/// The converged solution after the polishing step `step`, if any (kept only if it does not
-/// increase ‖r‖₂; a failed step leaves the converged point).
+/// The converged solution `(x, r, aux)` after the polishing step `step`, if any (kept only if it
+/// does not increase ‖r‖₂; a failed step leaves the converged point).
 fn polished<const N: usize, A, R>(
     residual: &mut R,
-    x: SVector<f64, N>,
-    r: SVector<f64, N>,
+    converged: (SVector<f64, N>, SVector<f64, N>, A),
     step: Option<Result<SVector<f64, N>, NewtonError>>,
     iterations: usize,
     evaluations: usize,
-) -> NewtonSolution<N>
+) -> NewtonSolution<N, A>
 where
     R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
 {
-    let (mut x, mut r, mut evaluations) = (x, r, evaluations);
+    let ((mut x, mut r, mut aux), mut evaluations) = (converged, evaluations);
     if let Some(Ok(step)) = step {
         let xt = x + step;
-        let (rt, _) = residual(&xt);
+        let (rt, at) = residual(&xt);
         evaluations += 1;
         if finite(&rt) && rt.norm_squared() <= r.norm_squared() {
-            (x, r) = (xt, rt);
+            (x, r, aux) = (xt, rt, at);
         }
     }
     NewtonSolution {
         x,
+        aux,
         residual: r.amax(),
         iterations,
         evaluations,
@@ -252,6 +253,8 @@ mod tests {
         // The polishing step leaves the root accurate to rounding, not to the tolerance.
         assert!((sol.x[0] - 2f64.ln()).abs() < 1e-15);
         assert!((sol.x[1] - (1.0 - 2f64.ln()).cbrt()).abs() < 1e-15);
+        // The by-products are those of the evaluation at the root returned.
+        assert_eq!(sol.aux, sol.x[0].exp());
     }
 
     #[test]

@@ -16,6 +16,7 @@ mod holtrop_mennen;
 pub mod input;
 pub mod overrides;
 pub mod plausibility;
+pub mod ranges;
 mod raw;
 mod regulation;
 mod validate;
@@ -24,10 +25,32 @@ use std::path::{Path, PathBuf};
 
 pub use input::InputError;
 
-use crate::evaluate::Policy;
+use serde::Serialize;
+
 use crate::model::assist::AssistLaw;
 pub use crate::model::control::ControlMode;
 use crate::params::Plant;
+
+/// How the ALS is run in a bin (MODEL.md §4.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Policy {
+    /// Reference policy: ALS at β = β_lim, ON iff that point is feasible and saves fuel.
+    #[serde(rename = "reference")]
+    Reference,
+    /// Richer policy: the largest feasible β ≤ β_lim per bin (bounded 1-D search), ON iff it saves.
+    #[serde(rename = "best-bleed")]
+    BestBleed,
+}
+
+impl Policy {
+    /// The label used in every output.
+    pub fn label(self) -> &'static str {
+        match self {
+            Policy::Reference => "reference",
+            Policy::BestBleed => "best-bleed",
+        }
+    }
+}
 
 /// A validated study: the plant at the design start point, the design space around it, the
 /// economics and settings of the optimiser, the operating profile to evaluate and the transient
@@ -59,9 +82,6 @@ pub struct Study {
     pub regulation: Option<Regulation>,
     /// Transient scenarios (MODEL.md §4.5), in file order.
     pub scenarios: Vec<Scenario>,
-    /// Highest propeller advance ratio J in scope of the B-series model (MODEL.md §1.5, §4.3 item
-    /// 10) [-]; to move into `params::Limits`.
-    pub j_max: f64,
 }
 
 /// The optimiser's design variables (MODEL.md §3, "Design variables of the optimiser and
@@ -78,7 +98,7 @@ pub struct DesignSpace {
     pub droop_gain: DesignVar,
     /// Assist law (MODEL.md §1.9.4).
     pub assist_law: LawChoice,
-    /// Bounds of the controller gains the optimiser may retune, in [`crate::design::GAINS`]
+    /// Bounds of the controller gains the optimiser may retune, in [`crate::params::gains::GAINS`]
     /// order (start: the `[controllers]` value); `None` keeps that gain at its `[controllers]`
     /// value.
     pub gains: [Option<DesignVar>; 4],
@@ -119,7 +139,7 @@ pub struct Fuel {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Regulation {
     /// CII ship type (MEPC.353(78), Table 1).
-    pub ship_type: crate::emissions::ShipType,
+    pub ship_type: crate::cii::ShipType,
     /// Deadweight DWT [t], in [1000, 500000]: the CII capacity (MEPC.352(78), §4.2).
     pub deadweight_t: f64,
     /// Year of the CII rating, in [2023, 2026] (the years of MEPC.338(76), Table 1).

@@ -110,12 +110,7 @@ pub fn mcr_propeller_speed(ship: &Ship<'_>) -> Option<f64> {
 }
 
 /// Checks 1–3 on the validated `plant`; `raw` and `c` locate the keys named in a refusal.
-pub(super) fn check(
-    plant: &Plant,
-    j_max: f64,
-    raw: &RawStudy,
-    c: &Checker<'_>,
-) -> Result<(), InputError> {
+pub(super) fn check(plant: &Plant, raw: &RawStudy, c: &Checker<'_>) -> Result<(), InputError> {
     bmep(plant, raw, c)?;
     for cond in &plant.conditions {
         let ship = Ship::with_condition(plant, cond).map_err(|e| {
@@ -126,7 +121,7 @@ pub(super) fn check(
             )
         })?;
         mcr_on_propeller_curve(&ship, raw, c)?;
-        advance_ratios(&ship, j_max, raw, c)?;
+        advance_ratios(&ship, plant.limits.j_max, raw, c)?;
     }
     Ok(())
 }

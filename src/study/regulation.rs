@@ -4,7 +4,7 @@
 use super::input::{Checker, InputError, Interval};
 use super::raw::RawRegulation;
 use super::Regulation;
-use crate::emissions::{ShipType, CII_YEARS};
+use crate::cii::{ShipType, CII_YEARS};
 
 /// Deadweight range [t]: from small coasters to the largest ore carriers and VLCCs.
 const DEADWEIGHT_T: (f64, f64) = (1000.0, 500_000.0);

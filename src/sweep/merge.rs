@@ -43,22 +43,20 @@ pub struct ShardRecord {
 }
 
 /// SHA-256 (lower-case hex) of the spec's canonical JSON (strings and integers only, fields in
-/// declaration order).
-pub fn spec_hash(spec: &SpecRecord) -> String {
-    let text = serde_json::to_string(spec).unwrap_or_default();
-    Sha256::digest(text.as_bytes())
+/// declaration order); the serialiser's error if the spec cannot be written as JSON.
+pub fn spec_hash(spec: &SpecRecord) -> Result<String, serde_json::Error> {
+    let text = serde_json::to_string(spec)?;
+    Ok(Sha256::digest(text.as_bytes())
         .iter()
         .map(|b| format!("{b:02x}"))
-        .collect()
+        .collect())
 }
 
 /// Writes a shard's rows and record into `dir`.
 pub fn write_shard(record: &ShardRecord, rows: &[Row], dir: &Path) -> Result<(), OutputError> {
     write_rows(rows, dir, PARTITION)?;
-    let text = serde_json::to_string_pretty(record).map_err(|e| OutputError::Frame {
-        message: e.to_string(),
-    })?;
     let path = crate::report::atomic::output_path(dir, "shard", "json")?;
+    let text = crate::report::atomic::json_text(&path, record)?;
     crate::report::write_atomic(&path, format!("{text}\n").as_bytes())
         .map_err(|source| OutputError::Io { path, source })
 }
@@ -78,7 +76,7 @@ fn read_record(dir: &Path) -> Result<ShardRecord, String> {
     if r.format != FORMAT {
         return Err(at(&format!("format {:?}, expected {FORMAT:?}", r.format)));
     }
-    if spec_hash(&r.spec) != r.spec_hash {
+    if spec_hash(&r.spec).map_err(|e| at(&e))? != r.spec_hash {
         return Err(at(&"the spec does not match its recorded spec_hash"));
     }
     if r.shards == 0 || r.shards > MAX_SHARDS || r.shard >= r.shards || r.designs > MAX_ROWS {

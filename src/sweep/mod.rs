@@ -22,6 +22,7 @@
 //!   design and the spec only (deterministic solves from the same baselines), so the union of
 //!   the shards' rows is the unsharded run's rows, whatever the thread count.
 
+pub mod figure;
 pub mod lhs;
 pub mod merge;
 pub mod robust;
@@ -37,7 +38,6 @@ use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::optimise::problem::{demanding_bin, transient_checks};
 use crate::params::Plant;
 use crate::profile::Profile;
-use crate::solve::steady::Validity;
 use crate::study::Study;
 use rows::{values_of, Row};
 use spec::{InputSample, SweepSpec};
@@ -144,15 +144,14 @@ fn transient_verdict(
     design: &Design,
     evals: &[&Evaluation],
 ) -> String {
-    let validity = Validity { j_max: study.j_max };
     match evals.iter().find_map(|e| demanding_bin(e, profile)) {
         None => "not needed: the ALS never runs".into(),
         Some(bin) => {
-            let c = transient_checks(study, profile, design, bin, &validity);
+            let c = transient_checks(study, profile, design, bin);
             if c.passed {
                 "passed".into()
             } else {
-                format!("failed: {}", c.violated.join("; "))
+                format!("failed: {}", c.violations("; "))
             }
         }
     }
@@ -166,11 +165,9 @@ fn design_rows(
     baselines: &Baselines,
 ) -> Vec<Row> {
     let (study, profile, spec) = (ctx.study, ctx.profile, ctx.spec);
-    let validity = Validity { j_max: study.j_max };
     let policy = spec.policy;
-    let eval_with = |plant: &Plant| {
-        evaluate_with_baselines(plant, profile, design, policy, &validity, baselines)
-    };
+    let eval_with =
+        |plant: &Plant| evaluate_with_baselines(plant, profile, design, policy, baselines);
     let evals: Vec<Evaluation> = if spec.varies_plant() {
         ctx.samples
             .iter()
@@ -237,8 +234,7 @@ pub fn run(
     shard: Shard,
     tick: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
-    let validity = Validity { j_max: study.j_max };
-    let baselines = Baselines::solve(&study.plant, profile, &validity);
+    let baselines = Baselines::solve(&study.plant, profile);
     let ctx = Context {
         study,
         profile,

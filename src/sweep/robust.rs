@@ -7,8 +7,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::rows::{Row, VALUE_COLUMNS};
+use super::rows::Row;
 use super::spec::SpecRecord;
+use crate::design::VARIABLES;
 use crate::report::table::{frame, write_table, Column};
 use crate::report::OutputError;
 
@@ -48,7 +49,7 @@ pub fn spread(values: &[f64]) -> Option<Spread> {
 pub struct DesignView {
     /// Design index.
     pub design: u64,
-    /// Design values in file units ([`VALUE_COLUMNS`]).
+    /// Design values in file units ([`VARIABLES`] order).
     pub d_pipe_m: f64,
     /// Bleed limit [-].
     pub bleed_limit: f64,
@@ -113,7 +114,7 @@ impl DesignView {
 
 /// The robust design: among the designs whose transient checks did not fail, the largest P10 of
 /// the annual fuel saved; ties go to the smaller capital cost, then to the lexicographically
-/// smaller design values ([`VALUE_COLUMNS`] order). `None` if no design is feasible.
+/// smaller design values ([`VARIABLES`] order). `None` if no design is feasible.
 pub fn robust(views: &[DesignView]) -> Option<&DesignView> {
     views
         .iter()
@@ -153,7 +154,8 @@ pub fn summary_json(spec: &SpecRecord, spec_hash: &str, rows: &[Row]) -> serde_j
 }
 
 /// Writes the sweep's results into `dir`: `samples.{csv,parquet}` (every row),
-/// `designs.{csv,parquet}` (the per-design view) and `summary.json`.
+/// `designs.{csv,parquet}` (the per-design view), the figure `robust.{png,svg}`
+/// ([`super::figure`]) and `summary.json`.
 pub fn write_results(
     spec: &SpecRecord,
     spec_hash: &str,
@@ -172,8 +174,8 @@ pub fn write_results(
         |v| v.assist_rating_kw,
         |v| v.droop_gain_w_per_pa,
     ];
-    for (name, get) in VALUE_COLUMNS.iter().zip(getters) {
-        cols.push(f(name, get));
+    for (var, get) in VARIABLES.iter().zip(getters) {
+        cols.push(f(var.column, get));
     }
     cols.push(Column::Str(
         "assist_law".into(),
@@ -200,12 +202,9 @@ pub fn write_results(
             message: crate::report::atomic::one_line(&e.to_string()),
         })?;
     write_table(&mut df, dir, "designs")?;
-    let text = serde_json::to_string_pretty(&summary_json(spec, spec_hash, rows)).map_err(|e| {
-        OutputError::Frame {
-            message: e.to_string(),
-        }
-    })?;
+    super::figure::write_robust_figure(&views, !spec.vary.is_empty(), dir)?;
     let path = crate::report::atomic::output_path(dir, "summary", "json")?;
+    let text = crate::report::atomic::json_text(&path, &summary_json(spec, spec_hash, rows))?;
     crate::report::write_atomic(&path, format!("{text}\n").as_bytes())
         .map_err(|source| OutputError::Io { path, source })
 }

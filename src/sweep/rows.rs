@@ -6,6 +6,7 @@ use std::path::Path;
 use polars::prelude::{Column as PlColumn, DataFrame, ParquetReader, SerReader};
 
 use super::spec::file_value;
+use crate::design::{N_VARIABLES, VARIABLES};
 use crate::report::table::write_table;
 use crate::report::OutputError;
 
@@ -17,7 +18,7 @@ pub struct Row {
     /// Uncertain-sample index.
     pub sample: u64,
     /// d_pipe_m, bleed_limit, assist_rating_kw, droop_gain_w_per_pa.
-    pub values: [f64; 4],
+    pub values: [f64; N_VARIABLES],
     /// Assist law name.
     pub assist_law: String,
     /// DR_max of the sample [-].
@@ -50,14 +51,6 @@ impl Row {
     }
 }
 
-/// Names of the design-value columns, in [`Row::values`] order.
-pub const VALUE_COLUMNS: [&str; 4] = [
-    "d_pipe_m",
-    "bleed_limit_frac",
-    "assist_rating_kw",
-    "droop_gain_w_per_pa",
-];
-
 /// Names of the scalar `f64` columns after the design values, in [`Row`] order.
 const F64_COLUMNS: [&str; 9] = [
     "max_drag_reduction_frac",
@@ -85,9 +78,9 @@ fn f64_fields(r: &Row) -> [f64; 9] {
     ]
 }
 
-/// The design values of `d` in file units, in [`VALUE_COLUMNS`] order.
-pub fn values_of(d: &crate::design::Design) -> [f64; 4] {
-    [0, 1, 2, 3].map(|i| file_value(d, i))
+/// The design values of `d` in file units, in [`VARIABLES`] order.
+pub fn values_of(d: &crate::design::Design) -> [f64; N_VARIABLES] {
+    std::array::from_fn(|i| file_value(d, i))
 }
 
 /// The rows as a table (columns: design, sample, the design values, assist_law, the inputs,
@@ -103,9 +96,9 @@ pub fn frame(rows: &[Row]) -> Result<DataFrame, OutputError> {
             rows.iter().map(|r| r.sample).collect::<Vec<u64>>(),
         ),
     ];
-    for (i, name) in VALUE_COLUMNS.iter().enumerate() {
+    for (i, var) in VARIABLES.iter().enumerate() {
         cols.push(PlColumn::new(
-            (*name).into(),
+            var.column.into(),
             rows.iter().map(|r| r.values[i]).collect::<Vec<f64>>(),
         ));
     }
@@ -178,9 +171,9 @@ pub fn read_rows(path: &Path) -> Result<Vec<Row>, String> {
     };
     let design = u64s("design")?;
     let sample = u64s("sample")?;
-    let values: Vec<Vec<f64>> = VALUE_COLUMNS
+    let values: Vec<Vec<f64>> = VARIABLES
         .iter()
-        .map(|n| f64s(n))
+        .map(|v| f64s(v.column))
         .collect::<Result<_, _>>()?;
     let scalars: Vec<Vec<f64>> = F64_COLUMNS
         .iter()

@@ -5,14 +5,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::{lhs, sobol, MAX_DESIGNS, MAX_GRID_COUNT, MAX_ROWS, MAX_UNCERTAIN_SAMPLES};
-use crate::design::Design;
-use crate::evaluate::Policy;
-use crate::optimise::problem::{DesignMap, VARIABLES};
+use crate::design::{Design, VARIABLES};
+use crate::optimise::problem::DesignMap;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
 use crate::study::Study;
-
-/// File units of the design variables per SI unit, in [`VARIABLES`] order (the rating in kW).
-const FILE_SCALE: [f64; 4] = [1.0, 1.0, 1e3, 1.0];
+use crate::study::{ranges, Policy};
 
 /// Seed offset of the uncertain-input samples, so that they do not repeat the design samples'
 /// stream when both are Latin hypercubes of the same seed.
@@ -125,8 +122,10 @@ pub struct SpecRecord {
     pub vary: Vec<String>,
     /// Uncertain samples per design.
     pub uncertain_samples: usize,
-    /// Seed.
-    pub seed: u64,
+    /// Seed, when the sweep draws anything at random (Latin-hypercube designs or uncertain
+    /// inputs); `None` for a grid or Sobol' sweep without `--vary`, whose shards then merge
+    /// whatever seed each was given.
+    pub seed: Option<u64>,
     /// Transient checks on.
     pub transients: bool,
     /// Policy label.
@@ -154,10 +153,10 @@ pub fn parse_grid(text: &str, study: &Study) -> Result<Vec<GridAxis>, String> {
             .split_once('=')
             .ok_or_else(|| format!("{flag}: expected KEY=lo:hi:count"))?;
         let key = key.trim();
-        let var = VARIABLES.iter().position(|v| *v == key).ok_or_else(|| {
+        let var = VARIABLES.iter().position(|v| v.key == key).ok_or_else(|| {
             format!(
                 "{flag}: unknown design variable {key:?} (allowed: {})",
-                VARIABLES.join(", ")
+                VARIABLES.map(|v| v.key).join(", ")
             )
         })?;
         if axes.iter().any(|a| a.var == var) {
@@ -176,18 +175,15 @@ pub fn parse_grid(text: &str, study: &Study) -> Result<Vec<GridAxis>, String> {
                 ))
             }
         };
-        let d = &map.vars[var];
-        let (min, max) = (
-            d.min * FILE_SCALE[var].recip(),
-            d.max * FILE_SCALE[var].recip(),
-        );
+        let (d, scale) = (&map.vars[var], VARIABLES[var].si_per_file);
+        let (min, max) = (d.min * scale.recip(), d.max * scale.recip());
         if d.fixed {
             return Err(format!(
                 "{flag}: {key} is fixed in the study's [design] (at {})",
-                d.start / FILE_SCALE[var]
+                d.start / scale
             ));
         }
-        if lo > hi || lo * FILE_SCALE[var] < d.min || hi * FILE_SCALE[var] > d.max {
+        if lo > hi || lo * scale < d.min || hi * scale > d.max {
             return Err(format!(
                 "{flag}: allowed: {min} ≤ lo ≤ hi ≤ {max} (the study's [design] {key} range)"
             ));
@@ -233,19 +229,23 @@ pub fn parse_vary(text: &str, profile: &Profile) -> Result<Vary, String> {
         .split_once(':')
         .ok_or_else(|| format!("{flag}: expected KEY=lo:hi"))?;
     let (lo, hi) = (number(lo, &flag)?, number(hi, &flag)?);
-    let (min, max, what) = match input {
-        Uncertain::DrMax => (0.0, 1.0, "the study's range of max_drag_reduction"),
+    let ((min, max), what) = match input {
+        Uncertain::DrMax => (
+            ranges::max_drag_reduction(),
+            "the study's range of max_drag_reduction",
+        ),
         Uncertain::T0 => (
-            1e-4,
-            0.05,
+            ranges::saturation_thickness(),
             "the study's range of saturation_thickness_m [m]",
         ),
         Uncertain::HoursScale => (
-            0.1,
-            MAX_HOURS_PER_YEAR / profile.total_hours(),
+            (0.1, MAX_HOURS_PER_YEAR / profile.total_hours()),
             "0.1 up to a year at sea with the profile's hours",
         ),
-        Uncertain::FuelPrice => (100.0, 5000.0, "the study's range of fuel_price_usd_per_t"),
+        Uncertain::FuelPrice => (
+            ranges::fuel_price(),
+            "the study's range of fuel_price_usd_per_t",
+        ),
     };
     if !(min <= lo && lo <= hi && hi <= max) {
         return Err(format!("{flag}: allowed: {min} ≤ lo ≤ hi ≤ {max} ({what})"));
@@ -309,6 +309,11 @@ impl SweepSpec {
         unit_points.iter().map(|x| map.design(x)).collect()
     }
 
+    /// Whether the sweep draws anything at random: Latin-hypercube designs or uncertain inputs.
+    pub fn uses_seed(&self) -> bool {
+        matches!(self.designs, DesignSet::Lhs(_)) || !self.vary.is_empty()
+    }
+
     /// The M uncertain samples, shared by every design (common random numbers): a Latin
     /// hypercube over the varied inputs, the others at the study's values (hours factor 1).
     pub fn input_samples(&self, study: &Study) -> Vec<InputSample> {
@@ -356,7 +361,7 @@ impl SweepSpec {
             DesignSet::Grid(axes) => format!(
                 "grid {}",
                 axes.iter()
-                    .map(|a| format!("{}={}:{}:{}", VARIABLES[a.var], a.lo, a.hi, a.count))
+                    .map(|a| format!("{}={}:{}:{}", VARIABLES[a.var].key, a.lo, a.hi, a.count))
                     .collect::<Vec<_>>()
                     .join(",")
             ),
@@ -382,7 +387,7 @@ impl SweepSpec {
                 .map(|v| format!("{}={}:{}", key(v.input), v.lo, v.hi))
                 .collect(),
             uncertain_samples: self.uncertain_samples,
-            seed: self.seed,
+            seed: self.uses_seed().then_some(self.seed),
             transients: self.transients,
             policy: self.policy.label().to_string(),
             overrides,
@@ -412,26 +417,14 @@ fn grid_designs(map: &DesignMap, axes: &[GridAxis]) -> Vec<Design> {
                 } else {
                     a.lo + (a.hi - a.lo) * (k as f64 / (a.count - 1) as f64)
                 };
-                v[a.var] = x * FILE_SCALE[a.var];
+                v[a.var] = x * VARIABLES[a.var].si_per_file;
             }
-            Design {
-                d_pipe_m: v[0],
-                bleed_limit: v[1],
-                assist_rating_w: v[2],
-                droop_gain_w_per_pa: v[3],
-                ..start
-            }
+            Design::from_values(v, start.assist_law, start.gains)
         })
         .collect()
 }
 
 /// The value of design variable `var` of `d` in file units (the rating in kW).
 pub fn file_value(d: &Design, var: usize) -> f64 {
-    let si = [
-        d.d_pipe_m,
-        d.bleed_limit,
-        d.assist_rating_w,
-        d.droop_gain_w_per_pa,
-    ];
-    si[var] / FILE_SCALE[var]
+    VARIABLES[var].to_file((VARIABLES[var].get)(d))
 }

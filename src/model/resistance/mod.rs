@@ -5,40 +5,8 @@
 
 pub mod holtrop_mennen;
 
-use holtrop_mennen::HmHull;
-
-/// The resistance method of one loading condition (`method` of `[condition.<name>]`).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Method {
-    /// The documented simple method of MODEL.md §1.4.1 on the condition's draft, block
-    /// coefficient, form factor and wave coefficient.
-    Regression,
-    /// Holtrop & Mennen (1982) / Holtrop (1984) from principal particulars (§1.4.4).
-    HoltropMennen {
-        /// The hull particulars and the variant.
-        hull: Box<HmHull>,
-        /// Lowest and highest speed of the P19 fit [m/s] (23 evenly spaced speeds).
-        fit_range: [f64; 2],
-    },
-    /// A speed–resistance table (§1.4.5), fitted by P19 at its own speeds.
-    Table {
-        /// Ship speeds [m/s], increasing.
-        speeds: Vec<f64>,
-        /// Calm-water resistance at each speed [N].
-        resistances: Vec<f64>,
-    },
-}
-
-impl Method {
-    /// The name used in study files.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Method::Regression => "regression",
-            Method::HoltropMennen { .. } => "holtrop_mennen",
-            Method::Table { .. } => "table",
-        }
-    }
-}
+// Declared with the other plant parameters (the parameter layer does not depend on the model).
+pub use crate::params::resistance::Method;
 
 /// The components of a condition's resistance at one speed, SI; terms a method does not have
 /// are 0 (MODEL.md §1.4).

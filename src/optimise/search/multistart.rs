@@ -208,6 +208,59 @@ pub(super) fn run<O: Objective + ?Sized>(
     nelder_mead: &NmSettings,
     start: Option<&[f64]>,
 ) -> Result<(), SearchError> {
+    let set = start_set(recorder, settings, start)?;
+    let mut basins = basins(recorder, settings, &set);
+    if basins.is_empty() {
+        return Err(SearchError::NoFeasiblePoint {
+            evaluations: recorder.evaluations,
+        });
+    }
+    // 3. Lock-step compass searches of all basins.
+    compass(
+        recorder,
+        &mut basins,
+        settings.min_step,
+        settings.max_rounds,
+        "local",
+    )?;
+    // 4. Polish of the best basin: Nelder–Mead (diagonal ridges), axis scans (steps of the
+    //    staircase beyond the compass step), then a last compass search at a small step.
+    let no_point = |r: &Recorder<'_, O>| SearchError::NoFeasiblePoint {
+        evaluations: r.evaluations,
+    };
+    let (x, _) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
+    if nelder_mead.max_iter > 0 {
+        super::nelder_mead::run(recorder, nelder_mead, &x)?;
+    }
+    let (x, v) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
+    let (x, v) = axis_scans(recorder, x, v, settings.scan_points, settings.scan_width)?;
+    let mut last = [Basin {
+        x,
+        value: v,
+        step: settings.scan_width / settings.scan_points.max(2) as f64,
+        active: true,
+    }];
+    compass(
+        recorder,
+        &mut last,
+        settings.min_step,
+        settings.max_rounds,
+        "polish",
+    )?;
+    // The reported best: the best feasible point with the seed-independent tie-break.
+    recorder.best = best_of(recorder);
+    Ok(())
+}
+
+/// Steps 1 and 1b of [`run`]: the start set (the start point, canonical index 0, and Halton
+/// points 1..=n, submitted in a seeded order) and the projections of the best start points onto
+/// every face of the box (the optimum of a staircase cut by constraints often sits on a bound),
+/// each evaluated as one batch. Returns every point of the set in canonical order.
+fn start_set<O: Objective + ?Sized>(
+    recorder: &mut Recorder<'_, O>,
+    settings: &MultiStartSettings,
+    start: Option<&[f64]>,
+) -> Result<Vec<Vec<f64>>, SearchError> {
     let d = recorder.dim;
     let bases = primes(d);
     // 1. Start set: the start point (canonical index 0) and Halton points 1..=n; the seed only
@@ -249,6 +302,16 @@ pub(super) fn run<O: Objective + ?Sized>(
     }
     recorder.evaluate(&faces, "start-set")?;
     set.extend(faces);
+    Ok(set)
+}
+
+/// Step 2 of [`run`]: the basins, the best points of `set`, each at least `basin_separation`
+/// (∞-norm) from every basin already chosen; ranked by value, ties by canonical index.
+fn basins<O: Objective + ?Sized>(
+    recorder: &Recorder<'_, O>,
+    settings: &MultiStartSettings,
+    set: &[Vec<f64>],
+) -> Vec<Basin> {
     let values: Vec<Option<f64>> = set
         .iter()
         .map(|x| recorder.memo.get(&super::point_key(x)).copied().flatten())
@@ -278,46 +341,7 @@ pub(super) fn run<O: Objective + ?Sized>(
             });
         }
     }
-    if basins.is_empty() {
-        return Err(SearchError::NoFeasiblePoint {
-            evaluations: recorder.evaluations,
-        });
-    }
-    // 3. Lock-step compass searches of all basins.
-    compass(
-        recorder,
-        &mut basins,
-        settings.min_step,
-        settings.max_rounds,
-        "local",
-    )?;
-    // 4. Polish of the best basin: Nelder–Mead (diagonal ridges), axis scans (steps of the
-    //    staircase beyond the compass step), then a last compass search at a small step.
-    let no_point = |r: &Recorder<'_, O>| SearchError::NoFeasiblePoint {
-        evaluations: r.evaluations,
-    };
-    let (x, _) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
-    if nelder_mead.max_iter > 0 {
-        super::nelder_mead::run(recorder, nelder_mead, &x)?;
-    }
-    let (x, v) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
-    let (x, v) = axis_scans(recorder, x, v, settings.scan_points, settings.scan_width)?;
-    let mut last = [Basin {
-        x,
-        value: v,
-        step: settings.scan_width / settings.scan_points.max(2) as f64,
-        active: true,
-    }];
-    compass(
-        recorder,
-        &mut last,
-        settings.min_step,
-        settings.max_rounds,
-        "polish",
-    )?;
-    // The reported best: the best feasible point with the seed-independent tie-break.
-    recorder.best = best_of(recorder);
-    Ok(())
+    basins
 }
 
 /// The best feasible point known to `recorder`, ties to the lexicographically smaller point.

@@ -167,7 +167,8 @@ pub struct JacobianPattern {
     dim: usize,
     rows_of_column: Vec<Vec<usize>>,
     groups: Vec<Vec<usize>>,
-    band: Vec<usize>,
+    /// The split of the states into dense core and band for the iteration matrices.
+    layout: Layout,
 }
 
 impl JacobianPattern {
@@ -213,7 +214,7 @@ impl JacobianPattern {
             dim,
             rows_of_column,
             groups,
-            band: Vec::new(),
+            layout: Layout::dense(dim),
         })
     }
 
@@ -234,17 +235,17 @@ impl JacobianPattern {
             }
             seen[j] = true;
         }
-        self.band = band;
+        self.layout = if band.is_empty() {
+            Layout::dense(self.dim)
+        } else {
+            Layout::banded(&self.rows_of_column, &band)
+        };
         Ok(self)
     }
 
     /// The split of the states into dense core and band for the iteration matrices.
-    pub(crate) fn layout(&self) -> Layout {
-        if self.band.is_empty() {
-            Layout::dense(self.dim)
-        } else {
-            Layout::banded(&self.rows_of_column, &self.band)
-        }
+    pub(crate) fn layout(&self) -> &Layout {
+        &self.layout
     }
 
     /// Dimension of the Jacobian.

@@ -15,6 +15,7 @@
 //! is all core: plain dense LU. For the plant (11 core states, a tridiagonal pipe of 38) this is a
 //! few thousand operations per factorisation against ≈ 40,000 for dense LU of order 49.
 
+use std::cmp::Ordering;
 use std::ops::{Add, Div, Mul, Sub};
 
 use nalgebra::{Complex, DMatrix};
@@ -144,13 +145,35 @@ impl Layout {
     }
 }
 
+/// Index of the last entry of largest pivoting magnitude among `rows` (as `Iterator::max_by`
+/// picks it: a later row wins a tie), where `value(r)` is row r's candidate.
+fn pivot_row<T: Scalar>(
+    rows: std::ops::RangeInclusive<usize>,
+    value: impl Fn(usize) -> T,
+) -> usize {
+    let mut best = *rows.start();
+    let mut best_norm = value(best).norm1();
+    for r in rows.skip(1) {
+        let norm = value(r).norm1();
+        if best_norm.total_cmp(&norm) != Ordering::Greater {
+            (best, best_norm) = (r, norm);
+        }
+    }
+    best
+}
+
+/// `target[c] = target[c] − l·source[c]` over the paired entries, in order.
+fn eliminate<T: Scalar>(target: &mut [T], source: &[T], l: T) {
+    for (t, s) in target.iter_mut().zip(source) {
+        *t = *t - l * *s;
+    }
+}
+
 /// Dense LU with partial pivoting of a row-major `k × k` matrix, in place; `false` if a pivot is
 /// exactly zero.
 fn dense_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], k: usize) -> bool {
     for j in 0..k {
-        let p = (j..k)
-            .max_by(|&r, &s| a[r * k + j].norm1().total_cmp(&a[s * k + j].norm1()))
-            .unwrap_or(j);
+        let p = pivot_row(j..=k - 1, |r| a[r * k + j]);
         piv[j] = p;
         if a[p * k + j] == T::ZERO {
             return false;
@@ -158,18 +181,17 @@ fn dense_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], k: usize) -> bool {
         // Only the active columns: the multipliers stay where they were computed, as the
         // solve applies each interchange just before its elimination step (LAPACK's order).
         if p != j {
-            for c in j..k {
-                a.swap(p * k + c, j * k + c);
-            }
+            let (upper, lower) = a.split_at_mut(p * k);
+            upper[j * k + j..(j + 1) * k].swap_with_slice(&mut lower[j..k]);
         }
-        let pivot = a[j * k + j];
-        for i in j + 1..k {
-            let l = a[i * k + j] / pivot;
-            a[i * k + j] = l;
+        let (upper, lower) = a.split_at_mut((j + 1) * k);
+        let top = &upper[j * k..];
+        let pivot = top[j];
+        for row in lower.chunks_exact_mut(k) {
+            let l = row[j] / pivot;
+            row[j] = l;
             if l != T::ZERO {
-                for c in j + 1..k {
-                    a[i * k + c] = a[i * k + c] - l * a[j * k + c];
-                }
+                eliminate(&mut row[j + 1..], &top[j + 1..], l);
             }
         }
     }
@@ -180,17 +202,19 @@ fn dense_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], k: usize) -> bool {
 fn dense_solve<T: Scalar>(a: &[T], piv: &[usize], k: usize, x: &mut [T]) {
     for j in 0..k {
         x.swap(j, piv[j]);
-        let xj = x[j];
-        for i in j + 1..k {
-            x[i] = x[i] - a[i * k + j] * xj;
+        let (head, tail) = x.split_at_mut(j + 1);
+        let xj = head[j];
+        for (xi, row) in tail.iter_mut().zip(a[(j + 1) * k..].chunks_exact(k)) {
+            *xi = *xi - row[j] * xj;
         }
     }
     for j in (0..k).rev() {
+        let row = &a[j * k..(j + 1) * k];
         let mut s = x[j];
-        for c in j + 1..k {
-            s = s - a[j * k + c] * x[c];
+        for (r, xc) in row[j + 1..].iter().zip(&x[j + 1..]) {
+            s = s - *r * *xc;
         }
-        x[j] = s / a[j * k + j];
+        x[j] = s / row[j];
     }
 }
 
@@ -221,34 +245,34 @@ impl BandShape {
 /// super-diagonals. `false` if a pivot is exactly zero.
 fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], shape: BandShape) -> bool {
     let BandShape { p, kl, ku } = shape;
+    if (kl, ku) == (1, 1) {
+        return tridiagonal_factor(&mut a[..4 * p], &mut piv[..p]);
+    }
+    let w = shape.width();
     for j in 0..p {
         let last_row = (j + kl).min(p - 1);
         let last_col = (j + kl + ku).min(p - 1);
-        let r = (j..=last_row)
-            .max_by(|&r, &s| {
-                a[shape.at(r, j)]
-                    .norm1()
-                    .total_cmp(&a[shape.at(s, j)].norm1())
-            })
-            .unwrap_or(j);
+        // Columns j..=last_col of row i are stored from `shape.at(i, j)` on, contiguously.
+        let span = last_col - j + 1;
+        let r = pivot_row(j..=last_row, |r| a[shape.at(r, j)]);
         piv[j] = r;
         if a[shape.at(r, j)] == T::ZERO {
             return false;
         }
         if r != j {
-            for c in j..=last_col {
-                a.swap(shape.at(r, c), shape.at(j, c));
-            }
+            let (upper, lower) = a.split_at_mut(shape.at(r, j));
+            upper[shape.at(j, j)..shape.at(j, j) + span].swap_with_slice(&mut lower[..span]);
         }
-        let pivot = a[shape.at(j, j)];
+        let (upper, lower) = a.split_at_mut((j + 1) * w);
+        let top = &upper[shape.at(j, j)..shape.at(j, j) + span];
+        let pivot = top[0];
         for i in j + 1..=last_row {
-            let l = a[shape.at(i, j)] / pivot;
-            a[shape.at(i, j)] = l;
+            let start = shape.at(i, j) - (j + 1) * w;
+            let row = &mut lower[start..start + span];
+            let l = row[0] / pivot;
+            row[0] = l;
             if l != T::ZERO {
-                for c in j + 1..=last_col {
-                    let (ic, jc) = (shape.at(i, c), shape.at(j, c));
-                    a[ic] = a[ic] - l * a[jc];
-                }
+                eliminate(&mut row[1..], &top[1..], l);
             }
         }
     }
@@ -258,6 +282,9 @@ fn band_factor<T: Scalar>(a: &mut [T], piv: &mut [usize], shape: BandShape) -> b
 /// Solves with the factors of [`band_factor`], in place.
 fn band_solve<T: Scalar>(a: &[T], piv: &[usize], shape: BandShape, x: &mut [T]) {
     let BandShape { p, kl, ku } = shape;
+    if (kl, ku) == (1, 1) {
+        return tridiagonal_solve(a, piv, x);
+    }
     for j in 0..p {
         x.swap(j, piv[j]);
         let xj = x[j];
@@ -266,21 +293,79 @@ fn band_solve<T: Scalar>(a: &[T], piv: &[usize], shape: BandShape, x: &mut [T]) 
         }
     }
     for j in (0..p).rev() {
-        let row = &a[shape.at(j, j)..];
+        let end = (j + kl + ku + 1).min(p);
+        let row = &a[shape.at(j, j)..shape.at(j, j) + (end - j)];
         let mut s = x[j];
-        for (c, xc) in x
-            .iter()
-            .enumerate()
-            .take((j + kl + ku + 1).min(p))
-            .skip(j + 1)
-        {
-            s = s - row[c - j] * *xc;
+        for (r, xc) in row[1..].iter().zip(&x[j + 1..end]) {
+            s = s - *r * *xc;
         }
         x[j] = s / row[0];
     }
 }
 
-/// The LU factors of `σ·I − J` in a [`Layout`].
+/// [`band_factor`] for one sub- and one super-diagonal (rows of four: the columns i − 1 ..= i + 2),
+/// with the same operations in the same order.
+fn tridiagonal_factor<T: Scalar>(a: &mut [T], piv: &mut [usize]) -> bool {
+    let p = piv.len();
+    for (j, pivot_of_j) in piv.iter_mut().enumerate() {
+        let (top, below) = (4 * j + 1, 4 * j + 4);
+        let r = if j + 1 < p && a[top].norm1().total_cmp(&a[below].norm1()) != Ordering::Greater {
+            j + 1
+        } else {
+            j
+        };
+        *pivot_of_j = r;
+        if j + 1 == p {
+            return a[top] != T::ZERO;
+        }
+        // Columns j ..= min(j + 2, p − 1) of rows j and j + 1.
+        let span = (p - j).min(3);
+        if r != j {
+            for c in 0..span {
+                a.swap(top + c, below + c);
+            }
+        }
+        let pivot = a[top];
+        if pivot == T::ZERO {
+            return false;
+        }
+        let l = a[below] / pivot;
+        a[below] = l;
+        if l != T::ZERO {
+            for c in 1..span {
+                a[below + c] = a[below + c] - l * a[top + c];
+            }
+        }
+    }
+    true
+}
+
+/// [`band_solve`] for one sub- and one super-diagonal (rows of four: the columns i − 1 ..= i + 2),
+/// with the same operations in the same order.
+fn tridiagonal_solve<T: Scalar>(a: &[T], piv: &[usize], x: &mut [T]) {
+    let p = x.len();
+    let (a, piv) = (&a[..4 * p], &piv[..p]);
+    for j in 0..p {
+        x.swap(j, piv[j]);
+        if j + 1 < p {
+            x[j + 1] = x[j + 1] - a[4 * (j + 1)] * x[j];
+        }
+    }
+    for j in (0..p).rev() {
+        let row = &a[4 * j + 1..4 * j + 4];
+        let mut s = x[j];
+        if j + 1 < p {
+            s = s - row[1] * x[j + 1];
+            if j + 2 < p {
+                s = s - row[2] * x[j + 2];
+            }
+        }
+        x[j] = s / row[0];
+    }
+}
+
+/// The LU factors of `σ·I − J` in a [`Layout`], in buffers that are reused from one
+/// factorisation to the next.
 pub(crate) struct IterationLu<T> {
     /// LU of the Schur complement S (row-major, core × core) and its pivots.
     s: Vec<T>,
@@ -298,10 +383,27 @@ pub(crate) struct IterationLu<T> {
 }
 
 impl<T: Scalar> IterationLu<T> {
-    /// Factorises `sigma·I − jac` in `layout`; `None` if a pivot is exactly zero.
-    pub(crate) fn new(layout: &Layout, jac: &DMatrix<f64>, sigma: T) -> Option<Self> {
+    /// Buffers for the factors of a matrix in `layout` (not yet factorised).
+    pub(crate) fn new(layout: &Layout) -> Self {
         let (k, p) = (layout.core.len(), layout.band.len());
         let (nb, nc) = (layout.b_cols.len(), layout.c_cols.len());
+        Self {
+            s: vec![T::ZERO; k * k],
+            s_piv: vec![0; k],
+            d: vec![T::ZERO; p * layout.shape().width()],
+            d_piv: vec![0; p],
+            b: vec![T::ZERO; k * nb],
+            x: vec![T::ZERO; nc * p],
+            core_work: vec![T::ZERO; k],
+            band_work: vec![T::ZERO; p],
+        }
+    }
+
+    /// Factorises `sigma·I − jac` in `layout` (the one of [`IterationLu::new`]); `false` if a
+    /// pivot is exactly zero (the factors are then unusable).
+    pub(crate) fn factor(&mut self, layout: &Layout, jac: &DMatrix<f64>, sigma: T) -> bool {
+        let (k, p) = (layout.core.len(), layout.band.len());
+        let nb = layout.b_cols.len();
         let entry = |i: usize, j: usize| {
             let v = T::real(-jac[(i, j)]);
             if i == j {
@@ -311,28 +413,30 @@ impl<T: Scalar> IterationLu<T> {
             }
         };
         let shape = layout.shape();
-        let mut d = vec![T::ZERO; p * shape.width()];
+        let d = &mut self.d;
         for (bi, &i) in layout.band.iter().enumerate() {
             let lo = bi.saturating_sub(layout.kl);
             let hi = (bi + layout.ku).min(p.saturating_sub(1));
             for bj in lo..=hi {
                 d[shape.at(bi, bj)] = entry(i, layout.band[bj]);
             }
+            // The row interchanges' fill-in space (no other stored entry outside the band
+            // is ever read).
+            for bj in hi + 1..=(bi + layout.kl + layout.ku).min(p.saturating_sub(1)) {
+                d[shape.at(bi, bj)] = T::ZERO;
+            }
         }
-        let mut d_piv = vec![0; p];
-        if p > 0 && !band_factor(&mut d, &mut d_piv, shape) {
-            return None;
+        if p > 0 && !band_factor(d, &mut self.d_piv, shape) {
+            return false;
         }
-        let mut x = vec![T::ZERO; nc * p];
         for (m, &cj) in layout.c_cols.iter().enumerate() {
-            let col = &mut x[m * p..(m + 1) * p];
+            let col = &mut self.x[m * p..(m + 1) * p];
             for (bi, &i) in layout.band.iter().enumerate() {
                 col[bi] = entry(i, layout.core[cj]);
             }
-            band_solve(&d, &d_piv, shape, col);
+            band_solve(d, &self.d_piv, shape, col);
         }
-        let mut b = vec![T::ZERO; k * nb];
-        let mut s = vec![T::ZERO; k * k];
+        let (b, s, x) = (&mut self.b, &mut self.s, &self.x);
         for (r, &i) in layout.core.iter().enumerate() {
             for (m, &bj) in layout.b_cols.iter().enumerate() {
                 b[r * nb + m] = entry(i, layout.band[bj]);
@@ -347,23 +451,11 @@ impl<T: Scalar> IterationLu<T> {
                 s[r * k + cj] = s[r * k + cj] - bx;
             }
         }
-        let mut s_piv = vec![0; k];
-        if !dense_factor(&mut s, &mut s_piv, k) {
-            return None;
-        }
-        Some(Self {
-            s,
-            s_piv,
-            d,
-            d_piv,
-            b,
-            x,
-            core_work: vec![T::ZERO; k],
-            band_work: vec![T::ZERO; p],
-        })
+        dense_factor(s, &mut self.s_piv, k)
     }
 
-    /// Overwrites `rhs` (all states, in state order) with the solution of `(σ·I − J)·v = rhs`.
+    /// Overwrites `rhs` (all states, in state order) with the solution of `(σ·I − J)·v = rhs`,
+    /// with the factors of the last successful [`IterationLu::factor`].
     pub(crate) fn solve(&mut self, layout: &Layout, rhs: &mut [T]) {
         debug_assert_eq!(rhs.len(), layout.dim());
         let (k, p) = (layout.core.len(), layout.band.len());
@@ -376,15 +468,17 @@ impl<T: Scalar> IterationLu<T> {
             band_solve(&self.d, &self.d_piv, layout.shape(), z);
         }
         for (row, (ri, &i)) in r.iter_mut().zip(&layout.core).enumerate() {
-            let bz = (0..nb).fold(T::ZERO, |acc, q| {
-                acc + self.b[row * nb + q] * z[layout.b_cols[q]]
-            });
+            let bz = self.b[row * nb..(row + 1) * nb]
+                .iter()
+                .zip(&layout.b_cols)
+                .fold(T::ZERO, |acc, (bq, &col)| acc + *bq * z[col]);
             *ri = rhs[i] - bz;
         }
         dense_solve(&self.s, &self.s_piv, k, r);
         for (m, &cj) in layout.c_cols.iter().enumerate() {
             let xc = r[cj];
-            for (zi, xi) in z.iter_mut().zip(&self.x[m * p..(m + 1) * p]) {
+            let x_col = &self.x[m * p..(m + 1) * p];
+            for (zi, xi) in z.iter_mut().zip(x_col) {
                 *zi = *zi - *xi * xc;
             }
         }
@@ -437,7 +531,8 @@ mod tests {
             };
         }
         let sigma = Complex::new(0.3, 2.0);
-        let mut lu = IterationLu::new(&layout, &jac, sigma).unwrap();
+        let mut lu = IterationLu::new(&layout);
+        assert!(lu.factor(&layout, &jac, sigma));
         let rhs: Vec<Complex<f64>> = (0..n)
             .map(|i| Complex::new(i as f64 + 1.0, (i as f64).cos()))
             .collect();
@@ -453,7 +548,8 @@ mod tests {
         });
         let residual = &m * nalgebra::DVector::from_vec(v) - nalgebra::DVector::from_vec(rhs);
         assert!(residual.norm() < 1e-12, "{residual}");
-        let mut dense = IterationLu::new(&Layout::dense(n), &jac, 0.7).unwrap();
+        let mut dense = IterationLu::new(&Layout::dense(n));
+        assert!(dense.factor(&Layout::dense(n), &jac, 0.7));
         let mut w = vec![1.0; n];
         dense.solve(&Layout::dense(n), &mut w);
         let m = DMatrix::from_fn(n, n, |i, j| f64::from(i == j) * 0.7 - jac[(i, j)]);
@@ -465,6 +561,6 @@ mod tests {
     #[test]
     fn singular_matrices_are_reported() {
         let jac = DMatrix::from_element(3, 3, 1.0);
-        assert!(IterationLu::new(&Layout::dense(3), &jac, 0.0).is_none());
+        assert!(!IterationLu::new(&Layout::dense(3)).factor(&Layout::dense(3), &jac, 0.0));
     }
 }

@@ -59,12 +59,17 @@
 //!
 //! # Cost on the plant
 //!
-//! Measured 2026-12-16 (CPU time per run, shipped study, laden 13 kn, β 0 → 0.2 at 20 s, droop):
-//! a 600 s switch-on takes ≈ 4 ms in either mode (1,395 / 1,532 RHS evaluations, 38 / 43
-//! Jacobians, 67 / 72 factorisation pairs, 134 / 138 steps), against ≈ 22 ms with dense complex LU
-//! of order 49; what is left is mostly the model itself (the right-hand side and the signals of
-//! the 6,001 output samples). With a switch-off at 320 s a run takes ≈ 20 ms (≈ 42 ms before):
-//! the step cap after the switch-off (`transient::H_MAX_OFF`) makes it ≈ 1,600 steps.
+//! Counted 2026-12-20 (shipped study, laden 13 kn, β 0 → 0.2 at 20 s, droop): a 600 s switch-on
+//! makes 1,021 / 1,055 RHS evaluations (104 / 117 of them in finite-difference Jacobians),
+//! 8 / 9 Jacobians, 71 / 73 factorisation pairs and 139 steps in modes N / V. The transient
+//! driver's location of a controller clamp integrates afresh from the step before the kink to
+//! each trial point; [`integrate_from`] lets those trials share f, the Jacobian and the first step
+//! at their common start ([`StartPoint`]), which saved 35 of 43 Jacobians, bit for bit the same
+//! results. Of the instructions of a run (callgrind) about 40 % are now the plant core's signals
+//! at the 6,001 output samples, 23 % the right-hand side (most of it the pipe's friction
+//! factors) and 16 % the structured LU factorisations and solves; before, 63 / 65 million
+//! instructions a run, now 50 / 51 million. With a switch-off at 320 s the step cap after the
+//! switch-off (`transient::H_MAX_OFF`) makes it ≈ 1,600 steps.
 //!
 //! # Model faults
 //!
@@ -85,6 +90,7 @@
 mod jacobian;
 mod linear;
 mod radau5;
+mod tableau;
 
 use nalgebra::DMatrix;
 use thiserror::Error;
@@ -93,7 +99,7 @@ pub use jacobian::{
     finite_difference_jacobian, grouped_finite_difference_jacobian, JacobianContext,
     JacobianPattern,
 };
-pub use radau5::Radau5;
+pub use radau5::{Radau5, StartPoint};
 
 /// A model evaluation that failed, with the model's reason (e.g. "J out of B-series range").
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -372,8 +378,27 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     t_end: f64,
     output_times: &[f64],
 ) -> Result<Solution, IntegrationError> {
-    let stepper = Radau5::new(system, options, t0, y0, t_end)?;
-    drive(stepper, output_times)
+    let mut stepper = Radau5::new(system, options, t0, y0, t_end)?;
+    drive(&mut stepper, output_times)
+}
+
+/// As [`integrate`] from `start`'s point, with what an earlier run from it evaluated there
+/// (f, the first step's Jacobian, the automatic first step; see [`StartPoint`]) instead of
+/// evaluating it again: same result, fewer evaluations. `start` keeps what this run evaluated.
+pub fn integrate_from<S: OdeSystem + ?Sized>(
+    system: &S,
+    options: &Options,
+    start: &mut StartPoint,
+    t_end: f64,
+    output_times: &[f64],
+) -> Result<Solution, IntegrationError> {
+    let (solution, values) = {
+        let mut stepper = Radau5::restart(system, options, start, t_end)?;
+        let solution = drive(&mut stepper, output_times);
+        (solution, stepper.take_start_values())
+    };
+    start.keep(values);
+    solution
 }
 
 /// As [`integrate`], but with `n_steps` equal steps and no error control (the error estimate
@@ -389,13 +414,13 @@ pub fn integrate_fixed_steps<S: OdeSystem + ?Sized>(
     n_steps: usize,
     output_times: &[f64],
 ) -> Result<Solution, IntegrationError> {
-    let stepper = Radau5::with_fixed_steps(system, options, t0, y0, t_end, n_steps)?;
-    drive(stepper, output_times)
+    let mut stepper = Radau5::with_fixed_steps(system, options, t0, y0, t_end, n_steps)?;
+    drive(&mut stepper, output_times)
 }
 
 /// Runs `stepper` to its end, sampling the dense output at `output_times`.
 fn drive<S: OdeSystem + ?Sized>(
-    mut stepper: Radau5<'_, S>,
+    stepper: &mut Radau5<'_, S>,
     output_times: &[f64],
 ) -> Result<Solution, IntegrationError> {
     let (t0, t_end) = (stepper.t(), stepper.t_end());

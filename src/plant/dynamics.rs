@@ -8,46 +8,119 @@
 //! Q_1..Q_{N−1}]`, 11 + 2(N − 1) states (49 for N = 20). A governor with derivative action
 //! (K_dn ≠ 0, §1.9.1) adds its filter state x_f [-] (per unit of n_MCR) at the end, index
 //! [`filter_index`]; the reference PI governor (K_dn = 0) has none.
+//!
+//! Each lumped state is declared once, in [`LUMPED`] (name, unit, nominal magnitude, absolute
+//! tolerance, initial value); the indices in [`idx`], [`PIPE_START`], [`absolute_tolerances`] and
+//! [`initial_state`] follow from it, and the pipe and filter states have their declarations
+//! ([`PIPE_PRESSURE`], [`PIPE_FLOW`], [`FILTER`]) alike.
 
 use crate::model::assist::AssistLaw;
 use crate::model::control::{
-    assist_controller, governor, speed_loop, valve_loop, ControlMode, PidState,
+    assist_controller, governor, speed_loop, valve_loop, AssistOutput, ControlMode, PidOutput,
+    PidState, SpeedOutput, ValveOutput,
 };
 use crate::model::engine;
 use crate::model::pipe::mol_rates;
 use crate::model::valve::valve_flow;
+use crate::plant::steady::SteadyPoint;
 use crate::plant::{CoreInputs, CoreState, Ship};
 use crate::solve::ode::{JacobianPattern, ModelFault, OdeSystem};
-use crate::solve::steady::SteadyPoint;
 
-/// Index of the first pipe state (P_1) in the state vector.
-pub const PIPE_START: usize = 11;
-
-/// Indices of the lumped states.
-pub mod idx {
-    /// Engine speed n [rev/s].
-    pub const N: usize = 0;
-    /// Ship speed V_s [m/s].
-    pub const V_S: usize = 1;
-    /// Scavenge pressure P_s [Pa].
-    pub const P_S: usize = 2;
-    /// Exhaust receiver mass m_er [kg].
-    pub const M_ER: usize = 3;
-    /// Exhaust temperature T_exh [K].
-    pub const T_EXH: usize = 4;
-    /// Compressor power W_c [W].
-    pub const W_C: usize = 5;
-    /// Governor integral I_n [-].
-    pub const I_N: usize = 6;
-    /// Ship-speed loop integral I_V [-].
-    pub const I_V: usize = 7;
-    /// Valve PI integral I_v [-].
-    pub const I_VALVE: usize = 8;
-    /// Valve opening u_v [-].
-    pub const U_V: usize = 9;
-    /// Astatic assist integral I_a [W].
-    pub const I_A: usize = 10;
+/// One state of §1.11: its name and unit, its nominal magnitude (the size at which the absolute
+/// and the relative tolerance balance, atol ≈ `RTOL`·nominal, and the finite-difference
+/// increment's floor) and its absolute tolerance at rtol 1e-6.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateDecl {
+    /// Symbol as MODEL.md writes it.
+    pub name: &'static str,
+    /// SI unit.
+    pub unit: &'static str,
+    /// Nominal magnitude [unit].
+    pub nominal: f64,
+    /// Absolute tolerance at rtol 1e-6 [unit] (§1.11).
+    pub atol: f64,
 }
+
+/// A lumped state: its declaration and its value at a β = 0 steady point (§1.11).
+#[derive(Debug, Clone, Copy)]
+pub struct LumpedState {
+    /// Name, unit, nominal magnitude and tolerance.
+    pub decl: StateDecl,
+    /// The initial value at the steady point.
+    pub initial: fn(&Ship, &SteadyPoint) -> f64,
+}
+
+/// Declares the lumped states once, in state-vector order: the table [`LUMPED`] and the
+/// indices in [`idx`] both come from this list.
+macro_rules! lumped_states {
+    ($($(#[doc = $doc:literal])* $id:ident: $name:literal [$unit:literal], nominal $nominal:expr,
+        atol $atol:expr, initial $initial:expr;)*) => {
+        /// Indices of the lumped states (the order of [`LUMPED`]).
+        pub mod idx {
+            #[allow(clippy::upper_case_acronyms, non_camel_case_types)]
+            enum Order { $($id),* }
+            $($(#[doc = $doc])* pub const $id: usize = Order::$id as usize;)*
+        }
+        /// The lumped states of §1.11 in state-vector order.
+        pub const LUMPED: &[LumpedState] = &[$(LumpedState {
+            decl: StateDecl { name: $name, unit: $unit, nominal: $nominal, atol: $atol },
+            initial: $initial,
+        }),*];
+    };
+}
+
+lumped_states! {
+    /// Engine speed n [rev/s].
+    N: "n" ["rev/s"], nominal 1.0, atol 1e-6, initial |_, b| b.n_e;
+    /// Ship speed V_s [m/s].
+    V_S: "V_s" ["m/s"], nominal 1.0, atol 1e-6, initial |_, b| b.V_s;
+    /// Scavenge pressure P_s [Pa].
+    P_S: "P_s" ["Pa"], nominal 1e6, atol 1.0, initial |_, b| b.P_s;
+    /// Exhaust receiver mass m_er [kg] (from P_exh and T_exh at rest).
+    M_ER: "m_er" ["kg"], nominal 100.0, atol 1e-4,
+        initial |ship, b| engine::exhaust_mass(&ship.plant.engine, b.P_exh, b.T_exh);
+    /// Exhaust temperature T_exh [K].
+    T_EXH: "T_exh" ["K"], nominal 1000.0, atol 1e-3, initial |_, b| b.T_exh;
+    /// Compressor power W_c [W] (= W_T at rest).
+    W_C: "W_c" ["W"], nominal 1e7, atol 10.0, initial |_, b| b.W_T;
+    /// Governor integral I_n [-] (= F_p at rest).
+    I_N: "I_n" ["-"], nominal 0.1, atol 1e-7, initial |_, b| b.F_p;
+    /// Ship-speed loop integral I_V [-].
+    I_V: "I_V" ["-"], nominal 0.1, atol 1e-7, initial |_, _| 0.0;
+    /// Valve PI integral I_v [-].
+    I_VALVE: "I_v" ["-"], nominal 0.1, atol 1e-7, initial |_, _| 0.0;
+    /// Valve opening u_v [-].
+    U_V: "u_v" ["-"], nominal 0.1, atol 1e-7, initial |_, _| 0.0;
+    /// Astatic assist integral I_a [W].
+    I_A: "I_a" ["W"], nominal 1e5, atol 0.1, initial |_, _| 0.0;
+}
+
+/// Index of the first pipe state (P_1) in the state vector: the lumped states come first.
+pub const PIPE_START: usize = LUMPED.len();
+
+/// The pipe's node pressures P_1..P_{N−1} (at rest at P_out).
+pub const PIPE_PRESSURE: StateDecl = StateDecl {
+    name: "P_i",
+    unit: "Pa",
+    nominal: 1e6,
+    atol: 1.0,
+};
+
+/// The pipe's segment flows Q_1..Q_{N−1} (at rest zero).
+pub const PIPE_FLOW: StateDecl = StateDecl {
+    name: "Q_j",
+    unit: "kg/s",
+    nominal: 10.0,
+    atol: 1e-5,
+};
+
+/// The governor's derivative filter x_f, per unit of n_MCR (at rest n/n_MCR), when K_dn ≠ 0.
+pub const FILTER: StateDecl = StateDecl {
+    name: "x_f",
+    unit: "-",
+    nominal: 0.1,
+    atol: 1e-7,
+};
 
 /// Set points and references of a run, fixed within one integration segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,9 +204,6 @@ impl<'a> DynamicPlant<'a> {
     /// The signals, and the rates into `dydt` when it is given.
     fn compute(&self, y: &[f64], dydt: Option<&mut [f64]>) -> Signals {
         let pl = self.ship.plant;
-        let e = &pl.engine;
-        let ctrl = &pl.controllers;
-        let set = &self.set;
         let m = pl.air.nodes - 1;
         let x = CoreState {
             n: y[idx::N],
@@ -143,6 +213,63 @@ impl<'a> DynamicPlant<'a> {
             t_exh: y[idx::T_EXH],
             w_c: y[idx::W_C],
         };
+        let pipe = &y[PIPE_START..PIPE_START + 2 * m];
+        let c = self.controls(y, &x, pipe[0]);
+        let g_inj = pipe[2 * m - 1].max(0.0);
+        // 2, 5. Core: engine, turbocharger, receivers, propeller and hull.
+        let (rates, core) = self.ship.core(
+            &x,
+            &CoreInputs {
+                f_p: c.gov.u,
+                w_as: c.assist.w_as,
+                g_bp: c.g_bp,
+                g_inj,
+            },
+        );
+        // 6. Derivatives.
+        if let Some(dydt) = dydt {
+            let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
+            mol_rates(
+                &pl.air,
+                pl.engine.t_s,
+                self.ship.p_out,
+                c.g_bp,
+                pipe,
+                &mut pipe_rates[..2 * m],
+            );
+            lumped[idx::N] = rates.n;
+            lumped[idx::V_S] = rates.v_s;
+            lumped[idx::P_S] = rates.p_s;
+            lumped[idx::M_ER] = rates.m_er;
+            lumped[idx::T_EXH] = rates.t_exh;
+            lumped[idx::W_C] = rates.w_c;
+            lumped[idx::I_N] = c.gov.d_integral;
+            lumped[idx::I_V] = c.speed.d_integral;
+            lumped[idx::I_VALVE] = c.valve.d_integral;
+            lumped[idx::U_V] = c.valve.d_u_v;
+            lumped[idx::I_A] = c.assist.d_integral;
+            if let Some(i) = filter_index(self.ship) {
+                dydt[i] = c.gov.d_filter;
+            }
+        }
+        Signals {
+            n_ref: c.speed.n_ref,
+            f_p: c.gov.u,
+            w_as: c.assist.w_as,
+            g_bp: c.g_bp,
+            g_inj,
+            switching: c.switching,
+            core,
+        }
+    }
+
+    /// The controllers and the valve at state `y` with core states `x` and first pipe node
+    /// pressure `p_1` (§1.11 steps 1, 3, 4), with the switching functions of their clamps.
+    fn controls(&self, y: &[f64], x: &CoreState, p_1: f64) -> Controls {
+        let pl = self.ship.plant;
+        let e = &pl.engine;
+        let ctrl = &pl.controllers;
+        let set = &self.set;
         // 1. Speed reference and governor (with its derivative filter state when K_dn ≠ 0).
         let speed = speed_loop(ctrl, e, set.mode, set.v_set, x.v_s, set.n_ref0, y[idx::I_V]);
         let filter = filter_index(self.ship);
@@ -168,8 +295,6 @@ impl<'a> DynamicPlant<'a> {
             y[idx::I_A],
         );
         // 4. Valve, its PI and the pipe.
-        let pipe = &y[PIPE_START..PIPE_START + 2 * m];
-        let p_1 = pipe[0];
         let g_bp = valve_flow(&pl.air, e.t_s, y[idx::U_V], x.p_s, p_1);
         let valve = valve_loop(
             ctrl,
@@ -186,66 +311,40 @@ impl<'a> DynamicPlant<'a> {
         } else {
             e.f_max
         };
-        let switching = if set.law == AssistLaw::None {
+        let assist_switching = if set.law == AssistLaw::None {
             [1.0, -1.0]
         } else {
             [assist.w_unclamped, assist.w_unclamped - pl.assist.w_as_max]
         };
         let switching = [
-            switching[0],
-            switching[1],
+            assist_switching[0],
+            assist_switching[1],
             valve_unclamped,
             valve_unclamped - 1.0,
             gov.u_unclamped,
             gov.u_unclamped - f_hi,
         ];
-        let g_inj = pipe[2 * m - 1].max(0.0);
-        // 2, 5. Core: engine, turbocharger, receivers, propeller and hull.
-        let (rates, core) = self.ship.core(
-            &x,
-            &CoreInputs {
-                f_p: gov.u,
-                w_as: assist.w_as,
-                g_bp,
-                g_inj,
-            },
-        );
-        // 6. Derivatives.
-        if let Some(dydt) = dydt {
-            let (lumped, pipe_rates) = dydt.split_at_mut(PIPE_START);
-            mol_rates(
-                &pl.air,
-                e.t_s,
-                self.ship.p_out,
-                g_bp,
-                pipe,
-                &mut pipe_rates[..2 * m],
-            );
-            lumped[idx::N] = rates.n;
-            lumped[idx::V_S] = rates.v_s;
-            lumped[idx::P_S] = rates.p_s;
-            lumped[idx::M_ER] = rates.m_er;
-            lumped[idx::T_EXH] = rates.t_exh;
-            lumped[idx::W_C] = rates.w_c;
-            lumped[idx::I_N] = gov.d_integral;
-            lumped[idx::I_V] = speed.d_integral;
-            lumped[idx::I_VALVE] = valve.d_integral;
-            lumped[idx::U_V] = valve.d_u_v;
-            lumped[idx::I_A] = assist.d_integral;
-            if let Some(i) = filter {
-                dydt[i] = gov.d_filter;
-            }
-        }
-        Signals {
-            n_ref: speed.n_ref,
-            f_p: gov.u,
-            w_as: assist.w_as,
+        Controls {
+            speed,
+            gov,
+            assist,
             g_bp,
-            g_inj,
+            valve,
             switching,
-            core,
         }
     }
+}
+
+/// The controller outputs of one evaluation ([`DynamicPlant::controls`]).
+struct Controls {
+    speed: SpeedOutput,
+    gov: PidOutput,
+    assist: AssistOutput,
+    /// Valve flow G_bp [kg/s].
+    g_bp: f64,
+    valve: ValveOutput,
+    /// [`Signals::switching`].
+    switching: [f64; 6],
 }
 
 /// Number of states 11 + 2(N − 1), plus the governor's derivative filter when K_dn ≠ 0.
@@ -335,39 +434,31 @@ impl OdeSystem for DynamicPlant<'_> {
     }
 }
 
-/// Initial state at a β = 0 steady point (§1.11): m_er from P_exh, W_c = W_T, I_n = F_p, I_V = 0,
-/// I_v = 0, u_v = 0, I_a = 0, pipe at rest at P_out with no flow.
+/// Initial state at a β = 0 steady point (§1.11): each lumped state's [`LumpedState::initial`]
+/// (m_er from P_exh, W_c = W_T, I_n = F_p, the other integrals and u_v zero), the pipe at rest at
+/// P_out with no flow, the filter caught up with n.
 pub fn initial_state(ship: &Ship, base: &SteadyPoint) -> Vec<f64> {
-    let e = &ship.plant.engine;
     let m = ship.plant.air.nodes - 1;
-    let mut y = vec![0.0; state_dim(ship)];
-    y[idx::N] = base.n_e;
-    y[idx::V_S] = base.V_s;
-    y[idx::P_S] = base.P_s;
-    y[idx::M_ER] = engine::exhaust_mass(e, base.P_exh, base.T_exh);
-    y[idx::T_EXH] = base.T_exh;
-    y[idx::W_C] = base.W_T;
-    y[idx::I_N] = base.F_p;
+    let mut y: Vec<f64> = LUMPED.iter().map(|s| (s.initial)(ship, base)).collect();
+    y.resize(state_dim(ship), 0.0);
     for p in &mut y[PIPE_START..PIPE_START + m] {
         *p = ship.p_out;
     }
     if let Some(f) = filter_index(ship) {
         // At rest the filter has caught up with the measurement: x_d = 0.
-        y[f] = base.n_e / e.n_mcr;
+        y[f] = base.n_e / ship.plant.engine.n_mcr;
     }
     y
 }
 
-/// Absolute tolerances of §1.11 for this state layout.
+/// Absolute tolerances of §1.11 for this state layout, from the declarations.
 pub fn absolute_tolerances(ship: &Ship) -> Vec<f64> {
     let m = ship.plant.air.nodes - 1;
-    let mut atol = vec![
-        1e-6, 1e-6, 1.0, 1e-4, 1e-3, 10.0, 1e-7, 1e-7, 1e-7, 1e-7, 0.1,
-    ];
-    atol.extend(std::iter::repeat_n(1.0, m));
-    atol.extend(std::iter::repeat_n(1e-5, m));
+    let mut atol: Vec<f64> = LUMPED.iter().map(|s| s.decl.atol).collect();
+    atol.extend(std::iter::repeat_n(PIPE_PRESSURE.atol, m));
+    atol.extend(std::iter::repeat_n(PIPE_FLOW.atol, m));
     if filter_index(ship).is_some() {
-        atol.push(1e-7);
+        atol.push(FILTER.atol);
     }
     atol
 }

@@ -4,7 +4,10 @@
 //! (`crate::study`) after every value has been checked against its physical range; the model code
 //! never re-validates them.
 
-use crate::model::resistance::Method;
+pub mod gains;
+pub mod resistance;
+
+use resistance::Method;
 
 /// Ambient and sea-water properties (MODEL.md §1.1).
 #[derive(Debug, Clone, PartialEq)]
@@ -253,6 +256,9 @@ pub struct Limits {
     pub dn_max_tr: f64,
     /// Maximum settling time [s].
     pub t_settle_max: f64,
+    /// Highest propeller advance ratio J in scope of the open-water data J_max [-] (MODEL.md §1.5,
+    /// §4.3 item 10): a steady point beyond it is outside the model's validity.
+    pub j_max: f64,
 }
 
 /// The whole plant: everything the steady solver and the transient integrator need.

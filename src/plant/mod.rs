@@ -6,6 +6,9 @@
 //! [`Ship::core`] the engine, turbocharger and receivers (P7, P10–P18); the pipe's method of lines
 //! lives in [`crate::model::pipe`]. Nothing here is repeated elsewhere.
 
+pub mod dynamics;
+pub mod steady;
+
 use crate::model::engine::{self, Cylinders};
 use crate::model::hull;
 use crate::model::injector::outlet_pressure;
@@ -42,7 +45,7 @@ pub enum ShipError {
     },
     /// The propeller data lie outside the B-series.
     #[error("propeller: {0}")]
-    Propeller(String),
+    Propeller(#[from] propeller::PropellerRangeError),
 }
 
 /// The propeller–hull balance at one instant (P6, P8, P9, P19, P20).
@@ -66,6 +69,17 @@ pub struct HullPropeller {
     pub t_a: f64,
     /// Net surge force (1 − t_p) T_p − C_r R_t [N]; zero at steady state.
     pub surge_force: f64,
+}
+
+/// The hull side of the propeller–hull balance at one ship speed and air flow (P6, P9, P19).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HullResistance {
+    /// Regression resistance R_t [N].
+    pub r_t: f64,
+    /// Resistance ratio C_r [-].
+    pub c_r: f64,
+    /// Air-layer thickness t_a [m].
+    pub t_a: f64,
 }
 
 /// The physical (non-controller, non-pipe) states of the plant (§1.11).
@@ -157,8 +171,7 @@ impl<'a> Ship<'a> {
     /// or one with a resistance margin applied).
     pub fn with_condition(plant: &'a Plant, cond: &'a LoadingCondition) -> Result<Self, ShipError> {
         let p = &plant.propeller;
-        let screw = BSeries::new(p.blades, p.ear, p.pitch_ratio)
-            .map_err(|e| ShipError::Propeller(e.to_string()))?;
+        let screw = BSeries::new(p.blades, p.ear, p.pitch_ratio)?;
         Ok(Ship {
             plant,
             cond,
@@ -172,6 +185,25 @@ impl<'a> Ship<'a> {
     /// Propeller thrust and torque, hull resistance with the air layer, and the net surge force
     /// at engine speed `n`, ship speed `v_s` and injected air `g_inj` (P6, P9, P19, P20).
     pub fn hull_propeller(&self, n: f64, v_s: f64, g_inj: f64) -> HullPropeller {
+        self.hull_propeller_with(n, v_s, &self.hull_resistance(v_s, g_inj))
+    }
+
+    /// The hull side of [`Ship::hull_propeller`] at ship speed `v_s` and injected air `g_inj`,
+    /// which does not depend on the engine speed: regression resistance (P19), air-layer thickness
+    /// (P6) and resistance ratio (P9).
+    pub fn hull_resistance(&self, v_s: f64, g_inj: f64) -> HullResistance {
+        let pl = self.plant;
+        let r_t = hull::regression_resistance(&self.cond.k, v_s);
+        let t_a = hull::air_layer_thickness(&pl.env, &pl.hull, self.cond, g_inj, v_s);
+        let c_r = hull::resistance_ratio(&pl.env, &pl.hull, self.cond, &pl.als_drag, t_a, v_s);
+        HullResistance { r_t, c_r, t_a }
+    }
+
+    /// [`Ship::hull_propeller`] at engine speed `n` and ship speed `v_s` with the hull side
+    /// `hull` = [`Ship::hull_resistance`] at that ship speed already evaluated (P20 and the
+    /// propeller, P8's surge force): a caller that varies only the engine speed (the propeller
+    /// balance of mode V, §1.12 step 1) evaluates the hull once.
+    pub fn hull_propeller_with(&self, n: f64, v_s: f64, hull: &HullResistance) -> HullPropeller {
         let pl = self.plant;
         let prop = &pl.propeller;
         let j = propeller::advance_ratio(self.cond.wake, v_s, n, prop.diameter);
@@ -179,9 +211,7 @@ impl<'a> Ship<'a> {
         let k_q = self.screw.kq(j);
         let thrust = propeller::thrust(k_t, pl.env.rho_w, n, prop.diameter);
         let q_p = propeller::torque(k_q, pl.env.rho_w, n, prop.diameter, self.cond.eta_r);
-        let r_t = hull::regression_resistance(&self.cond.k, v_s);
-        let t_a = hull::air_layer_thickness(&pl.env, &pl.hull, self.cond, g_inj, v_s);
-        let c_r = hull::resistance_ratio(&pl.env, &pl.hull, self.cond, &pl.als_drag, t_a, v_s);
+        let HullResistance { r_t, c_r, t_a } = *hull;
         HullPropeller {
             j,
             k_t,
@@ -229,6 +259,7 @@ impl<'a> Ship<'a> {
     /// (§1.11 steps 2–3). Computes the compressor (P14), the cooler and the rates (§1.11 steps 4–6).
     /// Callers that hold these values (the steady solver, which keeps n and V_s fixed) save their
     /// re-evaluation; given the same values the result is that of [`Ship::core`].
+    #[inline]
     pub fn core_from(
         &self,
         x: &CoreState,

@@ -1,61 +1,17 @@
 //! The Radau IIA (order 5, three stages) stepper, following RADAU5 (Hairer & Wanner).
 
+use std::borrow::Cow;
+
 use nalgebra::{Complex, DMatrix};
 
-use super::linear::{IterationLu, Layout};
-use super::{IntegrationError, JacobianContext, ModelFault, OdeSystem, Options, Stats};
+mod controller;
+mod newton;
 
-/// √6.
-const SQ6: f64 = 2.449_489_742_783_178;
-/// Collocation nodes c₁, c₂ (c₃ = 1).
-const C1: f64 = (4.0 - SQ6) / 10.0;
-const C2: f64 = (4.0 + SQ6) / 10.0;
-const C1M1: f64 = C1 - 1.0;
-const C2M1: f64 = C2 - 1.0;
-const C1MC2: f64 = C1 - C2;
-/// Weights of the embedded error estimate, divided by γ₀ (RADAU5's DD1..DD3).
-const DD: [f64; 3] = [
-    -(13.0 + 7.0 * SQ6) / 3.0,
-    (-13.0 + 7.0 * SQ6) / 3.0,
-    -1.0 / 3.0,
-];
-/// Real eigenvalue γ of A⁻¹ (A the Radau IIA matrix), `1/γ = (6 + 81^⅓ − 9^⅓)/30`.
-const GAMMA: f64 = 3.637_834_252_744_496_2;
-/// Complex eigenvalues α ± iβ of A⁻¹.
-const ALPHA: f64 = 2.681_082_873_627_752_3;
-const BETA: f64 = 3.050_430_199_247_410_5;
-/// T with T⁻¹A⁻¹T = [[γ, 0, 0], [0, α, −β], [0, β, α]] (RADAU5's T11..T33).
-const T: [[f64; 3]; 3] = [
-    [
-        0.091_232_394_870_892_95,
-        -0.141_255_295_020_954_2,
-        -0.030_029_194_105_147_424,
-    ],
-    [
-        0.241_717_932_707_107,
-        0.204_129_352_293_799_94,
-        0.382_942_112_757_261_9,
-    ],
-    [0.966_048_182_615_093, 1.0, 0.0],
-];
-/// T⁻¹ (RADAU5's TI11..TI33).
-const TI: [[f64; 3]; 3] = [
-    [
-        4.325_579_890_063_155,
-        0.339_199_251_815_809_84,
-        0.541_770_539_935_874_9,
-    ],
-    [
-        -4.178_718_591_551_905,
-        -0.327_682_820_761_062_37,
-        0.476_623_554_500_550_44,
-    ],
-    [
-        -0.502_872_634_945_786_8,
-        2.571_926_949_855_605,
-        -0.596_039_204_828_224_9,
-    ],
-];
+use newton::Newton;
+
+use super::linear::{IterationLu, Layout};
+use super::tableau::{ALPHA, BETA, C1M1, C2M1, GAMMA};
+use super::{IntegrationError, JacobianContext, ModelFault, OdeSystem, Options, Stats};
 
 /// Maximum Newton iterations per step (RADAU5's NIT).
 const NIT: usize = 7;
@@ -74,22 +30,11 @@ const MAX_SINGULAR: usize = 5;
 
 /// The LU factors of γ/h·I − J and (α + iβ)/h·I − J for one step size.
 struct Factors {
-    h: f64,
+    /// The step size they are for; `None` before the first factorisation, after a new Jacobian
+    /// and after a singular matrix.
+    h: Option<f64>,
     real: IterationLu<f64>,
     complex: IterationLu<Complex<f64>>,
-}
-
-/// What ended a simplified Newton iteration.
-enum Newton {
-    Converged {
-        iterations: usize,
-    },
-    /// Predicted too slow: retry with the step scaled by `factor`.
-    Slow {
-        factor: f64,
-    },
-    Diverged,
-    Fault(ModelFault),
 }
 
 /// Cause of the most recent failed attempt, reported when the integration gives up.
@@ -98,6 +43,65 @@ enum Cause {
     ErrorTest,
     Newton,
     Fault(String),
+}
+
+/// An initial point `(t0, y0)` and what an adaptive stepper evaluates there before its end
+/// matters — f(t0, y0), the Jacobian of its first step and Hairer's first step size (unless the
+/// segment limits it) — kept for integrations that all start from it, as the transient driver's
+/// location of a controller clamp does (fresh integrations from the step before the kink to
+/// trial end points). [`super::integrate_from`] fills it on first use and takes the values from
+/// it afterwards, with results identical to [`super::integrate`]'s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartPoint {
+    t0: f64,
+    y0: Vec<f64>,
+    f0: Option<Vec<f64>>,
+    jac: Option<DMatrix<f64>>,
+    first_step: Option<(f64, f64)>,
+}
+
+/// f(t0, y0) and the Jacobian there, where an earlier stepper from the same point evaluated them.
+type Known<'a> = (Option<&'a [f64]>, Option<&'a DMatrix<f64>>);
+
+/// What a stepper evaluated at its [`StartPoint`] ([`Radau5::take_start_values`]).
+pub(super) struct StartValues {
+    f0: Option<Vec<f64>>,
+    jac: Option<DMatrix<f64>>,
+    first_step: Option<(f64, f64)>,
+}
+
+impl StartPoint {
+    /// Keeps what a stepper from this point evaluated and the point lacked.
+    pub(super) fn keep(&mut self, values: StartValues) {
+        if self.f0.is_none() {
+            self.f0 = values.f0;
+        }
+        if self.jac.is_none() {
+            self.jac = values.jac;
+        }
+        self.first_step = self.first_step.or(values.first_step);
+    }
+
+    /// The point `(t0, y0)`, nothing evaluated yet.
+    pub fn new(t0: f64, y0: &[f64]) -> Self {
+        Self {
+            t0,
+            y0: y0.to_vec(),
+            f0: None,
+            jac: None,
+            first_step: None,
+        }
+    }
+
+    /// Initial time.
+    pub fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    /// Initial state.
+    pub fn y0(&self) -> &[f64] {
+        &self.y0
+    }
 }
 
 /// Radau IIA (order 5) integrator as a stepper over one segment `[t0, t_end]`.
@@ -124,18 +128,26 @@ pub struct Radau5<'a, S: OdeSystem + ?Sized> {
     y: Vec<f64>,
     /// f(t, y) at the current point.
     f0: Vec<f64>,
+    /// f(t0, y0) when this stepper evaluated it, for [`Radau5::take_start_values`].
+    f_start: Option<Vec<f64>>,
+    /// Made by [`Radau5::restart`]: keep the Jacobian of the first step (`start_jac`).
+    keep_start: bool,
+    start_jac: Option<DMatrix<f64>>,
+    /// Hairer's first step before it is limited to the segment, and the step it gives.
+    first_step: Option<(f64, f64)>,
     /// Step size of the next attempt.
     h: f64,
     /// Start and size of the last accepted step, and its collocation polynomial.
     t_prev: f64,
     h_prev: f64,
     cont: [Vec<f64>; 3],
-    jac: DMatrix<f64>,
+    /// The Jacobian; borrowed from the [`StartPoint`] until it is evaluated anew.
+    jac: Cow<'a, DMatrix<f64>>,
     jac_current: bool,
     need_jac: bool,
-    factors: Option<Factors>,
+    factors: Factors,
     /// Dense core and banded block of the iteration matrices (from the Jacobian pattern).
-    layout: Layout,
+    layout: Cow<'a, Layout>,
     first: bool,
     reject: bool,
     h_acc: f64,
@@ -168,6 +180,10 @@ fn eval_rhs<S: OdeSystem + ?Sized>(
     system
         .rhs(t, y, out)
         .map_err(|f| ModelFault::new(format!("{} (evaluated at t = {t})", f.reason)))?;
+    // An infinite or NaN entry makes the sum of entry·0 NaN: one pass without branches.
+    if out.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0 {
+        return Ok(());
+    }
     match out.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(ModelFault::new(format!(
             "non-finite derivative {} of state {i} at t = {t}",
@@ -195,16 +211,56 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
         y0: &[f64],
         t_end: f64,
     ) -> Result<Self, IntegrationError> {
-        let mut this = Self::setup(system, options, t0, y0, t_end, false)?;
-        if !this.is_finished() {
+        let mut this = Self::setup(system, options, (t0, y0, (None, None)), t_end, false)?;
+        this.choose_first_step(options);
+        Ok(this)
+    }
+
+    /// As [`Radau5::new`] from `start`, taking f(t0, y0), the Jacobian there and the automatic
+    /// first step from it where an earlier stepper left them ([`Radau5::take_start_values`]): the
+    /// stepper evaluates none of them again and steps exactly as one made by [`Radau5::new`].
+    pub(super) fn restart(
+        system: &'a S,
+        options: &Options,
+        start: &'a StartPoint,
+        t_end: f64,
+    ) -> Result<Self, IntegrationError> {
+        let jac = start
+            .jac
+            .as_ref()
+            .filter(|j| j.shape() == (system.dim(), system.dim()));
+        let point = (start.t0, start.y0.as_slice(), (start.f0.as_deref(), jac));
+        let mut this = Self::setup(system, options, point, t_end, false)?;
+        this.keep_start = true;
+        if jac.is_some() {
+            this.jac_current = true;
+            this.need_jac = false;
+        }
+        this.first_step = start.first_step;
+        this.choose_first_step(options);
+        Ok(this)
+    }
+
+    /// What this stepper evaluated at its initial point that its [`StartPoint`] lacked (made by
+    /// [`Radau5::restart`]): f(t0, y0), the Jacobian of its first step, its automatic first step.
+    pub(super) fn take_start_values(&mut self) -> StartValues {
+        StartValues {
+            f0: self.f_start.take(),
+            jac: self.start_jac.take(),
+            first_step: self.first_step,
+        }
+    }
+
+    /// The first step size: `options.h0` or Hairer's, limited by `h_max` and the segment.
+    fn choose_first_step(&mut self, options: &Options) {
+        if !self.is_finished() {
             let h = match options.h0 {
                 Some(h0) => h0,
-                None => this.initial_step(),
+                None => self.initial_step(),
             };
-            this.h = h.min(this.h_max);
-            this.clamp_to_end();
+            self.h = h.min(self.h_max);
+            self.clamp_to_end();
         }
-        Ok(this)
     }
 
     /// A fixed-step integrator: `n_steps` (≥ 1) equal steps, no error control.
@@ -221,21 +277,21 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
                 reason: "n_steps must be at least 1".to_owned(),
             });
         }
-        let mut this = Self::setup(system, options, t0, y0, t_end, true)?;
+        let mut this = Self::setup(system, options, (t0, y0, (None, None)), t_end, true)?;
         this.h = (t_end - t0) / n_steps as f64;
         this.h_max = this.h;
         this.clamp_to_end();
         Ok(this)
     }
 
-    fn setup(
-        system: &'a S,
+    /// Checks the input of a run from `(t0, y0)` to `t_end`.
+    fn validate(
+        system: &S,
         options: &Options,
         t0: f64,
         y0: &[f64],
         t_end: f64,
-        fixed: bool,
-    ) -> Result<Self, IntegrationError> {
+    ) -> Result<(), IntegrationError> {
         let n = system.dim();
         let invalid = |reason: String| Err(IntegrationError::InvalidInput { reason });
         options.validate(n)?;
@@ -256,6 +312,20 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// A stepper at `(t0, y0)` (with f(t0, y0) when it is known) for the segment up to `t_end`,
+    /// before its first step size is chosen.
+    fn setup(
+        system: &'a S,
+        options: &Options,
+        (t0, y0, (f_known, known_jac)): (f64, &[f64], Known<'a>),
+        t_end: f64,
+        fixed: bool,
+    ) -> Result<Self, IntegrationError> {
+        Self::validate(system, options, t0, y0, t_end)?;
+        let n = system.dim();
         // RADAU5's tolerance transformation (global error ∝ rtol with an order-3 estimate).
         let rtol = 0.1 * options.rtol.powf(2.0 / 3.0);
         let atol: Vec<f64> = options
@@ -271,7 +341,9 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             .collect();
         let mut stats = Stats::default();
         let mut f0 = vec![0.0; n];
-        if t_end > t0 {
+        if let Some(f) = f_known.filter(|f| f.len() == n) {
+            f0.copy_from_slice(f);
+        } else if t_end > t0 {
             eval_rhs(system, t0, y0, &mut f0, &mut stats.n_rhs).map_err(|f| {
                 IntegrationError::Model {
                     t: t0,
@@ -281,6 +353,10 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             })?;
         }
         let zeros = || vec![0.0; n];
+        let layout = system.jacobian_pattern().map_or_else(
+            || Cow::Owned(Layout::dense(n)),
+            |p| Cow::Borrowed(p.layout()),
+        );
         Ok(Self {
             system,
             n,
@@ -295,18 +371,24 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             t: t0,
             t_end,
             y: y0.to_vec(),
+            f_start: (f_known.is_none() && t_end > t0).then(|| f0.clone()),
             f0,
+            keep_start: false,
+            start_jac: None,
+            first_step: None,
             h: 0.0,
             t_prev: t0,
             h_prev: 0.0,
             cont: [zeros(), zeros(), zeros()],
-            jac: DMatrix::zeros(n, n),
+            jac: known_jac.map_or_else(|| Cow::Owned(DMatrix::zeros(n, n)), Cow::Borrowed),
             jac_current: false,
             need_jac: true,
-            factors: None,
-            layout: system
-                .jacobian_pattern()
-                .map_or_else(|| Layout::dense(n), |p| p.layout()),
+            factors: Factors {
+                h: None,
+                real: IterationLu::new(layout.as_ref()),
+                complex: IterationLu::new(layout.as_ref()),
+            },
+            layout,
             first: true,
             reject: false,
             h_acc: 0.0,
@@ -390,9 +472,12 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             return Ok(());
         }
         let s = ((t - self.t) / self.h_prev).clamp(-1.0, 0.0);
-        let [c1, c2, c3] = &self.cont;
-        for i in 0..self.n {
-            out[i] = self.y[i] + s * (c1[i] + (s - C2M1) * (c2[i] + (s - C1M1) * c3[i]));
+        let n = self.n;
+        let (y, out) = (&self.y[..n], &mut out[..n]);
+        let (c1, c2, c3) = (&self.cont[0][..n], &self.cont[1][..n], &self.cont[2][..n]);
+        let (s2, s1) = (s - C2M1, s - C1M1);
+        for i in 0..n {
+            out[i] = y[i] + s * (c1[i] + s2 * (c2[i] + s1 * c3[i]));
         }
         Ok(())
     }
@@ -403,12 +488,19 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
         let span = self.t_end - self.t;
         let d0 = rms_scaled(self.y.iter().copied(), &self.scale);
         let d1 = rms_scaled(self.f0.iter().copied(), &self.scale);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        let unlimited = if d0 < 1e-5 || d1 < 1e-5 {
             1e-6
         } else {
             0.01 * d0 / d1
+        };
+        // Unlimited by the segment, the probe and its step are those of an earlier stepper.
+        if let Some((_, h)) = self
+            .first_step
+            .filter(|&(h0, _)| h0 == unlimited && h0 <= span)
+        {
+            return h;
         }
-        .min(span);
+        let h0 = unlimited.min(span);
         for i in 0..self.n {
             self.ytmp[i] = self.y[i] + h0 * self.f0[i];
         }
@@ -419,19 +511,24 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
             &mut self.f_new,
             &mut self.stats.n_rhs,
         );
-        if probe.is_err() {
-            return h0;
-        }
-        let d2 = rms_scaled(
-            self.f_new.iter().zip(&self.f0).map(|(a, b)| a - b),
-            &self.scale,
-        ) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
+        let h = if probe.is_err() {
+            h0
         } else {
-            (0.01 / d1.max(d2)).powf(0.25)
+            let d2 = rms_scaled(
+                self.f_new.iter().zip(&self.f0).map(|(a, b)| a - b),
+                &self.scale,
+            ) / h0;
+            let h1 = if d1.max(d2) <= 1e-15 {
+                (h0 * 1e-3).max(1e-6)
+            } else {
+                (0.01 / d1.max(d2)).powf(0.25)
+            };
+            (100.0 * h0).min(h1)
         };
-        (100.0 * h0).min(h1)
+        if unlimited <= span {
+            self.first_step = Some((unlimited, h));
+        }
+        h
     }
 
     /// Limits `h` so that the next step does not pass `t_end`, and takes the remainder in one
@@ -482,7 +579,7 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
         if self.need_jac {
             self.evaluate_jacobian()?;
         }
-        if self.factors.as_ref().is_none_or(|f| f.h != h) && !self.factorize(h) {
+        if self.factors.h != Some(h) && !self.factorize(h) {
             self.singular += 1;
             if self.fixed || self.singular >= MAX_SINGULAR {
                 return Err(IntegrationError::SingularMatrix {
@@ -545,11 +642,15 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
 
     fn evaluate_jacobian(&mut self) -> Result<(), IntegrationError> {
         let ctx = JacobianContext::new(&self.f0, &self.typical);
-        let result = self.system.jacobian(self.t, &self.y, &ctx, &mut self.jac);
+        let result = self
+            .system
+            .jacobian(self.t, &self.y, &ctx, self.jac.to_mut());
         self.stats.n_rhs_jac += ctx.rhs_calls();
         self.stats.n_jac += 1;
         let fault = match result {
             Err(fault) => Some(fault.reason),
+            // An infinite or NaN entry makes the sum of entry·0 NaN: one pass without branches.
+            Ok(()) if self.jac.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0 => None,
             Ok(()) => self.jac.iter().position(|v| !v.is_finite()).map(|k| {
                 format!(
                     "non-finite Jacobian entry ({}, {}) = {}",
@@ -566,315 +667,23 @@ impl<'a, S: OdeSystem + ?Sized> Radau5<'a, S> {
                 stats: self.stats,
             });
         }
+        if self.keep_start && self.stats.n_accepted == 0 {
+            self.start_jac = Some(self.jac.as_ref().clone());
+        }
         self.jac_current = true;
         self.need_jac = false;
-        self.factors = None;
+        self.factors.h = None;
         Ok(())
     }
 
     /// Factorises the iteration matrices for step `h`; false if one is exactly singular.
     fn factorize(&mut self, h: f64) -> bool {
         self.stats.n_lu += 1;
-        let real = IterationLu::new(&self.layout, &self.jac, GAMMA / h);
-        let complex = IterationLu::new(&self.layout, &self.jac, Complex::new(ALPHA / h, BETA / h));
-        self.factors = match (real, complex) {
-            (Some(real), Some(complex)) => Some(Factors { h, real, complex }),
-            _ => None,
-        };
-        self.factors.is_some()
-    }
-
-    /// Newton start: zero on the first step, else the previous collocation polynomial
-    /// extrapolated to the new nodes.
-    fn start_values(&mut self, h: f64) {
-        if self.first {
-            for k in 0..3 {
-                self.z[k].fill(0.0);
-                self.w[k].fill(0.0);
-            }
-            return;
-        }
-        let c3q = h / self.h_prev;
-        let cq = [C1 * c3q, C2 * c3q, c3q];
-        for i in 0..self.n {
-            let (a1, a2, a3) = (self.cont[0][i], self.cont[1][i], self.cont[2][i]);
-            let z: [f64; 3] = cq.map(|c| c * (a1 + (c - C2M1) * (a2 + (c - C1M1) * a3)));
-            for k in 0..3 {
-                self.z[k][i] = z[k];
-                self.w[k][i] = TI[k][0] * z[0] + TI[k][1] * z[1] + TI[k][2] * z[2];
-            }
-        }
-    }
-
-    /// Simplified Newton iteration on the transformed collocation system.
-    fn newton(&mut self, h: f64, t_new: f64) -> Newton {
-        let n = self.n;
-        let (fac1, alphn, betan) = (GAMMA / h, ALPHA / h, BETA / h);
-        let stage_times = [self.t + C1 * h, self.t + C2 * h, t_new];
-        self.faccon = self.faccon.max(f64::EPSILON).powf(0.8);
-        self.theta = self.theta_jac;
-        let (mut dyno_old, mut thq_old) = (0.0, 0.0);
-        for iteration in 1..=NIT {
-            for (k, &tk) in stage_times.iter().enumerate() {
-                for i in 0..n {
-                    self.ytmp[i] = self.y[i] + self.z[k][i];
-                }
-                let eval = eval_rhs(
-                    self.system,
-                    tk,
-                    &self.ytmp,
-                    &mut self.fz[k],
-                    &mut self.stats.n_rhs,
-                );
-                if let Err(fault) = eval {
-                    return Newton::Fault(fault);
-                }
-            }
-            for i in 0..n {
-                let f = [self.fz[0][i], self.fz[1][i], self.fz[2][i]];
-                let r = TI.map(|row| row[0] * f[0] + row[1] * f[1] + row[2] * f[2]);
-                let (w1, w2, w3) = (self.w[0][i], self.w[1][i], self.w[2][i]);
-                self.rhs_real[i] = r[0] - fac1 * w1;
-                self.rhs_complex[i] = Complex::new(
-                    r[1] - alphn * w2 + betan * w3,
-                    r[2] - betan * w2 - alphn * w3,
-                );
-            }
-            let factors = self
-                .factors
-                .as_mut()
-                .expect("iteration matrices are factorised before Newton");
-            factors.real.solve(&self.layout, &mut self.rhs_real);
-            factors.complex.solve(&self.layout, &mut self.rhs_complex);
-            let mut sum = 0.0;
-            for i in 0..n {
-                let (d1, d2, d3) = (
-                    self.rhs_real[i],
-                    self.rhs_complex[i].re,
-                    self.rhs_complex[i].im,
-                );
-                let s = self.scale[i];
-                sum += (d1 / s).powi(2) + (d2 / s).powi(2) + (d3 / s).powi(2);
-            }
-            let dyno = (sum / (3 * n) as f64).sqrt();
-            if !dyno.is_finite() {
-                return Newton::Diverged;
-            }
-            if iteration > 1 && iteration < NIT {
-                let thq = dyno / dyno_old;
-                self.theta = if iteration == 2 {
-                    thq
-                } else {
-                    (thq * thq_old).sqrt()
-                };
-                thq_old = thq;
-                if self.theta >= 0.99 {
-                    return Newton::Diverged;
-                }
-                self.faccon = self.theta / (1.0 - self.theta);
-                let remaining = (NIT - 1 - iteration) as i32;
-                let dyth = self.faccon * dyno * self.theta.powi(remaining) / self.fnewt;
-                if dyth >= 1.0 && !self.fixed {
-                    let qnewt = dyth.clamp(1e-4, 20.0);
-                    let factor = 0.8 * qnewt.powf(-1.0 / (4.0 + remaining as f64));
-                    return Newton::Slow { factor };
-                }
-            }
-            dyno_old = dyno.max(f64::EPSILON);
-            for i in 0..n {
-                let w1 = self.w[0][i] + self.rhs_real[i];
-                let w2 = self.w[1][i] + self.rhs_complex[i].re;
-                let w3 = self.w[2][i] + self.rhs_complex[i].im;
-                self.w[0][i] = w1;
-                self.w[1][i] = w2;
-                self.w[2][i] = w3;
-                for (z, row) in self.z.iter_mut().zip(&T) {
-                    z[i] = row[0] * w1 + row[1] * w2 + row[2] * w3;
-                }
-            }
-            if self.faccon * dyno <= self.fnewt {
-                return Newton::Converged {
-                    iterations: iteration,
-                };
-            }
-        }
-        Newton::Diverged
-    }
-
-    /// RADAU5's embedded error estimate (scaled RMS norm; < 1 accepts).
-    fn estimate_error(&mut self, h: f64) -> f64 {
-        let n = self.n;
-        let hee = DD.map(|d| d / h);
-        let factors = self
-            .factors
-            .as_mut()
-            .expect("iteration matrices are factorised before the error estimate");
-        // fz[0] holds Σ e_k z_k / h, reused if the estimate is repeated.
-        for i in 0..n {
-            let f2 = hee[0] * self.z[0][i] + hee[1] * self.z[1][i] + hee[2] * self.z[2][i];
-            self.fz[0][i] = f2;
-            self.rhs_real[i] = f2 + self.f0[i];
-        }
-        factors.real.solve(&self.layout, &mut self.rhs_real);
-        for i in 0..n {
-            let y_new = self.y[i] + self.z[2][i];
-            self.fz[1][i] = self.atol[i] + self.rtol * self.y[i].abs().max(y_new.abs());
-        }
-        let mut err = rms_scaled(self.rhs_real.iter().copied(), &self.fz[1]).max(1e-10);
-        if err >= 1.0 && (self.first || self.reject) {
-            for i in 0..n {
-                self.ytmp[i] = self.y[i] + self.rhs_real[i];
-            }
-            let eval = eval_rhs(
-                self.system,
-                self.t,
-                &self.ytmp,
-                &mut self.fz[2],
-                &mut self.stats.n_rhs,
-            );
-            if eval.is_ok() {
-                for i in 0..n {
-                    self.rhs_real[i] = self.fz[2][i] + self.fz[0][i];
-                }
-                factors.real.solve(&self.layout, &mut self.rhs_real);
-                err = rms_scaled(self.rhs_real.iter().copied(), &self.fz[1]).max(1e-10);
-            }
-        }
-        err
-    }
-
-    /// Accepts the converged step unless f at the new point faults, and chooses the next
-    /// step size (`h_new` from the error test; `err` is `None` with fixed steps).
-    fn accept(
-        &mut self,
-        h: f64,
-        t_new: f64,
-        mut h_new: f64,
-        err: Option<f64>,
-    ) -> Result<bool, IntegrationError> {
-        let n = self.n;
-        for i in 0..n {
-            self.ytmp[i] = self.y[i] + self.z[2][i];
-        }
-        let eval = eval_rhs(
-            self.system,
-            t_new,
-            &self.ytmp,
-            &mut self.f_new,
-            &mut self.stats.n_rhs,
-        );
-        if let Err(fault) = eval {
-            return self.unexpected_rejection(Cause::Fault(fault.reason));
-        }
-        if let Some(err) = err {
-            if self.stats.n_accepted > 0 {
-                // Gustafsson's predictive controller.
-                let facgus = (self.h_acc / h * (err * err / self.err_acc).powf(0.25) / SAFE)
-                    .clamp(FACR, FACL);
-                h_new = h_new.min(h / facgus);
-            }
-            self.h_acc = h;
-            self.err_acc = err.max(1e-2);
-        }
-        for i in 0..n {
-            let (z1, z2, z3) = (self.z[0][i], self.z[1][i], self.z[2][i]);
-            let c1 = (z2 - z3) / C2M1;
-            let ak = (z1 - z2) / C1MC2;
-            let acont3 = (ak - z1 / C1) / C2;
-            let c2 = (ak - c1) / C1M1;
-            self.cont[0][i] = c1;
-            self.cont[1][i] = c2;
-            self.cont[2][i] = c2 - acont3;
-        }
-        std::mem::swap(&mut self.y, &mut self.ytmp);
-        std::mem::swap(&mut self.f0, &mut self.f_new);
-        self.t_prev = self.t;
-        self.h_prev = h;
-        self.t = t_new;
-        for i in 0..n {
-            self.scale[i] = self.atol[i] + self.rtol * self.y[i].abs();
-        }
-        self.stats.n_accepted += 1;
-        self.first = false;
-        self.unexpected = 0;
-        self.singular = 0;
-        self.jac_current = false;
-        self.cause = Cause::ErrorTest;
-        h_new = h_new.min(self.h_max);
-        if self.reject {
-            h_new = h_new.min(h);
-        }
-        self.reject = false;
-        let ratio = h_new / h;
-        let keep = self.theta <= self.theta_jac && (QUOT1..=QUOT2).contains(&ratio);
-        self.h = if keep { h } else { h_new };
-        self.clamp_to_end();
-        self.need_jac = self.theta > self.theta_jac;
-        Ok(true)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The Radau IIA (order 5) coefficient matrix.
-    fn radau_a() -> [[f64; 3]; 3] {
-        let s = 6f64.sqrt();
-        [
-            [
-                (88.0 - 7.0 * s) / 360.0,
-                (296.0 - 169.0 * s) / 1800.0,
-                (-2.0 + 3.0 * s) / 225.0,
-            ],
-            [
-                (296.0 + 169.0 * s) / 1800.0,
-                (88.0 + 7.0 * s) / 360.0,
-                (-2.0 - 3.0 * s) / 225.0,
-            ],
-            [(16.0 - s) / 36.0, (16.0 + s) / 36.0, 1.0 / 9.0],
-        ]
-    }
-
-    fn mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-        std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-    }
-
-    #[test]
-    fn constants_match_their_closed_forms() {
-        assert_eq!(SQ6, 6f64.sqrt());
-        let (c81, c9) = (81f64.cbrt(), 9f64.cbrt());
-        let (a0, b0) = ((12.0 - c81 + c9) / 60.0, (c81 + c9) * 3f64.sqrt() / 60.0);
-        let cno = a0 * a0 + b0 * b0;
-        assert!((GAMMA - 30.0 / (6.0 + c81 - c9)).abs() < 1e-14);
-        assert!((ALPHA - a0 / cno).abs() < 1e-14);
-        assert!((BETA - b0 / cno).abs() < 1e-14);
-    }
-
-    #[test]
-    fn transformation_block_diagonalises_the_inverse_radau_matrix() {
-        // T⁻¹·A⁻¹·T = Λ  ⇔  A·T·Λ = T.
-        let lambda = [[GAMMA, 0.0, 0.0], [0.0, ALPHA, -BETA], [0.0, BETA, ALPHA]];
-        let lhs = mul(&mul(&radau_a(), &T), &lambda);
-        let ti_t = mul(&TI, &T);
-        for i in 0..3 {
-            for j in 0..3 {
-                assert!(
-                    (lhs[i][j] - T[i][j]).abs() < 1e-14,
-                    "A·T·Λ ≠ T at ({i}, {j})"
-                );
-                let id = if i == j { 1.0 } else { 0.0 };
-                assert!((ti_t[i][j] - id).abs() < 1e-14, "T⁻¹·T ≠ I at ({i}, {j})");
-            }
-        }
-    }
-
-    #[test]
-    fn nodes_are_the_radau_right_points() {
-        // c_i = Σ_j a_ij, and the last row of A is the weight vector b (stiff accuracy).
-        let a = radau_a();
-        for (i, c) in [C1, C2, 1.0].into_iter().enumerate() {
-            assert!((a[i].iter().sum::<f64>() - c).abs() < 1e-15);
-        }
+        let f = &mut self.factors;
+        let ok = f.real.factor(&self.layout, &self.jac, GAMMA / h)
+            && f.complex
+                .factor(&self.layout, &self.jac, Complex::new(ALPHA / h, BETA / h));
+        f.h = ok.then_some(h);
+        ok
     }
 }

@@ -7,21 +7,22 @@
 //! (P8 = 0) is solved first by a bracketed scalar solve, then the valve and pipe are sized for the
 //! flow (they decide feasibility only).
 
-use nalgebra::{Matrix4, Vector4};
-use serde::Serialize;
+mod constraints;
+mod point;
 
-use crate::model::assist::{
-    droop_command, droop_command_slope, electrical_power, genset_fuel, AssistLaw,
-};
+pub use constraints::{check_feasibility, Limit};
+pub use point::{PointStatus, SteadyPoint};
+
+use nalgebra::{Matrix4, Vector4};
+
+use crate::model::assist::{droop_command, droop_command_slope, AssistLaw};
+use crate::model::control::ControlMode;
 use crate::model::engine::{self, Cylinders};
 use crate::model::gas::AIR;
-use crate::model::injector::last_node_pressure;
-use crate::model::pipe::{outlet_velocity, steady_inlet_pressure};
-use crate::model::valve::{required_opening, ValveLimit};
 use crate::plant::{CoreInputs, CoreSignals, CoreState, HullPropeller, Ship};
 use crate::solve::newton::{self, NewtonOptions};
 use crate::solve::scalar::brent;
-use crate::units::{kg_per_j_to_g_per_kwh, mps_to_kn};
+use point::{non_finite_fields, record};
 
 /// Which speed is given (§1.12).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,12 +34,17 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// The control mode of this kind of point: the speed it holds.
+    pub fn control(self) -> ControlMode {
+        match self {
+            Mode::ShipSpeed(_) => ControlMode::ShipSpeed,
+            Mode::EngineSpeed(_) => ControlMode::EngineSpeed,
+        }
+    }
+
     /// "V" or "N", as in outputs.
     pub fn label(self) -> &'static str {
-        match self {
-            Mode::ShipSpeed(_) => "V",
-            Mode::EngineSpeed(_) => "N",
-        }
+        self.control().label()
     }
 }
 
@@ -73,174 +79,19 @@ pub enum SteadyError {
     /// The inputs are outside what the model accepts.
     #[error("invalid input: {0}")]
     Input(String),
+    /// The plant cannot be set up for the point's loading condition.
+    #[error("invalid input: {0}")]
+    Ship(#[from] super::ShipError),
     /// An intermediate or final quantity of the solve is NaN or infinite (never "converged").
     #[error("non-finite result: {0}")]
     NonFinite(String),
 }
-
-/// One steady operating point with every field of MODEL.md §4.1 (SI; `V_kn`, `rpm`, `SFOC` in kn,
-/// 1/min, g/kWh as named there). Serialised with exactly the §4.1 names.
-#[allow(non_snake_case)]
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SteadyPoint {
-    /// Loading condition.
-    pub cond: String,
-    /// "V" (ship speed given) or "N" (engine speed given).
-    pub mode: String,
-    /// Assist law.
-    pub assist: String,
-    /// Bleed fraction β of G_nom [-].
-    pub beta: f64,
-    /// ALS air flow G_als = β G_nom [kg/s].
-    pub G_als: f64,
-    /// Ship speed [m/s].
-    pub V_s: f64,
-    /// Ship speed [kn].
-    pub V_kn: f64,
-    /// Engine speed [rev/s].
-    pub n_e: f64,
-    /// Engine speed [1/min].
-    pub rpm: f64,
-    /// Advance ratio [-].
-    pub J: f64,
-    /// Thrust coefficient [-].
-    pub K_T: f64,
-    /// Torque coefficient [-].
-    pub K_Q: f64,
-    /// Thrust [N].
-    pub T_p: f64,
-    /// Propeller torque [N m].
-    pub Q_p: f64,
-    /// Resistance (P19) [N].
-    pub R_t: f64,
-    /// Resistance ratio (P9) [-].
-    pub C_r: f64,
-    /// Air-layer thickness (P6) [m].
-    pub t_a: f64,
-    /// Engine torque [N m].
-    pub Q_e: f64,
-    /// Brake power [W].
-    pub P_B: f64,
-    /// P_B/P_MCR [-].
-    pub load: f64,
-    /// Fuel rack [-].
-    pub F_p: f64,
-    /// Scavenge receiver pressure [Pa].
-    pub P_s: f64,
-    /// Compressor outlet pressure [Pa].
-    pub P_c: f64,
-    /// Exhaust receiver pressure [Pa].
-    pub P_exh: f64,
-    /// Exhaust receiver temperature [K].
-    pub T_exh: f64,
-    /// Cylinder air flow [kg/s].
-    pub G_a: f64,
-    /// Compressor flow [kg/s].
-    pub G_c: f64,
-    /// Fuel flow [kg/s].
-    pub G_f: f64,
-    /// Turbine flow [kg/s].
-    pub G_exh: f64,
-    /// Air–fuel ratio [-].
-    pub AFR: f64,
-    /// Relative thermal efficiency [-].
-    pub eta_c: f64,
-    /// Indicated mean effective pressure [Pa].
-    pub IMEP: f64,
-    /// Friction mean effective pressure [Pa].
-    pub FMEP: f64,
-    /// Turbine power [W].
-    pub W_T: f64,
-    /// Compressor power [W].
-    pub W_c: f64,
-    /// Assist power, mechanical [W].
-    pub W_as: f64,
-    /// Assist power, electrical [W].
-    pub W_el: f64,
-    /// Main-engine SFOC [g/kWh].
-    pub SFOC: f64,
-    /// Genset fuel [kg/s].
-    pub G_gen: f64,
-    /// G_f + G_gen [kg/s].
-    pub FOC_total: f64,
-    /// Hydrostatic back pressure [Pa].
-    pub P_out: f64,
-    /// Pipe outlet node pressure [Pa].
-    pub P_N: f64,
-    /// Valve outlet (first pipe node) pressure [Pa].
-    pub P_bp: f64,
-    /// Required valve opening [-]; `None` (JSON null, "∞" in §4.1) when no opening can pass the
-    /// flow; above 1 when the valve is too small.
-    pub u_v: Option<f64>,
-    /// Air velocity at the pipe outlet [m/s].
-    pub u_pipe_max: f64,
-    /// Net fuel saving against the β = 0 baseline (§4.2; per distance in mode N) [-].
-    pub net_saving: f64,
-    /// Reference scavenge pressure of the assist law (baseline P_s) [Pa].
-    pub P_ref: f64,
-    /// All §4.3 constraints hold.
-    pub feasible: bool,
-    /// Names of the violated §4.3 constraints.
-    pub violated: Vec<String>,
-    /// "converged", or why the point is outside the model's validity.
-    pub status: String,
-    /// Newton iterations of the engine balance.
-    #[serde(skip)]
-    pub iterations: usize,
-    /// The engine unknowns, for warm starts.
-    #[serde(skip)]
-    pub engine_state: EngineState,
-}
-
-/// The §4.3 constraint names, in the order they are checked.
-pub const CONSTRAINTS: [&str; 16] = [
-    "afr_min",
-    "t_exh_max",
-    "scavenge_deficit",
-    "torque_limit",
-    "power_limit",
-    "overspeed",
-    "valve_pressure",
-    "valve_opening",
-    "pipe_velocity",
-    "bleed_limit",
-    "assist_negative",
-    "assist_rating",
-    "converged",
-    "advance_ratio",
-    "fuel_rack",
-    "underspeed",
-];
-
-/// The constraints a profile bin's β = 0 baseline must itself satisfy (§4.3 items 4, 5, 10, 11):
-/// a bin whose baseline breaks one of them is outside the engine envelope.
-pub const ENVELOPE: [&str; 7] = [
-    "torque_limit",
-    "power_limit",
-    "overspeed",
-    "converged",
-    "advance_ratio",
-    "fuel_rack",
-    "underspeed",
-];
 
 /// Largest bleed-fraction step of the continuation from the baseline (§4.3 uniqueness).
 pub const CONTINUATION_STEP: f64 = 0.025;
 
 /// Smallest bleed-fraction step before the continuation gives up.
 const CONTINUATION_MIN_STEP: f64 = 1e-5;
-
-impl SteadyPoint {
-    /// The §4.3 envelope limits (items 4, 5, 10, 11: [`ENVELOPE`]) this point breaks; for a β = 0
-    /// baseline a non-empty list means the bin is outside the engine envelope.
-    pub fn envelope_violations(&self) -> Vec<String> {
-        self.violated
-            .iter()
-            .filter(|v| ENVELOPE.contains(&v.as_str()))
-            .cloned()
-            .collect()
-    }
-}
 
 /// What to solve for one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -251,14 +102,6 @@ pub struct PointRequest {
     pub beta: f64,
     /// Assist law (ignored at β = 0, where W_as = 0).
     pub law: AssistLaw,
-}
-
-/// Upper end of the advance-ratio validity [-] (§1.5: 0 ≤ J ≤ 0.75 for the reference screw); the
-/// study may set its own through [`Ship`]'s condition-independent data — callers pass it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Validity {
-    /// Largest advance ratio the open-water data cover.
-    pub j_max: f64,
 }
 
 /// Solves the propeller–hull balance (§1.12 step 1): returns (n, V_s).
@@ -273,37 +116,52 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
         Mode::ShipSpeed(v) => (N_BRACKET.0.max(ratio * v / j0), N_BRACKET.1, "engine speed"),
         Mode::EngineSpeed(n) => (V_BRACKET.0, V_BRACKET.1.min(j0 * n / ratio), "ship speed"),
     };
-    // Messages in the user's terms (knots, 1/min), the numerical detail after them.
-    let given = match mode {
+    // Messages in the user's terms (knots, 1/min), the numerical detail after them; built only
+    // when the balance fails.
+    let given = || match mode {
         Mode::ShipSpeed(v) => format!("at {:.2} kn", crate::units::mps_to_kn(v)),
         Mode::EngineSpeed(n) => format!("at {:.2} 1/min", n * 60.0),
     };
-    let range = match mode {
-        Mode::ShipSpeed(_) => format!("{:.1}–{:.1} 1/min", lo * 60.0, hi * 60.0),
-        Mode::EngineSpeed(_) => format!(
-            "{:.1}–{:.1} kn",
-            crate::units::mps_to_kn(lo),
-            crate::units::mps_to_kn(hi)
-        ),
-    };
     if lo >= hi {
         return Err(SteadyError::NoBalance(format!(
-            "{given} the propeller would run beyond its open-water data (J ≤ {j0:.4}) at every {what}"
+            "{} the propeller would run beyond its open-water data (J ≤ {j0:.4}) at every {what}",
+            given()
         )));
     }
-    let surge = |x: f64| match mode {
-        Mode::ShipSpeed(v) => ship.hull_propeller(x, v, g_als).surge_force,
-        Mode::EngineSpeed(n) => ship.hull_propeller(n, x, g_als).surge_force,
+    // The surge force's root; in mode V the hull side is fixed by the given speed, evaluated once.
+    let root = match mode {
+        Mode::ShipSpeed(v) => {
+            let hull = ship.hull_resistance(v, g_als);
+            brent(
+                |n| ship.hull_propeller_with(n, v, &hull).surge_force,
+                lo,
+                hi,
+                1e-13,
+            )
+        }
+        Mode::EngineSpeed(n) => brent(
+            |v| ship.hull_propeller(n, v, g_als).surge_force,
+            lo,
+            hi,
+            1e-13,
+        ),
     };
-    let x = brent(surge, lo, hi, 1e-13).map_err(|e| {
-        let unit = if matches!(mode, Mode::ShipSpeed(_)) {
-            "rev/s"
-        } else {
-            "m/s"
+    let x = root.map_err(|e| {
+        let (range, unit) = match mode {
+            Mode::ShipSpeed(_) => (format!("{:.1}–{:.1} 1/min", lo * 60.0, hi * 60.0), "rev/s"),
+            Mode::EngineSpeed(_) => (
+                format!(
+                    "{:.1}–{:.1} kn",
+                    crate::units::mps_to_kn(lo),
+                    crate::units::mps_to_kn(hi)
+                ),
+                "m/s",
+            ),
         };
         SteadyError::NoBalance(format!(
-            "{given} no {what} in {range} makes the propeller thrust equal the hull resistance \
-             ({what} in [{lo:.4}, {hi:.4}] {unit}: {e})"
+            "{} no {what} in {range} makes the propeller thrust equal the hull resistance \
+             ({what} in [{lo:.4}, {hi:.4}] {unit}: {e})",
+            given()
         ))
     })?;
     Ok(match mode {
@@ -317,6 +175,7 @@ type GasPath = (f64, Cylinders, f64, f64);
 
 /// Steady core state and inputs for engine unknowns at (n, V_s): T_exh = T_eo, W_c = W_T + W_as,
 /// m_er from the ideal gas law; with the gas path at P_exh and that T_exh.
+#[inline]
 fn steady_gas(
     ship: &Ship,
     n: f64,
@@ -376,12 +235,18 @@ struct Balance<'s, 'a> {
     hp: HullPropeller,
 }
 
+/// The gradient [∂q/∂x_j] of a quantity q from its components.
+fn grad(dq: impl FnMut(usize) -> f64) -> [f64; 4] {
+    std::array::from_fn(dq)
+}
+
 /// Scale of the unknowns: x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] (§1.12 step 2).
 const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
 
 impl Balance<'_, '_> {
     /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates, with the steady core
     /// state and signals they were computed from.
+    #[inline]
     fn residuals(&self, x: &EngineState) -> ([f64; 4], CoreState, CoreSignals) {
         let pl = self.ship.plant;
         let e = &pl.engine;
@@ -416,21 +281,21 @@ impl Balance<'_, '_> {
     fn jacobian(&self, x: &EngineState, state: &CoreState, sig: &CoreSignals) -> Matrix4<f64> {
         let pl = self.ship.plant;
         let (e, env) = (&pl.engine, &pl.env);
-        let unit = |j: usize| [0, 1, 2, 3].map(|i| f64::from(u8::from(i == j)));
+        // Component k of the j-th unit vector.
+        let unit = |k: usize, j: usize| f64::from(u8::from(k == j));
         let [ga_ps, ga_pexh] = engine::cylinder_air_flow_gradient(e, x.p_s, sig.p_exh);
         let d_ga = [0.0, ga_ps, ga_pexh, 0.0];
         let cyl = engine::cylinders_gradient(e, self.n, x.f_p, sig.g_a, &sig.cyl);
         // d/dx of a cylinder output h(F_p, G_a(x)).
-        let via_cyl = |h: [f64; 2]| [0, 1, 2, 3].map(|j| h[0] * unit(0)[j] + h[1] * d_ga[j]);
+        let via_cyl = |h: [f64; 2]| grad(|j| h[0] * unit(0, j) + h[1] * d_ga[j]);
         let d_t = via_cyl(cyl.t_eo);
         let [ge_p, ge_t] = engine::turbine_flow_gradient(e, env, sig.p_exh, state.t_exh);
-        let d_ge = [0, 1, 2, 3].map(|j| ge_p * unit(2)[j] + ge_t * d_t[j]);
+        let d_ge = grad(|j| ge_p * unit(2, j) + ge_t * d_t[j]);
         let [wt_p, wt_t, wt_g] =
             engine::turbine_power_gradient(e, env, sig.p_exh, state.t_exh, sig.g_exh);
-        let d_wc =
-            [0, 1, 2, 3].map(|j| wt_p * unit(2)[j] + wt_t * d_t[j] + wt_g * d_ge[j] + unit(3)[j]);
+        let d_wc = grad(|j| wt_p * unit(2, j) + wt_t * d_t[j] + wt_g * d_ge[j] + unit(3, j));
         let (gc_w, gc_p) = engine::compressor_flow_gradient(e, env, state.w_c, x.p_s, sig.g_c);
-        let d_gc = [0, 1, 2, 3].map(|j| gc_w * d_wc[j] + gc_p * unit(1)[j]);
+        let d_gc = grad(|j| gc_w * d_wc[j] + gc_p * unit(1, j));
         let (d_qe, d_gf) = (via_cyl(cyl.q_e), via_cyl(cyl.g_f));
         let d_r4 = match (self.law, self.g_als > 0.0) {
             (AssistLaw::Droop, true) => {
@@ -463,13 +328,20 @@ fn cold_guess(ship: &Ship, q_p: f64) -> EngineState {
     }
 }
 
-/// The converged engine side of one (mode, β) point: speeds, unknowns and Newton iterations.
+/// The converged engine side of one (mode, β) point: speeds, unknowns and Newton iterations, with
+/// the steady core state and the plant's signals at the unknowns (those of [`Ship::core`] there)
+/// when the solve evaluated them.
 struct EngineSolve {
     n: f64,
     v_s: f64,
     x: EngineState,
     iterations: usize,
+    core: Option<(CoreState, CoreSignals)>,
 }
+
+/// An engine balance solved by Newton: the unknowns, the steady core state and signals there, and
+/// the iterations.
+type Balanced = (EngineState, CoreState, CoreSignals, usize);
 
 /// Solves §1.12 steps 1–2 at one bleed fraction from the starting point `x0`.
 fn solve_engine(
@@ -498,20 +370,19 @@ fn solve_engine(
         p_ref,
         hp,
     };
-    let (x, iterations) = newton_balance(&balance, &x0)?;
+    let (x, state, sig, iterations) = newton_balance(&balance, &x0)?;
     Ok(EngineSolve {
         n,
         v_s,
         x,
         iterations,
+        core: Some((state, sig)),
     })
 }
 
-/// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: the unknowns and the iterations.
-fn newton_balance(
-    balance: &Balance<'_, '_>,
-    x0: &EngineState,
-) -> Result<(EngineState, usize), SteadyError> {
+/// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: the unknowns, the steady core
+/// state and signals of the residual evaluation there, and the iterations.
+fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balanced, SteadyError> {
     let sol = newton::solve(
         |v: &Vector4<f64>| {
             let x = from_vec(v);
@@ -528,7 +399,8 @@ fn newton_balance(
         }
         _ => SteadyError::NotConverged(err.to_string()),
     })?;
-    Ok((from_vec(&sol.x), sol.iterations))
+    let (x, state, sig) = sol.aux;
+    Ok((x, state, sig, sol.iterations))
 }
 
 /// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` [W], without
@@ -570,7 +442,7 @@ pub fn solve_engine_at_power(
         hp,
     };
     let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let (x, _) = newton_balance(&balance, &x0)?;
+    let (x, _, _, _) = newton_balance(&balance, &x0)?;
     let (r, _, sig) = balance.residuals(&x);
     let values = [x.f_p, x.p_s, x.p_exh, sig.g_a, sig.cyl.g_f, sig.cyl.t_eo];
     if r.iter().chain(values.iter()).any(|v| !v.is_finite()) {
@@ -610,65 +482,6 @@ fn branch_jump(a: &EngineState, b: &EngineState) -> bool {
         || r(a.p_exh, b.p_exh) > CONTINUATION_MAX_CHANGE
 }
 
-/// The numeric §4.1 fields of a point with their names (all but `u_v`, which may be "∞").
-fn numeric_fields(p: &SteadyPoint) -> [(&'static str, f64); 44] {
-    [
-        ("beta", p.beta),
-        ("G_als", p.G_als),
-        ("V_s", p.V_s),
-        ("V_kn", p.V_kn),
-        ("n_e", p.n_e),
-        ("rpm", p.rpm),
-        ("J", p.J),
-        ("K_T", p.K_T),
-        ("K_Q", p.K_Q),
-        ("T_p", p.T_p),
-        ("Q_p", p.Q_p),
-        ("R_t", p.R_t),
-        ("C_r", p.C_r),
-        ("t_a", p.t_a),
-        ("Q_e", p.Q_e),
-        ("P_B", p.P_B),
-        ("load", p.load),
-        ("F_p", p.F_p),
-        ("P_s", p.P_s),
-        ("P_c", p.P_c),
-        ("P_exh", p.P_exh),
-        ("T_exh", p.T_exh),
-        ("G_a", p.G_a),
-        ("G_c", p.G_c),
-        ("G_f", p.G_f),
-        ("G_exh", p.G_exh),
-        ("AFR", p.AFR),
-        ("eta_c", p.eta_c),
-        ("IMEP", p.IMEP),
-        ("FMEP", p.FMEP),
-        ("W_T", p.W_T),
-        ("W_c", p.W_c),
-        ("W_as", p.W_as),
-        ("W_el", p.W_el),
-        ("SFOC", p.SFOC),
-        ("G_gen", p.G_gen),
-        ("FOC_total", p.FOC_total),
-        ("P_out", p.P_out),
-        ("P_N", p.P_N),
-        ("P_bp", p.P_bp),
-        ("u_pipe_max", p.u_pipe_max),
-        ("net_saving", p.net_saving),
-        ("P_ref", p.P_ref),
-        ("u_v", p.u_v.unwrap_or(0.0)),
-    ]
-}
-
-/// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
-fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
-    numeric_fields(p)
-        .iter()
-        .filter(|(_, v)| !v.is_finite())
-        .map(|(k, _)| k.to_string())
-        .collect()
-}
-
 /// Solves one steady point (§1.12).
 ///
 /// `p_ref` is the scavenge pressure of the β = 0 baseline at the same condition and ship speed
@@ -682,20 +495,20 @@ fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
 /// at low load with bleed the equations have a second, unphysical solution (low AFR, hot exhaust)
 /// and the continuation returns the branch connected to the baseline (§4.3 uniqueness).
 ///
-/// Checks feasibility against `validity` and the plant limits (§4.3). A NaN or infinity anywhere
-/// in the solve or the record is [`SteadyError::NonFinite`], never a converged point.
+/// Checks feasibility against the plant limits (§4.3, with the advance-ratio validity J_max).
+/// A NaN or infinity anywhere in the solve or the record is [`SteadyError::NonFinite`], never a
+/// converged point.
 pub fn solve_point(
     ship: &Ship,
     req: &PointRequest,
     p_ref: Option<f64>,
     warm: Option<&EngineState>,
-    validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
     let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
     // β = 0 baseline (also the start of the continuation).
     let sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm)?;
     let sol = continue_branch(ship, req, law, p_ref, 0.0, sol)?;
-    finish_point(ship, req, law, g_als, p_ref, sol, validity)
+    finish_point(ship, req, law, g_als, p_ref, sol)
 }
 
 /// As [`solve_point`], continuing in β from `from`, a point of the same condition, mode and
@@ -708,15 +521,15 @@ pub fn solve_point_from(
     req: &PointRequest,
     p_ref: Option<f64>,
     from: &SteadyPoint,
-    validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
     let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
-    if from.beta.partial_cmp(&req.beta).is_none_or(|o| o.is_gt()) || from.mode != req.mode.label() {
+    if from.beta.partial_cmp(&req.beta).is_none_or(|o| o.is_gt()) || from.mode != req.mode.control()
+    {
         return Err(SteadyError::Input(format!(
             "a continuation to mode {} β = {} cannot start from a mode {} point at β = {}",
             req.mode.label(),
             req.beta,
-            from.mode,
+            from.mode.label(),
             from.beta
         )));
     }
@@ -725,9 +538,10 @@ pub fn solve_point_from(
         v_s: from.V_s,
         x: from.engine_state,
         iterations: 0,
+        core: None,
     };
     let sol = continue_branch(ship, req, law, p_ref, from.beta, sol)?;
-    finish_point(ship, req, law, g_als, p_ref, sol, validity)
+    finish_point(ship, req, law, g_als, p_ref, sol)
 }
 
 /// The ALS flow, the law in force and P_ref of a request (§4.3 item 3), or why it is refused.
@@ -838,11 +652,12 @@ fn finish_point(
     g_als: f64,
     p_ref: f64,
     sol: EngineSolve,
-    validity: &Validity,
 ) -> Result<SteadyPoint, SteadyError> {
     let x = sol.x;
-    let (state, inputs) = steady_core(ship, sol.n, sol.v_s, g_als, &x);
-    let (_, sig) = ship.core(&state, &inputs);
+    let (state, sig) = sol.core.unwrap_or_else(|| {
+        let (state, inputs) = steady_core(ship, sol.n, sol.v_s, g_als, &x);
+        (state, ship.core(&state, &inputs).1)
+    });
     let mut point = record(ship, req, law, g_als, &state, &x, &sig, p_ref);
     point.iterations = sol.iterations;
     let bad = non_finite_fields(&point);
@@ -854,144 +669,14 @@ fn finish_point(
             req.beta
         )));
     }
-    check_feasibility(ship, &mut point, validity);
+    check_feasibility(ship, &mut point);
     Ok(point)
-}
-
-/// Assembles the §4.1 record from a solved state.
-#[allow(clippy::too_many_arguments)]
-fn record(
-    ship: &Ship,
-    req: &PointRequest,
-    law: AssistLaw,
-    g_als: f64,
-    state: &CoreState,
-    x: &EngineState,
-    sig: &CoreSignals,
-    p_ref: f64,
-) -> SteadyPoint {
-    let pl = ship.plant;
-    let e = &pl.engine;
-    let air = &pl.air;
-    let p_n = last_node_pressure(air, ship.p_out, e.t_s, g_als);
-    let p_bp = steady_inlet_pressure(air, e.t_s, p_n, g_als);
-    let u_v = match required_opening(air, e.t_s, g_als, x.p_s, p_bp) {
-        Ok(u) => Some(u),
-        Err(ValveLimit::TooSmall(ratio)) if ratio <= 2.0 => {
-            Some(2.0 / std::f64::consts::PI * (1.0 - ratio).acos())
-        }
-        Err(_) => None,
-    };
-    let w_el = electrical_power(&pl.assist, x.w_as);
-    let g_gen = genset_fuel(&pl.assist, x.w_as);
-    let cyl = &sig.cyl;
-    SteadyPoint {
-        cond: ship.cond.name.clone(),
-        mode: req.mode.label().to_string(),
-        assist: law.name().to_string(),
-        beta: req.beta,
-        G_als: g_als,
-        V_s: state.v_s,
-        V_kn: mps_to_kn(state.v_s),
-        n_e: state.n,
-        rpm: state.n * 60.0,
-        J: sig.hp.j,
-        K_T: sig.hp.k_t,
-        K_Q: sig.hp.k_q,
-        T_p: sig.hp.thrust,
-        Q_p: sig.hp.q_p,
-        R_t: sig.hp.r_t,
-        C_r: sig.hp.c_r,
-        t_a: sig.hp.t_a,
-        Q_e: cyl.q_e,
-        P_B: cyl.p_b,
-        load: cyl.p_b / e.p_mcr,
-        F_p: x.f_p,
-        P_s: x.p_s,
-        P_c: sig.p_c,
-        P_exh: sig.p_exh,
-        T_exh: state.t_exh,
-        G_a: sig.g_a,
-        G_c: sig.g_c,
-        G_f: cyl.g_f,
-        G_exh: sig.g_exh,
-        AFR: cyl.afr,
-        eta_c: cyl.eta_c,
-        IMEP: cyl.imep,
-        FMEP: cyl.fmep,
-        W_T: sig.w_t,
-        W_c: state.w_c,
-        W_as: x.w_as,
-        W_el: w_el,
-        SFOC: kg_per_j_to_g_per_kwh(cyl.g_f / cyl.p_b),
-        G_gen: g_gen,
-        FOC_total: cyl.g_f + g_gen,
-        P_out: ship.p_out,
-        P_N: p_n,
-        P_bp: p_bp,
-        u_v,
-        u_pipe_max: outlet_velocity(air, e.t_s, p_n, g_als),
-        net_saving: 0.0,
-        P_ref: if p_ref.is_nan() { x.p_s } else { p_ref },
-        feasible: true,
-        violated: Vec::new(),
-        status: "converged".into(),
-        iterations: 0,
-        engine_state: *x,
-    }
-}
-
-/// Evaluates the §4.3 constraints and fills `feasible`, `violated` and, when the point leaves the
-/// model's validity range, `status`.
-pub fn check_feasibility(ship: &Ship, p: &mut SteadyPoint, validity: &Validity) {
-    let pl = ship.plant;
-    let e = &pl.engine;
-    let lim = &pl.limits;
-    let q_limit = ship.q_mcr * (p.n_e / e.n_mcr).min(1.0);
-    let valve_pressure_ok = p.G_als <= 0.0 || p.P_bp < p.P_s;
-    let checks: [(&str, bool); 16] = [
-        ("afr_min", p.AFR >= lim.afr_min),
-        ("t_exh_max", p.T_exh <= lim.t_exh_max),
-        ("scavenge_deficit", p.P_s >= p.P_ref - lim.dps_max),
-        ("torque_limit", p.Q_e <= q_limit * (1.0 + 1e-12)),
-        ("power_limit", p.P_B <= e.p_mcr * (1.0 + 1e-12)),
-        ("overspeed", p.n_e <= pl.controllers.n_max),
-        ("valve_pressure", valve_pressure_ok),
-        (
-            "valve_opening",
-            p.G_als <= 0.0 || p.u_v.is_some_and(|u| u <= 1.0),
-        ),
-        ("pipe_velocity", p.u_pipe_max <= lim.u_pipe_max),
-        ("bleed_limit", p.beta <= lim.beta_lim + 1e-12),
-        ("assist_negative", p.W_as >= -1e-6),
-        (
-            "assist_rating",
-            p.W_as <= pl.assist.w_as_max * (1.0 + 1e-12) + 1e-6,
-        ),
-        ("converged", true),
-        ("advance_ratio", p.J >= 0.0 && p.J <= validity.j_max),
-        ("fuel_rack", p.F_p <= e.f_max * (1.0 + 1e-12)),
-        ("underspeed", p.n_e >= pl.controllers.n_min * (1.0 - 1e-12)),
-    ];
-    debug_assert!(checks.iter().zip(CONSTRAINTS).all(|((a, _), b)| *a == b));
-    p.violated = checks
-        .iter()
-        .filter(|(_, ok)| !ok)
-        .map(|(name, _)| name.to_string())
-        .collect();
-    p.feasible = p.violated.is_empty();
-    if !(p.J >= 0.0 && p.J <= validity.j_max) {
-        p.status = format!(
-            "outside validity: J = {:.4} not in [0, {}] (B-series range)",
-            p.J, validity.j_max
-        );
-    }
 }
 
 /// Net fuel saving of an ALS point against its baseline (§4.2): mode V s = 1 − FOC_ALS/G_f,base;
 /// mode N per distance s_d = 1 − (FOC/V)_ALS/(G_f/V)_base.
 pub fn net_saving(base: &SteadyPoint, als: &SteadyPoint) -> f64 {
-    if base.mode == "N" {
+    if base.mode == ControlMode::EngineSpeed {
         1.0 - (als.FOC_total / als.V_s) / (base.G_f / base.V_s)
     } else {
         1.0 - als.FOC_total / base.G_f
@@ -1013,33 +698,27 @@ pub fn solve_pair(
     ship: &Ship,
     req: &PointRequest,
     warm: Option<&EngineState>,
-    validity: &Validity,
 ) -> Result<PointPair, SteadyError> {
     let base_req = PointRequest {
         mode: req.mode,
         beta: 0.0,
         law: AssistLaw::None,
     };
-    let baseline = solve_point(ship, &base_req, None, warm, validity)?;
+    let baseline = solve_point(ship, &base_req, None, warm)?;
     if req.beta == 0.0 {
         return Ok(PointPair {
             point: baseline.clone(),
             baseline,
         });
     }
-    let mut point = solve_point(
-        ship,
-        req,
-        Some(baseline.P_s),
-        Some(&baseline.engine_state),
-        validity,
-    )?;
+    let mut point = solve_point(ship, req, Some(baseline.P_s), Some(&baseline.engine_state))?;
     point.net_saving = net_saving(&baseline, &point);
     Ok(PointPair { baseline, point })
 }
 
 #[cfg(test)]
 mod tests {
+    use super::point::numeric_fields;
     use super::*;
     use crate::units::kn_to_mps;
 
@@ -1146,8 +825,7 @@ mod tests {
             beta: 0.2,
             law: AssistLaw::Droop,
         };
-        let v = Validity { j_max: s.j_max };
-        let p = solve_pair(&ship, &req, None, &v).unwrap().point;
+        let p = solve_pair(&ship, &req, None).unwrap().point;
         let serde_json::Value::Object(m) = serde_json::to_value(&p).unwrap() else {
             panic!("a point serialises to a map");
         };

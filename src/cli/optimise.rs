@@ -1,0 +1,255 @@
+//! `airlube optimise`: the ALS design with the highest net fuel saving (or NPV) over the
+//! profile, subject to the transient checks, explored around ([`crate::optimise::explore`]) and
+//! written as a report.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use super::args::OptimiseArgs;
+use super::output::{emit, message, warn_all, CliError};
+use super::{load_study_and_profile, progress, require_sailable_bins, EXIT_LIMIT};
+use crate::design::Design;
+use crate::evaluate::evaluate;
+use crate::optimise::explore::around_optimum;
+use crate::optimise::problem::TransientChecks;
+use crate::optimise::Outcome;
+use crate::profile::Profile;
+use crate::report::optimise_report::{
+    codesign_sentence, summary_json, verdict, write_report, Exploration,
+};
+use crate::report::provenance::Provenance;
+use crate::report::{OutDir, Publish};
+use crate::study::overrides::Override;
+use crate::study::Study;
+
+/// The checked arguments of `optimise`: the study with the command-line settings applied, its
+/// profile, and the claimed report folder.
+struct OptimiseRun {
+    /// The study, with `--seed`, `--objective`, `--policy` and `--fixed-gains` applied.
+    study: Study,
+    /// The voyage profile.
+    prof: Profile,
+    /// Where the profile was read.
+    profile_path: PathBuf,
+    /// The report folder (`--out`, default `reports/<study name>`).
+    out: PathBuf,
+    /// The claimed report folder.
+    claimed: OutDir,
+}
+
+/// Loads the study and profile of `a`, applies the command-line settings and claims the report
+/// folder.
+fn check(a: &OptimiseArgs, sets: &[Override]) -> Result<OptimiseRun, CliError> {
+    let (mut study, prof, profile_path) =
+        load_study_and_profile(&a.study, a.profile.as_deref(), sets)?;
+    if let Some(seed) = a.seed {
+        study.optimiser.seed = seed;
+    }
+    if let Some(objective) = a.objective {
+        study.optimiser.objective = objective.into();
+    }
+    if let Some(policy) = a.policy {
+        study.optimiser.policy = policy.into();
+    }
+    if a.fixed_gains {
+        study.design.gains = [None; 4];
+    }
+    // The default folder is reports/<name>, relative to the working directory; `reports` is
+    // created if missing. A study name is an identifier (validated), never a path.
+    let (out, default_out) = match &a.out {
+        Some(o) => (o.clone(), false),
+        None => (PathBuf::from("reports").join(&study.name), true),
+    };
+    let claimed = OutDir::claim(&out, &[&a.study, &profile_path], "optimise", default_out)
+        .map_err(CliError::Refused)?;
+    Ok(OptimiseRun {
+        study,
+        prof,
+        profile_path,
+        out,
+        claimed,
+    })
+}
+
+/// Runs `airlube optimise`. No feasible design is exit 3 (exit 4 under `--strict`); under
+/// `--strict` an optimum that fails its transient checks is exit 4, after the report.
+pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCode, CliError> {
+    let mut run = check(a, sets)?;
+    let (study, prof) = (&run.study, &run.prof);
+    let start = Design::start(study);
+    let start_eval = evaluate(&study.plant, prof, &start, study.optimiser.policy);
+    require_sailable_bins(&start_eval, &run.profile_path)?;
+    if !a.json && !a.quiet {
+        warn_all(&start_eval);
+    }
+    let bar = progress::spinner(progress::shown(a.quiet || a.json));
+    let progress = |msg: &str| bar.set_message(msg.to_string());
+    let outcome = match crate::optimise::optimise(study, prof, &progress) {
+        Ok(o) => o,
+        Err(e) => {
+            bar.finish_and_clear();
+            if a.json {
+                let obj = serde_json::json!({ "status": e.to_string(), "design": null });
+                emit(&format!("{obj}\n"))?;
+            }
+            if a.strict {
+                message(format!("--strict: {e}"));
+                return Ok(ExitCode::from(EXIT_LIMIT));
+            }
+            return Err(CliError::compute(e));
+        }
+    };
+    let around = around_optimum(study, prof, &outcome, &progress);
+    let ex = Exploration {
+        maps: around.maps,
+        rating_sweep: around.rating_sweep,
+        pareto: around.pareto,
+        sensitivity: around.sensitivity,
+        transient_runs: around.transient_runs,
+        checks: around.checks,
+        study_gains_checks: around.study_gains_checks,
+        limit_prices: Some(around.limit_prices),
+        provenance: Some(Provenance::collect(
+            Some(study.optimiser.seed),
+            &[
+                ("study", a.study.as_path()),
+                ("profile", run.profile_path.as_path()),
+            ],
+        )),
+    };
+    bar.set_message(format!("writing the report to {}", run.out.display()));
+    let written = run.claimed.publish(Publish::Replace, |stage| {
+        write_report(study, prof, &outcome, &ex, stage)
+    });
+    bar.finish_and_clear();
+    written.map_err(CliError::Write)?;
+    let text = if a.json {
+        format!("{}\n", summary_json(study, prof, &outcome, &ex))
+    } else {
+        optimise_text(study, prof, &outcome, &ex, &run.out)
+    };
+    let code = strict_code(a.strict, ex.checks.as_ref());
+    emit(&text)?;
+    Ok(code)
+}
+
+/// The exit code of `optimise`: [`EXIT_LIMIT`] under `--strict` when the optimum's transient
+/// `checks` fail or there are none (no profile bin runs the ALS: no feasible ALS design), saying
+/// why, else success.
+fn strict_code(strict: bool, checks: Option<&TransientChecks>) -> ExitCode {
+    match checks {
+        _ if !strict => ExitCode::SUCCESS,
+        Some(c) if c.passed => ExitCode::SUCCESS,
+        Some(c) => {
+            message(format!(
+                "--strict: the optimum breaks transient limits: {}",
+                c.violations(", ")
+            ));
+            ExitCode::from(EXIT_LIMIT)
+        }
+        None => {
+            message("--strict: no feasible ALS design: the optimum never runs the ALS");
+            ExitCode::from(EXIT_LIMIT)
+        }
+    }
+}
+
+/// "  controller gains K_pV …, K_iV … (retuned; study: …)" when the optimum's gains differ from
+/// the start design's, else `None`.
+fn gains_line(d: &Design, start: &Design) -> Option<String> {
+    if d.gains == start.gains {
+        return None;
+    }
+    let list = |g: &crate::params::gains::Gains| {
+        crate::params::gains::GAINS
+            .iter()
+            .map(|v| v.show(g))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    Some(format!(
+        "  controller gains retuned: {} (study: {})",
+        list(&d.gains),
+        list(&start.gains)
+    ))
+}
+
+/// The terminal summary of an optimisation.
+fn optimise_text(
+    study: &Study,
+    prof: &Profile,
+    outcome: &Outcome,
+    ex: &Exploration,
+    out: &Path,
+) -> String {
+    use std::fmt::Write as _;
+    let b = &outcome.best;
+    let d = &b.design;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "optimum ({} objective, {} policy) over {} ({:.0} h/yr):",
+        study.optimiser.objective.name(),
+        study.optimiser.policy.label(),
+        prof.name,
+        prof.total_hours()
+    );
+    let _ = writeln!(
+        t,
+        "  assist law {}, pipe diameter {:.3} m, bleed limit {:.4}, assist rating {:.1} kW, droop gain {:.2} W/Pa",
+        d.assist_law.name(),
+        d.d_pipe_m,
+        d.bleed_limit,
+        d.assist_rating_w / 1e3,
+        d.droop_gain_w_per_pa
+    );
+    if let Some(line) = gains_line(d, &outcome.start.design) {
+        let _ = writeln!(t, "{line}");
+        if let Some(c) = &ex.study_gains_checks {
+            let _ = writeln!(
+                t,
+                "  with the study's gains this design {}",
+                codesign_sentence(c)
+            );
+        }
+    }
+    let _ = writeln!(
+        t,
+        "  net fuel saving {:.3} % = {:.1} t/yr (start design: {:.3} % = {:.1} t/yr); ALS on {:.0} h/yr",
+        100.0 * b.net_saving,
+        b.fuel_saved_t,
+        100.0 * outcome.start.net_saving,
+        outcome.start.fuel_saved_t,
+        b.als_on_hours
+    );
+    let _ = writeln!(
+        t,
+        "  capital {:.0} USD, NPV {:.0} USD, payback {}",
+        b.capital_usd,
+        b.npv_usd,
+        b.payback_yr
+            .map_or("never".to_string(), |p| format!("{p:.2} yr"))
+    );
+    let _ = writeln!(t, "  verdict: {}", verdict(study, outcome));
+    let _ = writeln!(t, "  start design: {}", outcome.start.status);
+    if !outcome.bound_active.is_empty() {
+        let _ = writeln!(t, "  on a bound: {}", outcome.bound_active.join(", "));
+    }
+    let _ = match &ex.checks {
+        Some(c) if c.passed => writeln!(
+            t,
+            "  transient checks at {} {:.1} kn: all limits hold",
+            c.condition, c.speed_kn
+        ),
+        Some(c) => writeln!(t, "  transient checks: violated {}", c.violations(", ")),
+        None => writeln!(t, "  the ALS never runs: no transient to check"),
+    };
+    let _ = writeln!(
+        t,
+        "  {} designs evaluated in {:.1} s; report in {}",
+        outcome.evaluations,
+        outcome.wall_s,
+        out.display()
+    );
+    t
+}

@@ -1,0 +1,301 @@
+//! `airlube steady` (one steady operating point, MODEL.md §1.12) and `airlube resistance` (the
+//! resistance breakdown at one speed, or the speed–power table; §1.4, §4.6).
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use super::args::{ResistanceArgs, SteadyArgs};
+use super::output::{emit, CliError};
+use super::{claim_out, EXIT_COMPUTE};
+use crate::model::assist::AssistLaw;
+use crate::plant::steady::{solve_pair, Limit, Mode, PointRequest, SteadyPoint};
+use crate::plant::Ship;
+use crate::report::{OutDir, Publish};
+use crate::speed_power as sp;
+use crate::study::input::format_number as num;
+use crate::study::overrides::Override;
+use crate::study::{self, Study};
+use crate::units::kn_to_mps;
+
+/// Largest `--speed-kn` accepted: beyond any merchant ship (the resistance method's own validity
+/// is checked by the solver).
+const MAX_SPEED_KN: f64 = 40.0;
+/// Largest `--engine-rpm` accepted: beyond any low- or medium-speed propulsion engine (the
+/// engine's own n_max is checked by the solver).
+const MAX_ENGINE_RPM: f64 = 1000.0;
+
+/// The checked arguments of `steady`: the point to solve on the condition's ship.
+struct SteadyRun<'s> {
+    /// The ship in the requested condition.
+    ship: Ship<'s>,
+    /// Mode, bleed fraction and assist law of the point.
+    req: PointRequest,
+}
+
+/// The ship of `condition` in `study` (read from `path`), refused as input when unknown.
+fn ship_of<'s>(study: &'s Study, condition: &str, path: &Path) -> Result<Ship<'s>, CliError> {
+    Ship::new(&study.plant, condition)
+        .map_err(|e| CliError::Input(format!("{}: --condition: {e}", path.display())))
+}
+
+/// Checks the arguments of `steady` against `study`: the condition, the speed or engine speed,
+/// the bleed fraction, the engine's envelope.
+fn check_steady<'s>(a: &SteadyArgs, study: &'s Study) -> Result<SteadyRun<'s>, CliError> {
+    let ship = ship_of(study, &a.condition, &a.study)?;
+    let mode = match (a.speed_kn, a.engine_rpm) {
+        (Some(v), _) if v > 0.0 && v <= MAX_SPEED_KN => Mode::ShipSpeed(kn_to_mps(v)),
+        (Some(v), _) => {
+            return Err(CliError::Input(format!(
+                "--speed-kn {}: allowed: 0 < V ≤ {MAX_SPEED_KN} kn",
+                num(v)
+            )))
+        }
+        (None, Some(r)) if r > 0.0 && r <= MAX_ENGINE_RPM => Mode::EngineSpeed(r / 60.0),
+        (None, Some(r)) => {
+            return Err(CliError::Input(format!(
+                "--engine-rpm {}: allowed: 0 < n ≤ {MAX_ENGINE_RPM} 1/min",
+                num(r)
+            )))
+        }
+        (None, None) => return Err(CliError::input("give --speed-kn or --engine-rpm")),
+    };
+    let beta = a.bleed_fraction;
+    if !(0.0..1.0).contains(&beta) {
+        return Err(CliError::Input(format!(
+            "--bleed-fraction {}: allowed: 0 ≤ β < 1",
+            num(beta)
+        )));
+    }
+    within_envelope(&ship, mode)
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.study.display())))?;
+    let law: AssistLaw = a.assist.into();
+    Ok(SteadyRun {
+        ship,
+        req: PointRequest { mode, beta, law },
+    })
+}
+
+/// Runs `airlube steady`. A point that does not solve is exit 3: with `--json`, after printing
+/// an object that says so.
+pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, CliError> {
+    let study = study::load_with(&a.study, sets)?;
+    let run = check_steady(a, &study)?;
+    match solve_pair(&run.ship, &run.req, None) {
+        Ok(pair) => {
+            let text = if a.json {
+                serde_json::to_string(&pair.point).map_err(CliError::output)? + "\n"
+            } else {
+                steady_table(&pair.point)
+            };
+            emit(&text)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) if a.json => {
+            let obj = serde_json::json!({
+                "cond": a.condition,
+                "mode": run.req.mode.label(),
+                "assist": run.req.law.name(),
+                "beta": run.req.beta,
+                "feasible": false,
+                "violated": ["converged"],
+                "status": e.to_string(),
+            });
+            emit(&format!("{obj}\n"))?;
+            Ok(ExitCode::from(EXIT_COMPUTE))
+        }
+        Err(e) => Err(CliError::Compute(format!("point not solved: {e}"))),
+    }
+}
+
+/// The checked arguments of `resistance`.
+struct ResistanceRun<'s> {
+    /// The ship in the requested condition.
+    ship: Ship<'s>,
+    /// The speeds [kn]: one for the breakdown, several for the table.
+    speeds_kn: Vec<f64>,
+    /// The claimed output folder (`--out`, with `--speeds` only).
+    out: Option<OutDir>,
+}
+
+/// Checks the arguments of `resistance` against `study`: the condition, the speeds (within the
+/// condition's method), `--out` (with `--speeds` only) and its folder.
+fn check_resistance<'s>(
+    a: &ResistanceArgs,
+    study: &'s Study,
+) -> Result<ResistanceRun<'s>, CliError> {
+    let ship = ship_of(study, &a.condition, &a.study)?;
+    let speeds_kn = match (a.speed_kn, a.speeds.as_deref()) {
+        (Some(v), _) if v > 0.0 && v <= MAX_SPEED_KN => vec![v],
+        (Some(v), _) => {
+            return Err(CliError::Input(format!(
+                "--speed-kn {}: allowed: 0 < V ≤ {MAX_SPEED_KN} kn",
+                num(v)
+            )))
+        }
+        (None, Some(spec)) => sp::parse_speeds(spec, MAX_SPEED_KN).map_err(CliError::input)?,
+        (None, None) => return Err(CliError::input("give --speed-kn or --speeds")),
+    };
+    if let Some(e) = speeds_kn
+        .iter()
+        .find_map(|&v| sp::method_range(&ship, kn_to_mps(v)).err())
+    {
+        return Err(CliError::Input(format!("{}: {e}", a.study.display())));
+    }
+    if a.out.is_some() && a.speeds.is_none() {
+        return Err(CliError::input(
+            "--out: allowed only with --speeds (the speed–power table and figure)",
+        ));
+    }
+    let out = claim_out(a.out.as_deref(), &[&a.study], "resistance")?;
+    Ok(ResistanceRun {
+        ship,
+        speeds_kn,
+        out,
+    })
+}
+
+/// Runs `airlube resistance`: the breakdown of the condition's resistance method at
+/// `--speed-kn`, or the speed–power table at the speeds of `--speeds` (`a:b:step`), also written
+/// into `--out`.
+pub(super) fn resistance_cmd(a: &ResistanceArgs, sets: &[Override]) -> Result<ExitCode, CliError> {
+    let study = study::load_with(&a.study, sets)?;
+    let mut run = check_resistance(a, &study)?;
+    let ship = &run.ship;
+    let text = if a.speeds.is_some() {
+        let rows = sp::table(ship, &run.speeds_kn);
+        if let Some(dir) = run.out.as_mut() {
+            dir.publish(Publish::Replace, |stage| {
+                sp::write_outputs(ship, &rows, stage)
+            })
+            .map_err(CliError::Write)?;
+        }
+        if a.json {
+            format!("{}\n", sp::table_json(&rows))
+        } else {
+            sp::table_text(ship, &rows)
+        }
+    } else {
+        let v = kn_to_mps(run.speeds_kn[0]);
+        let b = sp::at(ship, v);
+        if a.json {
+            format!("{}\n", sp::breakdown_json(ship, &b, v))
+        } else {
+            sp::breakdown_text(ship, &b, v)
+        }
+    };
+    emit(&text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses, in the user's terms, a requested speed the model cannot stand behind: a ship speed
+/// outside the condition's resistance method (its regression range, table or Froude limit), an
+/// engine speed above the engine's highest speed n_max (MODEL.md §4.3 item 5).
+fn within_envelope(ship: &Ship<'_>, mode: Mode) -> Result<(), String> {
+    match mode {
+        Mode::ShipSpeed(v) => crate::speed_power::method_range(ship, v),
+        Mode::EngineSpeed(n) if n > ship.plant.controllers.n_max * (1.0 + 1e-12) => Err(format!(
+            "the engine cannot reach {} rpm: its highest speed n_max is {} rpm",
+            num(n * 60.0),
+            num(ship.plant.controllers.n_max * 60.0)
+        )),
+        Mode::EngineSpeed(_) => Ok(()),
+    }
+}
+
+/// A readable table of one steady point, with units.
+pub fn steady_table(p: &SteadyPoint) -> String {
+    let fmt_u = |u: Option<f64>| {
+        u.map_or("none (no opening passes the flow)".to_string(), |u| {
+            format!("{u:.4}")
+        })
+    };
+    let rows: Vec<(&str, String, &str)> = vec![
+        ("condition", p.cond.clone(), ""),
+        (
+            "mode / assist",
+            format!("{} / {}", p.mode.label(), p.assist.name()),
+            "",
+        ),
+        ("status", p.status.to_string(), ""),
+        ("bleed fraction β", format!("{:.4}", p.beta), "-"),
+        ("ALS air flow G_als", format!("{:.4}", p.G_als), "kg/s"),
+        ("ship speed", format!("{:.4}", p.V_kn), "kn"),
+        ("engine speed", format!("{:.3}", p.rpm), "1/min"),
+        ("advance ratio J", format!("{:.5}", p.J), "-"),
+        ("K_T / K_Q", format!("{:.6} / {:.7}", p.K_T, p.K_Q), "-"),
+        ("thrust T_p", format!("{:.1}", p.T_p / 1e3), "kN"),
+        ("resistance R_t", format!("{:.1}", p.R_t / 1e3), "kN"),
+        ("resistance ratio C_r", format!("{:.6}", p.C_r), "-"),
+        ("air layer t_a", format!("{:.3}", p.t_a * 1e3), "mm"),
+        ("engine torque Q_e", format!("{:.1}", p.Q_e / 1e3), "kN m"),
+        ("brake power P_B", format!("{:.2}", p.P_B / 1e3), "kW"),
+        ("load P_B/P_MCR", format!("{:.2}", p.load * 100.0), "%"),
+        ("fuel rack F_p", format!("{:.6}", p.F_p), "-"),
+        (
+            "scavenge pressure P_s",
+            format!("{:.4}", p.P_s / 1e5),
+            "bar",
+        ),
+        (
+            "compressor outlet P_c",
+            format!("{:.4}", p.P_c / 1e5),
+            "bar",
+        ),
+        (
+            "exhaust receiver P_exh",
+            format!("{:.4}", p.P_exh / 1e5),
+            "bar",
+        ),
+        ("exhaust temperature T_exh", format!("{:.2}", p.T_exh), "K"),
+        (
+            "air flow G_a / G_c",
+            format!("{:.4} / {:.4}", p.G_a, p.G_c),
+            "kg/s",
+        ),
+        ("fuel flow G_f", format!("{:.5}", p.G_f), "kg/s"),
+        ("air-fuel ratio AFR", format!("{:.3}", p.AFR), "-"),
+        (
+            "turbine / compressor power",
+            format!("{:.1} / {:.1}", p.W_T / 1e3, p.W_c / 1e3),
+            "kW",
+        ),
+        (
+            "assist power W_as (el.)",
+            format!("{:.1} ({:.1})", p.W_as / 1e3, p.W_el / 1e3),
+            "kW",
+        ),
+        ("SFOC", format!("{:.3}", p.SFOC), "g/kWh"),
+        ("genset fuel G_gen", format!("{:.5}", p.G_gen), "kg/s"),
+        ("total fuel FOC", format!("{:.5}", p.FOC_total), "kg/s"),
+        ("valve outlet P_bp", format!("{:.4}", p.P_bp / 1e5), "bar"),
+        ("pipe outlet P_N", format!("{:.4}", p.P_N / 1e5), "bar"),
+        ("valve opening u_v", fmt_u(p.u_v), "-"),
+        (
+            "pipe outlet velocity",
+            format!("{:.2}", p.u_pipe_max),
+            "m/s",
+        ),
+        (
+            "net fuel saving",
+            format!("{:.3}", p.net_saving * 100.0),
+            "%",
+        ),
+        ("feasible", p.feasible.to_string(), ""),
+        (
+            "violated",
+            if p.violated.is_empty() {
+                "-".into()
+            } else {
+                Limit::names(&p.violated).join(", ")
+            },
+            "",
+        ),
+    ];
+    let mut out = String::new();
+    for (name, value, unit) in rows {
+        let line = format!("{name:<28} {value:>22} {unit}");
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}

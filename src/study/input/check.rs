@@ -1,0 +1,423 @@
+//! Phase two: range checks of raw values ([`Checker`]) against [`Interval`]s.
+
+use std::fmt;
+use std::ops::Range;
+use std::path::Path;
+
+use super::parse::{join_key, source_text};
+use super::{format_number, key_segment, line_of, InputError, MAX_IDENTIFIER_CHARS};
+use toml::Spanned;
+
+/// One end of an [`Interval`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// No limit on this side.
+    Unbounded,
+    /// The limit itself is excluded.
+    Open(f64),
+    /// The limit itself is allowed.
+    Closed(f64),
+}
+
+/// A range of allowed values, e.g. `(0, 1]`; printed as `> 0`, `>= 1`, `in (0, 1]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: Bound,
+    /// Upper end.
+    pub hi: Bound,
+}
+
+impl Interval {
+    /// `(0, ∞)`.
+    pub const POSITIVE: Interval = Interval {
+        lo: Bound::Open(0.0),
+        hi: Bound::Unbounded,
+    };
+    /// `(0, 1]`: efficiencies.
+    pub const UNIT_OPEN_CLOSED: Interval = Interval {
+        lo: Bound::Open(0.0),
+        hi: Bound::Closed(1.0),
+    };
+    /// `[0, 1)`: fractions such as wake and thrust deduction.
+    pub const UNIT_CLOSED_OPEN: Interval = Interval {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Open(1.0),
+    };
+
+    /// `[lo, ∞)`.
+    pub fn at_least(lo: f64) -> Interval {
+        Interval {
+            lo: Bound::Closed(lo),
+            hi: Bound::Unbounded,
+        }
+    }
+
+    /// `[lo, hi]`.
+    pub fn closed(lo: f64, hi: f64) -> Interval {
+        Interval {
+            lo: Bound::Closed(lo),
+            hi: Bound::Closed(hi),
+        }
+    }
+
+    /// Whether the finite number `x` lies in the interval.
+    pub fn contains(&self, x: f64) -> bool {
+        let lo_ok = match self.lo {
+            Bound::Unbounded => true,
+            Bound::Open(a) => x > a,
+            Bound::Closed(a) => x >= a,
+        };
+        let hi_ok = match self.hi {
+            Bound::Unbounded => true,
+            Bound::Open(b) => x < b,
+            Bound::Closed(b) => x <= b,
+        };
+        x.is_finite() && lo_ok && hi_ok
+    }
+}
+
+impl fmt::Display for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use Bound::{Closed, Open, Unbounded};
+        match (self.lo, self.hi) {
+            (Unbounded, Unbounded) => f.write_str("finite"),
+            (Open(a), Unbounded) => write!(f, "> {}", format_number(a)),
+            (Closed(a), Unbounded) => write!(f, ">= {}", format_number(a)),
+            (Unbounded, Open(b)) => write!(f, "< {}", format_number(b)),
+            (Unbounded, Closed(b)) => write!(f, "<= {}", format_number(b)),
+            (lo, hi) => write!(f, "in {}, {}", lower_end(lo), upper_end(hi)),
+        }
+    }
+}
+
+/// `(a` or `[a` for the lower end of a printed interval.
+fn lower_end(bound: Bound) -> String {
+    match bound {
+        Bound::Open(a) => format!("({}", format_number(a)),
+        Bound::Closed(a) => format!("[{}", format_number(a)),
+        Bound::Unbounded => "(-inf".to_string(),
+    }
+}
+
+/// `b)` or `b]` for the upper end of a printed interval.
+fn upper_end(bound: Bound) -> String {
+    match bound {
+        Bound::Open(b) => format!("{})", format_number(b)),
+        Bound::Closed(b) => format!("{}]", format_number(b)),
+        Bound::Unbounded => "inf)".to_string(),
+    }
+}
+
+/// How a file value becomes SI (MODEL.md §0.1): as it is, times a factor (kW → W: × 1e3), or
+/// divided by one (rpm → rev/s: ÷ 60).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scale {
+    /// Already SI.
+    Same,
+    /// Multiplied by the factor.
+    Times(f64),
+    /// Divided by the factor.
+    Per(f64),
+}
+
+/// One numeric key of an input table, declared once: its name, the closed range allowed in the
+/// file's unit, that unit, what it means, and its conversion to SI. [`Checker::spec`] checks a
+/// value against it; tests walk the same declarations to refuse every end of every range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeySpec {
+    /// Key in the file (units in the name).
+    pub key: &'static str,
+    /// Lowest accepted value, in the file's unit.
+    pub lo: f64,
+    /// Highest accepted value, in the file's unit.
+    pub hi: f64,
+    /// The file's unit ("" for dimensionless values).
+    pub unit: &'static str,
+    /// What the value is, for messages.
+    pub what: &'static str,
+    /// Conversion of the file's value to SI.
+    pub scale: Scale,
+}
+
+impl KeySpec {
+    /// A key allowed in [lo, hi] of `unit`.
+    pub const fn new(
+        key: &'static str,
+        lo: f64,
+        hi: f64,
+        unit: &'static str,
+        what: &'static str,
+        scale: Scale,
+    ) -> KeySpec {
+        KeySpec {
+            key,
+            lo,
+            hi,
+            unit,
+            what,
+            scale,
+        }
+    }
+
+    /// `x` (in the file's unit) in SI.
+    pub fn to_si(&self, x: f64) -> f64 {
+        match self.scale {
+            Scale::Same => x,
+            Scale::Times(f) => x * f,
+            Scale::Per(f) => x / f,
+        }
+    }
+}
+
+/// Validates the raw values of one table of an input file and turns failures into
+/// [`InputError`]s with file, line (from the value's span), dotted key, value and allowed range.
+///
+/// Every check returns the value on success. `unit` is printed after the range (empty for
+/// dimensionless values) and `what` in parentheses, e.g. `> 0 m (cylinder bore)`.
+#[derive(Debug, Clone)]
+pub struct Checker<'a> {
+    file: &'a Path,
+    text: &'a str,
+    prefix: String,
+}
+
+impl<'a> Checker<'a> {
+    /// A checker for the top level of `text`, read from `file`.
+    pub fn new(file: &'a Path, text: &'a str) -> Self {
+        Checker {
+            file,
+            text,
+            prefix: String::new(),
+        }
+    }
+
+    /// A checker for the sub-table `name` of this one (keys become `prefix.name.key`).
+    pub fn table(&self, name: &str) -> Checker<'a> {
+        Checker {
+            file: self.file,
+            text: self.text,
+            prefix: join_key(&self.prefix, &key_segment(name)),
+        }
+    }
+
+    /// A checker for element `index` (0-based) of the array of tables `name`
+    /// (keys become `prefix.name[index].key`).
+    pub fn element(&self, name: &str, index: usize) -> Checker<'a> {
+        Checker {
+            file: self.file,
+            text: self.text,
+            prefix: format!("{}[{index}]", join_key(&self.prefix, &key_segment(name))),
+        }
+    }
+
+    /// The full dotted path of `key` in this table.
+    pub fn key(&self, key: &str) -> String {
+        join_key(&self.prefix, &key_segment(key))
+    }
+
+    /// An error about `key` located at `span` (its line, and its text as the value).
+    pub fn error_at(
+        &self,
+        key: &str,
+        span: Range<usize>,
+        allowed: impl Into<String>,
+    ) -> InputError {
+        InputError {
+            file: self.file.to_path_buf(),
+            line: Some(line_of(self.text, span.start)),
+            key: Some(self.key(key)),
+            value: source_text(self.text, &span),
+            allowed: allowed.into(),
+        }
+    }
+
+    /// An error about `key` as a whole (a table, or a key that is missing), reported at the line of
+    /// `span` without quoting a value.
+    pub fn key_error(
+        &self,
+        key: &str,
+        span: Range<usize>,
+        allowed: impl Into<String>,
+    ) -> InputError {
+        InputError {
+            value: None,
+            ..self.error_at(key, span, allowed)
+        }
+    }
+
+    /// `value` if it is finite and in `range`.
+    pub fn within(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        range: Interval,
+        unit: &str,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        let x = *value.get_ref();
+        if range.contains(x) {
+            Ok(x)
+        } else {
+            let finite = if x.is_finite() {
+                ""
+            } else {
+                "a finite number "
+            };
+            Err(self.error_at(
+                key,
+                value.span(),
+                format!("{finite}{range}{} ({what})", with_space(unit)),
+            ))
+        }
+    }
+
+    /// `value` if it is finite and > 0.
+    pub fn positive(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        unit: &str,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        self.within(key, value, Interval::POSITIVE, unit, what)
+    }
+
+    /// `value` if it is finite and ≥ `lo`.
+    pub fn at_least(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        lo: f64,
+        unit: &str,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        self.within(key, value, Interval::at_least(lo), unit, what)
+    }
+
+    /// `value` if it is finite and in the closed range [`lo`, `hi`].
+    pub fn in_range(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        lo: f64,
+        hi: f64,
+        unit: &str,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        self.within(key, value, Interval::closed(lo, hi), unit, what)
+    }
+
+    /// `value` checked against `spec`'s closed range, in SI.
+    pub fn spec(&self, spec: &KeySpec, value: &Spanned<f64>) -> Result<f64, InputError> {
+        let x = self.in_range(spec.key, value, spec.lo, spec.hi, spec.unit, spec.what)?;
+        Ok(spec.to_si(x))
+    }
+
+    /// `value` if it is in (0, 1]: efficiencies.
+    pub fn fraction_open_closed(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        self.within(key, value, Interval::UNIT_OPEN_CLOSED, "", what)
+    }
+
+    /// `value` if it is in [0, 1): wake, thrust deduction, bleed and loss fractions.
+    pub fn fraction_closed_open(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        self.within(key, value, Interval::UNIT_CLOSED_OPEN, "", what)
+    }
+
+    /// `value` if it is a whole number in `range` (TOML `4` and `4.0` both count).
+    pub fn integer(
+        &self,
+        key: &str,
+        value: &Spanned<f64>,
+        range: Interval,
+        what: &str,
+    ) -> Result<f64, InputError> {
+        let x = *value.get_ref();
+        if range.contains(x) && x.fract() == 0.0 {
+            Ok(x)
+        } else {
+            Err(self.error_at(key, value.span(), format!("an integer {range} ({what})")))
+        }
+    }
+
+    /// `value` if it is not empty (after trimming white space).
+    pub fn non_empty(
+        &self,
+        key: &str,
+        value: &Spanned<String>,
+        what: &str,
+    ) -> Result<String, InputError> {
+        if value.get_ref().trim().is_empty() {
+            Err(self.error_at(key, value.span(), format!("a non-empty string ({what})")))
+        } else {
+            Ok(value.get_ref().clone())
+        }
+    }
+
+    /// `value` if it is an identifier: 1 to [`MAX_IDENTIFIER_CHARS`] ASCII letters, digits, `_`
+    /// or `-` (no path separators, no `..`, nothing absolute), so that it may name a folder.
+    pub fn identifier(
+        &self,
+        key: &str,
+        value: &Spanned<String>,
+        what: &str,
+    ) -> Result<String, InputError> {
+        let v = value.get_ref();
+        let ok = (1..=MAX_IDENTIFIER_CHARS).contains(&v.len())
+            && v.bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+        if ok {
+            Ok(v.clone())
+        } else {
+            Err(self.error_at(
+                key,
+                value.span(),
+                format!(
+                    "an identifier of 1 to {MAX_IDENTIFIER_CHARS} characters A-Z a-z 0-9 _ - \
+                     ({what})"
+                ),
+            ))
+        }
+    }
+
+    /// The item of `choices` named `value`.
+    pub fn choice<T: Copy>(
+        &self,
+        key: &str,
+        value: &Spanned<String>,
+        choices: &[(&str, T)],
+        what: &str,
+    ) -> Result<T, InputError> {
+        choices
+            .iter()
+            .find(|(name, _)| name == value.get_ref())
+            .map(|(_, item)| *item)
+            .ok_or_else(|| {
+                let names: Vec<String> = choices.iter().map(|(n, _)| format!("{n:?}")).collect();
+                self.error_at(
+                    key,
+                    value.span(),
+                    format!("one of {} ({what})", names.join(", ")),
+                )
+            })
+    }
+}
+
+/// `" unit"`, or nothing for a dimensionless value.
+fn with_space(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}

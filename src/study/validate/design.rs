@@ -1,0 +1,263 @@
+//! `[design]`: the design space, the assist-law choice and the retunable controller gains.
+
+use super::*;
+
+/// `[design]`: bounds inside each variable's physical domain, min ≤ start ≤ max, and a width
+/// max − min that is either 0 or at least the variable's resolution (see [`DesignDomain`]).
+pub(super) fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
+    Ok(DesignSpace {
+        d_pipe: design_var(&r.d_pipe_m, &c.table("d_pipe_m"), &D_PIPE)?,
+        bleed_limit: design_var(&r.bleed_limit, &c.table("bleed_limit"), &BLEED_LIMIT)?,
+        assist_rating: design_var(
+            &r.assist_rating_kw,
+            &c.table("assist_rating_kw"),
+            &ASSIST_RATING,
+        )?,
+        droop_gain: design_var(
+            &r.droop_gain_w_per_pa,
+            &c.table("droop_gain_w_per_pa"),
+            &DROOP_GAIN,
+        )?,
+        assist_law: law_choice(&r.assist_law, &c.table("assist_law"))?,
+        gains: [None; 4],
+    })
+}
+
+/// Allowed bounds of each retunable gain, in [`GAINS`] order, in the file's unit: above zero
+/// (the tuning search is on a logarithmic scale, and a loop with no gain is no loop) and no
+/// wider than the `[controllers]` ranges.
+const GAIN_DOMAINS: [(f64, f64, &str); 4] = [
+    (0.01, 100.0, "ship-speed proportional gain"),
+    (1e-4, 10.0, "ship-speed integral gain"),
+    (0.01, 100.0, "bypass-valve proportional gain"),
+    (0.01, 100.0, "bypass-valve integral gain"),
+];
+
+/// Allowed `[optimiser] gain_candidates`: each candidate costs one transient check of every
+/// design that fails with the study's gains, so more than 64 would make a search take hours.
+pub(super) const GAIN_CANDIDATES: (f64, f64) = (0.0, 64.0);
+
+/// `gain_candidates` when the key is absent.
+pub(super) const DEFAULT_GAIN_CANDIDATES: usize = 16;
+
+/// Largest ratio max/min of a retunable gain's bounds (four decades).
+const GAIN_MAX_RATIO: f64 = 1e4;
+
+/// The `[design]` bounds of the retunable controller gains (control co-design): each optional
+/// `{ min, max }` with 0 < min ≤ max, max/min ≤ 10⁴, containing the `[controllers]` value
+/// (checked against the `[controllers]` key, already validated), which is the start.
+pub(super) fn gain_space(
+    r: &RawDesign,
+    c: &Checker<'_>,
+    rc: &RawControllers,
+    ctrl_checker: &Checker<'_>,
+) -> Result<[Option<DesignVar>; 4], InputError> {
+    let ctrl_raw = [
+        &rc.speed_kp,
+        &rc.speed_ki_per_s,
+        &rc.valve_kp,
+        &rc.valve_ki_per_s,
+    ];
+    let raws = [
+        &r.speed_kp,
+        &r.speed_ki_per_s,
+        &r.valve_kp,
+        &r.valve_ki_per_s,
+    ];
+    let mut out = [None; 4];
+    for (i, (raw, var)) in raws.iter().zip(GAINS).enumerate() {
+        let Some(raw) = raw else { continue };
+        let (lo, hi, what) = GAIN_DOMAINS[i];
+        let t = c.table(var.key);
+        let min = t.in_range(
+            "min",
+            &raw.min,
+            lo,
+            hi,
+            var.unit,
+            &format!("lower bound of the {what}"),
+        )?;
+        let max = t.in_range(
+            "max",
+            &raw.max,
+            min,
+            hi,
+            var.unit,
+            &format!("upper bound of the {what}; not below min"),
+        )?;
+        if max > GAIN_MAX_RATIO * min {
+            return Err(t.error_at(
+                "max",
+                raw.max.span(),
+                format!(
+                    "upper bound of the {what}: at most {} × min = {} (four decades)",
+                    format_number(GAIN_MAX_RATIO),
+                    format_number(GAIN_MAX_RATIO * min)
+                ),
+            ));
+        }
+        // The [controllers] value is the search's start: it must lie within the bounds.
+        let start = ctrl_checker.in_range(
+            var.key,
+            ctrl_raw[i],
+            min,
+            max,
+            var.unit,
+            &format!("{what}, within its [design] bounds: the start of the co-design search"),
+        )?;
+        out[i] = Some(DesignVar {
+            start,
+            min,
+            max,
+            fixed: max == min,
+        });
+    }
+    Ok(out)
+}
+
+/// The physical domain of one continuous design variable, in the file's unit.
+struct DesignDomain {
+    /// Allowed range of `min`, `max` and `start`.
+    range: Interval,
+    /// Smallest non-zero width max − min: the optimiser scales every free variable to [0, 1],
+    /// so bounds closer than this (down to one ulp apart) would be searched and mapped on a
+    /// grid finer than the model can tell apart. Bounds equal to each other fix the variable
+    /// (the optimiser does not move it, as with `fixed = true`); bounds closer than this but
+    /// not equal are refused.
+    resolution: f64,
+    /// File unit → SI.
+    scale: f64,
+    /// Unit for messages.
+    unit: &'static str,
+    /// What the variable is, for messages.
+    what: &'static str,
+}
+
+/// Pipe (and valve bore) diameter: 0.02–2 m, resolution 1 mm.
+const D_PIPE: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.02),
+        hi: Bound::Closed(2.0),
+    },
+    resolution: 1e-3,
+    scale: 1.0,
+    unit: "m",
+    what: "pipe diameter",
+};
+
+/// Bleed limit: 0–0.5 of G_nom (bleeding more than half the engine's air leaves no scavenge
+/// margin), resolution 0.001.
+const BLEED_LIMIT: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Closed(0.5),
+    },
+    resolution: 1e-3,
+    scale: 1.0,
+    unit: "",
+    what: "bleed limit, fraction of G_nom",
+};
+
+/// Assist rating: 0–20,000 kW (a turbocharger motor is a fraction of the largest main
+/// engines' 100 MW), resolution 1 kW.
+const ASSIST_RATING: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.0),
+        hi: Bound::Closed(20_000.0),
+    },
+    resolution: 1.0,
+    scale: W_PER_KW,
+    unit: "kW",
+    what: "assist rating",
+};
+
+/// Droop gain: 0.01–1000 W/Pa (1 kW/bar to 100 MW/bar), resolution 0.01 W/Pa.
+const DROOP_GAIN: DesignDomain = DesignDomain {
+    range: Interval {
+        lo: Bound::Closed(0.01),
+        hi: Bound::Closed(1000.0),
+    },
+    resolution: 0.01,
+    scale: 1.0,
+    unit: "W/Pa",
+    what: "droop gain",
+};
+
+/// One continuous design variable in its domain `d`.
+fn design_var(r: &RawVar, c: &Checker<'_>, d: &DesignDomain) -> Result<DesignVar, InputError> {
+    let (unit, what) = (d.unit, d.what);
+    let min = c.within(
+        "min",
+        &r.min,
+        d.range,
+        unit,
+        &format!("lower bound of the {what}"),
+    )?;
+    c.within(
+        "max",
+        &r.max,
+        d.range,
+        unit,
+        &format!("upper bound of the {what}"),
+    )?;
+    let max = c.at_least(
+        "max",
+        &r.max,
+        min,
+        unit,
+        &format!("upper bound of the {what}; not below min"),
+    )?;
+    if max > min && max - min < d.resolution {
+        let mut unit_sp = String::from(unit);
+        if !unit_sp.is_empty() {
+            unit_sp.insert(0, ' ');
+        }
+        return Err(c.error_at(
+            "max",
+            r.max.span(),
+            format!(
+                "upper bound of the {what}: equal to min = {} (the variable is then fixed) or at \
+                 least {}{unit_sp} above it (narrower bounds cannot be searched)",
+                format_number(min),
+                format_number(d.resolution)
+            ),
+        ));
+    }
+    let start = c.in_range(
+        "start",
+        &r.start,
+        min,
+        max,
+        unit,
+        &format!("start value of the {what}; between min and max"),
+    )?;
+    Ok(DesignVar {
+        start: start * d.scale,
+        min: min * d.scale,
+        max: max * d.scale,
+        fixed: r.fixed,
+    })
+}
+
+/// The assist-law choice: non-empty, no repeats, start among the choices.
+fn law_choice(r: &RawLaw, c: &Checker<'_>) -> Result<LawChoice, InputError> {
+    let laws = [AssistLaw::None, AssistLaw::Droop, AssistLaw::Astatic].map(|l| (l.name(), l));
+    if r.choices.get_ref().is_empty() {
+        return Err(c.error_at(
+            "choices",
+            r.choices.span(),
+            "a non-empty array of assist laws (\"none\", \"droop\", \"astatic\")",
+        ));
+    }
+    let mut choices = Vec::new();
+    for item in r.choices.get_ref() {
+        let law = c.choice("choices", item, &laws, "assist law")?;
+        if choices.contains(&law) {
+            return Err(c.error_at("choices", item.span(), "each assist law at most once"));
+        }
+        choices.push(law);
+    }
+    let listed: Vec<(&str, AssistLaw)> = choices.iter().map(|l| (l.name(), *l)).collect();
+    let start = c.choice("start", &r.start, &listed, "start law; one of the choices")?;
+    Ok(LawChoice { start, choices })
+}

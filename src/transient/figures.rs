@@ -1,0 +1,338 @@
+//! The key figures of a transient run and its limit checks (MODEL.md §4.5).
+
+use serde::Serialize;
+
+use super::{ScenarioSpec, Series};
+use crate::plant::Ship;
+use crate::solve::ode::Stats;
+use crate::units::mps_to_kn;
+
+/// A MODEL.md §4.5 transient limit, serialised (and shown) under its output name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum TransientLimit {
+    /// Scavenge-pressure dip P_ref − P_s,min ≤ ΔP_s,max,tr.
+    ScavengeDip,
+    /// AFR_min ≥ AFR_min,tr.
+    AfrMinTransient,
+    /// max |n − n_ref| / n_MCR ≤ Δn_max,tr.
+    SpeedDeviation,
+    /// Settling time ≤ t_settle,max (left out when the valve saturates).
+    SettlingTime,
+    /// The valve fully open while short of its set point for at most 10 s.
+    ValveSaturated,
+}
+
+impl TransientLimit {
+    /// Every limit, in the order a run's checks list them when all apply.
+    pub const ALL: [TransientLimit; 5] = [
+        TransientLimit::ScavengeDip,
+        TransientLimit::AfrMinTransient,
+        TransientLimit::SpeedDeviation,
+        TransientLimit::SettlingTime,
+        TransientLimit::ValveSaturated,
+    ];
+
+    /// The output name, as in every table, JSON file and terminal line.
+    pub fn name(self) -> &'static str {
+        match self {
+            TransientLimit::ScavengeDip => "scavenge_dip",
+            TransientLimit::AfrMinTransient => "afr_min_transient",
+            TransientLimit::SpeedDeviation => "speed_deviation",
+            TransientLimit::SettlingTime => "settling_time",
+            TransientLimit::ValveSaturated => "valve_saturated",
+        }
+    }
+
+    /// The names of `limits`, in their order.
+    pub fn names(limits: &[TransientLimit]) -> Vec<&'static str> {
+        limits.iter().map(|l| l.name()).collect()
+    }
+}
+
+impl std::fmt::Display for TransientLimit {
+    /// The output name, honouring width and alignment (`{:<20}`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl PartialEq<str> for TransientLimit {
+    fn eq(&self, other: &str) -> bool {
+        self.name() == other
+    }
+}
+
+impl Serialize for TransientLimit {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// A transient limit, its value, margin and verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitCheck {
+    /// The limit.
+    pub name: TransientLimit,
+    /// Value reached.
+    pub value: f64,
+    /// The limit.
+    pub limit: f64,
+    /// Distance to the limit, positive when it holds.
+    pub margin: f64,
+    /// Whether it holds.
+    pub passed: bool,
+}
+
+/// The key figures of §4.5 for one run (JSON keys as the CLI prints them).
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KeyFigures {
+    /// Scenario name.
+    pub scenario: String,
+    /// Lowest scavenge pressure on the evaluation window [Pa].
+    pub P_s_min: f64,
+    /// Highest scavenge pressure on the evaluation window [Pa] (meaningful for switch-off).
+    pub P_s_max: f64,
+    /// P_ref − P_s,min [Pa].
+    pub P_s_dip: f64,
+    /// Lowest air–fuel ratio [-].
+    pub AFR_min: f64,
+    /// Peak assist power [W].
+    pub W_as_peak: f64,
+    /// V_s(t_end) − V_s(0) [kn].
+    pub dV_final_kn: f64,
+    /// n(t_end) − n(0) [rev/s].
+    pub dn_final: f64,
+    /// (n(t_end) − n(0))/n_MCR [-].
+    pub dn_final_rel: f64,
+    /// max |n − n_ref|/n_MCR [-].
+    pub max_dn_rel: f64,
+    /// Settling time after the set-point change [s], against the steady state at the final set
+    /// points; `None` if the last sample of the window is still outside the band (or the valve
+    /// saturated, or that steady state could not be solved).
+    pub t_settle: Option<f64>,
+    /// Scavenge pressure of the steady state at the window's final set points P_s,ss [Pa] (the
+    /// settling target, MODEL.md §4.5); left out when the steady solver found none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub P_s_target: Option<f64>,
+    /// Longest time the valve stayed fully open while short of its set point (G_bp < 0.98 G_set),
+    /// counted from t_on + 10 s [s].
+    pub valve_saturated_s: f64,
+    /// Right-hand-side evaluations (integrator + finite-difference Jacobians).
+    pub n_rhs: usize,
+    /// Jacobian evaluations.
+    pub n_jac: usize,
+    /// Every limit held.
+    pub passed: bool,
+    /// The limits broken.
+    pub violated: Vec<TransientLimit>,
+    /// Each limit with value and margin.
+    pub limits: Vec<LimitCheck>,
+}
+
+/// The part of a run the key figures are taken on.
+pub(super) struct Window {
+    /// Time of the set-point change the window judges (t_on or t_off) [s].
+    pub(super) t_change: f64,
+    /// Index of the window's last sample.
+    pub(super) last: usize,
+    /// Switch-on time [s] (the valve-saturation clock starts at t_on + 10 s).
+    pub(super) t_on: f64,
+    /// Settling target P_s,ss [Pa].
+    pub(super) p_target: Option<f64>,
+}
+
+/// The valve counts as fully open within this distance of its stop: the actuator is a first-order
+/// lag, so u_v reaches 1 only asymptotically (0.999 is reached 6.9 τ_v after the command saturates).
+pub const VALVE_OPEN: f64 = 0.999;
+
+/// Grace time after t_on, and the longest time the valve may stay saturated [s] (§4.5).
+pub const VALVE_SATURATION_S: f64 = 10.0;
+
+/// Key figures of §4.5 on the 0.1 s grid, on the window from `window.t_change` [s] to the sample
+/// index `window.last`. "Final" values are taken at the window's last sample.
+///
+/// Settling (revised 2026-12-16): the first sample after the last one violating
+/// |P_s − P_s,ss| ≤ 0.01 P_s,ss and |G_bp − G_set| ≤ 0.02 β G_nom, minus the set-point change,
+/// where P_s,ss is the steady state at the final set points (`window.p_target`) and the flow band
+/// is 2 % of the switched-on set point β G_nom (also around 0 after a switch-off). If the window's
+/// last sample still violates the band the run is "not settled" (`None`, limit broken).
+///
+/// Valve saturation: the valve fully open (u_v ≥ [`VALVE_OPEN`]) while G_bp < 0.98 G_set for longer
+/// than 10 s after t_on + 10 s breaks `valve_saturated`; the plant cannot deliver the air, which is
+/// not a settling failure, so the settling check is then left out.
+pub(super) fn key_figures(
+    ship: &Ship,
+    spec: &ScenarioSpec,
+    s: &Series,
+    window: &Window,
+    p_ref: f64,
+    g_on: f64,
+    stats: &Stats,
+) -> KeyFigures {
+    let pl = ship.plant;
+    let lim = &pl.limits;
+    let n_mcr = pl.engine.n_mcr;
+    let (t_change, last) = (window.t_change, window.last);
+    let samples: Vec<usize> = (0..=last).filter(|&k| s.t[k] >= t_change - 1e-9).collect();
+    let fold = |v: &[f64], init: f64, f: fn(f64, f64) -> f64| {
+        samples.iter().fold(init, |a, &k| f(a, v[k]))
+    };
+    let p_min = fold(&s.p_s, f64::INFINITY, f64::min);
+    let p_max = fold(&s.p_s, f64::NEG_INFINITY, f64::max);
+    let afr_min = fold(&s.afr, f64::INFINITY, f64::min);
+    let w_peak = fold(&s.w_as, 0.0, f64::max);
+    let max_dn = samples
+        .iter()
+        .map(|&k| (s.n[k] - s.n_ref[k]).abs() / n_mcr)
+        .fold(0.0, f64::max);
+    let saturated = valve_saturated_s(s, &samples, window.t_on);
+    let valve = check(
+        TransientLimit::ValveSaturated,
+        saturated,
+        VALVE_SATURATION_S,
+        false,
+    );
+    let flow_band = 0.02 * g_on;
+    let t_settle = window.p_target.and_then(|p_ss| {
+        let violates = |k: usize| {
+            (s.p_s[k] - p_ss).abs() > 0.01 * p_ss || (s.g_bp[k] - s.g_set[k]).abs() > flow_band
+        };
+        match samples.iter().rev().find(|&&k| violates(k)).copied() {
+            None => Some(0.0),
+            Some(k) if k < last => Some(s.t[k + 1] - t_change),
+            Some(_) => None,
+        }
+    });
+    let dip = p_ref - p_min;
+    let mut limits = vec![
+        check(TransientLimit::ScavengeDip, dip, lim.dps_max_tr, false),
+        check(
+            TransientLimit::AfrMinTransient,
+            afr_min,
+            lim.afr_min_tr,
+            true,
+        ),
+        check(TransientLimit::SpeedDeviation, max_dn, lim.dn_max_tr, false),
+    ];
+    let t_settle = if valve.passed {
+        // Never settled: the value is the whole window (a lower bound), and the check fails.
+        let mut settle = check(
+            TransientLimit::SettlingTime,
+            t_settle.unwrap_or(s.t[last] - t_change),
+            lim.t_settle_max,
+            false,
+        );
+        settle.passed &= t_settle.is_some();
+        limits.push(settle);
+        t_settle
+    } else {
+        None
+    };
+    limits.push(valve);
+    let violated: Vec<TransientLimit> = limits
+        .iter()
+        .filter(|l| !l.passed)
+        .map(|l| l.name)
+        .collect();
+    KeyFigures {
+        scenario: spec.name.clone(),
+        P_s_min: p_min,
+        P_s_max: p_max,
+        P_s_dip: dip,
+        AFR_min: afr_min,
+        W_as_peak: w_peak,
+        dV_final_kn: mps_to_kn(s.v_s[last] - s.v_s[0]),
+        dn_final: s.n[last] - s.n[0],
+        dn_final_rel: (s.n[last] - s.n[0]) / n_mcr,
+        max_dn_rel: max_dn,
+        t_settle,
+        P_s_target: window.p_target,
+        valve_saturated_s: saturated,
+        n_rhs: stats.n_rhs + stats.n_rhs_jac,
+        n_jac: stats.n_jac,
+        passed: violated.is_empty(),
+        violated,
+        limits,
+    }
+}
+
+/// A limit check: `at_least` limits hold when value ≥ limit, the others when value ≤ limit.
+/// Longest stretch of `samples` with the valve fully open (u_v ≥ [`VALVE_OPEN`]) while
+/// G_bp < 0.98 G_set, counted from t_on + [`VALVE_SATURATION_S`] [s] (MODEL.md §4.5).
+fn valve_saturated_s(s: &Series, samples: &[usize], t_on: f64) -> f64 {
+    let mut saturated = 0.0_f64;
+    let mut since: Option<f64> = None;
+    for &k in samples {
+        let short = s.t[k] >= t_on + VALVE_SATURATION_S - 1e-9
+            && s.g_set[k] > 0.0
+            && s.u_v[k] >= VALVE_OPEN
+            && s.g_bp[k] < 0.98 * s.g_set[k];
+        if short {
+            let t0 = *since.get_or_insert(s.t[k]);
+            saturated = saturated.max(s.t[k] - t0);
+        } else {
+            since = None;
+        }
+    }
+    saturated
+}
+
+fn check(name: TransientLimit, value: f64, limit: f64, at_least: bool) -> LimitCheck {
+    let margin = if at_least {
+        value - limit
+    } else {
+        limit - value
+    };
+    LimitCheck {
+        name,
+        value,
+        limit,
+        margin,
+        passed: margin >= 0.0,
+    }
+}
+
+/// The key figures as a readable block for the terminal.
+pub fn figures_text(f: &KeyFigures) -> String {
+    let mut s = format!(
+        "scenario {}: {}\n",
+        f.scenario,
+        if f.passed {
+            "passed".to_string()
+        } else {
+            format!("FAILED ({})", TransientLimit::names(&f.violated).join(", "))
+        }
+    );
+    s.push_str(&format!(
+        "  P_s min {:.4} bar (dip {:.4} bar), P_s max {:.4} bar, AFR min {:.2}, W_as peak {:.1} kW\n",
+        f.P_s_min / 1e5,
+        f.P_s_dip / 1e5,
+        f.P_s_max / 1e5,
+        f.AFR_min,
+        f.W_as_peak / 1e3
+    ));
+    s.push_str(&format!(
+        "  dV final {:+.4} kn, dn final {:+.5} rev/s ({:+.3} % n_MCR), max |n - n_ref| {:.3} % n_MCR, settling {}\n",
+        f.dV_final_kn,
+        f.dn_final,
+        100.0 * f.dn_final_rel,
+        100.0 * f.max_dn_rel,
+        f.t_settle.map_or("not settled".to_string(), |t| format!("{t:.1} s"))
+    ));
+    for l in &f.limits {
+        s.push_str(&format!(
+            "  {:<20} value {:>12.5} limit {:>12.5} margin {:>12.5} {}\n",
+            l.name,
+            l.value,
+            l.limit,
+            l.margin,
+            if l.passed { "ok" } else { "VIOLATED" }
+        ));
+    }
+    s.push_str(&format!(
+        "  work: {} RHS evaluations, {} Jacobians\n",
+        f.n_rhs, f.n_jac
+    ));
+    s
+}
