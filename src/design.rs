@@ -29,6 +29,14 @@ pub struct Variable {
     pub column: &'static str,
     /// Axis label with the display (file) unit.
     pub label: &'static str,
+    /// Name in running text ("pipe diameter").
+    pub name: &'static str,
+    /// Symbol in figure titles ("d_p").
+    pub symbol: &'static str,
+    /// File unit in running text and titles ("" for a fraction).
+    pub unit: &'static str,
+    /// Decimals shown in text, titles and summary tables, in the file unit.
+    pub decimals: usize,
     /// SI units per file unit (1e3 for a rating in kW); values are shown in file units.
     pub si_per_file: f64,
     /// Value in a [`Design`] [SI].
@@ -52,6 +60,35 @@ impl Variable {
         si / self.si_per_file
     }
 
+    /// A value in the file unit with the declared decimals ("0.496").
+    pub fn shown(&self, file: f64) -> String {
+        format!("{:.*}", self.decimals, file)
+    }
+
+    /// " m", or "" for a unitless variable.
+    fn unit_suffix(&self) -> String {
+        if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        }
+    }
+
+    /// A value in the file unit in running text: "pipe diameter 0.496 m".
+    pub fn text(&self, file: f64) -> String {
+        format!("{} {}{}", self.name, self.shown(file), self.unit_suffix())
+    }
+
+    /// A value in the file unit in a figure title: "d_p 0.496 m".
+    pub fn brief(&self, file: f64) -> String {
+        format!("{} {}{}", self.symbol, self.shown(file), self.unit_suffix())
+    }
+
+    /// Whether a design of law `law` uses the variable ([`Variable::law`]).
+    pub fn used_by(&self, law: AssistLaw) -> bool {
+        self.law.is_none_or(|l| l == law)
+    }
+
     /// `si` in the file unit for figures and maps, as si · (file units per SI unit).
     pub fn display(&self, si: f64) -> f64 {
         si * self.si_per_file.recip()
@@ -64,6 +101,10 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         key: "d_pipe_m",
         column: "d_pipe_m",
         label: "pipe diameter d_p [m]",
+        name: "pipe diameter",
+        symbol: "d_p",
+        unit: "m",
+        decimals: 3,
         si_per_file: 1.0,
         get: |d| d.d_pipe_m,
         set: |d, v| d.d_pipe_m = v,
@@ -76,6 +117,10 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         key: "bleed_limit",
         column: "bleed_limit_frac",
         label: "bleed limit β_lim [-]",
+        name: "bleed limit",
+        symbol: "β_lim",
+        unit: "",
+        decimals: 4,
         si_per_file: 1.0,
         get: |d| d.bleed_limit,
         set: |d, v| d.bleed_limit = v,
@@ -88,6 +133,10 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         key: "assist_rating_kw",
         column: "assist_rating_kw",
         label: "assist rating W_as,max [kW]",
+        name: "assist rating",
+        symbol: "W_as,max",
+        unit: "kW",
+        decimals: 1,
         si_per_file: 1e3,
         get: |d| d.assist_rating_w,
         set: |d, v| d.assist_rating_w = v,
@@ -100,6 +149,10 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         key: "droop_gain_w_per_pa",
         column: "droop_gain_w_per_pa",
         label: "droop gain K_d [W/Pa]",
+        name: "droop gain",
+        symbol: "K_d",
+        unit: "W/Pa",
+        decimals: 2,
         si_per_file: 1.0,
         get: |d| d.droop_gain_w_per_pa,
         set: |d, v| d.droop_gain_w_per_pa = v,
@@ -129,11 +182,72 @@ pub struct Design {
     pub gains: Gains,
 }
 
+/// Variable values in file units (`[f64; N_VARIABLES]`, [`VARIABLES`] order) in running text,
+/// `", "`-joined: "pipe diameter 0.496 m, bleed limit 0.1323, assist rating 220.2 kW, droop
+/// gain 7.17 W/Pa" ([`Variable::text`]).
+pub fn variables_text(file: &[f64; N_VARIABLES]) -> String {
+    VARIABLES
+        .iter()
+        .zip(file)
+        .map(|(v, &x)| v.text(x))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A design's variable values in file units ([`Variable::to_file`]) under their table column
+/// names ([`Variable::column`]), in [`VARIABLES`] order; serialised as a map, so that a table
+/// row can `#[serde(flatten)]` them (`report::table::serialize`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VariableColumns(pub [f64; N_VARIABLES]);
+
+impl VariableColumns {
+    /// The file values of `design`.
+    pub fn of(design: &Design) -> VariableColumns {
+        VariableColumns(VARIABLES.map(|v| v.to_file((v.get)(design))))
+    }
+}
+
+impl Serialize for VariableColumns {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        serialize_named(&self.0, |v| v.column, s)
+    }
+}
+
+/// Variable values in file units under their keys ([`Variable::key`]), in [`VARIABLES`] order;
+/// serialised as a map, so that a JSON record can `#[serde(flatten)]` them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VariableKeys(pub [f64; N_VARIABLES]);
+
+impl Serialize for VariableKeys {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        serialize_named(&self.0, |v| v.key, s)
+    }
+}
+
+/// `values` as a map from each variable's `name` to its value.
+fn serialize_named<S: serde::Serializer>(
+    values: &[f64; N_VARIABLES],
+    name: fn(&Variable) -> &'static str,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let mut m = s.serialize_map(Some(N_VARIABLES))?;
+    for (v, x) in VARIABLES.iter().zip(values) {
+        m.serialize_entry(name(v), x)?;
+    }
+    m.end()
+}
+
 fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(law.name())
 }
 
 impl Design {
+    /// The continuous variables in running text ([`variables_text`]).
+    pub fn variables_text(&self) -> String {
+        variables_text(&VariableColumns::of(self).0)
+    }
+
     /// The design of variable values `v` [SI], assist law `law` and controller gains `gains`.
     pub fn from_values(v: [f64; N_VARIABLES], assist_law: AssistLaw, gains: Gains) -> Design {
         let mut d = Design {

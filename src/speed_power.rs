@@ -5,15 +5,18 @@
 
 use std::path::Path;
 
+use polars::prelude::DataFrame;
+use serde::Serialize;
 use serde_json::{json, Value};
 
 use crate::model::hull::{breakdown, fit_range};
 use crate::model::resistance::holtrop_mennen::froude_number;
 use crate::model::resistance::{Breakdown, Method};
 use crate::plant::Ship;
+use crate::report::table::frame_of;
+use crate::report::table::serialize::nullable_f64;
 use crate::report::{
-    frame, render, write_table, Colour, Column, Draw, Figure, OutputError, Panel, Series,
-    SeriesStyle,
+    render, write_table, Colour, Draw, Figure, OutputError, Panel, Series, SeriesStyle,
 };
 use crate::study::input::format_number;
 use crate::study::plausibility::at_speed_against;
@@ -253,28 +256,44 @@ pub fn table_json(rows: &[SpeedPower]) -> Value {
     )
 }
 
-/// The rows as report columns (`V_kn`, `R_total_N`, `P_E_W`, `P_D_W`, `n_rpm`, `J`,
-/// `mcr_fraction`; empty where no self-propulsion point exists), SI except the named units.
-pub fn table_columns(ship: &Ship<'_>, rows: &[SpeedPower]) -> Vec<Column> {
-    let prop = |f: fn(&(f64, f64, f64)) -> f64| -> Vec<Option<f64>> {
-        rows.iter().map(|r| r.propeller.as_ref().map(f)).collect()
-    };
-    vec![
-        Column::Str("condition".into(), vec![ship.cond.name.clone(); rows.len()]),
-        Column::F64(
-            "V_kn".into(),
-            rows.iter().map(|r| mps_to_kn(r.speed)).collect(),
-        ),
-        Column::F64("R_total_N".into(), rows.iter().map(|r| r.r_total).collect()),
-        Column::F64("P_E_W".into(), rows.iter().map(|r| r.p_e).collect()),
-        Column::OptF64("P_D_W".into(), prop(|p| p.2)),
-        Column::OptF64("n_rpm".into(), prop(|p| 60.0 * p.0)),
-        Column::OptF64("J".into(), prop(|p| p.1)),
-        Column::OptF64(
-            "mcr_fraction".into(),
-            rows.iter().map(|r| r.mcr_fraction).collect(),
-        ),
-    ]
+/// One row of the `speed_power` table (SI except the named units; empty where no
+/// self-propulsion point exists).
+#[derive(Serialize, Default)]
+struct TableRow<'a> {
+    condition: &'a str,
+    #[serde(rename = "V_kn")]
+    v_kn: f64,
+    #[serde(rename = "R_total_N")]
+    r_total_n: f64,
+    #[serde(rename = "P_E_W")]
+    p_e_w: f64,
+    #[serde(rename = "P_D_W", serialize_with = "nullable_f64")]
+    p_d_w: Option<f64>,
+    #[serde(serialize_with = "nullable_f64")]
+    n_rpm: Option<f64>,
+    #[serde(rename = "J", serialize_with = "nullable_f64")]
+    j: Option<f64>,
+    #[serde(serialize_with = "nullable_f64")]
+    mcr_fraction: Option<f64>,
+}
+
+/// The rows as the `speed_power` table (`condition`, `V_kn`, `R_total_N`, `P_E_W`, `P_D_W`,
+/// `n_rpm`, `J`, `mcr_fraction`).
+pub fn table_frame(ship: &Ship<'_>, rows: &[SpeedPower]) -> Result<DataFrame, OutputError> {
+    let table: Vec<TableRow<'_>> = rows
+        .iter()
+        .map(|r| TableRow {
+            condition: &ship.cond.name,
+            v_kn: mps_to_kn(r.speed),
+            r_total_n: r.r_total,
+            p_e_w: r.p_e,
+            p_d_w: r.propeller.map(|p| p.2),
+            n_rpm: r.propeller.map(|p| 60.0 * p.0),
+            j: r.propeller.map(|p| p.1),
+            mcr_fraction: r.mcr_fraction,
+        })
+        .collect();
+    frame_of(&table)
 }
 
 /// The speed–power figure of the rows: effective and delivered power [kW] (left) and brake
@@ -348,7 +367,7 @@ pub fn figure(ship: &Ship<'_>, rows: &[SpeedPower]) -> Figure {
 /// Writes `speed_power.csv`/`.parquet` and `speed_power.png`/`.svg` of the rows into `dir` (a
 /// staging folder of [`crate::report::OutDir::publish`]).
 pub fn write_outputs(ship: &Ship<'_>, rows: &[SpeedPower], dir: &Path) -> Result<(), OutputError> {
-    let mut df = frame(table_columns(ship, rows))?;
+    let mut df = table_frame(ship, rows)?;
     write_table(&mut df, dir, "speed_power")?;
     render(&figure(ship, rows), dir, "speed_power")
 }

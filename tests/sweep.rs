@@ -9,6 +9,7 @@ use common::root;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use airlube::design::VariableKeys;
 use airlube::sweep::robust::{quantile, robust, spread, DesignView, Spread};
 use airlube::sweep::{lhs, sobol};
 
@@ -120,10 +121,7 @@ fn view(design: u64, p10: f64, capital: f64, values: [f64; 4], transients: &str)
     };
     DesignView {
         design,
-        d_pipe_m: values[0],
-        bleed_limit: values[1],
-        assist_rating_kw: values[2],
-        droop_gain_w_per_pa: values[3],
+        values: VariableKeys(values),
         assist_law: "droop".into(),
         capital_usd: capital,
         fuel_saved_t_per_yr: s,
@@ -605,29 +603,50 @@ fn readme_sweep_section_is_current() {
         printed.lines().collect::<Vec<_>>(),
         lines.collect::<Vec<_>>()
     );
-    // Prose: the largest P10 of a design failing its transients is 72.2 t/yr, at pipes of
-    // 0.4 m and more, and at a bleed limit of 0.1 every pipe saves the same.
+    // Prose: the largest P10 is 72.2 t/yr (94.3 t/yr mean), at a bleed limit of 0.15 and pipes
+    // of 0.4 m and more, failing its transients like every design with a bleed limit above 0.1
+    // whose ALS runs (with the 0.2 m pipe it never runs at 0.2 and more); at a bleed limit of
+    // 0.1 every pipe saves the same.
     let rows = sw::rows::read_rows(&dir.join("samples.parquet")).unwrap();
     let views = sw::robust::designs(&rows);
-    let failing: Vec<&DesignView> = views
-        .iter()
-        .filter(|v| v.transients.starts_with("failed"))
-        .collect();
-    let best = failing
+    let (pipe, bleed) = (
+        |v: &DesignView| v.values.0[0],
+        |v: &DesignView| v.values.0[1],
+    );
+    let best = views
         .iter()
         .map(|v| v.fuel_saved_t_per_yr.p10)
         .fold(f64::MIN, f64::max);
-    assert_eq!(format!("{best:.1}"), "72.2");
-    assert!(section.contains(&format!("up to {best:.1} t/yr")));
-    let at_best: Vec<f64> = failing
+    let at_best: Vec<&DesignView> = views
         .iter()
         .filter(|v| v.fuel_saved_t_per_yr.p10 == best)
-        .map(|v| v.d_pipe_m)
         .collect();
-    assert_eq!(at_best, vec![0.4, 0.5]);
+    assert_eq!(
+        at_best.iter().map(|v| pipe(v)).collect::<Vec<_>>(),
+        [0.4, 0.5]
+    );
+    for v in &at_best {
+        assert_eq!(bleed(v), 0.15);
+        assert!(v.transients.starts_with("failed"), "{v:?}");
+    }
+    let quoted = format!(
+        "saves most ({:.1} t/yr on average, {best:.1} t/yr\nat P10)",
+        at_best[0].fuel_saved_t_per_yr.mean
+    );
+    assert_eq!(
+        quoted,
+        "saves most (94.3 t/yr on average, 72.2 t/yr\nat P10)"
+    );
+    assert!(section.contains(&quoted));
+    for v in views.iter().filter(|v| bleed(v) > 0.1) {
+        let idle = v.transients.starts_with("not needed");
+        assert!(idle || v.transients.starts_with("failed"), "{v:?}");
+        assert_eq!(idle, v.fuel_saved_t_per_yr.mean == 0.0, "{v:?}");
+        assert_eq!(idle, pipe(v) == 0.2 && bleed(v) >= 0.2, "{v:?}");
+    }
     let low: Vec<f64> = views
         .iter()
-        .filter(|v| v.bleed_limit == 0.1)
+        .filter(|v| bleed(v) == 0.1)
         .map(|v| v.fuel_saved_t_per_yr.mean)
         .collect();
     assert_eq!(low.len(), 4);
@@ -681,7 +700,7 @@ fn a_sweep_row_is_the_optimisers_evaluation() {
     let start = airlube::design::Design::start(&s);
     let map = DesignMap::new(&s, start.assist_law);
     let (k, _) = PlantObjective::new(&s, &p, map).steady_kpis(&start);
-    assert_eq!(row.values, [0.3, 0.2, 800.0, 10.0]);
+    assert_eq!(row.values.0, [0.3, 0.2, 800.0, 10.0]);
     assert_eq!(row.fuel_saved_t, k.fuel_saved_t);
     assert_eq!(row.net_saving, k.net_saving);
     assert_eq!(row.capital_usd, k.capital_usd);

@@ -196,12 +196,9 @@ fn optimise_text(
     );
     let _ = writeln!(
         t,
-        "  assist law {}, pipe diameter {:.3} m, bleed limit {:.4}, assist rating {:.1} kW, droop gain {:.2} W/Pa",
+        "  assist law {}, {}",
         d.assist_law.name(),
-        d.d_pipe_m,
-        d.bleed_limit,
-        d.assist_rating_w / 1e3,
-        d.droop_gain_w_per_pa
+        d.variables_text()
     );
     if let Some(line) = gains_line(d, &outcome.start.design) {
         let _ = writeln!(t, "{line}");

@@ -67,8 +67,8 @@ fn build_spec(args: &SweepArgs, study: &Study, profile: &Profile) -> Result<Swee
 /// One line about a design view.
 fn view_line(v: &DesignView) -> String {
     format!(
-        "design {}: pipe {:.4} m, bleed limit {:.4}, assist {:.1} kW, droop {:.2} W/Pa ({}); capital {:.0} USD\n  fuel saved mean {:.1} t/yr (P10 {:.1}, P90 {:.1}); NPV mean {:.0} USD (P10 {:.0}, P90 {:.0}); transients {}",
-        v.design, v.d_pipe_m, v.bleed_limit, v.assist_rating_kw, v.droop_gain_w_per_pa, v.assist_law,
+        "design {}: {} law, {}; capital {:.0} USD\n  fuel saved mean {:.1} t/yr (P10 {:.1}, P90 {:.1}); NPV mean {:.0} USD (P10 {:.0}, P90 {:.0}); transients {}",
+        v.design, v.assist_law, v.variables_text(),
         v.capital_usd, v.fuel_saved_t_per_yr.mean, v.fuel_saved_t_per_yr.p10, v.fuel_saved_t_per_yr.p90,
         v.npv_usd.mean, v.npv_usd.p10, v.npv_usd.p90, v.transients
     )

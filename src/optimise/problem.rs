@@ -59,7 +59,7 @@ impl DesignMap {
         let vars = VARIABLES.map(|v| *(v.space)(d));
         let free = (0..N_VARIABLES)
             .filter(|&i| !vars[i].fixed && vars[i].max > vars[i].min)
-            .filter(|&i| VARIABLES[i].law.is_none_or(|only| only == law))
+            .filter(|&i| VARIABLES[i].used_by(law))
             .collect();
         DesignMap {
             vars,

@@ -6,8 +6,9 @@ use serde::Serialize;
 use crate::params::Controllers;
 
 /// The controller gains a design may retune (MODEL.md §1.9.2, §1.9.3), SI; serialised under
-/// their study keys.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// their study keys. `Default` is every gain zero: the template row of an empty table, never a
+/// tuning.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Gains {
     /// Ship-speed PI proportional gain K_pV [-] (per unit speed error → per unit n_MCR).
     pub speed_kp: f64,
@@ -107,12 +108,7 @@ impl GainVar {
 impl Gains {
     /// The gains of the plant's controllers.
     pub fn of(controllers: &Controllers) -> Gains {
-        let mut g = Gains {
-            speed_kp: 0.0,
-            speed_ki_per_s: 0.0,
-            valve_kp: 0.0,
-            valve_ki_per_s: 0.0,
-        };
+        let mut g = Gains::default();
         for v in &GAINS {
             (v.set)(&mut g, (v.of_controllers)(controllers));
         }
@@ -124,5 +120,21 @@ impl Gains {
         for v in &GAINS {
             (v.to_controllers)(controllers, (v.get)(self));
         }
+    }
+}
+
+/// Gains under their table column names ([`GainVar::column`]), in [`GAINS`] order; serialised
+/// as a map, so that a table row can `#[serde(flatten)]` them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GainColumns(pub Gains);
+
+impl Serialize for GainColumns {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(GAINS.len()))?;
+        for g in &GAINS {
+            m.serialize_entry(g.column, &(g.get)(&self.0))?;
+        }
+        m.end()
     }
 }

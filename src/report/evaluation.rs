@@ -5,10 +5,12 @@
 use std::path::Path;
 
 use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
+use serde::Serialize;
 use serde_json::{json, Value};
 
 use super::atomic::{json_text, write_atomic, OutputError};
 use super::provenance::Provenance;
+use super::table::serialize::{columns, nullable_f64};
 use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::{Design, VARIABLES};
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
@@ -170,90 +172,73 @@ fn bin_fuel(b: &BinResult) -> (f64, f64, f64) {
     }
 }
 
-/// The per-bin table: profile data, policy outcome, fuel as operated, and every §4.1 field of the
-/// baseline (`base_…`) and ALS (`als_…`) points.
+/// The profile part of a row of the per-bin table: the bin, the policy's outcome and the fuel
+/// as operated.
+#[derive(Serialize, Default)]
+struct BinRow<'a> {
+    condition: &'a str,
+    #[serde(rename = "V_kn")]
+    v_kn: f64,
+    hours_h_per_yr: f64,
+    resistance_margin_frac: f64,
+    policy: &'a str,
+    beta_frac: f64,
+    als_on: bool,
+    net_saving_frac: f64,
+    /// Saving of the ALS point; null where no ALS point was solved.
+    #[serde(serialize_with = "nullable_f64")]
+    als_saving_frac: Option<f64>,
+    fuel_base_t_per_yr: f64,
+    fuel_als_t_per_yr: f64,
+    genset_fuel_t_per_yr: f64,
+    als_on_h_per_yr: f64,
+    outside_envelope_h_per_yr: f64,
+    /// The envelope limits the bin lies outside, `;`-joined.
+    outside_envelope: &'a [String],
+    status: String,
+    /// The limits the bin's points break, `;`-joined; `binding` is the first.
+    violated: Vec<String>,
+    binding: String,
+}
+
+impl<'a> BinRow<'a> {
+    fn of(b: &'a BinResult, policy: &'a str) -> BinRow<'a> {
+        let (fuel_base, fuel_als, genset_fuel) = bin_fuel(b);
+        let violated = b.violated();
+        BinRow {
+            condition: &b.condition,
+            v_kn: b.speed_kn,
+            hours_h_per_yr: b.hours,
+            resistance_margin_frac: b.resistance_margin,
+            policy,
+            beta_frac: b.beta,
+            als_on: b.als_on,
+            net_saving_frac: b.net_saving(),
+            als_saving_frac: b.als_saving(),
+            fuel_base_t_per_yr: fuel_base,
+            fuel_als_t_per_yr: fuel_als,
+            genset_fuel_t_per_yr: genset_fuel,
+            als_on_h_per_yr: if b.als_on { b.hours } else { 0.0 },
+            outside_envelope_h_per_yr: if b.is_outside_envelope() {
+                b.hours
+            } else {
+                0.0
+            },
+            outside_envelope: &b.outside_envelope,
+            status: b.status(),
+            binding: violated.first().cloned().unwrap_or_default(),
+            violated,
+        }
+    }
+}
+
+/// The per-bin table: profile data, policy outcome, fuel as operated ([`BinRow`]), and every
+/// §4.1 field of the baseline (`base_…`) and ALS (`als_…`) points.
 pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
     let bins = &eval.bins;
-    let fuel: Vec<(f64, f64, f64)> = bins.iter().map(bin_fuel).collect();
-    let mut cols = vec![
-        Column::Str(
-            "condition".into(),
-            bins.iter().map(|b| b.condition.clone()).collect(),
-        ),
-        Column::F64("V_kn".into(), bins.iter().map(|b| b.speed_kn).collect()),
-        Column::F64(
-            "hours_h_per_yr".into(),
-            bins.iter().map(|b| b.hours).collect(),
-        ),
-        Column::F64(
-            "resistance_margin_frac".into(),
-            bins.iter().map(|b| b.resistance_margin).collect(),
-        ),
-        Column::Str(
-            "policy".into(),
-            bins.iter()
-                .map(|_| eval.policy.label().to_string())
-                .collect(),
-        ),
-        Column::F64("beta_frac".into(), bins.iter().map(|b| b.beta).collect()),
-        Column::Bool("als_on".into(), bins.iter().map(|b| b.als_on).collect()),
-        Column::F64(
-            "net_saving_frac".into(),
-            bins.iter().map(BinResult::net_saving).collect(),
-        ),
-        Column::OptF64(
-            "als_saving_frac".into(),
-            bins.iter().map(BinResult::als_saving).collect(),
-        ),
-        Column::F64(
-            "fuel_base_t_per_yr".into(),
-            fuel.iter().map(|f| f.0).collect(),
-        ),
-        Column::F64(
-            "fuel_als_t_per_yr".into(),
-            fuel.iter().map(|f| f.1).collect(),
-        ),
-        Column::F64(
-            "genset_fuel_t_per_yr".into(),
-            fuel.iter().map(|f| f.2).collect(),
-        ),
-        Column::F64(
-            "als_on_h_per_yr".into(),
-            bins.iter()
-                .map(|b| if b.als_on { b.hours } else { 0.0 })
-                .collect(),
-        ),
-        Column::F64(
-            "outside_envelope_h_per_yr".into(),
-            bins.iter()
-                .map(|b| {
-                    if b.is_outside_envelope() {
-                        b.hours
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-        ),
-        Column::Str(
-            "outside_envelope".into(),
-            bins.iter().map(|b| b.outside_envelope.join(";")).collect(),
-        ),
-        Column::Str(
-            "status".into(),
-            bins.iter().map(BinResult::status).collect(),
-        ),
-        Column::Str(
-            "violated".into(),
-            bins.iter().map(|b| b.violated().join(";")).collect(),
-        ),
-        Column::Str(
-            "binding".into(),
-            bins.iter()
-                .map(|b| b.violated().first().cloned().unwrap_or_default())
-                .collect(),
-        ),
-    ];
+    let policy = eval.policy.label();
+    let rows: Vec<BinRow<'_>> = bins.iter().map(|b| BinRow::of(b, policy)).collect();
+    let mut cols = columns(&rows)?;
     let base: Vec<Option<&SteadyPoint>> = bins.iter().map(|b| b.baseline.as_ref().ok()).collect();
     let als: Vec<Option<&SteadyPoint>> = bins
         .iter()
@@ -402,17 +387,14 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
     let d = &eval.design;
     let mut s = format!(
         "study {} on profile {} ({} bins, {:.0} h/yr), policy {}\n\
-         design: d_pipe {:.3} m, bleed limit {:.3}, assist {:.0} kW ({}), K_d {:.1} W/Pa\n\n",
+         design: {} law, {}\n\n",
         study.name,
         prof.name,
         eval.bins.len(),
         t.total_hours,
         eval.policy.label(),
-        d.d_pipe_m,
-        d.bleed_limit,
-        d.assist_rating_w / 1e3,
         d.assist_law.name(),
-        d.droop_gain_w_per_pa
+        d.variables_text()
     );
     s.push_str(&format!(
         "{:<10} {:>7} {:>8} {:>7} {:>9} {:>9}  {}\n",

@@ -9,26 +9,24 @@ use super::figure::{
     render, render_bars, render_heatmap, BarChart, BarGroup, Colour, Draw, Figure, Heatmap, Marker,
     Series, SeriesStyle, Stroke,
 };
-use crate::design::Design;
+use crate::design::{Design, VariableColumns, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
 use crate::profile::Profile;
 use crate::study::Study;
 
-/// The design in a few words for titles: law, d_p, β_lim, W_as,max and (droop law) K_d.
+/// The design in a few words for titles: the law and the variables it uses, by symbol
+/// ([`Variable::brief`](crate::design::Variable::brief)).
 pub(crate) fn design_tag(d: &Design) -> String {
-    let droop = if d.assist_law.name() == "droop" {
-        format!(", K_d {:.3} W/Pa", d.droop_gain_w_per_pa)
-    } else {
-        String::new()
-    };
-    format!(
-        "{} law, d_p {:.3} m, β_lim {:.3}, W_as,max {:.0} kW{droop}",
-        d.assist_law.name(),
-        d.d_pipe_m,
-        d.bleed_limit,
-        d.assist_rating_w / 1e3
-    )
+    let mut parts = vec![format!("{} law", d.assist_law.name())];
+    parts.extend(
+        VARIABLES
+            .iter()
+            .zip(VariableColumns::of(d).0)
+            .filter(|(v, _)| v.used_by(d.assist_law))
+            .map(|(v, x)| v.brief(x)),
+    );
+    parts.join(", ")
 }
 
 /// Condition names in order of first appearance among the bins.

@@ -12,6 +12,7 @@ pub mod evaluation_figures;
 pub mod figure;
 pub mod optimise_figures;
 pub mod optimise_report;
+pub mod optimise_tables;
 pub mod outdir;
 pub mod provenance;
 pub mod table;

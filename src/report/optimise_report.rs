@@ -13,9 +13,10 @@ use super::atomic::{json_text, write_atomic, OutputError};
 use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table, design_json};
+use super::optimise_tables::{designs_table, limit_prices_table, sensitivity_table};
 use super::provenance::Provenance;
-use super::table::{frame, write_table_with_metadata, Column};
-use crate::design::VARIABLES;
+use super::table::write_table_with_metadata;
+use crate::design::{VariableColumns, VARIABLES};
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::{DesignKpis, TransientChecks};
@@ -55,60 +56,6 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
         path: path.to_path_buf(),
         source,
     }
-}
-
-fn designs_table(outcome: &Outcome) -> Result<polars::prelude::DataFrame, OutputError> {
-    let d = &outcome.evaluated;
-    let mut columns = vec![Column::Str(
-        "assist_law".into(),
-        d.iter()
-            .map(|k| k.design.assist_law.name().to_string())
-            .collect(),
-    )];
-    for v in &VARIABLES {
-        columns.push(Column::F64(
-            v.column.into(),
-            d.iter().map(|k| v.to_file((v.get)(&k.design))).collect(),
-        ));
-    }
-    for g in &GAINS {
-        columns.push(Column::F64(
-            g.column.into(),
-            d.iter().map(|k| (g.get)(&k.design.gains)).collect(),
-        ));
-    }
-    columns.extend([
-        Column::F64(
-            "fuel_saved_t_per_yr".into(),
-            d.iter().map(|k| k.fuel_saved_t).collect(),
-        ),
-        Column::F64(
-            "net_saving_frac".into(),
-            d.iter().map(|k| k.net_saving).collect(),
-        ),
-        Column::F64(
-            "als_on_h_per_yr".into(),
-            d.iter().map(|k| k.als_on_hours).collect(),
-        ),
-        Column::F64(
-            "capital_usd".into(),
-            d.iter().map(|k| k.capital_usd).collect(),
-        ),
-        Column::F64("npv_usd".into(), d.iter().map(|k| k.npv_usd).collect()),
-        Column::OptF64(
-            "payback_yr".into(),
-            d.iter().map(|k| k.payback_yr).collect(),
-        ),
-        Column::Bool(
-            "transient_checked".into(),
-            d.iter().map(|k| k.transient.is_some()).collect(),
-        ),
-        Column::Str(
-            "status".into(),
-            d.iter().map(|k| k.status.to_string()).collect(),
-        ),
-    ]);
-    frame(columns)
 }
 
 /// What the optimum does with the study's gains: "passes every transient limit too" or
@@ -199,38 +146,6 @@ fn summary_core(
         "evaluations": outcome.evaluations,
         "wall_s": outcome.wall_s,
     })
-}
-
-/// The `limit_prices` table (CSV + Parquet).
-fn limit_prices_table(lp: &LimitPrices) -> Result<polars::prelude::DataFrame, OutputError> {
-    let p = &lp.prices;
-    frame(vec![
-        Column::Str("limit".into(), p.iter().map(|r| r.limit.clone()).collect()),
-        Column::Str("kind".into(), p.iter().map(|r| r.kind.clone()).collect()),
-        Column::Str(
-            "where".into(),
-            p.iter().map(|r| r.location.clone()).collect(),
-        ),
-        Column::OptF64("value".into(), p.iter().map(|r| r.value).collect()),
-        Column::Str("unit".into(), p.iter().map(|r| r.unit.clone()).collect()),
-        Column::OptF64(
-            "relaxed_to".into(),
-            p.iter().map(|r| r.relaxed_to).collect(),
-        ),
-        Column::OptF64(
-            "net_saving_if_relaxed_frac".into(),
-            p.iter().map(|r| r.net_saving_if_relaxed).collect(),
-        ),
-        Column::OptF64(
-            "fuel_saved_if_relaxed_t_per_yr".into(),
-            p.iter().map(|r| r.fuel_saved_t_per_yr_if_relaxed).collect(),
-        ),
-        Column::F64(
-            "fuel_gain_t_per_yr".into(),
-            p.iter().map(|r| r.fuel_gain_t_per_yr).collect(),
-        ),
-        Column::Str("note".into(), p.iter().map(|r| r.note.clone()).collect()),
-    ])
 }
 
 /// The summary.md section on the limit prices.
@@ -357,32 +272,17 @@ fn optimum_md(outcome: &Outcome, ex: &Exploration) -> String {
     let d = &b.design;
     let mut m = String::new();
     m.push_str("## Optimum\n\n| | optimum | start design |\n|---|---|---|\n");
-    let rows = [
-        (
-            "assist law",
-            d.assist_law.name().to_string(),
-            s.design.assist_law.name().to_string(),
-        ),
-        (
-            "pipe diameter d_p [m]",
-            format!("{:.3}", d.d_pipe_m),
-            format!("{:.3}", s.design.d_pipe_m),
-        ),
-        (
-            "bleed limit β_lim [-]",
-            format!("{:.4}", d.bleed_limit),
-            format!("{:.4}", s.design.bleed_limit),
-        ),
-        (
-            "assist rating [kW]",
-            format!("{:.1}", d.assist_rating_w / 1e3),
-            format!("{:.1}", s.design.assist_rating_w / 1e3),
-        ),
-        (
-            "droop gain K_d [W/Pa]",
-            format!("{:.2}", d.droop_gain_w_per_pa),
-            format!("{:.2}", s.design.droop_gain_w_per_pa),
-        ),
+    let (dv, sv) = (VariableColumns::of(d).0, VariableColumns::of(&s.design).0);
+    let variables = VARIABLES
+        .iter()
+        .zip(dv.iter().zip(sv))
+        .map(|(v, (&x, y))| (v.label, v.shown(x), v.shown(y)));
+    let law = (
+        "assist law",
+        d.assist_law.name().to_string(),
+        s.design.assist_law.name().to_string(),
+    );
+    let kpis = [
         (
             "net fuel saving [%]",
             format!("{:.3}", 100.0 * b.net_saving),
@@ -414,7 +314,7 @@ fn optimum_md(outcome: &Outcome, ex: &Exploration) -> String {
             fmt_opt(s.payback_yr, 2),
         ),
     ];
-    for (k, a, c) in rows {
+    for (k, a, c) in std::iter::once(law).chain(variables).chain(kpis) {
         m.push_str(&format!("| {k} | {a} | {c} |\n"));
     }
     for g in &GAINS {
@@ -656,36 +556,7 @@ pub fn write_report(
     write_table(&mut designs, dir, "designs")?;
     let mut bins = bin_table(&outcome.best_eval)?;
     write_table(&mut bins, dir, "optimum_bins")?;
-    let s = &ex.sensitivity;
-    let mut sens = frame(vec![
-        Column::Str(
-            "parameter".into(),
-            s.iter().map(|r| r.parameter.clone()).collect(),
-        ),
-        Column::Str("unit".into(), s.iter().map(|r| r.unit.clone()).collect()),
-        Column::F64("value".into(), s.iter().map(|r| r.base_value).collect()),
-        Column::F64("low_value".into(), s.iter().map(|r| r.low_value).collect()),
-        Column::F64(
-            "high_value".into(),
-            s.iter().map(|r| r.high_value).collect(),
-        ),
-        Column::F64(
-            "fuel_saved_low_t_per_yr".into(),
-            s.iter().map(|r| r.fuel_saved_low_t).collect(),
-        ),
-        Column::F64(
-            "fuel_saved_high_t_per_yr".into(),
-            s.iter().map(|r| r.fuel_saved_high_t).collect(),
-        ),
-        Column::F64(
-            "npv_low_usd".into(),
-            s.iter().map(|r| r.npv_low_usd).collect(),
-        ),
-        Column::F64(
-            "npv_high_usd".into(),
-            s.iter().map(|r| r.npv_high_usd).collect(),
-        ),
-    ])?;
+    let mut sens = sensitivity_table(&ex.sensitivity)?;
     write_table(&mut sens, dir, "sensitivity")?;
     if let Some(lp) = &ex.limit_prices {
         write_table(&mut limit_prices_table(lp)?, dir, "limit_prices")?;

@@ -39,7 +39,7 @@ use crate::optimise::problem::{demanding_bin, transient_checks};
 use crate::params::Plant;
 use crate::profile::Profile;
 use crate::study::Study;
-use rows::{values_of, Row};
+use rows::Row;
 use spec::{InputSample, SweepSpec};
 
 /// Most points on one grid axis.
@@ -200,7 +200,7 @@ fn design_rows(
             Row {
                 design: index as u64,
                 sample: j as u64,
-                values: values_of(design),
+                values: crate::design::VariableColumns::of(design),
                 assist_law: design.assist_law.name().to_string(),
                 dr_max: s.dr_max,
                 t_0: s.t_0,

@@ -9,8 +9,8 @@ use serde::Serialize;
 
 use super::rows::Row;
 use super::spec::SpecRecord;
-use crate::design::VARIABLES;
-use crate::report::table::{frame, write_table, Column};
+use crate::design::{variables_text, VariableColumns, VariableKeys, N_VARIABLES};
+use crate::report::table::{frame_of, write_table};
 use crate::report::OutputError;
 
 /// Mean, P10 and P90 of one quantity over the uncertain samples.
@@ -49,14 +49,9 @@ pub fn spread(values: &[f64]) -> Option<Spread> {
 pub struct DesignView {
     /// Design index.
     pub design: u64,
-    /// Design values in file units ([`VARIABLES`] order).
-    pub d_pipe_m: f64,
-    /// Bleed limit [-].
-    pub bleed_limit: f64,
-    /// Assist rating [kW].
-    pub assist_rating_kw: f64,
-    /// Droop gain [W/Pa].
-    pub droop_gain_w_per_pa: f64,
+    /// Design values in file units, under their keys.
+    #[serde(flatten)]
+    pub values: VariableKeys,
     /// Assist law.
     pub assist_law: String,
     /// Capital cost [USD].
@@ -86,10 +81,7 @@ pub fn designs(rows: &[Row]) -> Vec<DesignView> {
             };
             DesignView {
                 design: r.design,
-                d_pipe_m: r.values[0],
-                bleed_limit: r.values[1],
-                assist_rating_kw: r.values[2],
-                droop_gain_w_per_pa: r.values[3],
+                values: VariableKeys(r.values.0),
                 assist_law: r.assist_law.clone(),
                 capital_usd: r.capital_usd,
                 fuel_saved_t_per_yr: spread(&saved).unwrap_or(empty),
@@ -102,19 +94,57 @@ pub fn designs(rows: &[Row]) -> Vec<DesignView> {
 }
 
 impl DesignView {
-    fn values(&self) -> [f64; 4] {
-        [
-            self.d_pipe_m,
-            self.bleed_limit,
-            self.assist_rating_kw,
-            self.droop_gain_w_per_pa,
-        ]
+    /// The design values in file units, in [`VARIABLES`](crate::design::VARIABLES) order.
+    fn values(&self) -> [f64; N_VARIABLES] {
+        self.values.0
+    }
+
+    /// The design values in running text ([`variables_text`]).
+    pub fn variables_text(&self) -> String {
+        variables_text(&self.values.0)
+    }
+}
+
+/// One row of the sweep's `designs` table: a design and the spreads of its samples.
+#[derive(Serialize, Default)]
+struct DesignRow<'a> {
+    design: u64,
+    #[serde(flatten)]
+    variables: VariableColumns,
+    assist_law: &'a str,
+    capital_usd: f64,
+    fuel_saved_t_per_yr_mean: f64,
+    fuel_saved_t_per_yr_p10: f64,
+    fuel_saved_t_per_yr_p90: f64,
+    npv_usd_mean: f64,
+    npv_usd_p10: f64,
+    npv_usd_p90: f64,
+    net_saving_frac_mean: f64,
+    transients: &'a str,
+}
+
+impl<'a> DesignRow<'a> {
+    fn of(v: &'a DesignView) -> DesignRow<'a> {
+        DesignRow {
+            design: v.design,
+            variables: VariableColumns(v.values()),
+            assist_law: &v.assist_law,
+            capital_usd: v.capital_usd,
+            fuel_saved_t_per_yr_mean: v.fuel_saved_t_per_yr.mean,
+            fuel_saved_t_per_yr_p10: v.fuel_saved_t_per_yr.p10,
+            fuel_saved_t_per_yr_p90: v.fuel_saved_t_per_yr.p90,
+            npv_usd_mean: v.npv_usd.mean,
+            npv_usd_p10: v.npv_usd.p10,
+            npv_usd_p90: v.npv_usd.p90,
+            net_saving_frac_mean: v.net_saving_mean,
+            transients: &v.transients,
+        }
     }
 }
 
 /// The robust design: among the designs whose transient checks did not fail, the largest P10 of
 /// the annual fuel saved; ties go to the smaller capital cost, then to the lexicographically
-/// smaller design values ([`VARIABLES`] order). `None` if no design is feasible.
+/// smaller design values ([`VARIABLES`](crate::design::VARIABLES) order). `None` if no design is feasible.
 pub fn robust(views: &[DesignView]) -> Option<&DesignView> {
     views
         .iter()
@@ -126,7 +156,7 @@ pub fn robust(views: &[DesignView]) -> Option<&DesignView> {
                 .then(b.capital_usd.total_cmp(&a.capital_usd))
                 .then_with(|| {
                     let (x, y) = (a.values(), b.values());
-                    (0..4)
+                    (0..N_VARIABLES)
                         .map(|i| y[i].total_cmp(&x[i]))
                         .find(|o| o.is_ne())
                         .unwrap_or(std::cmp::Ordering::Equal)
@@ -164,43 +194,8 @@ pub fn write_results(
 ) -> Result<(), OutputError> {
     super::rows::write_rows(rows, dir, "samples")?;
     let views = designs(rows);
-    let f = |name: &str, get: fn(&DesignView) -> f64| {
-        Column::F64(name.to_string(), views.iter().map(get).collect())
-    };
-    let mut cols = Vec::new();
-    let getters: [fn(&DesignView) -> f64; 4] = [
-        |v| v.d_pipe_m,
-        |v| v.bleed_limit,
-        |v| v.assist_rating_kw,
-        |v| v.droop_gain_w_per_pa,
-    ];
-    for (var, get) in VARIABLES.iter().zip(getters) {
-        cols.push(f(var.column, get));
-    }
-    cols.push(Column::Str(
-        "assist_law".into(),
-        views.iter().map(|v| v.assist_law.clone()).collect(),
-    ));
-    cols.extend([
-        f("capital_usd", |v| v.capital_usd),
-        f("fuel_saved_t_per_yr_mean", |v| v.fuel_saved_t_per_yr.mean),
-        f("fuel_saved_t_per_yr_p10", |v| v.fuel_saved_t_per_yr.p10),
-        f("fuel_saved_t_per_yr_p90", |v| v.fuel_saved_t_per_yr.p90),
-        f("npv_usd_mean", |v| v.npv_usd.mean),
-        f("npv_usd_p10", |v| v.npv_usd.p10),
-        f("npv_usd_p90", |v| v.npv_usd.p90),
-        f("net_saving_frac_mean", |v| v.net_saving_mean),
-    ]);
-    cols.push(Column::Str(
-        "transients".into(),
-        views.iter().map(|v| v.transients.clone()).collect(),
-    ));
-    let mut df = frame(cols)?;
-    let index: Vec<u64> = views.iter().map(|v| v.design).collect();
-    df.insert_column(0, polars::prelude::Column::new("design".into(), index))
-        .map_err(|e| OutputError::Frame {
-            message: crate::report::atomic::one_line(&e.to_string()),
-        })?;
+    let table: Vec<DesignRow<'_>> = views.iter().map(DesignRow::of).collect();
+    let mut df = frame_of(&table)?;
     write_table(&mut df, dir, "designs")?;
     super::figure::write_robust_figure(&views, !spec.vary.is_empty(), dir)?;
     let path = crate::report::atomic::output_path(dir, "summary", "json")?;

@@ -3,37 +3,46 @@
 
 use std::path::Path;
 
-use polars::prelude::{Column as PlColumn, DataFrame, ParquetReader, SerReader};
+use polars::prelude::{DataFrame, ParquetReader, SerReader};
+use serde::Serialize;
 
-use super::spec::file_value;
-use crate::design::{N_VARIABLES, VARIABLES};
-use crate::report::table::write_table;
+use crate::design::{VariableColumns, VARIABLES};
+use crate::report::table::{frame_of, write_table};
 use crate::report::OutputError;
 
-/// One design under one sample of the uncertain inputs. Design values in file units.
-#[derive(Debug, Clone, PartialEq)]
+/// One design under one sample of the uncertain inputs, declared once for the table: its fields
+/// are the table's columns, under their serde names. Design values in file units.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Row {
     /// Design index in the sweep.
     pub design: u64,
     /// Uncertain-sample index.
     pub sample: u64,
-    /// d_pipe_m, bleed_limit, assist_rating_kw, droop_gain_w_per_pa.
-    pub values: [f64; N_VARIABLES],
+    /// The design variables ([`VARIABLES`] order, file units).
+    #[serde(flatten)]
+    pub values: VariableColumns,
     /// Assist law name.
     pub assist_law: String,
     /// DR_max of the sample [-].
+    #[serde(rename = "max_drag_reduction_frac")]
     pub dr_max: f64,
     /// t_0 of the sample [m].
+    #[serde(rename = "saturation_thickness_m")]
     pub t_0: f64,
     /// Factor on the profile hours [-].
+    #[serde(rename = "hours_scale_nd")]
     pub hours_scale: f64,
     /// Fuel price [USD/t].
+    #[serde(rename = "fuel_price_usd_per_t")]
     pub fuel_price_per_t: f64,
     /// Annual fuel saved [t/yr].
+    #[serde(rename = "fuel_saved_t_per_yr")]
     pub fuel_saved_t: f64,
     /// Profile net saving [-].
+    #[serde(rename = "net_saving_frac")]
     pub net_saving: f64,
     /// Hours per year with the ALS on [h].
+    #[serde(rename = "als_on_h_per_yr")]
     pub als_on_hours: f64,
     /// Capital cost [USD].
     pub capital_usd: f64,
@@ -51,7 +60,8 @@ impl Row {
     }
 }
 
-/// Names of the scalar `f64` columns after the design values, in [`Row`] order.
+/// Names of the scalar `f64` columns after the design values, in [`Row`] order (the serde
+/// names of its fields, which `read_rows` reads back).
 const F64_COLUMNS: [&str; 9] = [
     "max_drag_reduction_frac",
     "saturation_thickness_m",
@@ -64,65 +74,10 @@ const F64_COLUMNS: [&str; 9] = [
     "npv_usd",
 ];
 
-fn f64_fields(r: &Row) -> [f64; 9] {
-    [
-        r.dr_max,
-        r.t_0,
-        r.hours_scale,
-        r.fuel_price_per_t,
-        r.fuel_saved_t,
-        r.net_saving,
-        r.als_on_hours,
-        r.capital_usd,
-        r.npv_usd,
-    ]
-}
-
-/// The design values of `d` in file units, in [`VARIABLES`] order.
-pub fn values_of(d: &crate::design::Design) -> [f64; N_VARIABLES] {
-    std::array::from_fn(|i| file_value(d, i))
-}
-
 /// The rows as a table (columns: design, sample, the design values, assist_law, the inputs,
-/// the results, transients).
+/// the results, transients: the fields of [`Row`]).
 pub fn frame(rows: &[Row]) -> Result<DataFrame, OutputError> {
-    let mut cols = vec![
-        PlColumn::new(
-            "design".into(),
-            rows.iter().map(|r| r.design).collect::<Vec<u64>>(),
-        ),
-        PlColumn::new(
-            "sample".into(),
-            rows.iter().map(|r| r.sample).collect::<Vec<u64>>(),
-        ),
-    ];
-    for (i, var) in VARIABLES.iter().enumerate() {
-        cols.push(PlColumn::new(
-            var.column.into(),
-            rows.iter().map(|r| r.values[i]).collect::<Vec<f64>>(),
-        ));
-    }
-    cols.push(PlColumn::new(
-        "assist_law".into(),
-        rows.iter()
-            .map(|r| r.assist_law.clone())
-            .collect::<Vec<String>>(),
-    ));
-    for (i, name) in F64_COLUMNS.iter().enumerate() {
-        cols.push(PlColumn::new(
-            (*name).into(),
-            rows.iter().map(|r| f64_fields(r)[i]).collect::<Vec<f64>>(),
-        ));
-    }
-    cols.push(PlColumn::new(
-        "transients".into(),
-        rows.iter()
-            .map(|r| r.transients.clone())
-            .collect::<Vec<String>>(),
-    ));
-    DataFrame::new(rows.len(), cols).map_err(|e| OutputError::Frame {
-        message: crate::report::atomic::one_line(&e.to_string()),
-    })
+    frame_of(rows)
 }
 
 /// Writes `rows` as `dir/stem.csv` and `dir/stem.parquet`.
@@ -185,7 +140,7 @@ pub fn read_rows(path: &Path) -> Result<Vec<Row>, String> {
         .map(|i| Row {
             design: design[i],
             sample: sample[i],
-            values: [values[0][i], values[1][i], values[2][i], values[3][i]],
+            values: VariableColumns(std::array::from_fn(|k| values[k][i])),
             assist_law: law[i].clone(),
             dr_max: scalars[0][i],
             t_0: scalars[1][i],

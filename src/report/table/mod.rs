@@ -1,7 +1,11 @@
-//! Report tables: building a polars [`DataFrame`] from named columns, and writing it as CSV and
-//! Parquet, each file atomically.
+//! Report tables: building a polars [`DataFrame`] from `Serialize` rows ([`serialize`]) or named
+//! columns, and writing it as CSV and Parquet, each file atomically.
+
+pub mod serialize;
 
 use std::path::Path;
+
+use serde::Serialize;
 
 use polars::prelude::{
     Column as PlColumn, CompatLevel, CsvWriter, DataFrame, KeyValueMetadata, ParquetWriter,
@@ -15,6 +19,8 @@ use super::atomic::{one_line, output_path, write_atomic, OutputError};
 pub enum Column {
     /// Floating-point values (SI or the unit named in the column name, e.g. `"speed_kn"`).
     F64(String, Vec<f64>),
+    /// Unsigned integers (indices, counts).
+    U64(String, Vec<u64>),
     /// Text values.
     Str(String, Vec<String>),
     /// Flags.
@@ -33,6 +39,7 @@ impl Column {
     fn name(&self) -> &str {
         match self {
             Column::F64(n, _)
+            | Column::U64(n, _)
             | Column::Str(n, _)
             | Column::Bool(n, _)
             | Column::OptF64(n, _)
@@ -44,6 +51,7 @@ impl Column {
     fn len(&self) -> usize {
         match self {
             Column::F64(_, v) => v.len(),
+            Column::U64(_, v) => v.len(),
             Column::Str(_, v) => v.len(),
             Column::Bool(_, v) => v.len(),
             Column::OptF64(_, v) => v.len(),
@@ -55,6 +63,7 @@ impl Column {
     fn into_polars(self) -> PlColumn {
         match self {
             Column::F64(n, v) => PlColumn::new(n.into(), v),
+            Column::U64(n, v) => PlColumn::new(n.into(), v),
             Column::Str(n, v) => PlColumn::new(n.into(), v),
             Column::Bool(n, v) => PlColumn::new(n.into(), v),
             Column::OptF64(n, v) => PlColumn::new(n.into(), v),
@@ -89,6 +98,11 @@ pub fn frame(cols: Vec<Column>) -> Result<DataFrame, OutputError> {
     DataFrame::new(height, columns).map_err(|e| OutputError::Frame {
         message: one_line(&e.to_string()),
     })
+}
+
+/// The table of `rows`: one column per field of the row type ([`serialize::columns`]).
+pub fn frame_of<T: Serialize + Default>(rows: &[T]) -> Result<DataFrame, OutputError> {
+    frame(serialize::columns(rows)?)
 }
 
 /// Writes `df` as `dir/stem.csv` (with a header row) and `dir/stem.parquet` (zstd). Both are
