@@ -12,7 +12,7 @@ use super::output::{emit, CliError};
 use crate::calibrate::pitch::{parse_design_point, DesignPoint};
 use crate::calibrate::study_file::calibrated_text;
 use crate::calibrate::table::{self, EngineTable};
-use crate::calibrate::{calibrate, CalibrateError, Calibration, Outcome};
+use crate::calibrate::{calibrate, Calibration, Outcome};
 use crate::profile::Profile;
 use crate::report::atomic::OutputError;
 use crate::report::figure::{self, Colour, Draw, Figure, Panel, Series, SeriesStyle};
@@ -86,11 +86,7 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> Result<ExitCode, CliError> {
         run.design.as_ref(),
         run.profile.as_ref(),
         study.plant.limits.j_max,
-    )
-    .map_err(|e| match e {
-        CalibrateError::Input(e) => CliError::input(e),
-        CalibrateError::Compute(e) => CliError::compute(e),
-    })?;
+    )?;
     let text = std::fs::read_to_string(&a.study)
         .map_err(|e| CliError::Input(format!("{}: {e}", a.study.display())))?;
     let name = a

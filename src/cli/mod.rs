@@ -70,11 +70,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            let code = match e {
-                CliError::Input(_) | CliError::File(_) | CliError::Refused(_) => EXIT_INPUT,
-                CliError::Output(_) | CliError::Write(_) | CliError::BrokenPipe => EXIT_OUTPUT,
-                CliError::Compute(_) => EXIT_COMPUTE,
-            };
+            let code = e.exit_code();
             if !matches!(e, CliError::BrokenPipe) {
                 output::message(&e);
             }
@@ -157,7 +153,7 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
-        .map_err(|e| CliError::Compute(format!("cannot start {n} worker threads: {e}")))
+        .map_err(|source| CliError::Threads { threads: n, source })
 }
 
 /// Claims the output folder `out` (if given) before any work, refusing a bad one as input

@@ -5,16 +5,12 @@ use std::process::ExitCode;
 
 use super::args::NewArgs;
 use super::output::{emit, CliError};
-use crate::particulars::{new_study, NewError};
+use crate::particulars::new_study;
 
 /// Runs `airlube new`: exit 2 for a refused particulars file or output path, 3 when no
 /// consistent study follows from the particulars, 1 when the file cannot be written.
 pub(super) fn new_cmd(a: &NewArgs) -> Result<ExitCode, CliError> {
-    let made = new_study(&a.particulars, &a.out).map_err(|e| match e {
-        NewError::Input(_) | NewError::Output(_) => CliError::input(e),
-        NewError::Derive(_) => CliError::compute(e),
-        NewError::Write(_) => CliError::output(e),
-    })?;
+    let made = new_study(&a.particulars, &a.out)?;
     emit(&format!(
         "{}  written to {}\n",
         made.summary,

@@ -96,7 +96,7 @@ pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCo
                 message(format!("--strict: {e}"));
                 return Ok(ExitCode::from(EXIT_LIMIT));
             }
-            return Err(CliError::compute(e));
+            return Err(e.into());
         }
     };
     let around = around_optimum(study, prof, &outcome, &progress);

@@ -10,6 +10,8 @@
 use std::fmt::Display;
 use std::io::Write;
 
+use super::{EXIT_COMPUTE, EXIT_INPUT, EXIT_OUTPUT};
+
 /// Why a command stopped; the message is printed once, as `airlube: MESSAGE`.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -31,12 +33,58 @@ pub enum CliError {
     /// A computation that could not be completed (exit 3).
     #[error("{0}")]
     Compute(String),
+    /// The steady point a command was asked for did not solve (exit 3).
+    #[error("point not solved: {0}")]
+    Point(#[source] crate::plant::steady::SteadyError),
+    /// The optimisation found no feasible design (exit 3).
+    #[error(transparent)]
+    Optimise(#[from] crate::optimise::OptimiseError),
+    /// A calibration refused its table or design point (exit 2) or could not fit (exit 3).
+    #[error(transparent)]
+    Calibrate(#[from] crate::calibrate::CalibrateError),
+    /// `new` refused its particulars or output path (exit 2), derived no consistent study
+    /// (exit 3) or could not write it (exit 1).
+    #[error(transparent)]
+    New(#[from] crate::particulars::NewError),
+    /// The worker threads could not be started (exit 3).
+    #[error("cannot start {threads} worker threads: {source}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// rayon's reason.
+        #[source]
+        source: rayon::ThreadPoolBuildError,
+    },
     /// Standard output closed by its reader: a quiet exit 1 (nothing is printed).
     #[error("standard output closed")]
     BrokenPipe,
 }
 
 impl CliError {
+    /// The process exit code of the error: 2 bad input or a refused output folder, 1 an output
+    /// that could not be written, 3 a computation that could not be completed.
+    pub fn exit_code(&self) -> u8 {
+        use crate::calibrate::CalibrateError;
+        use crate::particulars::NewError;
+        match self {
+            CliError::Input(_)
+            | CliError::File(_)
+            | CliError::Refused(_)
+            | CliError::Calibrate(CalibrateError::Input(_))
+            | CliError::New(NewError::Input(_) | NewError::Output(_)) => EXIT_INPUT,
+            CliError::Output(_)
+            | CliError::Write(_)
+            | CliError::BrokenPipe
+            | CliError::New(NewError::Write(_)) => EXIT_OUTPUT,
+            CliError::Compute(_)
+            | CliError::Point(_)
+            | CliError::Optimise(_)
+            | CliError::Calibrate(CalibrateError::Compute(_))
+            | CliError::New(NewError::Derive(_))
+            | CliError::Threads { .. } => EXIT_COMPUTE,
+        }
+    }
+
     /// [`CliError::Input`] of a displayable error.
     pub fn input(e: impl Display) -> Self {
         Self::Input(e.to_string())

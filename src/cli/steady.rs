@@ -103,7 +103,7 @@ pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, 
             emit(&format!("{obj}\n"))?;
             Ok(ExitCode::from(EXIT_COMPUTE))
         }
-        Err(e) => Err(CliError::Compute(format!("point not solved: {e}"))),
+        Err(e) => Err(CliError::Point(e)),
     }
 }
 

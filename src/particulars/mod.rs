@@ -143,6 +143,15 @@ impl fmt::Display for NewError {
     }
 }
 
+impl std::error::Error for NewError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            NewError::Input(e) => Some(e),
+            NewError::Output(_) | NewError::Derive(_) | NewError::Write(_) => None,
+        }
+    }
+}
+
 /// The study written by [`new_study`] and what it says about the design point.
 #[derive(Debug, Clone)]
 pub struct NewStudy {

@@ -243,12 +243,62 @@ struct CellSerializer {
     nullable: Option<Nullable>,
 }
 
-/// Implements the row serializer's unsupported scalar methods.
+/// Implements a serializer's methods for the scalar types it refuses.
 macro_rules! refuse_scalars {
     ($($method:ident: $t:ty),*) => {
         $(fn $method(self, _: $t) -> Result<Self::Ok, TableError> {
             unsupported(concat!("a value of type ", stringify!($t)))
         })*
+    };
+}
+
+/// Implements the serializer methods that both serializers refuse: unit values, data-carrying
+/// enum variants, tuples and struct variants.
+macro_rules! refuse_compounds {
+    () => {
+        fn serialize_unit(self) -> Result<Self::Ok, TableError> {
+            unsupported("a unit value")
+        }
+        fn serialize_unit_struct(self, _: &'static str) -> Result<Self::Ok, TableError> {
+            unsupported("a unit struct")
+        }
+        fn serialize_newtype_variant<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Self::Ok, TableError> {
+            unsupported("an enum variant with data")
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
+            unsupported("a tuple")
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, TableError> {
+            unsupported("a tuple struct")
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, TableError> {
+            unsupported("a tuple variant")
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, TableError> {
+            unsupported("a struct variant")
+        }
     };
 }
 
@@ -274,12 +324,6 @@ impl ser::Serializer for RowSerializer {
     fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<Self::Ok, TableError> {
         unsupported("an optional row")
     }
-    fn serialize_unit(self) -> Result<Self::Ok, TableError> {
-        unsupported("a unit value")
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<Self::Ok, TableError> {
-        unsupported("a unit struct")
-    }
     fn serialize_unit_variant(
         self,
         _: &'static str,
@@ -295,36 +339,8 @@ impl ser::Serializer for RowSerializer {
     ) -> Result<Self::Ok, TableError> {
         value.serialize(self)
     }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<Self::Ok, TableError> {
-        unsupported("an enum variant with data")
-    }
     fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, TableError> {
         unsupported("a sequence")
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
-        unsupported("a tuple")
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, TableError> {
-        unsupported("a tuple struct")
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, TableError> {
-        unsupported("a tuple variant")
     }
     fn serialize_map(self, _: Option<usize>) -> Result<RowFields, TableError> {
         Ok(RowFields::default())
@@ -332,15 +348,8 @@ impl ser::Serializer for RowSerializer {
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<RowFields, TableError> {
         Ok(RowFields::default())
     }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, TableError> {
-        unsupported("a struct variant")
-    }
+
+    refuse_compounds!();
 }
 
 impl ser::Serializer for CellSerializer {
@@ -397,12 +406,6 @@ impl ser::Serializer for CellSerializer {
         }
         value.serialize(CellSerializer { nullable: None })
     }
-    fn serialize_unit(self) -> Result<Cell, TableError> {
-        unsupported("a unit value")
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<Cell, TableError> {
-        unsupported("a unit struct")
-    }
     fn serialize_unit_variant(
         self,
         _: &'static str,
@@ -423,36 +426,8 @@ impl ser::Serializer for CellSerializer {
         };
         value.serialize(CellSerializer { nullable })
     }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<Cell, TableError> {
-        unsupported("an enum variant with data")
-    }
     fn serialize_seq(self, len: Option<usize>) -> Result<TextSeq, TableError> {
         Ok(TextSeq(Vec::with_capacity(len.unwrap_or(0))))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
-        unsupported("a tuple")
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, TableError> {
-        unsupported("a tuple struct")
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, TableError> {
-        unsupported("a tuple variant")
     }
     fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, TableError> {
         unsupported("a map")
@@ -464,15 +439,8 @@ impl ser::Serializer for CellSerializer {
     ) -> Result<Self::SerializeStruct, TableError> {
         unsupported("a nested struct")
     }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, TableError> {
-        unsupported("a struct variant")
-    }
+
+    refuse_compounds!();
 }
 
 #[cfg(test)]
