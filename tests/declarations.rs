@@ -1,0 +1,98 @@
+//! Every use of the design variables and controller gains follows from their declarations
+//! (`design::VARIABLES`, `params::gains::GAINS`): the tables, the JSON records and the running
+//! text name each declared variable, in declaration order, and nothing else in its place. A
+//! variable added to the declarations reaches all of them without further edits.
+
+mod common;
+
+use common::root;
+
+use airlube::design::{Design, VariableColumns, VariableKeys, VARIABLES};
+use airlube::params::gains::GAINS;
+use airlube::report::evaluation::design_json;
+use airlube::study;
+use airlube::sweep::robust::designs;
+use airlube::sweep::rows::{frame, Row};
+
+fn start() -> Design {
+    let s = study::load(&root().join("studies/bulker60k.toml")).unwrap();
+    Design::start(&s)
+}
+
+fn column_names(df: &polars::prelude::DataFrame) -> Vec<String> {
+    df.get_column_names()
+        .iter()
+        .map(|n| n.to_string())
+        .collect()
+}
+
+/// The shipped report's `designs` table: the law, then each declared variable, then each gain.
+#[test]
+fn the_designs_table_has_a_column_per_declared_variable_and_gain() {
+    let text = std::fs::read_to_string(root().join("reports/bulker60k/designs.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let declared: Vec<&str> = std::iter::once("assist_law")
+        .chain(VARIABLES.iter().map(|v| v.column))
+        .chain(GAINS.iter().map(|g| g.column))
+        .collect();
+    assert_eq!(header[..declared.len()], declared[..]);
+}
+
+/// A sweep row: its index, each declared variable under its column, the law; an empty table
+/// keeps every column.
+#[test]
+fn sweep_rows_carry_each_declared_variable() {
+    let names = column_names(&frame(&[]).unwrap());
+    let want: Vec<&str> = ["design", "sample"]
+        .into_iter()
+        .chain(VARIABLES.iter().map(|v| v.column))
+        .chain(["assist_law"])
+        .collect();
+    assert_eq!(names[..want.len()], want[..]);
+    assert_eq!(names.last().map(String::as_str), Some("transients"));
+}
+
+/// JSON records: a design (`design_json`) and a sweep's design view name each variable by its
+/// key, in file units.
+#[test]
+fn json_records_name_each_declared_variable_by_its_key() {
+    let d = start();
+    let json = design_json(&d);
+    let file = VariableColumns::of(&d).0;
+    for (v, x) in VARIABLES.iter().zip(file) {
+        assert_eq!(json[v.key].as_f64(), Some(x), "{}", v.key);
+    }
+    for g in &GAINS {
+        assert_eq!(json[g.key].as_f64(), Some((g.get)(&d.gains)), "{}", g.key);
+    }
+    let row = Row {
+        values: VariableColumns(file),
+        assist_law: "droop".into(),
+        ..Row::default()
+    };
+    let view = serde_json::to_value(&designs(&[row])[0]).unwrap();
+    for (v, x) in VARIABLES.iter().zip(file) {
+        assert_eq!(view[v.key].as_f64(), Some(x), "{}", v.key);
+    }
+    assert_eq!(
+        serde_json::to_value(VariableKeys(file)).unwrap(),
+        serde_json::Value::Object(
+            VARIABLES
+                .iter()
+                .zip(file)
+                .map(|(v, x)| (v.key.to_string(), serde_json::json!(x)))
+                .collect()
+        )
+    );
+}
+
+/// Running text names every variable with its declared decimals and unit, in order: the
+/// shipped study's start design is "pipe diameter 0.300 m, bleed limit 0.2000, assist rating
+/// 800.0 kW, droop gain 10.00 W/Pa" (`[design]` start values 0.3 m, 0.2, 800 kW, 10 W/Pa).
+#[test]
+fn running_text_names_each_declared_variable() {
+    assert_eq!(
+        start().variables_text(),
+        "pipe diameter 0.300 m, bleed limit 0.2000, assist rating 800.0 kW, droop gain 10.00 W/Pa"
+    );
+}
