@@ -65,23 +65,24 @@ impl Variable {
         format!("{:.*}", self.decimals, file)
     }
 
-    /// " m", or "" for a unitless variable.
-    fn unit_suffix(&self) -> String {
+    /// `head`, a value in the file unit and the unit: "d_p 0.496 m", "bleed limit 0.1323".
+    fn with_value(&self, head: &str, file: f64) -> String {
+        let value = self.shown(file);
         if self.unit.is_empty() {
-            String::new()
+            format!("{head} {value}")
         } else {
-            format!(" {}", self.unit)
+            format!("{head} {value} {}", self.unit)
         }
     }
 
     /// A value in the file unit in running text: "pipe diameter 0.496 m".
     pub fn text(&self, file: f64) -> String {
-        format!("{} {}{}", self.name, self.shown(file), self.unit_suffix())
+        self.with_value(self.name, file)
     }
 
     /// A value in the file unit in a figure title: "d_p 0.496 m".
     pub fn brief(&self, file: f64) -> String {
-        format!("{} {}{}", self.symbol, self.shown(file), self.unit_suffix())
+        self.with_value(self.symbol, file)
     }
 
     /// Whether a design of law `law` uses the variable ([`Variable::law`]).

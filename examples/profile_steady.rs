@@ -1,16 +1,16 @@
-//! Cost of the steady solve (MODEL.md §1.12) in a form an instruction counter can read, and the
-//! record of a fixed set of points for comparing two builds bit for bit.
+//! Developer aid for the cost of the steady solve (MODEL.md §1.12), in a form an instruction
+//! counter can read, and a record of a fixed set of points for comparing two builds bit for bit.
+//! Speed itself is measured by `cargo bench --bench steady` and `--bench points`.
 //!
-//! The `#[ignore]`d tests are run by hand:
+//! `cargo run --release --example profile_steady -- CASE`, CASE one of:
 //!
-//! * `cost_*` solve the cases of `benches/steady.rs` and `benches/points.rs` `STEADY_COST_N`
-//!   times (default 100); run them under
-//!   `valgrind --tool=callgrind --toggle-collect='*solve_point*'` and divide the instruction count
-//!   by the number of points solved.
-//! * `record_points` writes every field of a few hundred points (modes V and N, every assist law,
-//!   both conditions, β up to 1, where the
-//!   continuation may find no connected solution), the engine state as bits, to the file `STEADY_RECORD`; two
-//!   builds agree when their files are equal.
+//! * `cold-v`, `warm-v`, `cold-n`, `warm-n`, `als`: solve the cases of `benches/steady.rs` and
+//!   `benches/points.rs` `STEADY_COST_N` times (default 100); run under
+//!   `valgrind --tool=callgrind --toggle-collect='*solve_point*'` and divide the instruction
+//!   count by the number of points solved.
+//! * `record FILE`: writes every field of a few hundred points (modes V and N, every assist law,
+//!   both conditions, β up to 1, where the continuation may find no connected solution), the
+//!   engine state as bits, to FILE; two builds agree when their files are equal.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -58,36 +58,8 @@ fn cost_baseline(mode: Mode, neighbour: Mode, warm: bool) {
     }
 }
 
-#[test]
-#[ignore = "instruction counts, run by hand under callgrind"]
-fn cost_cold_mode_v() {
-    let (v, near) = (kn_to_mps(13.0), kn_to_mps(12.5));
-    cost_baseline(Mode::ShipSpeed(v), Mode::ShipSpeed(near), false);
-}
-
-#[test]
-#[ignore = "instruction counts, run by hand under callgrind"]
-fn cost_warm_mode_v() {
-    let (v, near) = (kn_to_mps(13.0), kn_to_mps(12.5));
-    cost_baseline(Mode::ShipSpeed(v), Mode::ShipSpeed(near), true);
-}
-
-#[test]
-#[ignore = "instruction counts, run by hand under callgrind"]
-fn cost_cold_mode_n() {
-    cost_baseline(Mode::EngineSpeed(1.55), Mode::EngineSpeed(1.50), false);
-}
-
-#[test]
-#[ignore = "instruction counts, run by hand under callgrind"]
-fn cost_warm_mode_n() {
-    cost_baseline(Mode::EngineSpeed(1.55), Mode::EngineSpeed(1.50), true);
-}
-
 /// The 1,000 ALS points of `benches/points.rs` (laden and ballast, 10–14 kn, droop law, β 0.015 to
 /// 0.3, each from its baseline's state), solved `STEADY_COST_N / 100` times (at least once).
-#[test]
-#[ignore = "instruction counts, run by hand under callgrind"]
 fn cost_als_points() {
     let s = reference();
     let ships = [
@@ -135,12 +107,7 @@ fn record_line(ship: &Ship, req: &PointRequest, base: &SteadyPoint) -> String {
     line
 }
 
-#[test]
-#[ignore = "writes the file STEADY_RECORD, compared by hand between builds"]
-fn record_points() {
-    let Ok(out) = std::env::var("STEADY_RECORD") else {
-        return;
-    };
+fn record_points(out: &str) {
     let s = reference();
     let mut text = String::new();
     for cond in ["laden", "ballast"] {
@@ -172,4 +139,22 @@ fn record_points() {
         }
     }
     std::fs::write(out, text).unwrap();
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (v, near) = (kn_to_mps(13.0), kn_to_mps(12.5));
+    let (n, n_near) = (Mode::EngineSpeed(1.55), Mode::EngineSpeed(1.50));
+    match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        ["cold-v"] => cost_baseline(Mode::ShipSpeed(v), Mode::ShipSpeed(near), false),
+        ["warm-v"] => cost_baseline(Mode::ShipSpeed(v), Mode::ShipSpeed(near), true),
+        ["cold-n"] => cost_baseline(n, n_near, false),
+        ["warm-n"] => cost_baseline(n, n_near, true),
+        ["als"] => cost_als_points(),
+        ["record", file] => record_points(file),
+        _ => {
+            eprintln!("usage: profile_steady cold-v|warm-v|cold-n|warm-n|als|record FILE");
+            std::process::exit(2);
+        }
+    }
 }

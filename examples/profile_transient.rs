@@ -1,7 +1,10 @@
-//! One 600 s transient per mode (the bench's scenarios: laden 13 kn, β 0 → 0.2 at 20 s, droop),
-//! for instruction-count profiling and for comparing key figures across changes of the
-//! integrator: `cargo test --release --test transient_profile -- --ignored --nocapture` prints
-//! the work counters and every key figure to 17 significant digits.
+//! Developer aid: one 600 s transient per mode (the scenarios of `benches/transient.rs`: laden
+//! 13 kn, β 0 → 0.2 at 20 s, droop), for instruction-count profiling and for comparing key
+//! figures across changes of the integrator. Speed itself is measured by
+//! `cargo bench --bench transient`.
+//!
+//! `cargo run --release --example profile_transient` prints the work counters and every key
+//! figure to 17 significant digits.
 
 use std::path::PathBuf;
 
@@ -14,9 +17,7 @@ use airlube::units::kn_to_mps;
 
 /// Runs the bench's four scenarios once (or those named in `AIRLUBE_SCENARIOS`, e.g. `on_n`)
 /// and prints their counters and key figures.
-#[test]
-#[ignore = "profiling aid; run explicitly"]
-fn bench_scenarios_once() {
+fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let s = study::load(&root.join("studies/bulker60k.toml")).expect("shipped study");
     let ship = Ship::new(&s.plant, "laden").expect("laden");
@@ -63,10 +64,13 @@ fn bench_scenarios_once() {
                 ("dV_final_kn", f.dV_final_kn),
                 ("dn_final", f.dn_final),
                 ("max_dn_rel", f.max_dn_rel),
-                ("t_settle", f.t_settle.unwrap_or(f64::NAN)),
                 ("valve_saturated_s", f.valve_saturated_s),
             ] {
                 println!("  {k} {x:.17e}");
+            }
+            match f.t_settle {
+                Some(t) => println!("  t_settle {t:.17e}"),
+                None => println!("  t_settle not settled"),
             }
             let y: Vec<String> = r.y_final.iter().map(|v| format!("{v:.17e}")).collect();
             println!("  y_final {}", y.join(" "));
