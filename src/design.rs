@@ -10,7 +10,10 @@
 use serde::Serialize;
 
 use crate::model::assist::AssistLaw;
+use crate::params::air::{ASSIST_RATING_KW, DROOP_GAIN_W_PER_PA, PIPE_DIAMETER_M};
+use crate::params::control::BLEED_LIMIT;
 use crate::params::gains::Gains;
+use crate::params::spec::{KeySpec, ParamError};
 use crate::params::Plant;
 use crate::study::{DesignSpace, DesignVar, Study};
 
@@ -33,12 +36,11 @@ pub struct Variable {
     pub name: &'static str,
     /// Symbol in figure titles ("d_p").
     pub symbol: &'static str,
-    /// File unit in running text and titles ("" for a fraction).
-    pub unit: &'static str,
+    /// The variable's physical domain, its file unit and its conversion to SI, declared once in
+    /// `crate::params` (where `Plant::validate` checks the same domain).
+    pub domain: &'static KeySpec,
     /// Decimals shown in text, titles and summary tables, in the file unit.
     pub decimals: usize,
-    /// SI units per file unit (1e3 for a rating in kW); values are shown in file units.
-    pub si_per_file: f64,
     /// Value in a [`Design`] [SI].
     pub get: fn(&Design) -> f64,
     /// Sets the value in a [`Design`] [SI].
@@ -55,9 +57,19 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// File unit in running text and titles ("" for a fraction): the domain's unit.
+    pub fn unit(&self) -> &'static str {
+        self.domain.unit
+    }
+
+    /// SI units per file unit (1e3 for a rating in kW); values are shown in file units.
+    pub fn si_per_file(&self) -> f64 {
+        self.domain.to_si(1.0)
+    }
+
     /// `si` in the file unit, for tables, JSON and sweep axes: si / (SI per file unit).
     pub fn to_file(&self, si: f64) -> f64 {
-        si / self.si_per_file
+        si / self.si_per_file()
     }
 
     /// A value in the file unit with the declared decimals ("0.496").
@@ -68,10 +80,11 @@ impl Variable {
     /// `head`, a value in the file unit and the unit: "d_p 0.496 m", "bleed limit 0.1323".
     fn with_value(&self, head: &str, file: f64) -> String {
         let value = self.shown(file);
-        if self.unit.is_empty() {
+        let unit = self.unit();
+        if unit.is_empty() {
             format!("{head} {value}")
         } else {
-            format!("{head} {value} {}", self.unit)
+            format!("{head} {value} {unit}")
         }
     }
 
@@ -92,7 +105,7 @@ impl Variable {
 
     /// `si` in the file unit for figures and maps, as si · (file units per SI unit).
     pub fn display(&self, si: f64) -> f64 {
-        si * self.si_per_file.recip()
+        si * self.si_per_file().recip()
     }
 }
 
@@ -104,9 +117,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         label: "pipe diameter d_p [m]",
         name: "pipe diameter",
         symbol: "d_p",
-        unit: "m",
+        domain: &PIPE_DIAMETER_M,
         decimals: 3,
-        si_per_file: 1.0,
         get: |d| d.d_pipe_m,
         set: |d, v| d.d_pipe_m = v,
         space: |s| &s.d_pipe,
@@ -120,9 +132,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         label: "bleed limit β_lim [-]",
         name: "bleed limit",
         symbol: "β_lim",
-        unit: "",
+        domain: &BLEED_LIMIT,
         decimals: 4,
-        si_per_file: 1.0,
         get: |d| d.bleed_limit,
         set: |d, v| d.bleed_limit = v,
         space: |s| &s.bleed_limit,
@@ -136,9 +147,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         label: "assist rating W_as,max [kW]",
         name: "assist rating",
         symbol: "W_as,max",
-        unit: "kW",
+        domain: &ASSIST_RATING_KW,
         decimals: 1,
-        si_per_file: 1e3,
         get: |d| d.assist_rating_w,
         set: |d, v| d.assist_rating_w = v,
         space: |s| &s.assist_rating,
@@ -152,9 +162,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         label: "droop gain K_d [W/Pa]",
         name: "droop gain",
         symbol: "K_d",
-        unit: "W/Pa",
+        domain: &DROOP_GAIN_W_PER_PA,
         decimals: 2,
-        si_per_file: 1.0,
         get: |d| d.droop_gain_w_per_pa,
         set: |d, v| d.droop_gain_w_per_pa = v,
         space: |s| &s.droop_gain,
@@ -280,13 +289,16 @@ impl Design {
         )
     }
 
-    /// The plant with this design's values in place of the study's start values.
-    pub fn apply(&self, plant: &Plant) -> Plant {
+    /// The plant with this design's values in place of the study's start values, validated
+    /// again ([`Plant::validate`]): a design value outside its variable's domain or a gain
+    /// outside its key's range is refused, not computed with.
+    pub fn apply(&self, plant: &Plant) -> Result<Plant, ParamError> {
         let mut p = plant.clone();
         for v in &VARIABLES {
             (v.apply)(&mut p, (v.get)(self));
         }
         self.gains.apply(&mut p.controllers);
-        p
+        p.validate()?;
+        Ok(p)
     }
 }

@@ -31,6 +31,7 @@ use toml::Spanned;
 
 use crate::model::hull::{fit_condition, fit_range, wetted_surface};
 use crate::model::resistance::Method;
+use crate::params::ship::MAX_DRAFT_PER_LPP;
 use crate::params::{LoadingCondition, Plant};
 use crate::study::input::{self, format_number, Bound, Checker, InputError, Interval};
 use crate::units::{kn_to_mps, mps_to_kn};
@@ -42,9 +43,6 @@ const MAX_BINS: usize = 10_000;
 const MAX_CONDITIONS: usize = 64;
 /// Most hours at sea in one year: 366 days × 24 h.
 pub const MAX_HOURS_PER_YEAR: f64 = 8784.0;
-/// Largest draft override, as a fraction of L_pp: the rule of the study's conditions (the study
-/// has no depth key; for bulk carriers D ≈ 0.09 L_pp and T < D).
-const MAX_DRAFT_PER_LPP: f64 = 0.1;
 /// Key of the summed hours in errors about the whole profile.
 const ALL_HOURS_KEY: &str = "condition[*].hours";
 

@@ -96,3 +96,56 @@ fn running_text_names_each_declared_variable() {
         "pipe diameter 0.300 m, bleed limit 0.2000, assist rating 800.0 kW, droop gain 10.00 W/Pa"
     );
 }
+
+/// `Design::apply` validates the plant it makes: a design value outside its variable's domain
+/// or a gain outside its key's range is refused with the key, and the profile evaluation of
+/// such a design reports every ALS point as that refusal (no ALS runs, nothing is computed with
+/// the value).
+#[test]
+fn design_apply_refuses_values_outside_their_ranges() {
+    use airlube::evaluate::evaluate;
+    use airlube::plant::steady::SteadyError;
+    use airlube::study::Policy;
+    let s = study::load(&root().join("studies/bulker60k.toml")).unwrap();
+    let start = Design::start(&s);
+    assert!(start.apply(&s.plant).is_ok());
+
+    let wide = Design {
+        d_pipe_m: 3.0,
+        ..start
+    };
+    let err = wide
+        .apply(&s.plant)
+        .expect_err("pipe wider than its domain");
+    assert_eq!(err.key, "design.d_pipe_m", "{err}");
+    assert!(err.to_string().contains("in [0.02, 2] m"), "{err}");
+
+    let mut loud = start;
+    loud.gains.valve_kp = 250.0;
+    let err = loud.apply(&s.plant).expect_err("gain above its range");
+    assert_eq!(err.key, "controllers.valve_kp", "{err}");
+
+    let prof =
+        airlube::profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap();
+    let eval = evaluate(&s.plant, &prof, &wide, Policy::Reference);
+    assert!(eval.bins.iter().all(|b| !b.als_on));
+    let refused = eval
+        .bins
+        .iter()
+        .filter(|b| matches!(&b.als, Some(Err(SteadyError::Parameter(e))) if e.key == "design.d_pipe_m"))
+        .count();
+    let attempted = eval.bins.iter().filter(|b| b.als.is_some()).count();
+    assert!(
+        attempted > 0 && refused == attempted,
+        "{refused} of {attempted}"
+    );
+}
+
+/// Each design variable's key is the key of its domain declaration in `params`, so the study's
+/// `[design]` table, the plant's validation and every output name the same variable.
+#[test]
+fn each_variable_is_keyed_by_its_domain() {
+    for v in &VARIABLES {
+        assert_eq!(v.key, v.domain.key);
+    }
+}

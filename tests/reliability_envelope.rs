@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::assert_finite_json;
+use common::{assert_finite_json, env_count, Rng};
 use std::path::{Path, PathBuf};
 
 use airlube::design::Design;
@@ -21,6 +21,10 @@ use airlube::evaluate::aggregate::totals;
 use airlube::evaluate::evaluate;
 use airlube::model::assist::AssistLaw;
 use airlube::model::control::ControlMode;
+use airlube::params::air::{ASSIST_RATING_KW, DROOP_GAIN_W_PER_PA, PIPE_DIAMETER_M};
+use airlube::params::control::BLEED_LIMIT;
+use airlube::params::spec::KeySpec;
+use airlube::params::Plant;
 use airlube::plant::steady::{solve_pair, Limit, Mode, PointRequest, SteadyError, SteadyPoint};
 use airlube::plant::Ship;
 use airlube::profile::Profile;
@@ -30,44 +34,6 @@ use airlube::transient::{run, ScenarioSpec, TransientError};
 use airlube::units::kn_to_mps;
 
 const SEED: u64 = 0xE0E1_0BE5_0000_0001;
-
-/// xorshift64* (Vigna 2016).
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Rng((seed ^ 0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
-
-/// A count from the environment variable `name`, or `default`.
-fn env_count(name: &str, default: usize) -> usize {
-    match std::env::var(name) {
-        Ok(v) => v
-            .trim()
-            .parse()
-            .unwrap_or_else(|_| panic!("{name}={v:?}: expected a whole number")),
-        Err(_) => default,
-    }
-}
 
 fn manifest(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
@@ -94,24 +60,28 @@ enum Draw {
     Random,
 }
 
-/// A design across and beyond the bounds. The bleed limit stays ≥ 0 (a negative bleed fraction is
-/// refused as invalid input, which is not what this sweep is about); the others may leave their
-/// physical range (a negative droop gain or rating): the model must cope without a panic.
+/// A design across and beyond the bounds. The low corner lies 10 % below every bound, which
+/// takes the rating below 0, out of its physical domain: `Design::apply` must refuse it with the
+/// variable's key and domain ([`plant_or_refusal`]), never compute with it. The high corner and
+/// the random designs lie up to 10 % beyond the bounds but inside each variable's domain
+/// (`params`' declarations), where the model must cope without a panic; the bleed limit also
+/// stays ≥ 0 there.
 fn design(study: &Study, rng: &mut Rng, draw: Draw, law: AssistLaw) -> Design {
     let d = &study.design;
-    let mut x = |v: &DesignVar| {
+    let mut x = |v: &DesignVar, domain: &KeySpec| {
         let (lo, hi) = widened(v);
+        let (dlo, dhi) = domain.si_range();
         match draw {
             Draw::Low => lo,
-            Draw::High => hi,
-            Draw::Random => rng.uniform(lo, hi),
+            Draw::High => hi.clamp(dlo, dhi),
+            Draw::Random => rng.uniform(lo, hi).clamp(dlo, dhi),
         }
     };
     Design {
-        d_pipe_m: x(&d.d_pipe),
-        bleed_limit: x(&d.bleed_limit).max(0.0),
-        assist_rating_w: x(&d.assist_rating),
-        droop_gain_w_per_pa: x(&d.droop_gain),
+        d_pipe_m: x(&d.d_pipe, &PIPE_DIAMETER_M),
+        bleed_limit: x(&d.bleed_limit, &BLEED_LIMIT).max(0.0),
+        assist_rating_w: x(&d.assist_rating, &ASSIST_RATING_KW),
+        droop_gain_w_per_pa: x(&d.droop_gain, &DROOP_GAIN_W_PER_PA),
         assist_law: law,
         gains: Design::start(study).gains,
     }
@@ -132,6 +102,22 @@ fn designs(study: &Study, n: usize, seed: u64) -> Vec<Design> {
             design(study, &mut rng, draw, laws[(i / 2 + i) % 2])
         })
         .collect()
+}
+
+/// The plant of `d`, or `None` when `Design::apply` refuses it; a refusal must name the design
+/// variable that left its domain and the domain.
+fn plant_or_refusal(study: &Study, d: &Design, what: &str) -> Option<Plant> {
+    match d.apply(&study.plant) {
+        Ok(p) => Some(p),
+        Err(e) => {
+            assert!(
+                e.key.starts_with("design.") && e.to_string().contains(": allowed: in ["),
+                "{what}: {e}"
+            );
+            eprintln!("{what}: refused: {e}");
+            None
+        }
+    }
 }
 
 /// The checks on one solved steady point.
@@ -170,6 +156,7 @@ fn check_error(e: &SteadyError, what: &str) {
         | SteadyError::Input(r)
         | SteadyError::NonFinite(r) => r.clone(),
         SteadyError::Ship(s) => s.to_string(),
+        SteadyError::Parameter(p) => p.to_string(),
     };
     assert!(!reason.trim().is_empty(), "{what}: empty reason: {e:?}");
     assert!(!e.to_string().contains('\n'), "{what}: reason not one line");
@@ -248,8 +235,12 @@ fn steady_points_across_and_beyond_the_design_bounds() {
     let mut rng = Rng::new(SEED ^ 0xABCD);
     let mut tally = Tally::default();
     let started = std::time::Instant::now();
+    let mut solved = 0;
     for (k, d) in designs(&study, n_designs, SEED).iter().enumerate() {
-        let plant = d.apply(&study.plant);
+        let Some(plant) = plant_or_refusal(&study, d, &format!("design {k}")) else {
+            continue;
+        };
+        solved += 1;
         for pc in &prof.conditions {
             let ship = Ship::with_condition(&plant, &pc.condition).expect("ship");
             for bin in &pc.bins {
@@ -292,7 +283,12 @@ fn steady_points_across_and_beyond_the_design_bounds() {
         "{n_designs} designs, {total} point pairs in {:.3} s: {tally:?}",
         started.elapsed().as_secs_f64()
     );
-    assert!(total >= 36 * n_designs);
+    // Only the low corner leaves a physical domain (a negative rating): every other design solves.
+    assert!(
+        solved + 1 >= n_designs,
+        "{solved} of {n_designs} designs solved"
+    );
+    assert!(total >= 36 * solved);
     // The envelope is not all failures: most points solve.
     assert!(tally.ok * 2 > total, "{tally:?}");
 }
@@ -352,7 +348,9 @@ fn switch_on_transients_of_random_designs_complete_or_say_when_they_stopped() {
     let started = std::time::Instant::now();
     let mut completed = 0;
     for (k, d) in all.iter().enumerate() {
-        let plant = d.apply(&study.plant);
+        let Some(plant) = plant_or_refusal(&study, d, &format!("design {k}")) else {
+            continue;
+        };
         let ship = Ship::new(&plant, "laden").expect("laden");
         let mode = if k % 2 == 0 {
             ControlMode::EngineSpeed

@@ -20,7 +20,7 @@
 
 mod common;
 
-use common::assert_finite_json;
+use common::{assert_finite_json, env_count, Rng};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -41,50 +41,6 @@ const BINARY_PROFILES: usize = 50;
 /// `AIRLUBE_MUTATIONS`.
 fn binary_count(base: usize, n: usize) -> usize {
     (base * n / DEFAULT_MUTATIONS).max(base.min(n))
-}
-
-// ---------------------------------------------------------------------------------------------
-// A tiny deterministic RNG (xorshift64*, Vigna 2016).
-
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        // Never zero: xorshift has a fixed point there.
-        Rng((seed ^ 0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in 0..n (n > 0).
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-
-    fn pick<'a, T>(&mut self, items: &'a [T]) -> Option<&'a T> {
-        if items.is_empty() {
-            None
-        } else {
-            Some(&items[self.below(items.len())])
-        }
-    }
-}
-
-fn env_usize(name: &str, default: usize) -> usize {
-    match std::env::var(name) {
-        Ok(v) => v
-            .trim()
-            .parse()
-            .unwrap_or_else(|_| panic!("{name}={v:?}: expected a whole number")),
-        Err(_) => default,
-    }
 }
 
 fn env_seed() -> u64 {
@@ -631,7 +587,7 @@ fn subset(verdicts: &[Verdict], n: usize) -> Vec<usize> {
 
 #[test]
 fn mutated_studies_never_panic_and_refusals_are_one_line() {
-    let n = env_usize("AIRLUBE_MUTATIONS", DEFAULT_MUTATIONS);
+    let n = env_count("AIRLUBE_MUTATIONS", DEFAULT_MUTATIONS);
     let text = shipped("studies/bulker60k.toml");
     let scratch = Scratch::new("study");
     let file = PathBuf::from("studies/mutant_study.toml");
@@ -718,7 +674,7 @@ fn mutated_studies_never_panic_and_refusals_are_one_line() {
 
 #[test]
 fn mutated_profiles_never_panic_and_refusals_are_one_line() {
-    let n = env_usize("AIRLUBE_MUTATIONS", DEFAULT_MUTATIONS);
+    let n = env_count("AIRLUBE_MUTATIONS", DEFAULT_MUTATIONS);
     let text = shipped("profiles/bulker60k_sample.toml");
     let plant = reference_plant();
     let scratch = Scratch::new("profile");

@@ -35,7 +35,7 @@ fn a_step_past_the_accepted_range_is_held_at_its_end() {
     let p = sample(&s);
     let start = Design::start(&s);
     let map = DesignMap::new(&s, start.assist_law);
-    let rows = sensitivity(&s, &p, &map, &start);
+    let rows = sensitivity(&s, &p, &map, &start).expect("every stepped plant validates");
     let motor = rows
         .iter()
         .find(|r| r.parameter.contains("η_el"))
@@ -65,7 +65,8 @@ fn the_shipped_study_steps_stay_inside_the_ranges() {
     let s = study_with("0.92");
     let p = sample(&s);
     let start = Design::start(&s);
-    let rows = sensitivity(&s, &p, &DesignMap::new(&s, start.assist_law), &start);
+    let rows = sensitivity(&s, &p, &DesignMap::new(&s, start.assist_law), &start)
+        .expect("every stepped plant validates");
     assert_eq!(rows.len(), 10);
     for r in &rows {
         assert!(!r.clamped, "{r:?}");

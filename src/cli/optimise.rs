@@ -99,7 +99,7 @@ pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCo
             return Err(e.into());
         }
     };
-    let around = around_optimum(study, prof, &outcome, &progress);
+    let around = around_optimum(study, prof, &outcome, &progress)?;
     let ex = Exploration {
         maps: around.maps,
         rating_sweep: around.rating_sweep,

@@ -15,6 +15,7 @@ use serde::Serialize;
 
 use crate::design::Design;
 use crate::model::assist::AssistLaw;
+use crate::params::spec::ParamError;
 use crate::params::{LoadingCondition, Plant};
 use crate::plant::steady::{
     net_saving, solve_point, solve_point_from, EngineState, Limit, Mode, PointRequest, SteadyError,
@@ -296,10 +297,11 @@ impl Baselines {
     }
 }
 
-/// The ALS point of one bin against its solved baseline, by `policy`.
+/// The ALS point of one bin against its solved baseline, by `policy`, on `plant` (the design's
+/// plant, or why the design's values were refused: then the ALS point is that error).
 fn solve_bin(
     task: &BinTask,
-    plant: &Plant,
+    plant: Result<&Plant, &ParamError>,
     design: &Design,
     policy: Policy,
     baseline: &Result<SteadyPoint, SteadyError>,
@@ -322,10 +324,14 @@ fn solve_bin(
     if design.bleed_limit <= 0.0 || !result.outside_envelope.is_empty() {
         return result;
     }
-    let ship = match Ship::with_condition(plant, &task.cond) {
-        Ok(s) => s,
-        Err(e) => {
+    let ship = match plant.map(|p| Ship::with_condition(p, &task.cond)) {
+        Ok(Ok(s)) => s,
+        Ok(Err(e)) => {
             result.als = Some(Err(SteadyError::from(e)));
+            return result;
+        }
+        Err(e) => {
+            result.als = Some(Err(SteadyError::from(e.clone())));
             return result;
         }
     };
@@ -379,7 +385,7 @@ pub fn evaluate_with_baselines(
     let bins: Vec<BinResult> = tasks
         .par_iter()
         .zip(baselines.points.par_iter())
-        .map(|(t, b)| solve_bin(t, &plant, design, policy, b))
+        .map(|(t, b)| solve_bin(t, plant.as_ref(), design, policy, b))
         .collect();
     Evaluation {
         policy,
@@ -426,8 +432,9 @@ pub fn feasibility_map(
                 net_saving,
                 binding,
             };
-            let ship = match Ship::with_condition(&plant, cond) {
-                Ok(s) => s,
+            let ship = match plant.as_ref().map(|p| Ship::with_condition(p, cond)) {
+                Ok(Ok(s)) => s,
+                Ok(Err(e)) => return cell(None, Some(e.to_string())),
                 Err(e) => return cell(None, Some(e.to_string())),
             };
             let req = PointRequest {

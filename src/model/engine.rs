@@ -171,10 +171,7 @@ pub fn relative_efficiency(e: &Engine, afr: f64) -> f64 {
     (1.0 - (-(afr - e.afr_0) / e.afr_s).exp()).max(e.eta_c_min)
 }
 
-/// Allowed part-load efficiency curvature κ (`[engine] part_load_efficiency_curvature`): at 0.5
-/// the indicated efficiency at the peak rack is 3 % above the MCR value and φ stays above 0.75
-/// down to zero rack (§1.7.8).
-pub const EFFICIENCY_CURVATURE: (f64, f64) = (0.0, 0.5);
+pub use crate::params::engine::EFFICIENCY_CURVATURE;
 
 /// Rack of the part-load efficiency peak F_κ [-] (§1.7.8 closure, C).
 pub const EFFICIENCY_PEAK_RACK: f64 = 0.75;

@@ -11,14 +11,7 @@
 
 use std::sync::OnceLock;
 
-/// B-series validity range of the number of blades Z [-], inclusive (P20, MODEL.md §1.5).
-pub const Z_RANGE: (f64, f64) = (2.0, 7.0);
-
-/// B-series validity range of the expanded area ratio A_E/A_0 [-], inclusive (P20, MODEL.md §1.5).
-pub const EAR_RANGE: (f64, f64) = (0.30, 1.05);
-
-/// B-series validity range of the pitch ratio P/D [-], inclusive (P20, MODEL.md §1.5).
-pub const PD_RANGE: (f64, f64) = (0.5, 1.4);
+pub use crate::params::ship::{EAR_RANGE, PD_RANGE, Z_RANGE};
 
 /// Number of coefficients of the collapsed polynomials in J: the table's largest exponent of J
 /// is 3, so K_T(J) and K_Q(J) are cubics (the parser refuses any larger exponent).

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::problem::{DesignKpis, DesignMap, PlantObjective};
 use crate::design::{Design, VARIABLES};
+use crate::params::spec::ParamError;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
 use crate::study::{ranges, Objective as Goal, Study};
 
@@ -383,13 +384,15 @@ const KNOBS: [Knob; 10] = [
 /// engine and turbocharger efficiencies, assist motor and genset, profile hours, fuel price)
 /// moved down and up by its step, one at a time, in the order of [`KNOBS`]. A step that would
 /// leave the range a study may state (an efficiency above 1, an air-covered area beyond the
-/// wetted surface, more hours than a year has) is held at the range's end and marked `clamped`.
+/// wetted surface, more hours than a year has) is held at the range's end and marked `clamped`;
+/// each stepped plant is validated again ([`crate::params::Plant::validate`]) before it is
+/// evaluated, and one outside its declared ranges is the error.
 pub fn sensitivity(
     study: &Study,
     profile: &Profile,
     map: &DesignMap,
     best: &Design,
-) -> Vec<Sensitivity> {
+) -> Result<Vec<Sensitivity>, ParamError> {
     let cases: Vec<(usize, f64)> = (0..KNOBS.len())
         .flat_map(|k| [(k, 1.0 - KNOBS[k].step), (k, 1.0 + KNOBS[k].step)])
         .map(|(k, f)| (k, KNOBS[k].factor(study, profile, f)))
@@ -400,13 +403,14 @@ pub fn sensitivity(
             let mut s = study.clone();
             let mut prof = profile.clone();
             (KNOBS[k].apply)(&mut s, &mut prof, f);
+            s.plant.validate()?;
             let k = PlantObjective::new(&s, &prof, map.clone())
                 .steady_kpis(best)
                 .0;
-            (k.fuel_saved_t, k.npv_usd)
+            Ok((k.fuel_saved_t, k.npv_usd))
         })
-        .collect();
-    results
+        .collect::<Result<_, ParamError>>()?;
+    Ok(results
         .chunks(2)
         .zip(cases.chunks(2))
         .zip(&KNOBS)
@@ -415,7 +419,7 @@ pub fn sensitivity(
             let (low, high) = (c[0].1, c[1].1);
             sensitivity_row(knob, base, (low, high), r)
         })
-        .collect()
+        .collect())
 }
 
 /// The row of `knob` at study value `base`, stepped by the factors `(low, high)` to the results
@@ -477,13 +481,13 @@ pub struct AroundOptimum {
 }
 
 /// Explores around the optimum of `outcome` (see [`AroundOptimum`]), telling `progress` each
-/// phase.
+/// phase; a sensitivity step whose plant fails its validation is the error.
 pub fn around_optimum(
     study: &Study,
     profile: &Profile,
     outcome: &super::Outcome,
     progress: &dyn Fn(&str),
-) -> AroundOptimum {
+) -> Result<AroundOptimum, super::OptimiseError> {
     let best = outcome.best.design;
     let map = DesignMap::new(study, best.assist_law);
     let points = study.optimiser.map_points;
@@ -505,12 +509,12 @@ pub fn around_optimum(
     let mut candidates = outcome.evaluated.clone();
     candidates.extend(rating_sweep.iter().cloned());
     let pareto = pareto_front(&candidates);
-    let sensitivity = sensitivity(study, profile, &map, &best);
+    let sensitivity = sensitivity(study, profile, &map, &best)?;
     progress("transient checks of the optimum");
     let (transient_runs, checks, study_gains_checks) = optimum_transients(study, profile, outcome);
     progress("pricing the binding limits (each relaxed by 10 %)");
     let limit_prices = super::limit_prices::limit_prices(study, profile, outcome, checks.as_ref());
-    AroundOptimum {
+    Ok(AroundOptimum {
         maps,
         rating_sweep,
         pareto,
@@ -519,7 +523,7 @@ pub fn around_optimum(
         checks,
         study_gains_checks,
         limit_prices,
-    }
+    })
 }
 
 /// The optimum's transient runs and checks at its most demanding ALS-on bin, and its checks with

@@ -115,6 +115,9 @@ pub enum OptimiseError {
     /// No assist law produced a feasible design.
     #[error("no feasible design: {0}")]
     NoFeasibleDesign(String),
+    /// A plant the exploration changed (a sensitivity step) is outside its declared ranges.
+    #[error("a changed parameter is out of range: {0}")]
+    Parameter(#[from] crate::params::spec::ParamError),
 }
 
 /// Settings of the former swarm pipeline ([`search::optimise`]) from the study's `[optimiser]`

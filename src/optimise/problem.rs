@@ -139,6 +139,9 @@ pub enum RunError {
     /// The plant cannot be set up in the condition.
     #[error(transparent)]
     Ship(#[from] ShipError),
+    /// The design's values are outside their declared ranges ([`Design::apply`]).
+    #[error("parameter out of range: {0}")]
+    Parameter(#[from] crate::params::spec::ParamError),
     /// The run stopped (its initial steady state or the integrator failed).
     #[error("{run}: {source}")]
     Stopped {
@@ -323,7 +326,10 @@ pub fn transient_runs(
     design: &Design,
     bin: &BinResult,
 ) -> Vec<Result<Run, RunError>> {
-    let plant = design.apply(&study.plant);
+    let plant = match design.apply(&study.plant) {
+        Ok(p) => p,
+        Err(e) => return vec![Err(e.into())],
+    };
     let Some(pc) = profile.conditions.iter().find(|c| c.name == bin.condition) else {
         return vec![Err(RunError::UnknownCondition(bin.condition.clone()))];
     };

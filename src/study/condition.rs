@@ -16,18 +16,15 @@ use super::raw::{Num, RawCondition, RawHoltropMennen, RawResistanceTable, Text};
 use crate::model::hull::fit_condition;
 use crate::model::resistance::holtrop_mennen::{self as hm, block_coefficient};
 use crate::model::resistance::Method;
+use crate::params::ship::{
+    draft_rule, BLOCK_COEFFICIENT, CONDITION_RELATIVE_ROTATIVE_EFFICIENCY, FORM_FACTOR,
+    RELATIVE_ROTATIVE_EFFICIENCY, THRUST_DEDUCTION, TRANSVERSE_AREA_M2, WAKE_FRACTION,
+    WAVE_COEFFICIENT_REF,
+};
+pub(super) use crate::params::ship::{MAX_DRAFT_PER_LPP, MIN_DRAFT_M};
 use crate::params::{Environment, Hull, LoadingCondition, Propeller};
 use crate::units::{kn_to_mps, mps_to_kn};
 
-/// Largest draft accepted, as a fraction of L_pp: the study has no depth key (for bulk carriers
-/// D ≈ 0.09 L_pp and T < D).
-pub(super) const MAX_DRAFT_PER_LPP: f64 = 0.1;
-/// Shallowest draft of a loading condition [m]: below it the wetted surface and the resistance
-/// regression of a seagoing ship of at least 50 m lose their meaning.
-pub(super) const MIN_DRAFT_M: f64 = 1.0;
-/// Range of the relative rotative efficiency η_R (twin-screw ships ≈ 0.95–0.98, single-screw
-/// ships reach ≈ 1.05).
-pub(super) const RELATIVE_ROTATIVE_EFFICIENCY: (f64, f64) = (0.9, 1.1);
 /// Highest ship speed of a fit range or a table [kn] (the CLI's `--speed-kn` limit).
 const MAX_SPEED_KN: f64 = 40.0;
 /// Range of the prismatic coefficient C_P of the Holtrop–Mennen data (the envelope of the
@@ -109,14 +106,7 @@ fn condition(
         "holtrop_mennen",
     )?;
     only("table", r.table.is_some() && method != 2, "table")?;
-    let a_t = c.in_range(
-        "transverse_area_m2",
-        &r.transverse_area_m2,
-        1.0,
-        10000.0,
-        "m2",
-        "transverse area above water",
-    )?;
+    let a_t = c.spec(&TRANSVERSE_AREA_M2, &r.transverse_area_m2)?;
     let mut cond = match method {
         1 => {
             for (key, v) in [
@@ -197,45 +187,19 @@ fn regression(
     for_table: bool,
 ) -> Result<LoadingCondition, InputError> {
     let req = |key: &str, v: &Option<Num>| required(c, name, key, v).cloned();
-    let draft = c.within(
-        "draft_m",
-        &req("draft_m", &r.draft_m)?,
-        Interval {
-            lo: Bound::Closed(MIN_DRAFT_M),
-            hi: Bound::Closed(MAX_DRAFT_PER_LPP * hull.l_pp),
-        },
-        "m",
-        "even-keel draft; at least 1 m and at most 0.1 length_pp_m, as the study has no depth key",
-    )?;
-    let c_b = c.within(
-        "block_coefficient",
+    let draft = c.rule(&draft_rule(hull.l_pp), &req("draft_m", &r.draft_m)?)?;
+    let c_b = c.rule(
+        &BLOCK_COEFFICIENT,
         &req("block_coefficient", &r.block_coefficient)?,
-        Interval {
-            lo: Bound::Open(0.3),
-            hi: Bound::Closed(1.0),
-        },
-        "",
-        "block coefficient C_b",
     )?;
     let (form_k, c_w_ref) = if for_table {
         (0.0, 0.0)
     } else {
         (
-            c.in_range(
-                "form_factor",
-                &req("form_factor", &r.form_factor)?,
-                0.0,
-                0.6,
-                "",
-                "form factor k of 1 + k",
-            )?,
-            c.in_range(
-                "wave_coefficient_ref",
+            c.spec(&FORM_FACTOR, &req("form_factor", &r.form_factor)?)?,
+            c.spec(
+                &WAVE_COEFFICIENT_REF,
                 &req("wave_coefficient_ref", &r.wave_coefficient_ref)?,
-                0.0,
-                0.005,
-                "",
-                "residual resistance coefficient at froude_ref",
             )?,
         )
     };
@@ -260,33 +224,19 @@ fn regression(
     })
 }
 
-/// `wake_fraction` in [0, 0.6].
+/// `wake_fraction` in [`WAKE_FRACTION`].
 fn wake_fraction(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
-    c.in_range("wake_fraction", v, 0.0, 0.6, "", "Taylor wake fraction w")
+    c.spec(&WAKE_FRACTION, v)
 }
 
-/// `thrust_deduction` in [0, 0.5].
+/// `thrust_deduction` in [`THRUST_DEDUCTION`].
 fn thrust_deduction(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
-    c.in_range(
-        "thrust_deduction",
-        v,
-        0.0,
-        0.5,
-        "",
-        "thrust deduction fraction t_p",
-    )
+    c.spec(&THRUST_DEDUCTION, v)
 }
 
-/// `relative_rotative_efficiency` in [0.9, 1.1].
+/// `relative_rotative_efficiency` in [`CONDITION_RELATIVE_ROTATIVE_EFFICIENCY`].
 fn relative_rotative_efficiency(c: &Checker<'_>, v: &Num) -> Result<f64, InputError> {
-    c.in_range(
-        "relative_rotative_efficiency",
-        v,
-        RELATIVE_ROTATIVE_EFFICIENCY.0,
-        RELATIVE_ROTATIVE_EFFICIENCY.1,
-        "",
-        "relative rotative efficiency eta_R behind this hull",
-    )
+    c.spec(&CONDITION_RELATIVE_ROTATIVE_EFFICIENCY, v)
 }
 
 /// A Holtrop–Mennen condition (MODEL.md §1.4.4): `h` checks the sub-table, `c` the condition.
@@ -349,7 +299,7 @@ fn holtrop_mennen(
             &raw.service_speed_kn,
             "wake_fraction",
             est.wake,
-            (0.0, 0.6),
+            WAKE_FRACTION.si_range(),
         )?,
     };
     let thrust_deduction = match &r.thrust_deduction {
@@ -359,7 +309,7 @@ fn holtrop_mennen(
             &raw.service_speed_kn,
             "thrust_deduction",
             est.thrust_deduction,
-            (0.0, 0.5),
+            THRUST_DEDUCTION.si_range(),
         )?,
     };
     let eta_r = match &r.relative_rotative_efficiency {

@@ -175,7 +175,7 @@ pub fn parse_grid(text: &str, study: &Study) -> Result<Vec<GridAxis>, String> {
                 ))
             }
         };
-        let (d, scale) = (&map.vars[var], VARIABLES[var].si_per_file);
+        let (d, scale) = (&map.vars[var], VARIABLES[var].si_per_file());
         let (min, max) = (d.min * scale.recip(), d.max * scale.recip());
         if d.fixed {
             return Err(format!(
@@ -417,7 +417,7 @@ fn grid_designs(map: &DesignMap, axes: &[GridAxis]) -> Vec<Design> {
                 } else {
                     a.lo + (a.hi - a.lo) * (k as f64 / (a.count - 1) as f64)
                 };
-                v[a.var] = x * VARIABLES[a.var].si_per_file;
+                v[a.var] = x * VARIABLES[a.var].si_per_file();
             }
             Design::from_values(v, start.assist_law, start.gains)
         })

@@ -1,5 +1,5 @@
-//! Helpers shared by the integration tests: the project root, the binary, scratch folders and
-//! the JSON finiteness check. Each test crate uses a subset of them.
+//! Helpers shared by the integration tests: the project root, the binary, scratch folders, the
+//! JSON finiteness check and a small deterministic RNG. Each test crate uses a subset of them.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -69,5 +69,63 @@ pub fn assert_finite_json(v: &serde_json::Value, path: &str, nullable: &[&str], 
             }
         }
         Value::Bool(_) | Value::String(_) => {}
+    }
+}
+
+/// A count from the environment variable `name` (a test's size knob, e.g.
+/// `AIRLUBE_MUTATIONS`), or `default` when it is unset; a value that is not a whole number
+/// fails the test.
+pub fn env_count(name: &str, default: usize) -> usize {
+    match std::env::var(name) {
+        Ok(v) => v
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}={v:?}: expected a whole number")),
+        Err(_) => default,
+    }
+}
+
+/// A tiny deterministic RNG (xorshift64*, Vigna 2016) for the randomised tests: the same seed
+/// gives the same sequence on every machine.
+pub struct Rng(u64);
+
+impl Rng {
+    /// The generator of `seed` (mixed, and never zero: xorshift has a fixed point there).
+    pub fn new(seed: u64) -> Self {
+        Rng((seed ^ 0x9E37_79B9_7F4A_7C15) | 1)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Uniform in 0..n (n > 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+
+    /// A uniformly chosen item of `items`, `None` if it is empty.
+    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> Option<&'a T> {
+        if items.is_empty() {
+            None
+        } else {
+            Some(&items[self.below(items.len())])
+        }
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
     }
 }

@@ -85,6 +85,10 @@ pub enum SteadyError {
     /// An intermediate or final quantity of the solve is NaN or infinite (never "converged").
     #[error("non-finite result: {0}")]
     NonFinite(String),
+    /// A parameter of the plant (a design value, a changed study value) is outside its declared
+    /// range (`crate::params::Plant::validate`); the point is not computed.
+    #[error("parameter out of range: {0}")]
+    Parameter(#[from] crate::params::spec::ParamError),
 }
 
 /// Largest bleed-fraction step of the continuation from the baseline (§4.3 uniqueness).

@@ -1,174 +1,13 @@
-//! Phase two: range checks of raw values ([`Checker`]) against [`Interval`]s.
+//! Phase two: range checks of raw values ([`Checker`]) against [`Interval`]s and the key
+//! declarations ([`KeySpec`]) of `crate::params::spec`.
 
-use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
 use super::parse::{join_key, source_text};
-use super::{format_number, key_segment, line_of, InputError, MAX_IDENTIFIER_CHARS};
+use super::{key_segment, line_of, InputError, MAX_IDENTIFIER_CHARS};
+use crate::params::spec::{allowed, Interval, KeySpec, Rule};
 use toml::Spanned;
-
-/// One end of an [`Interval`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bound {
-    /// No limit on this side.
-    Unbounded,
-    /// The limit itself is excluded.
-    Open(f64),
-    /// The limit itself is allowed.
-    Closed(f64),
-}
-
-/// A range of allowed values, e.g. `(0, 1]`; printed as `> 0`, `>= 1`, `in (0, 1]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Interval {
-    /// Lower end.
-    pub lo: Bound,
-    /// Upper end.
-    pub hi: Bound,
-}
-
-impl Interval {
-    /// `(0, ∞)`.
-    pub const POSITIVE: Interval = Interval {
-        lo: Bound::Open(0.0),
-        hi: Bound::Unbounded,
-    };
-    /// `(0, 1]`: efficiencies.
-    pub const UNIT_OPEN_CLOSED: Interval = Interval {
-        lo: Bound::Open(0.0),
-        hi: Bound::Closed(1.0),
-    };
-    /// `[0, 1)`: fractions such as wake and thrust deduction.
-    pub const UNIT_CLOSED_OPEN: Interval = Interval {
-        lo: Bound::Closed(0.0),
-        hi: Bound::Open(1.0),
-    };
-
-    /// `[lo, ∞)`.
-    pub fn at_least(lo: f64) -> Interval {
-        Interval {
-            lo: Bound::Closed(lo),
-            hi: Bound::Unbounded,
-        }
-    }
-
-    /// `[lo, hi]`.
-    pub fn closed(lo: f64, hi: f64) -> Interval {
-        Interval {
-            lo: Bound::Closed(lo),
-            hi: Bound::Closed(hi),
-        }
-    }
-
-    /// Whether the finite number `x` lies in the interval.
-    pub fn contains(&self, x: f64) -> bool {
-        let lo_ok = match self.lo {
-            Bound::Unbounded => true,
-            Bound::Open(a) => x > a,
-            Bound::Closed(a) => x >= a,
-        };
-        let hi_ok = match self.hi {
-            Bound::Unbounded => true,
-            Bound::Open(b) => x < b,
-            Bound::Closed(b) => x <= b,
-        };
-        x.is_finite() && lo_ok && hi_ok
-    }
-}
-
-impl fmt::Display for Interval {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use Bound::{Closed, Open, Unbounded};
-        match (self.lo, self.hi) {
-            (Unbounded, Unbounded) => f.write_str("finite"),
-            (Open(a), Unbounded) => write!(f, "> {}", format_number(a)),
-            (Closed(a), Unbounded) => write!(f, ">= {}", format_number(a)),
-            (Unbounded, Open(b)) => write!(f, "< {}", format_number(b)),
-            (Unbounded, Closed(b)) => write!(f, "<= {}", format_number(b)),
-            (lo, hi) => write!(f, "in {}, {}", lower_end(lo), upper_end(hi)),
-        }
-    }
-}
-
-/// `(a` or `[a` for the lower end of a printed interval.
-fn lower_end(bound: Bound) -> String {
-    match bound {
-        Bound::Open(a) => format!("({}", format_number(a)),
-        Bound::Closed(a) => format!("[{}", format_number(a)),
-        Bound::Unbounded => "(-inf".to_string(),
-    }
-}
-
-/// `b)` or `b]` for the upper end of a printed interval.
-fn upper_end(bound: Bound) -> String {
-    match bound {
-        Bound::Open(b) => format!("{})", format_number(b)),
-        Bound::Closed(b) => format!("{}]", format_number(b)),
-        Bound::Unbounded => "inf)".to_string(),
-    }
-}
-
-/// How a file value becomes SI (MODEL.md §0.1): as it is, times a factor (kW → W: × 1e3), or
-/// divided by one (rpm → rev/s: ÷ 60).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Scale {
-    /// Already SI.
-    Same,
-    /// Multiplied by the factor.
-    Times(f64),
-    /// Divided by the factor.
-    Per(f64),
-}
-
-/// One numeric key of an input table, declared once: its name, the closed range allowed in the
-/// file's unit, that unit, what it means, and its conversion to SI. [`Checker::spec`] checks a
-/// value against it; tests walk the same declarations to refuse every end of every range.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KeySpec {
-    /// Key in the file (units in the name).
-    pub key: &'static str,
-    /// Lowest accepted value, in the file's unit.
-    pub lo: f64,
-    /// Highest accepted value, in the file's unit.
-    pub hi: f64,
-    /// The file's unit ("" for dimensionless values).
-    pub unit: &'static str,
-    /// What the value is, for messages.
-    pub what: &'static str,
-    /// Conversion of the file's value to SI.
-    pub scale: Scale,
-}
-
-impl KeySpec {
-    /// A key allowed in [lo, hi] of `unit`.
-    pub const fn new(
-        key: &'static str,
-        lo: f64,
-        hi: f64,
-        unit: &'static str,
-        what: &'static str,
-        scale: Scale,
-    ) -> KeySpec {
-        KeySpec {
-            key,
-            lo,
-            hi,
-            unit,
-            what,
-            scale,
-        }
-    }
-
-    /// `x` (in the file's unit) in SI.
-    pub fn to_si(&self, x: f64) -> f64 {
-        match self.scale {
-            Scale::Same => x,
-            Scale::Times(f) => x * f,
-            Scale::Per(f) => x / f,
-        }
-    }
-}
 
 /// Validates the raw values of one table of an input file and turns failures into
 /// [`InputError`]s with file, line (from the value's span), dotted key, value and allowed range.
@@ -267,7 +106,7 @@ impl<'a> Checker<'a> {
             Err(self.error_at(
                 key,
                 value.span(),
-                format!("{finite}{range}{} ({what})", with_space(unit)),
+                format!("{finite}{}", allowed(range, unit, what)),
             ))
         }
     }
@@ -306,6 +145,16 @@ impl<'a> Checker<'a> {
         what: &str,
     ) -> Result<f64, InputError> {
         self.within(key, value, Interval::closed(lo, hi), unit, what)
+    }
+
+    /// `value` checked against `rule` (its range, and whole numbers only for a count), in the
+    /// file's unit.
+    pub fn rule(&self, rule: &Rule, value: &Spanned<f64>) -> Result<f64, InputError> {
+        if rule.whole {
+            self.integer(rule.key, value, rule.range, rule.what)
+        } else {
+            self.within(rule.key, value, rule.range, rule.unit, rule.what)
+        }
     }
 
     /// `value` checked against `spec`'s closed range, in SI.
@@ -410,14 +259,5 @@ impl<'a> Checker<'a> {
                     format!("one of {} ({what})", names.join(", ")),
                 )
             })
-    }
-}
-
-/// `" unit"`, or nothing for a dimensionless value.
-fn with_space(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
     }
 }

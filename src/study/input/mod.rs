@@ -14,7 +14,9 @@ mod check;
 mod parse;
 mod read;
 
-pub use check::{Bound, Checker, Interval, KeySpec, Scale};
+use crate::params::spec::ParamError;
+pub use crate::params::spec::{format_number, Bound, Interval, KeySpec, Scale};
+pub use check::Checker;
 pub use parse::{deserialize, CountLimit};
 pub use read::{read_text, MAX_PROFILE_BYTES, MAX_STUDY_BYTES};
 
@@ -47,6 +49,21 @@ impl InputError {
             key: None,
             value: None,
             allowed: allowed.into(),
+        }
+    }
+}
+
+impl InputError {
+    /// The refusal of `file` for a parameter value its plant's validation found out of range
+    /// (`crate::params::Plant::validate`): the key, the value in the key's unit and what is
+    /// allowed, without a line (the value may be derived from several keys).
+    pub fn from_param(file: &Path, e: ParamError) -> Self {
+        InputError {
+            file: file.to_path_buf(),
+            line: None,
+            key: Some(e.key),
+            value: Some(e.value),
+            allowed: e.allowed,
         }
     }
 }
@@ -114,19 +131,6 @@ pub fn line_of(text: &str, byte_offset: usize) -> usize {
         .iter()
         .filter(|b| **b == b'\n')
         .count()
-}
-
-/// `x` for messages, `%g`-style: rounded to 12 significant digits, then printed in its shortest
-/// form, so that `0.1 * 192.0` reads `19.2`; in exponent form (`1e308`, `5e-324`, `1.1883e-6`)
-/// when |x| ≥ 1e9 or 0 < |x| < 1e-4, so that no number takes more than about 20 characters.
-pub fn format_number(x: f64) -> String {
-    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
-    let a = rounded.abs();
-    if a.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
-        format!("{rounded:e}")
-    } else {
-        format!("{rounded}")
-    }
 }
 
 /// A TOML key as it appears in a dotted path: bare if it may be written bare, quoted otherwise.

@@ -7,7 +7,7 @@ use super::*;
 pub(super) fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
     Ok(DesignSpace {
         d_pipe: design_var(&r.d_pipe_m, &c.table("d_pipe_m"), &D_PIPE)?,
-        bleed_limit: design_var(&r.bleed_limit, &c.table("bleed_limit"), &BLEED_LIMIT)?,
+        bleed_limit: design_var(&r.bleed_limit, &c.table("bleed_limit"), &BLEED)?,
         assist_rating: design_var(
             &r.assist_rating_kw,
             &c.table("assist_rating_kw"),
@@ -115,88 +115,58 @@ pub(super) fn gain_space(
     Ok(out)
 }
 
-/// The physical domain of one continuous design variable, in the file's unit.
+/// The physical domain of one continuous design variable: its range declaration (in
+/// `crate::params`, where the plant's re-validation checks the same range) and resolution.
 struct DesignDomain {
-    /// Allowed range of `min`, `max` and `start`.
-    range: Interval,
+    /// Allowed range of `min`, `max` and `start`, unit, meaning and conversion to SI.
+    spec: &'static KeySpec,
     /// Smallest non-zero width max − min: the optimiser scales every free variable to [0, 1],
     /// so bounds closer than this (down to one ulp apart) would be searched and mapped on a
     /// grid finer than the model can tell apart. Bounds equal to each other fix the variable
     /// (the optimiser does not move it, as with `fixed = true`); bounds closer than this but
     /// not equal are refused.
     resolution: f64,
-    /// File unit → SI.
-    scale: f64,
-    /// Unit for messages.
-    unit: &'static str,
-    /// What the variable is, for messages.
-    what: &'static str,
 }
 
-/// Pipe (and valve bore) diameter: 0.02–2 m, resolution 1 mm.
+/// Pipe (and valve bore) diameter ([`PIPE_DIAMETER_M`]), resolution 1 mm.
 const D_PIPE: DesignDomain = DesignDomain {
-    range: Interval {
-        lo: Bound::Closed(0.02),
-        hi: Bound::Closed(2.0),
-    },
+    spec: &PIPE_DIAMETER_M,
     resolution: 1e-3,
-    scale: 1.0,
-    unit: "m",
-    what: "pipe diameter",
 };
 
-/// Bleed limit: 0–0.5 of G_nom (bleeding more than half the engine's air leaves no scavenge
-/// margin), resolution 0.001.
-const BLEED_LIMIT: DesignDomain = DesignDomain {
-    range: Interval {
-        lo: Bound::Closed(0.0),
-        hi: Bound::Closed(0.5),
-    },
+/// Bleed limit ([`BLEED_LIMIT`]), resolution 0.001.
+const BLEED: DesignDomain = DesignDomain {
+    spec: &BLEED_LIMIT,
     resolution: 1e-3,
-    scale: 1.0,
-    unit: "",
-    what: "bleed limit, fraction of G_nom",
 };
 
-/// Assist rating: 0–20,000 kW (a turbocharger motor is a fraction of the largest main
-/// engines' 100 MW), resolution 1 kW.
+/// Assist rating ([`ASSIST_RATING_KW`]), resolution 1 kW.
 const ASSIST_RATING: DesignDomain = DesignDomain {
-    range: Interval {
-        lo: Bound::Closed(0.0),
-        hi: Bound::Closed(20_000.0),
-    },
+    spec: &ASSIST_RATING_KW,
     resolution: 1.0,
-    scale: W_PER_KW,
-    unit: "kW",
-    what: "assist rating",
 };
 
-/// Droop gain: 0.01–1000 W/Pa (1 kW/bar to 100 MW/bar), resolution 0.01 W/Pa.
+/// Droop gain ([`DROOP_GAIN_W_PER_PA`]), resolution 0.01 W/Pa.
 const DROOP_GAIN: DesignDomain = DesignDomain {
-    range: Interval {
-        lo: Bound::Closed(0.01),
-        hi: Bound::Closed(1000.0),
-    },
+    spec: &DROOP_GAIN_W_PER_PA,
     resolution: 0.01,
-    scale: 1.0,
-    unit: "W/Pa",
-    what: "droop gain",
 };
 
 /// One continuous design variable in its domain `d`.
 fn design_var(r: &RawVar, c: &Checker<'_>, d: &DesignDomain) -> Result<DesignVar, InputError> {
-    let (unit, what) = (d.unit, d.what);
+    let (unit, what) = (d.spec.unit, d.spec.what);
+    let range = Interval::closed(d.spec.lo, d.spec.hi);
     let min = c.within(
         "min",
         &r.min,
-        d.range,
+        range,
         unit,
         &format!("lower bound of the {what}"),
     )?;
     c.within(
         "max",
         &r.max,
-        d.range,
+        range,
         unit,
         &format!("upper bound of the {what}"),
     )?;
@@ -232,9 +202,9 @@ fn design_var(r: &RawVar, c: &Checker<'_>, d: &DesignDomain) -> Result<DesignVar
         &format!("start value of the {what}; between min and max"),
     )?;
     Ok(DesignVar {
-        start: start * d.scale,
-        min: min * d.scale,
-        max: max * d.scale,
+        start: d.spec.to_si(start),
+        min: d.spec.to_si(min),
+        max: d.spec.to_si(max),
         fixed: r.fixed,
     })
 }

@@ -19,7 +19,6 @@ use ship::{als_drag, environment, hull, propeller};
 
 use toml::Spanned;
 
-use super::condition::RELATIVE_ROTATIVE_EFFICIENCY;
 use super::input::{format_number, Bound, Checker, InputError, Interval, KeySpec, Scale};
 use super::raw::{
     RawAirDistribution, RawAlsDrag, RawAssist, RawControllers, RawDesign, RawEconomics, RawEngine,
@@ -32,59 +31,23 @@ use super::{
 };
 use crate::model::assist::AssistLaw;
 use crate::model::hull::{fit_range, wetted_surface};
-use crate::model::propeller::{EAR_RANGE, PD_RANGE, Z_RANGE};
+use crate::params::air::*;
+use crate::params::control::*;
+use crate::params::engine::*;
 use crate::params::gains::GAINS;
+use crate::params::ship::*;
 use crate::params::{
     AirDistribution, AlsDrag, Assist, Controllers, Engine, Environment, Hull, Limits,
     LoadingCondition, Plant, Propeller,
 };
 use crate::study::Policy;
-use crate::units::{kn_to_mps, mps_to_kn};
+use crate::units::{kn_to_mps, mps_to_kn, G_PER_KWH_PER_KG_PER_J, S_PER_MIN, W_PER_KW};
 
-/// Seconds per minute: rpm → rev/s.
-const S_PER_MIN: f64 = 60.0;
-/// W per kW.
-const W_PER_KW: f64 = 1e3;
-/// Pa per bar (MODEL.md §0.1).
-const PA_PER_BAR: f64 = 1e5;
-/// J/kg per MJ/kg.
-const J_PER_MJ: f64 = 1e6;
-/// g/kWh per kg/J: J per kWh (3.6e6) × g per kg (1e3).
-pub(super) const G_PER_KWH_PER_KG_PER_J: f64 = 3.6e9;
-/// Largest magnitude of the correlation allowance C_A (ITTC values are of order ±5e-4).
-const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
-/// Smallest air-covered area [m²]: a smaller one cannot host an injector row.
-const MIN_COVERED_AREA_M2: f64 = 1.0;
-/// Range of the number of cylinders of a two-stroke main engine (4 to 14 in production; 3 for
-/// the smallest).
-const CYLINDERS: (f64, f64) = (3.0, 14.0);
-/// Largest pipe roughness as a fraction of the smallest design pipe diameter
-/// (`design.d_pipe_m.min`): ε/d = 0.01 is far rougher than any commercial pipe (steel
-/// ≈ 4.5e-5 m) and well inside the Moody chart (ε/d ≤ 0.05) on which the Colebrook–White
-/// friction factor (MODEL.md §1.8.6, §5.2) rests; at 1e300 m the friction factor degenerates and
-/// the pipe pressure drop read 0.
-const MAX_RELATIVE_ROUGHNESS: f64 = 0.01;
-/// Range of the fuel-to-electricity efficiency of the gensets that power the assist, which sets
-/// the range of `genset_sfoc_g_per_kwh` = 3.6e9/(η LHV): 0.2 (a small, part-loaded set) to 0.6
-/// (beyond any diesel genset), i.e. about 140–420 g/kWh for marine diesel oil.
-const GENSET_EFFICIENCY: (f64, f64) = (0.2, 0.6);
-/// Lowest engine speed reference, as a fraction of n_MCR (dead slow is about 0.25).
-const MIN_SPEED_REFERENCE: f64 = 0.1;
-/// Highest engine speed reference, as a fraction of n_MCR (overspeed trips near 1.1–1.2).
-const MAX_SPEED_REFERENCE: f64 = 1.2;
 /// Largest bleed fraction a scenario may command, as the design bleed limit's domain: bleeding
 /// more than half the engine's air leaves no scavenge margin.
-const MAX_SCENARIO_BLEED: f64 = 0.5;
+const MAX_SCENARIO_BLEED: f64 = BLEED_LIMIT.hi;
 /// CO₂ of pure carbon, 44/12 kg per kg: no fuel emits more.
 const MAX_CARBON_FACTOR: f64 = 44.0 / 12.0;
-/// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4). The upper limit
-/// bounds the run time of a transient, whose work grows with N: the Radau IIA integrator factors
-/// the banded pipe block and the Schur complement of the 11 lumped states (src/solve/ode/linear.rs),
-/// O(N) per factorisation, and each finite-difference Jacobian costs a fixed number of right-hand
-/// sides of O(N) each. Measured on a 2-core CI-class machine, the reference study's 600 s
-/// switch-on and switch-off at constant ship speed takes 0.21 s of CPU at N = 200 (about 10,600
-/// right-hand sides, 56 Jacobians); 200 nodes are far finer than the pipe's acoustics need.
-const PIPE_NODES: (f64, f64) = (3.0, 200.0);
 /// Shortest window after a set-point change that a scenario must simulate [s]: the key figures
 /// are evaluated on the 0.1 s output grid, so a window needs samples.
 const MIN_SCENARIO_WINDOW_S: f64 = 1.0;
@@ -182,6 +145,12 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
         controllers,
         limits,
     };
+    // Every value passed its key's check above; the plant's own validation re-checks the same
+    // declarations and the ranges across tables, so that a study and a plant a workflow changed
+    // are held to one set of ranges.
+    plant
+        .validate()
+        .map_err(|e| InputError::from_param(path, e))?;
     super::plausibility::check(&plant, &raw, c)?;
     Ok(Study {
         name,
@@ -199,149 +168,69 @@ pub(super) fn study(raw: RawStudy, c: &Checker<'_>, path: &Path) -> Result<Study
 }
 
 /// Every numeric study key declared as a [`KeySpec`], by table (`[table]`, its keys in file
-/// order): the study-key reference `docs/STUDY_KEYS.md` is generated from it, and every range is
-/// refused just outside both ends.
+/// order), with the dotted suffix a refusal test sets (`""`, or `.min` for a design variable's
+/// bounds): the study-key reference `docs/STUDY_KEYS.md` is generated from it, and every range
+/// is refused just outside both ends. The plant's tables are their structs'
+/// [`Ranged::FIELDS`](crate::params::spec::Ranged::FIELDS), the design domains those of
+/// `crate::params`, the economics keys `settings`'.
 #[cfg(test)]
-const DECLARED_KEYS: [(&str, &[&KeySpec]); 10] = [
-    (
-        "environment",
-        &[
-            &ship::AMBIENT_PRESSURE_PA,
-            &ship::AMBIENT_TEMPERATURE_K,
-            &ship::SEA_WATER_TEMPERATURE_K,
-            &ship::GRAVITY_M_PER_S2,
-            &ship::SEA_WATER_DENSITY_KG_PER_M3,
-            &ship::SEA_WATER_VISCOSITY_M2_PER_S,
-            &ship::AIR_DENSITY_KG_PER_M3,
-        ],
-    ),
-    (
-        "hull",
-        &[
-            &ship::LENGTH_PP_M,
-            &ship::BEAM_M,
-            &ship::CORRELATION_ALLOWANCE,
-            &ship::FROUDE_REF,
-            &ship::WIND_DRAG_COEFFICIENT,
-            &ship::ADDED_MASS_FRACTION,
-        ],
-    ),
-    (
-        "als_drag",
-        &[&ship::MAX_DRAG_REDUCTION, &ship::SATURATION_THICKNESS_M],
-    ),
-    (
-        "propeller",
-        &[
-            &ship::DIAMETER_M,
-            &ship::EXPANDED_AREA_RATIO,
-            &ship::PITCH_RATIO,
-            &ship::SHAFT_EFFICIENCY,
-            &ship::ROTATING_INERTIA_KG_M2,
-        ],
-    ),
-    (
-        "engine",
-        &[
-            &engine::BORE_M,
-            &engine::STROKE_M,
-            &engine::MCR_SPEED_RPM,
-            &engine::MCR_POWER_KW,
-            &engine::IMEP_MCR_BAR,
-            &engine::FUEL_LHV_MJ_PER_KG,
-            &engine::INDICATED_EFFICIENCY,
-            &engine::FMEP_CONSTANT_BAR,
-            &engine::FMEP_SPEED_BAR,
-            &engine::FMEP_RACK_BAR,
-            &engine::AFR_ZERO,
-            &engine::AFR_SCALE,
-            &engine::MIN_RELATIVE_EFFICIENCY,
-            &engine::HEAT_LOSS_FRACTION,
-            &engine::REFERENCE_TEMPERATURE_K,
-            &engine::SCAVENGE_TEMPERATURE_K,
-            &engine::SCAVENGE_RECEIVER_VOLUME_M3,
-            &engine::EXHAUST_RECEIVER_VOLUME_M3,
-            &engine::CYLINDER_FLOW_AREA_M2,
-            &engine::TURBINE_FLOW_AREA_M2,
-            &engine::COMPRESSOR_EFFICIENCY,
-            &engine::TURBINE_EFFICIENCY,
-            &engine::COOLER_PRESSURE_DROP_MCR_PA,
-            &engine::TURBOCHARGER_TIME_CONSTANT_S,
-            &engine::MAX_FUEL_RACK,
-            &engine::NOMINAL_AIR_FLOW_KG_PER_S,
-        ],
-    ),
-    (
-        "air_distribution",
-        &[
-            &engine::PIPE_LENGTH_M,
-            &engine::VALVE_TIME_CONSTANT_S,
-            &engine::INJECTOR_EFFECTIVE_AREA_M2,
-        ],
-    ),
-    (
-        "assist",
-        &[
-            &engine::MOTOR_EFFICIENCY,
-            &engine::ASTATIC_KP_W_PER_PA,
-            &engine::ASTATIC_KI_W_PER_PA_S,
-        ],
-    ),
-    (
-        "controllers",
-        &[
-            &control::GOVERNOR_KP,
-            &control::GOVERNOR_KI_PER_S,
-            &control::GOVERNOR_KD_S,
-            &control::DERIVATIVE_FILTER_S,
-            &control::ANTI_WINDUP_S,
-            &control::VALVE_KP,
-            &control::VALVE_KI_PER_S,
-            &control::SPEED_KP,
-            &control::SPEED_KI_PER_S,
-        ],
-    ),
-    (
-        "limits",
-        &[
-            &control::MIN_AFR,
-            &control::MAX_EXHAUST_TEMPERATURE_K,
-            &control::MAX_SCAVENGE_DEFICIT_PA,
-            &control::MAX_PIPE_VELOCITY_M_PER_S,
-            &control::MIN_AFR_TRANSIENT,
-            &control::MAX_SCAVENGE_DIP_TRANSIENT_PA,
-            &control::MAX_SETTLING_TIME_S,
-            &control::MAX_ADVANCE_RATIO,
-        ],
-    ),
-    (
-        "economics",
-        &[
-            &settings::FUEL_PRICE_USD_PER_T,
-            &settings::FIXED_COST_USD,
-            &settings::ASSIST_COST_USD_PER_KW,
-            &settings::DISCOUNT_RATE,
-        ],
-    ),
-];
+fn declared_keys() -> Vec<(&'static str, &'static str, Vec<&'static KeySpec>)> {
+    use crate::params::spec::Ranged;
+    fn of<T: Ranged>(table: &'static str) -> (&'static str, &'static str, Vec<&'static KeySpec>) {
+        (table, "", T::FIELDS.iter().map(|f| f.spec).collect())
+    }
+    vec![
+        of::<Environment>("environment"),
+        of::<Hull>("hull"),
+        of::<LoadingCondition>("condition.laden"),
+        of::<AlsDrag>("als_drag"),
+        of::<Propeller>("propeller"),
+        of::<Engine>("engine"),
+        of::<AirDistribution>("air_distribution"),
+        of::<Assist>("assist"),
+        of::<Controllers>("controllers"),
+        of::<Limits>("limits"),
+        (
+            "design",
+            ".min",
+            vec![
+                &PIPE_DIAMETER_M,
+                &BLEED_LIMIT,
+                &ASSIST_RATING_KW,
+                &DROOP_GAIN_W_PER_PA,
+            ],
+        ),
+        (
+            "economics",
+            "",
+            vec![
+                &settings::FUEL_PRICE_USD_PER_T,
+                &settings::FIXED_COST_USD,
+                &settings::ASSIST_COST_USD_PER_KW,
+                &settings::DISCOUNT_RATE,
+            ],
+        ),
+    ]
+}
 
-/// Asserts that every key of `keys` in `[table]` of the shipped study is refused just below its
-/// lower and just above its upper end, the message naming the key and what it is.
+/// Asserts that every key of `keys` in `[table]` of the shipped study (with `suffix` appended)
+/// is refused just below its lower and just above its upper end, the message naming the key and
+/// what it is.
 #[cfg(test)]
-fn refused_outside_ranges(table: &str, keys: &[&KeySpec]) {
+fn refused_outside_ranges(table: &str, suffix: &str, keys: &[&KeySpec]) {
     use crate::study::overrides::Override;
     let study = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml");
     for spec in keys {
         let step = 1e-3 * spec.hi.abs().max(1e-3);
         for x in [spec.lo - step, spec.hi + step] {
-            let set = Override::parse(&format!("{table}.{}={x}", spec.key)).expect("override");
+            let key = format!("{table}.{}{suffix}", spec.key);
+            let set = Override::parse(&format!("{key}={x}")).expect("override");
             let err = crate::study::load_with(&study, &[set])
                 .expect_err("outside the range")
                 .to_string();
             assert!(
-                err.contains(&format!("{table}.{}", spec.key)) && err.contains(spec.what),
-                "{table}.{} = {x}: {err}",
-                spec.key
+                err.contains(&key) && err.contains(spec.what),
+                "{key} = {x}: {err}"
             );
         }
     }
@@ -349,14 +238,117 @@ fn refused_outside_ranges(table: &str, keys: &[&KeySpec]) {
 
 #[cfg(test)]
 mod tests {
-    use super::{refused_outside_ranges, DECLARED_KEYS};
+    use super::{declared_keys, refused_outside_ranges};
+    use crate::params::spec::{Field, Ranged};
+    use crate::params::Plant;
     use crate::study::input::Scale;
 
     /// Every declared key is refused just below its lower and just above its upper end.
     #[test]
     fn every_declared_key_is_refused_outside_its_range() {
-        for (table, keys) in DECLARED_KEYS {
-            refused_outside_ranges(table, keys);
+        for (table, suffix, keys) in declared_keys() {
+            refused_outside_ranges(table, suffix, &keys);
+        }
+    }
+
+    /// Pushes each field of the `T` that `part` picks from the shipped study's plant just
+    /// outside both ends of its declared range and asserts that [`Plant::validate`] refuses it,
+    /// naming the field's key; the unchanged plant validates.
+    fn plant_refuses_fields<T: Ranged>(part: fn(&mut Plant) -> &mut T, table: &str) {
+        let study = crate::study::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml"),
+        )
+        .expect("shipped study");
+        assert_eq!(study.plant.validate(), Ok(()));
+        for field in T::FIELDS {
+            let Field { spec, set, .. } = field;
+            let step = 1e-3 * spec.hi.abs().max(1e-3);
+            for x in [spec.lo - step, spec.hi + step] {
+                let mut plant = study.plant.clone();
+                set(part(&mut plant), spec.to_si(x));
+                let err = plant.validate().expect_err("outside the range");
+                assert_eq!(err.key, format!("{table}.{}", spec.key), "{err}");
+                assert!(err.allowed.contains(spec.what), "{err}");
+            }
+        }
+    }
+
+    /// [`Plant::validate`] refuses every declared field of every parameter struct just outside
+    /// its range: the table-driven counterpart, on the plant, of the study file's refusals.
+    #[test]
+    fn plant_validation_refuses_every_declared_field() {
+        plant_refuses_fields(|p| &mut p.env, "environment");
+        plant_refuses_fields(|p| &mut p.hull, "hull");
+        plant_refuses_fields(
+            |p| {
+                let laden = p.conditions.iter_mut().find(|c| c.name == "laden");
+                laden.expect("laden condition")
+            },
+            "condition.laden",
+        );
+        plant_refuses_fields(|p| &mut p.als_drag, "als_drag");
+        plant_refuses_fields(|p| &mut p.propeller, "propeller");
+        plant_refuses_fields(|p| &mut p.engine, "engine");
+        plant_refuses_fields(|p| &mut p.air, "air_distribution");
+        plant_refuses_fields(|p| &mut p.assist, "assist");
+        plant_refuses_fields(|p| &mut p.controllers, "controllers");
+        plant_refuses_fields(|p| &mut p.limits, "limits");
+    }
+
+    /// [`Plant::validate`] refuses each range that depends on other values (counts, design
+    /// domains, roughness, valve slope, speed references, SFOC, draft, covered area), naming
+    /// the key.
+    #[test]
+    fn plant_validation_refuses_dependent_ranges() {
+        let study = crate::study::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bulker60k.toml"),
+        )
+        .expect("shipped study");
+        type Change = fn(&mut Plant);
+        let cases: [(Change, &str); 16] = [
+            (|p| p.engine.cylinders = 6.5, "engine.cylinders"),
+            (|p| p.engine.cylinders = 15.0, "engine.cylinders"),
+            (
+                |p| p.engine.eta_curv = 0.6,
+                "engine.part_load_efficiency_curvature",
+            ),
+            (|p| p.propeller.blades = 8.0, "propeller.blades"),
+            (|p| p.air.nodes = 201, "air_distribution.pipe_nodes"),
+            (|p| p.air.diameter = 2.5, "design.d_pipe_m"),
+            (
+                |p| p.air.roughness = 0.02 * p.air.diameter,
+                "air_distribution.pipe_roughness_m",
+            ),
+            (
+                |p| p.air.mu_v1 = 1.0,
+                "air_distribution.valve_discharge_slope",
+            ),
+            (|p| p.assist.w_as_max = 2.1e7, "design.assist_rating_kw"),
+            (|p| p.assist.k_d = 0.0, "design.droop_gain_w_per_pa"),
+            (
+                |p| p.assist.sfoc_gen *= 10.0,
+                "assist.genset_sfoc_g_per_kwh",
+            ),
+            (|p| p.limits.beta_lim = 0.6, "design.bleed_limit"),
+            (
+                |p| p.controllers.n_min = p.engine.n_mcr,
+                "controllers.min_speed_rpm",
+            ),
+            (
+                |p| p.controllers.n_max = 1.3 * p.engine.n_mcr,
+                "controllers.max_speed_rpm",
+            ),
+            (|p| p.conditions[0].draft = 0.5, "draft_m"),
+            (
+                |p| p.als_drag.a_cov = 2.0 * p.hull.l_pp * p.hull.beam,
+                "als_drag.covered_area_m2",
+            ),
+        ];
+        for (change, key) in cases {
+            let mut plant = study.plant.clone();
+            change(&mut plant);
+            let err = plant.validate().expect_err(key);
+            assert!(err.key.ends_with(key), "{key}: {err}");
         }
     }
 
@@ -364,13 +356,18 @@ mod tests {
     fn reference() -> String {
         let mut m = String::from(
             "# Study keys with fixed ranges\n\n\
-             Generated from the key declarations of `src/study/validate/` (`KeySpec`) by \
+             Generated from the key declarations of `src/params/` (`KeySpec`, each parameter \
+             struct's `Ranged::FIELDS`) and of `src/study/validate/settings.rs` by \
              `cargo test --release --lib study_key_reference` (with `AIRLUBE_BLESS=1` to rewrite \
-             it); the same declarations check every value, and a test refuses each range just \
-             outside both ends. Keys whose range depends on other values (speed references, the \
-             pipe roughness, design bounds, scenario times) name their range in the refusal.\n",
+             it); the same declarations check every value of a study file and every plant a \
+             design or a sensitivity step changes, and a test refuses each range just outside both \
+             ends. Keys whose range depends on other values (speed references, the pipe \
+             roughness, the valve slope, drafts, the covered area, the genset SFOC, scenario \
+             times) name their range in the refusal. Under `[design]` are the domains of the \
+             design variables' `min`, `max` and `start`.\n",
         );
-        for (table, keys) in DECLARED_KEYS {
+        for (table, _, keys) in declared_keys() {
+            let table = table.replace("condition.laden", "condition.<name>");
             m.push_str(&format!(
                 "\n## [{table}]\n\n| key | lowest | highest | unit | meaning | to SI |\n|---|---|---|---|---|---|\n"
             ));
@@ -383,7 +380,10 @@ mod tests {
                 let unit = if k.unit.is_empty() { "-" } else { k.unit };
                 m.push_str(&format!(
                     "| `{}` | {} | {} | {unit} | {} | {si} |\n",
-                    k.key, k.lo, k.hi, k.what
+                    k.key,
+                    k.lo,
+                    k.hi,
+                    k.what.replace('|', "\\|")
                 ));
             }
         }
