@@ -3,9 +3,8 @@
 //! the optimiser's files do not depend on the thread count; the profile size guard holds; and the
 //! pipe-node limit keeps a transient scenario within seconds.
 //!
-//! The pipe-node timing table behind `air_distribution.pipe_nodes ≤ 200` is re-measured by the
-//! ignored test `pipe_node_timings` (`cargo test --release --test reliability_outputs --
-//! --ignored --nocapture`).
+//! The timings behind `air_distribution.pipe_nodes ≤ 200` are measured by the benchmark
+//! `cargo bench --bench transient -- pipe_nodes`.
 
 mod common;
 
@@ -15,8 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The validated upper limit of `air_distribution.pipe_nodes` (src/study/validate.rs).
-const PIPE_NODES_MAX: usize = 200;
+/// The validated upper limit of `air_distribution.pipe_nodes` (`params::air::PIPE_NODES`).
+const PIPE_NODES_MAX: usize = airlube::params::air::PIPE_NODES.1 as usize;
 
 fn manifest(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
@@ -640,27 +639,6 @@ fn pipe_nodes_at_the_limit_run_the_scenario() {
         "on_n_droop, N = {PIPE_NODES_MAX}: {:.2} s",
         took.as_secs_f64()
     );
-    fs::remove_dir_all(&base).unwrap();
-}
-
-/// The measurements behind the limit: wall time of one 600 s scenario against N. Ignored by
-/// default (about a minute); run with `--ignored --nocapture`.
-#[test]
-#[ignore]
-fn pipe_node_timings() {
-    let base = scratch("nodes-timing");
-    for n in [20, 60, 100, 150, PIPE_NODES_MAX] {
-        let path = study_with_nodes(&base, n);
-        for scenario in ["on_n_droop", "onoff_n_droop"] {
-            let (out, took) = simulate(&path, scenario);
-            assert!(out.status.success());
-            eprintln!(
-                "N = {n:>3} (states {:>3}): {scenario:<14} {:>7.2} s",
-                11 + 2 * (n - 1),
-                took.as_secs_f64()
-            );
-        }
-    }
     fs::remove_dir_all(&base).unwrap();
 }
 

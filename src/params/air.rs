@@ -10,9 +10,10 @@ use crate::units::{G_PER_KWH_PER_KG_PER_J, W_PER_KW};
 /// bounds the run time of a transient, whose work grows with N: the Radau IIA integrator factors
 /// the banded pipe block and the Schur complement of the 11 lumped states (src/solve/ode/linear.rs),
 /// O(N) per factorisation, and each finite-difference Jacobian costs a fixed number of right-hand
-/// sides of O(N) each. Measured on a 2-core CI-class machine, the reference study's 600 s
-/// switch-on and switch-off at constant ship speed takes 0.21 s of CPU at N = 200 (about 10,600
-/// right-hand sides, 56 Jacobians); 200 nodes are far finer than the pipe's acoustics need.
+/// sides of O(N) each. Measured on a 2-core CI-class machine (`cargo bench --bench transient --
+/// pipe_nodes`), the reference study's 600 s switch-on and switch-off in mode N takes 23 ms at
+/// N = 20 and 147 ms at N = 200 (about 10,000 right-hand sides and 13 Jacobians at every N);
+/// 200 nodes are far finer than the pipe's acoustics need.
 pub const PIPE_NODES: (f64, f64) = (3.0, 200.0);
 /// Largest pipe roughness as a fraction of the smallest design pipe diameter
 /// (`design.d_pipe_m.min`): ε/d = 0.01 is far rougher than any commercial pipe (steel
