@@ -194,6 +194,8 @@ fn relaxed_exhaust_temperature_switches_one_bin_on() {
     tight.plant.limits.t_exh_max = 635.0;
     let relaxed = Limit::TExhMax.relax(&tight).unwrap();
     assert!((relaxed.plant.limits.t_exh_max - 698.5).abs() < 1e-9);
+    // A relaxed study is one a study file could state: it passes the plant's validation.
+    assert_eq!(relaxed.plant.validate(), Ok(()));
     let d: Design = s.outcome.best.design;
     let policy = s.study.optimiser.policy;
     let e_tight = evaluate(&tight.plant, &s.profile, &d, policy);
@@ -202,7 +204,8 @@ fn relaxed_exhaust_temperature_switches_one_bin_on() {
     for (a, b) in e_tight.bins.iter().zip(&e_relaxed.bins) {
         if a.als_on != b.als_on {
             assert!(!a.als_on && b.als_on);
-            assert!(a.violated().contains(&"t_exh_max".to_string()));
+            let violated = airlube::plant::steady::Limit::names(&a.violated());
+            assert!(violated.contains(&"t_exh_max".to_string()));
             switched.push(b);
         }
     }

@@ -97,7 +97,7 @@ pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, 
                 "assist": run.req.law.name(),
                 "beta": run.req.beta,
                 "feasible": false,
-                "violated": ["converged"],
+                "violated": [Limit::Converged],
                 "status": e.to_string(),
             });
             emit(&format!("{obj}\n"))?;

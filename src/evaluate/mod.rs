@@ -49,7 +49,7 @@ pub struct BinResult {
     /// when the ship can sail the bin. A bin outside the envelope gets no ALS point, and its
     /// hours are reported separately, not summed into the fuel totals. An unsolved baseline
     /// breaks `converged`.
-    pub outside_envelope: Vec<String>,
+    pub outside_envelope: Vec<Limit>,
 }
 
 impl BinResult {
@@ -81,7 +81,7 @@ impl BinResult {
             (Err(e), _) => format!("baseline: {e}"),
             (Ok(_), _) if self.is_outside_envelope() => format!(
                 "outside the engine envelope ({})",
-                self.outside_envelope.join(", ")
+                Limit::names(&self.outside_envelope).join(", ")
             ),
             (Ok(_), Some(Err(e))) => format!("ALS point: {e}"),
             (Ok(_), Some(Ok(a))) if !a.status.is_converged() => a.status.to_string(),
@@ -89,11 +89,11 @@ impl BinResult {
         }
     }
 
-    /// Violated constraint names of the ALS point (or "converged" if it failed).
-    pub fn violated(&self) -> Vec<String> {
+    /// Violated constraints of the ALS point (or [`Limit::Converged`] if it failed).
+    pub fn violated(&self) -> Vec<Limit> {
         match &self.als {
-            Some(Ok(p)) => Limit::names(&p.violated),
-            Some(Err(_)) => vec!["converged".into()],
+            Some(Ok(p)) => p.violated.clone(),
+            Some(Err(_)) => vec![Limit::Converged],
             None => Vec::new(),
         }
     }
@@ -144,7 +144,7 @@ impl Evaluation {
                     b.condition,
                     b.speed_kn,
                     b.hours,
-                    b.outside_envelope.join(", ")
+                    Limit::names(&b.outside_envelope).join(", ")
                 )
             })
             .collect()
@@ -315,12 +315,12 @@ fn solve_bin(
         als: None,
         als_on: false,
         beta: 0.0,
-        outside_envelope: vec!["converged".into()],
+        outside_envelope: vec![Limit::Converged],
     };
     let Ok(base) = baseline else {
         return result;
     };
-    result.outside_envelope = Limit::names(&base.envelope_violations());
+    result.outside_envelope = base.envelope_violations();
     if design.bleed_limit <= 0.0 || !result.outside_envelope.is_empty() {
         return result;
     }
@@ -448,7 +448,7 @@ pub fn feasibility_map(
                 }
                 Ok(pair) if pair.point.feasible => cell(Some(pair.point.net_saving), None),
                 Ok(pair) => cell(None, pair.point.violated.first().map(|l| l.to_string())),
-                Err(_) => cell(None, Some("converged".into())),
+                Err(_) => cell(None, Some(Limit::Converged.name().into())),
             }
         })
         .collect();

@@ -12,6 +12,7 @@ use serde::Serialize;
 use super::problem::{DesignKpis, DesignMap, PlantObjective};
 use crate::design::{Design, VARIABLES};
 use crate::params::spec::ParamError;
+use crate::plant::steady::Limit;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
 use crate::study::{ranges, Objective as Goal, Study};
 
@@ -43,7 +44,7 @@ fn binding_limit(eval: &crate::evaluate::Evaluation) -> Option<String> {
     if eval.bins.iter().any(|b| b.als_on) {
         return None;
     }
-    let mut counts: Vec<(String, usize)> = Vec::new();
+    let mut counts: Vec<(Limit, usize)> = Vec::new();
     for b in &eval.bins {
         for v in b.violated() {
             match counts.iter_mut().find(|(n, _)| *n == v) {
@@ -54,11 +55,11 @@ fn binding_limit(eval: &crate::evaluate::Evaluation) -> Option<String> {
     }
     counts
         .into_iter()
-        .fold(None, |best: Option<(String, usize)>, c| match best {
+        .fold(None, |best: Option<(Limit, usize)>, c| match best {
             Some(b) if b.1 >= c.1 => Some(b),
             _ => Some(c),
         })
-        .map(|c| c.0)
+        .map(|c| c.0.name().to_string())
 }
 
 fn with_value(d: &Design, var: usize, v: f64) -> Design {

@@ -15,7 +15,7 @@ use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::{Design, VARIABLES};
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
 use crate::evaluate::{BinResult, Evaluation};
-use crate::plant::steady::SteadyPoint;
+use crate::plant::steady::{Limit, SteadyPoint};
 use crate::profile::Profile;
 use crate::study::Study;
 use crate::units::S_PER_H;
@@ -194,11 +194,11 @@ struct BinRow<'a> {
     als_on_h_per_yr: f64,
     outside_envelope_h_per_yr: f64,
     /// The envelope limits the bin lies outside, `;`-joined.
-    outside_envelope: &'a [String],
+    outside_envelope: &'a [Limit],
     status: String,
     /// The limits the bin's points break, `;`-joined; `binding` is the first.
-    violated: Vec<String>,
-    binding: String,
+    violated: Vec<Limit>,
+    binding: &'static str,
 }
 
 impl<'a> BinRow<'a> {
@@ -226,7 +226,7 @@ impl<'a> BinRow<'a> {
             },
             outside_envelope: &b.outside_envelope,
             status: b.status(),
-            binding: violated.first().cloned().unwrap_or_default(),
+            binding: violated.first().map_or("", |l| l.name()),
             violated,
         }
     }
@@ -414,7 +414,7 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
             if v.is_empty() {
                 String::new()
             } else {
-                format!(" [{}]", v.join(", "))
+                format!(" [{}]", Limit::names(&v).join(", "))
             }
         ));
     }
