@@ -3,7 +3,7 @@
 //! declared range of each study key they are read from.
 
 use super::resistance::Method;
-use super::spec::{check, Bound, Field, Interval, KeySpec, ParamError, Ranged, Rule, Scale};
+use super::spec::{Bound, Field, Interval, KeySpec, ParamError, Ranged, Rule, Scale};
 
 /// Largest magnitude of the correlation allowance C_A (ITTC values are of order ±5e-4).
 pub const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
@@ -500,13 +500,14 @@ impl AlsDrag {
     /// The study also holds it below every condition's wetted surface, a bound that needs the
     /// hull model (`crate::study::ranges::covered_area`).
     pub fn validate_area(&self, hull: &Hull) -> Result<(), ParamError> {
-        check(
-            "als_drag.covered_area_m2",
-            self.a_cov,
-            Interval::closed(MIN_COVERED_AREA_M2, hull.l_pp * hull.beam),
+        Rule::closed(
+            "covered_area_m2",
+            MIN_COVERED_AREA_M2,
+            hull.l_pp * hull.beam,
             "m2",
             "air-covered bottom; at least 1 m2, at most L_pp B",
         )
+        .check("als_drag", self.a_cov)
     }
 }
 

@@ -1,7 +1,8 @@
 //! Declared ranges of parameter values and their checks (MODEL.md §3): the [`KeySpec`] of each
-//! study key — its accepted range in the file's unit, the unit, what it means and its conversion
-//! to SI — and [`Ranged`], by which each parameter struct lists its fields against their specs
-//! and validates itself.
+//! study key with a fixed closed range — its range in the file's unit, the unit, what it means
+//! and its conversion to SI —, the [`Rule`] of each key whose range depends on other values, is
+//! open or admits only whole numbers, and [`Ranged`], by which each parameter struct lists its
+//! fields against their specs and validates itself.
 //!
 //! The same declarations drive the study file's checks (`crate::study`, which adds file, line and
 //! the value as written), the study-key reference `docs/STUDY_KEYS.md`, the table-driven refusal
@@ -125,8 +126,9 @@ pub enum Scale {
 }
 
 /// One numeric key of an input table, declared once: its name, the closed range allowed in the
-/// file's unit, that unit, what it means, and its conversion to SI. [`Checker::spec`] checks a
-/// value against it; tests walk the same declarations to refuse every end of every range.
+/// file's unit, that unit, what it means, and its conversion to SI. The study's checker
+/// (`crate::study::input::Checker::spec`) and [`Field::check`] check a value against it; tests
+/// walk the same declarations to refuse every end of every range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeySpec {
     /// Key in the file (units in the name).
@@ -249,25 +251,6 @@ pub struct ParamError {
     pub value: String,
     /// What would have been accepted, as the study file's refusal prints it.
     pub allowed: String,
-}
-
-/// `Ok` if `value` (in the unit of `range`) lies in `range`, else the [`ParamError`] for `key`.
-pub fn check(
-    key: impl fmt::Display,
-    value: f64,
-    range: Interval,
-    unit: &str,
-    what: &str,
-) -> Result<(), ParamError> {
-    if range.contains(value) {
-        Ok(())
-    } else {
-        Err(ParamError {
-            key: key.to_string(),
-            value: format_number(value),
-            allowed: allowed(range, unit, what),
-        })
-    }
 }
 
 /// The range of one study key whose bounds depend on other values (a speed reference on
