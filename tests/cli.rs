@@ -333,3 +333,32 @@ fn out_of_envelope_requests_are_explained() {
     assert_eq!(code, Some(3));
     assert!(err.contains("at 5.00 1/min no ship speed in"), "{err}");
 }
+
+/// `--seed` has the range of `[optimiser] seed` (0–10¹⁵, exact in TOML and JSON): one above is
+/// refused with exit 2 before any work, for `optimise` and `sweep` alike.
+#[test]
+fn seed_above_its_range_is_refused() {
+    let too_big = (airlube::study::MAX_SEED + 1).to_string();
+    for args in [
+        vec!["optimise", "studies/bulker60k.toml", "--quiet"],
+        vec![
+            "sweep",
+            "studies/bulker60k.toml",
+            "--out",
+            "unused",
+            "--quiet",
+        ],
+    ] {
+        let out = airlube()
+            .args(&args)
+            .args(["--seed", &too_big])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--seed") && err.contains("0..=1000000000000000"),
+            "{err}"
+        );
+    }
+}

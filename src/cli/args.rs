@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::model::assist::AssistLaw;
 use crate::study::overrides::Override;
-use crate::study::Policy;
+use crate::study::{Policy, MAX_SEED};
 
 // The parsed command line (no doc comment: clap would read it as the about text).
 #[derive(Debug, Parser)]
@@ -175,8 +175,8 @@ pub struct SweepArgs {
     /// depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Seed of the Latin hypercubes (overrides `[optimiser] seed`).
-    #[arg(long)]
+    /// Seed of the Latin hypercubes, 0–10¹⁵ (overrides `[optimiser] seed`).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(..=MAX_SEED))]
     pub seed: Option<u64>,
     /// No progress bar.
     #[arg(long)]
@@ -214,8 +214,8 @@ pub struct OptimiseArgs {
     /// depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Random seed of the searches (overrides `[optimiser] seed`).
-    #[arg(long)]
+    /// Random seed of the searches, 0–10¹⁵ (overrides `[optimiser] seed`).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(..=MAX_SEED))]
     pub seed: Option<u64>,
     /// No progress bars.
     #[arg(long)]

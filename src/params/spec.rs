@@ -33,22 +33,6 @@ pub struct Interval {
 }
 
 impl Interval {
-    /// `(0, ∞)`.
-    pub const POSITIVE: Interval = Interval {
-        lo: Bound::Open(0.0),
-        hi: Bound::Unbounded,
-    };
-    /// `(0, 1]`: efficiencies.
-    pub const UNIT_OPEN_CLOSED: Interval = Interval {
-        lo: Bound::Open(0.0),
-        hi: Bound::Closed(1.0),
-    };
-    /// `[0, 1)`: fractions such as wake and thrust deduction.
-    pub const UNIT_CLOSED_OPEN: Interval = Interval {
-        lo: Bound::Closed(0.0),
-        hi: Bound::Open(1.0),
-    };
-
     /// `[lo, ∞)`.
     pub fn at_least(lo: f64) -> Interval {
         Interval {

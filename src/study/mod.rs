@@ -318,6 +318,10 @@ pub struct Scenario {
 /// (MODEL.md §1.4.2) and every profile bin refers to one; real studies have two or three.
 pub const MAX_CONDITIONS: usize = 16;
 
+/// Largest optimiser seed, in `[optimiser] seed` and `--seed`: below 2⁵³, so every accepted
+/// seed is exact as a TOML number and in JSON outputs.
+pub const MAX_SEED: u64 = 1_000_000_000_000_000;
+
 /// Most transient scenarios (`[[scenario]]`) of a study: `simulate --all` runs each (up to one
 /// simulated day each), so 64 keeps the worst study within hours, the shipped one has six.
 pub const MAX_SCENARIOS: usize = 64;

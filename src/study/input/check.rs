@@ -111,17 +111,6 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// `value` if it is finite and > 0.
-    pub fn positive(
-        &self,
-        key: &str,
-        value: &Spanned<f64>,
-        unit: &str,
-        what: &str,
-    ) -> Result<f64, InputError> {
-        self.within(key, value, Interval::POSITIVE, unit, what)
-    }
-
     /// `value` if it is finite and ≥ `lo`.
     pub fn at_least(
         &self,
@@ -161,26 +150,6 @@ impl<'a> Checker<'a> {
     pub fn spec(&self, spec: &KeySpec, value: &Spanned<f64>) -> Result<f64, InputError> {
         let x = self.in_range(spec.key, value, spec.lo, spec.hi, spec.unit, spec.what)?;
         Ok(spec.to_si(x))
-    }
-
-    /// `value` if it is in (0, 1]: efficiencies.
-    pub fn fraction_open_closed(
-        &self,
-        key: &str,
-        value: &Spanned<f64>,
-        what: &str,
-    ) -> Result<f64, InputError> {
-        self.within(key, value, Interval::UNIT_OPEN_CLOSED, "", what)
-    }
-
-    /// `value` if it is in [0, 1): wake, thrust deduction, bleed and loss fractions.
-    pub fn fraction_closed_open(
-        &self,
-        key: &str,
-        value: &Spanned<f64>,
-        what: &str,
-    ) -> Result<f64, InputError> {
-        self.within(key, value, Interval::UNIT_CLOSED_OPEN, "", what)
     }
 
     /// `value` if it is a whole number in `range` (TOML `4` and `4.0` both count).

@@ -40,7 +40,7 @@ use crate::params::{
     AirDistribution, AlsDrag, Assist, Controllers, Engine, Environment, Hull, Limits,
     LoadingCondition, Plant, Propeller,
 };
-use crate::study::Policy;
+use crate::study::{Policy, MAX_SEED};
 use crate::units::{kn_to_mps, mps_to_kn, G_PER_KWH_PER_KG_PER_J, S_PER_MIN, W_PER_KW};
 
 /// Largest bleed fraction a scenario may command, as the design bleed limit's domain: bleeding
@@ -55,8 +55,6 @@ const MIN_SCENARIO_WINDOW_S: f64 = 1.0;
 const MAX_SCENARIO_END_S: f64 = 86_400.0;
 /// Range of the economic life [yr], whole years.
 const LIFE_YR: (f64, f64) = (1.0, 60.0);
-/// Largest optimiser seed: below 2⁵³, so every accepted seed is exact as a TOML number.
-const MAX_SEED: f64 = 1e15;
 /// Range of the number of particles of the particle swarm.
 const PARTICLES: (f64, f64) = (4.0, 200.0);
 /// Range of the number of particle-swarm generations.

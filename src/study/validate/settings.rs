@@ -126,7 +126,7 @@ pub(super) fn optimiser(
         seed: c.integer(
             "seed",
             &r.seed,
-            Interval::closed(0.0, MAX_SEED),
+            Interval::closed(0.0, MAX_SEED as f64),
             "random seed of the search methods",
         )? as u64,
         particles: count(
