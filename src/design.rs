@@ -10,15 +10,30 @@
 use serde::Serialize;
 
 use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::params::air::{ASSIST_RATING_KW, DROOP_GAIN_W_PER_PA, PIPE_DIAMETER_M};
+use crate::params::blower::{BLOWER_FLOW_FRAC, BLOWER_RATING_KW};
 use crate::params::control::BLEED_LIMIT;
 use crate::params::gains::Gains;
 use crate::params::spec::{KeySpec, ParamError};
 use crate::params::Plant;
 use crate::study::{DesignSpace, DesignVar, Study};
+use crate::units::W_PER_KW;
 
 /// Number of continuous design variables ([`VARIABLES`]).
-pub const N_VARIABLES: usize = 4;
+pub const N_VARIABLES: usize = 6;
+
+/// Which air source a design variable belongs to (MODEL.md §7.2, §7.3): a design of a supply
+/// without that source keeps the variable at its start value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// Every supply (the pipe and injectors).
+    Any,
+    /// The bleed valve and the turbocharger assist (bleed and hybrid).
+    Bleed,
+    /// The dedicated blower (blower and hybrid).
+    Blower,
+}
 
 /// One continuous design variable, declared once: its key, label and file unit, where it lives
 /// in a [`Design`], in the study's [`DesignSpace`] and in the [`Plant`], and which assist law
@@ -54,6 +69,9 @@ pub struct Variable {
     /// The only assist law that uses the variable (`None`: every law); for other laws it stays
     /// at its start value.
     pub law: Option<AssistLaw>,
+    /// The air source the variable belongs to; for supplies without it the variable stays at
+    /// its start value.
+    pub source: Source,
 }
 
 impl Variable {
@@ -103,6 +121,15 @@ impl Variable {
         self.law.is_none_or(|l| l == law)
     }
 
+    /// Whether a design of air supply `supply` uses the variable ([`Variable::source`]).
+    pub fn used_by_supply(&self, supply: AirSupply) -> bool {
+        match self.source {
+            Source::Any => true,
+            Source::Bleed => supply.has_bleed(),
+            Source::Blower => supply.has_blower(),
+        }
+    }
+
     /// `si` in the file unit for figures and maps, as si · (file units per SI unit).
     pub fn display(&self, si: f64) -> f64 {
         si * self.si_per_file().recip()
@@ -125,6 +152,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         space_mut: |s| &mut s.d_pipe,
         apply: |p, v| p.air.diameter = v,
         law: None,
+        source: Source::Any,
     },
     Variable {
         key: "bleed_limit",
@@ -140,6 +168,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         space_mut: |s| &mut s.bleed_limit,
         apply: |p, v| p.limits.beta_lim = v,
         law: None,
+        source: Source::Bleed,
     },
     Variable {
         key: "assist_rating_kw",
@@ -155,6 +184,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         space_mut: |s| &mut s.assist_rating,
         apply: |p, v| p.assist.w_as_max = v,
         law: None,
+        source: Source::Bleed,
     },
     Variable {
         key: "droop_gain_w_per_pa",
@@ -170,6 +200,39 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         space_mut: |s| &mut s.droop_gain,
         apply: |p, v| p.assist.k_d = v,
         law: Some(AssistLaw::Droop),
+        source: Source::Bleed,
+    },
+    Variable {
+        key: "blower_flow_frac",
+        column: "blower_flow_frac",
+        label: "blower flow β_bl [-]",
+        name: "blower flow",
+        symbol: "β_bl",
+        domain: &BLOWER_FLOW_FRAC,
+        decimals: 4,
+        get: |d| d.blower_flow_frac,
+        set: |d, v| d.blower_flow_frac = v,
+        space: |s| &s.blower_flow,
+        space_mut: |s| &mut s.blower_flow,
+        apply: |p, v| p.blower.flow_frac = v,
+        law: None,
+        source: Source::Blower,
+    },
+    Variable {
+        key: "blower_rating_kw",
+        column: "blower_rating_kw",
+        label: "blower rating W_bl,max [kW]",
+        name: "blower rating",
+        symbol: "W_bl,max",
+        domain: &BLOWER_RATING_KW,
+        decimals: 1,
+        get: |d| d.blower_rating_w,
+        set: |d, v| d.blower_rating_w = v,
+        space: |s| &s.blower_rating,
+        space_mut: |s| &mut s.blower_rating,
+        apply: |p, v| p.blower.rating = v,
+        law: None,
+        source: Source::Blower,
     },
 ];
 
@@ -184,9 +247,16 @@ pub struct Design {
     pub assist_rating_w: f64,
     /// Droop gain K_d [W/Pa].
     pub droop_gain_w_per_pa: f64,
+    /// Blower flow set point β_bl, fraction of G_nom [-] (MODEL.md §7.2).
+    pub blower_flow_frac: f64,
+    /// Blower shaft rating W_bl,max [W] (MODEL.md §7.2).
+    pub blower_rating_w: f64,
     /// Assist law.
     #[serde(serialize_with = "serialize_law")]
     pub assist_law: AssistLaw,
+    /// Where the ALS air comes from (MODEL.md §7.2, §7.3).
+    #[serde(serialize_with = "serialize_supply")]
+    pub air_supply: AirSupply,
     /// Controller gains (the study's `[controllers]` values unless the optimiser retuned them).
     #[serde(flatten)]
     pub gains: Gains,
@@ -194,11 +264,12 @@ pub struct Design {
 
 /// Variable values in file units (`[f64; N_VARIABLES]`, [`VARIABLES`] order) in running text,
 /// `", "`-joined: "pipe diameter 0.496 m, bleed limit 0.1323, assist rating 220.2 kW, droop
-/// gain 7.17 W/Pa" ([`Variable::text`]).
-pub fn variables_text(file: &[f64; N_VARIABLES]) -> String {
+/// gain 7.17 W/Pa" ([`Variable::text`]), of the variables a design of `supply` uses.
+pub fn variables_text(file: &[f64; N_VARIABLES], supply: AirSupply) -> String {
     VARIABLES
         .iter()
         .zip(file)
+        .filter(|(v, _)| v.used_by_supply(supply))
         .map(|(v, &x)| v.text(x))
         .collect::<Vec<_>>()
         .join(", ")
@@ -252,20 +323,33 @@ fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S
     s.serialize_str(law.name())
 }
 
+fn serialize_supply<S: serde::Serializer>(a: &AirSupply, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(a.name())
+}
+
 impl Design {
     /// The continuous variables in running text ([`variables_text`]).
     pub fn variables_text(&self) -> String {
-        variables_text(&VariableColumns::of(self).0)
+        variables_text(&VariableColumns::of(self).0, self.air_supply)
     }
 
-    /// The design of variable values `v` [SI], assist law `law` and controller gains `gains`.
-    pub fn from_values(v: [f64; N_VARIABLES], assist_law: AssistLaw, gains: Gains) -> Design {
+    /// The design of variable values `v` [SI], assist law `law`, air supply `air_supply` and
+    /// controller gains `gains`.
+    pub fn from_values(
+        v: [f64; N_VARIABLES],
+        assist_law: AssistLaw,
+        air_supply: AirSupply,
+        gains: Gains,
+    ) -> Design {
         let mut d = Design {
             d_pipe_m: 0.0,
             bleed_limit: 0.0,
             assist_rating_w: 0.0,
             droop_gain_w_per_pa: 0.0,
+            blower_flow_frac: 0.0,
+            blower_rating_w: 0.0,
             assist_law,
+            air_supply,
             gains,
         };
         for (var, x) in VARIABLES.iter().zip(v) {
@@ -285,8 +369,28 @@ impl Design {
         Design::from_values(
             VARIABLES.map(|v| (v.space)(d).start),
             d.assist_law.start,
+            d.air_supply.start,
             Gains::of(&study.plant.controllers),
         )
+    }
+
+    /// Capital cost [USD] (MODEL.md §7.3): the study's fixed cost and pipe once, the assist
+    /// rating where the supply has the bleed and assist, the blower rating at the `[blower]` cost
+    /// per kW where it has the blower.
+    pub fn capital_usd(&self, study: &Study) -> f64 {
+        let assist = if self.air_supply.has_bleed() {
+            self.assist_rating_w
+        } else {
+            0.0
+        };
+        let base = study
+            .economics
+            .capital_cost(study.plant.air.length, self.d_pipe_m, assist);
+        if self.air_supply.has_blower() {
+            base + study.plant.blower.cost_usd_per_kw * self.blower_rating_w / W_PER_KW
+        } else {
+            base
+        }
     }
 
     /// The plant with this design's values in place of the study's start values, validated

@@ -77,7 +77,7 @@ fn reaches_the_best_known_optimum() {
         assist_rating_w: 681e3,
         droop_gain_w_per_pa: 1.01,
         assist_law: airlube::model::assist::AssistLaw::Droop,
-        gains: airlube::design::Design::start(&s).gains,
+        ..airlube::design::Design::start(&s)
     };
     let obj = PlantObjective::new(
         &s,

@@ -83,7 +83,7 @@ fn design(study: &Study, rng: &mut Rng, draw: Draw, law: AssistLaw) -> Design {
         assist_rating_w: x(&d.assist_rating, &ASSIST_RATING_KW),
         droop_gain_w_per_pa: x(&d.droop_gain, &DROOP_GAIN_W_PER_PA),
         assist_law: law,
-        gains: Design::start(study).gains,
+        ..Design::start(study)
     }
 }
 

@@ -114,6 +114,7 @@ fn quantiles_match_the_closed_forms() {
 }
 
 fn view(design: u64, p10: f64, capital: f64, values: [f64; 4], transients: &str) -> DesignView {
+    let values = [values[0], values[1], values[2], values[3], 0.13, 300.0];
     let s = Spread {
         mean: p10,
         p10,
@@ -705,7 +706,7 @@ fn a_sweep_row_is_the_optimisers_evaluation() {
     let start = airlube::design::Design::start(&s);
     let map = DesignMap::new(&s, start.assist_law);
     let (k, _) = PlantObjective::new(&s, &p, map).steady_kpis(&start);
-    assert_eq!(row.values.0, [0.3, 0.2, 800.0, 10.0]);
+    assert_eq!(row.values.0, [0.3, 0.2, 800.0, 10.0, 0.13, 300.0]);
     assert_eq!(row.fuel_saved_t, k.fuel_saved_t);
     assert_eq!(row.net_saving, k.net_saving);
     assert_eq!(row.capital_usd, k.capital_usd);

@@ -219,12 +219,19 @@ fn optimise_text(
     if let Some(x) = outcome.best_eval.exclusions() {
         let _ = writeln!(t, "  {x}");
     }
-    let _ = writeln!(
-        t,
-        "  assist law {}, {}",
-        d.assist_law.name(),
-        d.variables_text()
-    );
+    if crate::report::supply_section::compares(outcome) {
+        let _ = writeln!(t, "  air supply {}", d.air_supply);
+    }
+    if d.air_supply.has_bleed() {
+        let _ = writeln!(
+            t,
+            "  assist law {}, {}",
+            d.assist_law.name(),
+            d.variables_text()
+        );
+    } else {
+        let _ = writeln!(t, "  {}", d.variables_text());
+    }
     if let Some(line) = gains_line(d, &outcome.start.design) {
         let _ = writeln!(t, "{line}");
         if let Some(c) = &ex.study_gains_checks {
@@ -252,6 +259,12 @@ fn optimise_text(
         b.payback_yr
             .map_or("never".to_string(), |p| format!("{p:.2} yr"))
     );
+    if crate::report::supply_section::compares(outcome) {
+        let _ = writeln!(t, "  best design of each air supply:");
+        for line in crate::report::supply_section::supply_lines(outcome) {
+            let _ = writeln!(t, "    {line}");
+        }
+    }
     let _ = writeln!(
         t,
         "  verdict: {}",

@@ -24,10 +24,13 @@ fn build_spec(args: &SweepArgs, study: &Study, profile: &Profile) -> Result<Swee
     let designs = match (&args.design_grid, args.samples, args.method) {
         (Some(g), _, _) => DesignSet::Grid(parse_grid(g, study)?),
         (None, Some(n), Some(m)) => {
-            let free =
-                crate::optimise::problem::DesignMap::new(study, study.design.assist_law.start)
-                    .free
-                    .len();
+            let free = crate::optimise::problem::DesignMap::with_supply(
+                study,
+                study.design.assist_law.start,
+                study.design.air_supply.start,
+            )
+            .free
+            .len();
             if free == 0 {
                 return Err(format!(
                     "--samples: {}: every [design] variable is fixed; nothing to sample",

@@ -7,6 +7,11 @@
 //! not depend on the thread count; a bin whose cold start fails is retried by continuation from its
 //! nearest converged neighbour along the speed axis (a sequential, ordered pass). The baselines do
 //! not depend on the design and are solved once per plant and profile ([`Baselines`]).
+//!
+//! The design's air supply (MODEL.md §7.2, §7.3) decides the ALS point: the bleed at the policy's
+//! bleed fraction with the assist law, the dedicated blower at its flow set point (both
+//! policies: the blower's speed sets its flow, there is no bleed limit to search), or for the
+//! hybrid both, of which the feasible one that saves more runs.
 
 pub mod aggregate;
 
@@ -15,11 +20,12 @@ use serde::Serialize;
 
 use crate::design::Design;
 use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::params::spec::ParamError;
 use crate::params::{LoadingCondition, Plant};
 use crate::plant::steady::{
-    net_saving, solve_point, solve_point_from, EngineState, Limit, Mode, PointRequest, SteadyError,
-    SteadyPoint,
+    net_saving, solve_blower_point, solve_point, solve_point_from, EngineState, Limit, Mode,
+    PointRequest, SteadyError, SteadyPoint,
 };
 use crate::plant::Ship;
 use crate::profile::Profile;
@@ -38,18 +44,53 @@ pub struct BinResult {
     pub resistance_margin: f64,
     /// β = 0 point, or why it could not be solved.
     pub baseline: Result<SteadyPoint, SteadyError>,
-    /// The ALS point at the policy's bleed fraction, or why none; `None` when the design has no
-    /// bleed (β_lim = 0) or the baseline failed.
+    /// The ALS point at the policy's bleed fraction (or the blower's point, MODEL.md §7.2), or
+    /// why none; `None` when the design has no bleed (β_lim = 0) or no blower flow, or the
+    /// baseline failed.
     pub als: Option<Result<SteadyPoint, SteadyError>>,
     /// Whether the policy runs the ALS in this bin.
     pub als_on: bool,
-    /// Bleed fraction of the ALS point [-].
+    /// Flow fraction of the ALS point [-]: the bleed fraction β, or the blower's set point β_bl.
     pub beta: f64,
+    /// The air source of `als`: the bleed or the blower (for the hybrid, the source that runs,
+    /// or the bleed when neither does).
+    pub source: AirSupply,
+    /// The blower of `als` delivers less than its set point: its rating binds (§7.2).
+    pub blower_saturated: bool,
+    /// For the hybrid (§7.3), the other source's point, which does not run here.
+    pub other: Option<Box<SourcePoint>>,
     /// The envelope limits (MODEL.md §4.3 items 4, 5, 10, 11) the β = 0 baseline breaks; empty
     /// when the ship can sail the bin. A bin outside the envelope gets no ALS point, and its
     /// hours are reported separately, not summed into the fuel totals. An unsolved baseline
     /// breaks `converged`.
     pub outside_envelope: Vec<Limit>,
+}
+
+/// One source's ALS point of a bin (the hybrid's alternative, MODEL.md §7.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SourcePoint {
+    /// Bleed or blower.
+    pub source: AirSupply,
+    /// Its flow fraction (β or β_bl) [-].
+    pub beta: f64,
+    /// The point, or why none.
+    pub point: Result<SteadyPoint, SteadyError>,
+    /// Blower only: the rating binds.
+    pub saturated: bool,
+}
+
+impl SourcePoint {
+    /// Whether the policy would run this source (feasible and saving, MODEL.md §4.4).
+    fn runs(&self) -> bool {
+        matches!(&self.point, Ok(p) if p.feasible && p.net_saving > 0.0)
+    }
+
+    /// The point's net saving, −∞ if it was not solved.
+    fn saving(&self) -> f64 {
+        self.point
+            .as_ref()
+            .map_or(f64::NEG_INFINITY, |p| p.net_saving)
+    }
 }
 
 impl BinResult {
@@ -343,7 +384,8 @@ impl Baselines {
 }
 
 /// The ALS point of one bin against its solved baseline, by `policy`, on `plant` (the design's
-/// plant, or why the design's values were refused: then the ALS point is that error).
+/// plant, or why the design's values were refused: then the ALS point is that error), from the
+/// design's air supply (MODEL.md §7.2, §7.3).
 fn solve_bin(
     task: &BinTask,
     plant: Result<&Plant, &ParamError>,
@@ -360,13 +402,22 @@ fn solve_bin(
         als: None,
         als_on: false,
         beta: 0.0,
+        source: match design.air_supply {
+            AirSupply::Blower => AirSupply::Blower,
+            _ => AirSupply::Bleed,
+        },
+        blower_saturated: false,
+        other: None,
         outside_envelope: vec![Limit::Converged],
     };
     let Ok(base) = baseline else {
         return result;
     };
     result.outside_envelope = base.envelope_violations();
-    if design.bleed_limit <= 0.0 || !result.outside_envelope.is_empty() {
+    let supply = design.air_supply;
+    let bleed = supply.has_bleed() && design.bleed_limit > 0.0;
+    let blower = supply.has_blower() && design.blower_flow_frac > 0.0;
+    if !(bleed || blower) || !result.outside_envelope.is_empty() {
         return result;
     }
     let ship = match plant.map(|p| Ship::with_condition(p, &task.cond)) {
@@ -380,7 +431,40 @@ fn solve_bin(
             return result;
         }
     };
-    let (beta, als) = match policy {
+    let bleed_point = bleed.then(|| bleed_source(&ship, task, design, policy, base));
+    let blower_point = blower.then(|| blower_source(&ship, task, design, base));
+    let (chosen, other) = match (bleed_point, blower_point) {
+        (Some(a), Some(b)) => {
+            // §7.3: the feasible source that saves more runs (the bleed on a tie); if neither
+            // runs, the bleed's point says why.
+            let blower_wins = b.runs() && (!a.runs() || b.saving() > a.saving());
+            if blower_wins {
+                (b, Some(a))
+            } else {
+                (a, Some(b))
+            }
+        }
+        (Some(a), None) | (None, Some(a)) => (a, None),
+        (None, None) => return result,
+    };
+    result.als_on = chosen.runs();
+    result.beta = chosen.beta;
+    result.source = chosen.source;
+    result.blower_saturated = chosen.saturated;
+    result.als = Some(chosen.point);
+    result.other = other.map(Box::new);
+    result
+}
+
+/// The bleed's ALS point of a bin by `policy` (MODEL.md §4.4).
+fn bleed_source(
+    ship: &Ship,
+    task: &BinTask,
+    design: &Design,
+    policy: Policy,
+    base: &SteadyPoint,
+) -> SourcePoint {
+    let (beta, point) = match policy {
         Policy::Reference => {
             let req = PointRequest {
                 mode: Mode::ShipSpeed(task.speed),
@@ -388,18 +472,33 @@ fn solve_bin(
                 law: design.assist_law,
             };
             let p =
-                solve_point(&ship, &req, Some(base.P_s), Some(&base.engine_state)).map(|mut p| {
+                solve_point(ship, &req, Some(base.P_s), Some(&base.engine_state)).map(|mut p| {
                     p.net_saving = net_saving(base, &p);
                     p
                 });
             (design.bleed_limit, p)
         }
-        Policy::BestBleed => best_bleed(&ship, task.speed, design.assist_law, base),
+        Policy::BestBleed => best_bleed(ship, task.speed, design.assist_law, base),
     };
-    result.als_on = matches!(&als, Ok(p) if p.feasible && p.net_saving > 0.0);
-    result.beta = beta;
-    result.als = Some(als);
-    result
+    SourcePoint {
+        source: AirSupply::Bleed,
+        beta,
+        point,
+        saturated: false,
+    }
+}
+
+/// The blower's ALS point of a bin at the design's flow set point (MODEL.md §7.2).
+fn blower_source(ship: &Ship, task: &BinTask, design: &Design, base: &SteadyPoint) -> SourcePoint {
+    let mode = Mode::ShipSpeed(task.speed);
+    let b = solve_blower_point(ship, mode, design.blower_flow_frac, base);
+    let saturated = b.as_ref().is_ok_and(|b| b.blower_saturated);
+    SourcePoint {
+        source: AirSupply::Blower,
+        beta: design.blower_flow_frac,
+        point: b.map(|b| b.point),
+        saturated,
+    }
 }
 
 /// Evaluates `design` over `profile` with `policy` (MODEL.md §4.4).

@@ -579,7 +579,7 @@ pub fn around_optimum(
     progress: &dyn Fn(&str),
 ) -> Result<AroundOptimum, super::OptimiseError> {
     let best = outcome.best.design;
-    let map = DesignMap::new(study, best.assist_law);
+    let map = DesignMap::with_supply(study, best.assist_law, best.air_supply);
     let points = study.optimiser.map_points;
     let k = map.free.len();
     progress(&format!(
@@ -589,11 +589,16 @@ pub fn around_optimum(
     let maps: Vec<DesignGrid> = outcome
         .searches
         .iter()
+        // The maps are those of the optimum's air supply (MODEL.md §7.2, §7.3).
+        .filter(|s| s.air_supply == best.air_supply)
         .filter_map(|s| s.best.as_ref().map(|b| (s.law, b.design)))
         // The optimum's law is mapped around the optimum itself (after the tie-break to the
         // cheapest design of equal saving and the gain choice), the other laws around their best.
         .map(|(law, d)| (law, if law == best.assist_law { best } else { d }))
-        .flat_map(|(law, d)| design_maps(study, profile, &DesignMap::new(study, law), &d, points))
+        .flat_map(|(law, d)| {
+            let map = DesignMap::with_supply(study, law, best.air_supply);
+            design_maps(study, profile, &map, &d, points)
+        })
         .collect();
     let rating_sweep = rating_sweep(study, profile, &map, &best, 2 * points);
     let mut candidates = outcome.evaluated.clone();
@@ -627,23 +632,25 @@ fn optimum_transients(
     Option<super::problem::TransientChecks>,
     Option<super::problem::TransientChecks>,
 ) {
-    use super::problem::{demanding_bin, transient_checks, transient_runs};
+    use super::problem::{check_bins, checks_at, transient_runs};
     let best = outcome.best.design;
-    let Some(bin) = demanding_bin(&outcome.best_eval, profile) else {
+    let bins = check_bins(&outcome.best_eval, profile);
+    if bins.is_empty() {
         return (Vec::new(), None, None);
-    };
-    let runs = transient_runs(study, profile, &best, bin)
-        .into_iter()
+    }
+    let runs = bins
+        .iter()
+        .flat_map(|bin| transient_runs(study, profile, &best, bin))
         .filter_map(Result::ok)
         .collect();
-    let checks = transient_checks(study, profile, &best, bin);
+    let checks = checks_at(study, profile, &best, &bins);
     let study_gains = outcome.start.design.gains;
     let study_gains_checks = (best.gains != study_gains).then(|| {
         let with_study_gains = Design {
             gains: study_gains,
             ..best
         };
-        transient_checks(study, profile, &with_study_gains, bin)
+        checks_at(study, profile, &with_study_gains, &bins)
     });
     (runs, Some(checks), study_gains_checks)
 }

@@ -8,7 +8,9 @@
 //! diameter within [`PIPE_TOL`] of its range) if it bleeds at least as much (β_lim no lower),
 //! with a droop gain no higher and an assist rating no higher: more bleed is a larger step of air
 //! flow and drag at switch-on and switch-off, and less droop gain or rating less assist to
-//! hold the scavenge pressure. So a design at least as hard as one that failed is skipped as
+//! hold the scavenge pressure; a blower (MODEL.md §7.2) with at least as much flow and rating
+//! is a step at least as large (a bleed-only design's blower values are fixed, and so equal). So a
+//! design at least as hard as one that failed is skipped as
 //! infeasible without a run (a pass is never inferred). Inferred failures steer the search
 //! only: the design reported ([`GatedObjective::confirm_best`]) is always checked for real.
 //!
@@ -51,8 +53,8 @@ struct Entry {
     kpis: DesignKpis,
     /// Most demanding ALS-on bin (condition, speed bits), `None` if the ALS never runs.
     bin: Option<(String, u64)>,
-    /// Physical values of the four variables.
-    values: [f64; 4],
+    /// Physical values of the variables ([`crate::design::VARIABLES`] order).
+    values: [f64; N_VARIABLES],
     gate: Gate,
     /// Checked with retunable gains ([`GatedObjective::enable_tuning`]).
     tuned: bool,
@@ -88,6 +90,8 @@ fn harder(map: &DesignMap, a: &Entry, b: &Entry) -> bool {
         && a.values[1] >= b.values[1]
         && a.values[2] <= b.values[2]
         && a.values[3] <= b.values[3]
+        && a.values[4] >= b.values[4]
+        && a.values[5] >= b.values[5]
 }
 
 impl<'a> GatedObjective<'a> {

@@ -35,7 +35,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::problem::{demanding_bin, transient_checks, with_checks, DesignKpis, DesignMap};
+use super::problem::{check_bins, checks_at, with_checks, DesignKpis, DesignMap};
 use super::problem::{PlantObjective, TransientChecks, TransientFailure};
 use super::{optimise_with, Outcome, Reach};
 use crate::design::{Design, VARIABLES};
@@ -430,11 +430,14 @@ pub fn local_study(study: &Study, best: &Design) -> Study {
 /// `design` evaluated under `study` (steady, then the transient checks at its most demanding
 /// ALS-on bin); `None` if it fails them.
 pub fn reevaluate(study: &Study, profile: &Profile, design: &Design) -> Option<DesignKpis> {
-    let obj = PlantObjective::new(study, profile, DesignMap::new(study, design.assist_law));
+    let map = DesignMap::with_supply(study, design.assist_law, design.air_supply);
+    let obj = PlantObjective::new(study, profile, map);
     let (k, eval) = obj.steady_kpis(design);
-    let k = match demanding_bin(&eval, profile) {
-        Some(bin) => with_checks(k, transient_checks(study, profile, design, bin)),
-        None => k,
+    let bins = check_bins(&eval, profile);
+    let k = if bins.is_empty() {
+        k
+    } else {
+        with_checks(k, checks_at(study, profile, design, &bins))
     };
     k.transient.as_ref().is_none_or(|t| t.passed).then_some(k)
 }

@@ -50,6 +50,7 @@ use serde::Serialize;
 use crate::design::{Design, VARIABLES};
 use crate::evaluate::Evaluation;
 use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::profile::Profile;
 use crate::study::{Objective as Goal, Study};
 use gate::GatedObjective;
@@ -66,10 +67,13 @@ pub const TIE_TOLERANCE: f64 = 5e-4;
 /// Bisection steps of the pipe-diameter reduction of the tie-break (range / 2¹⁰).
 pub const PIPE_BISECTIONS: usize = 10;
 
-/// The search of one assist law.
+/// The search of one assist law and air supply.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LawSearch {
-    /// Assist law.
+    /// Air supply (MODEL.md §7.2, §7.3).
+    #[serde(serialize_with = "supply_name")]
+    pub air_supply: AirSupply,
+    /// Assist law (`none` for the blower, which has no assist).
     #[serde(serialize_with = "law_name")]
     pub law: AssistLaw,
     /// Free variable names.
@@ -88,6 +92,37 @@ fn law_name<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Err
     s.serialize_str(law.name())
 }
 
+fn supply_name<S: serde::Serializer>(a: &AirSupply, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(a.name())
+}
+
+impl LawSearch {
+    /// "bleed/droop", "blower", "hybrid/astatic": the search's supply and law, as reports name it.
+    pub fn label(&self) -> String {
+        if self.air_supply == AirSupply::Blower {
+            self.air_supply.name().to_string()
+        } else {
+            format!("{}/{}", self.air_supply.name(), self.law.name())
+        }
+    }
+}
+
+/// The searches of a study (MODEL.md §7.2, §7.3): for each air supply of its choices, one per
+/// assist law for the bleed and the hybrid, and one for the blower alone (no assist).
+pub fn searches_of(study: &Study) -> Vec<(AirSupply, AssistLaw)> {
+    let laws = &study.design.assist_law.choices;
+    study
+        .design
+        .air_supply
+        .choices
+        .iter()
+        .flat_map(|&supply| match supply {
+            AirSupply::Blower => vec![(supply, AssistLaw::None)],
+            _ => laws.iter().map(|&law| (supply, law)).collect(),
+        })
+        .collect()
+}
+
 /// Everything the optimisation found.
 #[derive(Debug, Clone)]
 pub struct Outcome {
@@ -101,6 +136,10 @@ pub struct Outcome {
     pub start_eval: Evaluation,
     /// Per-law searches.
     pub searches: Vec<LawSearch>,
+    /// The best design of each air supply of the study's choices, in their order (MODEL.md
+    /// §7.2, §7.3): the optimum itself for its own supply, the best of its searches for the
+    /// others; a supply whose searches found nothing is left out.
+    pub supplies: Vec<SupplyBest>,
     /// Every design evaluated, all laws, in order.
     pub evaluated: Vec<DesignKpis>,
     /// Free variables of the optimum that sit on a bound.
@@ -112,6 +151,18 @@ pub struct Outcome {
     /// The optimum (and, for the robust objective, the nominal optimum) on the study's
     /// uncertain samples, when the study declares `[uncertainty]` (MODEL.md §7.4).
     pub uncertainty: Option<robust::Assessment>,
+}
+
+/// The best design of one air supply, with its profile evaluation (the comparison of the
+/// supplies, MODEL.md §7.2, §7.3).
+#[derive(Debug, Clone)]
+pub struct SupplyBest {
+    /// The supply.
+    pub supply: AirSupply,
+    /// Its best design.
+    pub best: DesignKpis,
+    /// That design's profile evaluation.
+    pub eval: Evaluation,
 }
 
 /// Why no optimum could be given.
@@ -415,11 +466,11 @@ fn search(
     let start_obj = PlantObjective::new(
         study,
         profile,
-        DesignMap::new(study, start_design.assist_law),
+        DesignMap::with_supply(study, start_design.assist_law, start_design.air_supply),
     )
     .with_samples(samples);
     let (mut start, start_eval) = start_obj.steady_kpis(&start_design);
-    if problem::demanding_bin(&start_eval, profile).is_some() {
+    if !problem::check_bins(&start_eval, profile).is_empty() {
         start = problem::with_checks(start, start_obj.check(&start_design, &start_eval));
     }
     let (ms, nm) = match reach {
@@ -429,11 +480,11 @@ fn search(
     let mut searches = Vec::new();
     let mut objectives: Vec<GatedObjective> = Vec::new();
     let mut best: Option<(DesignKpis, usize)> = None;
-    for &law in &study.design.assist_law.choices {
+    for (supply, law) in searches_of(study) {
         let (entry, obj) = search_law(
             (study, profile, samples),
             progress,
-            law,
+            (supply, law),
             &start_design,
             (ms, nm),
         );
@@ -451,7 +502,7 @@ fn search(
     let Some((mut best, mut best_law)) = best else {
         let why = searches
             .iter()
-            .filter_map(|s| s.failure.as_ref().map(|f| format!("{}: {f}", s.law.name())))
+            .filter_map(|s| s.failure.as_ref().map(|f| format!("{}: {f}", s.label())))
             .collect::<Vec<_>>()
             .join("; ");
         return Err(OptimiseError::NoFeasibleDesign(why));
@@ -487,7 +538,9 @@ fn search(
     let map = objectives[best_law].map().clone();
     let (_, best_eval) = objectives[best_law].plant.steady_kpis(&best.design);
     let bound_active = map.bounds_active(&map.unit(&best.design));
+    let supplies = supply_bests(study, &searches, &objectives, (&best, &best_eval));
     Ok(Outcome {
+        supplies,
         evaluations: evaluated.len(),
         best,
         best_eval,
@@ -501,23 +554,82 @@ fn search(
     })
 }
 
+/// The best design of each supply of the study (see [`Outcome::supplies`]): `optimum` for its
+/// own supply, the best (by the objective, the earlier search on ties) of the searches of each
+/// other supply.
+fn supply_bests(
+    study: &Study,
+    searches: &[LawSearch],
+    objectives: &[GatedObjective],
+    optimum: (&DesignKpis, &Evaluation),
+) -> Vec<SupplyBest> {
+    let goal = study.optimiser.objective;
+    study
+        .design
+        .air_supply
+        .choices
+        .iter()
+        .filter_map(|&supply| {
+            if supply == optimum.0.design.air_supply {
+                return Some(SupplyBest {
+                    supply,
+                    best: optimum.0.clone(),
+                    eval: optimum.1.clone(),
+                });
+            }
+            let (k, i) = searches
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.air_supply == supply)
+                .filter_map(|(i, s)| s.best.as_ref().map(|k| (k, i)))
+                .fold(
+                    None,
+                    |best: Option<(&DesignKpis, usize)>, (k, i)| match best {
+                        Some((b, _)) if b.objective(goal) >= k.objective(goal) => best,
+                        _ => Some((k, i)),
+                    },
+                )?;
+            let (_, eval) = objectives[i].plant.steady_kpis(&k.design);
+            Some(SupplyBest {
+                supply,
+                best: k.clone(),
+                eval,
+            })
+        })
+        .collect()
+}
+
 /// The search of one assist law from the start design (the multi-start, or the start design
 /// alone when no variable is free), with the controller gains retuned around its best when the
 /// study frees them; the best design confirmed by its transient checks.
 fn search_law<'a>(
     (study, profile, samples): (&'a Study, &'a Profile, Option<&'a robust::SampleSet>),
     progress: &'a (dyn Fn(&str) + Sync),
-    law: AssistLaw,
+    (supply, law): (AirSupply, AssistLaw),
     start_design: &Design,
     (ms, nm): (MultiStartSettings, NmSettings),
 ) -> (LawSearch, GatedObjective<'a>) {
-    progress(&format!("searching the {} law", law.name()));
-    let map = DesignMap::new(study, law);
+    let map = DesignMap::with_supply(study, law, supply);
+    let mut entry = LawSearch {
+        air_supply: supply,
+        law,
+        free: map
+            .free
+            .iter()
+            .map(|&i| VARIABLES[i].key.to_string())
+            .collect(),
+        history: Vec::new(),
+        evaluations: 0,
+        best: None,
+        failure: None,
+    };
+    progress(&format!("searching {}", entry.label()));
     let obj = GatedObjective::new(study, profile, map.clone())
         .with_samples(samples)
         .with_progress(progress);
     let start_x = map.unit(&Design {
         assist_law: law,
+        air_supply: supply,
         ..*start_design
     });
     let result: Result<search::SearchResult, SearchError> = if map.free.is_empty() {
@@ -536,25 +648,13 @@ fn search_law<'a>(
     let result = match result {
         Ok(r) if obj.tuner.is_active() => {
             progress(&format!(
-                "{} law: retuning the controller gains around the best design",
-                law.name()
+                "{}: retuning the controller gains around the best design",
+                entry.label()
             ));
             obj.enable_tuning();
             Ok(codesign(&obj, r, ms, nm))
         }
         other => other,
-    };
-    let mut entry = LawSearch {
-        law,
-        free: map
-            .free
-            .iter()
-            .map(|&i| VARIABLES[i].key.to_string())
-            .collect(),
-        history: Vec::new(),
-        evaluations: 0,
-        best: None,
-        failure: None,
     };
     match result {
         Ok(r) => {

@@ -14,12 +14,15 @@ use crate::design::{Design, N_VARIABLES, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, BinResult, Evaluation};
 use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::model::control::ControlMode;
 use crate::params::gains::Gains;
 use crate::plant::{Ship, ShipError};
 use crate::profile::Profile;
 use crate::study::{DesignVar, Objective as Goal, Study};
-use crate::transient::{run, KeyFigures, Run, ScenarioSpec, TransientError, TransientLimit};
+use crate::transient::{
+    run, run_blower, KeyFigures, Run, ScenarioSpec, TransientError, TransientLimit,
+};
 
 /// A candidate is checked in transients when it beats the incumbent by more than this fraction;
 /// closer ones stay "pending" and the search's final best is checked at the end
@@ -31,15 +34,17 @@ pub const CHECK_MARGIN: f64 = 1e-3;
 /// local searches approach a bound asymptotically through their box transform).
 pub const BOUND_TOL: f64 = 1e-2;
 
-/// The continuous design variables of a study and the assist law of one search.
+/// The continuous design variables of a study and the assist law and air supply of one search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignMap {
     /// Bounds and start of each variable (SI: the rating in W), in [`VARIABLES`] order.
     pub vars: [DesignVar; N_VARIABLES],
     /// The assist law held by this search.
     pub law: AssistLaw,
+    /// The air supply held by this search (MODEL.md §7.2, §7.3).
+    pub supply: AirSupply,
     /// Indices of the free (not fixed) variables; the droop gain is fixed for the astatic law,
-    /// which does not use it.
+    /// which does not use it, and each source's variables for a supply without that source.
     pub free: Vec<usize>,
     /// The study's controller gains: every design of the map starts from them (the transient
     /// gate may retune the free ones, [`super::gains`]).
@@ -47,17 +52,23 @@ pub struct DesignMap {
 }
 
 impl DesignMap {
-    /// The map of `study` for assist law `law`.
+    /// The map of `study` for assist law `law` with the bleed as the air supply.
     pub fn new(study: &Study, law: AssistLaw) -> Self {
+        Self::with_supply(study, law, AirSupply::Bleed)
+    }
+
+    /// The map of `study` for assist law `law` and air supply `supply`.
+    pub fn with_supply(study: &Study, law: AssistLaw, supply: AirSupply) -> Self {
         let d = &study.design;
         let vars = VARIABLES.map(|v| *(v.space)(d));
         let free = (0..N_VARIABLES)
             .filter(|&i| !vars[i].fixed && vars[i].max > vars[i].min)
-            .filter(|&i| VARIABLES[i].used_by(law))
+            .filter(|&i| VARIABLES[i].used_by(law) && VARIABLES[i].used_by_supply(supply))
             .collect();
         DesignMap {
             vars,
             law,
+            supply,
             free,
             gains: Gains::of(&study.plant.controllers),
         }
@@ -75,7 +86,7 @@ impl DesignMap {
 
     /// The design at unit-box point `x`.
     pub fn design(&self, x: &[f64]) -> Design {
-        Design::from_values(self.values(x), self.law, self.gains)
+        Design::from_values(self.values(x), self.law, self.supply, self.gains)
     }
 
     /// The unit-box point of a design's free variables.
@@ -295,6 +306,38 @@ pub struct PlantObjective<'a> {
 
 /// The most demanding ALS-on bin: deepest draft first, then highest load of the ALS point.
 pub fn demanding_bin<'e>(eval: &'e Evaluation, profile: &Profile) -> Option<&'e BinResult> {
+    demanding_bin_where(eval, profile, |_| true)
+}
+
+/// The most demanding bin where `source` runs the ALS (as [`demanding_bin`]; MODEL.md §7.3: the
+/// hybrid is checked at the most demanding bin of each source).
+pub fn demanding_bin_of<'e>(
+    eval: &'e Evaluation,
+    profile: &Profile,
+    source: AirSupply,
+) -> Option<&'e BinResult> {
+    demanding_bin_where(eval, profile, |b| b.source == source)
+}
+
+/// The bins a design's transients are checked at: the most demanding ALS-on bin, and for the
+/// hybrid the most demanding of each source that runs (MODEL.md §7.3), bleed first.
+pub fn check_bins<'e>(eval: &'e Evaluation, profile: &Profile) -> Vec<&'e BinResult> {
+    if eval.design.air_supply == AirSupply::Hybrid {
+        [AirSupply::Bleed, AirSupply::Blower]
+            .into_iter()
+            .filter_map(|s| demanding_bin_of(eval, profile, s))
+            .collect()
+    } else {
+        demanding_bin(eval, profile).into_iter().collect()
+    }
+}
+
+/// [`demanding_bin`] among the bins `keep` selects.
+fn demanding_bin_where<'e>(
+    eval: &'e Evaluation,
+    profile: &Profile,
+    keep: impl Fn(&BinResult) -> bool,
+) -> Option<&'e BinResult> {
     let draft = |b: &BinResult| {
         profile
             .conditions
@@ -306,16 +349,20 @@ pub fn demanding_bin<'e>(eval: &'e Evaluation, profile: &Profile) -> Option<&'e 
         Some(Ok(p)) => p.load,
         _ => 0.0,
     };
-    eval.bins.iter().filter(|b| b.als_on).max_by(|a, b| {
-        draft(a)
-            .total_cmp(&draft(b))
-            .then(load(a).total_cmp(&load(b)))
-            .then(b.speed_kn.total_cmp(&a.speed_kn))
-    })
+    eval.bins
+        .iter()
+        .filter(|b| b.als_on && keep(b))
+        .max_by(|a, b| {
+            draft(a)
+                .total_cmp(&draft(b))
+                .then(load(a).total_cmp(&load(b)))
+                .then(b.speed_kn.total_cmp(&a.speed_kn))
+        })
 }
 
 /// The transient runs of `design` at `bin`: a switch-on/switch-off scenario (on at 20 s, off at
-/// 320 s, end 600 s, MODEL.md §4.5) in modes N and V, run in parallel.
+/// 320 s, end 600 s, MODEL.md §4.5) in modes N and V, run in parallel; with the source of the
+/// bin's ALS point (the blower's runs are named `blower_onoff_…`, MODEL.md §7.2).
 pub fn transient_runs(
     study: &Study,
     profile: &Profile,
@@ -337,8 +384,10 @@ pub fn transient_runs(
     [ControlMode::EngineSpeed, ControlMode::ShipSpeed]
         .par_iter()
         .map(|&mode| {
+            let blower = bin.source == AirSupply::Blower;
+            let prefix = if blower { "blower_" } else { "" };
             let spec = ScenarioSpec {
-                name: format!("onoff_{}", mode.name()),
+                name: format!("{prefix}onoff_{}", mode.name()),
                 mode,
                 law: design.assist_law,
                 speed: crate::units::kn_to_mps(bin.speed_kn),
@@ -347,7 +396,12 @@ pub fn transient_runs(
                 t_off: Some(320.0),
                 t_end: 600.0,
             };
-            run(&ship, &spec).map_err(|source| RunError::Stopped {
+            let result = if blower {
+                run_blower(&ship, &spec)
+            } else {
+                run(&ship, &spec)
+            };
+            result.map_err(|source| RunError::Stopped {
                 run: spec.name.clone(),
                 source,
             })
@@ -392,6 +446,34 @@ pub fn transient_checks(
     checks
 }
 
+/// The transient checks of `design` at `bins` ([`transient_checks`] at each, joined: the first
+/// bin names the condition and speed); none to check passes.
+pub fn checks_at(
+    study: &Study,
+    profile: &Profile,
+    design: &Design,
+    bins: &[&BinResult],
+) -> TransientChecks {
+    let mut all = TransientChecks {
+        condition: String::new(),
+        speed_kn: 0.0,
+        runs: Vec::new(),
+        passed: true,
+        violated: Vec::new(),
+    };
+    for (i, bin) in bins.iter().enumerate() {
+        let c = transient_checks(study, profile, design, bin);
+        if i == 0 {
+            all.condition = c.condition;
+            all.speed_kn = c.speed_kn;
+        }
+        all.runs.extend(c.runs);
+        all.violated.extend(c.violated);
+    }
+    all.passed = all.violated.is_empty();
+    all
+}
+
 impl<'a> PlantObjective<'a> {
     /// The objective of `study` over `profile` for the variables and law of `map`.
     pub fn new(study: &'a Study, profile: &'a Profile, map: DesignMap) -> Self {
@@ -422,8 +504,7 @@ impl<'a> PlantObjective<'a> {
         );
         let t = totals(&eval, s.fuel.carbon_factor);
         let econ = &s.economics;
-        let capital =
-            econ.capital_cost(s.plant.air.length, design.d_pipe_m, design.assist_rating_w);
+        let capital = design.capital_usd(s);
         let kpis = DesignKpis {
             design: *design,
             fuel_saved_t: t.fuel_saved_t,
@@ -439,21 +520,18 @@ impl<'a> PlantObjective<'a> {
         (kpis, eval)
     }
 
-    /// The transient checks of `design` at the most demanding ALS-on bin of its evaluation; a
-    /// design that never runs the ALS has nothing to check and passes.
+    /// The transient checks of `design` at the most demanding ALS-on bin of its evaluation (for
+    /// the hybrid, at each source's, [`check_bins`]); a design that never runs the ALS has
+    /// nothing to check and passes.
     /// In a robust search, also at the sample that defines the design's quantile
     /// ([`super::robust::SampleSet::sample_checks`]).
     pub(crate) fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
-        let nominal = match demanding_bin(eval, self.profile) {
-            Some(bin) => transient_checks(self.study, self.profile, design, bin),
-            None => TransientChecks {
-                condition: String::new(),
-                speed_kn: 0.0,
-                runs: Vec::new(),
-                passed: true,
-                violated: Vec::new(),
-            },
-        };
+        let nominal = checks_at(
+            self.study,
+            self.profile,
+            design,
+            &check_bins(eval, self.profile),
+        );
         match self.samples {
             Some(s) => s.sample_checks(design, nominal),
             None => nominal,

@@ -397,6 +397,7 @@ pub fn design_json(d: &Design) -> Value {
         m.insert(v.key.into(), json!(v.to_file((v.get)(d))));
     }
     m.insert("assist_law".into(), json!(d.assist_law.name()));
+    m.insert("air_supply".into(), json!(d.air_supply.name()));
     for g in &crate::params::gains::GAINS {
         m.insert(g.key.into(), json!((g.get)(&d.gains)));
     }

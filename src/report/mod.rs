@@ -20,6 +20,7 @@ pub mod outdir;
 pub mod provenance;
 pub mod regulation_section;
 pub mod ship_section;
+pub mod supply_section;
 pub mod table;
 pub mod transient_report;
 pub mod uncertainty_figures;

@@ -23,11 +23,13 @@ use crate::study::Study;
 use crate::transient::Run;
 
 /// Short symbols and units of the design variables, for titles.
-const SYMBOLS: [(&str, &str); 4] = [
+const SYMBOLS: [(&str, &str); N_VARIABLES] = [
     ("d_p", "m"),
     ("β_lim", "-"),
     ("W_as,max", "kW"),
     ("K_d", "W/Pa"),
+    ("β_bl", "-"),
+    ("W_bl,max", "kW"),
 ];
 
 /// A series of one style.
@@ -69,6 +71,7 @@ pub(crate) fn figures(
     list.extend(pareto(outcome, ex, dir)?);
     list.push(saving_vs_speed(outcome, dir)?);
     list.extend(super::uncertainty_figures::cdf_figure(outcome, dir)?);
+    list.extend(super::supply_section::saving_by_supply(outcome, dir)?);
     list.extend(tornados(outcome, &ex.sensitivity, dir)?);
     let runs: Vec<&Run> = ex.transient_runs.iter().collect();
     let condition = ex

@@ -98,6 +98,12 @@ pub fn summary_json(
         }
         obj.insert("resistance".into(), super::ship_section::ship_json(study));
         obj.insert("excluded".into(), json!(outcome.best_eval.exclusions()));
+        if super::supply_section::compares(outcome) {
+            obj.insert(
+                "air_supplies".into(),
+                super::supply_section::supplies_json(outcome, study.optimiser.objective),
+            );
+        }
         if let Some(r) = super::uncertainty_section::robust_json(study, outcome) {
             obj.insert("robust".into(), r);
         }
@@ -140,6 +146,7 @@ fn summary_core(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explor
             "npv_usd": outcome.start.npv_usd,
         },
         "searches": outcome.searches.iter().map(|s| json!({
+            "air_supply": s.air_supply.name(),
             "assist_law": s.law.name(),
             "free": s.free,
             "evaluations": s.evaluations,
@@ -311,9 +318,12 @@ fn nominal_verdict(study: &Study, outcome: &Outcome, credit: Option<&RegulatoryC
     } else {
         String::new()
     };
+    let supplies = super::supply_section::verdict_sentence(outcome, study.optimiser.objective)
+        .map(|s| format!(" {s}"));
     format!(
-        "{saves}{economics}{}{}",
+        "{saves}{economics}{}{}{}",
         carbon.unwrap_or_default(),
+        supplies.unwrap_or_default(),
         credit.map(verdict_sentence).unwrap_or_default()
     )
 }
@@ -338,6 +348,10 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     }
     m.push_str(&optimum_md(outcome, ex));
     m.push_str(&super::uncertainty_section::uncertainty_md(study, outcome));
+    m.push_str(&super::supply_section::supplies_md(
+        outcome,
+        study.optimiser.objective,
+    ));
     m.push_str(&bins_md(&outcome.best_eval));
     m.push_str(&super::ship_section::ship_md(study, profile));
     m.push_str(&emissions_md(
@@ -480,9 +494,14 @@ fn searches_md(outcome: &Outcome) -> String {
     let mut m = String::new();
     m.push_str("\n## Searches\n\n| assist law | free variables | designs evaluated | best fuel saved [t/yr] | note |\n|---|---|---|---|---|\n");
     for s in &outcome.searches {
+        let name = if super::supply_section::compares(outcome) {
+            s.label()
+        } else {
+            s.law.name().to_string()
+        };
         m.push_str(&format!(
             "| {} | {} | {} | {} | {} |\n",
-            s.law.name(),
+            name,
             s.free.join(", "),
             s.evaluations,
             fmt_opt(s.best.as_ref().map(|b| b.fuel_saved_t), 1),

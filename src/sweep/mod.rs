@@ -36,7 +36,7 @@ use crate::design::Design;
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::model::control::ControlMode;
-use crate::optimise::problem::{demanding_bin, transient_checks};
+use crate::optimise::problem::{check_bins, checks_at};
 use crate::params::Plant;
 use crate::profile::Profile;
 use crate::study::Study;
@@ -201,10 +201,14 @@ fn transient_verdict(
     design: &Design,
     evals: &[&Evaluation],
 ) -> (String, Option<bool>) {
-    match evals.iter().find_map(|e| demanding_bin(e, profile)) {
+    let bins = evals
+        .iter()
+        .map(|e| check_bins(e, profile))
+        .find(|b| !b.is_empty());
+    match bins {
         None => ("not needed: the ALS never runs".into(), None),
-        Some(bin) => {
-            let c = transient_checks(study, profile, design, bin);
+        Some(bins) => {
+            let c = checks_at(study, profile, design, &bins);
             if c.passed {
                 ("passed".into(), Some(true))
             } else {
@@ -241,11 +245,7 @@ fn design_rows(
         ("not checked".to_string(), None)
     };
     let econ = &study.economics;
-    let capital = econ.capital_cost(
-        study.plant.air.length,
-        design.d_pipe_m,
-        design.assist_rating_w,
-    );
+    let capital = design.capital_usd(study);
     ctx.samples
         .iter()
         .enumerate()

@@ -10,6 +10,7 @@ use serde::Serialize;
 use super::rows::Row;
 use super::spec::SpecRecord;
 use crate::design::{variables_text, VariableColumns, VariableKeys, N_VARIABLES};
+use crate::model::blower::AirSupply;
 use crate::report::table::serialize::nullable_bool;
 use crate::report::table::{frame_of, write_table_with_metadata};
 use crate::report::OutputError;
@@ -103,9 +104,10 @@ impl DesignView {
         self.values.0
     }
 
-    /// The design values in running text ([`variables_text`]).
+    /// The design values in running text ([`variables_text`]), those of the bleed and assist
+    /// (a sweep's designs keep the blower's values at their start).
     pub fn variables_text(&self) -> String {
-        variables_text(&self.values.0)
+        variables_text(&self.values.0, AirSupply::Bleed)
     }
 }
 

@@ -179,7 +179,11 @@ fn number(text: &str, what: &str) -> Result<f64, String> {
 
 /// Parses `--design-grid` (`KEY=lo:hi:count,…`) against the study's `[design]` ranges.
 pub fn parse_grid(text: &str, study: &Study) -> Result<Vec<GridAxis>, String> {
-    let map = DesignMap::new(study, study.design.assist_law.start);
+    let map = DesignMap::with_supply(
+        study,
+        study.design.assist_law.start,
+        study.design.air_supply.start,
+    );
     let mut axes: Vec<GridAxis> = Vec::new();
     for item in text.split(',') {
         let flag = format!("--design-grid {item}");
@@ -334,7 +338,11 @@ impl SweepSpec {
     /// Every design of the sweep, in sample order: the study's start design with the grid's or
     /// the sample's values (SI) in place, the study's start assist law and controller gains.
     pub fn designs(&self, study: &Study) -> Vec<Design> {
-        let map = DesignMap::new(study, study.design.assist_law.start);
+        let map = DesignMap::with_supply(
+            study,
+            study.design.assist_law.start,
+            study.design.air_supply.start,
+        );
         let unit_points = match &self.designs {
             DesignSet::Grid(axes) => return grid_designs(&map, axes),
             DesignSet::Sobol(n) => sobol::points(map.free.len(), *n),
@@ -434,12 +442,7 @@ impl SweepSpec {
 fn grid_designs(map: &DesignMap, axes: &[GridAxis]) -> Vec<Design> {
     let total: usize = axes.iter().map(|a| a.count).product();
     let start = map.design(&vec![0.0; map.free.len()]);
-    let base = [
-        map.vars[0].start,
-        map.vars[1].start,
-        map.vars[2].start,
-        map.vars[3].start,
-    ];
+    let base = map.vars.map(|d| d.start);
     (0..total)
         .map(|mut i| {
             let mut v = base;
@@ -453,7 +456,7 @@ fn grid_designs(map: &DesignMap, axes: &[GridAxis]) -> Vec<Design> {
                 };
                 v[a.var] = x * VARIABLES[a.var].si_per_file();
             }
-            Design::from_values(v, start.assist_law, start.gains)
+            Design::from_values(v, start.assist_law, start.air_supply, start.gains)
         })
         .collect()
 }

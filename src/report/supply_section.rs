@@ -1,0 +1,277 @@
+//! The comparison of the air supplies in the optimisation report (MODEL.md §7.2, §7.3): per
+//! supply its best design, fuel saved, capital, NPV and hours on; per bin which source runs and
+//! why; the verdict's sentence naming the best supply and its lead; the figure of the saving per
+//! speed bin of each supply's optimum. A study with one supply (bleed only) gets none of it.
+
+use std::path::Path;
+
+use serde_json::{json, Value};
+
+use super::atomic::OutputError;
+use super::evaluation_figures::{condition_names, saving_series};
+use super::figure::{render, Colour, Figure, Marker, Panel};
+use crate::evaluate::{BinResult, Evaluation};
+use crate::model::blower::AirSupply;
+use crate::optimise::{Outcome, SupplyBest};
+use crate::plant::steady::{Limit, SteadyError, SteadyPoint};
+use crate::study::Objective as Goal;
+
+/// Whether the report compares supplies: the study searched more than one.
+pub fn compares(outcome: &Outcome) -> bool {
+    outcome.supplies.len() > 1
+}
+
+/// The supplies, the optimum's first (it won, after the capital tie-break among designs within
+/// the tie tolerance of the best), then the others by their objective (the earlier in the
+/// study's order on ties).
+fn ranked(outcome: &Outcome, goal: Goal) -> Vec<&SupplyBest> {
+    let won = outcome.best.design.air_supply;
+    let mut r: Vec<&SupplyBest> = outcome.supplies.iter().collect();
+    r.sort_by(|a, b| {
+        (b.supply == won)
+            .cmp(&(a.supply == won))
+            .then(b.best.objective(goal).total_cmp(&a.best.objective(goal)))
+    });
+    r
+}
+
+/// A value of the objective with its unit: "100.0 t/yr" or "-642,182 USD".
+fn objective_text(goal: Goal, v: f64) -> String {
+    match goal {
+        Goal::FuelSaving => format!("{v:.1} t/yr"),
+        Goal::NetPresentValue => format!("{} USD", thousands(v)),
+    }
+}
+
+/// `x` rounded to a whole number with thousands separators.
+fn thousands(x: f64) -> String {
+    super::bins_section::group_thousands(&format!("{x:.0}"))
+}
+
+/// The verdict's sentence on the supplies: which is best and by how much it beats each other
+/// one on the objective; `None` with one supply.
+pub fn verdict_sentence(outcome: &Outcome, goal: Goal) -> Option<String> {
+    if !compares(outcome) {
+        return None;
+    }
+    let r = ranked(outcome, goal);
+    let best = r[0];
+    let others: Vec<String> = r[1..]
+        .iter()
+        .map(|o| {
+            format!(
+                "{} by {} ({})",
+                o.supply,
+                objective_text(goal, best.best.objective(goal) - o.best.objective(goal)),
+                objective_text(goal, o.best.objective(goal))
+            )
+        })
+        .collect();
+    Some(format!(
+        "Of the air supplies the {} is best ({}), ahead of the {}.",
+        best.supply,
+        objective_text(goal, best.best.objective(goal)),
+        others.join(" and the ")
+    ))
+}
+
+/// One line per supply for the terminal and the markdown list: design, fuel saved, capital, NPV,
+/// hours on.
+pub fn supply_lines(outcome: &Outcome) -> Vec<String> {
+    outcome
+        .supplies
+        .iter()
+        .map(|s| {
+            let k = &s.best;
+            format!(
+                "{}: {} — {:.1} t/yr ({:.3} %), capital {:.0} USD, NPV {:.0} USD, ALS on {:.0} h/yr",
+                s.supply,
+                design_text(s),
+                k.fuel_saved_t,
+                100.0 * k.net_saving,
+                k.capital_usd,
+                k.npv_usd,
+                k.als_on_hours
+            )
+        })
+        .collect()
+}
+
+/// A supply's best design in words: the law where it has the assist, then its variables.
+fn design_text(s: &SupplyBest) -> String {
+    let d = &s.best.design;
+    if s.supply.has_bleed() {
+        format!("{} law, {}", d.assist_law.name(), d.variables_text())
+    } else {
+        d.variables_text()
+    }
+}
+
+/// Why a source of a bin runs or not, in words: "saves 3.21 %", "valve_pressure", "saves no
+/// fuel", "not solved".
+fn why(point: Option<&Result<SteadyPoint, SteadyError>>) -> String {
+    match point {
+        Some(Ok(p)) if !p.violated.is_empty() => Limit::names(&p.violated).join(", "),
+        Some(Ok(p)) if p.net_saving <= 0.0 => "saves no fuel".into(),
+        Some(Ok(p)) => format!("saves {:.2} %", 100.0 * p.net_saving),
+        Some(Err(_)) => "not solved".into(),
+        None => "no ALS air".into(),
+    }
+}
+
+/// Which source runs in `b` and why, for the supply `supply`'s optimum.
+pub fn bin_source_text(supply: AirSupply, b: &BinResult) -> String {
+    if b.is_outside_envelope() {
+        return "outside the engine envelope".into();
+    }
+    let this = why(b.als.as_ref());
+    let lead = if b.als_on {
+        format!("{} on, {this}", b.source)
+    } else {
+        format!("off: {this}")
+    };
+    match (&b.other, supply) {
+        (Some(o), AirSupply::Hybrid) => format!("{lead}; {}: {}", o.source, why(Some(&o.point))),
+        _ => lead,
+    }
+}
+
+/// The markdown section: the comparison table and, per bin, which source runs and why.
+pub fn supplies_md(outcome: &Outcome, goal: Goal) -> String {
+    if !compares(outcome) {
+        return String::new();
+    }
+    let mut m = String::from(
+        "\n## Air supplies compared\n\nThe best design of each air supply (MODEL.md §7.2, §7.3), each from its own searches; the hybrid fits both sources on one pipe and runs, per bin, the feasible one that saves more.\n\n| air supply | best design | fuel saved [t/yr] | net saving [%] | capital [USD] | NPV [USD] | ALS on [h/yr] |\n|---|---|---|---|---|---|---|\n",
+    );
+    for s in &outcome.supplies {
+        let k = &s.best;
+        m.push_str(&format!(
+            "| {} | {} | {:.1} | {:.3} | {} | {} | {:.0} |\n",
+            s.supply,
+            design_text(s),
+            k.fuel_saved_t,
+            100.0 * k.net_saving,
+            thousands(k.capital_usd),
+            thousands(k.npv_usd),
+            k.als_on_hours
+        ));
+    }
+    if let Some(v) = verdict_sentence(outcome, goal) {
+        m.push_str(&format!("\n{v}\n"));
+    }
+    m.push_str("\nPer bin, which source runs at each supply's optimum and why (the limit an ALS point breaks, or its saving):\n\n| condition | speed [kn] | hours [h/yr] |");
+    for s in &outcome.supplies {
+        m.push_str(&format!(" {} |", s.supply));
+    }
+    m.push_str("\n|---|---|---|");
+    m.push_str(&"---|".repeat(outcome.supplies.len()));
+    m.push('\n');
+    let first = &outcome.supplies[0].eval;
+    for (i, b) in first.bins.iter().enumerate() {
+        m.push_str(&format!(
+            "| {} | {:.1} | {:.0} |",
+            b.condition, b.speed_kn, b.hours
+        ));
+        for s in &outcome.supplies {
+            let text = s
+                .eval
+                .bins
+                .get(i)
+                .map_or(String::new(), |b| bin_source_text(s.supply, b));
+            m.push_str(&format!(" {text} |"));
+        }
+        m.push('\n');
+    }
+    m
+}
+
+/// The comparison for summary.json: one object per supply, with its per-bin sources.
+pub fn supplies_json(outcome: &Outcome, goal: Goal) -> Value {
+    if !compares(outcome) {
+        return Value::Null;
+    }
+    let rows: Vec<Value> = outcome
+        .supplies
+        .iter()
+        .map(|s| {
+            let k = &s.best;
+            json!({
+                "air_supply": s.supply.name(),
+                "design": super::evaluation::design_json(&k.design),
+                "fuel_saved_t_per_yr": k.fuel_saved_t,
+                "net_saving": k.net_saving,
+                "capital_usd": k.capital_usd,
+                "npv": k.npv_usd,
+                "als_on_hours": k.als_on_hours,
+                "bins": s.eval.bins.iter().map(|b| json!({
+                    "condition": b.condition,
+                    "V_kn": b.speed_kn,
+                    "als_on": b.als_on,
+                    "source": b.als_on.then(|| b.source.name()),
+                    "why": bin_source_text(s.supply, b),
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "supplies": rows,
+        "best": ranked(outcome, goal)[0].supply.name(),
+        "verdict": verdict_sentence(outcome, goal),
+    })
+}
+
+/// The figure `saving_by_supply`: the net saving per speed bin of each supply's optimum, one
+/// panel per condition (steps over the ALS-on bins, off bins marked by why); `None` with one
+/// supply.
+pub fn saving_by_supply(
+    outcome: &Outcome,
+    dir: &Path,
+) -> Result<Option<(String, String)>, OutputError> {
+    if !compares(outcome) {
+        return Ok(None);
+    }
+    let evals: Vec<(&Evaluation, AirSupply)> = outcome
+        .supplies
+        .iter()
+        .map(|s| (&s.eval, s.supply))
+        .collect();
+    let markers = [Marker::Circle, Marker::Square, Marker::Triangle];
+    let panels: Vec<Panel> = condition_names(&outcome.best_eval)
+        .iter()
+        .map(|c| Panel {
+            title: c.clone(),
+            x_label: "ship speed [kn]".into(),
+            y_label: "net fuel saving [%]".into(),
+            series: evals
+                .iter()
+                .enumerate()
+                .flat_map(|(i, (eval, supply))| {
+                    saving_series(
+                        eval,
+                        c,
+                        &format!("{supply} optimum"),
+                        Colour::Palette(i),
+                        markers[i % markers.len()],
+                    )
+                })
+                .collect(),
+            y_range: None,
+        })
+        .collect();
+    let cols = panels.len().max(1);
+    render(
+        &Figure {
+            title: "Net fuel saving per speed bin at each air supply's optimum".into(),
+            panels,
+            layout: (1, cols),
+            size: (1800, 800),
+        },
+        dir,
+        "saving_by_supply",
+    )?;
+    Ok(Some((
+        "saving_by_supply".into(),
+        "Saving vs speed at the optimum of each air supply: bleed, blower, hybrid (steps over ALS-on bins; off bins marked by why)".into(),
+    )))
+}
