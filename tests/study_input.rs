@@ -639,6 +639,20 @@ fn wrong_type_names_the_expected_type() {
     );
 }
 
+/// A number where a string belongs is echoed as the file wrote it, never in serde's full
+/// rendering (1e-310 as 310 digits, found by the random-mutation run).
+#[test]
+fn wrong_type_number_is_not_expanded() {
+    for value in ["1e-310", "-1e308", "5e-324"] {
+        let text = edit(&shipped_text(), "name = \"MDO\"", &format!("name = {value}"));
+        let e = refuse(&text).to_string();
+        assert!(
+            e.ends_with(&format!("fuel.name = {value}: allowed: a string (found floating point)")),
+            "{e}"
+        );
+    }
+}
+
 #[test]
 fn negative_propeller_diameter() {
     refuse_edit(

@@ -230,7 +230,7 @@ fn p10_from_64_samples_agrees_with_256() {
         assist_rating_w: 220.2e3,
         droop_gain_w_per_pa: 7.17,
         assist_law: AssistLaw::Droop,
-        gains: Design::start(&s64).gains,
+        ..Design::start(&s64)
     };
     let fuel = |s: &Study| -> Vec<f64> {
         let set = SampleSet::build(s, &p).unwrap().unwrap();
@@ -278,7 +278,7 @@ fn a_design_margin_is_kept_at_every_als_on_bin() {
         assist_rating_w: 220.2e3,
         droop_gain_w_per_pa: 7.17,
         assist_law: AssistLaw::Droop,
-        gains: Design::start(&s).gains,
+        ..Design::start(&s)
     };
     let eval = |s: &Study| airlube::evaluate::evaluate(&s.plant, &p, &design, s.optimiser.policy);
     let (demanding, free) = (eval(&s), eval(&nominal));

@@ -481,11 +481,15 @@ fn search(
     let mut objectives: Vec<GatedObjective> = Vec::new();
     let mut best: Option<(DesignKpis, usize)> = None;
     for (supply, law) in searches_of(study) {
+        let from = match supply {
+            AirSupply::Hybrid => hybrid_start(&start_design, &searches, law),
+            _ => start_design,
+        };
         let (entry, obj) = search_law(
             (study, profile, samples),
             progress,
             (supply, law),
-            &start_design,
+            &from,
             (ms, nm),
         );
         if let Some(k) = &entry.best {
@@ -599,6 +603,43 @@ fn supply_bests(
         .collect()
 }
 
+/// The start of a hybrid search of assist law `law`: the bleed variables of the bleed search's
+/// best design of that law and the blower variables of the blower search's best, on the larger
+/// of their pipes — a designer fits both optimised sources on one pipe first, and a start that
+/// holds both optima lets the search keep the better source of every bin (MODEL.md §7.3). A
+/// source not yet searched (or that found nothing) keeps the study's start values. The gains
+/// are those a source's optimum was retuned to (the blower's first: its flow loop and the
+/// speed loop it disturbs are what the co-design retunes), else the study's; the hybrid's own
+/// co-design retunes them again around its best.
+fn hybrid_start(start: &Design, searches: &[LawSearch], law: AssistLaw) -> Design {
+    let best_of = |supply: AirSupply, law: Option<AssistLaw>| {
+        searches
+            .iter()
+            .filter(|s| s.air_supply == supply && law.is_none_or(|l| s.law == l))
+            .find_map(|s| s.best.as_ref().map(|k| k.design))
+    };
+    let mut d = *start;
+    if let Some(b) = best_of(AirSupply::Bleed, Some(law)) {
+        d.d_pipe_m = b.d_pipe_m;
+        d.bleed_limit = b.bleed_limit;
+        d.assist_rating_w = b.assist_rating_w;
+        d.droop_gain_w_per_pa = b.droop_gain_w_per_pa;
+    }
+    let bleed_gains = best_of(AirSupply::Bleed, Some(law)).map(|b| b.gains);
+    if let Some(b) = best_of(AirSupply::Blower, None) {
+        d.d_pipe_m = d.d_pipe_m.max(b.d_pipe_m);
+        d.blower_flow_frac = b.blower_flow_frac;
+        d.blower_rating_w = b.blower_rating_w;
+    }
+    let blower_gains = best_of(AirSupply::Blower, None).map(|b| b.gains);
+    d.gains = [blower_gains, bleed_gains]
+        .into_iter()
+        .flatten()
+        .find(|g| *g != start.gains)
+        .unwrap_or(start.gains);
+    d
+}
+
 /// The search of one assist law from the start design (the multi-start, or the start design
 /// alone when no variable is free), with the controller gains retuned around its best when the
 /// study frees them; the best design confirmed by its transient checks.
@@ -609,7 +650,10 @@ fn search_law<'a>(
     start_design: &Design,
     (ms, nm): (MultiStartSettings, NmSettings),
 ) -> (LawSearch, GatedObjective<'a>) {
-    let map = DesignMap::with_supply(study, law, supply);
+    let map = DesignMap {
+        gains: start_design.gains,
+        ..DesignMap::with_supply(study, law, supply)
+    };
     let mut entry = LawSearch {
         air_supply: supply,
         law,

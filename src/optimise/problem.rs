@@ -46,8 +46,9 @@ pub struct DesignMap {
     /// Indices of the free (not fixed) variables; the droop gain is fixed for the astatic law,
     /// which does not use it, and each source's variables for a supply without that source.
     pub free: Vec<usize>,
-    /// The study's controller gains: every design of the map starts from them (the transient
-    /// gate may retune the free ones, [`super::gains`]).
+    /// The controller gains every design of the map starts from: the study's, or for a hybrid
+    /// search those its start took from a source's optimum (the transient gate may retune the
+    /// free ones, [`super::gains`]).
     pub gains: Gains,
 }
 

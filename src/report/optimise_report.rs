@@ -101,7 +101,7 @@ pub fn summary_json(
         if super::supply_section::compares(outcome) {
             obj.insert(
                 "air_supplies".into(),
-                super::supply_section::supplies_json(outcome, study.optimiser.objective),
+                super::supply_section::supplies_json(outcome, &study.optimiser),
             );
         }
         if let Some(r) = super::uncertainty_section::robust_json(study, outcome) {
@@ -318,7 +318,7 @@ fn nominal_verdict(study: &Study, outcome: &Outcome, credit: Option<&RegulatoryC
     } else {
         String::new()
     };
-    let supplies = super::supply_section::verdict_sentence(outcome, study.optimiser.objective)
+    let supplies = super::supply_section::verdict_sentence(outcome, &study.optimiser)
         .map(|s| format!(" {s}"));
     format!(
         "{saves}{economics}{}{}{}",
@@ -348,10 +348,7 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     }
     m.push_str(&optimum_md(outcome, ex));
     m.push_str(&super::uncertainty_section::uncertainty_md(study, outcome));
-    m.push_str(&super::supply_section::supplies_md(
-        outcome,
-        study.optimiser.objective,
-    ));
+    m.push_str(&super::supply_section::supplies_md(outcome, &study.optimiser));
     m.push_str(&bins_md(&outcome.best_eval));
     m.push_str(&super::ship_section::ship_md(study, profile));
     m.push_str(&emissions_md(

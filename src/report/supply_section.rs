@@ -8,13 +8,13 @@ use std::path::Path;
 use serde_json::{json, Value};
 
 use super::atomic::OutputError;
-use super::evaluation_figures::{condition_names, saving_series};
-use super::figure::{render, Colour, Figure, Marker, Panel};
-use crate::evaluate::{BinResult, Evaluation};
+use super::evaluation_figures::{condition_names, saving_figure, saving_series};
+use super::figure::{render, Colour, Figure, Marker, Panel, Series};
+use crate::evaluate::BinResult;
 use crate::model::blower::AirSupply;
-use crate::optimise::{Outcome, SupplyBest};
+use crate::optimise::{Outcome, SupplyBest, TIE_TOLERANCE};
 use crate::plant::steady::{Limit, SteadyError, SteadyPoint};
-use crate::study::Objective as Goal;
+use crate::study::{Objective as Goal, OptimiserSettings};
 
 /// Whether the report compares supplies: the study searched more than one.
 pub fn compares(outcome: &Outcome) -> bool {
@@ -35,11 +35,17 @@ fn ranked(outcome: &Outcome, goal: Goal) -> Vec<&SupplyBest> {
     r
 }
 
-/// A value of the objective with its unit: "100.0 t/yr" or "-642,182 USD".
-fn objective_text(goal: Goal, v: f64) -> String {
-    match goal {
-        Goal::FuelSaving => format!("{v:.1} t/yr"),
+/// A value of the objective with its unit: "100.0 t/yr", "-642,182 USD", or for the robust
+/// objective its quantity's unit and quantile: "91.3 t/yr at P10".
+fn objective_text(o: &OptimiserSettings, v: f64) -> String {
+    let text = match o.nominal_objective() {
         Goal::NetPresentValue => format!("{} USD", thousands(v)),
+        _ => format!("{v:.1} t/yr"),
+    };
+    if o.objective == Goal::Robust {
+        format!("{text} at P{:.0}", 100.0 * o.quantile)
+    } else {
+        text
     }
 }
 
@@ -50,29 +56,53 @@ fn thousands(x: f64) -> String {
 
 /// The verdict's sentence on the supplies: which is best and by how much it beats each other
 /// one on the objective; `None` with one supply.
-pub fn verdict_sentence(outcome: &Outcome, goal: Goal) -> Option<String> {
+pub fn verdict_sentence(outcome: &Outcome, o: &OptimiserSettings) -> Option<String> {
     if !compares(outcome) {
         return None;
     }
+    let goal = o.objective;
     let r = ranked(outcome, goal);
     let best = r[0];
-    let others: Vec<String> = r[1..]
+    let lead = best.best.objective(goal);
+    let (level, behind): (Vec<&&SupplyBest>, Vec<&&SupplyBest>) = r[1..].iter().partition(|other| {
+        (lead - other.best.objective(goal)).abs() <= TIE_TOLERANCE * lead.abs()
+    });
+    let behind: Vec<String> = behind
         .iter()
-        .map(|o| {
+        .map(|other| {
             format!(
-                "{} by {} ({})",
-                o.supply,
-                objective_text(goal, best.best.objective(goal) - o.best.objective(goal)),
-                objective_text(goal, o.best.objective(goal))
+                "the {} by {} ({})",
+                other.supply,
+                objective_text(o, lead - other.best.objective(goal)),
+                objective_text(o, other.best.objective(goal))
             )
         })
         .collect();
-    Some(format!(
-        "Of the air supplies the {} is best ({}), ahead of the {}.",
+    let level: Vec<String> = level
+        .iter()
+        .map(|other| {
+            format!(
+                "level with the {} within {:.2} % ({}) at {} USD less capital",
+                other.supply,
+                100.0 * TIE_TOLERANCE,
+                objective_text(o, other.best.objective(goal)),
+                thousands(other.best.capital_usd - best.best.capital_usd)
+            )
+        })
+        .collect();
+    let mut text = format!(
+        "Of the air supplies the {} is best ({})",
         best.supply,
-        objective_text(goal, best.best.objective(goal)),
-        others.join(" and the ")
-    ))
+        objective_text(o, lead)
+    );
+    if !level.is_empty() {
+        text.push_str(&format!(", {}", level.join(" and ")));
+    }
+    if !behind.is_empty() {
+        text.push_str(&format!(", ahead of {}", behind.join(" and ")));
+    }
+    text.push('.');
+    Some(text)
 }
 
 /// One line per supply for the terminal and the markdown list: design, fuel saved, capital, NPV,
@@ -137,7 +167,7 @@ pub fn bin_source_text(supply: AirSupply, b: &BinResult) -> String {
 }
 
 /// The markdown section: the comparison table and, per bin, which source runs and why.
-pub fn supplies_md(outcome: &Outcome, goal: Goal) -> String {
+pub fn supplies_md(outcome: &Outcome, o: &OptimiserSettings) -> String {
     if !compares(outcome) {
         return String::new();
     }
@@ -157,7 +187,7 @@ pub fn supplies_md(outcome: &Outcome, goal: Goal) -> String {
             k.als_on_hours
         ));
     }
-    if let Some(v) = verdict_sentence(outcome, goal) {
+    if let Some(v) = verdict_sentence(outcome, o) {
         m.push_str(&format!("\n{v}\n"));
     }
     m.push_str("\nPer bin, which source runs at each supply's optimum and why (the limit an ALS point breaks, or its saving):\n\n| condition | speed [kn] | hours [h/yr] |");
@@ -187,7 +217,7 @@ pub fn supplies_md(outcome: &Outcome, goal: Goal) -> String {
 }
 
 /// The comparison for summary.json: one object per supply, with its per-bin sources.
-pub fn supplies_json(outcome: &Outcome, goal: Goal) -> Value {
+pub fn supplies_json(outcome: &Outcome, o: &OptimiserSettings) -> Value {
     if !compares(outcome) {
         return Value::Null;
     }
@@ -216,13 +246,13 @@ pub fn supplies_json(outcome: &Outcome, goal: Goal) -> Value {
         .collect();
     json!({
         "supplies": rows,
-        "best": ranked(outcome, goal)[0].supply.name(),
-        "verdict": verdict_sentence(outcome, goal),
+        "best": ranked(outcome, o.objective)[0].supply.name(),
+        "verdict": verdict_sentence(outcome, o),
     })
 }
 
 /// The figure `saving_by_supply`: the net saving per speed bin of each supply's optimum, one
-/// panel per condition (steps over the ALS-on bins, off bins marked by why); `None` with one
+/// panel per condition (steps over the ALS-on bins; why a bin is off is the per-bin table's); `None` with one
 /// supply.
 pub fn saving_by_supply(
     outcome: &Outcome,
@@ -231,47 +261,46 @@ pub fn saving_by_supply(
     if !compares(outcome) {
         return Ok(None);
     }
-    let evals: Vec<(&Evaluation, AirSupply)> = outcome
-        .supplies
+    let markers = [Marker::Square, Marker::Circle, Marker::Triangle];
+    let speeds: Vec<f64> = outcome.best_eval.bins.iter().map(|b| b.speed_kn).collect();
+    let names = condition_names(&outcome.best_eval);
+    let panels: Vec<Panel> = names
         .iter()
-        .map(|s| (&s.eval, s.supply))
-        .collect();
-    let markers = [Marker::Circle, Marker::Square, Marker::Triangle];
-    let panels: Vec<Panel> = condition_names(&outcome.best_eval)
-        .iter()
-        .map(|c| Panel {
-            title: c.clone(),
-            x_label: "ship speed [kn]".into(),
-            y_label: "net fuel saving [%]".into(),
-            series: evals
+        .map(|c| {
+            let achieved: Vec<Series> = outcome
+                .supplies
                 .iter()
                 .enumerate()
-                .flat_map(|(i, (eval, supply))| {
-                    saving_series(
-                        eval,
+                .flat_map(|(j, s)| {
+                    let (a, _) = saving_series(
+                        &s.eval,
                         c,
-                        &format!("{supply} optimum"),
-                        Colour::Palette(i),
-                        markers[i % markers.len()],
-                    )
+                        &format!("{} optimum", s.supply),
+                        Colour::Palette(j),
+                        markers[j % markers.len()],
+                    );
+                    a
                 })
-                .collect(),
-            y_range: None,
+                .collect();
+            let mut panel = saving_figure(String::new(), achieved, Vec::new(), &speeds, (0, 0))
+                .panels
+                .remove(0);
+            panel.title = format!("{c}: net fuel saving of the ALS-on bins");
+            panel
         })
         .collect();
-    let cols = panels.len().max(1);
     render(
         &Figure {
             title: "Net fuel saving per speed bin at each air supply's optimum".into(),
+            layout: (panels.len().max(1), 1),
             panels,
-            layout: (1, cols),
-            size: (1800, 800),
+            size: (1300, 500 * names.len().max(1) as u32 + 100),
         },
         dir,
         "saving_by_supply",
     )?;
     Ok(Some((
         "saving_by_supply".into(),
-        "Saving vs speed at the optimum of each air supply: bleed, blower, hybrid (steps over ALS-on bins; off bins marked by why)".into(),
+        "Saving vs speed at the optimum of each air supply, one panel per condition (steps over the ALS-on bins; where the hybrid runs one source its step lies on that source's; why a bin is off: the per-bin table)".into(),
     )))
 }

@@ -257,10 +257,13 @@ fn translate_serde_error(
         out.value = span.as_ref().and_then(|s| source_text(text, s));
         out.allowed = match rest.rsplit_once(", expected ") {
             Some((found, expected)) => {
+                // serde renders a found number in full (1e-310 as 310 digits); the value is
+                // already quoted from the file, so only its kind is named.
+                let kind = found.split_once(" `").map_or(found, |(kind, _)| kind);
                 format!(
                     "{} (found {})",
                     describe_expected(expected),
-                    truncate(found)
+                    truncate(kind)
                 )
             }
             None => rest.to_string(),

@@ -1,0 +1,103 @@
+//! The air supplies compared in one optimisation (MODEL.md §7.2, §7.3): on the shipped study the
+//! hybrid saves at least as much fuel as the better single source, the comparison names the best
+//! supply and by how much it leads, and a study without `air_supply` is the bleed-only
+//! optimisation it was before the blower existed (its optimum and search counts unchanged).
+
+mod common;
+
+use common::root;
+
+use airlube::model::blower::AirSupply;
+use airlube::optimise::{optimise, Outcome, SupplyBest};
+use airlube::profile::{self, Profile};
+use airlube::study::{self, Study};
+
+/// The shipped study with `edit` applied to its text.
+fn study_with(edit: &[(&str, &str)]) -> Study {
+    let path = root().join("studies/bulker60k.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in edit {
+        assert!(text.contains(from), "study text lacks {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    study::parse(&text, &path).unwrap()
+}
+
+fn sample(s: &Study) -> Profile {
+    profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
+}
+
+fn supply<'a>(o: &'a Outcome, which: AirSupply) -> &'a SupplyBest {
+    o.supplies
+        .iter()
+        .find(|s| s.supply == which)
+        .unwrap_or_else(|| panic!("no best design of the {which}"))
+}
+
+/// The shipped study searches all three supplies. On the fuel objective the hybrid's best saves
+/// at least the better single source's (it can run either source in every bin, and its search
+/// starts from both sources' optima on one pipe); the optimum is the best supply's, and each
+/// supply's best holds its own supply and passed its transient checks.
+#[test]
+fn hybrid_saves_at_least_the_better_single_source() {
+    let s = study_with(&[]);
+    assert_eq!(
+        s.design.air_supply.choices,
+        vec![AirSupply::Bleed, AirSupply::Blower, AirSupply::Hybrid]
+    );
+    let p = sample(&s);
+    let o = optimise(&s, &p, &|_| {}).unwrap();
+    assert_eq!(o.supplies.len(), 3);
+    let (bleed, blower, hybrid) = (
+        supply(&o, AirSupply::Bleed),
+        supply(&o, AirSupply::Blower),
+        supply(&o, AirSupply::Hybrid),
+    );
+    for b in [bleed, blower, hybrid] {
+        assert_eq!(b.best.design.air_supply, b.supply);
+        assert!(
+            b.best.transient.as_ref().is_none_or(|t| t.passed),
+            "{} best failed its transient checks",
+            b.supply
+        );
+    }
+    let single = bleed.best.fuel_saved_t.max(blower.best.fuel_saved_t);
+    assert!(
+        hybrid.best.fuel_saved_t >= single,
+        "hybrid {:.3} t/yr < better single source {single:.3} t/yr",
+        hybrid.best.fuel_saved_t
+    );
+    let top = o
+        .supplies
+        .iter()
+        .map(|b| b.best.fuel_saved_t)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        o.best.fuel_saved_t >= top * (1.0 - airlube::optimise::TIE_TOLERANCE),
+        "optimum {:.3} t/yr below the best supply's {top:.3} t/yr",
+        o.best.fuel_saved_t
+    );
+    // The blower's bins are the slow-steaming bins the bleed cannot serve: the blower runs the
+    // ALS for more hours than the bleed.
+    assert!(blower.best.als_on_hours > bleed.best.als_on_hours);
+}
+
+/// Without `air_supply` in `[design]` the study searches the bleed only, bit for bit as before
+/// the supplies were compared (the requirement): the net saving 0.029670758732223246
+/// (2.967 % = 100.0 t/yr, the README's bleed-only figure) and 1178 + 790 designs evaluated by
+/// the droop and astatic searches, as the bleed-only optimisation printed them before the
+/// comparison existed.
+#[test]
+fn study_without_air_supply_is_bleed_only_as_before() {
+    let line = "air_supply = { start = \"bleed\", choices = [\"bleed\", \"blower\", \"hybrid\"] }";
+    let s = study_with(&[(line, "")]);
+    assert_eq!(s.design.air_supply.choices, vec![AirSupply::Bleed]);
+    let p = sample(&s);
+    let o = optimise(&s, &p, &|_| {}).unwrap();
+    assert_eq!(o.best.design.air_supply, AirSupply::Bleed);
+    assert!(o.supplies.len() <= 1);
+    assert_eq!(o.best.net_saving.to_bits(), 0.029670758732223246_f64.to_bits());
+    assert_eq!(format!("{:.1}", o.best.fuel_saved_t), "100.0");
+    let evals: Vec<usize> = o.searches.iter().map(|s| s.evaluations).collect();
+    assert_eq!(evals, vec![1178, 790]);
+}
