@@ -96,7 +96,10 @@ fn study_without_air_supply_is_bleed_only_as_before() {
     let o = optimise(&s, &p, &|_| {}).unwrap();
     assert_eq!(o.best.design.air_supply, AirSupply::Bleed);
     assert!(o.supplies.len() <= 1);
-    assert_eq!(o.best.net_saving.to_bits(), 0.029670758732223246_f64.to_bits());
+    assert_eq!(
+        o.best.net_saving.to_bits(),
+        0.029670758732223246_f64.to_bits()
+    );
     assert_eq!(format!("{:.1}", o.best.fuel_saved_t), "100.0");
     let evals: Vec<usize> = o.searches.iter().map(|s| s.evaluations).collect();
     assert_eq!(evals, vec![1178, 790]);

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::root;
+use common::{bleed_only, root};
 
 use airlube::design::Design;
 use airlube::optimise::gains::GainTuner;
@@ -14,8 +14,10 @@ use airlube::params::gains::GAINS;
 use airlube::profile::{self, Profile};
 use airlube::study::{self, Study};
 
+/// The shipped study, bleed only: co-design is a property of the bleed's assist loop (the
+/// README's 220 kW against 263 kW is the bleed's optimum).
 fn text() -> String {
-    std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap()
+    bleed_only(&std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap())
 }
 
 fn parse(text: &str) -> Result<Study, study::InputError> {

@@ -26,13 +26,15 @@ fn column_names(df: &polars::prelude::DataFrame) -> Vec<String> {
         .collect()
 }
 
-/// The shipped report's `designs` table: the law, then each declared variable, then each gain.
+/// The shipped report's `designs` table: the air supply and the law, then each declared
+/// variable, then each gain.
 #[test]
 fn the_designs_table_has_a_column_per_declared_variable_and_gain() {
     let text =
         std::fs::read_to_string(root().join("reports/shipped/bulker60k/designs.csv")).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let declared: Vec<&str> = std::iter::once("assist_law")
+    let declared: Vec<&str> = ["air_supply", "assist_law"]
+        .into_iter()
         .chain(VARIABLES.iter().map(|v| v.column))
         .chain(GAINS.iter().map(|g| g.column))
         .collect();

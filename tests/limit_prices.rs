@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::root;
+use common::{bleed_only, root};
 
 use std::sync::OnceLock;
 
@@ -32,7 +32,10 @@ struct Shipped {
 fn shipped() -> &'static Shipped {
     static CELL: OnceLock<Shipped> = OnceLock::new();
     CELL.get_or_init(|| {
-        let study = study::load(&root().join("studies/bulker60k.toml")).unwrap();
+        // The bleed-only optimisation: its binding limits are the bleed's (valve pressure).
+        let path = root().join("studies/bulker60k.toml");
+        let text = bleed_only(&std::fs::read_to_string(&path).unwrap());
+        let study = study::parse(&text, &path).unwrap();
         let profile =
             profile::load(&root().join("profiles/bulker60k_sample.toml"), &study.plant).unwrap();
         let outcome = optimise(&study, &profile, &|_| {}).unwrap();

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::root;
+use common::{bleed_only, root};
 
 use std::path::Path;
 
@@ -14,7 +14,8 @@ use airlube::study::{self, Study};
 /// and `edit` applied to its text.
 fn study_with(edit: &[(&str, &str)]) -> Study {
     let path = root().join("studies/bulker60k.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
+    // Bleed only: the properties below are those of the bleed's variables.
+    let mut text = bleed_only(&std::fs::read_to_string(&path).unwrap());
     let mut edits: Vec<(&str, &str)> = vec![
         ("particles = 12 ", "particles = 6 "),
         ("iterations = 12 ", "iterations = 3 "),

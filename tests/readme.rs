@@ -56,36 +56,34 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     let _ = std::fs::remove_dir_all(&dir);
     let readme = readme();
     // The limit prices quoted in the prose: no transient limit gains anything (the tightest,
-    // the scavenge dip, keeps a 38.6 % margin), a 10 % larger injector area 1.9 t/yr, and the
-    // valve pressure cannot be relaxed.
+    // the blower's mode-V switch-off settling time, keeps an 18.7 % margin), the scavenge
+    // deficit 2.4 t/yr and a 10 % larger injector area 1.2 t/yr.
     let prices = summary["limit_prices"].as_array().unwrap();
-    let gain = |limit: &str| {
+    let price = |limit: &str| {
         prices
             .iter()
             .find(|p| p["limit"] == limit)
-            .unwrap_or_else(|| panic!("no price for {limit}"))["fuel_gain_t_per_yr"]
-            .as_f64()
-            .unwrap()
+            .unwrap_or_else(|| panic!("no price for {limit}"))
     };
-    assert!(gain("scavenge_dip").abs() < 1e-9);
-    let dip = prices
-        .iter()
-        .find(|p| p["limit"] == "scavenge_dip")
-        .unwrap();
+    let gain = |limit: &str| price(limit)["fuel_gain_t_per_yr"].as_f64().unwrap();
+    assert!(gain("settling_time").abs() < 1e-9);
+    let settling = price("settling_time");
     assert!(
-        dip["where"]
+        settling["where"]
             .as_str()
             .unwrap()
-            .contains("onoff_v/switch-off: margin 38.6 %"),
-        "{dip}"
+            .contains("blower_onoff_v/switch-off: margin 18.7 %"),
+        "{settling}"
     );
-    assert!(!prices.iter().any(|p| p["limit"] == "settling_time"));
+    assert!(!prices.iter().any(|p| p["limit"] == "scavenge_dip"));
+    assert_eq!(format!("{:.1}", gain("scavenge_deficit")), "2.4");
     assert_eq!(
         format!("{:.1}", gain("valve_pressure_proxy_injector_area")),
-        "1.9"
+        "1.2"
     );
-    assert!(readme.contains("a 10 % larger injector area would\ngain 1.9 t/yr"));
-    assert!(readme.contains("the mode-V switch-off scavenge dip, keeps a 38.6 % margin"));
+    assert!(readme.contains("a 10 % larger injector area would\ngain 1.2 t/yr"));
+    assert!(readme.contains("laden 14 kn would give 2.4 t/yr"));
+    assert!(readme.contains("mode-V switch-off settling time, keeps an 18.7 % margin"));
     regulatory_prose_is_the_summary(&readme, &summary["regulatory_credit"]);
     let quoted = block(&readme, "optimum (");
     let printed: Vec<&str> = text.lines().collect();

@@ -103,26 +103,45 @@ fn optimise_report_figures() {
     let svgs = stems(&dir, "svg");
     assert_eq!(svgs, stems(&dir, "png"), "every figure as PNG and SVG");
 
+    // The maps are those of the optimum's air supply, one set per law searched with it, named
+    // by supply and law ("hybrid_droop"; the law alone for the bleed, "blower" for the blower).
+    let tag = |supply: &str, law: &str| match supply {
+        "bleed" => law.to_string(),
+        "blower" => "blower".to_string(),
+        _ => format!("{supply}_{law}"),
+    };
+    let group = |supply: &str, law: &str| match supply {
+        "blower" => "blower".to_string(),
+        _ => format!("{supply}/{law}"),
+    };
+    let best_supply = summary["design"]["air_supply"]
+        .as_str()
+        .unwrap()
+        .to_string();
     let best_law = summary["design"]["assist_law"]
         .as_str()
         .unwrap()
         .to_string();
     for s in summary["searches"].as_array().unwrap() {
-        if s["best_fuel_saved_t_per_yr"].is_null() {
+        let supply = s["air_supply"].as_str().unwrap();
+        if s["best_fuel_saved_t_per_yr"].is_null() || supply != best_supply {
             continue;
         }
         let law = s["assist_law"].as_str().unwrap();
         let maps: Vec<&String> = svgs
             .iter()
-            .filter(|n| n.starts_with(&format!("map_{law}_")))
+            .filter(|n| n.starts_with(&format!("map_{}_", tag(supply, law))))
             .collect();
-        assert!(!maps.is_empty(), "no design map of the {law} law: {svgs:?}");
+        assert!(
+            !maps.is_empty(),
+            "no design map of {supply}/{law}: {svgs:?}"
+        );
         for m in maps {
             let text = svg(&dir, m);
             let mark = if law == best_law {
                 "optimum".to_string()
             } else {
-                format!("best {law} design")
+                format!("best {} design", group(supply, law))
             };
             assert!(text.contains(&mark), "{m}: no {mark:?} mark");
             // The optimum's law is mapped around the optimum, the others around their best.
@@ -137,16 +156,21 @@ fn optimise_report_figures() {
             );
         }
     }
-    let start_law = summary["start"]["design"]["assist_law"].as_str().unwrap();
-    let start_map = svgs
-        .iter()
-        .find(|n| n.starts_with(&format!("map_{start_law}_")))
-        .unwrap();
-    assert!(svg(&dir, start_map).contains("start design"));
+    // The start design (bleed, droop) is marked on its own map where the optimum's supply is
+    // the bleed.
+    if best_supply == "bleed" {
+        let start_law = summary["start"]["design"]["assist_law"].as_str().unwrap();
+        let start_map = svgs
+            .iter()
+            .find(|n| n.starts_with(&format!("map_{start_law}_")))
+            .unwrap();
+        assert!(svg(&dir, start_map).contains("start design"));
+    }
+    assert!(svg(&dir, "saving_by_supply").contains("hybrid optimum: ALS on (achieved)"));
 
     for stem in ["pareto", "pareto_capital"] {
         let text = svg(&dir, stem);
-        for label in ["optimum", "start design", "evaluated, droop law"] {
+        for label in ["optimum", "start design", "evaluated, bleed/droop"] {
             assert!(text.contains(label), "{stem}: no {label:?}");
         }
         // The optimum is drawn last, on top of every other marker: its legend entry is last.
@@ -277,7 +301,10 @@ fn optimise_report_figures() {
     assert_eq!(transients.len(), 4, "{svgs:?}");
     // The optimum's transients draw the optimum's own assist rating, not the start design's.
     let rating = summary["design"]["assist_rating_kw"].as_f64().unwrap();
-    let limit = subscripted(&format!("W_as,max = {rating:.1} kW"));
+    // The limit is labelled to four significant digits, trailing zeros dropped (220.2, 40).
+    let shown = format!("{rating:.1}");
+    let shown = shown.strip_suffix(".0").unwrap_or(&shown);
+    let limit = subscripted(&format!("W_as,max = {shown} kW"));
     let assist = transients
         .iter()
         .find(|n| n.ends_with("_valve_assist"))
@@ -299,7 +326,9 @@ fn transient_figures_carry_their_scenarios() {
     for kind in ["speed_airlayer", "valve_assist", "engine", "turbocharger"] {
         for set in [on, off] {
             let text = svg(&dir, &format!("{set}_{kind}"));
-            let title = &texts(&text)[0].1;
+            // The title's two lines: the conditions, then the design.
+            let t = texts(&text);
+            let title = &format!("{} {}", t[0].1, t[1].1);
             // The study's scenarios run the laden condition at 13 kn, β = 0.2.
             for part in ["laden at 13.0 kn", "β 0.200", "W_as,max 800 kW"] {
                 let part = subscripted(part);

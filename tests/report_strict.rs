@@ -44,7 +44,9 @@ fn simulate_strict_exits_4_on_a_broken_limit() {
 fn optimise_strict_exits_4_without_a_feasible_als_design() {
     let dir = scratch("nobleed");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("studies/bulker60k.toml")).unwrap();
+    // Bleed only, with no bleed: no ALS design is feasible.
+    let text =
+        common::bleed_only(&std::fs::read_to_string(root.join("studies/bulker60k.toml")).unwrap());
     let old = "bleed_limit = { start = 0.20, min = 0.0, max = 0.30 }";
     assert!(text.contains(old));
     let profile = root.join("profiles/bulker60k_sample.toml");

@@ -644,10 +644,16 @@ fn wrong_type_names_the_expected_type() {
 #[test]
 fn wrong_type_number_is_not_expanded() {
     for value in ["1e-310", "-1e308", "5e-324"] {
-        let text = edit(&shipped_text(), "name = \"MDO\"", &format!("name = {value}"));
+        let text = edit(
+            &shipped_text(),
+            "name = \"MDO\"",
+            &format!("name = {value}"),
+        );
         let e = refuse(&text).to_string();
         assert!(
-            e.ends_with(&format!("fuel.name = {value}: allowed: a string (found floating point)")),
+            e.ends_with(&format!(
+                "fuel.name = {value}: allowed: a string (found floating point)"
+            )),
             "{e}"
         );
     }

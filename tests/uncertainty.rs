@@ -63,6 +63,8 @@ fn two_variable_study() -> Study {
         ("speed_ki_per_s = { min = 0.005, max = 0.2 }", ""),
         ("samples = 64 ", "samples = 16 "),
         ("objective = \"fuel\"", "objective = \"robust\""),
+        // The bleed alone: the brute-force grid is over the bleed's two variables.
+        (common::AIR_SUPPLY_LINE, ""),
     ])
     .unwrap();
     s.optimiser.seed = 42;

@@ -196,6 +196,26 @@ fn gains_line(d: &Design, start: &Design) -> Option<String> {
     ))
 }
 
+/// The optimum's design lines: its air supply where the study compares supplies, then its
+/// assist law (where it has the bleed) and variables.
+fn design_lines(t: &mut String, outcome: &Outcome) {
+    use std::fmt::Write as _;
+    let d = &outcome.best.design;
+    if crate::report::supply_section::compares(outcome) {
+        let _ = writeln!(t, "  air supply {}", d.air_supply);
+    }
+    if d.air_supply.has_bleed() {
+        let _ = writeln!(
+            t,
+            "  assist law {}, {}",
+            d.assist_law.name(),
+            d.variables_text()
+        );
+    } else {
+        let _ = writeln!(t, "  {}", d.variables_text());
+    }
+}
+
 /// The terminal summary of an optimisation.
 fn optimise_text(
     study: &Study,
@@ -219,19 +239,7 @@ fn optimise_text(
     if let Some(x) = outcome.best_eval.exclusions() {
         let _ = writeln!(t, "  {x}");
     }
-    if crate::report::supply_section::compares(outcome) {
-        let _ = writeln!(t, "  air supply {}", d.air_supply);
-    }
-    if d.air_supply.has_bleed() {
-        let _ = writeln!(
-            t,
-            "  assist law {}, {}",
-            d.assist_law.name(),
-            d.variables_text()
-        );
-    } else {
-        let _ = writeln!(t, "  {}", d.variables_text());
-    }
+    design_lines(&mut t, outcome);
     if let Some(line) = gains_line(d, &outcome.start.design) {
         let _ = writeln!(t, "{line}");
         if let Some(c) = &ex.study_gains_checks {

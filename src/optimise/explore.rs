@@ -11,6 +11,8 @@ use serde::Serialize;
 
 use super::problem::{DesignKpis, DesignMap, PlantObjective};
 use crate::design::{Design, VARIABLES};
+use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::params::spec::ParamError;
 use crate::plant::steady::Limit;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
@@ -33,7 +35,11 @@ pub struct DesignGrid {
     /// limits: the limit broken in the most bins (MODEL.md §4.3 names); `None` otherwise.
     pub infeasible: Vec<Vec<Option<String>>>,
     /// Assist law of the map.
-    pub law: String,
+    #[serde(serialize_with = "by_name")]
+    pub law: AssistLaw,
+    /// Air supply of the map (MODEL.md §7.2, §7.3).
+    #[serde(serialize_with = "by_name")]
+    pub supply: AirSupply,
     /// The variables held fixed (index into [`VARIABLES`], value in display units).
     pub fixed: Vec<(usize, f64)>,
     /// Whether each axis `(x, y)` is logarithmic (a variable spanning a decade or more, e.g.
@@ -136,6 +142,31 @@ pub fn refined_axis(lo: f64, hi: f64, n: usize, at: f64, log: bool) -> Vec<f64> 
     out
 }
 
+/// A law or supply serialized by its study name.
+fn by_name<T: std::fmt::Debug + Named, S: serde::Serializer>(
+    v: &T,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.serialize_str(v.name())
+}
+
+/// What has a study name.
+trait Named {
+    fn name(&self) -> &'static str;
+}
+
+impl Named for AssistLaw {
+    fn name(&self) -> &'static str {
+        AssistLaw::name(*self)
+    }
+}
+
+impl Named for AirSupply {
+    fn name(&self) -> &'static str {
+        AirSupply::name(*self)
+    }
+}
+
 /// Grid sweeps of every pair of free variables of `map`'s law, the others at `best`: `points`
 /// per axis over the bounds, resolved around `best` ([`refined_axis`]; logarithmic for a
 /// variable spanning decades, [`spans_decades`]).
@@ -190,7 +221,8 @@ pub fn design_maps(
                     .chunks(nx)
                     .map(|r| r.iter().map(|c| c.1.clone()).collect())
                     .collect(),
-                law: map.law.name().to_string(),
+                law: map.law,
+                supply: map.supply,
                 fixed: map
                     .free
                     .iter()

@@ -39,6 +39,8 @@ use super::problem::{check_bins, checks_at, with_checks, DesignKpis, DesignMap};
 use super::problem::{PlantObjective, TransientChecks, TransientFailure};
 use super::{optimise_with, Outcome, Reach};
 use crate::design::{Design, VARIABLES};
+use crate::model::blower::AirSupply;
+use crate::plant::steady::BLOWER_LIMITS;
 use crate::profile::Profile;
 use crate::study::{ranges, Study};
 use crate::transient::TransientLimit;
@@ -300,7 +302,11 @@ pub fn binding_limits(
                 }
             }
         } else {
-            for l in LIMITS {
+            // A bin the blower serves is held to the blower's limits only (no valve, no bleed).
+            let held = |l: &Limit| {
+                b.source != AirSupply::Blower || BLOWER_LIMITS.iter().any(|s| s.name() == l.name())
+            };
+            for l in LIMITS.into_iter().filter(held) {
                 if let Some(m) = steady_margin(l, study, p).filter(|&m| m < RELAX) {
                     push(
                         &mut found,

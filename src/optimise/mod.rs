@@ -99,11 +99,7 @@ fn supply_name<S: serde::Serializer>(a: &AirSupply, s: S) -> Result<S::Ok, S::Er
 impl LawSearch {
     /// "bleed/droop", "blower", "hybrid/astatic": the search's supply and law, as reports name it.
     pub fn label(&self) -> String {
-        if self.air_supply == AirSupply::Blower {
-            self.air_supply.name().to_string()
-        } else {
-            format!("{}/{}", self.air_supply.name(), self.law.name())
-        }
+        search_label(self.air_supply, self.law)
     }
 }
 
@@ -121,6 +117,16 @@ pub fn searches_of(study: &Study) -> Vec<(AirSupply, AssistLaw)> {
             _ => laws.iter().map(|&law| (supply, law)).collect(),
         })
         .collect()
+}
+
+/// The name of the search of `supply` with assist law `law`: "bleed/droop", "blower" (which has
+/// no assist), "hybrid/astatic".
+pub fn search_label(supply: AirSupply, law: AssistLaw) -> String {
+    if supply == AirSupply::Blower {
+        supply.name().to_string()
+    } else {
+        format!("{}/{}", supply.name(), law.name())
+    }
 }
 
 /// Everything the optimisation found.
@@ -451,6 +457,27 @@ pub fn optimise_with(
     }
 }
 
+/// The study's start design over the profile, with its transient checks where the ALS runs.
+fn evaluate_start(
+    study: &Study,
+    profile: &Profile,
+    samples: Option<&robust::SampleSet>,
+    start_design: &Design,
+) -> (DesignKpis, Evaluation) {
+    let start_obj = PlantObjective::new(
+        study,
+        profile,
+        DesignMap::with_supply(study, start_design.assist_law, start_design.air_supply),
+    )
+    .with_samples(samples);
+    let (start, start_eval) = start_obj.steady_kpis(start_design);
+    if problem::check_bins(&start_eval, profile).is_empty() {
+        return (start, start_eval);
+    }
+    let checks = start_obj.check(start_design, &start_eval);
+    (problem::with_checks(start, checks), start_eval)
+}
+
 /// The search of [`optimise_with`]; a robust search evaluates every design on `samples`.
 fn search(
     study: &Study,
@@ -463,16 +490,7 @@ fn search(
     let t0 = Instant::now();
     let goal = study.optimiser.objective;
     let start_design = Design::start(study);
-    let start_obj = PlantObjective::new(
-        study,
-        profile,
-        DesignMap::with_supply(study, start_design.assist_law, start_design.air_supply),
-    )
-    .with_samples(samples);
-    let (mut start, start_eval) = start_obj.steady_kpis(&start_design);
-    if !problem::check_bins(&start_eval, profile).is_empty() {
-        start = problem::with_checks(start, start_obj.check(&start_design, &start_eval));
-    }
+    let (start, start_eval) = evaluate_start(study, profile, samples, &start_design);
     let (ms, nm) = match reach {
         Reach::Global => multistart_settings(study),
         Reach::Local => local_settings(multistart_settings(study)),

@@ -33,9 +33,10 @@ use crate::study::uncertainty::Draw;
 use crate::study::{Objective as Goal, Policy, Study};
 
 /// Most profile evaluations a robust search may need: samples × the worst-case design
-/// evaluations of one law's search × the laws searched. At about 0.35 ms per evaluation of the
-/// shipped 19-bin profile on one core (best-bleed about twice that), 10⁶ is some 3–6 minutes on
-/// 2 cores; the shipped study needs 64 × 741 × 2 = 94,848.
+/// evaluations of one search × the searches (each air supply with each assist law it uses, the
+/// blower once). At about 0.35 ms per evaluation of the shipped 19-bin profile on one core
+/// (best-bleed about twice that), 10⁶ is some 3–6 minutes on 2 cores; the shipped study needs
+/// 64 × 741 × 5 = 237,120.
 pub const MAX_ROBUST_EVALUATIONS: usize = 1_000_000;
 
 /// One uncertain sample: its values, its study, its profile and its baselines.
@@ -170,11 +171,11 @@ pub fn check_work(study: &Study) -> Result<usize, String> {
     let per_law = o.particles * (o.iterations + 1)
         + 6 * o.nelder_mead_iterations
         + 15 * o.surrogate_iterations;
-    let laws = study.design.assist_law.choices.len();
+    let laws = super::searches_of(study).len();
     let need = u.samples.saturating_mul(per_law).saturating_mul(laws);
     if need > MAX_ROBUST_EVALUATIONS {
         return Err(format!(
-            "the robust objective would make up to {need} profile evaluations ({} samples × {per_law} designs per law × {laws} laws): allowed at most {MAX_ROBUST_EVALUATIONS} (minutes, not hours); lower [uncertainty] samples or the [optimiser] budgets",
+            "the robust objective would make up to {need} profile evaluations ({} samples × {per_law} designs per search × {laws} searches of air supply and law): allowed at most {MAX_ROBUST_EVALUATIONS} (minutes, not hours); lower [uncertainty] samples or the [optimiser] budgets",
             u.samples
         ));
     }

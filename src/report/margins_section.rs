@@ -3,19 +3,34 @@
 //! as `margin_<limit>` columns of `optimum_bins`, and the smallest of them for the verdict.
 
 use crate::evaluate::Evaluation;
+use crate::model::blower::AirSupply;
 use crate::params::Plant;
 use crate::plant::steady::margins::{margins, WITH_MARGIN};
 use crate::plant::steady::Limit;
+use crate::plant::steady::BLOWER_LIMITS;
 
 use super::table::Column;
 
 /// The margins of each bin's ALS point where the ALS runs (`None` elsewhere), in
-/// [`WITH_MARGIN`] order; `plant` is the design's plant.
+/// [`WITH_MARGIN`] order; `plant` is the design's plant. A bin the blower serves has margins
+/// to the blower's limits only ([`BLOWER_LIMITS`]).
 fn bin_margins(eval: &Evaluation, plant: &Plant) -> Vec<[Option<f64>; 12]> {
     eval.bins
         .iter()
         .map(|b| match (&b.als, b.als_on) {
-            (Some(Ok(p)), true) => margins(p, plant),
+            (Some(Ok(p)), true) => {
+                let mut m = margins(p, plant);
+                // A blower point has no valve, no bleed and no assist: only the limits the
+                // blower is held to have a margin (MODEL.md §7.2).
+                if b.source == AirSupply::Blower {
+                    for (v, l) in m.iter_mut().zip(WITH_MARGIN) {
+                        if !BLOWER_LIMITS.contains(&l) {
+                            *v = None;
+                        }
+                    }
+                }
+                m
+            }
             _ => [None; 12],
         })
         .collect()

@@ -13,12 +13,15 @@ use super::figure::{
     Figure, Heatmap, MapExtras, MapMark, Marker, Series, SeriesStyle, Stroke, Tornado, TornadoRow,
 };
 use super::optimise_report::Exploration;
+use super::supply_section;
 use super::transient_report::{write_figures, SetInfo};
 use crate::design::{Design, N_VARIABLES, VARIABLES};
+use crate::model::assist::AssistLaw;
+use crate::model::blower::AirSupply;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::DesignKpis;
-use crate::optimise::Outcome;
+use crate::optimise::{search_label, Outcome};
 use crate::study::Study;
 use crate::transient::Run;
 
@@ -43,11 +46,33 @@ fn series(label: &str, x: Vec<f64>, y: Vec<f64>, draw: Draw, colour: Colour) -> 
 }
 
 /// Colour and marker of an assist law, the same in every figure.
-fn law_look(law: &str) -> (Colour, Marker) {
-    match law {
-        "droop" => (Colour::Palette(0), Marker::Circle),
-        "astatic" => (Colour::Palette(2), Marker::Triangle),
-        _ => (Colour::Palette(7), Marker::Square),
+fn law_look(supply: AirSupply, law: AssistLaw) -> (Colour, Marker) {
+    match (supply, law) {
+        (AirSupply::Blower, _) => (Colour::Palette(1), Marker::Square),
+        (AirSupply::Hybrid, AssistLaw::Droop) => (Colour::Palette(4), Marker::Diamond),
+        (AirSupply::Hybrid, _) => (Colour::Palette(5), Marker::Ring),
+        (AirSupply::Bleed, AssistLaw::Droop) => (Colour::Palette(0), Marker::Circle),
+        (AirSupply::Bleed, _) => (Colour::Palette(2), Marker::Triangle),
+    }
+}
+
+/// The name of a search in the figures: "droop law" in a bleed-only study, the search's label
+/// ("bleed/droop", "blower", "hybrid/astatic") where the study compares air supplies.
+fn group_name(outcome: &Outcome, supply: AirSupply, law: AssistLaw) -> String {
+    if supply_section::compares(outcome) {
+        search_label(supply, law)
+    } else {
+        format!("{} law", law.name())
+    }
+}
+
+/// A design map's stem part: the law in a bleed-only study ("droop"), else the supply and law
+/// ("blower", "hybrid_droop").
+fn map_tag(supply: AirSupply, law: AssistLaw) -> String {
+    match supply {
+        AirSupply::Bleed => law.name().to_string(),
+        AirSupply::Blower => supply.name().to_string(),
+        AirSupply::Hybrid => format!("{}_{}", supply.name(), law.name()),
     }
 }
 
@@ -118,9 +143,9 @@ fn convergence(
         .searches
         .iter()
         .map(|s| {
-            let (colour, marker) = law_look(s.law.name());
+            let (colour, marker) = law_look(s.air_supply, s.law);
             series(
-                &format!("{} law", s.law.name()),
+                &group_name(outcome, s.air_supply, s.law),
                 s.history.iter().map(|h| h.evaluation as f64).collect(),
                 s.history.iter().map(|h| h.best_value).collect(),
                 Draw::Styled(Stroke::Solid, marker),
@@ -132,9 +157,13 @@ fn convergence(
         .searches
         .iter()
         .filter_map(|s| {
-            s.history
-                .first()
-                .map(|h| format!("{} law {}", s.law.name(), h.evaluation))
+            s.history.first().map(|h| {
+                format!(
+                    "{} {}",
+                    group_name(outcome, s.air_supply, s.law),
+                    h.evaluation
+                )
+            })
         })
         .collect();
     let title = format!(
@@ -185,12 +214,17 @@ fn design_maps(
     // The maps are of the nominal quantity (for the robust objective too).
     let ylab = objective_label(study.optimiser.nominal_objective());
     let range = shared_range(maps);
-    let best_law = outcome.best.design.assist_law.name();
+    let best = (
+        outcome.best.design.air_supply,
+        outcome.best.design.assist_law,
+    );
     let mut list = Vec::new();
     for g in maps {
         let stem = format!(
             "map_{}_{}_{}",
-            g.law, VARIABLES[g.x_var].key, VARIABLES[g.y_var].key
+            map_tag(g.supply, g.law),
+            VARIABLES[g.x_var].key,
+            VARIABLES[g.y_var].key
         );
         let fixed = g
             .fixed
@@ -204,7 +238,8 @@ fn design_maps(
             })
             .collect::<Vec<_>>()
             .join(", ");
-        let optimum = g.law == best_law;
+        let optimum = (g.supply, g.law) == best;
+        let group = group_name(outcome, g.supply, g.law);
         let marks = map_marks(outcome, g, optimum);
         let held = if fixed.is_empty() {
             String::new()
@@ -214,13 +249,12 @@ fn design_maps(
             } else {
                 "the law's best"
             };
-            format!("; {fixed} held at {at}")
+            format!("\n{fixed} held at {at}")
         };
         let map = Heatmap {
             title: format!(
-                "Design map, {} law{}{held}; steady evaluation",
-                g.law,
-                if optimum { " (optimum's law)" } else { "" }
+                "Design map, {group}{}; steady evaluation{held}",
+                if optimum { " (optimum's search)" } else { "" }
             ),
             x_label: VARIABLES[g.x_var].label.into(),
             y_label: VARIABLES[g.y_var].label.into(),
@@ -261,8 +295,8 @@ fn design_maps(
         list.push((
             stem,
             format!(
-                "Design map ({} law): {} × {}",
-                g.law, VARIABLES[g.x_var].label, VARIABLES[g.y_var].label
+                "Design map ({group}): {} × {}",
+                VARIABLES[g.x_var].label, VARIABLES[g.y_var].label
             ),
         ));
     }
@@ -292,12 +326,13 @@ fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
         outcome
             .searches
             .iter()
-            .find(|s| s.law.name() == g.law)
+            .find(|s| (s.air_supply, s.law) == (g.supply, g.law))
             .and_then(|s| s.best.as_ref())
             .map(|b| b.design)
     };
     let mut marks = Vec::new();
-    if study_law(outcome) == g.law {
+    let st = &outcome.start.design;
+    if (st.air_supply, st.assist_law) == (g.supply, g.law) {
         let st = display(&outcome.start.design);
         marks.push(MapMark {
             label: "start design".into(),
@@ -313,7 +348,7 @@ fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
             label: if optimum {
                 "optimum".into()
             } else {
-                format!("best {} design", g.law)
+                format!("best {} design", group_name(outcome, g.supply, g.law))
             },
             x: b[g.x_var],
             y: b[g.y_var],
@@ -322,11 +357,6 @@ fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
         });
     }
     marks
-}
-
-/// The start design's law name.
-fn study_law(outcome: &Outcome) -> &'static str {
-    outcome.start.design.assist_law.name()
 }
 
 /// `v` to four significant digits, without trailing zeros.
@@ -361,21 +391,23 @@ fn capital_front<'a>(designs: &[&'a DesignKpis]) -> Vec<&'a DesignKpis> {
     front
 }
 
-/// One marker series of evaluated designs per law, against `x_of`.
+/// One marker series of evaluated designs per search (supply and law), against `x_of`.
 fn law_series(
-    laws: &[&str],
+    outcome: &Outcome,
+    groups: &[(AirSupply, AssistLaw)],
     passed: &[&DesignKpis],
     x_of: &dyn Fn(&DesignKpis) -> f64,
 ) -> Vec<Series> {
-    laws.iter()
-        .map(|law| {
-            let (colour, marker) = law_look(law);
+    groups
+        .iter()
+        .map(|&(supply, law)| {
+            let (colour, marker) = law_look(supply, law);
             let mine: Vec<&&DesignKpis> = passed
                 .iter()
-                .filter(|k| k.design.assist_law.name() == *law)
+                .filter(|k| (k.design.air_supply, k.design.assist_law) == (supply, law))
                 .collect();
             series(
-                &format!("evaluated, {law} law"),
+                &format!("evaluated, {}", group_name(outcome, supply, law)),
                 mine.iter().map(|k| x_of(k)).collect(),
                 mine.iter().map(|k| k.fuel_saved_t).collect(),
                 Draw::Styled(Stroke::None, marker),
@@ -399,11 +431,11 @@ fn pareto(
         .filter(|k| !failed_check(k))
         .collect();
     let failed: Vec<&DesignKpis> = outcome.evaluated.iter().filter(failed_check).collect();
-    let mut laws: Vec<&str> = Vec::new();
+    let mut groups: Vec<(AirSupply, AssistLaw)> = Vec::new();
     for k in &passed {
-        let n = k.design.assist_law.name();
-        if !laws.contains(&n) {
-            laws.push(n);
+        let g = (k.design.air_supply, k.design.assist_law);
+        if !groups.contains(&g) {
+            groups.push(g);
         }
     }
     let rating = |k: &DesignKpis| k.design.assist_rating_w / 1e3;
@@ -423,7 +455,7 @@ fn pareto(
             "capital cost",
         ),
     ] {
-        let mut s = law_series(&laws, &passed, x_of);
+        let mut s = law_series(outcome, &groups, &passed, x_of);
         s.push(series(
             "failed a transient check",
             failed.iter().map(|k| x_of(k)).collect(),
@@ -457,7 +489,7 @@ fn pareto(
             vec![x_of(&outcome.start)],
             vec![outcome.start.fuel_saved_t],
             Draw::Styled(Stroke::None, Marker::Diamond),
-            Colour::Palette(4),
+            Colour::Palette(6),
         ));
         s.push(series(
             "optimum",
@@ -469,7 +501,7 @@ fn pareto(
         render(
             &Figure::single(
                 format!(
-                    "Fuel saving vs {what}: evaluated designs per law and Pareto front\nthe front joins the designs that pass their transient checks; crosses above it failed one and cannot be had"
+                    "Fuel saving vs {what}: evaluated designs per search and Pareto front\nthe front joins the designs that pass their transient checks; crosses above it failed one and cannot be had"
                 ),
                 x_label,
                 "annual fuel saved [t/yr]",

@@ -318,8 +318,8 @@ fn nominal_verdict(study: &Study, outcome: &Outcome, credit: Option<&RegulatoryC
     } else {
         String::new()
     };
-    let supplies = super::supply_section::verdict_sentence(outcome, &study.optimiser)
-        .map(|s| format!(" {s}"));
+    let supplies =
+        super::supply_section::verdict_sentence(outcome, &study.optimiser).map(|s| format!(" {s}"));
     format!(
         "{saves}{economics}{}{}{}",
         carbon.unwrap_or_default(),
@@ -348,7 +348,10 @@ fn summary_md(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explorat
     }
     m.push_str(&optimum_md(outcome, ex));
     m.push_str(&super::uncertainty_section::uncertainty_md(study, outcome));
-    m.push_str(&super::supply_section::supplies_md(outcome, &study.optimiser));
+    m.push_str(&super::supply_section::supplies_md(
+        outcome,
+        &study.optimiser,
+    ));
     m.push_str(&bins_md(&outcome.best_eval));
     m.push_str(&super::ship_section::ship_md(study, profile));
     m.push_str(&emissions_md(

@@ -17,6 +17,8 @@ use crate::params::gains::GainColumns;
 /// One row of `designs`: a design and its profile figures.
 #[derive(Serialize, Default)]
 struct DesignRow<'a> {
+    /// Air supply (MODEL.md §7.2, §7.3).
+    air_supply: &'a str,
     /// Assist law.
     assist_law: &'a str,
     /// The design variables in file units.
@@ -45,6 +47,7 @@ pub fn designs_table(outcome: &Outcome) -> Result<DataFrame, OutputError> {
         .evaluated
         .iter()
         .map(|k| DesignRow {
+            air_supply: k.design.air_supply.name(),
             assist_law: k.design.assist_law.name(),
             variables: VariableColumns::of(&k.design),
             gains: GainColumns(k.design.gains),

@@ -64,9 +64,9 @@ pub fn verdict_sentence(outcome: &Outcome, o: &OptimiserSettings) -> Option<Stri
     let r = ranked(outcome, goal);
     let best = r[0];
     let lead = best.best.objective(goal);
-    let (level, behind): (Vec<&&SupplyBest>, Vec<&&SupplyBest>) = r[1..].iter().partition(|other| {
-        (lead - other.best.objective(goal)).abs() <= TIE_TOLERANCE * lead.abs()
-    });
+    let (level, behind): (Vec<&&SupplyBest>, Vec<&&SupplyBest>) = r[1..]
+        .iter()
+        .partition(|other| (lead - other.best.objective(goal)).abs() <= TIE_TOLERANCE * lead.abs());
     let behind: Vec<String> = behind
         .iter()
         .map(|other| {

@@ -212,6 +212,24 @@ fn mode_title(mode: ControlMode) -> &'static str {
 }
 
 /// Colour and dash of a law's runs: droop solid blue, astatic dashed red, none dotted grey.
+/// The colour and stroke of a run: its assist law's, or for a blower run the blower's.
+fn run_style(r: &Run) -> (usize, Stroke) {
+    if r.blower {
+        (1, Stroke::Dashed)
+    } else {
+        law_style(r.spec.law)
+    }
+}
+
+/// What supplied a run's air, for its legend: the assist law of the bleed, or "blower".
+fn run_source(r: &Run) -> &'static str {
+    if r.blower {
+        "blower"
+    } else {
+        r.spec.law.name()
+    }
+}
+
 fn law_style(law: AssistLaw) -> (usize, Stroke) {
     match law {
         AssistLaw::Droop => (0, Stroke::Solid),
@@ -403,7 +421,7 @@ fn settling_series(runs: &[&Run], info: &SetInfo, note: &mut Vec<String>) -> Vec
             .as_ref()
             .zip(r.spec.t_off)
             .map(|(f, t_off)| (r.spec.t_on, t_off, f));
-        let (colour, _) = law_style(r.spec.law);
+        let (colour, _) = run_style(r);
         for (t0, t1, f) in first.into_iter().chain([last]) {
             let Some(p_ss) = f.P_s_target else {
                 continue;
@@ -454,9 +472,9 @@ fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Pane
     let data: Vec<Series> = mine
         .iter()
         .map(|r| {
-            let (colour, stroke) = law_style(r.spec.law);
+            let (colour, stroke) = run_style(r);
             line(
-                format!("{} ({})", r.spec.law.name(), r.spec.name),
+                format!("{} ({})", run_source(r), r.spec.name),
                 &r.series.t,
                 (q.get)(r),
                 colour,
@@ -506,7 +524,8 @@ fn set_description(runs: &[&Run], info: &SetInfo) -> String {
             parts.push(p);
         }
     }
-    format!("{}; {}", parts.join(" / "), info.design)
+    // The design on a line of its own: with two sources (the hybrid) the line would not fit.
+    format!("{}\n{}", parts.join(" / "), info.design)
 }
 
 /// A figure of the quantities (columns) × the control modes present (rows: N above V), with

@@ -373,6 +373,8 @@ pub struct Run {
     pub y_final: Vec<f64>,
     /// Work counters summed over the segments.
     pub stats: Stats,
+    /// Whether the dedicated blower supplied the air ([`run_blower`]) rather than the bleed.
+    pub blower: bool,
 }
 
 /// Runs a scenario on `ship` (§4.5): steady β = 0 start, segments [0, t_on], [t_on, t_off],
@@ -471,6 +473,7 @@ fn run_supply(
         switch_on,
         y_final: y,
         stats,
+        blower,
     })
 }
 

@@ -129,3 +129,17 @@ impl Rng {
         lo + (hi - lo) * self.unit()
     }
 }
+
+/// The shipped study's `[design]` line that compares the three air supplies.
+pub const AIR_SUPPLY_LINE: &str =
+    "air_supply = { start = \"bleed\", choices = [\"bleed\", \"blower\", \"hybrid\"] }";
+
+/// The text of a study without its `air_supply` line: the bleed-only optimisation, for tests of
+/// the bleed concept's own behaviour (limit prices, co-design, fixed variables).
+pub fn bleed_only(text: &str) -> String {
+    let start = text
+        .find(AIR_SUPPLY_LINE)
+        .expect("the study compares the air supplies");
+    let end = start + text[start..].find('\n').unwrap_or(text.len() - start);
+    format!("{}{}", &text[..start], &text[end..])
+}

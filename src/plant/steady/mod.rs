@@ -12,7 +12,7 @@ mod constraints;
 pub mod margins;
 mod point;
 
-pub use blower::{solve_blower_pair, solve_blower_point, BlowerPair, BlowerPoint};
+pub use blower::{solve_blower_pair, solve_blower_point, BlowerPair, BlowerPoint, BLOWER_LIMITS};
 pub use constraints::{check_feasibility, Limit};
 pub use point::{PointStatus, SteadyPoint};
 

@@ -260,11 +260,7 @@ fn translate_serde_error(
                 // serde renders a found number in full (1e-310 as 310 digits); the value is
                 // already quoted from the file, so only its kind is named.
                 let kind = found.split_once(" `").map_or(found, |(kind, _)| kind);
-                format!(
-                    "{} (found {})",
-                    describe_expected(expected),
-                    truncate(kind)
-                )
+                format!("{} (found {})", describe_expected(expected), truncate(kind))
             }
             None => rest.to_string(),
         };
