@@ -345,8 +345,16 @@ fn draw_panel<DB: DrawingBackend>(
         .collect();
     let legend = Legend::measure(&body, entries, s)?;
 
+    // Whole-number abscissae (years, counts) get at most one tick per unit: no "2026.5".
+    let whole = panel
+        .series
+        .iter()
+        .flat_map(|se| &se.x)
+        .all(|x| x.fract() == 0.0);
+    let units = (xr.1 - xr.0).floor().max(1.0) as usize + 1;
     let build = |yr: (f64, f64), extra: i32| {
         let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 80.0, s);
+        let nx = if whole { nx.min(units) } else { nx };
         frame.build(
             &body,
             Axis::numeric(xr.0, xr.1, nx),
