@@ -66,7 +66,7 @@ const UNITS: [&str; 31] = [
 /// Text and flag columns (no unit), and the long-format `value`/`relaxed_to` of the limit-price
 /// table and `value`/`low_value`/`high_value` of the sensitivity table, whose unit is in their
 /// `unit` column.
-const UNITLESS: [&str; 31] = [
+const UNITLESS: [&str; 32] = [
     "design",
     "sample",
     "transients_passed",
@@ -83,6 +83,7 @@ const UNITLESS: [&str; 31] = [
     "feasible",
     "als_on",
     "assist_law",
+    "air_supply",
     "transient_checked",
     "limit",
     "kind",
