@@ -27,7 +27,7 @@ fn sample(s: &Study) -> Profile {
     profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
 }
 
-fn supply<'a>(o: &'a Outcome, which: AirSupply) -> &'a SupplyBest {
+fn supply(o: &Outcome, which: AirSupply) -> &SupplyBest {
     o.supplies
         .iter()
         .find(|s| s.supply == which)
