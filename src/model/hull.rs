@@ -22,7 +22,7 @@ use crate::units::kn_to_mps;
 pub fn displacement_volume(hull: &Hull, cond: &LoadingCondition) -> f64 {
     match &cond.method {
         Method::HoltropMennen { hull: h, .. } => h.volume,
-        _ => cond.c_b * hull.l_pp * hull.beam * cond.draft,
+        Method::Regression | Method::Table { .. } => cond.c_b * hull.l_pp * hull.beam * cond.draft,
     }
 }
 
@@ -41,7 +41,9 @@ pub fn surge_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f6
 pub fn wetted_surface(hull: &Hull, cond: &LoadingCondition) -> f64 {
     match &cond.method {
         Method::HoltropMennen { hull: h, .. } => h.wetted,
-        _ => 1.7 * hull.l_pp * cond.draft + displacement_volume(hull, cond) / cond.draft,
+        Method::Regression | Method::Table { .. } => {
+            1.7 * hull.l_pp * cond.draft + displacement_volume(hull, cond) / cond.draft
+        }
     }
 }
 
@@ -150,7 +152,7 @@ pub fn calm_resistance(env: &Environment, hull: &Hull, cond: &LoadingCondition, 
 pub fn outside_method_data(cond: &LoadingCondition) -> Vec<hm::OutsideData> {
     match &cond.method {
         Method::HoltropMennen { hull: h, .. } => hm::outside_data(h),
-        _ => Vec::new(),
+        Method::Regression | Method::Table { .. } => Vec::new(),
     }
 }
 
@@ -207,7 +209,7 @@ pub fn friction_resistance(
 ) -> f64 {
     let c_f = match &cond.method {
         Method::HoltropMennen { hull: h, .. } => hm::friction_coefficient(env, h, speed),
-        _ => friction_coefficient(env, hull, speed),
+        Method::Regression | Method::Table { .. } => friction_coefficient(env, hull, speed),
     };
     let dyn_pressure = 0.5 * env.rho_w * wetted_surface(hull, cond) * speed * speed;
     dyn_pressure * c_f

@@ -495,9 +495,31 @@ const KNOBS: [Knob; 10] = [
     },
 ];
 
+/// The blower's parameters of the sensitivity study (MODEL.md §7.2), for a design that runs a
+/// blower (the blower alone or the hybrid): its isentropic and its motor efficiency.
+const BLOWER_KNOBS: [Knob; 2] = [
+    Knob {
+        name: "blower isentropic efficiency η_bl",
+        unit: "-",
+        value: |s, _| s.plant.blower.eta_is,
+        step: 0.05,
+        range: |_, _| crate::params::blower::ISENTROPIC_EFFICIENCY.si_range(),
+        apply: |s, _, f| s.plant.blower.eta_is *= f,
+    },
+    Knob {
+        name: "blower motor efficiency η_bl,m",
+        unit: "-",
+        value: |s, _| s.plant.blower.eta_motor,
+        step: 0.05,
+        range: |_, _| crate::params::blower::BLOWER_MOTOR_EFFICIENCY.si_range(),
+        apply: |s, _, f| s.plant.blower.eta_motor *= f,
+    },
+];
+
 /// Saving and NPV of `best` with each parameter of the sensitivity study (air-layer closures,
 /// engine and turbocharger efficiencies, assist motor and genset, profile hours, fuel price)
-/// moved down and up by its step, one at a time, in the order of [`KNOBS`]. A step that would
+/// moved down and up by its step, one at a time, in the order of [`KNOBS`] (then
+/// [`BLOWER_KNOBS`] where the design runs a blower). A step that would
 /// leave the range a study may state (an efficiency above 1, an air-covered area beyond the
 /// wetted surface, more hours than a year has) is held at the range's end and marked `clamped`;
 /// each stepped plant is validated again ([`crate::params::Plant::validate`]) before it is
@@ -508,9 +530,13 @@ pub fn sensitivity(
     map: &DesignMap,
     best: &Design,
 ) -> Result<Vec<Sensitivity>, ParamError> {
-    let cases: Vec<(usize, f64)> = (0..KNOBS.len())
-        .flat_map(|k| [(k, 1.0 - KNOBS[k].step), (k, 1.0 + KNOBS[k].step)])
-        .map(|(k, f)| (k, KNOBS[k].factor(study, profile, f)))
+    let knobs: Vec<&Knob> = KNOBS
+        .iter()
+        .chain(BLOWER_KNOBS.iter().filter(|_| best.air_supply.has_blower()))
+        .collect();
+    let cases: Vec<(usize, f64)> = (0..knobs.len())
+        .flat_map(|k| [(k, 1.0 - knobs[k].step), (k, 1.0 + knobs[k].step)])
+        .map(|(k, f)| (k, knobs[k].factor(study, profile, f)))
         .collect();
     let on_bins = |e: &crate::evaluate::Evaluation| e.bins.iter().filter(|b| b.als_on).count();
     let base_on = on_bins(
@@ -523,7 +549,7 @@ pub fn sensitivity(
         .map(|&(k, f)| {
             let mut s = study.clone();
             let mut prof = profile.clone();
-            (KNOBS[k].apply)(&mut s, &mut prof, f);
+            (knobs[k].apply)(&mut s, &mut prof, f);
             s.plant.validate()?;
             let (k, eval) = PlantObjective::new(&s, &prof, map.clone()).steady_kpis(best);
             Ok((k.fuel_saved_t, k.npv_usd, on_bins(&eval)))
@@ -532,8 +558,8 @@ pub fn sensitivity(
     Ok(results
         .chunks(2)
         .zip(cases.chunks(2))
-        .zip(&KNOBS)
-        .map(|((r, c), knob)| {
+        .zip(&knobs)
+        .map(|((r, c), &knob)| {
             let base = (knob.value)(study, profile);
             let (low, high) = (c[0].1, c[1].1);
             sensitivity_row(knob, base, (low, high), r, base_on)

@@ -357,9 +357,17 @@ fn codesign(
 ) -> search::SearchResult {
     let (local, no_polish) = local_settings((ms, nm));
     match search::multistart(obj, local, no_polish, Some(&r.best_x)) {
+        // The retuning's history continues the search's: its evaluation counts follow on.
         Ok(l) if l.best_value > r.best_value => search::SearchResult {
             evaluations: r.evaluations + l.evaluations,
-            history: r.history.into_iter().chain(l.history).collect(),
+            history: r
+                .history
+                .into_iter()
+                .chain(l.history.into_iter().map(|h| search::HistoryEntry {
+                    evaluation: h.evaluation + r.evaluations,
+                    ..h
+                }))
+                .collect(),
             ..l
         },
         Ok(l) => search::SearchResult {

@@ -12,6 +12,7 @@ use super::figure::{
 use crate::design::{Design, VariableColumns, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
+use crate::plant::steady::Limit;
 use crate::profile::Profile;
 use crate::study::Study;
 
@@ -396,49 +397,68 @@ fn fuel_breakdown(study: &Study, eval: &Evaluation, dir: &Path) -> Result<(), Ou
     )
 }
 
+/// The limit of a §4.3 limit name; `None` for "outside_envelope" and anything else.
+fn limit_of(name: &str) -> Option<Limit> {
+    Limit::ALL.into_iter().find(|l| l.name() == name)
+}
+
 /// What a binding constraint (MODEL.md §4.3 limit name) means, in a few words, for the key of
 /// a map's cell labels ([`short`]).
 pub(crate) fn limit_meaning(name: &str) -> &'static str {
-    match name {
-        "afr_min" => "AFR below AFR_min",
-        "t_exh_max" => "T_exh above T_exh,max",
-        "scavenge_deficit" => "scavenge pressure too low",
-        "torque_limit" => "engine torque limit",
-        "power_limit" => "engine power limit",
-        "overspeed" => "engine above n_max",
-        "valve_pressure" => "no pressure drop left for the valve",
-        "valve_opening" => "valve fully open",
-        "pipe_velocity" => "pipe velocity too high",
-        "bleed_limit" => "bleed above β_lim",
-        "assist_negative" => "assist would brake",
-        "assist_rating" => "assist at its rating",
-        "advance_ratio" => "J outside the B-series",
-        "fuel_rack" => "fuel rack above F_max",
-        "underspeed" => "engine below n_min",
-        "outside_envelope" => "outside the envelope",
-        _ => "point not solved",
+    let Some(limit) = limit_of(name) else {
+        return if name == "outside_envelope" {
+            "outside the envelope"
+        } else {
+            "point not solved"
+        };
+    };
+    match limit {
+        Limit::AfrMin => "AFR below AFR_min",
+        Limit::TExhMax => "T_exh above T_exh,max",
+        Limit::ScavengeDeficit => "scavenge pressure too low",
+        Limit::TorqueLimit => "engine torque limit",
+        Limit::PowerLimit => "engine power limit",
+        Limit::Overspeed => "engine above n_max",
+        Limit::ValvePressure => "no pressure drop left for the valve",
+        Limit::ValveOpening => "valve fully open",
+        Limit::PipeVelocity => "pipe velocity too high",
+        Limit::BleedLimit => "bleed above β_lim",
+        Limit::AssistNegative => "assist would brake",
+        Limit::AssistRating => "assist at its rating",
+        Limit::Converged => "point not solved",
+        Limit::AdvanceRatio => "J outside the B-series",
+        Limit::FuelRack => "fuel rack above F_max",
+        Limit::Underspeed => "engine below n_min",
+        Limit::BlowerPressureRatio => "blower above its pressure ratio",
     }
 }
 
 /// Short label of a binding constraint (MODEL.md §4.3 limit names) for a map cell.
 pub(crate) fn short(name: &str) -> &str {
-    match name {
-        "afr_min" => "AFR",
-        "t_exh_max" => "T exh",
-        "scavenge_deficit" => "dPs",
-        "torque_limit" => "torque",
-        "power_limit" => "power",
-        "overspeed" => "n max",
-        "valve_pressure" => "valve dp",
-        "valve_opening" => "valve",
-        "pipe_velocity" => "u pipe",
-        "bleed_limit" => "beta lim",
-        "assist_negative" => "W_as<0",
-        "assist_rating" => "W_as max",
-        "advance_ratio" => "J",
-        "fuel_rack" => "F max",
-        "underspeed" => "n min",
-        "outside_envelope" => "envelope",
-        _ => "fail",
+    let Some(limit) = limit_of(name) else {
+        return if name == "outside_envelope" {
+            "envelope"
+        } else {
+            "fail"
+        };
+    };
+    match limit {
+        Limit::AfrMin => "AFR",
+        Limit::TExhMax => "T exh",
+        Limit::ScavengeDeficit => "dPs",
+        Limit::TorqueLimit => "torque",
+        Limit::PowerLimit => "power",
+        Limit::Overspeed => "n max",
+        Limit::ValvePressure => "valve dp",
+        Limit::ValveOpening => "valve",
+        Limit::PipeVelocity => "u pipe",
+        Limit::BleedLimit => "beta lim",
+        Limit::AssistNegative => "W_as<0",
+        Limit::AssistRating => "W_as max",
+        Limit::Converged => "fail",
+        Limit::AdvanceRatio => "J",
+        Limit::FuelRack => "F max",
+        Limit::Underspeed => "n min",
+        Limit::BlowerPressureRatio => "pi bl",
     }
 }

@@ -167,7 +167,7 @@ fn convergence(
         })
         .collect();
     let title = format!(
-        "Convergence: best feasible design so far (start set → local searches → polish)\neach curve starts once its law's space-filling start set is evaluated ({} designs)",
+        "Convergence: best feasible design so far (start set → local searches → polish)\neach curve starts once its search's space-filling start set is evaluated ({} designs)",
         starts.join(", ")
     );
     render(
@@ -455,11 +455,20 @@ fn pareto(
             "capital cost",
         ),
     ] {
-        let mut s = law_series(outcome, &groups, &passed, x_of);
+        // The blower has no assist: its designs have no place on the assist-rating axis.
+        let shown = |k: &&&DesignKpis| stem != "pareto" || k.design.air_supply.has_bleed();
+        let passed_shown: Vec<&DesignKpis> = passed.iter().filter(shown).copied().collect();
+        let failed_shown: Vec<&DesignKpis> = failed.iter().filter(shown).copied().collect();
+        let groups_shown: Vec<(AirSupply, AssistLaw)> = groups
+            .iter()
+            .copied()
+            .filter(|(supply, _)| stem != "pareto" || supply.has_bleed())
+            .collect();
+        let mut s = law_series(outcome, &groups_shown, &passed_shown, x_of);
         s.push(series(
             "failed a transient check",
-            failed.iter().map(|k| x_of(k)).collect(),
-            failed.iter().map(|k| k.fuel_saved_t).collect(),
+            failed_shown.iter().map(|k| x_of(k)).collect(),
+            failed_shown.iter().map(|k| k.fuel_saved_t).collect(),
             Draw::Styled(Stroke::None, Marker::Cross),
             Colour::Rgb(0, 0, 0),
         ));
@@ -597,9 +606,17 @@ fn tornado_notes(rows: &[TornadoRow]) -> String {
             let mut names = vec![name(a)];
             names.extend(twins.iter().map(|&j| name(&rows[j])));
             paired.extend(twins);
+            let joined = names.join(" and ");
+            // Which product: the drag reduction's, or the NPV's fuel value.
+            let product = if joined.contains("DR") {
+                " (DR_max · A_cov/S)"
+            } else if joined.contains("hours") || joined.contains("price") {
+                " (the fuel saved per year times its price)"
+            } else {
+                ""
+            };
             notes.push(format!(
-                "{} give identical bars: they enter the model only as a product (DR_max · A_cov/S)",
-                names.join(" and ")
+                "{joined} give identical bars: they enter the model only as a product{product}"
             ));
         }
     }
@@ -692,15 +709,17 @@ fn tornados(
 /// The short label of a limit-price row: the limit and, for a transient limit, its first run.
 fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
     let name = match p.limit.as_str() {
-        "valve_pressure_proxy_injector_area" => "valve_pressure (proxy: injector area)",
+        "valve_pressure_proxy_injector_area" => "injector area (valve_pressure)",
         other => other,
     };
+    // The bar carries the value; a transient limit names its run, a steady one nothing more.
     let first = p.location.split("; ").next().unwrap_or_default();
-    let at = match first.split(", ").nth(1) {
-        Some(run) if p.kind == "transient" => run.split(':').next().unwrap_or(run).to_string(),
-        _ => p.kind.clone(),
-    };
-    format!("{name} ({at}): +{:.2} t/yr", p.fuel_gain_t_per_yr)
+    match first.split(", ").nth(1) {
+        Some(run) if p.kind == "transient" => {
+            format!("{name} ({})", run.split(':').next().unwrap_or(run))
+        }
+        _ => name.to_string(),
+    }
 }
 
 /// Bar chart of the fuel gained by relaxing each binding limit by 10 % (relaxable ones only).
