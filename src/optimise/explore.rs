@@ -507,7 +507,7 @@ const BLOWER_KNOBS: [Knob; 2] = [
         apply: |s, _, f| s.plant.blower.eta_is *= f,
     },
     Knob {
-        name: "blower motor efficiency η_bl,m",
+        name: "blower motor efficiency η_m",
         unit: "-",
         value: |s, _| s.plant.blower.eta_motor,
         step: 0.05,

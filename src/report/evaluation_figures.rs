@@ -16,15 +16,20 @@ use crate::plant::steady::Limit;
 use crate::profile::Profile;
 use crate::study::Study;
 
-/// The design in a few words for titles: the law and the variables it uses, by symbol
-/// ([`Variable::brief`](crate::design::Variable::brief)).
+/// The design in a few words for titles: the law (where it has the bleed) and the variables its
+/// law and air supply use, by symbol ([`Variable::brief`](crate::design::Variable::brief)).
 pub(crate) fn design_tag(d: &Design) -> String {
-    let mut parts = vec![format!("{} law", d.assist_law.name())];
+    let mut parts = Vec::new();
+    if d.air_supply.has_bleed() {
+        parts.push(format!("{} law", d.assist_law.name()));
+    } else {
+        parts.push(d.air_supply.name().to_string());
+    }
     parts.extend(
         VARIABLES
             .iter()
             .zip(VariableColumns::of(d).0)
-            .filter(|(v, _)| v.used_by(d.assist_law))
+            .filter(|(v, _)| v.used_by(d.assist_law) && v.used_by_supply(d.air_supply))
             .map(|(v, x)| v.brief(x)),
     );
     parts.join(", ")

@@ -417,20 +417,23 @@ fn law_series(
         .collect()
 }
 
-/// Pareto figures: fuel saved against the assist rating and against the capital cost; laws in
-/// colour and marker, transient failures crossed, the start design and (on top) the optimum.
-fn pareto(
+/// The evaluated designs that passed (or were not given) their transient checks, those that
+/// failed one, and the searches (supply, law) of the passed ones in order of appearance; on the
+/// assist-rating axis (`rating_axis`) without the blower's designs, which have no assist.
+fn evaluated_groups(
     outcome: &Outcome,
-    ex: &Exploration,
-    dir: &Path,
-) -> Result<Vec<(String, String)>, OutputError> {
-    let failed_check = |k: &&DesignKpis| k.transient.as_ref().is_some_and(|t| !t.passed);
-    let passed: Vec<&DesignKpis> = outcome
+    rating_axis: bool,
+) -> (
+    Vec<&DesignKpis>,
+    Vec<&DesignKpis>,
+    Vec<(AirSupply, AssistLaw)>,
+) {
+    let shown = outcome
         .evaluated
         .iter()
-        .filter(|k| !failed_check(k))
-        .collect();
-    let failed: Vec<&DesignKpis> = outcome.evaluated.iter().filter(failed_check).collect();
+        .filter(|k| !rating_axis || k.design.air_supply.has_bleed());
+    let (failed, passed): (Vec<&DesignKpis>, Vec<&DesignKpis>) =
+        shown.partition(|k| k.transient.as_ref().is_some_and(|t| !t.passed));
     let mut groups: Vec<(AirSupply, AssistLaw)> = Vec::new();
     for k in &passed {
         let g = (k.design.air_supply, k.design.assist_law);
@@ -438,6 +441,16 @@ fn pareto(
             groups.push(g);
         }
     }
+    (passed, failed, groups)
+}
+
+/// Pareto figures: fuel saved against the assist rating and against the capital cost; laws in
+/// colour and marker, transient failures crossed, the start design and (on top) the optimum.
+fn pareto(
+    outcome: &Outcome,
+    ex: &Exploration,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, OutputError> {
     let rating = |k: &DesignKpis| k.design.assist_rating_w / 1e3;
     let capital = |k: &DesignKpis| k.capital_usd / 1e3;
     let mut list = Vec::new();
@@ -455,20 +468,12 @@ fn pareto(
             "capital cost",
         ),
     ] {
-        // The blower has no assist: its designs have no place on the assist-rating axis.
-        let shown = |k: &&&DesignKpis| stem != "pareto" || k.design.air_supply.has_bleed();
-        let passed_shown: Vec<&DesignKpis> = passed.iter().filter(shown).copied().collect();
-        let failed_shown: Vec<&DesignKpis> = failed.iter().filter(shown).copied().collect();
-        let groups_shown: Vec<(AirSupply, AssistLaw)> = groups
-            .iter()
-            .copied()
-            .filter(|(supply, _)| stem != "pareto" || supply.has_bleed())
-            .collect();
-        let mut s = law_series(outcome, &groups_shown, &passed_shown, x_of);
+        let (passed, failed, groups) = evaluated_groups(outcome, stem == "pareto");
+        let mut s = law_series(outcome, &groups, &passed, x_of);
         s.push(series(
             "failed a transient check",
-            failed_shown.iter().map(|k| x_of(k)).collect(),
-            failed_shown.iter().map(|k| k.fuel_saved_t).collect(),
+            failed.iter().map(|k| x_of(k)).collect(),
+            failed.iter().map(|k| k.fuel_saved_t).collect(),
             Draw::Styled(Stroke::None, Marker::Cross),
             Colour::Rgb(0, 0, 0),
         ));
