@@ -230,6 +230,30 @@ fn the_shipped_study_is_well_inside_the_budget() {
     }
 }
 
+/// The optimisation estimate counts every search the study asks for (air supply × assist law),
+/// a hybrid design at two profile evaluations (both sources solved per bin, MODEL.md §7.3).
+/// Counting the assist laws alone, the three-supply study cost what its bleed searches cost
+/// (ratio 1); its hybrid's two searches, at twice the bins and with more free variables, are by
+/// themselves more than the bleed's two, and the blower's comes on top, so the estimate must
+/// more than double (it is 2.7 times).
+#[test]
+fn the_optimise_estimate_counts_every_air_supply() {
+    let study_path = root().join("studies/bulker60k.toml");
+    let text = shipped_text();
+    let all = airlube::study::parse(&text, &study_path).unwrap();
+    let bleed = airlube::study::parse(&common::bleed_only(&text), &study_path).unwrap();
+    let p =
+        airlube::profile::load(&root().join("profiles/bulker60k_sample.toml"), &all.plant).unwrap();
+    let (e_all, e_bleed) = (
+        airlube::optimise::cost::cost(&all, &p),
+        airlube::optimise::cost::cost(&bleed, &p),
+    );
+    assert!(
+        e_all.cpu_s > 2.0 * e_bleed.cpu_s,
+        "{e_all:?} vs {e_bleed:?}"
+    );
+}
+
 /// `--allow-long` is accepted, and a run within the budget is the same with or without it.
 #[test]
 fn allow_long_is_accepted_and_changes_nothing_within_the_budget() {
