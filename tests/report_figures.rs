@@ -298,7 +298,27 @@ fn optimise_report_figures() {
         .iter()
         .filter(|n| n.starts_with("optimum_transient_"))
         .collect();
-    assert_eq!(transients.len(), 4, "{svgs:?}");
+    // One set of four per bin checked: the hybrid optimum's bleed runs at the bleed's most
+    // demanding bin, its blower runs at the blower's, each against its own bin's limits and set
+    // points (a title names one bin).
+    assert_eq!(transients.len(), 8, "{svgs:?}");
+    for t in &transients {
+        let blower_set = t.starts_with("optimum_transient_blower_");
+        let bin_line = &texts(&svg(&dir, t))
+            .into_iter()
+            .map(|(_, s)| s)
+            .find(|s| s.contains(" kn, β"))
+            .unwrap_or_else(|| panic!("{t}: no bin in the title"));
+        assert!(
+            !bin_line.contains(" / "),
+            "{t}: two bins in one set: {bin_line}"
+        );
+        assert_eq!(
+            t.contains("blower_onoff"),
+            blower_set,
+            "{t}: the runs of one source per set"
+        );
+    }
     // The optimum's transients draw the optimum's own assist rating, not the start design's.
     let rating = summary["design"]["assist_rating_kw"].as_f64().unwrap();
     // The limit is labelled to four significant digits, trailing zeros dropped (220.2, 40).
@@ -307,7 +327,7 @@ fn optimise_report_figures() {
     let limit = subscripted(&format!("W_as,max = {shown} kW"));
     let assist = transients
         .iter()
-        .find(|n| n.ends_with("_valve_assist"))
+        .find(|n| n.ends_with("_valve_assist") && !n.contains("blower"))
         .unwrap();
     assert!(svg(&dir, assist).contains(&limit), "{assist}: no {limit:?}");
     fs::remove_dir_all(&dir).unwrap();
@@ -387,7 +407,13 @@ fn transient_figures_carry_their_scenarios() {
             "{set}: no settling deadline"
         );
     }
-    assert!(svg(&dir, &format!("{off}_turbocharger")).contains("deadline t = 200, 500"));
+    // The note may wrap; its unit stays with its number ("500 s", never a lone "s").
+    let note: Vec<String> = texts(&svg(&dir, &format!("{off}_turbocharger")))
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
+    assert!(note.join(" ").contains("deadline t = 200, 500 s"), "{note:?}");
+    assert!(!note.iter().any(|s| s == "s"), "{note:?}");
 
     let before = fs::read(dir.join(format!("{on}_engine.png"))).unwrap();
     run(&[

@@ -123,7 +123,7 @@ pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCo
         rating_sweep: around.rating_sweep,
         pareto: around.pareto,
         sensitivity: around.sensitivity,
-        transient_runs: around.transient_runs,
+        transient_sets: around.transient_sets,
         checks: around.checks,
         study_gains_checks: around.study_gains_checks,
         limit_prices: Some(around.limit_prices),

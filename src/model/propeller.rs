@@ -235,6 +235,26 @@ impl BSeries {
         })
     }
 
+    /// [`BSeries::new`] remembered per thread for the last (Z, A_E/A_0, P/D) asked for: a plant
+    /// is set up once per profile bin and design ([`crate::plant::Ship::with_condition`]), and
+    /// collapsing the 86 regression terms and finding K_T's zero took about 5 % of a robust
+    /// optimisation. The same inputs give the same bits, so the result is exactly `new`'s.
+    pub fn cached(blades: f64, ear: f64, pitch_ratio: f64) -> Result<BSeries, PropellerRangeError> {
+        type Last = Option<([u64; 3], Result<BSeries, PropellerRangeError>)>;
+        thread_local! {
+            static LAST: std::cell::Cell<Last> = const { std::cell::Cell::new(None) };
+        }
+        let key = [blades.to_bits(), ear.to_bits(), pitch_ratio.to_bits()];
+        LAST.with(|last| match last.get() {
+            Some((k, b)) if k == key => b,
+            _ => {
+                let b = BSeries::new(blades, ear, pitch_ratio);
+                last.set(Some((key, b)));
+                b
+            }
+        })
+    }
+
     /// Coefficients a_0..a_3 of the collapsed thrust polynomial K_T(J) = Σ a_s J^s (P20).
     pub fn kt_coefficients(&self) -> [f64; J_COEFS] {
         self.kt

@@ -617,8 +617,9 @@ pub struct AroundOptimum {
     pub pareto: Vec<DesignKpis>,
     /// Sensitivity table.
     pub sensitivity: Vec<Sensitivity>,
-    /// Transient runs of the optimum at its most demanding ALS-on bin (the runs that completed).
-    pub transient_runs: Vec<crate::transient::Run>,
+    /// Transient runs of the optimum (the runs that completed), one set per bin checked: its
+    /// most demanding ALS-on bin, for the hybrid each source's (bleed first).
+    pub transient_sets: Vec<TransientSet>,
     /// The optimum's transient checks; `None` when no bin runs the ALS.
     pub checks: Option<super::problem::TransientChecks>,
     /// The optimum's transient checks with the study's `[controllers]` gains, when its gains
@@ -626,6 +627,18 @@ pub struct AroundOptimum {
     pub study_gains_checks: Option<super::problem::TransientChecks>,
     /// The price of each binding limit (relaxed by 10 %).
     pub limit_prices: super::limit_prices::LimitPrices,
+}
+
+/// The optimum's transient runs at one bin: drawn together, against that bin's limits and set
+/// points.
+#[derive(Debug, Clone)]
+pub struct TransientSet {
+    /// Condition of the bin.
+    pub condition: String,
+    /// Speed of the bin [kn].
+    pub speed_kn: f64,
+    /// The runs that completed.
+    pub runs: Vec<crate::transient::Run>,
 }
 
 /// Explores around the optimum of `outcome` (see [`AroundOptimum`]), telling `progress` each
@@ -664,7 +677,7 @@ pub fn around_optimum(
     let pareto = pareto_front(&candidates);
     let sensitivity = sensitivity(study, profile, &map, &best)?;
     progress("transient checks of the optimum");
-    let (transient_runs, checks, study_gains_checks) = optimum_transients(study, profile, outcome);
+    let (transient_sets, checks, study_gains_checks) = optimum_transients(study, profile, outcome);
     progress("pricing the binding limits (each relaxed by 10 %)");
     let limit_prices = super::limit_prices::limit_prices(study, profile, outcome, checks.as_ref());
     Ok(AroundOptimum {
@@ -672,21 +685,21 @@ pub fn around_optimum(
         rating_sweep,
         pareto,
         sensitivity,
-        transient_runs,
+        transient_sets,
         checks,
         study_gains_checks,
         limit_prices,
     })
 }
 
-/// The optimum's transient runs and checks at its most demanding ALS-on bin, and its checks with
+/// The optimum's transient runs and checks at the bins it is checked at, and its checks with
 /// the study's gains when they differ (none of them when no bin runs the ALS).
 fn optimum_transients(
     study: &Study,
     profile: &Profile,
     outcome: &super::Outcome,
 ) -> (
-    Vec<crate::transient::Run>,
+    Vec<TransientSet>,
     Option<super::problem::TransientChecks>,
     Option<super::problem::TransientChecks>,
 ) {
@@ -696,10 +709,16 @@ fn optimum_transients(
     if bins.is_empty() {
         return (Vec::new(), None, None);
     }
-    let runs = bins
+    let sets = bins
         .iter()
-        .flat_map(|bin| transient_runs(study, profile, &best, bin))
-        .filter_map(Result::ok)
+        .map(|bin| TransientSet {
+            condition: bin.condition.clone(),
+            speed_kn: bin.speed_kn,
+            runs: transient_runs(study, profile, &best, bin)
+                .into_iter()
+                .filter_map(Result::ok)
+                .collect(),
+        })
         .collect();
     let checks = checks_at(study, profile, &best, &bins);
     let study_gains = outcome.start.design.gains;
@@ -710,5 +729,5 @@ fn optimum_transients(
         };
         checks_at(study, profile, &with_study_gains, &bins)
     });
-    (runs, Some(checks), study_gains_checks)
+    (sets, Some(checks), study_gains_checks)
 }

@@ -171,7 +171,7 @@ impl<'a> Ship<'a> {
     /// or one with a resistance margin applied).
     pub fn with_condition(plant: &'a Plant, cond: &'a LoadingCondition) -> Result<Self, ShipError> {
         let p = &plant.propeller;
-        let screw = BSeries::new(p.blades, p.ear, p.pitch_ratio)?;
+        let screw = BSeries::cached(p.blades, p.ear, p.pitch_ratio)?;
         Ok(Ship {
             plant,
             cond,

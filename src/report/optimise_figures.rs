@@ -98,14 +98,9 @@ pub(crate) fn figures(
     list.extend(super::uncertainty_figures::cdf_figure(outcome, dir)?);
     list.extend(super::supply_section::saving_by_supply(outcome, dir)?);
     list.extend(tornados(outcome, &ex.sensitivity, dir)?);
-    let runs: Vec<&Run> = ex.transient_runs.iter().collect();
-    let condition = ex
-        .checks
-        .as_ref()
-        .map(|c| c.condition.clone())
-        .unwrap_or_default();
     // The runs simulate the optimum's plant: its limits (the assist rating above all) are the
-    // ones drawn.
+    // ones drawn. One figure set per bin checked (the hybrid's sources sail different bins, each
+    // against its own limits and set points).
     let plant = outcome
         .best
         .design
@@ -114,18 +109,21 @@ pub(crate) fn figures(
             path: dir.join("optimum_transient"),
             message: format!("the optimum's plant: {e}"),
         })?;
-    let info = SetInfo::new(
-        &plant,
-        runs.iter()
-            .map(|r| (r.spec.name.clone(), condition.clone()))
-            .collect(),
-        format!(
-            "optimum: {}",
-            design_tag(&outcome.best.design).replace(", K_d", "; K_d")
-        ),
-    );
-    for (stem, title) in write_figures(&runs, &info, "optimum_transient", dir)? {
-        list.push((stem, format!("Optimum's transient check: {title}")));
+    for set in &ex.transient_sets {
+        let runs: Vec<&Run> = set.runs.iter().collect();
+        let info = SetInfo::new(
+            &plant,
+            runs.iter()
+                .map(|r| (r.spec.name.clone(), set.condition.clone()))
+                .collect(),
+            format!(
+                "optimum: {}",
+                design_tag(&outcome.best.design).replace(", K_d", "; K_d")
+            ),
+        );
+        for (stem, title) in write_figures(&runs, &info, "optimum_transient", dir)? {
+            list.push((stem, format!("Optimum's transient check: {title}")));
+        }
     }
     if let Some(lp) = &ex.limit_prices {
         list.extend(limit_prices_figure(lp, dir)?);
@@ -503,7 +501,7 @@ fn pareto(
             vec![x_of(&outcome.start)],
             vec![outcome.start.fuel_saved_t],
             Draw::Styled(Stroke::None, Marker::Diamond),
-            Colour::Palette(6),
+            Colour::Rgb(0, 0, 0),
         ));
         s.push(series(
             "optimum",
@@ -515,7 +513,12 @@ fn pareto(
         render(
             &Figure::single(
                 format!(
-                    "Fuel saving vs {what}: evaluated designs per search and Pareto front\nthe front joins the designs that pass their transient checks; crosses above it failed one and cannot be had"
+                    "Fuel saving vs {what}: evaluated designs per search and Pareto front\nthe front joins the designs that pass their transient checks (×: failed one, cannot be had); at 0 t/yr the ALS never runs{}",
+                    if stem == "pareto" {
+                        "; the blower has no assist and is not shown"
+                    } else {
+                        ""
+                    }
                 ),
                 x_label,
                 "annual fuel saved [t/yr]",

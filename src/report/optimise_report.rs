@@ -20,7 +20,7 @@ use super::regulation_section::{
 };
 use super::table::write_table_with_metadata;
 use crate::design::{VariableColumns, VARIABLES};
-use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
+use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, TransientSet};
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::{DesignKpis, TransientChecks};
 use crate::optimise::Outcome;
@@ -28,7 +28,6 @@ use crate::params::gains::GAINS;
 use crate::profile::Profile;
 use crate::regulation::RegulatoryCredit;
 use crate::study::Study;
-use crate::transient::Run;
 
 /// Exploration results that go into the report.
 #[derive(Debug, Clone)]
@@ -41,8 +40,8 @@ pub struct Exploration {
     pub pareto: Vec<DesignKpis>,
     /// Sensitivity table.
     pub sensitivity: Vec<Sensitivity>,
-    /// Transient runs of the optimum at its most demanding ALS-on bin.
-    pub transient_runs: Vec<Run>,
+    /// Transient runs of the optimum, one set per bin checked.
+    pub transient_sets: Vec<TransientSet>,
     /// The optimum's transient checks (key figures).
     pub checks: Option<TransientChecks>,
     /// When the optimum's controller gains were retuned (control co-design): its transient

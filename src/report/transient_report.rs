@@ -211,7 +211,6 @@ fn mode_title(mode: ControlMode) -> &'static str {
     }
 }
 
-/// Colour and dash of a law's runs: droop solid blue, astatic dashed red, none dotted grey.
 /// The colour and stroke of a run: its assist law's, or for a blower run the blower's.
 fn run_style(r: &Run) -> (usize, Stroke) {
     if r.blower {
@@ -230,6 +229,7 @@ fn run_source(r: &Run) -> &'static str {
     }
 }
 
+/// Colour and dash of a law's runs: droop solid blue, astatic dashed red, none dotted grey.
 fn law_style(law: AssistLaw) -> (usize, Stroke) {
     match law {
         AssistLaw::Droop => (0, Stroke::Solid),
@@ -320,9 +320,12 @@ fn limit_series(
         return Vec::new();
     };
     let reach = hi - lo;
+    let shown = |v: f64| v >= lo - reach && v <= hi + reach;
+    // A band (n_ref ± Δn) off scale on both sides is named as such, not as above.
+    let band_hidden = lines.len() == 2 && lines.iter().all(|l| !shown(l.2));
     let mut out = Vec::new();
     for (label, draw, v) in lines {
-        if v >= lo - reach && v <= hi + reach {
+        if shown(v) {
             out.push(reference(
                 label,
                 vec![0.0],
@@ -331,7 +334,11 @@ fn limit_series(
                 Colour::Palette(7),
             ));
         } else if !label.is_empty() {
-            let side = if v > hi { "above" } else { "below" };
+            let side = match (band_hidden, v > hi) {
+                (true, _) => "above and below",
+                (false, true) => "above",
+                (false, false) => "below",
+            };
             note.push(format!("{label} off scale ({side})"));
         }
     }
@@ -376,29 +383,41 @@ fn events(runs: &[&Run]) -> Vec<Series> {
     out
 }
 
-/// The set-point series of one panel, from the first run of the mode.
-fn set_point(sp: SetPoint, mode: ControlMode, runs: &[&Run]) -> Option<Series> {
-    let r = runs.first()?;
-    let (label, y) = match (sp, mode) {
-        (SetPoint::EngineSpeed, ControlMode::EngineSpeed) => (
-            "set point n_ref",
-            r.series.n_ref.iter().map(|n| 60.0 * n).collect(),
-        ),
-        (SetPoint::ShipSpeed, ControlMode::ShipSpeed) => (
-            "set point V_ref",
-            vec![mps_to_kn(r.spec.speed); r.series.t.len()],
-        ),
-        _ => return None,
-    };
-    Some(Series {
-        label: label.into(),
-        x: r.series.t.clone(),
-        y,
-        style: SeriesStyle {
-            draw: Draw::Styled(Stroke::Dashed, Marker::None),
-            colour: Colour::Rgb(90, 90, 90),
-        },
-    })
+/// The set-point series of one panel: each distinct set point of the mode's runs (the runs of
+/// a hybrid's two sources sail different bins), the first named in the legend, the others
+/// drawn in the same style without an entry of their own.
+fn set_point(sp: SetPoint, mode: ControlMode, runs: &[&Run]) -> Vec<Series> {
+    let mut out: Vec<Series> = Vec::new();
+    for r in runs {
+        let (label, y): (&str, Vec<f64>) = match (sp, mode) {
+            (SetPoint::EngineSpeed, ControlMode::EngineSpeed) => (
+                "set point n_ref",
+                r.series.n_ref.iter().map(|n| 60.0 * n).collect(),
+            ),
+            (SetPoint::ShipSpeed, ControlMode::ShipSpeed) => (
+                "set point V_ref",
+                vec![mps_to_kn(r.spec.speed); r.series.t.len()],
+            ),
+            _ => return out,
+        };
+        if out.iter().any(|s| s.y == y && s.x == r.series.t) {
+            continue;
+        }
+        out.push(Series {
+            label: if out.is_empty() {
+                label.into()
+            } else {
+                String::new()
+            },
+            x: r.series.t.clone(),
+            y,
+            style: SeriesStyle {
+                draw: Draw::Styled(Stroke::Dashed, Marker::None),
+                colour: Colour::Rgb(90, 90, 90),
+            },
+        });
+    }
+    out
 }
 
 /// The settling bands of each run of a panel of P_s [bar] (MODEL.md §4.5): ±1 % of the steady
@@ -514,10 +533,12 @@ fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Pane
 fn set_description(runs: &[&Run], info: &SetInfo) -> String {
     let mut parts: Vec<String> = Vec::new();
     for r in runs {
+        // The blower's flow set point is β_bl (MODEL.md §7.2), the bleed's fraction β.
         let p = format!(
-            "{} at {:.1} kn, β {:.3}",
+            "{} at {:.1} kn, {} {:.3}",
             info.condition(&r.spec.name),
             mps_to_kn(r.spec.speed),
+            if r.blower { "β_bl" } else { "β" },
             r.spec.beta
         );
         if !parts.contains(&p) {

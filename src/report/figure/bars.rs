@@ -4,12 +4,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::axes::{
-    drawable_range, extent, pix_rect, tick_count, Axis, Chart, Frame, PixRect, TICK_PX,
-};
+use super::axes::{drawable_range, extent, pix_rect, tick_count, Axis, Chart, Frame, TICK_PX};
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::fonts::{fit_size, font, px, scale, short_number, text_size, titled};
-use super::legend::{Legend, Sample};
+use super::legend::{Legend, Obstacles, Sample};
 use super::BarChart;
 
 /// Bar charts of at most this many bars label each bar with its value.
@@ -85,8 +83,9 @@ impl Plot for BarChart {
         let xa = Axis::categories(&self.categories);
         let gw = self.slot_width();
         let bar = |i: usize, g: usize, v: f64| self.bar_rect(i, g, v, gw);
-        let bars = |chart: &Chart<'_, DB>| -> Vec<PixRect> {
-            self.groups
+        let bars = |chart: &Chart<'_, DB>| Obstacles {
+            data: self
+                .groups
                 .iter()
                 .enumerate()
                 .flat_map(|(g, grp)| {
@@ -97,7 +96,8 @@ impl Plot for BarChart {
                         .map(move |(i, &v)| bar(i, g, v))
                 })
                 .map(|[a, b]| pix_rect(chart, a, b))
-                .collect()
+                .collect(),
+            references: Vec::new(),
         };
         let build = |yr: (f64, f64), extra: i32| {
             frame.build(&body, xa.clone(), Axis::numeric(yr.0, yr.1, ny), extra)

@@ -132,7 +132,8 @@ pub(super) fn titled_block<DB: DrawingBackend>(
 }
 
 /// `text` broken at spaces into lines at most `max_w` wide in `style` (a single word wider than
-/// that stays on its own line).
+/// that stays on its own line). A short word after a number — a unit, "500 s" — never starts a
+/// line alone: the number moves down with it.
 pub(super) fn wrap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
@@ -147,10 +148,26 @@ pub(super) fn wrap<DB: DrawingBackend>(
                 *last = joined;
                 continue;
             }
+            if is_unit(word) {
+                if let Some((head, number)) = last.rsplit_once(' ') {
+                    if number.ends_with(|c: char| c.is_ascii_digit()) {
+                        let moved = format!("{number} {word}");
+                        *last = head.to_string();
+                        lines.push(moved);
+                        continue;
+                    }
+                }
+            }
         }
         lines.push(word.to_string());
     }
     Ok(lines)
+}
+
+/// Whether `word` may be a unit after a number ("s", "kW", "°C", "%;"): short, no digit.
+fn is_unit(word: &str) -> bool {
+    let core = word.trim_end_matches([',', ';', '.', ')']);
+    !core.is_empty() && core.chars().count() <= 4 && !core.chars().any(|c| c.is_ascii_digit())
 }
 
 /// The largest font from `size` down to `min` at which `text`, wrapped, fits `max_w × max_h`,
@@ -244,4 +261,27 @@ pub(super) fn short_number(v: f64) -> String {
     }
     let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
     format!("{v:.digits$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::prelude::{BitMapBackend, IntoDrawingArea};
+
+    /// "… 500 s" wrapped where "500" still fits on the line but "500 s" does not: the unit takes
+    /// its number to the next line instead of standing alone.
+    #[test]
+    fn a_unit_stays_with_its_number() {
+        super::super::backend::ensure_fonts().expect("DejaVu Sans registers");
+        let mut buf = vec![0u8; 800 * 100 * 3];
+        let area = BitMapBackend::with_buffer(&mut buf, (800, 100)).into_drawing_area();
+        let style = font(20.0, false);
+        let head = "olive: deadline t = 200, 500";
+        let max_w = text_size(&area, head, &style).unwrap().0 + 1;
+        let lines = wrap(&area, &format!("{head} s"), &style, max_w).unwrap();
+        assert_eq!(lines, ["olive: deadline t = 200,", "500 s"]);
+        // Words that are not units wrap as before.
+        let lines = wrap(&area, &format!("{head} seconds"), &style, max_w).unwrap();
+        assert_eq!(lines, [head, "seconds"]);
+    }
 }

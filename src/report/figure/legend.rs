@@ -56,6 +56,31 @@ pub(super) const CORNERS: [Corner; 4] = [
     Corner::LowerLeft,
 ];
 
+/// What a legend must not hide, in pixels of the plotting area.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Obstacles {
+    /// Data: series and markers, bars.
+    pub(super) data: Vec<PixRect>,
+    /// Reference lines: limits and events.
+    pub(super) references: Vec<PixRect>,
+}
+
+/// How much of each kind of obstacle a legend box hides [px²].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Hidden {
+    /// Of the data.
+    pub(super) data: i64,
+    /// Of the reference lines.
+    pub(super) references: i64,
+}
+
+impl Hidden {
+    /// Nothing hidden.
+    fn none(self) -> bool {
+        self.data == 0 && self.references == 0
+    }
+}
+
 /// A legend: entries and box geometry in pixels.
 pub(super) struct Legend {
     /// Entries: text and sample.
@@ -130,22 +155,31 @@ impl Legend {
         (x, y, x + self.w, y + self.h)
     }
 
-    /// The corner hiding the least of `obstacles`, and how much it hides.
+    /// The corner hiding the least of `obstacles` — data first, then reference lines (limits,
+    /// events) — and how much of each it hides.
     pub(super) fn best<DB: DrawingBackend>(
         &self,
         chart: &Chart<'_, DB>,
-        obstacles: &[PixRect],
-    ) -> (Corner, i64) {
+        obstacles: &Obstacles,
+    ) -> (Corner, Hidden) {
         let dims = chart.plotting_area().dim_in_pixel();
         let g = self.gap;
+        let hidden =
+            |r: PixRect, of: &[PixRect]| -> i64 { of.iter().map(|&o| overlap(o, r)).sum() };
         CORNERS
             .into_iter()
             .map(|c| {
                 let r = self.rect(c, dims);
                 let r = (r.0 - g, r.1 - g, r.2 + g, r.3 + g);
-                (c, obstacles.iter().map(|&o| overlap(o, r)).sum())
+                (
+                    c,
+                    Hidden {
+                        data: hidden(r, &obstacles.data),
+                        references: hidden(r, &obstacles.references),
+                    },
+                )
             })
-            .min_by_key(|&(_, cost)| cost)
+            .min_by_key(|&(_, h)| (h.data, h.references))
             .expect("four corners")
     }
 
@@ -159,13 +193,15 @@ impl Legend {
     ) -> Option<f64> {
         let (_, ah) = chart.plotting_area().dim_in_pixel();
         let f = f64::from(self.h + 3 * self.gap) / f64::from(ah.max(1));
-        (f < 0.5 && top > lo).then(|| (top - f * lo) / (1.0 - f))
+        (f < 0.65 && top > lo).then(|| (top - f * lo) / (1.0 - f))
     }
 
-    /// Lays out a chart so that the legend hides no data: in a free corner; else, for an
+    /// Lays out a chart so that the legend hides nothing: in a free corner; else, for an
     /// automatic value axis (`auto_top` is the highest datum), with the axis extended upwards;
-    /// else right of the plot if the plot keeps at least half its width; else in the corner
-    /// hiding least. `build(y_range, extra_right_margin)` lays out the chart.
+    /// else right of the plot if the plot keeps at least half its width; else in a corner that
+    /// hides only reference lines (a full-height event line crosses every corner of a narrow
+    /// panel), of the chart as laid out or extended upwards; else in the corner hiding least.
+    /// `build(y_range, extra_right_margin)` lays out the chart.
     pub(super) fn fit<'a, DB, B, O>(
         &self,
         yr: (f64, f64),
@@ -176,23 +212,33 @@ impl Legend {
     where
         DB: DrawingBackend + 'a,
         B: Fn((f64, f64), i32) -> DrawResult<Chart<'a, DB>>,
-        O: Fn(&Chart<'a, DB>) -> Vec<PixRect>,
+        O: Fn(&Chart<'a, DB>) -> Obstacles,
     {
         let chart = build(yr, 0)?;
         let (corner, hidden) = self.best(&chart, &obstacles(&chart));
-        if hidden == 0 {
+        if hidden.none() {
             return Ok((chart, yr, Placement::Corner(corner)));
         }
+        let mut taller = None;
         if let Some(hi) = auto_top.and_then(|top| self.headroom(&chart, yr.0, top)) {
-            let taller = build((yr.0, hi), 0)?;
-            let (c, hidden) = self.best(&taller, &obstacles(&taller));
-            if hidden == 0 {
-                return Ok((taller, (yr.0, hi), Placement::Corner(c)));
+            let t = build((yr.0, hi), 0)?;
+            let (c, h) = self.best(&t, &obstacles(&t));
+            if h.none() {
+                return Ok((t, (yr.0, hi), Placement::Corner(c)));
             }
+            taller = Some((t, (yr.0, hi), c, h));
         }
         let extra = self.w + 2 * self.gap;
         if 2 * extra <= chart.plotting_area().dim_in_pixel().0 as i32 {
             return Ok((build(yr, extra)?, yr, Placement::Outside));
+        }
+        if hidden.data == 0 {
+            return Ok((chart, yr, Placement::Corner(corner)));
+        }
+        if let Some((t, yr_t, c, h)) = taller {
+            if h.data == 0 {
+                return Ok((t, yr_t, Placement::Corner(c)));
+            }
         }
         Ok((chart, yr, Placement::Corner(corner)))
     }

@@ -10,7 +10,7 @@ use super::axes::{
 };
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::fonts::{px, scale, titled, titled_block};
-use super::legend::{Legend, Sample, BAND_ALPHA};
+use super::legend::{Legend, Obstacles, Sample, BAND_ALPHA};
 use super::marks::{steps, Look};
 use super::{Draw, Figure, Marker, Panel, Stroke};
 
@@ -368,10 +368,9 @@ fn draw_panel<DB: DrawingBackend>(
             let auto_top = res.y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
             let data_y = res.y_data.unwrap_or(yr);
             let refs = vec![res.reference_lines(panel, xr, data_y)];
-            let obstacles = |c: &Chart<'_, DB>| {
-                let mut o = series_obstacles(c, &res.lines, &res.dots, xr, yr);
-                o.extend(series_obstacles(c, &refs, &[], xr, yr));
-                o
+            let obstacles = |c: &Chart<'_, DB>| Obstacles {
+                data: series_obstacles(c, &res.lines, &res.dots, xr, yr),
+                references: series_obstacles(c, &refs, &[], xr, yr),
             };
             let (chart, yr, place) = lg.fit(yr, auto_top, build, obstacles)?;
             (chart, yr, Some(place))

@@ -3,10 +3,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::axes::{drawable_range, extent, pix_rect, tick_count, Axis, Chart, Frame, PixRect};
+use super::axes::{drawable_range, extent, pix_rect, tick_count, Axis, Chart, Frame};
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::fonts::{px, scale, titled};
-use super::legend::{Legend, Sample};
+use super::legend::{Legend, Obstacles, Sample};
 use super::{Colour, Tornado};
 
 /// Colour of the low bars (blue) and the high bars (orange).
@@ -76,10 +76,12 @@ impl Plot for Tornado {
             let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 90.0, s);
             frame.build(&body, Axis::numeric(xr.0, xr.1, nx), ya.clone(), extra)
         };
-        let obstacles = |c: &Chart<'_, DB>| -> Vec<PixRect> {
-            bars.iter()
+        let obstacles = |c: &Chart<'_, DB>| Obstacles {
+            data: bars
+                .iter()
                 .map(|(_, [a, b], _)| pix_rect(c, *a, *b))
-                .collect()
+                .collect(),
+            references: Vec::new(),
         };
         let (mut chart, _, place) = match &legend {
             None => (build(xr, 0)?, xr, None),
