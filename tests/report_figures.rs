@@ -412,7 +412,10 @@ fn transient_figures_carry_their_scenarios() {
         .into_iter()
         .map(|(_, s)| s)
         .collect();
-    assert!(note.join(" ").contains("deadline t = 200, 500 s"), "{note:?}");
+    assert!(
+        note.join(" ").contains("deadline t = 200, 500 s"),
+        "{note:?}"
+    );
     assert!(!note.iter().any(|s| s == "s"), "{note:?}");
 
     let before = fs::read(dir.join(format!("{on}_engine.png"))).unwrap();

@@ -13,7 +13,7 @@ use super::table::{frame_of, write_table_with_metadata};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::params::Plant;
-use crate::transient::Run;
+use crate::transient::{Run, TransientLimit};
 use crate::units::mps_to_kn;
 
 /// One sample of a run's `<scenario>_series` table, units in the column names.
@@ -350,22 +350,32 @@ fn level(v: f64) -> String {
     super::optimise_figures::round4(v)
 }
 
-/// The events of the runs (switch-on and switch-off times), one series per kind.
-fn events(runs: &[&Run]) -> Vec<Series> {
+/// The switch-on and switch-off times of the runs, each distinct time once, in order.
+fn event_times(runs: &[&Run]) -> (Vec<f64>, Vec<f64>) {
     let mut on: Vec<f64> = runs.iter().map(|r| r.spec.t_on).collect();
     let mut off: Vec<f64> = runs.iter().filter_map(|r| r.spec.t_off).collect();
     for v in [&mut on, &mut off] {
         v.sort_by(f64::total_cmp);
         v.dedup();
     }
-    let fmt = |v: &[f64]| {
-        v.iter()
-            .map(|t| format!("{t:.0}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    (on, off)
+}
+
+/// Times as the title prints them: "20, 320".
+fn times_text(v: &[f64]) -> String {
+    v.iter()
+        .map(|t| format!("{t:.0}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The events of the runs (switch-on and switch-off times), one series per kind. They are the
+/// same in every panel of a figure, so the figure's title names them ([`events_text`]) and the
+/// panels' legends are left to the responses.
+fn events(runs: &[&Run]) -> Vec<Series> {
+    let (on, off) = event_times(runs);
     let mut out = vec![reference(
-        format!("ALS switch-on t = {} s", fmt(&on)),
+        String::new(),
         on.clone(),
         vec![0.0; on.len()],
         Draw::Events,
@@ -373,7 +383,7 @@ fn events(runs: &[&Run]) -> Vec<Series> {
     )];
     if !off.is_empty() {
         out.push(reference(
-            format!("ALS switch-off t = {} s", fmt(&off)),
+            String::new(),
             off.clone(),
             vec![0.0; off.len()],
             Draw::Events,
@@ -381,6 +391,19 @@ fn events(runs: &[&Run]) -> Vec<Series> {
         ));
     }
     out
+}
+
+/// What the event lines of [`events`] are, for the figure's title.
+fn events_text(runs: &[&Run]) -> String {
+    let (on, off) = event_times(runs);
+    let mut text = format!("black dashed: ALS switch-on t = {} s", times_text(&on));
+    if !off.is_empty() {
+        text.push_str(&format!(
+            ", purple dashed: ALS switch-off t = {} s",
+            times_text(&off)
+        ));
+    }
+    text
 }
 
 /// The set-point series of one panel: each distinct set point of the mode's runs (the runs of
@@ -545,8 +568,38 @@ fn set_description(runs: &[&Run], info: &SetInfo) -> String {
             parts.push(p);
         }
     }
-    // The design on a line of its own: with two sources (the hybrid) the line would not fit.
-    format!("{}\n{}", parts.join(" / "), info.design)
+    // The design on a line of its own: with two sources (the hybrid) the line would not fit;
+    // then each run's verdict on the §4.5 limits, so a failure is read, not guessed.
+    let verdicts: Vec<String> = runs.iter().map(|r| verdict(r)).collect();
+    format!(
+        "{}\n{}\n{}; {}",
+        parts.join(" / "),
+        info.design,
+        events_text(runs),
+        verdicts.join("; ")
+    )
+}
+
+/// A run's verdict on the transient limits (MODEL.md §4.5), over its switch-on window and, for a
+/// switch-on-and-off run, its switch-off window: "onoff_v_droop FAILED (settling_time)".
+fn verdict(r: &Run) -> String {
+    let mut violated: Vec<TransientLimit> = Vec::new();
+    for f in r.switch_on.iter().chain([&r.figures]) {
+        for &l in &f.violated {
+            if !violated.contains(&l) {
+                violated.push(l);
+            }
+        }
+    }
+    if violated.is_empty() {
+        format!("{} passed", r.spec.name)
+    } else {
+        format!(
+            "{} FAILED ({})",
+            r.spec.name,
+            TransientLimit::names(&violated).join(", ")
+        )
+    }
 }
 
 /// A figure of the quantities (columns) × the control modes present (rows: N above V), with
