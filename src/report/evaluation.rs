@@ -512,7 +512,11 @@ pub fn write_evaluation(
     let text = json_text(&path, &summary)?;
     write_atomic(&path, text.as_bytes()).map_err(|source| OutputError::Io { path, source })?;
     if let Some(c) = crate::regulation::RegulatoryCredit::of(study, eval) {
-        super::regulation_section::write_regulation(&c, dir, &meta)?;
+        let whose = format!(
+            "the evaluated design ({})",
+            super::evaluation_figures::design_tag(&eval.design)
+        );
+        super::regulation_section::write_regulation(&c, dir, &meta, &whose)?;
     }
     super::evaluation_figures::write_figures(study, prof, eval, dir)
 }

@@ -12,18 +12,24 @@ use super::figure::{
 use crate::design::{Design, VariableColumns, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
+use crate::model::blower::AirSupply;
 use crate::plant::steady::Limit;
 use crate::profile::Profile;
 use crate::study::Study;
 
-/// The design in a few words for titles: the law (where it has the bleed) and the variables its
-/// law and air supply use, by symbol ([`Variable::brief`](crate::design::Variable::brief)).
+/// The design in a few words for titles: the air supply and the law (where it has the bleed:
+/// "droop law", "hybrid, droop law", "blower") and the variables its law and air supply use, by
+/// symbol ([`Variable::brief`](crate::design::Variable::brief)).
 pub(crate) fn design_tag(d: &Design) -> String {
     let mut parts = Vec::new();
-    if d.air_supply.has_bleed() {
-        parts.push(format!("{} law", d.assist_law.name()));
-    } else {
-        parts.push(d.air_supply.name().to_string());
+    match d.air_supply {
+        AirSupply::Bleed => parts.push(format!("{} law", d.assist_law.name())),
+        AirSupply::Blower => parts.push(d.air_supply.name().to_string()),
+        AirSupply::Hybrid => parts.push(format!(
+            "{}, {} law",
+            d.air_supply.name(),
+            d.assist_law.name()
+        )),
     }
     parts.extend(
         VARIABLES

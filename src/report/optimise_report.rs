@@ -735,7 +735,11 @@ pub fn write_report(
     super::uncertainty_section::write_samples_table(outcome, dir, &meta)?;
     let mut figs = super::optimise_figures::figures(study, outcome, ex, dir)?;
     if let Some(c) = &ex.regulatory {
-        figs.extend(write_regulation(c, dir, &meta)?);
+        let whose = format!(
+            "the optimum ({})",
+            super::evaluation_figures::design_tag(&outcome.best.design)
+        );
+        figs.extend(write_regulation(c, dir, &meta, &whose)?);
     }
     let md = summary_md(study, profile, outcome, ex);
     let write = |name: &str, bytes: &[u8]| {

@@ -312,20 +312,26 @@ pub fn regulation_md(c: &RegulatoryCredit) -> String {
 }
 
 /// Writes the tables `cii_path` and `fueleu` and the figure `cii_path` into `dir`; returns the
-/// figure's stem and caption.
+/// figure's stem and caption. `whose` names the design the "with ALS" path is of (the figure's
+/// subtitle: an optimisation's report and an evaluation's show different designs).
 pub fn write_regulation(
     c: &RegulatoryCredit,
     dir: &Path,
     meta: &[(String, String)],
+    whose: &str,
 ) -> Result<Vec<(String, String)>, OutputError> {
     write_table_with_metadata(&mut frame_of(&c.cii)?, dir, "cii_path", meta)?;
     write_table_with_metadata(&mut frame_of(&c.fueleu)?, dir, "fueleu", meta)?;
-    Ok(vec![cii_figure(c, dir)?])
+    Ok(vec![cii_figure(c, dir, whose)?])
 }
 
 /// The CII path figure: the four rating boundaries of each year (dashed) and the attained CII
 /// without and with the ALS.
-fn cii_figure(c: &RegulatoryCredit, dir: &Path) -> Result<(String, String), OutputError> {
+fn cii_figure(
+    c: &RegulatoryCredit,
+    dir: &Path,
+    whose: &str,
+) -> Result<(String, String), OutputError> {
     let years: Vec<f64> = c.cii.iter().map(|y| f64::from(y.year)).collect();
     let line = |label: &str, y: Vec<f64>, colour: Colour, stroke: Stroke, marker: Marker| Series {
         label: label.to_string(),
@@ -383,7 +389,7 @@ fn cii_figure(c: &RegulatoryCredit, dir: &Path) -> Result<(String, String), Outp
     ];
     let fig = Figure::single(
         format!(
-            "CII path {}–{}: attained CII against the rating boundaries",
+            "CII path {}–{}: attained CII against the rating boundaries\nwith ALS: {whose}",
             crate::regulation::cii_path::PATH_YEARS.0,
             crate::regulation::cii_path::PATH_YEARS.1
         ),

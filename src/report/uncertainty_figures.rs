@@ -56,32 +56,62 @@ pub fn cdf_figure(outcome: &Outcome, dir: &Path) -> Result<Vec<(String, String)>
         }
         None => designs.push(("optimum", &a.optimum)),
     }
-    let panel =
-        |title: &str, x_label: &str, pick: fn(&crate::optimise::robust::SampleOutcome) -> f64| {
-            Panel {
-                title: title.to_string(),
-                x_label: x_label.to_string(),
-                y_label: "probability of a smaller value [-]".to_string(),
-                series: designs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, (label, d))| {
-                        let v: Vec<f64> = d.distribution.outcomes.iter().map(pick).collect();
-                        cdf_series(label, &v, k, k == 0)
-                    })
-                    .collect(),
-                y_range: Some((0.0, 1.0)),
-                x_range: None,
-            }
-        };
+    let panel = |title: &str,
+                 x_label: &str,
+                 pick: fn(&crate::optimise::robust::SampleOutcome) -> f64,
+                 nominal: f64| {
+        let mut series: Vec<Series> = designs
+            .iter()
+            .enumerate()
+            .map(|(k, (label, d))| {
+                let v: Vec<f64> = d.distribution.outcomes.iter().map(pick).collect();
+                cdf_series(label, &v, k, k == 0)
+            })
+            .collect();
+        // Where the nominal inputs put the optimum: the point value the distribution replaces.
+        series.push(Series {
+            label: format!("{} at the nominal inputs", designs[0].0),
+            x: vec![nominal],
+            y: vec![0.0],
+            style: SeriesStyle {
+                draw: Draw::Events,
+                colour: Colour::Rgb(90, 90, 90),
+            },
+        });
+        Panel {
+            title: title.to_string(),
+            x_label: x_label.to_string(),
+            y_label: "probability of a smaller value [-]".to_string(),
+            series,
+            y_range: Some((0.0, 1.0)),
+            x_range: None,
+        }
+    };
+    let best = &outcome.best;
     let fig = Figure {
         title: format!(
-            "Distribution over {} uncertain samples (the same for every design)",
-            a.samples.samples.len()
+            "Distribution of the {} over {} uncertain samples\nuncertain: {} (the same samples for every design)",
+            designs
+                .iter()
+                .map(|(l, _)| *l)
+                .collect::<Vec<_>>()
+                .join(" and the "),
+            a.samples.samples.len(),
+            a.samples.names.join(", ")
         ),
         panels: vec![
-            panel("annual fuel saved", "fuel saved [t/yr]", |o| o.fuel_saved_t),
-            panel("net present value", "NPV [kUSD]", |o| o.npv_usd / 1e3),
+            panel(
+                "annual fuel saved",
+                "fuel saved [t/yr]",
+                |o| o.fuel_saved_t,
+                best.fuel_saved_t,
+            ),
+            panel(
+                "net present value",
+                "NPV [kUSD]",
+                |o| o.npv_usd / 1e3,
+                best.npv_usd / 1e3,
+            ),
         ],
         layout: (1, 2),
         size: (1500, 700),

@@ -46,21 +46,7 @@ impl Plot for BarChart {
         let body = titled(&area, &self.title, 28.0 * s, px(s, 4.0), nudge)?;
 
         let n = self.categories.len();
-        let finite = || {
-            self.groups
-                .iter()
-                .flat_map(|g| g.values.iter().copied())
-                .filter(|v| v.is_finite())
-        };
-        let (vmin, vmax) = extent(finite()).unwrap_or((0.0, 0.0));
-        let (lo, hi) = (vmin.min(0.0), vmax.max(0.0));
-        let (lo, hi) = if hi > lo { (lo, hi) } else { (0.0, 1.0) };
-        let m = 0.05 * (hi - lo);
-        let yr = (
-            if lo < 0.0 { lo - m } else { lo },
-            if hi > 0.0 { hi + m } else { hi },
-        );
-        drawable_range("value", yr)?;
+        let (yr, hi) = self.value_range()?;
 
         let mut frame = Frame::new(s, nudge, &self.x_label, &self.y_label);
         // Category names shrink (to 10 px at scale 1) to fit their slot.
@@ -148,6 +134,26 @@ impl BarChart {
         (0..self.groups.len())
             .filter(|&g| self.groups[g].values[i].is_finite())
             .collect()
+    }
+
+    /// The value axis: the finite values and zero, 5 % margin beyond the data's sign; and the
+    /// highest value (or zero).
+    fn value_range(&self) -> DrawResult<((f64, f64), f64)> {
+        let finite = self
+            .groups
+            .iter()
+            .flat_map(|g| g.values.iter().copied())
+            .filter(|v| v.is_finite());
+        let (vmin, vmax) = extent(finite).unwrap_or((0.0, 0.0));
+        let (lo, hi) = (vmin.min(0.0), vmax.max(0.0));
+        let (lo, hi) = if hi > lo { (lo, hi) } else { (0.0, 1.0) };
+        let m = 0.05 * (hi - lo);
+        let yr = (
+            if lo < 0.0 { lo - m } else { lo },
+            if hi > 0.0 { hi + m } else { hi },
+        );
+        drawable_range("value", yr)?;
+        Ok((yr, hi))
     }
 
     /// The width of one bar's slot: as wide as the fullest category allows, at most half a
