@@ -254,8 +254,8 @@ fn design_maps(
                 "Design map, {group}{}; steady evaluation{held}",
                 if optimum { " (optimum's search)" } else { "" }
             ),
-            x_label: VARIABLES[g.x_var].label.into(),
-            y_label: VARIABLES[g.y_var].label.into(),
+            x_label: axis_label(VARIABLES[g.x_var].label, g.log_axes.0),
+            y_label: axis_label(VARIABLES[g.y_var].label, g.log_axes.1),
             value_label: ylab.into(),
             x: g.x.clone(),
             y: g.y.clone(),
@@ -312,6 +312,15 @@ pub(crate) fn label_key<'a>(limits: impl Iterator<Item = &'a String>) -> Vec<Str
         }
     }
     key
+}
+
+/// A map axis's label, "(log scale)" added to a logarithmic one (a variable spanning decades).
+fn axis_label(label: &str, log: bool) -> String {
+    if log {
+        format!("{label} (log scale)")
+    } else {
+        label.to_string()
+    }
 }
 
 /// The marks of map `g`: the start design (if of the map's law) and the law's best design —

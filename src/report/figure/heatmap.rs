@@ -14,7 +14,9 @@ use super::marks::Look;
 use super::{Heatmap, MapExtras, Stroke, MISSING_GREY};
 
 /// Cell edges for strictly increasing centres on a linear or (`log`) logarithmic axis: the
-/// midpoints in the axis' scale.
+/// midpoints in the axis' scale. On a linear axis whose first centre is not negative (a rating,
+/// a bleed limit from 0) the first cell starts at zero: the axis shows no negative values that
+/// no design can have.
 pub(super) fn axis_edges(c: &[f64], log: bool) -> Vec<f64> {
     if log {
         let logs: Vec<f64> = c.iter().map(|v| v.log10()).collect();
@@ -23,7 +25,11 @@ pub(super) fn axis_edges(c: &[f64], log: bool) -> Vec<f64> {
             .map(|e| 10f64.powf(e))
             .collect()
     } else {
-        cell_edges(c)
+        let mut e = cell_edges(c);
+        if c.first().is_some_and(|&c0| c0 >= 0.0) {
+            e[0] = e[0].max(0.0);
+        }
+        e
     }
 }
 
@@ -340,4 +346,24 @@ pub(super) fn cells_missing(map: &Heatmap) -> bool {
         .iter()
         .flatten()
         .any(|v| !v.is_some_and(f64::is_finite))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::axis_edges;
+
+    /// Centres 0, 100, 200 (an assist rating from 0): midpoints 50 and 150, the last edge 250,
+    /// the first 0 rather than −50; a log axis 1, 10, 100 has edges at 10^±0.5 around each.
+    #[test]
+    fn map_edges_stay_in_the_domain() {
+        assert_eq!(
+            axis_edges(&[0.0, 100.0, 200.0], false),
+            [0.0, 50.0, 150.0, 250.0]
+        );
+        assert_eq!(axis_edges(&[-1.0, 1.0], false), [-2.0, 0.0, 2.0]);
+        let e = axis_edges(&[1.0, 10.0, 100.0], true);
+        for (got, want) in e.iter().zip([-0.5, 0.5, 1.5, 2.5]) {
+            assert!((got.log10() - want).abs() < 1e-12, "{e:?}");
+        }
+    }
 }
