@@ -725,9 +725,11 @@ fn tornados(
 
 /// The short label of a limit-price row: the limit and, for a transient limit, its first run.
 fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
+    // A steady limit in words (the table gives its output name), a transient one by name.
     let name = match p.limit.as_str() {
-        "valve_pressure_proxy_injector_area" => "injector area (valve_pressure)",
-        other => other,
+        "valve_pressure_proxy_injector_area" => "injector area (valve_pressure)".to_string(),
+        other if p.kind == "transient" => other.to_string(),
+        other => limit_meaning(other).to_string(),
     };
     // The bar carries the value; a transient limit names its run, a steady one nothing more.
     let first = p.location.split("; ").next().unwrap_or_default();
@@ -755,7 +757,7 @@ fn limit_prices_figure(
     render_bars(
         &BarChart {
             title: format!(
-                "Price of each binding limit: fuel gained by relaxing it by 10 % (optimum {:.1} t/yr)",
+                "Price of each limit within 10 % of binding: fuel gained by relaxing it by 10 %\noptimum {:.1} t/yr; a 0 bar: relaxing that limit gains nothing (another limit holds the optimum)",
                 lp.reference_fuel_saved_t_per_yr
             ),
             x_label: "limit relaxed by 10 % (where it binds)".into(),
@@ -773,6 +775,7 @@ fn limit_prices_figure(
     )?;
     Ok(Some((
         "limit_prices".into(),
-        "Price of each binding limit: annual fuel gained if it is relaxed by 10 %".into(),
+        "Price of each limit within 10 % of binding: annual fuel gained if it is relaxed by 10 %"
+            .into(),
     )))
 }
