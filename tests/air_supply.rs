@@ -5,27 +5,10 @@
 
 mod common;
 
-use common::root;
+use common::{sample_profile, shipped_study_with};
 
 use airlube::model::blower::AirSupply;
 use airlube::optimise::{optimise, Outcome, SupplyBest};
-use airlube::profile::{self, Profile};
-use airlube::study::{self, Study};
-
-/// The shipped study with `edit` applied to its text.
-fn study_with(edit: &[(&str, &str)]) -> Study {
-    let path = root().join("studies/bulker60k.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    for (from, to) in edit {
-        assert!(text.contains(from), "study text lacks {from:?}");
-        text = text.replacen(from, to, 1);
-    }
-    study::parse(&text, &path).unwrap()
-}
-
-fn sample(s: &Study) -> Profile {
-    profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
-}
 
 fn supply(o: &Outcome, which: AirSupply) -> &SupplyBest {
     o.supplies
@@ -40,12 +23,12 @@ fn supply(o: &Outcome, which: AirSupply) -> &SupplyBest {
 /// supply's best holds its own supply and passed its transient checks.
 #[test]
 fn hybrid_saves_at_least_the_better_single_source() {
-    let s = study_with(&[]);
+    let s = shipped_study_with(&[]);
     assert_eq!(
         s.design.air_supply.choices,
         vec![AirSupply::Bleed, AirSupply::Blower, AirSupply::Hybrid]
     );
-    let p = sample(&s);
+    let p = sample_profile(&s);
     let o = optimise(&s, &p, &|_| {}).unwrap();
     assert_eq!(o.supplies.len(), 3);
     let (bleed, blower, hybrid) = (
@@ -90,9 +73,9 @@ fn hybrid_saves_at_least_the_better_single_source() {
 #[test]
 fn study_without_air_supply_is_bleed_only_as_before() {
     let line = "air_supply = { start = \"bleed\", choices = [\"bleed\", \"blower\", \"hybrid\"] }";
-    let s = study_with(&[(line, "")]);
+    let s = shipped_study_with(&[(line, "")]);
     assert_eq!(s.design.air_supply.choices, vec![AirSupply::Bleed]);
-    let p = sample(&s);
+    let p = sample_profile(&s);
     let o = optimise(&s, &p, &|_| {}).unwrap();
     assert_eq!(o.best.design.air_supply, AirSupply::Bleed);
     assert!(o.supplies.len() <= 1);

@@ -4,28 +4,13 @@
 
 mod common;
 
-use common::root;
+use common::{sample_profile, shipped_study_with};
 
 use airlube::optimise::problem::{self, DesignMap, PlantObjective};
 use airlube::optimise::{optimise, Outcome, TIE_TOLERANCE};
-use airlube::profile::{self, Profile};
-use airlube::study::{self, Study};
+use airlube::profile::Profile;
+use airlube::study::Study;
 use rayon::prelude::*;
-
-/// The shipped study with `edit` applied to its text.
-fn study_with(edit: &[(&str, &str)]) -> Study {
-    let path = root().join("studies/bulker60k.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    for (from, to) in edit {
-        assert!(text.contains(from), "study text lacks {from:?}");
-        text = text.replacen(from, to, 1);
-    }
-    study::parse(&text, &path).unwrap()
-}
-
-fn sample(s: &Study) -> Profile {
-    profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
-}
 
 fn run_seed(s: &Study, p: &Profile, seed: u64) -> Outcome {
     let mut s = s.clone();
@@ -37,8 +22,8 @@ fn run_seed(s: &Study, p: &Profile, seed: u64) -> Outcome {
 /// net saving).
 #[test]
 fn seed_independent_optimum() {
-    let s = study_with(&[]);
-    let p = sample(&s);
+    let s = shipped_study_with(&[]);
+    let p = sample_profile(&s);
     let runs: Vec<Outcome> = [s.optimiser.seed, 1, 2, 3]
         .iter()
         .map(|&seed| run_seed(&s, &p, seed))
@@ -68,8 +53,8 @@ fn seed_independent_optimum() {
 /// found over 20 seeds (seed 19: droop, d_p 0.50 m, β_lim 0.0425, 681 kW, K_d 1.01 W/Pa).
 #[test]
 fn reaches_the_best_known_optimum() {
-    let s = study_with(&[]);
-    let p = sample(&s);
+    let s = shipped_study_with(&[]);
+    let p = sample_profile(&s);
     let o = run_seed(&s, &p, s.optimiser.seed);
     let seed19 = airlube::design::Design {
         d_pipe_m: 0.50,
@@ -103,7 +88,7 @@ fn reaches_the_best_known_optimum() {
 /// is no better than the search's optimum.
 #[test]
 fn search_matches_or_beats_a_full_grid() {
-    let s = study_with(&[
+    let s = shipped_study_with(&[
         (
             "d_pipe_m = { start = 0.30, min = 0.15, max = 0.50 }",
             "d_pipe_m = { start = 0.30, min = 0.15, max = 0.50, fixed = true }",
@@ -117,7 +102,7 @@ fn search_matches_or_beats_a_full_grid() {
             "assist_law = { start = \"droop\", choices = [\"droop\"] }",
         ),
     ]);
-    let p = sample(&s);
+    let p = sample_profile(&s);
     let o = optimise(&s, &p, &|_| {}).unwrap();
     let map = DesignMap::new(&s, airlube::model::assist::AssistLaw::Droop);
     assert_eq!(map.free, vec![1, 3]);
@@ -156,8 +141,8 @@ fn search_matches_or_beats_a_full_grid() {
 /// demanded more.
 #[test]
 fn reported_design_is_the_cheapest_of_equal_saving() {
-    let s = study_with(&[]);
-    let p = sample(&s);
+    let s = shipped_study_with(&[]);
+    let p = sample_profile(&s);
     let o = optimise(&s, &p, &|_| {}).unwrap();
     let b = &o.best;
     let max_passed = o
@@ -187,8 +172,8 @@ fn reported_design_is_the_cheapest_of_equal_saving() {
 #[test]
 #[ignore = "20 whole optimisations; run with --ignored --nocapture"]
 fn seed_spread_study() {
-    let s = study_with(&[]);
-    let p = sample(&s);
+    let s = shipped_study_with(&[]);
+    let p = sample_profile(&s);
     let mut savings = Vec::new();
     for seed in (1..=20).chain([s.optimiser.seed]) {
         let o = run_seed(&s, &p, seed);

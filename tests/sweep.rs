@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use airlube::design::VariableKeys;
-use airlube::sweep::robust::{quantile, robust, spread, DesignView, Spread};
-use airlube::sweep::{lhs, sobol};
+use airlube::solve::quantile::quantile;
+use airlube::solve::sobol;
+use airlube::sweep::lhs;
+use airlube::sweep::robust::{robust, spread, DesignView, Spread};
 
 fn study() -> PathBuf {
     root().join("studies/bulker60k.toml")

@@ -5,42 +5,30 @@
 
 mod common;
 
-use common::root;
+use common::{root, sample_profile, shipped_text_with};
 
 use airlube::design::Design;
 use airlube::model::assist::AssistLaw;
 use airlube::optimise::problem::{demanding_bin, transient_checks, DesignMap};
-use airlube::optimise::robust::{quantile, SampleSet};
+use airlube::optimise::robust::SampleSet;
 use airlube::optimise::{optimise, TIE_TOLERANCE};
-use airlube::profile::{self, Profile};
+use airlube::solve::quantile::quantile;
 use airlube::study::{self, Objective, Study};
-
-/// The shipped study's text with `edit` applied (each `from` must occur).
-fn text_with(edit: &[(&str, &str)]) -> String {
-    let path = root().join("studies/bulker60k.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    for (from, to) in edit {
-        assert!(text.contains(from), "study text lacks {from:?}");
-        text = text.replacen(from, to, 1);
-    }
-    text
-}
 
 /// The shipped study with `edit` applied.
 fn study_with(edit: &[(&str, &str)]) -> Result<Study, study::InputError> {
-    study::parse(&text_with(edit), &root().join("studies/bulker60k.toml"))
+    study::parse(
+        &shipped_text_with(edit),
+        &root().join("studies/bulker60k.toml"),
+    )
 }
 
 /// The shipped study's text without its `[uncertainty]` table.
 fn without_uncertainty() -> String {
-    let text = text_with(&[]);
+    let text = shipped_text_with(&[]);
     let start = text.find("\n# What the answer must hold under").unwrap();
     let end = text.find("\n# Transient scenarios").unwrap();
     format!("{}{}", &text[..start], &text[end..])
-}
-
-fn sample_profile(s: &Study) -> Profile {
-    profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
 }
 
 /// The two-variable case: the droop law alone, rating and droop gain fixed, the controller
@@ -263,7 +251,7 @@ fn p10_from_64_samples_agrees_with_256() {
 fn a_design_margin_is_kept_at_every_als_on_bin() {
     use airlube::plant::steady::margins::margin;
     use airlube::plant::steady::Limit;
-    let text = text_with(&[]);
+    let text = shipped_text_with(&[]);
     let i = text.find("\n[limits]").unwrap() + 1;
     let eol = i + text[i..].find('\n').unwrap() + 1;
     let with = format!(

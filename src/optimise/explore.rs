@@ -35,10 +35,10 @@ pub struct DesignGrid {
     /// limits: the limit broken in the most bins (MODEL.md §4.3 names); `None` otherwise.
     pub infeasible: Vec<Vec<Option<String>>>,
     /// Assist law of the map.
-    #[serde(serialize_with = "by_name")]
+    #[serde(serialize_with = "super::by_name")]
     pub law: AssistLaw,
     /// Air supply of the map (MODEL.md §7.2, §7.3).
-    #[serde(serialize_with = "by_name")]
+    #[serde(serialize_with = "super::by_name")]
     pub supply: AirSupply,
     /// The variables held fixed (index into [`VARIABLES`], value in display units).
     pub fixed: Vec<(usize, f64)>,
@@ -140,31 +140,6 @@ pub fn refined_axis(lo: f64, hi: f64, n: usize, at: f64, log: bool) -> Vec<f64> 
         out[k] = at.clamp(lo, hi);
     }
     out
-}
-
-/// A law or supply serialized by its study name.
-fn by_name<T: std::fmt::Debug + Named, S: serde::Serializer>(
-    v: &T,
-    s: S,
-) -> Result<S::Ok, S::Error> {
-    s.serialize_str(v.name())
-}
-
-/// What has a study name.
-trait Named {
-    fn name(&self) -> &'static str;
-}
-
-impl Named for AssistLaw {
-    fn name(&self) -> &'static str {
-        AssistLaw::name(*self)
-    }
-}
-
-impl Named for AirSupply {
-    fn name(&self) -> &'static str {
-        AirSupply::name(*self)
-    }
 }
 
 /// Grid sweeps of every pair of free variables of `map`'s law, the others at `best`: `points`

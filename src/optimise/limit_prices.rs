@@ -246,22 +246,29 @@ pub struct Binding {
     pub places: Vec<String>,
 }
 
-/// Relative margin of a steady limit at an ALS point (positive when it holds; the valve pressure
-/// relative to P_s); `None` for the transient limits.
+/// Relative margin of a steady limit at an ALS point ([`crate::plant::steady::margins::margin`],
+/// positive when it holds; the valve pressure relative to P_s); `None` for the transient limits
+/// and the proxy.
 fn steady_margin(
     limit: Limit,
     study: &Study,
     p: &crate::plant::steady::SteadyPoint,
 ) -> Option<f64> {
-    let l = &study.plant.limits;
-    match limit {
-        Limit::AfrMin => Some((p.AFR - l.afr_min) / l.afr_min),
-        Limit::TExhMax => Some((l.t_exh_max - p.T_exh) / l.t_exh_max),
-        Limit::ScavengeDeficit => Some((p.P_s - (p.P_ref - l.dps_max)) / l.dps_max),
-        Limit::PipeVelocity => Some((l.u_pipe_max - p.u_pipe_max) / l.u_pipe_max),
-        Limit::ValvePressure => Some((p.P_s - p.P_bp) / p.P_s),
-        _ => None,
-    }
+    use crate::plant::steady::Limit as Steady;
+    let steady = match limit {
+        Limit::AfrMin => Steady::AfrMin,
+        Limit::TExhMax => Steady::TExhMax,
+        Limit::ScavengeDeficit => Steady::ScavengeDeficit,
+        Limit::PipeVelocity => Steady::PipeVelocity,
+        Limit::ValvePressure => Steady::ValvePressure,
+        Limit::ValvePressureProxy
+        | Limit::AfrMinTransient
+        | Limit::ScavengeDip
+        | Limit::SpeedDeviation
+        | Limit::SettlingTime
+        | Limit::ValveSaturated => return None,
+    };
+    crate::plant::steady::margins::margin(p, &study.plant, steady)
 }
 
 fn push(found: &mut Vec<Binding>, limit: Limit, place: String) {

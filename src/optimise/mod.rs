@@ -71,10 +71,10 @@ pub const PIPE_BISECTIONS: usize = 10;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LawSearch {
     /// Air supply (MODEL.md §7.2, §7.3).
-    #[serde(serialize_with = "supply_name")]
+    #[serde(serialize_with = "by_name")]
     pub air_supply: AirSupply,
     /// Assist law (`none` for the blower, which has no assist).
-    #[serde(serialize_with = "law_name")]
+    #[serde(serialize_with = "by_name")]
     pub law: AssistLaw,
     /// Free variable names.
     pub free: Vec<String>,
@@ -88,12 +88,29 @@ pub struct LawSearch {
     pub failure: Option<String>,
 }
 
-fn law_name<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(law.name())
+/// A law or supply serialized by its study name.
+fn by_name<T: std::fmt::Debug + Named, S: serde::Serializer>(
+    v: &T,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.serialize_str(v.name())
 }
 
-fn supply_name<S: serde::Serializer>(a: &AirSupply, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(a.name())
+/// What has a study name.
+trait Named {
+    fn name(&self) -> &'static str;
+}
+
+impl Named for AssistLaw {
+    fn name(&self) -> &'static str {
+        AssistLaw::name(*self)
+    }
+}
+
+impl Named for AirSupply {
+    fn name(&self) -> &'static str {
+        AirSupply::name(*self)
+    }
 }
 
 impl LawSearch {

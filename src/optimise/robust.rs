@@ -13,7 +13,7 @@
 //!   controller sees the real plant. The hours factor scales the bins' hours of the evaluation
 //!   (the solved points do not depend on hours); fuel price, carbon price and every cost enter
 //!   through the sample's economics.
-//! * **Quantiles** ([`quantile`]): linear interpolation between order statistics (Hyndman &
+//! * **Quantiles** ([`crate::solve::quantile::quantile`]): linear interpolation between order statistics (Hyndman &
 //!   Fan 1996, definition 7, the default of R and NumPy). The sample that *defines* a quantile
 //!   is the order statistic nearest to it (rank round((n − 1) q), ties by sample index): the
 //!   robust optimum's transient checks are run at the nominal inputs and at that sample
@@ -29,6 +29,7 @@ use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::params::Plant;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
+use crate::solve::quantile::quantile;
 use crate::study::uncertainty::Draw;
 use crate::study::{Objective as Goal, Policy, Study};
 
@@ -130,23 +131,6 @@ pub struct Summary {
     pub break_even_fuel_price_usd_per_t_p50: Option<f64>,
     /// Median hours per year with the ALS on [h].
     pub als_on_hours_p50: f64,
-}
-
-/// The `p`-quantile (0 ≤ p ≤ 1) of `values` by linear interpolation between order statistics
-/// (Hyndman & Fan definition 7: h = (n − 1) p); `None` if empty.
-pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
-    let mut x = values.to_vec();
-    x.sort_by(f64::total_cmp);
-    let h = (x.len().checked_sub(1)? as f64) * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(x.len() - 1);
-    let f = h - lo as f64;
-    // An order statistic exactly (f = 0) is returned as it is, also beside an infinite one.
-    Some(if f == 0.0 {
-        x[lo]
-    } else {
-        x[lo] + f * (x[hi] - x[lo])
-    })
 }
 
 /// The index of the sample whose value is the order statistic of rank round((n − 1) p) (ties
@@ -393,16 +377,13 @@ impl Assessment {
 
 #[cfg(test)]
 mod tests {
-    use super::{defining_sample, quantile};
+    use super::defining_sample;
 
-    /// Definition 7 at hand-computed points: for 1..=5, P10 = 1 + 0.4 = 1.4, P50 = 3.
+    /// The sample that defines a quantile, by hand: for 5, 1, 4, 2, 3 the rank of P10 is
+    /// round(4 × 0.1) = 0 — the smallest, 1.0 at index 1 — and of P90 rank 4, 5.0 at index 0.
     #[test]
-    fn quantiles_interpolate_order_statistics() {
+    fn the_defining_sample_is_the_nearest_order_statistic() {
         let v = [5.0, 1.0, 4.0, 2.0, 3.0];
-        assert!((quantile(&v, 0.1).unwrap() - 1.4).abs() < 1e-15);
-        assert_eq!(quantile(&v, 0.5), Some(3.0));
-        assert_eq!(quantile(&[], 0.5), None);
-        // Rank round(4 × 0.1) = 0: the smallest, 1.0 at index 1; P90: rank 4, 5.0 at index 0.
         assert_eq!(defining_sample(&v, 0.1), 1);
         assert_eq!(defining_sample(&v, 0.9), 0);
     }

@@ -3,5 +3,6 @@
 
 pub mod newton;
 pub mod ode;
+pub mod quantile;
 pub mod scalar;
 pub mod sobol;

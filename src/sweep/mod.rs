@@ -3,7 +3,7 @@
 //! that run anywhere and merge into exactly the result of one unsharded run.
 //!
 //! * Designs ([`spec::DesignSet`]): a full-factorial grid over the `[design]` variables, or
-//!   Sobol' ([`sobol`]) or Latin-hypercube ([`lhs`]) samples of the free ones; the assist law and
+//!   Sobol' ([`crate::solve::sobol`]) or Latin-hypercube ([`lhs`]) samples of the free ones; the assist law and
 //!   the controller gains are the study's start values.
 //! * Uncertain inputs ([`spec::Vary`]): DR_max, t_0 (the §1.4.3 closure), a factor on the
 //!   profile hours and the fuel price, each uniform on a range, sampled by one Latin hypercube of
@@ -27,7 +27,6 @@ pub mod lhs;
 pub mod merge;
 pub mod robust;
 pub mod rows;
-pub mod sobol;
 pub mod spec;
 
 use rayon::prelude::*;

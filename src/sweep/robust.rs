@@ -14,6 +14,7 @@ use crate::model::blower::AirSupply;
 use crate::report::table::serialize::nullable_bool;
 use crate::report::table::{frame_of, write_table_with_metadata};
 use crate::report::OutputError;
+use crate::solve::quantile::quantile;
 
 /// Mean, P10 and P90 of one quantity over the uncertain samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -24,17 +25,6 @@ pub struct Spread {
     pub p10: f64,
     /// 90th percentile.
     pub p90: f64,
-}
-
-/// The `p`-quantile (0 ≤ p ≤ 1) of `values` by linear interpolation between order statistics
-/// (Hyndman & Fan 1996, definition 7: h = (n − 1) p, the default of R and NumPy); `None` if empty.
-pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
-    let mut x = values.to_vec();
-    x.sort_by(f64::total_cmp);
-    let h = (x.len().checked_sub(1)? as f64) * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(x.len() - 1);
-    Some(x[lo] + (h - lo as f64) * (x[hi] - x[lo]))
 }
 
 /// The mean, P10 and P90 of `values` (`None` if empty).

@@ -4,10 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{lhs, sobol, MAX_DESIGNS, MAX_GRID_COUNT, MAX_ROWS, MAX_UNCERTAIN_SAMPLES};
+use super::{lhs, MAX_DESIGNS, MAX_GRID_COUNT, MAX_ROWS, MAX_UNCERTAIN_SAMPLES};
 use crate::design::{Design, VARIABLES};
 use crate::optimise::problem::DesignMap;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
+use crate::solve::sobol;
 use crate::study::Study;
 use crate::study::{ranges, Policy};
 

@@ -143,3 +143,26 @@ pub fn bleed_only(text: &str) -> String {
     let end = start + text[start..].find('\n').unwrap_or(text.len() - start);
     format!("{}{}", &text[..start], &text[end..])
 }
+
+/// The shipped study's text (`studies/bulker60k.toml`) with each `(from, to)` of `edit` applied
+/// once (each `from` must occur).
+pub fn shipped_text_with(edit: &[(&str, &str)]) -> String {
+    let path = root().join("studies/bulker60k.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in edit {
+        assert!(text.contains(from), "study text lacks {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+/// The shipped study with `edit` applied ([`shipped_text_with`]), parsed as if it were the file.
+pub fn shipped_study_with(edit: &[(&str, &str)]) -> airlube::study::Study {
+    let path = root().join("studies/bulker60k.toml");
+    airlube::study::parse(&shipped_text_with(edit), &path).unwrap()
+}
+
+/// The shipped sample profile resolved against `s`'s plant.
+pub fn sample_profile(s: &airlube::study::Study) -> airlube::profile::Profile {
+    airlube::profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
+}
