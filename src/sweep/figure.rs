@@ -1,6 +1,6 @@
 //! The sweep's figure (`robust.png`, `robust.svg`): per design, the annual fuel saved under input
-//! uncertainty — P10, mean and P90, joined by a line per design — against its capital cost, with the robust design starred and
-//! designs that fail their transient checks crossed. A function of the per-design view alone, so
+//! uncertainty — P10, mean and P90, joined by a line per design — against its capital cost, with
+//! the robust design starred and designs that fail their transient checks crossed. A function of the per-design view alone, so
 //! a merged sweep draws the same figure as an unsharded one.
 
 use std::path::Path;
@@ -99,7 +99,7 @@ pub fn write_robust_figure(
         series.push(points(
             "fails transients (mean)",
             Marker::Cross,
-            Colour::Palette(7),
+            Colour::Rgb(0, 0, 0),
             &at(&failed, |v| v.fuel_saved_t_per_yr.mean),
         ));
     }
@@ -111,7 +111,7 @@ pub fn write_robust_figure(
             &[(kusd(r), r.fuel_saved_t_per_yr.p10)],
         ));
     }
-    let title = if shown.len() < views.len() {
+    let head = if shown.len() < views.len() {
         format!(
             "Fuel saved under input uncertainty: the {} of {} designs with the largest P10",
             shown.len(),
@@ -123,6 +123,12 @@ pub fn write_robust_figure(
             views.len()
         )
     };
+    // What a reader cannot see: designs of one capital cost share a column, a design whose ALS
+    // never runs saves 0, and how a tie of P10 is broken.
+    let title = format!(
+        "{head}\ndesigns of equal capital share a column; at 0 t/yr the ALS never runs; \
+         ★: the largest P10 (ties: the lower capital)"
+    );
     let fig = Figure::single(
         title,
         "capital cost [kUSD]",
