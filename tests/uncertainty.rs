@@ -177,7 +177,7 @@ fn robust_optimum_beats_a_brute_force_grid_and_ignores_the_seed() {
             Some(bin) => transient_checks(&s, &p, d, bin),
             None => return true,
         };
-        set.sample_checks(d, nominal).passed
+        set.sample_checks(d, nominal, None).passed
     };
     let (grid_best, grid_design) = grid
         .iter()
@@ -202,6 +202,31 @@ fn robust_optimum_beats_a_brute_force_grid_and_ignores_the_seed() {
             o.best.objective(Objective::Robust)
         );
     }
+}
+
+/// The shortcut of the robust search's transient checks is exact: a design's distribution over
+/// the samples does not depend on its controller gains (the steady evaluation never reads them),
+/// bit for bit, and its checks at the defining sample with the distribution handed in equal
+/// those that compute it (the slow path).
+#[test]
+fn the_checks_shortcut_gives_the_slow_paths_verdict() {
+    let s = two_variable_study();
+    let p = sample_profile(&s);
+    let set = SampleSet::build(&s, &p).unwrap().unwrap();
+    let map = DesignMap::new(&s, AssistLaw::Droop);
+    let d = map.design(&[0.6, 0.4]);
+    let mut retuned = d;
+    retuned.gains.speed_kp *= 1.5;
+    retuned.gains.valve_ki_per_s *= 0.5;
+    assert_ne!(retuned.gains, d.gains);
+    let (a, b) = (set.distribution(&d), set.distribution(&retuned));
+    assert_eq!(a, b, "a distribution depends on the controller gains");
+    let eval = airlube::evaluate::evaluate(&s.plant, &p, &retuned, s.optimiser.policy);
+    let bin = demanding_bin(&eval, &p).expect("the design runs the ALS");
+    let nominal = transient_checks(&s, &p, &retuned, bin);
+    let slow = set.sample_checks(&retuned, nominal.clone(), None);
+    let fast = set.sample_checks(&retuned, nominal, Some(&a));
+    assert_eq!(format!("{slow:?}"), format!("{fast:?}"));
 }
 
 /// The P10 of the annual fuel saved of a fixed design from 64 samples lies within the band a

@@ -192,18 +192,20 @@ impl<'a> GatedObjective<'a> {
 
     /// Runs the transient checks of the design under `k` (once).
     fn check(&self, k: &[u64; N_VARIABLES]) -> bool {
-        let (design, known) = {
+        let (design, known, robust) = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
             let e = &entries[k];
-            (e.kpis.design, e.gate)
+            (e.kpis.design, e.gate, e.kpis.robust.clone())
         };
         if let Gate::Checked(p) = known {
             return p;
         }
-        let (_, eval) = self.plant.steady_kpis(&design);
+        let eval = self.plant.evaluation(&design);
+        // The candidates differ from the design in their controller gains only, which the steady
+        // evaluation does not read: the design's distribution is theirs.
         let check = |d: &Design| {
             *self.runs.lock().unwrap_or_else(|e| e.into_inner()) += 1;
-            self.plant.check(d, &eval)
+            self.plant.check(d, &eval, robust.as_ref())
         };
         let tuned = self.tuning.load(Ordering::SeqCst);
         let (design, checks) = if tuned {
@@ -243,10 +245,10 @@ impl<'a> GatedObjective<'a> {
         if !self.tuner.is_active() {
             return kpis;
         }
-        let (_, eval) = self.plant.steady_kpis(&kpis.design);
-        let (design, checks) = self
-            .tuner
-            .best(&kpis.design, |d| self.plant.check(d, &eval));
+        let eval = self.plant.evaluation(&kpis.design);
+        let (design, checks) = self.tuner.best(&kpis.design, |d| {
+            self.plant.check(d, &eval, kpis.robust.as_ref())
+        });
         with_checks(DesignKpis { design, ..kpis }, checks)
     }
 

@@ -333,7 +333,7 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
         // until one passes the transient checks.
         let mut ladder = vec![x.clone()];
         if let Some(k) = map.free.iter().position(|&i| i == 2) {
-            let (_, eval) = obj.plant.steady_kpis(&map.design(&x));
+            let eval = obj.plant.evaluation(&map.design(&x));
             let b = &map.vars[2];
             let need = ((assist_power_needed(&eval) - b.min) / (b.max - b.min)).clamp(0.0, x[k]);
             let top = x[k];
@@ -499,7 +499,7 @@ fn evaluate_start(
     if problem::check_bins(&start_eval, profile).is_empty() {
         return (start, start_eval);
     }
-    let checks = start_obj.check(start_design, &start_eval);
+    let checks = start_obj.check(start_design, &start_eval, start.robust.as_ref());
     (problem::with_checks(start, checks), start_eval)
 }
 
@@ -583,7 +583,7 @@ fn search(
         evaluated.extend(all);
     }
     let map = objectives[best_law].map().clone();
-    let (_, best_eval) = objectives[best_law].plant.steady_kpis(&best.design);
+    let best_eval = objectives[best_law].plant.evaluation(&best.design);
     let bound_active = map.bounds_active(&map.unit(&best.design));
     let supplies = supply_bests(study, &searches, &objectives, (&best, &best_eval));
     Ok(Outcome {
@@ -636,7 +636,7 @@ fn supply_bests(
                         _ => Some((k, i)),
                     },
                 )?;
-            let (_, eval) = objectives[i].plant.steady_kpis(&k.design);
+            let eval = objectives[i].plant.evaluation(&k.design);
             Some(SupplyBest {
                 supply,
                 best: k.clone(),

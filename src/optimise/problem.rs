@@ -492,17 +492,24 @@ impl<'a> PlantObjective<'a> {
         PlantObjective { samples, ..self }
     }
 
-    /// Steady evaluation of a design over the profile (no transients).
-    pub fn steady_kpis(&self, design: &Design) -> (DesignKpis, Evaluation) {
+    /// The design's evaluation over the profile at the nominal inputs alone (what a transient
+    /// check needs; [`PlantObjective::steady_kpis`] adds the figures and, in a robust search,
+    /// the distribution over the samples, which costs a profile evaluation per sample).
+    pub fn evaluation(&self, design: &Design) -> Evaluation {
         let s = self.study;
-        let baselines = &self.baselines;
-        let eval = evaluate_with_baselines(
+        evaluate_with_baselines(
             &s.plant,
             self.profile,
             design,
             s.optimiser.policy,
-            baselines,
-        );
+            &self.baselines,
+        )
+    }
+
+    /// Steady evaluation of a design over the profile (no transients).
+    pub fn steady_kpis(&self, design: &Design) -> (DesignKpis, Evaluation) {
+        let s = self.study;
+        let eval = self.evaluation(design);
         let t = totals(&eval, s.fuel.carbon_factor);
         let econ = &s.economics;
         let capital = design.capital_usd(s);
@@ -525,8 +532,14 @@ impl<'a> PlantObjective<'a> {
     /// the hybrid, at each source's, [`check_bins`]); a design that never runs the ALS has
     /// nothing to check and passes.
     /// In a robust search, also at the sample that defines the design's quantile
-    /// ([`super::robust::SampleSet::sample_checks`]).
-    pub(crate) fn check(&self, design: &Design, eval: &Evaluation) -> TransientChecks {
+    /// ([`super::robust::SampleSet::sample_checks`]; `known`: the design's distribution, if the
+    /// caller has it).
+    pub(crate) fn check(
+        &self,
+        design: &Design,
+        eval: &Evaluation,
+        known: Option<&super::robust::Distribution>,
+    ) -> TransientChecks {
         let nominal = checks_at(
             self.study,
             self.profile,
@@ -534,7 +547,7 @@ impl<'a> PlantObjective<'a> {
             &check_bins(eval, self.profile),
         );
         match self.samples {
-            Some(s) => s.sample_checks(design, nominal),
+            Some(s) => s.sample_checks(design, nominal, known),
             None => nominal,
         }
     }

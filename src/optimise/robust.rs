@@ -299,8 +299,19 @@ impl SampleSet {
     /// sample's most demanding ALS-on bin, on its plant), merged into its checks at the nominal
     /// values, `nominal`: a run's name is prefixed by `P10 sample 17:`. The nominal checks alone
     /// when the sample's plant is the nominal one and its demanding bin the same (the same runs).
-    pub fn sample_checks(&self, design: &Design, nominal: TransientChecks) -> TransientChecks {
-        let i = self.distribution(design).defining;
+    /// `known`: the design's distribution when the caller has it — also that of the design with
+    /// other controller gains, which the steady evaluation does not read (every PI error is zero
+    /// at a steady state) — else it is computed here.
+    pub fn sample_checks(
+        &self,
+        design: &Design,
+        nominal: TransientChecks,
+        known: Option<&Distribution>,
+    ) -> TransientChecks {
+        let i = match known {
+            Some(d) => d.defining,
+            None => self.distribution(design).defining,
+        };
         let s = &self.samples[i];
         let eval = self.evaluation(i, design);
         let Some(bin) = demanding_bin(&eval, &s.profile) else {
