@@ -249,9 +249,30 @@ fn design_maps(
             };
             format!("\n{fixed} held at {at}")
         };
+        // The colour scale is shared by every map; this map's own span says how much its
+        // cells differ when they look alike.
+        let own = match shared_range(std::slice::from_ref(g)) {
+            Some((lo, hi)) => format!(
+                "{}cells {}–{} here (colour bar shared by all maps)",
+                if held.is_empty() { "\n" } else { "; " },
+                round4(lo),
+                round4(hi)
+            ),
+            None => String::new(),
+        };
+        // A rating axis of the blower: below the power its flow set point needs, the rating
+        // caps the flow (MODEL.md §7.2, blower saturated), and the saving with it.
+        let rating_note = if [g.x_var, g.y_var]
+            .iter()
+            .any(|&v| VARIABLES[v].key == "blower_rating_kw")
+        {
+            "\na blower rating below the power of its flow set point caps the flow (blower saturated)"
+        } else {
+            ""
+        };
         let map = Heatmap {
             title: format!(
-                "Design map, {group}{}; steady evaluation{held}",
+                "Design map, {group}{}; steady evaluation{held}{own}{rating_note}",
                 if optimum { " (optimum's search)" } else { "" }
             ),
             x_label: axis_label(VARIABLES[g.x_var].label, g.log_axes.0),
