@@ -183,7 +183,7 @@ pub(crate) fn saving_figure(
     let mut panels = vec![panel("as operated: ALS-on bins (achieved)", achieved)];
     if !off.is_empty() {
         panels.push(panel(
-            "ALS-off bins: what the point would save if it ran (cannot be had)",
+            "ALS-off bins: what the policy's ALS point would save if it ran (not to be had at its β)",
             off,
         ));
     }
@@ -268,7 +268,8 @@ fn profile_hours(prof: &Profile, eval: &Evaluation, dir: &Path) -> Result<(), Ou
 }
 
 /// Feasibility map per condition over speed × bleed fraction (MODEL.md §4.3): net saving where
-/// the ALS point is feasible, hatched grey naming the binding constraint where not.
+/// the ALS point is feasible, hatched grey naming the binding constraint where not; one colour
+/// scale for every condition, so a colour is the same saving laden and in ballast.
 fn feasibility_maps(
     study: &Study,
     prof: &Profile,
@@ -276,9 +277,26 @@ fn feasibility_maps(
     dir: &Path,
 ) -> Result<(), OutputError> {
     let betas: Vec<f64> = (1..=12).map(|k| 0.025 * k as f64).collect();
-    for pc in &prof.conditions {
-        let sp: Vec<f64> = pc.bins.iter().map(|b| b.speed_kn).collect();
-        let map = feasibility_map(&study.plant, &pc.condition, &eval.design, &sp, &betas);
+    let maps: Vec<(Vec<f64>, Vec<Vec<crate::evaluate::MapCell>>)> = prof
+        .conditions
+        .iter()
+        .map(|pc| {
+            let sp: Vec<f64> = pc.bins.iter().map(|b| b.speed_kn).collect();
+            let map = feasibility_map(&study.plant, &pc.condition, &eval.design, &sp, &betas);
+            (sp, map)
+        })
+        .collect();
+    let savings = maps
+        .iter()
+        .flat_map(|(_, m)| m.iter().flatten())
+        .filter_map(|c| c.net_saving.map(|s| 100.0 * s))
+        .filter(|v| v.is_finite());
+    let range = savings
+        .fold(None, |r: Option<(f64, f64)>, v| {
+            Some(r.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))))
+        })
+        .filter(|(lo, hi)| hi > lo);
+    for (pc, (sp, map)) in prof.conditions.iter().zip(maps) {
         let key: Vec<String> = map
             .iter()
             .flatten()
@@ -287,7 +305,7 @@ fn feasibility_maps(
         render_heatmap_with(
             &Heatmap {
                 title: format!(
-                    "{}: net saving over speed × bleed fraction ({} law, {:.0} kW assist)",
+                    "{}: net saving over speed × bleed fraction ({} law, {:.0} kW assist)\none colour scale for every condition",
                     pc.name,
                     eval.design.assist_law.name(),
                     eval.design.assist_rating_w / 1e3
@@ -318,6 +336,7 @@ fn feasibility_maps(
                 size: (1300, 800),
             },
             &MapExtras {
+                value_range: range,
                 label_key: super::optimise_figures::label_key(key.iter()),
                 ..MapExtras::default()
             },
