@@ -389,7 +389,7 @@ fn cii_figure(
     ];
     let fig = Figure::single(
         format!(
-            "CII path {}–{}: attained CII against the rating boundaries\nwith ALS: {whose}",
+            "CII path {}–{}: attained CII against the rating boundaries\nwith ALS: {whose}\nattained from the profile's propulsion fuel only (port, auxiliary and boiler fuel not counted)",
             crate::regulation::cii_path::PATH_YEARS.0,
             crate::regulation::cii_path::PATH_YEARS.1
         ),
