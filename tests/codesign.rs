@@ -107,6 +107,7 @@ fn candidate_gains_are_log_halton_points_after_the_studys_own() {
             condition: String::new(),
             speed_kn: 0.0,
             runs: Vec::new(),
+            run_bins: Vec::new(),
             passed: false,
             violated: vec![TransientFailure::Stopped(RunError::UnknownCondition(
                 "test".into(),

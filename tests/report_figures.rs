@@ -398,10 +398,7 @@ fn transient_figures_carry_their_scenarios() {
             }
         }
         let tc = svg(&dir, &format!("{set}_turbocharger"));
-        assert!(
-            tc.contains("±1 % settling band of P"),
-            "{set}: no settling band"
-        );
+        assert!(tc.contains("±1 % band of P"), "{set}: no settling band");
         assert!(
             tc.contains("deadline t = 200"),
             "{set}: no settling deadline"

@@ -302,8 +302,8 @@ fn optimise_text(
     let _ = match &ex.checks {
         Some(c) if c.passed => writeln!(
             t,
-            "  transient checks at {} {:.1} kn: all limits hold",
-            c.condition, c.speed_kn
+            "  transient checks at {}: all limits hold",
+            c.bins_text()
         ),
         Some(c) => writeln!(t, "  transient checks: violated {}", c.violations(", ")),
         None => writeln!(t, "  the ALS never runs: no transient to check"),

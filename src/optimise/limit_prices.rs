@@ -328,13 +328,12 @@ pub fn binding_limits(
     if let Some(c) = checks {
         let mut smallest: Option<(f64, Limit, String)> = None;
         for f in &c.runs {
+            let (condition, speed_kn) = c.bin_of(&f.scenario);
             for lc in &f.limits {
                 let l = Limit::from(lc.name);
                 let m = lc.margin / lc.limit.abs().max(f64::MIN_POSITIVE);
                 let place = format!(
-                    "{} {:.1} kn, {}: margin {:.1} %",
-                    c.condition,
-                    c.speed_kn,
+                    "{condition} {speed_kn:.1} kn, {}: margin {:.1} %",
                     f.scenario,
                     100.0 * m
                 );
@@ -369,10 +368,11 @@ pub fn binding_limits(
         };
         for v in &t.violated {
             if let TransientFailure::Limit { run, limit } = v {
+                let (condition, speed_kn) = t.bin_of(run);
                 push(
                     &mut found,
                     Limit::from(*limit),
-                    format!("{} {:.1} kn, {run}: {what}", t.condition, t.speed_kn),
+                    format!("{condition} {speed_kn:.1} kn, {run}: {what}"),
                 );
             }
         }

@@ -173,15 +173,18 @@ impl Serialize for TransientFailure {
     }
 }
 
-/// Transient checks of one design (MODEL.md §4.5) at its most demanding ALS-on bin.
+/// Transient checks of one design (MODEL.md §4.5) at its most demanding ALS-on bin (for the
+/// hybrid, at each source's: [`check_bins`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TransientChecks {
-    /// Condition of the bin checked.
+    /// Condition of the (first) bin checked.
     pub condition: String,
-    /// Speed of the bin checked [kn].
+    /// Speed of the (first) bin checked [kn].
     pub speed_kn: f64,
     /// Key figures: switch-on and switch-off, modes N and V.
     pub runs: Vec<KeyFigures>,
+    /// The bin (condition, speed [kn]) each run of `runs` sailed.
+    pub run_bins: Vec<(String, f64)>,
     /// Every limit held in every run.
     pub passed: bool,
     /// Every limit broken, per run (or the reason a run could not be made).
@@ -189,6 +192,34 @@ pub struct TransientChecks {
 }
 
 impl TransientChecks {
+    /// The bin of the run named `run` (a failure's run: the scenario, maybe with a window suffix
+    /// `/switch-off`), the first bin if no run has that name.
+    pub fn bin_of(&self, run: &str) -> (&str, f64) {
+        self.runs
+            .iter()
+            .zip(&self.run_bins)
+            .find(|(f, _)| run == f.scenario || run.starts_with(&format!("{}/", f.scenario)))
+            .map_or((self.condition.as_str(), self.speed_kn), |(_, b)| {
+                (b.0.as_str(), b.1)
+            })
+    }
+
+    /// The bins checked, each once in order: "laden 14.0 kn" or, for a hybrid, "laden 14.0 kn
+    /// and laden 12.5 kn".
+    pub fn bins_text(&self) -> String {
+        let mut seen: Vec<String> = Vec::new();
+        for (c, v) in &self.run_bins {
+            let t = format!("{c} {v:.1} kn");
+            if !seen.contains(&t) {
+                seen.push(t);
+            }
+        }
+        if seen.is_empty() {
+            seen.push(format!("{} {:.1} kn", self.condition, self.speed_kn));
+        }
+        seen.join(" and ")
+    }
+
     /// The failures as text, `run: limit` joined by `sep`.
     pub fn violations(&self, sep: &str) -> String {
         let text: Vec<String> = self.violated.iter().map(ToString::to_string).collect();
@@ -422,6 +453,7 @@ pub fn transient_checks(
         condition: bin.condition.clone(),
         speed_kn: bin.speed_kn,
         runs: Vec::new(),
+        run_bins: Vec::new(),
         passed: true,
         violated: Vec::new(),
     };
@@ -438,6 +470,7 @@ pub fn transient_checks(
                         });
                     }
                     checks.runs.push(f);
+                    checks.run_bins.push((bin.condition.clone(), bin.speed_kn));
                 }
             }
             Err(e) => checks.violated.push(TransientFailure::Stopped(e)),
@@ -459,6 +492,7 @@ pub fn checks_at(
         condition: String::new(),
         speed_kn: 0.0,
         runs: Vec::new(),
+        run_bins: Vec::new(),
         passed: true,
         violated: Vec::new(),
     };
@@ -469,6 +503,7 @@ pub fn checks_at(
             all.speed_kn = c.speed_kn;
         }
         all.runs.extend(c.runs);
+        all.run_bins.extend(c.run_bins);
         all.violated.extend(c.violated);
     }
     all.passed = all.violated.is_empty();

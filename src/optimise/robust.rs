@@ -324,9 +324,10 @@ impl SampleSet {
         let label = format!("P{:.0} sample {i}:", 100.0 * self.quantile);
         let at_sample = transient_checks(&s.study, &s.profile, design, bin);
         let mut merged = nominal;
-        for mut f in at_sample.runs {
+        for (mut f, b) in at_sample.runs.into_iter().zip(at_sample.run_bins) {
             f.scenario = format!("{label} {}", f.scenario);
             merged.runs.push(f);
+            merged.run_bins.push(b);
         }
         for v in at_sample.violated {
             merged.violated.push(match v {

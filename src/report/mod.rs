@@ -11,6 +11,7 @@ pub mod evaluation;
 pub mod evaluation_figures;
 pub mod figure;
 pub(crate) mod held_dir;
+pub mod limit_prices_figure;
 pub(crate) mod manifest;
 pub mod margins_section;
 pub mod optimise_figures;

@@ -9,8 +9,8 @@ use super::evaluation_figures::{
     condition_names, design_tag, limit_meaning, saving_figure, saving_series, short,
 };
 use super::figure::{
-    render, render_bars, render_heatmap_with, render_tornado, BarChart, BarGroup, Colour, Draw,
-    Figure, Heatmap, MapExtras, MapMark, Marker, Series, SeriesStyle, Stroke, Tornado, TornadoRow,
+    render, render_heatmap_with, render_tornado, Colour, Draw, Figure, Heatmap, MapExtras, MapMark,
+    Marker, Series, SeriesStyle, Stroke, Tornado, TornadoRow,
 };
 use super::optimise_report::Exploration;
 use super::supply_section;
@@ -19,7 +19,6 @@ use crate::design::{Design, N_VARIABLES, VARIABLES};
 use crate::model::assist::AssistLaw;
 use crate::model::blower::AirSupply;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
-use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::problem::DesignKpis;
 use crate::optimise::{search_label, Outcome};
 use crate::study::Study;
@@ -126,7 +125,7 @@ pub(crate) fn figures(
         }
     }
     if let Some(lp) = &ex.limit_prices {
-        list.extend(limit_prices_figure(lp, dir)?);
+        list.extend(super::limit_prices_figure::limit_prices_figure(lp, dir)?);
     }
     Ok(list)
 }
@@ -224,57 +223,11 @@ fn design_maps(
             VARIABLES[g.x_var].key,
             VARIABLES[g.y_var].key
         );
-        let fixed = g
-            .fixed
-            .iter()
-            .map(|&(v, x)| {
-                let unit = match SYMBOLS[v].1 {
-                    "-" => String::new(),
-                    u => format!(" {u}"),
-                };
-                format!("{} = {}{unit}", SYMBOLS[v].0, round4(x))
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
         let optimum = (g.supply, g.law) == best;
-        let group = group_name(outcome, g.supply, g.law);
         let marks = map_marks(outcome, g, optimum);
-        let held = if fixed.is_empty() {
-            String::new()
-        } else {
-            let at = if optimum {
-                "the optimum"
-            } else {
-                "the law's best"
-            };
-            format!("\n{fixed} held at {at}")
-        };
-        // The colour scale is shared by every map; this map's own span says how much its
-        // cells differ when they look alike.
-        let own = match shared_range(std::slice::from_ref(g)) {
-            Some((lo, hi)) => format!(
-                "{}cells {}–{} here (colour bar shared by all maps)",
-                if held.is_empty() { "\n" } else { "; " },
-                round4(lo),
-                round4(hi)
-            ),
-            None => String::new(),
-        };
-        // A rating axis of the blower: below the power its flow set point needs, the rating
-        // caps the flow (MODEL.md §7.2, blower saturated), and the saving with it.
-        let rating_note = if [g.x_var, g.y_var]
-            .iter()
-            .any(|&v| VARIABLES[v].key == "blower_rating_kw")
-        {
-            "\na blower rating below the power of its flow set point caps the flow (blower saturated)"
-        } else {
-            ""
-        };
+        let group = group_name(outcome, g.supply, g.law);
         let map = Heatmap {
-            title: format!(
-                "Design map, {group}{}; steady evaluation{held}{own}{rating_note}",
-                if optimum { " (optimum's search)" } else { "" }
-            ),
+            title: map_title(outcome, g, optimum),
             x_label: axis_label(VARIABLES[g.x_var].label, g.log_axes.0),
             y_label: axis_label(VARIABLES[g.y_var].label, g.log_axes.1),
             value_label: ylab.into(),
@@ -333,6 +286,55 @@ pub(crate) fn label_key<'a>(limits: impl Iterator<Item = &'a String>) -> Vec<Str
         }
     }
     key
+}
+
+/// The title of map `g`: its search, the variables held and where, the span of its own cells
+/// (the colour scale is shared by every map, so close values look alike) and, on a blower-rating
+/// axis, that a rating below its flow set point's power caps the flow (MODEL.md §7.2).
+fn map_title(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> String {
+    let fixed = g
+        .fixed
+        .iter()
+        .map(|&(v, x)| {
+            let unit = match SYMBOLS[v].1 {
+                "-" => String::new(),
+                u => format!(" {u}"),
+            };
+            format!("{} = {}{unit}", SYMBOLS[v].0, round4(x))
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let group = group_name(outcome, g.supply, g.law);
+    let held = if fixed.is_empty() {
+        String::new()
+    } else {
+        let at = if optimum {
+            "the optimum"
+        } else {
+            "the law's best"
+        };
+        format!("\n{fixed} held at {at}")
+    };
+    let own = match shared_range(std::slice::from_ref(g)) {
+        Some((lo, hi)) => format!(
+            "\ncells {}–{} here, on the colour bar of all maps",
+            round4(lo),
+            round4(hi)
+        ),
+        None => String::new(),
+    };
+    let rating_note = if [g.x_var, g.y_var]
+        .iter()
+        .any(|&v| VARIABLES[v].key == "blower_rating_kw")
+    {
+        "; a blower rating below its flow's power caps the flow (saturated)"
+    } else {
+        ""
+    };
+    format!(
+        "Design map, {group}{}; steady evaluation{held}{own}{rating_note}",
+        if optimum { " (optimum's search)" } else { "" }
+    )
 }
 
 /// A map axis's label, "(log scale)" added to a logarithmic one (a variable spanning decades).
@@ -742,61 +744,4 @@ fn tornados(
         list.push((stem.to_string(), caption.to_string()));
     }
     Ok(list)
-}
-
-/// The short label of a limit-price row: the limit and, for a transient limit, its first run.
-fn limit_label(p: &crate::optimise::limit_prices::LimitPrice) -> String {
-    // A steady limit in words (the table gives its output name), a transient one by name.
-    let name = match p.limit.as_str() {
-        "valve_pressure_proxy_injector_area" => "injector area (valve_pressure)".to_string(),
-        other if p.kind == "transient" => other.to_string(),
-        other => limit_meaning(other).to_string(),
-    };
-    // The bar carries the value; a transient limit names its run, a steady one nothing more.
-    let first = p.location.split("; ").next().unwrap_or_default();
-    match first.split(", ").nth(1) {
-        Some(run) if p.kind == "transient" => {
-            format!("{name} ({})", run.split(':').next().unwrap_or(run))
-        }
-        _ => name.to_string(),
-    }
-}
-
-/// Bar chart of the fuel gained by relaxing each binding limit by 10 % (relaxable ones only).
-fn limit_prices_figure(
-    lp: &LimitPrices,
-    dir: &Path,
-) -> Result<Option<(String, String)>, OutputError> {
-    let rows: Vec<_> = lp
-        .prices
-        .iter()
-        .filter(|p| p.relaxed_to.is_some())
-        .collect();
-    if rows.is_empty() {
-        return Ok(None);
-    }
-    render_bars(
-        &BarChart {
-            title: format!(
-                "Price of each limit within 10 % of binding: fuel gained by relaxing it by 10 %\noptimum {:.1} t/yr; a 0 bar: relaxing that limit gains nothing (another limit holds the optimum)",
-                lp.reference_fuel_saved_t_per_yr
-            ),
-            x_label: "limit relaxed by 10 % (where it binds)".into(),
-            y_label: "annual fuel gained [t/yr]".into(),
-            categories: rows.iter().map(|p| limit_label(p)).collect(),
-            groups: vec![BarGroup {
-                label: String::new(),
-                values: rows.iter().map(|p| p.fuel_gain_t_per_yr).collect(),
-                colour: Colour::Palette(2),
-            }],
-            size: (1100, 700),
-        },
-        dir,
-        "limit_prices",
-    )?;
-    Ok(Some((
-        "limit_prices".into(),
-        "Price of each limit within 10 % of binding: annual fuel gained if it is relaxed by 10 %"
-            .into(),
-    )))
 }

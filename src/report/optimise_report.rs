@@ -134,6 +134,11 @@ fn summary_core(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Explor
         "transient_checks": checks.map(|c| json!({
             "condition": c.condition,
             "V_kn": c.speed_kn,
+            "run_bins": c.runs.iter().zip(&c.run_bins).map(|(f, b)| json!({
+                "run": f.scenario,
+                "condition": b.0,
+                "V_kn": b.1,
+            })).collect::<Vec<_>>(),
             "passed": c.passed,
             "violated": c.violated,
             "runs": c.runs,
@@ -466,9 +471,8 @@ fn transients_md(ex: &Exploration) -> String {
     match &ex.checks {
         Some(c) => {
             m.push_str(&format!(
-                "At the most demanding ALS-on bin ({} {:.1} kn): {}.\n\n| run | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|\n",
-                c.condition,
-                c.speed_kn,
+                "At the most demanding ALS-on bin ({}): {}.\n\n| run | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|\n",
+                c.bins_text(),
                 if c.passed { "all limits hold".to_string() } else { format!("violated: {}", c.violations(", ")) }
             ));
             for f in &c.runs {

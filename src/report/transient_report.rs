@@ -486,7 +486,7 @@ fn settling_series(runs: &[&Run], info: &SetInfo, note: &mut Vec<String>) -> Vec
     deadlines.dedup();
     if !deadlines.is_empty() {
         note.push(format!(
-            "pale: ±1 % settling band of P_s,ss; olive: deadline t = {} s",
+            "pale: ±1 % band of P_s,ss; olive: deadline t = {} s",
             deadlines
                 .iter()
                 .map(|t| format!("{t:.0}"))
@@ -710,7 +710,7 @@ fn quantity_sets() -> [Vec<Quantity>; 4] {
                 set_point: SetPoint::None,
             },
             Quantity {
-                label: "fuel flow [kg/h]",
+                label: "main-engine fuel flow [kg/h]",
                 get: |r| r.series.g_f.iter().map(|g| g * 3600.0).collect(),
                 limit: none,
                 set_point: SetPoint::None,
