@@ -11,7 +11,7 @@ use airlube::design::Design;
 use airlube::model::assist::AssistLaw;
 use airlube::optimise::problem::{demanding_bin, transient_checks, DesignMap};
 use airlube::optimise::robust::SampleSet;
-use airlube::optimise::{optimise, TIE_TOLERANCE};
+use airlube::optimise::{optimise, optimise_on, TIE_TOLERANCE};
 use airlube::solve::quantile::quantile;
 use airlube::study::{self, Objective, Study};
 
@@ -202,6 +202,67 @@ fn robust_optimum_beats_a_brute_force_grid_and_ignores_the_seed() {
             o.best.objective(Objective::Robust)
         );
     }
+}
+
+/// Pruning is exact: the robust search that stops a design's samples once its P10 is proven
+/// not to exceed the floor the search compares it with (a compass poll's basin value, an axis
+/// scan's start) gives the optimum, its evaluation and checks, every evaluated design's nominal figures
+/// and transient verdicts, every search's history and evaluation count and the assessment on
+/// the samples of the search that evaluates every design on every sample, bit for bit — and it
+/// did prune.
+#[test]
+fn pruned_robust_search_gives_the_exhaustive_result() {
+    let s = two_variable_study();
+    let p = sample_profile(&s);
+    let set = SampleSet::build(&s, &p).unwrap().unwrap();
+    let fast = optimise_on(&s, &p, &|_| {}, Some(set.clone())).unwrap();
+    let slow = optimise_on(&s, &p, &|_| {}, Some(set.exhaustive())).unwrap();
+    assert_eq!(fast.best, slow.best);
+    assert_eq!(fast.best_eval, slow.best_eval);
+    assert_eq!(fast.searches, slow.searches);
+    assert_eq!(fast.evaluations, slow.evaluations);
+    assert_eq!(fast.evaluated.len(), slow.evaluated.len());
+    let mut pruned = 0;
+    for (f, w) in fast.evaluated.iter().zip(&slow.evaluated) {
+        assert!(
+            w.robust.is_some(),
+            "the exhaustive search left a design unevaluated"
+        );
+        if f.robust.is_none() {
+            pruned += 1;
+            // A pruned design never becomes the incumbent, so it is never checked.
+            assert!(f.transient.is_none() && w.transient.is_none());
+        } else {
+            assert_eq!(f.robust, w.robust);
+        }
+        assert_eq!(
+            (
+                &f.design,
+                f.fuel_saved_t,
+                f.npv_usd,
+                &f.transient,
+                &f.status
+            ),
+            (
+                &w.design,
+                w.fuel_saved_t,
+                w.npv_usd,
+                &w.transient,
+                &w.status
+            )
+        );
+    }
+    let (fa, sa) = (fast.uncertainty.unwrap(), slow.uncertainty.unwrap());
+    assert_eq!(format!("{:?}", fa.optimum), format!("{:?}", sa.optimum));
+    assert_eq!(
+        format!("{:?}", fa.nominal_optimum),
+        format!("{:?}", sa.nominal_optimum)
+    );
+    eprintln!(
+        "{pruned} of {} designs pruned at their floor",
+        fast.evaluated.len()
+    );
+    assert!(pruned > 0, "no design was pruned");
 }
 
 /// The shortcut of the robust search's transient checks is exact: a design's distribution over

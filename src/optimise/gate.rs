@@ -58,6 +58,18 @@ struct Entry {
     gate: Gate,
     /// Checked with retunable gains ([`GatedObjective::enable_tuning`]).
     tuned: bool,
+    /// In a robust search, a floor its quantile is proven not to exceed, its distribution not
+    /// evaluated on every sample (see [`GatedObjective::evaluate_batch_above`]); `None` once it
+    /// is known exactly.
+    below: Option<f64>,
+}
+
+/// What [`GatedObjective::ensure_above`] has to do for one design.
+enum Todo {
+    /// Evaluate the design (steady KPIs, and the distribution down to its floor).
+    New(usize),
+    /// Evaluate the distribution of a design known only to lie below a higher floor.
+    Tighten(usize),
 }
 
 /// The gated objective of one law (see the module documentation).
@@ -75,6 +87,9 @@ pub struct GatedObjective<'a> {
     /// Whether a check may retune the gains ([`GatedObjective::enable_tuning`]); until then
     /// every design is checked with the study's gains.
     tuning: AtomicBool,
+    /// In a robust search, the best exactly known objective value and the sample order of its
+    /// design ([`super::robust::SampleSet::ascending`]): the order a floor is tested in.
+    leader: Mutex<Option<(f64, Vec<usize>)>>,
 }
 
 fn key(v: &[f64; N_VARIABLES]) -> [u64; N_VARIABLES] {
@@ -106,6 +121,7 @@ impl<'a> GatedObjective<'a> {
             progress: None,
             tuner: GainTuner::new(study),
             tuning: AtomicBool::new(false),
+            leader: Mutex::new(None),
         }
     }
 
@@ -147,47 +163,159 @@ impl<'a> GatedObjective<'a> {
 
     /// Steady evaluation of the designs of `xs` not yet known (in parallel), stored in order.
     fn ensure(&self, xs: &[Vec<f64>]) -> Vec<[u64; N_VARIABLES]> {
+        self.ensure_above(xs, &vec![None; xs.len()])
+    }
+
+    /// [`GatedObjective::ensure`] with a floor per design: in a robust search a new design's
+    /// distribution stops at a proof that its quantile does not exceed its floor, and a design
+    /// known only not to exceed a higher floor than asked (or with no floor asked) is evaluated
+    /// again down to the new one. A design asked twice in `xs` is evaluated down to the lower of its
+    /// floors (no floor if either has none).
+    fn ensure_above(&self, xs: &[Vec<f64>], floors: &[Option<f64>]) -> Vec<[u64; N_VARIABLES]> {
         let map = self.map();
         let keys: Vec<[u64; N_VARIABLES]> = xs.iter().map(|x| key(&map.values(x))).collect();
-        let todo: Vec<usize> = {
+        let lowest = |i: usize| {
+            (0..xs.len())
+                .filter(|&j| keys[j] == keys[i])
+                .map(|j| floors.get(j).copied().flatten())
+                .try_fold(f64::INFINITY, |m, f| f.map(|f| m.min(f)))
+        };
+        let todo: Vec<(Todo, Option<f64>)> = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
             let mut seen = Vec::new();
             (0..xs.len())
-                .filter(|&i| {
-                    let new = !entries.contains_key(&keys[i]) && !seen.contains(&keys[i]);
-                    if new {
-                        seen.push(keys[i]);
+                .filter_map(|i| {
+                    if seen.contains(&keys[i]) {
+                        return None;
                     }
-                    new
+                    seen.push(keys[i]);
+                    let floor = lowest(i);
+                    match entries.get(&keys[i]) {
+                        None => Some((Todo::New(i), floor)),
+                        Some(e) => match e.below {
+                            Some(b) if floor.is_none_or(|f| f < b) => {
+                                Some((Todo::Tighten(i), floor))
+                            }
+                            _ => None,
+                        },
+                    }
                 })
                 .collect()
         };
-        let fresh: Vec<(usize, Entry)> = todo
+        if todo.is_empty() {
+            return keys;
+        }
+        let order: Vec<usize> = self
+            .leader
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .as_ref()
+            .map(|(_, o)| o.clone())
+            .unwrap_or_default();
+        let fresh: Vec<(
+            usize,
+            Option<Entry>,
+            Option<super::robust::Distribution>,
+            bool,
+        )> = todo
             .par_iter()
-            .map(|&i| {
-                let design = map.design(&xs[i]);
-                let (kpis, eval) = self.plant.steady_kpis(&design);
-                let bin = demanding_bin(&eval, self.plant.profile)
-                    .map(|b| (b.condition.clone(), b.speed_kn.to_bits()));
-                (
-                    i,
-                    Entry {
+            .map(|(t, floor)| match *t {
+                Todo::New(i) => {
+                    let design = map.design(&xs[i]);
+                    let (kpis, eval, pruned) =
+                        self.plant.steady_kpis_above(&design, *floor, &order);
+                    let bin = demanding_bin(&eval, self.plant.profile)
+                        .map(|b| (b.condition.clone(), b.speed_kn.to_bits()));
+                    let entry = Entry {
                         kpis,
                         bin,
                         values: map.values(&xs[i]),
                         gate: Gate::Unknown,
                         tuned: false,
-                    },
-                )
+                        below: if pruned { *floor } else { None },
+                    };
+                    (i, Some(entry), None, pruned)
+                }
+                Todo::Tighten(i) => {
+                    let design = map.design(&xs[i]);
+                    let (d, pruned) = self.plant.distribution_above(&design, *floor, &order);
+                    (i, None, d, pruned)
+                }
             })
             .collect();
         let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
         let mut order = self.order.lock().unwrap_or_else(|e| e.into_inner());
-        for (i, e) in fresh {
-            order.push(keys[i]);
-            entries.insert(keys[i], e);
+        for ((i, entry, dist, pruned), (_, floor)) in fresh.into_iter().zip(&todo) {
+            match entry {
+                Some(e) => {
+                    order.push(keys[i]);
+                    entries.insert(keys[i], e);
+                }
+                None => {
+                    if let Some(e) = entries.get_mut(&keys[i]) {
+                        e.kpis.robust = dist;
+                        e.below = if pruned { *floor } else { None };
+                    }
+                }
+            }
+            if let Some(e) = entries.get(&keys[i]) {
+                self.lead(e);
+            }
         }
         keys
+    }
+
+    /// Makes `e` the leader (its sample order the one floors are tested in) if it is known
+    /// exactly and better than the leader.
+    fn lead(&self, e: &Entry) {
+        let (Some(samples), Some(d)) = (self.plant.samples(), e.kpis.robust.as_ref()) else {
+            return;
+        };
+        let mut leader = self.leader.lock().unwrap_or_else(|e| e.into_inner());
+        if leader.as_ref().is_none_or(|(v, _)| d.value > *v) {
+            *leader = Some((d.value, samples.ascending(d)));
+        }
+    }
+
+    /// Evaluates exactly every design known only not to exceed a floor at or above `threshold`
+    /// (a design not exceeding a floor below it lies below `threshold` too): after this, every
+    /// design whose objective may reach `threshold` is known exactly.
+    pub fn resolve_above(&self, threshold: f64) {
+        let keys: Vec<[u64; N_VARIABLES]> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
+            order
+                .iter()
+                .filter(|k| entries[*k].below.is_some_and(|b| b >= threshold))
+                .copied()
+                .collect()
+        };
+        self.resolve(&keys);
+    }
+
+    /// Evaluates the designs under `keys` exactly (their distributions on every sample).
+    fn resolve(&self, keys: &[[u64; N_VARIABLES]]) {
+        if keys.is_empty() {
+            return;
+        }
+        let designs: Vec<Design> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            keys.iter().map(|k| entries[k].kpis.design).collect()
+        };
+        let dists: Vec<Option<super::robust::Distribution>> = designs
+            .par_iter()
+            .map(|d| self.plant.distribution_above(d, None, &[]).0)
+            .collect();
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        for (k, d) in keys.iter().zip(dists) {
+            if let Some(e) = entries.get_mut(k) {
+                e.kpis.robust = d;
+                e.below = None;
+            }
+            if let Some(e) = entries.get(k) {
+                self.lead(e);
+            }
+        }
     }
 
     /// Runs the transient checks of the design under `k` (once).
@@ -287,44 +415,51 @@ impl<'a> GatedObjective<'a> {
 
     /// The best design that passes its transient checks for real: the designs not known
     /// (checked) or inferred to fail, best steady value first, checked until one passes; after
-    /// `max_checks` failed checks, the best design that passed. `None` if none passed.
+    /// `max_checks` failed checks, the best design that passed. `None` if none passed. A design
+    /// known only not to exceed a floor ranks at its floor (an upper bound) and is evaluated
+    /// exactly when its turn comes, then ranked again.
     pub fn confirm_best(&self, max_checks: usize) -> Option<DesignKpis> {
         let goal = self.plant.study.optimiser.objective;
-        let ranked: Vec<[u64; N_VARIABLES]> = {
-            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
-            let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
-            let mut r: Vec<(usize, [u64; N_VARIABLES])> = order
-                .iter()
-                .enumerate()
-                .filter(|(_, k)| {
-                    !matches!(
-                        entries[*k].gate,
-                        Gate::Checked(false) | Gate::Inferred(false)
-                    )
-                })
-                .map(|(i, k)| (i, *k))
-                .collect();
-            r.sort_by(|a, b| {
-                let (va, vb) = (
-                    entries[&a.1].kpis.objective(goal),
-                    entries[&b.1].kpis.objective(goal),
-                );
-                vb.total_cmp(&va).then(a.0.cmp(&b.0))
-            });
-            r.into_iter().map(|(_, k)| k).collect()
-        };
         let mut failed = 0;
-        for k in ranked {
-            if failed >= max_checks {
-                break;
+        'rank: loop {
+            let ranked: Vec<([u64; N_VARIABLES], bool)> = {
+                let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+                let order = self.order.lock().unwrap_or_else(|e| e.into_inner());
+                let mut r: Vec<(usize, [u64; N_VARIABLES], f64, bool)> = order
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| {
+                        !matches!(
+                            entries[*k].gate,
+                            Gate::Checked(false) | Gate::Inferred(false)
+                        )
+                    })
+                    .map(|(i, k)| {
+                        let e = &entries[k];
+                        let value = e.below.unwrap_or_else(|| e.kpis.objective(goal));
+                        (i, *k, value, e.below.is_some())
+                    })
+                    .collect();
+                r.sort_by(|a, b| b.2.total_cmp(&a.2).then(a.0.cmp(&b.0)));
+                r.into_iter().map(|(_, k, _, p)| (k, p)).collect()
+            };
+            for (k, pruned) in ranked {
+                if failed >= max_checks {
+                    break 'rank;
+                }
+                if pruned {
+                    self.resolve(&[k]);
+                    continue 'rank;
+                }
+                let known = self.entries.lock().unwrap_or_else(|e| e.into_inner())[&k].gate;
+                if known != Gate::Checked(true) && !self.check(&k) {
+                    failed += 1;
+                    continue;
+                }
+                let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+                return Some(entries[&k].kpis.clone());
             }
-            let known = self.entries.lock().unwrap_or_else(|e| e.into_inner())[&k].gate;
-            if known != Gate::Checked(true) && !self.check(&k) {
-                failed += 1;
-                continue;
-            }
-            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
-            return Some(entries[&k].kpis.clone());
+            break;
         }
         self.evaluated()
             .into_iter()
@@ -343,8 +478,40 @@ impl Objective for GatedObjective<'_> {
     }
 
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Eval> {
+        self.evaluate_batch_above(xs, &vec![None; xs.len()])
+            .into_iter()
+            .map(|e| {
+                e.unwrap_or_else(|| Eval::Infeasible {
+                    reason: "below a floor".into(),
+                })
+            })
+            .collect()
+    }
+
+    /// The batch with a floor per design: in a robust search a design whose quantile is proven
+    /// not to exceed its floor is answered `None` without being evaluated on every sample
+    /// ([`super::robust::SampleSet::distribution_above`]). Such a design could not have become
+    /// the incumbent, nor been checked in transients: before the checks, any of the batch whose
+    /// floor lies above the value a candidate must beat (or every one, while there is no
+    /// incumbent) is evaluated exactly, so that the checks run exactly as without floors.
+    fn evaluate_batch_above(&self, xs: &[Vec<f64>], floors: &[Option<f64>]) -> Vec<Option<Eval>> {
         let goal = self.plant.study.optimiser.objective;
-        let keys = self.ensure(xs);
+        let keys = self.ensure_above(xs, floors);
+        let mut incumbent = *self.incumbent.lock().unwrap_or_else(|e| e.into_inner());
+        let must_beat = |inc: Option<f64>| inc.map(|inc| inc + CHECK_MARGIN * inc.abs());
+        let open: Vec<[u64; N_VARIABLES]> = {
+            let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let beat = must_beat(incumbent);
+            let mut open: Vec<[u64; N_VARIABLES]> = Vec::new();
+            for k in &keys {
+                let b = entries[k].below;
+                if b.is_some_and(|b| beat.is_none_or(|t| b > t)) && !open.contains(k) {
+                    open.push(*k);
+                }
+            }
+            open
+        };
+        self.resolve(&open);
         // Candidates that would beat the incumbent, best first (ties by batch position).
         let mut ranked: Vec<(usize, f64)> = {
             let entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
@@ -354,9 +521,8 @@ impl Objective for GatedObjective<'_> {
                 .collect()
         };
         ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        let mut incumbent = *self.incumbent.lock().unwrap_or_else(|e| e.into_inner());
         for (i, value) in ranked {
-            if incumbent.is_some_and(|inc| value <= inc + CHECK_MARGIN * inc.abs()) {
+            if must_beat(incumbent).is_some_and(|t| value <= t) {
                 break;
             }
             let k = keys[i];
@@ -393,14 +559,15 @@ impl Objective for GatedObjective<'_> {
         keys.iter()
             .map(|k| {
                 let e = &entries[k];
-                match e.gate {
-                    Gate::Checked(false) => Eval::Infeasible {
+                match (e.gate, e.below) {
+                    (_, Some(_)) => None,
+                    (Gate::Checked(false), _) => Some(Eval::Infeasible {
                         reason: e.kpis.status.to_string(),
-                    },
-                    Gate::Inferred(false) => Eval::Infeasible {
+                    }),
+                    (Gate::Inferred(false), _) => Some(Eval::Infeasible {
                         reason: "transient limits (inferred from a checked design)".into(),
-                    },
-                    _ => Eval::Feasible(e.kpis.objective(goal)),
+                    }),
+                    _ => Some(Eval::Feasible(e.kpis.objective(goal))),
                 }
             })
             .collect()

@@ -304,6 +304,9 @@ fn value_at(obj: &GatedObjective, x: &[f64]) -> Option<f64> {
 /// is none.
 fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
     let goal = obj.plant.study.optimiser.objective;
+    // A robust search's design proven not to exceed a floor at or above the threshold may
+    // reach it.
+    obj.resolve_above(threshold);
     let evaluated = obj.evaluated();
     let map = obj.map();
     let mut x = map.unit(&lowest_capital(&evaluated, threshold, goal)?.design);
@@ -443,7 +446,22 @@ pub fn optimise(
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<Outcome, OptimiseError> {
     let t0 = Instant::now();
-    let Some(samples) = robust::SampleSet::build(study, profile)? else {
+    let samples = robust::SampleSet::build(study, profile)?;
+    let mut outcome = optimise_on(study, profile, progress, samples)?;
+    outcome.wall_s = t0.elapsed().as_secs_f64();
+    Ok(outcome)
+}
+
+/// [`optimise`] on the given samples of the study's `[uncertainty]` (`None`: the study declares
+/// none), e.g. [`robust::SampleSet::exhaustive`] ones.
+pub fn optimise_on(
+    study: &Study,
+    profile: &Profile,
+    progress: &(dyn Fn(&str) + Sync),
+    samples: Option<robust::SampleSet>,
+) -> Result<Outcome, OptimiseError> {
+    let t0 = Instant::now();
+    let Some(samples) = samples else {
         return search(study, profile, progress, Reach::Global, None);
     };
     let nominal = if study.optimiser.objective == Goal::Robust {

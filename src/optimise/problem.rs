@@ -527,6 +527,11 @@ impl<'a> PlantObjective<'a> {
         PlantObjective { samples, ..self }
     }
 
+    /// The uncertain samples of a robust search, if it is one.
+    pub fn samples(&self) -> Option<&'a super::robust::SampleSet> {
+        self.samples
+    }
+
     /// The design's evaluation over the profile at the nominal inputs alone (what a transient
     /// check needs; [`PlantObjective::steady_kpis`] adds the figures and, in a robust search,
     /// the distribution over the samples, which costs a profile evaluation per sample).
@@ -543,11 +548,26 @@ impl<'a> PlantObjective<'a> {
 
     /// Steady evaluation of a design over the profile (no transients).
     pub fn steady_kpis(&self, design: &Design) -> (DesignKpis, Evaluation) {
+        let (kpis, eval, _) = self.steady_kpis_above(design, None, &[]);
+        (kpis, eval)
+    }
+
+    /// [`PlantObjective::steady_kpis`], where in a robust search the distribution over the
+    /// samples may stop at a proof that the design's quantile does not exceed `floor`
+    /// ([`super::robust::SampleSet::distribution_above`], samples in `order`): then the KPIs
+    /// carry no distribution and the third value is `true`.
+    pub fn steady_kpis_above(
+        &self,
+        design: &Design,
+        floor: Option<f64>,
+        order: &[usize],
+    ) -> (DesignKpis, Evaluation, bool) {
         let s = self.study;
         let eval = self.evaluation(design);
         let t = totals(&eval, s.fuel.carbon_factor);
         let econ = &s.economics;
         let capital = design.capital_usd(s);
+        let (robust, pruned) = self.distribution_above(design, floor, order);
         let kpis = DesignKpis {
             design: *design,
             fuel_saved_t: t.fuel_saved_t,
@@ -558,9 +578,27 @@ impl<'a> PlantObjective<'a> {
             payback_yr: econ.payback_yr(capital, t.fuel_saved_t),
             transient: None,
             status: DesignStatus::SteadyFeasible,
-            robust: self.samples.map(|r| r.distribution(design)),
+            robust,
         };
-        (kpis, eval)
+        (kpis, eval, pruned)
+    }
+
+    /// The design's distribution over the samples of a robust search (`None` without samples),
+    /// and whether it was pruned at `floor` instead
+    /// ([`super::robust::SampleSet::distribution_above`]).
+    pub fn distribution_above(
+        &self,
+        design: &Design,
+        floor: Option<f64>,
+        order: &[usize],
+    ) -> (Option<super::robust::Distribution>, bool) {
+        match self.samples {
+            None => (None, false),
+            Some(r) => match r.distribution_above(design, floor, order) {
+                Some(d) => (Some(d), false),
+                None => (None, true),
+            },
+        }
     }
 
     /// The transient checks of `design` at the most demanding ALS-on bin of its evaluation (for

@@ -29,7 +29,7 @@ use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::params::Plant;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
-use crate::solve::quantile::quantile;
+use crate::solve::quantile::{quantile, quantile_upper_bound};
 use crate::study::uncertainty::Draw;
 use crate::study::{Objective as Goal, Policy, Study};
 
@@ -74,6 +74,9 @@ pub struct SampleSet {
     policy: Policy,
     /// The nominal plant (a sample with the same plant needs no transient checks of its own).
     nominal_plant: Plant,
+    /// Whether [`SampleSet::distribution_above`] may stop at a proof that a design's quantile
+    /// lies below its floor (on; [`SampleSet::exhaustive`] turns it off).
+    prune: bool,
 }
 
 /// What one design gives in one sample.
@@ -204,6 +207,7 @@ impl SampleSet {
             quantile: study.optimiser.quantile,
             policy: study.optimiser.policy,
             nominal_plant: study.plant.clone(),
+            prune: true,
         }))
     }
 
@@ -246,6 +250,83 @@ impl SampleSet {
             .into_par_iter()
             .map(|i| self.outcome(i, design))
             .collect();
+        self.distribution_of(outcomes)
+    }
+
+    /// The same set with pruning off: [`SampleSet::distribution_above`] evaluates every sample
+    /// whatever its floor (the slow path the pruned search is compared with).
+    pub fn exhaustive(self) -> SampleSet {
+        SampleSet {
+            prune: false,
+            ..self
+        }
+    }
+
+    /// The fewest samples from which the quantile can be bounded above
+    /// ([`quantile_upper_bound`]): with h = (n − 1) q (as [`quantile`] computes it), ⌊h⌋ + 1
+    /// when h is whole (the quantile is that order statistic), else ⌊h⌋ + 2 (it interpolates
+    /// towards the next one).
+    pub fn bound_needs(&self) -> usize {
+        let n = self.samples.len();
+        let h = (n.saturating_sub(1) as f64) * self.quantile;
+        let lo = h.floor() as usize;
+        let need = if h - lo as f64 == 0.0 { lo + 1 } else { lo + 2 };
+        need.clamp(1, n.max(1))
+    }
+
+    /// `design` on every sample, as [`SampleSet::distribution`], unless its quantile is proven
+    /// not to exceed `floor` first: then `None` (the design is of no interest to a search that
+    /// only asks whether it beats `floor`; a search that must know whether it ties passes the
+    /// next float below). The samples are evaluated in `order` (a permutation of the sample
+    /// indices; the cost depends on it, the answer does not), a chunk of
+    /// [`SampleSet::bound_needs`] at a time (each chunk in parallel); after each chunk the
+    /// proof is an upper bound of the quantile from the samples evaluated so far
+    /// ([`quantile_upper_bound`], which holds bit for bit) at or below `floor`. A returned
+    /// distribution is bit for bit [`SampleSet::distribution`]'s (every sample's outcome is a
+    /// function of the sample and the design alone). Without a floor, or with pruning off,
+    /// every sample is evaluated.
+    pub fn distribution_above(
+        &self,
+        design: &Design,
+        floor: Option<f64>,
+        order: &[usize],
+    ) -> Option<Distribution> {
+        let n = self.samples.len();
+        let (Some(floor), true, true) = (floor, self.prune, order.len() == n) else {
+            return Some(self.distribution(design));
+        };
+        let mut outcomes: Vec<Option<SampleOutcome>> = vec![None; n];
+        let mut known: Vec<f64> = Vec::with_capacity(n);
+        for chunk in order.chunks(self.bound_needs()) {
+            let part: Vec<(usize, SampleOutcome)> = chunk
+                .par_iter()
+                .map(|&i| (i, self.outcome(i, design)))
+                .collect();
+            for (i, o) in part {
+                known.push(self.value(&o));
+                outcomes[i] = Some(o);
+            }
+            if known.len() < n
+                && quantile_upper_bound(&known, n, self.quantile).is_some_and(|q| q <= floor)
+            {
+                return None;
+            }
+        }
+        let outcomes: Option<Vec<SampleOutcome>> = outcomes.into_iter().collect();
+        outcomes.map(|o| self.distribution_of(o))
+    }
+
+    /// The sample indices in ascending order of `d`'s robust quantity (ties by index): the order
+    /// in which a design near `d` is most quickly proven below a floor.
+    pub fn ascending(&self, d: &Distribution) -> Vec<usize> {
+        let values = self.values(&d.outcomes);
+        let mut idx: Vec<usize> = (0..values.len()).collect();
+        idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+        idx
+    }
+
+    /// The distribution of per-sample `outcomes` (in sample order).
+    fn distribution_of(&self, outcomes: Vec<SampleOutcome>) -> Distribution {
         let values = self.values(&outcomes);
         Distribution {
             value: quantile(&values, self.quantile).unwrap_or(f64::NEG_INFINITY),
@@ -256,13 +337,15 @@ impl SampleSet {
 
     /// The robust quantity of each outcome.
     fn values(&self, outcomes: &[SampleOutcome]) -> Vec<f64> {
-        outcomes
-            .iter()
-            .map(|o| match self.quantity {
-                Goal::NetPresentValue => o.npv_usd,
-                _ => o.fuel_saved_t,
-            })
-            .collect()
+        outcomes.iter().map(|o| self.value(o)).collect()
+    }
+
+    /// The robust quantity of one outcome.
+    fn value(&self, o: &SampleOutcome) -> f64 {
+        match self.quantity {
+            Goal::NetPresentValue => o.npv_usd,
+            _ => o.fuel_saved_t,
+        }
     }
 
     /// The figures of a distribution.

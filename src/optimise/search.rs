@@ -47,14 +47,14 @@
 //! point, the start of one phase being the best of the previous) is answered from that memo and is
 //! neither sent to the objective again nor counted in [`SearchResult::evaluations`].
 
-use std::collections::{HashMap, HashSet};
-
 use serde::{Deserialize, Serialize};
 
 mod multistart;
 pub(crate) use multistart::{halton, primes};
 mod nelder_mead;
 mod pso;
+mod recorder;
+use recorder::{point_key, Recorder};
 pub(crate) mod rng;
 mod surrogate;
 
@@ -92,6 +92,20 @@ pub trait Objective: Sync {
     fn dim(&self) -> usize;
     /// Evaluates every point of `xs` (each of length [`Objective::dim`], inside `[0, 1]^d`).
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Eval>;
+
+    /// Evaluates every point of `xs` that may exceed its floor (`floors[i]`; `None`: no floor).
+    /// A point may be answered `None` if its value is proven not to exceed its floor (to be
+    /// at or below it); a point without a floor never is. The default evaluates every point
+    /// ([`Objective::evaluate_batch`]); an objective that can prove a point no better than a
+    /// floor for less than an evaluation (the robust objective: an upper bound of a quantile
+    /// from a few uncertain samples) saves the rest. The searches pass floors only where a
+    /// value at or below the floor changes nothing (a compass poll no better than its basin, an
+    /// axis-scan point no better than the scan's start, and neither able to win a tie for the
+    /// best point), so that the search runs exactly as with every point evaluated.
+    fn evaluate_batch_above(&self, xs: &[Vec<f64>], floors: &[Option<f64>]) -> Vec<Option<Eval>> {
+        let _ = floors;
+        self.evaluate_batch(xs).into_iter().map(Some).collect()
+    }
 }
 
 /// Best-so-far record after one batch sent to the objective (for a convergence plot).
@@ -554,151 +568,5 @@ impl SurrogateSettings {
             )));
         }
         Ok(())
-    }
-}
-
-/// Memo key of a point: the bit patterns of its coordinates (`−0.0` folded onto `+0.0`).
-fn point_key(x: &[f64]) -> Vec<u64> {
-    x.iter().map(|v| (v + 0.0).to_bits()).collect()
-}
-
-/// Shared bookkeeping of one search: evaluation memo, feasible points, best point, history.
-struct Recorder<'a, O: ?Sized> {
-    objective: &'a O,
-    dim: usize,
-    evaluations: usize,
-    /// Every point seen (evaluated or supplied), with its value or `None` if infeasible.
-    memo: HashMap<Vec<u64>, Option<f64>>,
-    /// Feasible points in the order they became known.
-    feasible: Vec<(Vec<f64>, f64)>,
-    /// Best feasible point; ties keep the earlier point.
-    best: Option<(Vec<f64>, f64)>,
-    history: Vec<HistoryEntry>,
-}
-
-impl<'a, O: Objective + ?Sized> Recorder<'a, O> {
-    fn new(objective: &'a O) -> Result<Self, SearchError> {
-        let dim = objective.dim();
-        if dim == 0 {
-            return Err(SearchError::InvalidInput(
-                "the objective has no free variable".into(),
-            ));
-        }
-        Ok(Self {
-            objective,
-            dim,
-            evaluations: 0,
-            memo: HashMap::new(),
-            feasible: Vec::new(),
-            best: None,
-            history: Vec::new(),
-        })
-    }
-
-    /// Checks that `x` is a point of `[0, 1]^d`.
-    fn check_point(&self, x: &[f64], what: &str) -> Result<(), SearchError> {
-        if x.len() != self.dim {
-            return Err(SearchError::InvalidInput(format!(
-                "{what} has {} coordinates, the objective has {}",
-                x.len(),
-                self.dim
-            )));
-        }
-        if let Some(v) = x.iter().find(|v| !(0.0..=1.0).contains(*v)) {
-            return Err(SearchError::InvalidInput(format!(
-                "{what} has coordinate {v} outside [0, 1]"
-            )));
-        }
-        Ok(())
-    }
-
-    fn record_feasible(&mut self, x: Vec<f64>, value: f64) {
-        let improves = self.best.as_ref().is_none_or(|(_, best)| value > *best);
-        if improves {
-            self.best = Some((x.clone(), value));
-        }
-        self.feasible.push((x, value));
-    }
-
-    /// Adds a feasible point evaluated by the caller (not counted as an evaluation).
-    fn add_known(&mut self, x: &[f64], value: f64) {
-        if let std::collections::hash_map::Entry::Vacant(slot) = self.memo.entry(point_key(x)) {
-            slot.insert(Some(value));
-            self.record_feasible(x.to_vec(), value);
-        }
-    }
-
-    /// Values of `xs` (`None` = infeasible); the points not in the memo go to the objective as one
-    /// batch (duplicates within `xs` once), followed by one history entry.
-    fn evaluate(
-        &mut self,
-        xs: &[Vec<f64>],
-        phase: &'static str,
-    ) -> Result<Vec<Option<f64>>, SearchError> {
-        let mut fresh: Vec<Vec<f64>> = Vec::new();
-        let mut fresh_keys: Vec<Vec<u64>> = Vec::new();
-        let mut in_batch: HashSet<Vec<u64>> = HashSet::new();
-        for x in xs {
-            let key = point_key(x);
-            if !self.memo.contains_key(&key) && in_batch.insert(key.clone()) {
-                fresh.push(x.clone());
-                fresh_keys.push(key);
-            }
-        }
-        if !fresh.is_empty() {
-            let evals = self.objective.evaluate_batch(&fresh);
-            if evals.len() != fresh.len() {
-                return Err(SearchError::BatchLength {
-                    expected: fresh.len(),
-                    got: evals.len(),
-                });
-            }
-            self.evaluations += fresh.len();
-            for ((x, key), eval) in fresh.into_iter().zip(fresh_keys).zip(evals) {
-                let value = match eval {
-                    Eval::Feasible(v) if v.is_finite() => Some(v),
-                    _ => None,
-                };
-                self.memo.insert(key, value);
-                if let Some(v) = value {
-                    self.record_feasible(x, v);
-                }
-            }
-            if let Some((_, best_value)) = &self.best {
-                self.history.push(HistoryEntry {
-                    evaluation: self.evaluations,
-                    best_value: *best_value,
-                    phase,
-                });
-            }
-        }
-        Ok(xs
-            .iter()
-            .map(|x| self.memo.get(&point_key(x)).copied().flatten())
-            .collect())
-    }
-
-    /// The best feasible point so far.
-    fn best_x(&self) -> Result<Vec<f64>, SearchError> {
-        self.best
-            .as_ref()
-            .map(|(x, _)| x.clone())
-            .ok_or(SearchError::NoFeasiblePoint {
-                evaluations: self.evaluations,
-            })
-    }
-
-    fn finish(self) -> Result<SearchResult, SearchError> {
-        match self.best {
-            Some((best_x, best_value)) => Ok(SearchResult {
-                best_x,
-                best_value,
-                evaluations: self.evaluations,
-                history: self.history,
-            }),
-            None => Err(SearchError::NoFeasiblePoint {
-                evaluations: self.evaluations,
-            }),
-        }
     }
 }

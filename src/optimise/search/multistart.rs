@@ -1,6 +1,7 @@
 //! Multi-start phase (see [`super::multistart`]): a fixed Halton start set, basin selection,
 //! lock-step compass searches, and a polish of the best basin.
 
+use super::recorder::lexicographically_after;
 use super::rng::Rng;
 use super::{MultiStartSettings, NmSettings, Objective, Recorder, SearchError};
 
@@ -73,15 +74,7 @@ fn better(candidate: (&[f64], f64), incumbent: Option<(&[f64], f64)>) -> bool {
     match incumbent {
         None => true,
         Some((x, v)) => {
-            candidate.1 > v
-                || (candidate.1 == v
-                    && candidate
-                        .0
-                        .iter()
-                        .zip(x)
-                        .map(|(a, b)| a.total_cmp(b))
-                        .find(|o| o.is_ne())
-                        .is_some_and(|o| o.is_lt()))
+            candidate.1 > v || (candidate.1 == v && lexicographically_after(x, candidate.0))
         }
     }
 }
@@ -110,7 +103,13 @@ fn compass<O: Objective + ?Sized>(
         if batch.is_empty() {
             break;
         }
-        let values = recorder.evaluate(&batch, phase)?;
+        // A poll point matters only if it beats its basin's value: that is its floor.
+        let floors: Vec<Option<f64>> = basins
+            .iter()
+            .zip(&polls)
+            .flat_map(|(b, pts)| std::iter::repeat_n(Some(b.value), pts.len()))
+            .collect();
+        let values = recorder.evaluate_above(&batch, &floors, phase)?;
         let mut offset = 0;
         for (b, pts) in basins.iter_mut().zip(&polls) {
             let vals = &values[offset..offset + pts.len()];
@@ -188,7 +187,9 @@ fn axis_scans<O: Objective + ?Sized>(
                 y
             })
             .collect();
-        let values = recorder.evaluate(&batch, "polish")?;
+        // A scan point matters only if it beats the point the scan starts from.
+        let floors = vec![Some(value); batch.len()];
+        let values = recorder.evaluate_above(&batch, &floors, "polish")?;
         for (y, v) in batch.into_iter().zip(values) {
             if let Some(v) = v {
                 if v > value {
