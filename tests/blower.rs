@@ -207,8 +207,8 @@ fn steady_command_prints_the_blower_point() {
 /// One set of equations: the blower's transient (lagged flow into the pipe at T_a, valve shut,
 /// no assist) run to rest from the β = 0 state reaches the steady blower point of the same
 /// set point. Mode V at laden 13 kn, switched on at 20 s and run to 3,000 s (the ship-speed
-/// loop's integral settles over minutes); tolerance 1e-5 relative on n, P_s, G_f and the air into
-/// the sea (the integrator's rtol is 1e-6, the slow ship mode leaves a residue of that order).
+/// loop's integral settles over minutes); tolerance 1e-5 relative on n, P_s, G_f, the air into
+/// the sea and the blower's shaft power (§7.5's 219.4252 kW, from the pipe's first node) (the integrator's rtol is 1e-6, the slow ship mode leaves a residue of that order).
 #[test]
 fn blower_transient_comes_to_rest_at_the_steady_point() {
     use airlube::model::control::ControlMode;
@@ -238,6 +238,9 @@ fn blower_transient_comes_to_rest_at_the_steady_point() {
     ] {
         assert_rel(what, got, want, 1e-5);
     }
+    // The blower's shaft power at rest: MODEL.md §7.5's W_bl = 219.4252 kW at this point.
+    eprintln!("W_bl at rest {} W", s_.w_bl[k]);
+    assert_rel("W_bl", s_.w_bl[k], 219.4252e3, 1e-5);
     // No assist and no bleed while the blower runs.
     assert!(s_.w_as.iter().all(|&w| w == 0.0));
     assert!(s_.u_v.iter().all(|&u| u == 0.0));

@@ -330,6 +330,20 @@ fn optimise_report_figures() {
         .find(|n| n.ends_with("_valve_assist") && !n.contains("blower"))
         .unwrap();
     assert!(svg(&dir, assist).contains(&limit), "{assist}: no {limit:?}");
+    // The blower's runs show the blower (flow and shaft power against the optimum's rating),
+    // not a shut valve and an idle assist.
+    let rating = summary["design"]["blower_rating_kw"].as_f64().unwrap();
+    let shown = format!("{rating:.1}");
+    let shown = shown.strip_suffix(".0").unwrap_or(&shown);
+    let limit = subscripted(&format!("W_bl,max = {shown} kW"));
+    let blower = transients
+        .iter()
+        .find(|n| n.ends_with("_valve_assist") && n.contains("blower"))
+        .unwrap();
+    let text = svg(&dir, blower);
+    assert!(text.contains(&limit), "{blower}: no {limit:?}");
+    assert!(text.contains("Blower flow and power"), "{blower}: title");
+    assert!(!text.contains("valve opening"), "{blower}: a valve panel");
     fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -434,7 +448,8 @@ fn transient_figures_carry_their_scenarios() {
 }
 
 /// Evaluation figures: saving per bin says which bins achieve it and which break a limit, the
-/// fuel difference has its own figure, the feasibility maps name their grey cells.
+/// fuel difference has its own figure, the fuel figures name the design, the feasibility maps
+/// name their grey cells.
 #[test]
 fn evaluation_figures() {
     let dir = scratch("eval");
@@ -455,6 +470,15 @@ fn evaluation_figures() {
     assert!(texts(&diff)[0]
         .1
         .starts_with("Fuel with ALS minus baseline"));
+    // Both fuel figures name the design they are of, on the title's second line.
+    for stem in ["fuel_difference", "fuel_breakdown"] {
+        let t = texts(&svg(&dir, stem));
+        assert!(
+            t[1].1.contains(&subscripted("droop law, d_p 0.300 m, β_lim 0.2000")),
+            "{stem}: {:?}",
+            t[1].1
+        );
+    }
     for c in ["laden", "ballast"] {
         assert!(svg(&dir, &format!("feasibility_{c}")).contains("infeasible (binding limit"));
     }

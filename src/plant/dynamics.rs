@@ -19,6 +19,7 @@
 //! ([`PIPE_PRESSURE`], [`PIPE_FLOW`], [`FILTER`]) alike.
 
 use crate::model::assist::AssistLaw;
+use crate::model::blower::shaft_power;
 use crate::model::control::{
     assist_controller, governor, speed_loop, valve_loop, AssistOutput, ControlMode, PidOutput,
     PidState, SpeedOutput, ValveOutput,
@@ -167,6 +168,11 @@ pub struct Signals {
     pub g_supply: f64,
     /// Air into the sea G_inj [kg/s].
     pub g_inj: f64,
+    /// Blower shaft power W_bl [W] when the blower supplies the air (0 for the bleed): the
+    /// §7.2 compression power of its delivered flow G_bl from ambient to the pipe's first node
+    /// pressure, W_bl = G_bl c_pa T_a [(P_1/P_a)^((k_a−1)/k_a) − 1]/η_bl (an output only; the
+    /// blower's flow is the lagged state).
+    pub w_bl: f64,
     /// Switching functions of the controllers' output clamps (unclamped output minus each limit:
     /// assist W_u − 0, W_u − W_as,max; valve u_u − 0, u_u − 1; governor F_u − 0, F_u − F_hi). Each
     /// changes sign where a clamp engages or releases, i.e. where the right-hand side has a kink;
@@ -305,6 +311,11 @@ impl<'a> DynamicPlant<'a> {
             g_bp: c.g_bp,
             g_supply,
             g_inj,
+            w_bl: if self.blower {
+                shaft_power(&pl.blower, &pl.env, g_supply.max(0.0), pipe[0])
+            } else {
+                0.0
+            },
             switching: c.switching,
             core,
         }

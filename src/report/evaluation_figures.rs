@@ -352,10 +352,11 @@ fn feasibility_maps(
 fn fuel_breakdown(study: &Study, eval: &Evaluation, dir: &Path) -> Result<(), OutputError> {
     let label = eval.policy.label();
     let t = totals(eval, study.fuel.carbon_factor);
+    let design = design_tag(&eval.design);
     render_bars(
         &BarChart {
             title: format!(
-                "Annual fuel: {:.0} t/yr baseline, {:.0} t/yr with ALS (net saving {:.2} %, {label} policy)",
+                "Annual fuel: {:.0} t/yr baseline, {:.0} t/yr with ALS (net saving {:.2} %, {label} policy)\n{design}",
                 t.fuel_base_t,
                 t.fuel_als_t,
                 100.0 * t.net_saving
@@ -388,7 +389,7 @@ fn fuel_breakdown(study: &Study, eval: &Evaluation, dir: &Path) -> Result<(), Ou
     render_bars(
         &BarChart {
             title: format!(
-                "Fuel with ALS minus baseline: {:+.1} t/yr in total ({:+.2} % of {:.0} t/yr)",
+                "Fuel with ALS minus baseline: {:+.1} t/yr in total ({:+.2} % of {:.0} t/yr)\n{design}",
                 t.fuel_als_t - t.fuel_base_t,
                 -100.0 * t.net_saving,
                 t.fuel_base_t

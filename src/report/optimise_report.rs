@@ -470,14 +470,20 @@ fn transients_md(ex: &Exploration) -> String {
     m.push_str("\n## Transient checks of the optimum (MODEL.md §4.5)\n\n");
     match &ex.checks {
         Some(c) => {
+            let bins = c.bins_text();
+            let at = if bins.contains(" and ") {
+                "At the most demanding ALS-on bin of each air source"
+            } else {
+                "At the most demanding ALS-on bin"
+            };
             m.push_str(&format!(
-                "At the most demanding ALS-on bin ({}): {}.\n\n| run | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|\n",
-                c.bins_text(),
+                "{at} ({bins}): {}.\n\n| run | bin | P_s dip [bar] | AFR min | max Δn/n_MCR [%] | settling [s] | passed |\n|---|---|---|---|---|---|---|\n",
                 if c.passed { "all limits hold".to_string() } else { format!("violated: {}", c.violations(", ")) }
             ));
             for f in &c.runs {
+                let (condition, speed_kn) = c.bin_of(&f.scenario);
                 m.push_str(&format!(
-                    "| {} | {:.4} | {:.2} | {:.3} | {} | {} |\n",
+                    "| {} | {condition} {speed_kn:.1} kn | {:.4} | {:.2} | {:.3} | {} | {} |\n",
                     f.scenario,
                     f.P_s_dip / 1e5,
                     f.AFR_min,

@@ -36,6 +36,8 @@ struct SeriesRow {
     w_t_w: f64,
     #[serde(rename = "W_as_w")]
     w_as_w: f64,
+    #[serde(rename = "W_bl_w")]
+    w_bl_w: f64,
     #[serde(rename = "F_p_nd")]
     f_p_nd: f64,
     #[serde(rename = "G_f_kg_per_s")]
@@ -72,6 +74,7 @@ pub fn write_run(run: &Run, dir: &Path, meta: &[(String, String)]) -> Result<(),
             w_c_w: s.w_c[i],
             w_t_w: s.w_t[i],
             w_as_w: s.w_as[i],
+            w_bl_w: s.w_bl[i],
             f_p_nd: s.f_p[i],
             g_f_kg_per_s: s.g_f[i],
             g_a_kg_per_s: s.g_a[i],
@@ -108,6 +111,8 @@ pub struct SetInfo {
     pub f_max: f64,
     /// Assist rating W_as,max [kW].
     pub w_as_max_kw: f64,
+    /// Blower rating W_bl,max [kW] (MODEL.md §7.2).
+    pub w_bl_max_kw: f64,
     /// Minimum transient air–fuel ratio [-] (MODEL.md §4.5).
     pub afr_min_tr: f64,
     /// Maximum exhaust receiver temperature T_exh,max [°C].
@@ -130,6 +135,7 @@ impl SetInfo {
             dn_max_tr: plant.limits.dn_max_tr,
             f_max: plant.engine.f_max,
             w_as_max_kw: plant.assist.w_as_max / 1e3,
+            w_bl_max_kw: plant.blower.rating / 1e3,
             afr_min_tr: plant.limits.afr_min_tr,
             t_exh_max_c: plant.limits.t_exh_max - 273.15,
             dps_max_tr_bar: plant.limits.dps_max_tr / 1e5,
@@ -146,11 +152,14 @@ impl SetInfo {
     }
 }
 
-/// The assist power and gains of `plant` in a few words, for transient titles.
+/// The study's own design (pipe, assist power and gains) in a few words, for the titles of
+/// `simulate`'s transients: they run the study as written (the start design, each scenario's
+/// bleed fraction β), not an optimum.
 pub fn plant_design_tag(plant: &Plant) -> String {
     let a = &plant.assist;
     format!(
-        "W_as,max {:.0} kW, K_d {:.3} W/Pa, K_pa {:.3} W/Pa, K_ia {:.3} W/(Pa s)",
+        "study's design: d_p {:.3} m, W_as,max {:.0} kW, K_d {:.3} W/Pa, K_pa {:.3} W/Pa, K_ia {:.3} W/(Pa s)",
+        plant.air.diameter,
         a.w_as_max / 1e3,
         a.k_d,
         a.k_pa,
@@ -658,6 +667,29 @@ pub const FIGURE_KINDS: [(&str, &str); 4] = [
     ),
 ];
 
+/// Title of the second figure kind when the dedicated blower supplies the air of every run: the
+/// bleed valve stays shut and the assist idle there, so the figure shows the blower instead.
+pub const BLOWER_KIND_TITLE: &str = "Blower flow and power";
+
+/// The quantities of the second figure kind for blower runs: the flow it delivers into the pipe
+/// and its shaft power against its rating (MODEL.md §7.2).
+fn blower_quantities() -> Vec<Quantity> {
+    vec![
+        Quantity {
+            label: "blower flow G_bl [kg/s]",
+            get: |r| r.series.g_bp.clone(),
+            limit: |_, _| Limit::None,
+            set_point: SetPoint::None,
+        },
+        Quantity {
+            label: "blower shaft power W_bl [kW]",
+            get: |r| r.series.w_bl.iter().map(|w| w / 1e3).collect(),
+            limit: |i, _| Limit::Upper(i.w_bl_max_kw, "W_bl,max"),
+            set_point: SetPoint::None,
+        },
+    ]
+}
+
 /// The quantities of each figure kind, in the order of [`FIGURE_KINDS`].
 fn quantity_sets() -> [Vec<Quantity>; 4] {
     let none = |_: &SetInfo, _: &[&Run]| Limit::None;
@@ -764,9 +796,14 @@ pub fn write_figures(
         return Ok(Vec::new());
     }
     let stem = set_stem(runs, prefix);
-    let sets = quantity_sets();
+    let mut sets = quantity_sets();
+    let mut kinds = FIGURE_KINDS;
+    if runs.iter().all(|r| r.blower) {
+        sets[1] = blower_quantities();
+        kinds[1].1 = BLOWER_KIND_TITLE;
+    }
     let mut written = Vec::new();
-    for ((suffix, title), quantities) in FIGURE_KINDS.iter().zip(&sets) {
+    for ((suffix, title), quantities) in kinds.iter().zip(&sets) {
         let name = format!("{stem}_{suffix}");
         figure(runs, title, quantities, info, dir, &name)?;
         written.push((name, (*title).to_string()));

@@ -136,6 +136,8 @@ pub struct Series {
     pub w_t: Vec<f64>,
     /// Assist power [W].
     pub w_as: Vec<f64>,
+    /// Blower shaft power W_bl [W] (MODEL.md §7.2; 0 when the bleed supplies the air).
+    pub w_bl: Vec<f64>,
     /// Fuel rack [-].
     pub f_p: Vec<f64>,
     /// Fuel flow [kg/s].
@@ -174,6 +176,7 @@ impl Series {
             w_c: v(),
             w_t: v(),
             w_as: v(),
+            w_bl: v(),
             f_p: v(),
             g_f: v(),
             g_a: v(),
@@ -201,6 +204,7 @@ impl Series {
             w_c: p(&self.w_c),
             w_t: p(&self.w_t),
             w_as: p(&self.w_as),
+            w_bl: p(&self.w_bl),
             f_p: p(&self.f_p),
             g_f: p(&self.g_f),
             g_a: p(&self.g_a),
@@ -227,6 +231,7 @@ impl Series {
         self.w_c.push(state[idx::W_C]);
         self.w_t.push(sig.core.w_t);
         self.w_as.push(sig.w_as);
+        self.w_bl.push(sig.w_bl);
         self.f_p.push(sig.f_p);
         self.g_f.push(sig.core.cyl.g_f);
         self.g_a.push(sig.core.g_a);
