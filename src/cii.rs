@@ -51,7 +51,7 @@ impl ShipType {
         }
     }
 
-    /// The capacity of the reference line [t] for a ship of `deadweight_t` (MEPC.353(78),
+    /// The capacity of the reference line \[t\] for a ship of `deadweight_t` (MEPC.353(78),
     /// Table 1): the DWT, but 279,000 t for bulk carriers of 279,000 DWT and above.
     pub fn capacity_t(self, deadweight_t: f64) -> f64 {
         match self {

@@ -56,9 +56,9 @@ pub struct Variable {
     pub domain: &'static KeySpec,
     /// Decimals shown in text, titles and summary tables, in the file unit.
     pub decimals: usize,
-    /// Value in a [`Design`] [SI].
+    /// Value in a [`Design`] \[SI\].
     pub get: fn(&Design) -> f64,
-    /// Sets the value in a [`Design`] [SI].
+    /// Sets the value in a [`Design`] \[SI\].
     pub set: fn(&mut Design, f64),
     /// Its bounds and start in the study's design space.
     pub space: fn(&DesignSpace) -> &DesignVar,
@@ -239,17 +239,17 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
 /// One point of the design space (the study's `[design]` variables), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Design {
-    /// ALS pipe (and valve bore) diameter d_p [m].
+    /// ALS pipe (and valve bore) diameter d_p \[m\].
     pub d_pipe_m: f64,
     /// Bleed limit β_lim [-]: the bleed fraction of G_nom the ALS runs at (MODEL.md §4.4).
     pub bleed_limit: f64,
-    /// Turbocharger assist rating W_as,max [W].
+    /// Turbocharger assist rating W_as,max \[W\].
     pub assist_rating_w: f64,
     /// Droop gain K_d [W/Pa].
     pub droop_gain_w_per_pa: f64,
     /// Blower flow set point β_bl, fraction of G_nom [-] (MODEL.md §7.2).
     pub blower_flow_frac: f64,
-    /// Blower shaft rating W_bl,max [W] (MODEL.md §7.2).
+    /// Blower shaft rating W_bl,max \[W\] (MODEL.md §7.2).
     pub blower_rating_w: f64,
     /// Assist law.
     #[serde(serialize_with = "serialize_law")]
@@ -333,7 +333,7 @@ impl Design {
         variables_text(&VariableColumns::of(self).0, self.air_supply)
     }
 
-    /// The design of variable values `v` [SI], assist law `law`, air supply `air_supply` and
+    /// The design of variable values `v` \[SI\], assist law `law`, air supply `air_supply` and
     /// controller gains `gains`.
     pub fn from_values(
         v: [f64; N_VARIABLES],
@@ -358,7 +358,7 @@ impl Design {
         d
     }
 
-    /// The values of the continuous variables [SI], in [`VARIABLES`] order.
+    /// The values of the continuous variables \[SI\], in [`VARIABLES`] order.
     pub fn values(&self) -> [f64; N_VARIABLES] {
         VARIABLES.map(|v| (v.get)(self))
     }
@@ -374,7 +374,7 @@ impl Design {
         )
     }
 
-    /// Capital cost [USD] (MODEL.md §7.3): the study's fixed cost and pipe once, the assist
+    /// Capital cost \[USD\] (MODEL.md §7.3): the study's fixed cost and pipe once, the assist
     /// rating where the supply has the bleed and assist, the blower rating at the `[blower]` cost
     /// per kW where it has the blower.
     pub fn capital_usd(&self, study: &Study) -> f64 {

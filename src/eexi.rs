@@ -24,8 +24,8 @@ const M_PER_NM: f64 = 1852.0;
 /// Grams per kilogram.
 const G_PER_KG: f64 = 1e3;
 
-/// The auxiliary engine power P_AE [W] of a ship whose main engines have a total MCR of
-/// `mcr_w` [W] (MEPC.364(79) and MEPC.350(78), §2.2.5.6): 0.025 MCR + 250 kW from 10,000 kW
+/// The auxiliary engine power P_AE \[W\] of a ship whose main engines have a total MCR of
+/// `mcr_w` \[W\] (MEPC.364(79) and MEPC.350(78), §2.2.5.6): 0.025 MCR + 250 kW from 10,000 kW
 /// of MCR, 0.05 MCR below.
 pub fn auxiliary_power(mcr_w: f64) -> f64 {
     if mcr_w >= 10_000e3 {
@@ -35,7 +35,7 @@ pub fn auxiliary_power(mcr_w: f64) -> f64 {
     }
 }
 
-/// The capacity [t] of the attained index for a ship of `deadweight_t` (MEPC.364(79) §2.2.3):
+/// The capacity \[t\] of the attained index for a ship of `deadweight_t` (MEPC.364(79) §2.2.3):
 /// the deadweight, but 70 % of it for container ships.
 pub fn capacity_t(ship: ShipType, deadweight_t: f64) -> f64 {
     match ship {
@@ -112,23 +112,23 @@ pub fn required(ship: ShipType, deadweight_t: f64) -> Option<f64> {
         .map(|y| (1.0 - y / 100.0) * reference_line(ship, deadweight_t))
 }
 
-/// The inputs of the attained index, SI: powers [W], specific fuel consumptions [kg/J], carbon
-/// factors C_F [kg CO₂/kg fuel], capacity [t], reference speed [m/s].
+/// The inputs of the attained index, SI: powers \[W\], specific fuel consumptions [kg/J], carbon
+/// factors C_F [kg CO₂/kg fuel], capacity \[t\], reference speed [m/s].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IndexTerms {
-    /// Main-engine power P_ME = 75 % MCR [W].
+    /// Main-engine power P_ME = 75 % MCR \[W\].
     pub p_me: f64,
     /// Main-engine specific fuel consumption SFC_ME at P_ME [kg/J].
     pub sfc_me: f64,
-    /// Auxiliary power P_AE [W] ([`auxiliary_power`]).
+    /// Auxiliary power P_AE \[W\] ([`auxiliary_power`]).
     pub p_ae: f64,
     /// Auxiliary-engine specific fuel consumption SFC_AE [kg/J].
     pub sfc_ae: f64,
     /// Carbon factor of the main-engine and auxiliary fuel C_F [kg/kg].
     pub c_f: f64,
-    /// Innovative-technology main-engine power reduction P_eff [W], with f_eff = 1.
+    /// Innovative-technology main-engine power reduction P_eff \[W\], with f_eff = 1.
     pub p_eff: f64,
-    /// Capacity [t] ([`capacity_t`]).
+    /// Capacity \[t\] ([`capacity_t`]).
     pub capacity_t: f64,
     /// Reference speed V_ref [m/s].
     pub v_ref: f64,

@@ -30,7 +30,7 @@ pub fn required_cii(reg: &Regulation) -> f64 {
     (1.0 - z / 100.0) * reg.ship_type.reference_cii(reg.deadweight_t)
 }
 
-/// The distance sailed per year Σ h_k V_k [nm] over the bins that are in the fuel totals (the
+/// The distance sailed per year Σ h_k V_k \[nm\] over the bins that are in the fuel totals (the
 /// bins inside the engine envelope).
 pub fn distance_nm(eval: &Evaluation) -> f64 {
     eval.bins
@@ -103,7 +103,7 @@ impl Emissions {
     }
 }
 
-/// The net present value [USD] with fuel and EU ETS savings:
+/// The net present value \[USD\] with fuel and EU ETS savings:
 /// NPV = −C + (p_F ΔF + p_C s ΔCO₂) a, with the annuity factor a of `econ`
 /// ([`Economics::npv`] plus the allowances saved).
 pub fn npv_with_carbon(

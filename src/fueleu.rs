@@ -7,7 +7,7 @@
 //!   (2), f_wind = 1, RWD = 1): GHGIE = CO₂eq,WtT + (C_f,CO₂ + C_f,CH₄ GWP_CH₄ + C_f,N₂O GWP_N₂O)
 //!   / LCV [g CO₂e/MJ], with GWP100 of CH₄ 25 and of N₂O 298 (Annex I).
 //! * Compliance balance (Annex IV, Part A): CB = (GHGIE_target − GHGIE_actual) · E [g CO₂e],
-//!   E = Σ M_i LCV_i the energy in scope [MJ].
+//!   E = Σ M_i LCV_i the energy in scope \[MJ\].
 //! * Penalty (Annex IV, Part B): |CB| / (GHGIE_actual · 41,000 MJ/t) · 2,400 EUR for a deficit
 //!   (CB < 0), 0 for a surplus. The 10 % increase per consecutive year of deficit
 //!   (Article 23(2)), banking, borrowing and pooling are not modelled.
@@ -125,7 +125,7 @@ pub fn compliance_balance(target: f64, actual: f64, energy_mj: f64) -> f64 {
     (target - actual) * energy_mj
 }
 
-/// The remedial penalty [EUR] of a compliance balance `cb` [g CO₂e] at the intensity `actual`
+/// The remedial penalty \[EUR\] of a compliance balance `cb` [g CO₂e] at the intensity `actual`
 /// [g CO₂e/MJ] (Annex IV, Part B): |CB| / (actual · 41,000) · 2,400 for a deficit, else 0.
 pub fn penalty_eur(cb: f64, actual: f64) -> f64 {
     if cb < 0.0 {

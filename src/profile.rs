@@ -58,9 +58,9 @@ const ALL_HOURS_KEY: &str = "condition[*].hours";
 pub struct SpeedBin {
     /// Ship speed V_s [m/s] (`speed_kn` × 1852/3600), within the resistance regression's range.
     pub speed: f64,
-    /// Ship speed as written in the file [kn].
+    /// Ship speed as written in the file \[kn\].
     pub speed_kn: f64,
-    /// Hours per year sailed in this bin, h_k [h] (≥ 0).
+    /// Hours per year sailed in this bin, h_k \[h\] (≥ 0).
     pub hours: f64,
     /// Sea margin m_sea of the bin [-], in [0, 1]: the fraction added to the calm-water
     /// resistance for weather and fouling, R_t = (1 + m_sea) R_calm (MODEL.md §7.1); the
@@ -95,7 +95,7 @@ pub struct Profile {
 }
 
 impl Profile {
-    /// Hours at sea per year over all bins, Σ_k h_k [h] (MODEL.md §4.4); > 0 for a validated profile.
+    /// Hours at sea per year over all bins, Σ_k h_k \[h\] (MODEL.md §4.4); > 0 for a validated profile.
     pub fn total_hours(&self) -> f64 {
         self.conditions
             .iter()

@@ -25,7 +25,7 @@ use crate::units::{kn_to_mps, mps_to_kn};
 /// Most rows of a `--speeds` table.
 pub const MAX_ROWS: usize = 1000;
 
-/// The speeds [kn] of `spec` = `a:b:step` (a > 0, b ≥ a, step > 0, at most [`MAX_ROWS`] rows,
+/// The speeds \[kn\] of `spec` = `a:b:step` (a > 0, b ≥ a, step > 0, at most [`MAX_ROWS`] rows,
 /// b ≤ `max_kn`); `Err` says what is allowed.
 pub fn parse_speeds(spec: &str, max_kn: f64) -> Result<Vec<f64>, String> {
     let parts: Vec<Option<f64>> = spec.split(':').map(|p| p.trim().parse().ok()).collect();
@@ -109,9 +109,9 @@ pub fn plant_resistance(ship: &Ship<'_>, v: f64) -> f64 {
 }
 
 /// The breakdown `b` at `v` [m/s] as one JSON object, SI: `R_total`, `R_F`, `one_plus_k1`,
-/// `R_W`, `R_APP`, `R_B`, `R_TR`, `R_A`, `R_wind` [N], `C_F` [-], with the condition, method,
-/// speed (`V_kn`, `V` m/s), effective power `P_E` [W], the condition's `w`, `t`, `eta_R`, its
-/// `sea_margin` [-] and the plant's resistance `R_t` [N] ([`plant_resistance`]).
+/// `R_W`, `R_APP`, `R_B`, `R_TR`, `R_A`, `R_wind` \[N\], `C_F` [-], with the condition, method,
+/// speed (`V_kn`, `V` m/s), effective power `P_E` \[W\], the condition's `w`, `t`, `eta_R`, its
+/// `sea_margin` [-] and the plant's resistance `R_t` \[N\] ([`plant_resistance`]).
 pub fn breakdown_json(ship: &Ship<'_>, b: &Breakdown, v: f64) -> Value {
     json!({
         "sea_margin": ship.cond.sea_margin,
@@ -184,7 +184,7 @@ pub fn breakdown_text(ship: &Ship<'_>, b: &Breakdown, v: f64) -> String {
         .collect()
 }
 
-/// The calm-water resistance R_total [N] of `ship` and of `other` (another condition of the
+/// The calm-water resistance R_total \[N\] of `ship` and of `other` (another condition of the
 /// study) at each of `speeds_kn`, with the difference other/ship − 1 [-]: e.g. Holtrop–Mennen
 /// against a model-test table.
 pub fn comparison(
@@ -226,7 +226,7 @@ pub fn comparison_text(ship: &Ship<'_>, other: &Ship<'_>, speeds_kn: &[f64]) -> 
     out
 }
 
-/// [`comparison`] as a JSON array of objects, SI (`V_kn`, `R_total`, `R_total_compare` [N],
+/// [`comparison`] as a JSON array of objects, SI (`V_kn`, `R_total`, `R_total_compare` \[N\],
 /// `difference` [-]).
 pub fn comparison_json(ship: &Ship<'_>, other: &Ship<'_>, speeds_kn: &[f64]) -> Value {
     Value::Array(
@@ -251,12 +251,12 @@ pub fn comparison_json(ship: &Ship<'_>, other: &Ship<'_>, speeds_kn: &[f64]) -> 
 pub struct SpeedPower {
     /// Ship speed V_s [m/s].
     pub speed: f64,
-    /// The method's total resistance R_total [N].
+    /// The method's total resistance R_total \[N\].
     pub r_total: f64,
-    /// Effective power P_E = R_total V [W].
+    /// Effective power P_E = R_total V \[W\].
     pub p_e: f64,
     /// The self-propulsion point against R_total: propeller speed [rev/s], advance ratio J [-]
-    /// and delivered power P_D [W]; `None` where no J in (0, J₀) carries R_total.
+    /// and delivered power P_D \[W\]; `None` where no J in (0, J₀) carries R_total.
     pub propeller: Option<(f64, f64, f64)>,
     /// Brake power over P_MCR, P_D/(η_s P_MCR) [-].
     pub mcr_fraction: Option<f64>,
@@ -379,7 +379,7 @@ pub fn table_frame(ship: &Ship<'_>, rows: &[SpeedPower]) -> Result<DataFrame, Ou
     frame_of(&table)
 }
 
-/// The speed–power figure of the rows: effective and delivered power [kW] (left) and brake
+/// The speed–power figure of the rows: effective and delivered power \[kW\] (left) and brake
 /// power in % MCR on the calm-water propeller curve (right) against ship speed.
 pub fn figure(ship: &Ship<'_>, rows: &[SpeedPower]) -> Figure {
     let line = |label: &str, pts: Vec<(f64, f64)>, colour: usize| Series {

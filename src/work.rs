@@ -14,11 +14,11 @@
 /// The budget of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
-    /// Wall time on the reference machine [s].
+    /// Wall time on the reference machine \[s\].
     pub wall_s: f64,
     /// Cores of the reference machine over which the core-seconds of an estimate are spread.
     pub cores: f64,
-    /// Memory held at once [bytes].
+    /// Memory held at once \[bytes\].
     pub memory_bytes: f64,
     /// Bytes written to the output folder.
     pub output_bytes: f64,
@@ -44,7 +44,7 @@ pub const ALLOW_LONG: &str = "--allow-long";
 pub struct Estimate {
     /// Computing time [core-seconds].
     pub cpu_s: f64,
-    /// Memory held at once, at most [bytes].
+    /// Memory held at once, at most \[bytes\].
     pub memory_bytes: f64,
     /// Bytes written.
     pub output_bytes: f64,
@@ -53,7 +53,7 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// The wall time of the estimate on the reference machine of `budget` [s].
+    /// The wall time of the estimate on the reference machine of `budget` \[s\].
     pub fn wall_s(&self, budget: &Budget) -> f64 {
         self.cpu_s / budget.cores
     }

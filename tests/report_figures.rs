@@ -474,7 +474,8 @@ fn evaluation_figures() {
     for stem in ["fuel_difference", "fuel_breakdown"] {
         let t = texts(&svg(&dir, stem));
         assert!(
-            t[1].1.contains(&subscripted("droop law, d_p 0.300 m, β_lim 0.2000")),
+            t[1].1
+                .contains(&subscripted("droop law, d_p 0.300 m, β_lim 0.2000")),
             "{stem}: {:?}",
             t[1].1
         );

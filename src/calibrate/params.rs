@@ -7,9 +7,9 @@ use crate::params::Engine;
 /// A fitted engine parameter (MODEL.md §1.13, §3 source TU).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Param {
-    /// Effective flow area of the cylinders μA_e [m²] (§1.7.4).
+    /// Effective flow area of the cylinders μA_e \[m²\] (§1.7.4).
     CylinderFlowArea,
-    /// Effective flow area of the turbine μA_T [m²] (§1.7.7).
+    /// Effective flow area of the turbine μA_T \[m²\] (§1.7.7).
     TurbineFlowArea,
     /// Turbine isentropic efficiency η_iT [-] (P16).
     TurbineEfficiency,
@@ -17,11 +17,11 @@ pub enum Param {
     IndicatedEfficiency,
     /// Part-load efficiency curvature κ [-] (§1.7.8).
     EfficiencyCurvature,
-    /// Constant FMEP term FMEP_0 [Pa] (§1.7.8).
+    /// Constant FMEP term FMEP_0 \[Pa\] (§1.7.8).
     FmepConstant,
-    /// Speed-squared FMEP term FMEP_n [Pa] (§1.7.8).
+    /// Speed-squared FMEP term FMEP_n \[Pa\] (§1.7.8).
     FmepSpeed,
-    /// Fuel-rack FMEP term FMEP_F [Pa] (§1.7.8).
+    /// Fuel-rack FMEP term FMEP_F \[Pa\] (§1.7.8).
     FmepRack,
 }
 
@@ -60,7 +60,7 @@ impl Param {
         }
     }
 
-    /// The value in `e` [SI].
+    /// The value in `e` \[SI\].
     pub fn get(self, e: &Engine) -> f64 {
         match self {
             Param::CylinderFlowArea => e.mu_a_e,
@@ -74,7 +74,7 @@ impl Param {
         }
     }
 
-    /// Sets the value in `e` [SI].
+    /// Sets the value in `e` \[SI\].
     pub fn set(self, e: &mut Engine, v: f64) {
         let slot = match self {
             Param::CylinderFlowArea => &mut e.mu_a_e,
@@ -89,7 +89,7 @@ impl Param {
         *slot = v;
     }
 
-    /// Bounds of the fit [SI]: the study file's accepted range, narrowed where a wider value is
+    /// Bounds of the fit \[SI\]: the study file's accepted range, narrowed where a wider value is
     /// no longer a two-stroke engine with a turbocharger (MODEL.md §1.13).
     pub fn bounds(self) -> (f64, f64) {
         match self {
@@ -114,7 +114,7 @@ impl Param {
 }
 
 /// IMEP at the MCR rack by its definition (MODEL.md §3): IMEP_MCR = BMEP_MCR + FMEP(n_MCR, F_p = 1),
-/// BMEP_MCR = P_MCR/(z_c V_c n_MCR) [Pa].
+/// BMEP_MCR = P_MCR/(z_c V_c n_MCR) \[Pa\].
 pub fn defined_imep_mcr(e: &Engine) -> f64 {
     let bmep = e.p_mcr / (e.cylinders * engine::swept_volume(e) * e.n_mcr);
     bmep + engine::friction_mep(e, e.n_mcr, 1.0)

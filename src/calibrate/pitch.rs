@@ -19,7 +19,7 @@ use crate::units::kn_to_mps;
 
 /// Accepted design-point loads [% MCR]: where a propeller curve is specified.
 pub const DESIGN_LOAD_PCT: (f64, f64) = (30.0, 110.0);
-/// Accepted design-point speeds [kn]: the resistance methods' own ranges are checked later.
+/// Accepted design-point speeds \[kn\]: the resistance methods' own ranges are checked later.
 pub const DESIGN_SPEED_KN: (f64, f64) = (3.0, 30.0);
 
 /// `--design-point CONDITION:SPEED_KN:PCT_MCR`.
@@ -27,7 +27,7 @@ pub const DESIGN_SPEED_KN: (f64, f64) = (3.0, 30.0);
 pub struct DesignPoint {
     /// Loading condition of the study.
     pub condition: String,
-    /// Ship speed [kn].
+    /// Ship speed \[kn\].
     pub speed_kn: f64,
     /// Engine load on the MCR propeller curve [% MCR].
     pub load_pct: f64,
@@ -69,7 +69,7 @@ pub fn parse_design_point(spec: &str) -> Result<DesignPoint, String> {
 pub struct ProfileAdvance {
     /// Profile condition.
     pub condition: String,
-    /// Ship speed [kn].
+    /// Ship speed \[kn\].
     pub speed_kn: f64,
     /// Advance ratio J [-].
     pub j: f64,
@@ -84,11 +84,11 @@ pub struct PitchFit {
     pub start: f64,
     /// Fitted pitch ratio [-].
     pub value: f64,
-    /// Propeller-curve engine speed of the design load [rpm].
+    /// Propeller-curve engine speed of the design load \[rpm\].
     pub target_rpm: f64,
-    /// Engine speed at the design ship speed with the fitted pitch [rpm].
+    /// Engine speed at the design ship speed with the fitted pitch \[rpm\].
     pub rpm: f64,
-    /// Brake power there, 2π n Q_p/η_s [kW].
+    /// Brake power there, 2π n Q_p/η_s \[kW\].
     pub power_kw: f64,
     /// That power in per cent of MCR (equal to the design load when the hull's power demand at
     /// that speed matches the propeller curve) [%].

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::params::spec::format_number;
 use crate::report::atomic::clip;
 
-/// Largest table file read [bytes]: a load table is a few hundred bytes.
+/// Largest table file read \[bytes\]: a load table is a few hundred bytes.
 pub const MAX_FILE_BYTES: u64 = 64 * 1024;
 /// Fewest load points accepted: the fit needs a rating row and a load dependence.
 pub const MIN_ROWS: usize = 3;
@@ -23,7 +23,7 @@ pub enum Measured {
     Sfoc,
     /// Scavenge receiver pressure P_s [bar abs].
     ScavengePressure,
-    /// Exhaust receiver temperature before the turbine T_exh [K].
+    /// Exhaust receiver temperature before the turbine T_exh \[K\].
     ExhaustTemperature,
     /// Engine air flow G_a [kg/s].
     AirFlow,
@@ -85,7 +85,7 @@ pub struct LoadPoint {
     pub load_pct: f64,
     /// Engine speed [rev/s].
     pub n: f64,
-    /// Brake power [W].
+    /// Brake power \[W\].
     pub p_b: f64,
     /// Measured values of the table's measured columns, in the order of [`EngineTable::measured`].
     pub values: Vec<f64>,

@@ -11,39 +11,39 @@ use crate::units::S_PER_H;
 /// Serialised (JSON) with the unit in every key (`fuel_base_t_per_yr`, `net_saving_frac`, …).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct Totals {
-    /// Baseline (no ALS) main-engine fuel per year [t].
+    /// Baseline (no ALS) main-engine fuel per year \[t\].
     #[serde(rename = "fuel_base_t_per_yr")]
     pub fuel_base_t: f64,
-    /// Fuel per year with the ALS as operated, main engine + gensets [t].
+    /// Fuel per year with the ALS as operated, main engine + gensets \[t\].
     #[serde(rename = "fuel_als_t_per_yr")]
     pub fuel_als_t: f64,
-    /// Main-engine part of `fuel_als_t` [t].
+    /// Main-engine part of `fuel_als_t` \[t\].
     #[serde(rename = "engine_fuel_als_t_per_yr")]
     pub engine_fuel_als_t: f64,
-    /// Genset part of `fuel_als_t` (assist power) [t].
+    /// Genset part of `fuel_als_t` (assist power) \[t\].
     #[serde(rename = "genset_fuel_t_per_yr")]
     pub genset_fuel_t: f64,
-    /// Fuel saved per year F_base − F_ALS [t].
+    /// Fuel saved per year F_base − F_ALS \[t\].
     #[serde(rename = "fuel_saved_t_per_yr")]
     pub fuel_saved_t: f64,
     /// Profile net saving 1 − F_ALS/F_base [-] (0 if nothing was evaluated).
     #[serde(rename = "net_saving_frac")]
     pub net_saving: f64,
-    /// CO₂ avoided per year [t] (fuel saved × the fuel's carbon factor).
+    /// CO₂ avoided per year \[t\] (fuel saved × the fuel's carbon factor).
     #[serde(rename = "co2_saved_t_per_yr")]
     pub co2_saved_t: f64,
-    /// Hours per year with the ALS on [h].
+    /// Hours per year with the ALS on \[h\].
     #[serde(rename = "als_on_h_per_yr")]
     pub als_on_hours: f64,
-    /// Hours per year in the profile [h].
+    /// Hours per year in the profile \[h\].
     #[serde(rename = "total_h_per_yr")]
     pub total_hours: f64,
     /// Hours of bins outside the engine envelope: the β = 0 baseline breaks MODEL.md §4.3 items
     /// 4, 5, 10 or 11 (including bins whose baseline could not be solved). Not in the fuel
-    /// totals [h].
+    /// totals \[h\].
     #[serde(rename = "outside_envelope_h_per_yr")]
     pub outside_envelope_hours: f64,
-    /// Hours of bins whose baseline could not be solved (part of `outside_envelope_hours`) [h].
+    /// Hours of bins whose baseline could not be solved (part of `outside_envelope_hours`) \[h\].
     #[serde(rename = "unsolved_h_per_yr")]
     pub unsolved_hours: f64,
 }

@@ -36,9 +36,9 @@ use crate::study::Policy;
 pub struct BinResult {
     /// Profile condition name.
     pub condition: String,
-    /// Ship speed [kn].
+    /// Ship speed \[kn\].
     pub speed_kn: f64,
-    /// Hours per year [h].
+    /// Hours per year \[h\].
     pub hours: f64,
     /// Resistance margin of the bin [-].
     pub resistance_margin: f64,
@@ -541,7 +541,7 @@ pub fn evaluate_with_baselines(
 /// One cell of a feasibility map: the ALS point at (speed, β).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapCell {
-    /// Ship speed [kn].
+    /// Ship speed \[kn\].
     pub speed_kn: f64,
     /// Bleed fraction [-].
     pub beta: f64,

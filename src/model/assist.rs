@@ -48,7 +48,7 @@ impl FromStr for AssistLaw {
     }
 }
 
-/// Unclipped droop command W_u = K_d (P_ref − P_s) [W] (§1.9.4).
+/// Unclipped droop command W_u = K_d (P_ref − P_s) \[W\] (§1.9.4).
 pub fn droop_command(assist: &Assist, p_ref: f64, p_s: f64) -> f64 {
     assist.k_d * (p_ref - p_s)
 }
@@ -58,7 +58,7 @@ pub fn droop_command_slope(assist: &Assist) -> f64 {
     -assist.k_d
 }
 
-/// Electrical power drawn by the assist motor W_el = W_as/η_el [W] (§1.10).
+/// Electrical power drawn by the assist motor W_el = W_as/η_el \[W\] (§1.10).
 pub fn electrical_power(assist: &Assist, w_as: f64) -> f64 {
     w_as / assist.eta_el
 }

@@ -67,20 +67,20 @@ impl std::fmt::Display for AirSupply {
 pub struct BlowerDuty {
     /// Delivered mass flow G [kg/s].
     pub g: f64,
-    /// Pipe outlet node pressure P_N = P_out + ΔP_inj(G) [Pa] (§1.8.2 at T_a).
+    /// Pipe outlet node pressure P_N = P_out + ΔP_inj(G) \[Pa\] (§1.8.2 at T_a).
     pub p_n: f64,
-    /// Blower outlet (first pipe node) pressure P_bl [Pa] (§1.8.5 at T_a).
+    /// Blower outlet (first pipe node) pressure P_bl \[Pa\] (§1.8.5 at T_a).
     pub p_bl: f64,
-    /// Shaft power W_bl [W].
+    /// Shaft power W_bl \[W\].
     pub w_bl: f64,
-    /// Electrical power W_el = W_bl/η_bl,m [W].
+    /// Electrical power W_el = W_bl/η_bl,m \[W\].
     pub w_el: f64,
     /// Air velocity at the pipe outlet G R_a T_a/(P_N A) [m/s].
     pub u_pipe: f64,
 }
 
 /// Blower outlet pressure needed to push `g` [kg/s] through the pipe and injectors against the
-/// hydrostatic back pressure `p_out` [Pa]: (P_N, P_bl) with P_N = P_out + ΔP_inj(G) at
+/// hydrostatic back pressure `p_out` \[Pa\]: (P_N, P_bl) with P_N = P_out + ΔP_inj(G) at
 /// ρ_o = P_out/(R_a T_a) and P_bl² = P_N² + f L_p R_a T_a G²/(d_p A²) (§7.2).
 pub fn delivery_pressures(
     air: &AirDistribution,
@@ -92,7 +92,7 @@ pub fn delivery_pressures(
     (p_n, steady_inlet_pressure(air, env.t_a, p_n, g))
 }
 
-/// Shaft power of the blower W_bl = G c_pa T_a [(P_bl/P_a)^((k_a−1)/k_a) − 1]/η_bl [W] (§7.2).
+/// Shaft power of the blower W_bl = G c_pa T_a [(P_bl/P_a)^((k_a−1)/k_a) − 1]/η_bl \[W\] (§7.2).
 pub fn shaft_power(blower: &Blower, env: &Environment, g: f64, p_bl: f64) -> f64 {
     let ratio = (p_bl / env.p_a).max(1.0);
     g * AIR.cp() * env.t_a * (ratio.powf((AIR.k - 1.0) / AIR.k) - 1.0) / blower.eta_is
@@ -122,7 +122,7 @@ pub fn duty(
 const SATURATION_RTOL: f64 = 1e-13;
 
 /// The flow the blower delivers for the set point `g_set` [kg/s] and its rating
-/// W_bl,max = `blower.rating` [W] (§7.2): `g_set` when W_bl(g_set) ≤ W_bl,max, else the largest
+/// W_bl,max = `blower.rating` \[W\] (§7.2): `g_set` when W_bl(g_set) ≤ W_bl,max, else the largest
 /// G with W_bl(G) = W_bl,max (W_bl rises strictly with G, so the root in (0, g_set) is unique).
 /// Returns the duty and whether the rating binds (`blower_saturated`). A zero rating delivers
 /// no air.

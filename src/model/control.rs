@@ -68,7 +68,7 @@ impl DeadBand {
 /// First-order lag y = x, dx/dt = (u − x)/τ (the valve actuator of §1.9.2). One state x.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FirstOrderLag {
-    /// Time constant τ [s] (> 0).
+    /// Time constant τ \[s\] (> 0).
     pub tau: f64,
 }
 
@@ -87,7 +87,7 @@ pub struct BackCalculation {
     /// Upper output limit.
     pub hi: f64,
     /// Anti-windup time constant T_aw (> 0; `f64::INFINITY` disables the feedback). The feedback is
-    /// (u − u_u)/T_aw, so T_aw carries the integral's units: [s] when the integral is in output units.
+    /// (u − u_u)/T_aw, so T_aw carries the integral's units: \[s\] when the integral is in output units.
     pub t_aw: f64,
 }
 
@@ -166,15 +166,15 @@ pub struct Pid {
     pub kp: f64,
     /// Integral gain ki [1/s].
     pub ki: f64,
-    /// Derivative gain kd [s]; 0 gives a PI.
+    /// Derivative gain kd \[s\]; 0 gives a PI.
     pub kd: f64,
-    /// Derivative filter time constant τ_d [s] (> 0 when `kd ≠ 0`).
+    /// Derivative filter time constant τ_d \[s\] (> 0 when `kd ≠ 0`).
     pub tau_d: f64,
     /// Lower output limit.
     pub lo: f64,
     /// Upper output limit.
     pub hi: f64,
-    /// Anti-windup time constant t_aw [s] (> 0; `f64::INFINITY` disables anti-windup).
+    /// Anti-windup time constant t_aw \[s\] (> 0; `f64::INFINITY` disables anti-windup).
     pub t_aw: f64,
 }
 
@@ -228,7 +228,7 @@ pub struct PiStateSpace {
     pub lo: f64,
     /// Upper output limit.
     pub hi: f64,
-    /// Anti-windup time constant t_aw [s] (> 0; `f64::INFINITY` disables anti-windup).
+    /// Anti-windup time constant t_aw \[s\] (> 0; `f64::INFINITY` disables anti-windup).
     pub t_aw: f64,
 }
 
@@ -434,22 +434,22 @@ pub fn speed_loop(
 /// Output of the assist controller [`assist_controller`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AssistOutput {
-    /// Assist power on the turbocharger shaft W_as = clip(W_u, 0, W_as,max) [W].
+    /// Assist power on the turbocharger shaft W_as = clip(W_u, 0, W_as,max) \[W\].
     pub w_as: f64,
-    /// Unclamped command W_u [W] (the law used unclipped by the steady-state solve, §1.9.4).
+    /// Unclamped command W_u \[W\] (the law used unclipped by the steady-state solve, §1.9.4).
     pub w_unclamped: f64,
     /// dI_a/dt [W/s]; 0 for the droop and no-assist laws.
     pub d_integral: f64,
 }
 
-/// Turbocharger assist controller (§1.9.4), e_p = P_ref − P_s [Pa]:
+/// Turbocharger assist controller (§1.9.4), e_p = P_ref − P_s \[Pa\]:
 /// * [`AssistLaw::Astatic`]: a [`PiStateSpace`], W_u = K_pa e_p + I_a, W_as = clip(W_u, 0, W_as,max),
 ///   dI_a/dt = K_ia e_p + (W_as − W_u)/T_aw;
 /// * [`AssistLaw::Droop`]: W_u = K_d e_p ([`droop_command`]), W_as = clip(W_u, 0, W_as,max),
 ///   dI_a/dt = 0 (the proportional governor of Fig. 9);
 /// * [`AssistLaw::None`]: everything 0.
 ///
-/// `t_aw` is the anti-windup time constant (`Controllers::t_aw`), `integral` = I_a [W].
+/// `t_aw` is the anti-windup time constant (`Controllers::t_aw`), `integral` = I_a \[W\].
 pub fn assist_controller(
     law: AssistLaw,
     assist: &Assist,

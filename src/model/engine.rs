@@ -6,12 +6,12 @@ use std::f64::consts::PI;
 use crate::model::gas::{orifice_flow, orifice_flow_gradient, AIR, EXHAUST};
 use crate::params::{Engine, Environment, Propeller};
 
-/// Swept volume per cylinder V_c = (π/4) bore² stroke [m³] (§1.7.1).
+/// Swept volume per cylinder V_c = (π/4) bore² stroke \[m³\] (§1.7.1).
 pub fn swept_volume(e: &Engine) -> f64 {
     0.25 * PI * e.bore * e.bore * e.stroke
 }
 
-/// Fuel per cylinder and cycle at full rack m_fc = V_c IMEP_MCR/(η_i0 LHV) [kg] (P13).
+/// Fuel per cylinder and cycle at full rack m_fc = V_c IMEP_MCR/(η_i0 LHV) \[kg\] (P13).
 pub fn fuel_per_cycle(e: &Engine) -> f64 {
     swept_volume(e) * e.imep_mcr / (e.eta_i0 * e.lhv)
 }
@@ -31,7 +31,7 @@ pub fn cooler_loss(e: &Engine) -> f64 {
     e.dp_cool_mcr / (e.g_nom * e.g_nom)
 }
 
-/// Compressor outlet pressure P_c = P_s + ζ_cool G_c² [Pa] (§1.7.3).
+/// Compressor outlet pressure P_c = P_s + ζ_cool G_c² \[Pa\] (§1.7.3).
 pub fn compressor_outlet_pressure(e: &Engine, p_s: f64, g_c: f64) -> f64 {
     p_s + cooler_loss(e) * g_c * g_c
 }
@@ -102,12 +102,12 @@ pub fn cylinder_air_flow(e: &Engine, p_s: f64, p_exh: f64) -> f64 {
     orifice_flow(e.mu_a_e, p_s, e.t_s, p_exh, AIR)
 }
 
-/// Exhaust receiver pressure P_exh = m_er R_e T_exh/V_er [Pa] (P11, ideal gas).
+/// Exhaust receiver pressure P_exh = m_er R_e T_exh/V_er \[Pa\] (P11, ideal gas).
 pub fn exhaust_pressure(e: &Engine, m_er: f64, t_exh: f64) -> f64 {
     m_er * EXHAUST.r * t_exh / e.v_er
 }
 
-/// Exhaust receiver gas mass at pressure and temperature, m_er = P_exh V_er/(R_e T_exh) [kg].
+/// Exhaust receiver gas mass at pressure and temperature, m_er = P_exh V_er/(R_e T_exh) \[kg\].
 pub fn exhaust_mass(e: &Engine, p_exh: f64, t_exh: f64) -> f64 {
     p_exh * e.v_er / (EXHAUST.r * t_exh)
 }
@@ -123,7 +123,7 @@ pub fn turbine_flow_gradient(e: &Engine, env: &Environment, p_exh: f64, t_exh: f
     [d_in, d_t]
 }
 
-/// Turbine power W_T = c_pe T_exh G_exh η_iT [1 − (P_a/P_exh)^((k_e−1)/k_e)] [W] (P16).
+/// Turbine power W_T = c_pe T_exh G_exh η_iT [1 − (P_a/P_exh)^((k_e−1)/k_e)] \[W\] (P16).
 pub fn turbine_power(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64, g_exh: f64) -> f64 {
     let x = (EXHAUST.k - 1.0) / EXHAUST.k;
     let expansion = if p_exh > env.p_a {
@@ -188,7 +188,7 @@ pub fn part_load_factor(e: &Engine, f_p: f64) -> (f64, f64) {
     (1.0 - e.eta_curv * (d * d - d1 * d1), -2.0 * e.eta_curv * d)
 }
 
-/// Friction mean effective pressure FMEP = FMEP_0 + FMEP_n (n/n_MCR)² + FMEP_F F_p [Pa] (§1.7.8).
+/// Friction mean effective pressure FMEP = FMEP_0 + FMEP_n (n/n_MCR)² + FMEP_F F_p \[Pa\] (§1.7.8).
 pub fn friction_mep(e: &Engine, n: f64, f_p: f64) -> f64 {
     let nr = n / e.n_mcr;
     e.fmep_0 + e.fmep_n * nr * nr + e.fmep_f * f_p
@@ -203,17 +203,17 @@ pub struct Cylinders {
     pub afr: f64,
     /// Relative thermal efficiency η_c [-].
     pub eta_c: f64,
-    /// Indicated mean effective pressure [Pa].
+    /// Indicated mean effective pressure \[Pa\].
     pub imep: f64,
-    /// Friction mean effective pressure [Pa].
+    /// Friction mean effective pressure \[Pa\].
     pub fmep: f64,
     /// Engine torque Q_e [N m].
     pub q_e: f64,
-    /// Indicated power P_ind [W].
+    /// Indicated power P_ind \[W\].
     pub p_ind: f64,
-    /// Brake power P_B = 2π n Q_e [W].
+    /// Brake power P_B = 2π n Q_e \[W\].
     pub p_b: f64,
-    /// Temperature of the gas leaving the cylinders T_eo [K].
+    /// Temperature of the gas leaving the cylinders T_eo \[K\].
     pub t_eo: f64,
 }
 
@@ -253,7 +253,7 @@ pub struct CylindersGradient {
     pub g_f: [f64; 2],
     /// [∂Q_e/∂F_p, ∂Q_e/∂G_a] [N m].
     pub q_e: [f64; 2],
-    /// [∂T_eo/∂F_p, ∂T_eo/∂G_a] [K].
+    /// [∂T_eo/∂F_p, ∂T_eo/∂G_a] \[K\].
     pub t_eo: [f64; 2],
 }
 

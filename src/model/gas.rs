@@ -99,7 +99,7 @@ fn subsonic_psi(r: f64, k: f64) -> f64 {
     (2.0 * k / (k - 1.0) * (r.powf(2.0 / k) - r.powf((k + 1.0) / k))).sqrt()
 }
 
-/// Mass flow through an orifice of effective area `mu_a` [m²] (P12, §1.6) [kg/s]:
+/// Mass flow through an orifice of effective area `mu_a` \[m²\] (P12, §1.6) [kg/s]:
 /// G = μA P_in/√(R T_in) Ψ(P_out/P_in). Reverse flow (P_out > P_in) uses the same T_in and gas and
 /// returns a negative value. Non-positive pressures give zero flow.
 pub fn orifice_flow(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> f64 {

@@ -17,7 +17,7 @@ use crate::model::resistance::{table, Breakdown, Method};
 use crate::params::{AlsDrag, Environment, Hull, LoadingCondition};
 use crate::units::kn_to_mps;
 
-/// Displacement volume ∇ [m³]: C_b L_pp B T (§1.4.1), or the Holtrop–Mennen condition's own
+/// Displacement volume ∇ \[m³\]: C_b L_pp B T (§1.4.1), or the Holtrop–Mennen condition's own
 /// (§1.4.4).
 pub fn displacement_volume(hull: &Hull, cond: &LoadingCondition) -> f64 {
     match &cond.method {
@@ -26,17 +26,17 @@ pub fn displacement_volume(hull: &Hull, cond: &LoadingCondition) -> f64 {
     }
 }
 
-/// Displacement mass Δ = ρ_w ∇ [kg] (P8).
+/// Displacement mass Δ = ρ_w ∇ \[kg\] (P8).
 pub fn displacement_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f64 {
     env.rho_w * displacement_volume(hull, cond)
 }
 
-/// Surge inertia M_t = Δ (1 + m_add) [kg] (P8).
+/// Surge inertia M_t = Δ (1 + m_add) \[kg\] (P8).
 pub fn surge_mass(env: &Environment, hull: &Hull, cond: &LoadingCondition) -> f64 {
     displacement_mass(env, hull, cond) * (1.0 + hull.m_add)
 }
 
-/// Wetted surface S [m²]: Mumford's 1.7 L_pp T + ∇/T (§1.4.1), or the Holtrop–Mennen
+/// Wetted surface S \[m²\]: Mumford's 1.7 L_pp T + ∇/T (§1.4.1), or the Holtrop–Mennen
 /// condition's bare-hull S (given, or HM82 (11), §1.4.4).
 pub fn wetted_surface(hull: &Hull, cond: &LoadingCondition) -> f64 {
     match &cond.method {
@@ -58,9 +58,9 @@ pub fn friction_coefficient(env: &Environment, hull: &Hull, speed: f64) -> f64 {
 pub struct MethodResistance {
     /// ITTC-1957 friction coefficient C_F [-].
     pub c_f: f64,
-    /// Flat-plate friction resistance of the whole hull R_F [N].
+    /// Flat-plate friction resistance of the whole hull R_F \[N\].
     pub r_f: f64,
-    /// Total resistance of the method R_method [N] (friction with form factor, correlation,
+    /// Total resistance of the method R_method \[N\] (friction with form factor, correlation,
     /// wave and wind).
     pub r_method: f64,
 }
@@ -118,7 +118,7 @@ pub fn breakdown(env: &Environment, hull: &Hull, cond: &LoadingCondition, speed:
     }
 }
 
-/// Wind resistance R_wind = ½ ρ_air,amb C_DA A_T V² [N] at `speed` [m/s] (§1.4.1).
+/// Wind resistance R_wind = ½ ρ_air,amb C_DA A_T V² \[N\] at `speed` [m/s] (§1.4.1).
 pub fn wind_resistance(env: &Environment, hull: &Hull, cond: &LoadingCondition, speed: f64) -> f64 {
     0.5 * env.rho_air_amb * hull.c_da * cond.a_t * speed * speed
 }
@@ -199,7 +199,7 @@ fn regression_method(
     }
 }
 
-/// Flat-plate friction of the whole hull R_F = ½ ρ_w S V² C_F [N] at `speed` [m/s] (> 0), C_F on
+/// Flat-plate friction of the whole hull R_F = ½ ρ_w S V² C_F \[N\] at `speed` [m/s] (> 0), C_F on
 /// L_pp (§1.4.1, table) or on L_WL (Holtrop–Mennen), the friction the air layer reduces (P9).
 pub fn friction_resistance(
     env: &Environment,
@@ -215,7 +215,7 @@ pub fn friction_resistance(
     dyn_pressure * c_f
 }
 
-/// Regression resistance R_t(V) = k1 V + k2 V² + k3 V³ [N] (P19).
+/// Regression resistance R_t(V) = k1 V + k2 V² + k3 V³ \[N\] (P19).
 pub fn regression_resistance(k: &[f64; 3], speed: f64) -> f64 {
     speed * (k[0] + speed * (k[1] + speed * k[2]))
 }
@@ -376,7 +376,7 @@ pub fn fit_condition(
     fit_nonnegative_cubic(&speeds, &r)
 }
 
-/// Air-layer thickness t_a = Q_air/(B max(V_s, 0.1)), Q_air = G_inj R_a T_w/P_out [m] (P6, fixed
+/// Air-layer thickness t_a = Q_air/(B max(V_s, 0.1)), Q_air = G_inj R_a T_w/P_out \[m\] (P6, fixed
 /// to volumetric flow, §1.4.3). Negative injection flow counts as zero.
 pub fn air_layer_thickness(
     env: &Environment,

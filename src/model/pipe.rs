@@ -12,12 +12,12 @@ use crate::model::gas::{AIR, MU_AIR};
 use crate::model::injector::last_node_pressure;
 use crate::params::AirDistribution;
 
-/// Flow area A = π d_p²/4 [m²].
+/// Flow area A = π d_p²/4 \[m²\].
 pub fn flow_area(air: &AirDistribution) -> f64 {
     PI * air.diameter * air.diameter / 4.0
 }
 
-/// Segment length Δx = L_p/(N − 1) [m] (§1.8.4).
+/// Segment length Δx = L_p/(N − 1) \[m\] (§1.8.4).
 pub fn segment_length(air: &AirDistribution) -> f64 {
     air.length / (air.nodes as f64 - 1.0)
 }
@@ -46,7 +46,7 @@ pub fn outlet_velocity(air: &AirDistribution, t_s: f64, p_n: f64, g: f64) -> f64
 
 /// Method-of-lines rates of the pipe (P24 staggered, §1.8.4).
 ///
-/// `y` = [P_1..P_{N−1} [Pa], Q_1..Q_{N−1} [kg/s]] (the §1.11 layout, length 2(N − 1)); `g_bp` is
+/// `y` = [P_1..P_{N−1} \[Pa\], Q_1..Q_{N−1} [kg/s]] (the §1.11 layout, length 2(N − 1)); `g_bp` is
 /// the valve flow into node 1 and `p_out` the hydrostatic back pressure. The last node P_N is
 /// algebraic, P_out + ΔP_inj(Q_{N−1}). Writes the rates into `dy` in the same layout.
 pub fn mol_rates(

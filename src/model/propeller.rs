@@ -318,21 +318,21 @@ fn first_thrust_zero(kt: &[f64; J_COEFS]) -> Option<f64> {
     Some(0.5 * (lo + hi))
 }
 
-/// Propeller thrust T_p = K_T ρ_w n² D_p⁴ [N] (P20, MODEL.md §1.5), with `rho` ρ_w [kg/m³],
-/// shaft speed `n` [rev/s] and diameter `d` D_p [m].
+/// Propeller thrust T_p = K_T ρ_w n² D_p⁴ \[N\] (P20, MODEL.md §1.5), with `rho` ρ_w [kg/m³],
+/// shaft speed `n` [rev/s] and diameter `d` D_p \[m\].
 pub fn thrust(kt: f64, rho: f64, n: f64, d: f64) -> f64 {
     kt * rho * n * n * d.powi(4)
 }
 
 /// Propeller torque behind the ship Q_p = K_Q ρ_w n² D_p⁵ / η_R [N m] (P20, MODEL.md §1.5), with
-/// `rho` ρ_w [kg/m³], shaft speed `n` [rev/s], diameter `d` D_p [m] and relative rotative
+/// `rho` ρ_w [kg/m³], shaft speed `n` [rev/s], diameter `d` D_p \[m\] and relative rotative
 /// efficiency `eta_r` η_R [-].
 pub fn torque(kq: f64, rho: f64, n: f64, d: f64, eta_r: f64) -> f64 {
     kq * rho * n * n * d.powi(5) / eta_r
 }
 
 /// Advance ratio J = (1 − w) V_s / (n D_p) [-] (P20, MODEL.md §1.5), with wake fraction `wake` w
-/// [-], ship speed `v_s` [m/s], shaft speed `n` [rev/s] (must be non-zero) and diameter `d` [m].
+/// [-], ship speed `v_s` [m/s], shaft speed `n` [rev/s] (must be non-zero) and diameter `d` \[m\].
 pub fn advance_ratio(wake: f64, v_s: f64, n: f64, d: f64) -> f64 {
     (1.0 - wake) * v_s / (n * d)
 }

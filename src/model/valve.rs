@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use crate::model::gas::{orifice_flow, psi, AIR};
 use crate::params::AirDistribution;
 
-/// Nominal valve area A_vn = π d_p²/4 [m²] (§1.8.1).
+/// Nominal valve area A_vn = π d_p²/4 \[m²\] (§1.8.1).
 pub fn nominal_area(air: &AirDistribution) -> f64 {
     PI * air.diameter * air.diameter / 4.0
 }

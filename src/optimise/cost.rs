@@ -9,12 +9,12 @@
 //! uses), the start set (`particles × (iterations + 1)`), the local and final compass searches
 //! (at most `3 × iterations` rounds of two polls per free variable of that supply and law, each
 //! of the `particles / 2` searches and the polish) and the Nelder–Mead polish, times
-//! [`SEARCH_SHARE`]; then the design maps (`map_points²` per pair of free variables), and the
+//! `SEARCH_SHARE`; then the design maps (`map_points²` per pair of free variables), and the
 //! limit prices (a local search per §4.3 limit that can bind) — a hybrid design counted twice,
 //! as it solves every bin with both sources (MODEL.md §7.3); and once for the study, the rating
 //! sweep and the sensitivity study. Transient checks are counted per search
-//! ([`CHECKS_PER_SEARCH`]) and per search and candidate gain set of the control co-design
-//! ([`CODESIGN_CHECKS`]). For the shipped study (five searches) the estimate is about 51 s on 2
+//! (`CHECKS_PER_SEARCH`) and per search and candidate gain set of the control co-design
+//! (`CODESIGN_CHECKS`). For the shipped study (five searches) the estimate is about 51 s on 2
 //! cores, some four times the 14 s the whole main job takes: an upper bound, not a prediction.
 
 use super::problem::DesignMap;

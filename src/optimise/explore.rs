@@ -281,9 +281,9 @@ pub struct Sensitivity {
     pub fuel_saved_low_t: f64,
     /// Fuel saved at the high value [t/yr].
     pub fuel_saved_high_t: f64,
-    /// NPV at the low value [USD].
+    /// NPV at the low value \[USD\].
     pub npv_low_usd: f64,
-    /// NPV at the high value [USD].
+    /// NPV at the high value \[USD\].
     pub npv_high_usd: f64,
     /// Profile bins with the ALS on at the study value, the low and the high value: a saving
     /// that falls both ways is explained by a bin that leaves (MODEL.md §4.4 policy).
@@ -493,8 +493,8 @@ const BLOWER_KNOBS: [Knob; 2] = [
 
 /// Saving and NPV of `best` with each parameter of the sensitivity study (air-layer closures,
 /// engine and turbocharger efficiencies, assist motor and genset, profile hours, fuel price)
-/// moved down and up by its step, one at a time, in the order of [`KNOBS`] (then
-/// [`BLOWER_KNOBS`] where the design runs a blower). A step that would
+/// moved down and up by its step, one at a time, in the order of `KNOBS` (then
+/// `BLOWER_KNOBS` where the design runs a blower). A step that would
 /// leave the range a study may state (an efficiency above 1, an air-covered area beyond the
 /// wetted surface, more hours than a year has) is held at the range's end and marked `clamped`;
 /// each stepped plant is validated again ([`crate::params::Plant::validate`]) before it is
@@ -610,7 +610,7 @@ pub struct AroundOptimum {
 pub struct TransientSet {
     /// Condition of the bin.
     pub condition: String,
-    /// Speed of the bin [kn].
+    /// Speed of the bin \[kn\].
     pub speed_kn: f64,
     /// The runs that completed.
     pub runs: Vec<crate::transient::Run>,

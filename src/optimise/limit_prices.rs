@@ -419,7 +419,7 @@ pub struct LimitPrices {
     pub reference_net_saving: f64,
     /// One row per binding limit, in [`LIMITS`] order.
     pub prices: Vec<LimitPrice>,
-    /// Wall time of the pricing [s].
+    /// Wall time of the pricing \[s\].
     pub wall_s: f64,
 }
 

@@ -169,7 +169,7 @@ pub struct Outcome {
     pub bound_active: Vec<String>,
     /// Total objective evaluations.
     pub evaluations: usize,
-    /// Wall time of the search [s].
+    /// Wall time of the search \[s\].
     pub wall_s: f64,
     /// The optimum (and, for the robust objective, the nominal optimum) on the study's
     /// uncertain samples, when the study declares `[uncertainty]` (MODEL.md §7.4).
@@ -275,7 +275,7 @@ pub fn lowest_capital(designs: &[DesignKpis], threshold: f64, goal: Goal) -> Opt
         })
 }
 
-/// The largest assist power W_as of the bins the ALS runs in (0 if none) [W]: the smallest
+/// The largest assist power W_as of the bins the ALS runs in (0 if none) \[W\]: the smallest
 /// rating that keeps the evaluation's ON bins on.
 pub fn assist_power_needed(eval: &Evaluation) -> f64 {
     eval.bins

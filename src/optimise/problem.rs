@@ -179,11 +179,11 @@ impl Serialize for TransientFailure {
 pub struct TransientChecks {
     /// Condition of the (first) bin checked.
     pub condition: String,
-    /// Speed of the (first) bin checked [kn].
+    /// Speed of the (first) bin checked \[kn\].
     pub speed_kn: f64,
     /// Key figures: switch-on and switch-off, modes N and V.
     pub runs: Vec<KeyFigures>,
-    /// The bin (condition, speed [kn]) each run of `runs` sailed.
+    /// The bin (condition, speed \[kn\]) each run of `runs` sailed.
     pub run_bins: Vec<(String, f64)>,
     /// Every limit held in every run.
     pub passed: bool,
@@ -276,13 +276,13 @@ pub struct DesignKpis {
     pub fuel_saved_t: f64,
     /// Profile net saving [-].
     pub net_saving: f64,
-    /// Hours per year with the ALS on [h].
+    /// Hours per year with the ALS on \[h\].
     pub als_on_hours: f64,
-    /// Capital cost [USD].
+    /// Capital cost \[USD\].
     pub capital_usd: f64,
-    /// Net present value [USD].
+    /// Net present value \[USD\].
     pub npv_usd: f64,
-    /// Simple payback [yr]; `None` if nothing is saved.
+    /// Simple payback \[yr\]; `None` if nothing is saved.
     pub payback_yr: Option<f64>,
     /// Transient checks, if the design was a candidate incumbent.
     pub transient: Option<TransientChecks>,

@@ -84,9 +84,9 @@ pub struct SampleSet {
 pub struct SampleOutcome {
     /// Annual fuel saved [t/yr].
     pub fuel_saved_t: f64,
-    /// Net present value [USD].
+    /// Net present value \[USD\].
     pub npv_usd: f64,
-    /// Hours per year with the ALS on [h].
+    /// Hours per year with the ALS on \[h\].
     pub als_on_hours: f64,
     /// Break-even fuel price [USD/t]; `None` when nothing is saved.
     pub break_even_usd_per_t: Option<f64>,
@@ -118,13 +118,13 @@ pub struct Summary {
     pub fuel_saved_t_per_yr_p90: f64,
     /// The quantile `quantile` of the annual fuel saved [t/yr].
     pub fuel_saved_t_per_yr_quantile: f64,
-    /// P10 of the NPV [USD].
+    /// P10 of the NPV \[USD\].
     pub npv_usd_p10: f64,
     /// P50.
     pub npv_usd_p50: f64,
     /// P90.
     pub npv_usd_p90: f64,
-    /// The quantile `quantile` of the NPV [USD].
+    /// The quantile `quantile` of the NPV \[USD\].
     pub npv_usd_quantile: f64,
     /// Fraction of the samples with NPV > 0.
     pub probability_npv_positive: f64,
@@ -132,7 +132,7 @@ pub struct Summary {
     /// never breaks even and counts as above every price); `None` if that median never breaks
     /// even.
     pub break_even_fuel_price_usd_per_t_p50: Option<f64>,
-    /// Median hours per year with the ALS on [h].
+    /// Median hours per year with the ALS on \[h\].
     pub als_on_hours_p50: f64,
 }
 

@@ -67,11 +67,11 @@ pub fn genset_sfoc_rule(lhv: f64) -> Rule {
 /// ALS air distribution: bypass valve, pipe and injectors (MODEL.md §1.8).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AirDistribution {
-    /// Pipe length L_p [m].
+    /// Pipe length L_p \[m\].
     pub length: f64,
-    /// Pipe (and valve nominal bore) diameter d_p [m].
+    /// Pipe (and valve nominal bore) diameter d_p \[m\].
     pub diameter: f64,
-    /// Absolute wall roughness ε [m].
+    /// Absolute wall roughness ε \[m\].
     pub roughness: f64,
     /// Number of pipe nodes N of the method of lines [-].
     pub nodes: usize,
@@ -79,16 +79,16 @@ pub struct AirDistribution {
     pub mu_v0: f64,
     /// Slope of the valve discharge coefficient with (1 − r), μ_v1 [-].
     pub mu_v1: f64,
-    /// Valve actuator time constant τ_v [s].
+    /// Valve actuator time constant τ_v \[s\].
     pub tau_v: f64,
-    /// Effective injector area (C_d A)_inj [m²].
+    /// Effective injector area (C_d A)_inj \[m²\].
     pub cda_inj: f64,
 }
 
 /// Turbocharger assist motor, its controller gains and the gensets feeding it (MODEL.md §1.9.4, §1.10).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assist {
-    /// Assist rating W_as,max [W] (mechanical, on the turbocharger shaft).
+    /// Assist rating W_as,max \[W\] (mechanical, on the turbocharger shaft).
     pub w_as_max: f64,
     /// Motor and converter efficiency η_el [-].
     pub eta_el: f64,

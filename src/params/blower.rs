@@ -18,13 +18,13 @@ pub struct Blower {
     pub eta_motor: f64,
     /// Largest blower pressure ratio π_bl,max = P_bl/P_a [-] (a limit of §7.2).
     pub pi_max: f64,
-    /// Time constant τ_bl of the delivered flow's first-order lag (speed ramp) [s].
+    /// Time constant τ_bl of the delivered flow's first-order lag (speed ramp) \[s\].
     pub tau: f64,
     /// Installed cost per kW of shaft rating [USD/kW].
     pub cost_usd_per_kw: f64,
     /// Flow set point β_bl, a fraction of G_nom [-] (design variable).
     pub flow_frac: f64,
-    /// Shaft-power rating W_bl,max [W] (design variable).
+    /// Shaft-power rating W_bl,max \[W\] (design variable).
     pub rating: f64,
 }
 

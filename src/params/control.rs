@@ -17,11 +17,11 @@ pub struct Controllers {
     pub k_pn: f64,
     /// Speed governor integral gain K_in [1/s].
     pub k_in: f64,
-    /// Speed governor derivative gain K_dn [s].
+    /// Speed governor derivative gain K_dn \[s\].
     pub k_dn: f64,
-    /// Derivative filter time constant τ_d [s].
+    /// Derivative filter time constant τ_d \[s\].
     pub tau_d: f64,
-    /// Anti-windup back-calculation time constant T_aw [s] (all loops).
+    /// Anti-windup back-calculation time constant T_aw \[s\] (all loops).
     pub t_aw: f64,
     /// Bypass-valve PI proportional gain K_pv [-].
     pub k_pv: f64,
@@ -44,9 +44,9 @@ pub struct Controllers {
 pub struct Limits {
     /// Minimum steady air–fuel ratio AFR_min [-].
     pub afr_min: f64,
-    /// Maximum exhaust receiver temperature T_exh,max [K].
+    /// Maximum exhaust receiver temperature T_exh,max \[K\].
     pub t_exh_max: f64,
-    /// Maximum steady scavenge-pressure deficit versus P_ref [Pa].
+    /// Maximum steady scavenge-pressure deficit versus P_ref \[Pa\].
     pub dps_max: f64,
     /// Maximum air velocity in the pipe [m/s].
     pub u_pipe_max: f64,
@@ -54,11 +54,11 @@ pub struct Limits {
     pub beta_lim: f64,
     /// Minimum transient air–fuel ratio [-].
     pub afr_min_tr: f64,
-    /// Maximum transient scavenge-pressure dip below P_ref [Pa].
+    /// Maximum transient scavenge-pressure dip below P_ref \[Pa\].
     pub dps_max_tr: f64,
     /// Maximum transient relative engine-speed deviation |n − n_ref|/n_MCR [-].
     pub dn_max_tr: f64,
-    /// Maximum settling time [s].
+    /// Maximum settling time \[s\].
     pub t_settle_max: f64,
     /// Highest propeller advance ratio J in scope of the open-water data J_max [-] (MODEL.md §1.5,
     /// §4.3 item 10): a steady point beyond it is outside the model's validity.

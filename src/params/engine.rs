@@ -34,15 +34,15 @@ pub const PART_LOAD_CURVATURE: Rule = Rule::closed(
 pub struct Engine {
     /// Number of cylinders z_c [-].
     pub cylinders: f64,
-    /// Bore [m].
+    /// Bore \[m\].
     pub bore: f64,
-    /// Stroke [m].
+    /// Stroke \[m\].
     pub stroke: f64,
     /// Speed at MCR n_MCR [rev/s].
     pub n_mcr: f64,
-    /// Brake power at MCR P_MCR [W].
+    /// Brake power at MCR P_MCR \[W\].
     pub p_mcr: f64,
-    /// Indicated mean effective pressure at full rack IMEP_MCR [Pa].
+    /// Indicated mean effective pressure at full rack IMEP_MCR \[Pa\].
     pub imep_mcr: f64,
     /// Lower heating value of the fuel LHV [J/kg].
     pub lhv: f64,
@@ -50,11 +50,11 @@ pub struct Engine {
     pub eta_i0: f64,
     /// Part-load efficiency curvature κ [-] of φ(F_p) (§1.7.8); 0: none.
     pub eta_curv: f64,
-    /// Constant friction mean effective pressure FMEP_0 [Pa].
+    /// Constant friction mean effective pressure FMEP_0 \[Pa\].
     pub fmep_0: f64,
-    /// Speed-squared FMEP coefficient FMEP_n [Pa].
+    /// Speed-squared FMEP coefficient FMEP_n \[Pa\].
     pub fmep_n: f64,
-    /// Load FMEP coefficient FMEP_F [Pa].
+    /// Load FMEP coefficient FMEP_F \[Pa\].
     pub fmep_f: f64,
     /// Air–fuel ratio at which combustion efficiency vanishes AFR_0 [-].
     pub afr_0: f64,
@@ -64,25 +64,25 @@ pub struct Engine {
     pub eta_c_min: f64,
     /// Heat-loss fraction of the fuel energy ξ_w [-].
     pub xi_w: f64,
-    /// Reference temperature of the cylinder energy balance T_ref [K].
+    /// Reference temperature of the cylinder energy balance T_ref \[K\].
     pub t_ref: f64,
-    /// Scavenge-air temperature after the cooler T_s [K].
+    /// Scavenge-air temperature after the cooler T_s \[K\].
     pub t_s: f64,
-    /// Scavenge receiver volume V_ar [m³].
+    /// Scavenge receiver volume V_ar \[m³\].
     pub v_ar: f64,
-    /// Exhaust receiver volume V_er [m³].
+    /// Exhaust receiver volume V_er \[m³\].
     pub v_er: f64,
-    /// Effective flow area of the cylinders μA_e [m²].
+    /// Effective flow area of the cylinders μA_e \[m²\].
     pub mu_a_e: f64,
-    /// Effective flow area of the turbine μA_T [m²].
+    /// Effective flow area of the turbine μA_T \[m²\].
     pub mu_a_t: f64,
     /// Compressor isentropic efficiency η_ic [-].
     pub eta_ic: f64,
     /// Turbine isentropic efficiency η_iT [-].
     pub eta_it: f64,
-    /// Charge-air cooler pressure drop at MCR flow ΔP_cool,MCR [Pa].
+    /// Charge-air cooler pressure drop at MCR flow ΔP_cool,MCR \[Pa\].
     pub dp_cool_mcr: f64,
-    /// Turbocharger power lag τ_tc [s].
+    /// Turbocharger power lag τ_tc \[s\].
     pub tau_tc: f64,
     /// Maximum fuel-rack index F_max [-].
     pub f_max: f64,

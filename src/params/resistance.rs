@@ -19,7 +19,7 @@ pub enum Method {
     Table {
         /// Ship speeds [m/s], increasing.
         speeds: Vec<f64>,
-        /// Calm-water resistance at each speed [N].
+        /// Calm-water resistance at each speed \[N\].
         resistances: Vec<f64>,
     },
 }
@@ -71,15 +71,15 @@ impl Variant {
 pub struct HmHull {
     /// Formulas used.
     pub variant: Variant,
-    /// Waterline length L [m].
+    /// Waterline length L \[m\].
     pub l_wl: f64,
-    /// Moulded breadth B [m].
+    /// Moulded breadth B \[m\].
     pub beam: f64,
-    /// Draft at the forward perpendicular T_F [m].
+    /// Draft at the forward perpendicular T_F \[m\].
     pub t_f: f64,
-    /// Draft at the aft perpendicular T_A [m].
+    /// Draft at the aft perpendicular T_A \[m\].
     pub t_a: f64,
-    /// Displacement volume ∇ [m³].
+    /// Displacement volume ∇ \[m³\].
     pub volume: f64,
     /// Centre of buoyancy forward of ½L, in % of L (negative aft) [-].
     pub lcb_pct: f64,
@@ -87,20 +87,20 @@ pub struct HmHull {
     pub c_m: f64,
     /// Waterplane area coefficient C_WP [-].
     pub c_wp: f64,
-    /// Transverse area of the bulb at the forward perpendicular A_BT [m²].
+    /// Transverse area of the bulb at the forward perpendicular A_BT \[m²\].
     pub a_bt: f64,
-    /// Height of the centre of A_BT above the keel h_B [m].
+    /// Height of the centre of A_BT above the keel h_B \[m\].
     pub h_b: f64,
-    /// Immersed transom area at rest A_T [m²].
+    /// Immersed transom area at rest A_T \[m²\].
     pub a_transom: f64,
-    /// Wetted area of the appendages S_APP [m²].
+    /// Wetted area of the appendages S_APP \[m²\].
     pub s_app: f64,
     /// Equivalent appendage form factor 1 + k₂ [-].
     pub one_plus_k2: f64,
     /// Stern shape coefficient C_stern [-] (−25 pram with gondola … +10 U sections).
     pub c_stern: f64,
-    /// Wetted surface of the bare hull S [m²], given or HM82 (11).
+    /// Wetted surface of the bare hull S \[m²\], given or HM82 (11).
     pub wetted: f64,
-    /// Half angle of entrance of the waterline i_E [deg], given or HM82 (12).
+    /// Half angle of entrance of the waterline i_E \[deg\], given or HM82 (12).
     pub i_e_deg: f64,
 }

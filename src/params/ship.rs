@@ -7,12 +7,12 @@ use super::spec::{Bound, Field, Interval, KeySpec, ParamError, Ranged, Rule, Sca
 
 /// Largest magnitude of the correlation allowance C_A (ITTC values are of order ±5e-4).
 pub const MAX_CORRELATION_ALLOWANCE: f64 = 1e-3;
-/// Smallest air-covered area [m²]: a smaller one cannot host an injector row.
+/// Smallest air-covered area \[m²\]: a smaller one cannot host an injector row.
 pub const MIN_COVERED_AREA_M2: f64 = 1.0;
 /// Largest draft accepted, as a fraction of L_pp: the study has no depth key (for bulk carriers
 /// D ≈ 0.09 L_pp and T < D).
 pub const MAX_DRAFT_PER_LPP: f64 = 0.1;
-/// Shallowest draft of a loading condition [m]: below it the wetted surface and the resistance
+/// Shallowest draft of a loading condition \[m\]: below it the wetted surface and the resistance
 /// regression of a seagoing ship of at least 50 m lose their meaning.
 pub const MIN_DRAFT_M: f64 = 1.0;
 /// Range of the relative rotative efficiency η_R (twin-screw ships ≈ 0.95–0.98, single-screw
@@ -44,7 +44,7 @@ pub const BLOCK_COEFFICIENT: Rule = Rule {
     whole: false,
 };
 
-/// `[condition.<name>] draft_m` of a hull of length `l_pp` [m]: in [[`MIN_DRAFT_M`],
+/// `[condition.<name>] draft_m` of a hull of length `l_pp` \[m\]: in [[`MIN_DRAFT_M`],
 /// [`MAX_DRAFT_PER_LPP`] L_pp], as the study has no depth key.
 pub fn draft_rule(l_pp: f64) -> Rule {
     Rule::closed(
@@ -59,11 +59,11 @@ pub fn draft_rule(l_pp: f64) -> Rule {
 /// Ambient and sea-water properties (MODEL.md §1.1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Environment {
-    /// Ambient (and compressor inlet) pressure P_a [Pa].
+    /// Ambient (and compressor inlet) pressure P_a \[Pa\].
     pub p_a: f64,
-    /// Ambient (and compressor inlet) temperature T_a [K].
+    /// Ambient (and compressor inlet) temperature T_a \[K\].
     pub t_a: f64,
-    /// Sea-water temperature T_w [K] (air in the injected layer).
+    /// Sea-water temperature T_w \[K\] (air in the injected layer).
     pub t_w: f64,
     /// Gravitational acceleration g [m/s²].
     pub g: f64,
@@ -78,9 +78,9 @@ pub struct Environment {
 /// Hull data common to every loading condition (MODEL.md §1.4.1, §3 `[hull]`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hull {
-    /// Length between perpendiculars L_pp [m].
+    /// Length between perpendiculars L_pp \[m\].
     pub l_pp: f64,
-    /// Moulded breadth B [m].
+    /// Moulded breadth B \[m\].
     pub beam: f64,
     /// Correlation allowance C_A [-].
     pub c_a: f64,
@@ -100,7 +100,7 @@ pub struct LoadingCondition {
     pub name: String,
     /// Resistance method and its data (§1.4.1 regression, §1.4.4 Holtrop–Mennen, §1.4.5 table).
     pub method: Method,
-    /// Even-keel draft T [m] (Holtrop–Mennen: the mean of T_F and T_A).
+    /// Even-keel draft T \[m\] (Holtrop–Mennen: the mean of T_F and T_A).
     pub draft: f64,
     /// Block coefficient C_b [-] (on L_pp; Holtrop–Mennen: ∇/(L_WL B T)).
     pub c_b: f64,
@@ -110,7 +110,7 @@ pub struct LoadingCondition {
     /// Residual (wave) resistance coefficient at Fn_ref, C_W,ref [-] (regression method only; 0
     /// for the others).
     pub c_w_ref: f64,
-    /// Transverse projected area above water A_T [m²].
+    /// Transverse projected area above water A_T \[m²\].
     pub a_t: f64,
     /// Taylor wake fraction w [-].
     pub wake: f64,
@@ -132,18 +132,18 @@ pub struct LoadingCondition {
 /// Air-layer drag reduction data (MODEL.md §1.4.3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AlsDrag {
-    /// Bottom area covered by the air layer A_cov [m²].
+    /// Bottom area covered by the air layer A_cov \[m²\].
     pub a_cov: f64,
     /// Maximum local friction reduction DR_max [-].
     pub dr_max: f64,
-    /// Air-layer saturation thickness t_0 [m].
+    /// Air-layer saturation thickness t_0 \[m\].
     pub t_0: f64,
 }
 
 /// Fixed-pitch Wageningen B-series propeller and shaft line (MODEL.md §1.2, §1.5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Propeller {
-    /// Diameter D_p [m].
+    /// Diameter D_p \[m\].
     pub diameter: f64,
     /// Number of blades Z [-].
     pub blades: f64,

@@ -328,9 +328,9 @@ impl Rule {
 pub struct Field<T> {
     /// The study key's declaration (range, unit, meaning, conversion to SI).
     pub spec: &'static KeySpec,
-    /// The field's value [SI].
+    /// The field's value \[SI\].
     pub get: fn(&T) -> f64,
-    /// Sets the field's value [SI] (tests push each field outside its range).
+    /// Sets the field's value \[SI\] (tests push each field outside its range).
     pub set: fn(&mut T, f64),
 }
 

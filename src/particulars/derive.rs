@@ -48,7 +48,7 @@ pub const FIT_RANGE_PER_DESIGN: (f64, f64) = (0.5, 1.15);
 /// formula: an early-design choice, stated as such).
 pub const EXPANDED_AREA_RATIO: f64 = 0.55;
 /// Height of the superstructure's transverse area above the deck, as a height over the full
-/// beam [m]: the reference study's A_T (450 m² laden at B 32.26 m, T 13 m, D ≈ 18 m).
+/// beam \[m\]: the reference study's A_T (450 m² laden at B 32.26 m, T 13 m, D ≈ 18 m).
 pub const SUPERSTRUCTURE_HEIGHT_M: f64 = 9.0;
 /// Relative tolerance of the pitch solve.
 const PITCH_RTOL: f64 = 1e-10;
@@ -63,8 +63,8 @@ pub fn midship_coefficient(c_b: f64) -> f64 {
     1.006 - 0.0056 * c_b.powf(-3.56)
 }
 
-/// Flat-of-bottom area [m²], the area the air layer can cover (MODEL.md §1.4.3), of a hull of
-/// length `l_pp` [m], breadth `beam` [m] and draft `draft` [m] with block coefficient `c_b` on
+/// Flat-of-bottom area \[m²\], the area the air layer can cover (MODEL.md §1.4.3), of a hull of
+/// length `l_pp` \[m\], breadth `beam` \[m\] and draft `draft` \[m\] with block coefficient `c_b` on
 /// L_pp and midship coefficient `c_m`: A_flat = L_flat B_flat with
 ///
 /// * L_flat = (2 C_P − 1) L_pp, C_P = C_B/C_M (≥ 0): the parallel middle body of a trapezoidal
@@ -91,8 +91,8 @@ pub fn flat_bottom_area(l_pp: f64, beam: f64, draft: f64, c_b: f64, c_m: f64) ->
 /// they serve, less than in proportion.
 pub const COST_SCALE_EXPONENT: f64 = 0.6;
 
-/// The ALS fixed cost [USD] of a ship with covered area `a_cov` [m²], from the reference's fixed
-/// cost `reference_cost` [USD] at its covered area `reference_area` [m²]:
+/// The ALS fixed cost \[USD\] of a ship with covered area `a_cov` \[m²\], from the reference's fixed
+/// cost `reference_cost` \[USD\] at its covered area `reference_area` \[m²\]:
 /// C_fixed = C_ref (A_cov/A_ref)^0.6 ([`COST_SCALE_EXPONENT`]). The pipe (per metre, length ∝
 /// L_pp) and the assist (per kW, rating ∝ P_MCR) keep the reference's unit costs and scale with
 /// the ship through their sizes.
@@ -110,7 +110,7 @@ pub fn lcb_percent(froude: f64) -> f64 {
     8.80 - 38.9 * froude
 }
 
-/// DNV minimum rudder area A_R = (T L_pp/100)(1 + 25 (B/L_pp)²) [m²], single-screw ship.
+/// DNV minimum rudder area A_R = (T L_pp/100)(1 + 25 (B/L_pp)²) \[m²\], single-screw ship.
 pub fn rudder_area(t: f64, l_pp: f64, beam: f64) -> f64 {
     t * l_pp / 100.0 * (1.0 + 25.0 * (beam / l_pp).powi(2))
 }
@@ -134,7 +134,7 @@ pub fn stern_coefficient(t: ShipType) -> f64 {
     }
 }
 
-/// Transverse area above water A_T = B (D − T + h_sup) [m²], D = T_laden × [`depth_per_draft`],
+/// Transverse area above water A_T = B (D − T + h_sup) \[m²\], D = T_laden × [`depth_per_draft`],
 /// h_sup = [`SUPERSTRUCTURE_HEIGHT_M`].
 pub fn transverse_area(p: &Particulars, d: &Draft) -> f64 {
     let depth = p.laden.mean() * depth_per_draft(p.ship_type);
@@ -201,7 +201,7 @@ pub struct Derived {
     pub ballast: HmHull,
     /// The engine (MODEL.md §1.7), SI.
     pub engine: Engine,
-    /// FMEP at MCR (n_MCR, F = 1) [Pa].
+    /// FMEP at MCR (n_MCR, F = 1) \[Pa\].
     pub fmep_mcr: f64,
     /// Scale factors from the reference.
     pub scale: Scale,
@@ -210,11 +210,11 @@ pub struct Derived {
     /// Brake power at the design speed laden on the calm-water propeller curve with this pitch,
     /// over P_MCR [-].
     pub design_mcr_fraction: f64,
-    /// Fit range of both conditions [kn].
+    /// Fit range of both conditions \[kn\].
     pub fit_kn: (f64, f64),
-    /// Air-covered area, the laden flat bottom [m²] ([`flat_bottom_area`], 4 significant digits).
+    /// Air-covered area, the laden flat bottom \[m²\] ([`flat_bottom_area`], 4 significant digits).
     pub covered_area: f64,
-    /// ALS fixed cost [USD] ([`fixed_cost`], to 1,000 USD).
+    /// ALS fixed cost \[USD\] ([`fixed_cost`], to 1,000 USD).
     pub fixed_cost: f64,
     /// Highest advance ratio in scope: the reference's `max_advance_ratio` at the same fraction
     /// of this propeller's zero-thrust advance ratio J(K_T = 0) as of the reference propeller's
@@ -252,7 +252,7 @@ pub fn engine_ratios(p: &Particulars, r: &Engine) -> (f64, f64, f64) {
 /// receivers ∝ V_c z_c; cylinder flow area μA_e ∝ bore² z_c (port area); turbine area μA_T and
 /// G_nom ∝ P_MCR (turbocharger matched to the same specific air flow and pressure ratio); every
 /// efficiency, temperature, AFR and time constant the reference's ([`engine_ratios`]). Returns
-/// the engine and FMEP at MCR [Pa].
+/// the engine and FMEP at MCR \[Pa\].
 pub fn engine(p: &Particulars, r: &Engine) -> (Engine, f64) {
     let e = &p.engine;
     let (power, swept, port_area) = engine_ratios(p, r);
@@ -461,7 +461,7 @@ fn solve_pitch(plant: &Plant) -> Result<f64, String> {
 pub struct Summary {
     /// Study name.
     pub name: String,
-    /// Design speed [kn].
+    /// Design speed \[kn\].
     pub design_speed_kn: f64,
     /// Pitch ratio P/D.
     pub pitch_ratio: f64,
@@ -471,7 +471,7 @@ pub struct Summary {
     pub design_speed_fraction: f64,
     /// n*/n_MCR laden and ballast: where the calm-water propeller curve absorbs P_MCR.
     pub mcr_speed_fraction: (f64, f64),
-    /// BMEP at MCR and the available IMEP − FMEP at MCR [bar].
+    /// BMEP at MCR and the available IMEP − FMEP at MCR \[bar\].
     pub bmep_bar: (f64, f64),
 }
 

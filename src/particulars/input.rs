@@ -18,9 +18,9 @@ use crate::units::kn_to_mps;
 type Num = Spanned<f64>;
 type Text = Spanned<String>;
 
-/// Largest particulars file [bytes]: a dozen keys and comments fit in a few kB.
+/// Largest particulars file \[bytes\]: a dozen keys and comments fit in a few kB.
 pub const MAX_PARTICULARS_BYTES: u64 = 64 * 1024;
-/// Longest study name [characters]: it names `reports/<name>` and the study file.
+/// Longest study name \[characters\]: it names `reports/<name>` and the study file.
 pub const MAX_NAME_CHARS: usize = 40;
 /// Longest description or profile path [characters].
 const MAX_TEXT_CHARS: usize = 200;

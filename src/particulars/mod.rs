@@ -4,7 +4,7 @@
 //! Every other value of the study is derived, and the written study says how in a comment on its
 //! line:
 //! * resistance by the Holtrop–Mennen method (MODEL.md §1.4.4) with the particulars it needs
-//!   estimated by standard early-design relations ([`derive`]: C_M by Kerlen, C_WP and lcb by
+//!   estimated by standard early-design relations ([`mod@derive`]: C_M by Kerlen, C_WP and lcb by
 //!   Schneekluth & Bertram, the wetted surface by Holtrop–Mennen's own formula, ∇ = C_B L B T,
 //!   the rudder area by the DNV rule, the bulb by Kracht's area ratio) and the wake, thrust
 //!   deduction and η_R by the method's own estimates;
@@ -40,16 +40,16 @@ pub const REFERENCE_PATH: &str = "studies/bulker60k.toml";
 /// One loading condition of the particulars [m, -].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Draft {
-    /// Draft at the forward perpendicular T_F [m].
+    /// Draft at the forward perpendicular T_F \[m\].
     pub t_f: f64,
-    /// Draft at the aft perpendicular T_A [m].
+    /// Draft at the aft perpendicular T_A \[m\].
     pub t_a: f64,
     /// Block coefficient on L_pp at the mean draft [-].
     pub c_b: f64,
 }
 
 impl Draft {
-    /// Mean draft T = (T_F + T_A)/2 [m].
+    /// Mean draft T = (T_F + T_A)/2 \[m\].
     pub fn mean(&self) -> f64 {
         0.5 * (self.t_f + self.t_a)
     }
@@ -58,25 +58,25 @@ impl Draft {
 /// The main engine of the particulars, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineParticulars {
-    /// Brake power at MCR P_MCR [W].
+    /// Brake power at MCR P_MCR \[W\].
     pub p_mcr: f64,
     /// Engine speed at MCR n_MCR [rev/s].
     pub n_mcr: f64,
     /// Number of cylinders z_c [-].
     pub cylinders: f64,
-    /// Bore [m].
+    /// Bore \[m\].
     pub bore: f64,
-    /// Stroke [m].
+    /// Stroke \[m\].
     pub stroke: f64,
 }
 
 impl EngineParticulars {
-    /// Swept volume of one cylinder V_c = π/4 B² S [m³] (MODEL.md §1.7).
+    /// Swept volume of one cylinder V_c = π/4 B² S \[m³\] (MODEL.md §1.7).
     pub fn swept_volume(&self) -> f64 {
         std::f64::consts::FRAC_PI_4 * self.bore * self.bore * self.stroke
     }
 
-    /// BMEP at MCR = P_MCR/(V_c z_c n_MCR) [Pa] (two-stroke: one cycle per revolution, P17).
+    /// BMEP at MCR = P_MCR/(V_c z_c n_MCR) \[Pa\] (two-stroke: one cycle per revolution, P17).
     pub fn bmep(&self) -> f64 {
         self.p_mcr / (self.swept_volume() * self.cylinders * self.n_mcr)
     }
@@ -85,7 +85,7 @@ impl EngineParticulars {
 /// The propeller of the particulars.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PropellerParticulars {
-    /// Diameter D [m].
+    /// Diameter D \[m\].
     pub diameter: f64,
     /// Number of blades Z [-].
     pub blades: f64,
@@ -102,11 +102,11 @@ pub struct Particulars {
     pub profile: Option<String>,
     /// CII ship type.
     pub ship_type: ShipType,
-    /// Summer deadweight [t].
+    /// Summer deadweight \[t\].
     pub deadweight_t: f64,
-    /// Length between perpendiculars L_pp [m].
+    /// Length between perpendiculars L_pp \[m\].
     pub l_pp: f64,
-    /// Moulded breadth B [m].
+    /// Moulded breadth B \[m\].
     pub beam: f64,
     /// Design (service) speed laden V_d [m/s].
     pub design_speed: f64,

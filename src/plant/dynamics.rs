@@ -79,14 +79,14 @@ lumped_states! {
     N: "n" ["rev/s"], nominal 1.0, atol 1e-6, initial |_, b| b.n_e;
     /// Ship speed V_s [m/s].
     V_S: "V_s" ["m/s"], nominal 1.0, atol 1e-6, initial |_, b| b.V_s;
-    /// Scavenge pressure P_s [Pa].
+    /// Scavenge pressure P_s \[Pa\].
     P_S: "P_s" ["Pa"], nominal 1e6, atol 1.0, initial |_, b| b.P_s;
-    /// Exhaust receiver mass m_er [kg] (from P_exh and T_exh at rest).
+    /// Exhaust receiver mass m_er \[kg\] (from P_exh and T_exh at rest).
     M_ER: "m_er" ["kg"], nominal 100.0, atol 1e-4,
         initial |ship, b| engine::exhaust_mass(&ship.plant.engine, b.P_exh, b.T_exh);
-    /// Exhaust temperature T_exh [K].
+    /// Exhaust temperature T_exh \[K\].
     T_EXH: "T_exh" ["K"], nominal 1000.0, atol 1e-3, initial |_, b| b.T_exh;
-    /// Compressor power W_c [W] (= W_T at rest).
+    /// Compressor power W_c \[W\] (= W_T at rest).
     W_C: "W_c" ["W"], nominal 1e7, atol 10.0, initial |_, b| b.W_T;
     /// Governor integral I_n [-] (= F_p at rest).
     I_N: "I_n" ["-"], nominal 0.1, atol 1e-7, initial |_, b| b.F_p;
@@ -96,7 +96,7 @@ lumped_states! {
     I_VALVE: "I_v" ["-"], nominal 0.1, atol 1e-7, initial |_, _| 0.0;
     /// Valve opening u_v [-].
     U_V: "u_v" ["-"], nominal 0.1, atol 1e-7, initial |_, _| 0.0;
-    /// Astatic assist integral I_a [W].
+    /// Astatic assist integral I_a \[W\].
     I_A: "I_a" ["W"], nominal 1e5, atol 0.1, initial |_, _| 0.0;
 }
 
@@ -146,7 +146,7 @@ pub struct SetPoints {
     pub n_ref0: f64,
     /// Ship speed set point V_set [m/s].
     pub v_set: f64,
-    /// Scavenge pressure reference of the assist P_ref = P_s(0) [Pa].
+    /// Scavenge pressure reference of the assist P_ref = P_s(0) \[Pa\].
     pub p_ref: f64,
     /// ALS flow set point G_set [kg/s] (β G_nom on, 0 off; with the blower, the flow it
     /// delivers at its rating, §7.2).
@@ -160,7 +160,7 @@ pub struct Signals {
     pub n_ref: f64,
     /// Fuel rack F_p [-].
     pub f_p: f64,
-    /// Assist power W_as [W].
+    /// Assist power W_as \[W\].
     pub w_as: f64,
     /// Valve flow G_bp [kg/s].
     pub g_bp: f64,
@@ -168,7 +168,7 @@ pub struct Signals {
     pub g_supply: f64,
     /// Air into the sea G_inj [kg/s].
     pub g_inj: f64,
-    /// Blower shaft power W_bl [W] when the blower supplies the air (0 for the bleed): the
+    /// Blower shaft power W_bl \[W\] when the blower supplies the air (0 for the bleed): the
     /// §7.2 compression power of its delivered flow G_bl from ambient to the pipe's first node
     /// pressure, W_bl = G_bl c_pa T_a [(P_1/P_a)^((k_a−1)/k_a) − 1]/η_bl (an output only; the
     /// blower's flow is the lagged state).
@@ -229,7 +229,7 @@ impl<'a> DynamicPlant<'a> {
         self.compute(y, Some(dydt))
     }
 
-    /// Typical magnitudes of the [`Signals::switching`] functions: the assist's W_as,max [W] for
+    /// Typical magnitudes of the [`Signals::switching`] functions: the assist's W_as,max \[W\] for
     /// the assist clamp, 1 for the valve and governor outputs (per unit).
     pub fn switching_scales(&self) -> [f64; 6] {
         let w = self.ship.plant.assist.w_as_max;

@@ -24,9 +24,9 @@ pub struct Ship<'a> {
     pub cond: &'a LoadingCondition,
     /// The propeller's open-water polynomials.
     pub screw: BSeries,
-    /// Hydrostatic back pressure at the injectors P_out [Pa] (P22).
+    /// Hydrostatic back pressure at the injectors P_out \[Pa\] (P22).
     pub p_out: f64,
-    /// Surge inertia M_t [kg] (P8).
+    /// Surge inertia M_t \[kg\] (P8).
     pub surge_mass: f64,
     /// Torque at MCR Q_MCR [N m].
     pub q_mcr: f64,
@@ -57,28 +57,28 @@ pub struct HullPropeller {
     pub k_t: f64,
     /// Torque coefficient K_Q [-].
     pub k_q: f64,
-    /// Thrust T_p [N].
+    /// Thrust T_p \[N\].
     pub thrust: f64,
     /// Propeller torque Q_p (with η_R) [N m].
     pub q_p: f64,
-    /// Hull resistance R_t(V) with the sea margin [N] (MODEL.md §7.1).
+    /// Hull resistance R_t(V) with the sea margin \[N\] (MODEL.md §7.1).
     pub r_t: f64,
     /// Resistance ratio C_r [-].
     pub c_r: f64,
-    /// Air-layer thickness t_a [m].
+    /// Air-layer thickness t_a \[m\].
     pub t_a: f64,
-    /// Net surge force (1 − t_p) T_p − C_r R_t [N]; zero at steady state.
+    /// Net surge force (1 − t_p) T_p − C_r R_t \[N\]; zero at steady state.
     pub surge_force: f64,
 }
 
 /// The hull side of the propeller–hull balance at one ship speed and air flow (P6, P9, P19).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HullResistance {
-    /// Hull resistance R_t(V) with the sea margin [N] (MODEL.md §7.1).
+    /// Hull resistance R_t(V) with the sea margin \[N\] (MODEL.md §7.1).
     pub r_t: f64,
     /// Resistance ratio C_r [-].
     pub c_r: f64,
-    /// Air-layer thickness t_a [m].
+    /// Air-layer thickness t_a \[m\].
     pub t_a: f64,
 }
 
@@ -89,13 +89,13 @@ pub struct CoreState {
     pub n: f64,
     /// Ship speed V_s [m/s].
     pub v_s: f64,
-    /// Scavenge receiver pressure P_s [Pa].
+    /// Scavenge receiver pressure P_s \[Pa\].
     pub p_s: f64,
-    /// Exhaust receiver gas mass m_er [kg].
+    /// Exhaust receiver gas mass m_er \[kg\].
     pub m_er: f64,
-    /// Exhaust receiver temperature T_exh [K].
+    /// Exhaust receiver temperature T_exh \[K\].
     pub t_exh: f64,
-    /// Compressor power W_c [W].
+    /// Compressor power W_c \[W\].
     pub w_c: f64,
 }
 
@@ -104,7 +104,7 @@ pub struct CoreState {
 pub struct CoreInputs {
     /// Fuel-rack index F_p [-].
     pub f_p: f64,
-    /// Assist power on the turbocharger shaft W_as [W].
+    /// Assist power on the turbocharger shaft W_as \[W\].
     pub w_as: f64,
     /// Air leaving the scavenge receiver through the bypass valve G_bp = G_als [kg/s].
     pub g_bp: f64,
@@ -115,17 +115,17 @@ pub struct CoreInputs {
 /// Algebraic quantities of the core at one instant (§1.11 steps 2–5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoreSignals {
-    /// Exhaust receiver pressure P_exh [Pa].
+    /// Exhaust receiver pressure P_exh \[Pa\].
     pub p_exh: f64,
     /// Cylinder air flow G_a [kg/s].
     pub g_a: f64,
     /// Compressor flow G_c [kg/s].
     pub g_c: f64,
-    /// Compressor outlet pressure P_c [Pa].
+    /// Compressor outlet pressure P_c \[Pa\].
     pub p_c: f64,
     /// Turbine flow G_exh [kg/s].
     pub g_exh: f64,
-    /// Turbine power W_T [W].
+    /// Turbine power W_T \[W\].
     pub w_t: f64,
     /// Cylinder process.
     pub cyl: Cylinders,

@@ -80,36 +80,36 @@ pub enum CreditError {
 pub struct EexiCredit {
     /// Condition of the reference point.
     pub condition: String,
-    /// Reference speed V_ref [kn].
+    /// Reference speed V_ref \[kn\].
     pub v_ref_kn: f64,
-    /// P_ME = 75 % MCR [kW].
+    /// P_ME = 75 % MCR \[kW\].
     pub p_me_kw: f64,
     /// SFC_ME: the baseline's SFOC at V_ref [g/kWh].
     pub sfc_me_g_per_kwh: f64,
-    /// P_AE [kW] (§2.2.5.6).
+    /// P_AE \[kW\] (§2.2.5.6).
     pub p_ae_kw: f64,
     /// SFC_AE: the genset SFOC [g/kWh].
     pub sfc_ae_g_per_kwh: f64,
     /// C_F of main and auxiliary fuel [t CO₂/t].
     pub carbon_factor: f64,
-    /// Capacity [t] (§2.2.3).
+    /// Capacity \[t\] (§2.2.3).
     pub capacity_t: f64,
     /// Whether the policy runs the ALS at V_ref.
     pub als_on: bool,
     /// Bleed fraction of the ALS point [-].
     pub beta: f64,
-    /// Main-engine power with the ALS at V_ref [kW] (P_ME when the ALS is off).
+    /// Main-engine power with the ALS at V_ref \[kW\] (P_ME when the ALS is off).
     pub p_b_als_kw: f64,
-    /// P_PeffAL: propulsion (main-engine) power reduction [kW].
+    /// P_PeffAL: propulsion (main-engine) power reduction \[kW\].
     pub propulsion_reduction_kw: f64,
-    /// P_bleed: the extra main-engine fuel of the bleed as main-engine power at SFC_ME [kW].
+    /// P_bleed: the extra main-engine fuel of the bleed as main-engine power at SFC_ME \[kW\].
     pub bleed_equivalent_kw: f64,
-    /// P_AEeffAL: the electric power the gensets deliver to the assist [kW].
+    /// P_AEeffAL: the electric power the gensets deliver to the assist \[kW\].
     pub auxiliary_kw: f64,
     /// 75 % of the assist's electric rating W_as,max/η_el, the guidance's default blower term,
-    /// for comparison [kW].
+    /// for comparison \[kW\].
     pub auxiliary_75_percent_rating_kw: f64,
-    /// P_eff [kW].
+    /// P_eff \[kW\].
     pub p_eff_kw: f64,
     /// Attained index without the ALS [g CO₂/(t·nm)].
     pub attained_without: f64,
@@ -163,7 +163,7 @@ fn baseline_power(plant: &Plant, cond: &LoadingCondition, v: f64) -> Result<f64,
 const SCAN_STEPS: usize = 22;
 
 /// The reference speed V_ref [m/s] of `cond`: P_B(V_ref) = 0.75 P_MCR without the ALS. The
-/// speeds the condition's resistance covers are scanned upwards in [`SCAN_STEPS`] steps for the
+/// speeds the condition's resistance covers are scanned upwards in `SCAN_STEPS` steps for the
 /// first step across 75 % MCR (points beyond it, which may leave the engine envelope, are not
 /// needed), and Brent's method solves within that step.
 pub fn reference_speed(plant: &Plant, cond: &LoadingCondition) -> Result<f64, CreditError> {

@@ -242,7 +242,7 @@ impl<'a> BinRow<'a> {
     }
 }
 
-/// The per-bin table: profile data, policy outcome, fuel as operated ([`BinRow`]), and every
+/// The per-bin table: profile data, policy outcome, fuel as operated (`BinRow`), and every
 /// §4.1 field of the baseline (`base_…`) and ALS (`als_…`) points.
 pub fn bin_table(eval: &Evaluation) -> Result<DataFrame, OutputError> {
     bin_table_with(eval, Vec::new())
@@ -490,7 +490,7 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
 }
 
 /// Writes tables (CSV + Parquet), `summary.json` and the figures into `dir` (which must exist;
-/// see [`super::atomic::prepare_out_dir`]). Every file is replaced atomically. `provenance`, if
+/// claimed through [`super::outdir`]). Every file is replaced atomically. `provenance`, if
 /// given, goes into `summary.json` and the Parquet files' key-value metadata.
 pub fn write_evaluation(
     study: &Study,

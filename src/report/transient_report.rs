@@ -109,17 +109,17 @@ pub struct SetInfo {
     pub dn_max_tr: f64,
     /// Maximum fuel-rack index F_max [-].
     pub f_max: f64,
-    /// Assist rating W_as,max [kW].
+    /// Assist rating W_as,max \[kW\].
     pub w_as_max_kw: f64,
-    /// Blower rating W_bl,max [kW] (MODEL.md §7.2).
+    /// Blower rating W_bl,max \[kW\] (MODEL.md §7.2).
     pub w_bl_max_kw: f64,
     /// Minimum transient air–fuel ratio [-] (MODEL.md §4.5).
     pub afr_min_tr: f64,
     /// Maximum exhaust receiver temperature T_exh,max [°C].
     pub t_exh_max_c: f64,
-    /// Largest transient scavenge-pressure dip ΔP_s,max,tr [bar] (MODEL.md §4.5).
+    /// Largest transient scavenge-pressure dip ΔP_s,max,tr \[bar\] (MODEL.md §4.5).
     pub dps_max_tr_bar: f64,
-    /// Longest settling time t_settle,max [s] (MODEL.md §4.5).
+    /// Longest settling time t_settle,max \[s\] (MODEL.md §4.5).
     pub t_settle_max: f64,
 }
 

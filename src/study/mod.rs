@@ -111,11 +111,11 @@ impl Study {
 /// bounds"). The plant of a [`Study`] is built with their `start` values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignSpace {
-    /// Pipe (and valve bore) diameter d_p [m] (MODEL.md §1.8).
+    /// Pipe (and valve bore) diameter d_p \[m\] (MODEL.md §1.8).
     pub d_pipe: DesignVar,
     /// Bleed limit β_lim [-] (MODEL.md §4.3 item 8, §4.4).
     pub bleed_limit: DesignVar,
-    /// Assist rating W_as,max [W] (MODEL.md §1.9.4).
+    /// Assist rating W_as,max \[W\] (MODEL.md §1.9.4).
     pub assist_rating: DesignVar,
     /// Droop gain K_d [W/Pa] (MODEL.md §1.9.4).
     pub droop_gain: DesignVar,
@@ -124,7 +124,7 @@ pub struct DesignSpace {
     /// Blower flow set point β_bl, fraction of G_nom [-] (MODEL.md §7.2); fixed at
     /// [`crate::params::blower::DEFAULT_FLOW_FRAC`] when the study does not declare it.
     pub blower_flow: DesignVar,
-    /// Blower shaft rating W_bl,max [W] (MODEL.md §7.2); fixed at
+    /// Blower shaft rating W_bl,max \[W\] (MODEL.md §7.2); fixed at
     /// [`crate::params::blower::DEFAULT_RATING_KW`] when the study does not declare it.
     pub blower_rating: DesignVar,
     /// Air supplies (MODEL.md §7.2, §7.3); bleed only when the study does not declare it.
@@ -180,7 +180,7 @@ pub struct Fuel {
 pub struct Regulation {
     /// CII ship type (MEPC.353(78), Table 1).
     pub ship_type: crate::cii::ShipType,
-    /// Deadweight DWT [t], in [1000, 500000]: the CII capacity (MEPC.352(78), §4.2).
+    /// Deadweight DWT \[t\], in [1000, 500000]: the CII capacity (MEPC.352(78), §4.2).
     pub deadweight_t: f64,
     /// Year of the CII rating, in [2023, 2030] (the years of MEPC.338(76) and MEPC.400(83));
     /// also the first year of the economic life for the FuelEU penalty avoided.
@@ -217,7 +217,7 @@ pub struct Regulation {
 pub struct Economics {
     /// Fuel price [USD/t], in [100, 5000] (bunker prices have stayed within 150–1500).
     pub fuel_price_per_t: f64,
-    /// Fixed capital cost of injectors, valve, controls and installation [USD], in [0, 1e8].
+    /// Fixed capital cost of injectors, valve, controls and installation \[USD\], in [0, 1e8].
     pub fixed_cost: f64,
     /// Installed pipe cost per metre of pipe, c(d) = c₀ + c₁ d + c₂ d² with d in m: the
     /// coefficients [c₀ USD/m in [0, 1e5], c₁ USD/m² in [0, 1e6], c₂ USD/m³ in [0, 1e6]].
@@ -227,7 +227,7 @@ pub struct Economics {
     pub assist_cost_per_w: f64,
     /// Discount rate r per year [-], in [0, 0.3].
     pub discount_rate: f64,
-    /// Economic life n [yr], a whole number in [1, 60].
+    /// Economic life n \[yr\], a whole number in [1, 60].
     pub life_yr: f64,
     /// Present value over the life of the FuelEU Maritime penalty that one tonne per year of
     /// fuel saved avoids, u [USD per t/yr]: 0 unless `[regulation] fueleu_penalty_in_npv`
@@ -237,8 +237,8 @@ pub struct Economics {
 }
 
 impl Economics {
-    /// Capital cost [USD] of a design with pipe length L = `pipe_length_m` [m], pipe diameter
-    /// d = `d_pipe_m` [m] and assist rating W = `assist_rating_w` [W]:
+    /// Capital cost \[USD\] of a design with pipe length L = `pipe_length_m` \[m\], pipe diameter
+    /// d = `d_pipe_m` \[m\] and assist rating W = `assist_rating_w` \[W\]:
     /// C = C_fixed + L (c₀ + c₁ d + c₂ d²) + c_as W.
     pub fn capital_cost(&self, pipe_length_m: f64, d_pipe_m: f64, assist_rating_w: f64) -> f64 {
         let [c0, c1, c2] = self.pipe_cost_per_m;
@@ -246,7 +246,7 @@ impl Economics {
         self.fixed_cost + pipe_length_m * pipe_per_m + self.assist_cost_per_w * assist_rating_w
     }
 
-    /// Annuity (present-value) factor [yr] of a saving paid at the end of each year of the life n
+    /// Annuity (present-value) factor \[yr\] of a saving paid at the end of each year of the life n
     /// at the discount rate r: a = Σ_{y=1..n} (1 + r)^−y = (1 − (1 + r)^−n) / r, and a = n for
     /// r = 0. Evaluated as −expm1(−n ln(1 + r)) / r, accurate for small r.
     pub fn annuity_factor(&self) -> f64 {
@@ -258,7 +258,7 @@ impl Economics {
         }
     }
 
-    /// Net present value [USD] of a design of capital cost C = `capital` [USD] that saves
+    /// Net present value \[USD\] of a design of capital cost C = `capital` \[USD\] that saves
     /// ΔF = `fuel_saved_t_per_yr` [t/yr] of fuel: NPV = −C + p_F ΔF a (+ u ΔF with the FuelEU
     /// penalty avoided, [`Economics::penalty_avoided_pv_per_t`]), with the fuel price p_F and
     /// the [`annuity factor`](Economics::annuity_factor) a.
@@ -271,7 +271,7 @@ impl Economics {
         }
     }
 
-    /// Break-even fuel price [USD/t] of a design of capital cost C = `capital` [USD] that saves
+    /// Break-even fuel price [USD/t] of a design of capital cost C = `capital` \[USD\] that saves
     /// ΔF = `fuel_saved_t_per_yr` [t/yr]: the p_F at which NPV = 0, p* = C / (ΔF a) (from
     /// [`Economics::npv`]); `None` when the design saves no fuel (no price makes it pay).
     /// With the FuelEU penalty avoided u ΔF in the NPV, p* = max(0, C − u ΔF) / (ΔF a).
@@ -285,7 +285,7 @@ impl Economics {
         (per_price > 0.0).then(|| capital / per_price)
     }
 
-    /// Simple (undiscounted) payback time [yr] of a design of capital cost C = `capital` [USD]
+    /// Simple (undiscounted) payback time \[yr\] of a design of capital cost C = `capital` \[USD\]
     /// that saves ΔF = `fuel_saved_t_per_yr` [t/yr]: C / (p_F ΔF); `None` when the annual saving
     /// p_F ΔF is not positive (the design never pays back).
     /// With the FuelEU penalty avoided in the NPV, its mean u/a per year adds to p_F ΔF.
@@ -305,7 +305,7 @@ impl Economics {
 pub enum Objective {
     /// Annual net fuel saving over the operating profile [t/yr].
     FuelSaving,
-    /// Net present value of the installation [USD] ([`Economics::npv`]).
+    /// Net present value of the installation \[USD\] ([`Economics::npv`]).
     NetPresentValue,
     /// A quantile of the annual fuel saving or of the NPV over the uncertain samples
     /// (MODEL.md §7.4: [`OptimiserSettings::quantity`], [`OptimiserSettings::quantile`]).
@@ -416,11 +416,11 @@ pub struct Scenario {
     pub speed: f64,
     /// Bleed fraction β of G_nom commanded at t_on [-].
     pub bleed_fraction: f64,
-    /// Switch-on time t_on [s].
+    /// Switch-on time t_on \[s\].
     pub t_on: f64,
-    /// Switch-off time t_off [s]; `Some` exactly for [`ScenarioKind::SwitchOff`].
+    /// Switch-off time t_off \[s\]; `Some` exactly for [`ScenarioKind::SwitchOff`].
     pub t_off: Option<f64>,
-    /// End of the run [s].
+    /// End of the run \[s\].
     pub t_end: f64,
 }
 

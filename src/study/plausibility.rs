@@ -46,7 +46,7 @@ pub struct PropellerPoint {
     pub n: f64,
     /// Advance ratio J [-].
     pub j: f64,
-    /// Delivered power P_D = 2π n Q_p [W].
+    /// Delivered power P_D = 2π n Q_p \[W\].
     pub p_d: f64,
 }
 
@@ -59,7 +59,7 @@ pub fn at_speed(ship: &Ship<'_>, v: f64) -> Option<PropellerPoint> {
     at_speed_against(ship, v, calm_resistance(&pl.env, &pl.hull, ship.cond, v))
 }
 
-/// As [`at_speed`], against the resistance `r` [N] in place of the calm-water one.
+/// As [`at_speed`], against the resistance `r` \[N\] in place of the calm-water one.
 pub fn at_speed_against(ship: &Ship<'_>, v: f64, r: f64) -> Option<PropellerPoint> {
     let prop = &ship.plant.propeller;
     let cond = ship.cond;

@@ -26,12 +26,12 @@ pub fn max_drag_reduction() -> Range {
     MAX_DRAG_REDUCTION.si_range()
 }
 
-/// Air-layer saturation thickness t_0 [m] (`[als_drag] saturation_thickness_m`, §1.4.3).
+/// Air-layer saturation thickness t_0 \[m\] (`[als_drag] saturation_thickness_m`, §1.4.3).
 pub fn saturation_thickness() -> Range {
     SATURATION_THICKNESS_M.si_range()
 }
 
-/// Air-covered area A_cov [m²] of `plant` (`[als_drag] covered_area_m2`, §1.4.3): at least
+/// Air-covered area A_cov \[m²\] of `plant` (`[als_drag] covered_area_m2`, §1.4.3): at least
 /// 1 m², at most L_pp B and the wetted surface of every loading condition.
 pub fn covered_area(plant: &Plant) -> Range {
     covered_area_bounds(&plant.hull, &plant.conditions)
@@ -69,7 +69,7 @@ pub fn fuel_price() -> Range {
     settings::FUEL_PRICE_USD_PER_T.si_range()
 }
 
-/// Effective injector area (C_d A)_inj [m²] (`[air_distribution] injector_effective_area_m2`).
+/// Effective injector area (C_d A)_inj \[m²\] (`[air_distribution] injector_effective_area_m2`).
 pub fn injector_effective_area() -> Range {
     INJECTOR_EFFECTIVE_AREA_M2.si_range()
 }
@@ -79,12 +79,12 @@ pub fn min_afr() -> Range {
     MIN_AFR.si_range()
 }
 
-/// Maximum exhaust receiver temperature T_exh,max [K] (`[limits] max_exhaust_temperature_k`).
+/// Maximum exhaust receiver temperature T_exh,max \[K\] (`[limits] max_exhaust_temperature_k`).
 pub fn max_exhaust_temperature() -> Range {
     MAX_EXHAUST_TEMPERATURE_K.si_range()
 }
 
-/// Maximum steady scavenge-pressure deficit ΔP_s,max [Pa] (`[limits] max_scavenge_deficit_pa`).
+/// Maximum steady scavenge-pressure deficit ΔP_s,max \[Pa\] (`[limits] max_scavenge_deficit_pa`).
 pub fn max_scavenge_deficit() -> Range {
     MAX_SCAVENGE_DEFICIT_PA.si_range()
 }
@@ -99,7 +99,7 @@ pub fn min_afr_transient() -> Range {
     MIN_AFR_TRANSIENT.si_range()
 }
 
-/// Maximum transient scavenge-pressure dip [Pa] (`[limits] max_scavenge_dip_transient_pa`).
+/// Maximum transient scavenge-pressure dip \[Pa\] (`[limits] max_scavenge_dip_transient_pa`).
 pub fn max_scavenge_dip() -> Range {
     MAX_SCAVENGE_DIP_TRANSIENT_PA.si_range()
 }
@@ -110,7 +110,7 @@ pub fn max_speed_deviation() -> Range {
     MAX_SPEED_DEVIATION_TRANSIENT.si_range()
 }
 
-/// Maximum settling time [s] (`[limits] max_settling_time_s`).
+/// Maximum settling time \[s\] (`[limits] max_settling_time_s`).
 pub fn max_settling_time() -> Range {
     MAX_SETTLING_TIME_S.si_range()
 }

@@ -46,11 +46,11 @@ pub struct DesignView {
     pub values: VariableKeys,
     /// Assist law.
     pub assist_law: String,
-    /// Capital cost [USD].
+    /// Capital cost \[USD\].
     pub capital_usd: f64,
     /// Annual fuel saved [t/yr].
     pub fuel_saved_t_per_yr: Spread,
-    /// NPV [USD].
+    /// NPV \[USD\].
     pub npv_usd: Spread,
     /// Mean profile net saving [-].
     pub net_saving_mean: f64,

@@ -27,7 +27,7 @@ pub struct Row {
     /// DR_max of the sample [-].
     #[serde(rename = "max_drag_reduction_frac")]
     pub dr_max: f64,
-    /// t_0 of the sample [m].
+    /// t_0 of the sample \[m\].
     #[serde(rename = "saturation_thickness_m")]
     pub t_0: f64,
     /// Factor on the profile hours [-].
@@ -42,12 +42,12 @@ pub struct Row {
     /// Profile net saving [-].
     #[serde(rename = "net_saving_frac")]
     pub net_saving: f64,
-    /// Hours per year with the ALS on [h].
+    /// Hours per year with the ALS on \[h\].
     #[serde(rename = "als_on_h_per_yr")]
     pub als_on_hours: f64,
-    /// Capital cost [USD].
+    /// Capital cost \[USD\].
     pub capital_usd: f64,
-    /// Net present value [USD].
+    /// Net present value \[USD\].
     pub npv_usd: f64,
     /// Whether the design's transient checks at the nominal inputs held every limit; null
     /// where none were run (not asked for, or the ALS never runs).

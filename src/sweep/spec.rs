@@ -45,7 +45,7 @@ pub enum DesignSet {
 pub enum Uncertain {
     /// `[als_drag] max_drag_reduction` DR_max [-] (MODEL.md §1.4.3).
     DrMax,
-    /// `[als_drag] saturation_thickness_m` t_0 [m] (MODEL.md §1.4.3).
+    /// `[als_drag] saturation_thickness_m` t_0 \[m\] (MODEL.md §1.4.3).
     T0,
     /// Factor on every bin's hours of the profile [-] (MODEL.md §4.4).
     HoursScale,
@@ -78,7 +78,7 @@ pub struct Vary {
 pub struct InputSample {
     /// DR_max [-].
     pub dr_max: f64,
-    /// t_0 [m].
+    /// t_0 \[m\].
     pub t_0: f64,
     /// Factor on the profile hours [-].
     pub hours_scale: f64,

@@ -101,22 +101,22 @@ pub struct LimitCheck {
 pub struct KeyFigures {
     /// Scenario name.
     pub scenario: String,
-    /// Lowest scavenge pressure on the evaluation window [Pa].
+    /// Lowest scavenge pressure on the evaluation window \[Pa\].
     #[serde(rename = "P_s_min_pa")]
     pub P_s_min: f64,
-    /// Highest scavenge pressure on the evaluation window [Pa] (meaningful for switch-off).
+    /// Highest scavenge pressure on the evaluation window \[Pa\] (meaningful for switch-off).
     #[serde(rename = "P_s_max_pa")]
     pub P_s_max: f64,
-    /// P_ref − P_s,min [Pa].
+    /// P_ref − P_s,min \[Pa\].
     #[serde(rename = "P_s_dip_pa")]
     pub P_s_dip: f64,
     /// Lowest air–fuel ratio [-].
     #[serde(rename = "AFR_min_nd")]
     pub AFR_min: f64,
-    /// Peak assist power [W].
+    /// Peak assist power \[W\].
     #[serde(rename = "W_as_peak_w")]
     pub W_as_peak: f64,
-    /// V_s(t_end) − V_s(0) [kn].
+    /// V_s(t_end) − V_s(0) \[kn\].
     pub dV_final_kn: f64,
     /// n(t_end) − n(0) [rev/s].
     #[serde(rename = "dn_final_rev_per_s")]
@@ -127,17 +127,17 @@ pub struct KeyFigures {
     /// max |n − n_ref|/n_MCR [-].
     #[serde(rename = "max_dn_rel_frac")]
     pub max_dn_rel: f64,
-    /// Settling time after the set-point change [s], against the steady state at the final set
+    /// Settling time after the set-point change \[s\], against the steady state at the final set
     /// points; `None` if the last sample of the window is still outside the band (or the valve
     /// saturated, or that steady state could not be solved).
     #[serde(rename = "t_settle_s")]
     pub t_settle: Option<f64>,
-    /// Scavenge pressure of the steady state at the window's final set points P_s,ss [Pa] (the
+    /// Scavenge pressure of the steady state at the window's final set points P_s,ss \[Pa\] (the
     /// settling target, MODEL.md §4.5); left out when the steady solver found none.
     #[serde(rename = "P_s_target_pa", skip_serializing_if = "Option::is_none")]
     pub P_s_target: Option<f64>,
     /// Longest time the valve stayed fully open while short of its set point (G_bp < 0.98 G_set),
-    /// counted from t_on + 10 s [s].
+    /// counted from t_on + 10 s \[s\].
     pub valve_saturated_s: f64,
     /// Right-hand-side evaluations (integrator + finite-difference Jacobians).
     #[serde(rename = "n_rhs_evaluations")]
@@ -169,7 +169,7 @@ pub(super) struct Window {
 /// lag, so u_v reaches 1 only asymptotically (0.999 is reached 6.9 τ_v after the command saturates).
 pub const VALVE_OPEN: f64 = 0.999;
 
-/// Grace time after t_on, and the longest time the valve may stay saturated [s] (§4.5).
+/// Grace time after t_on, and the longest time the valve may stay saturated \[s\] (§4.5).
 pub const VALVE_SATURATION_S: f64 = 10.0;
 
 /// Key figures of §4.5 on the 0.1 s grid, on the window from `window.t_change` [s] to the sample

@@ -28,12 +28,12 @@ pub use figures::{
 };
 use figures::{key_figures, Window};
 
-/// Output sampling interval [s] (§0.4).
+/// Output sampling interval \[s\] (§0.4).
 pub const OUTPUT_DT: f64 = 0.1;
 /// Relative tolerance of the integration (§0.4: ≤ 1e-6).
 pub const RTOL: f64 = 1e-6;
 
-/// Largest step size after a switch-off, on [t_off, t_end] [s] (elsewhere [`H_MAX`]).
+/// Largest step size after a switch-off, on [t_off, t_end] \[s\] (elsewhere [`H_MAX`]).
 ///
 /// Without ALS flow the pipe's acoustic modes are almost undamped: at the end of the shipped
 /// study's switch-off the least damped is ≈ −0.0014 ± 71.7j s⁻¹ (only laminar friction damps it;
@@ -52,7 +52,7 @@ pub const RTOL: f64 = 1e-6;
 /// the method's order, and its error on the slow hull and speed states is what the cap bounds.
 pub const H_MAX_OFF: f64 = 0.2;
 
-/// Largest step size before a switch-off [s].
+/// Largest step size before a switch-off \[s\].
 pub const H_MAX: f64 = 10.0;
 
 /// Fewest attempted steps the integrator is allowed in one segment (the cap of every segment
@@ -73,7 +73,7 @@ pub fn step_cap(duration: f64, h_max: f64) -> usize {
 
 /// Most samples of the stored (and written) series of a run: an hour of the 0.1 s output grid.
 /// The key figures are always taken on the full grid; only what is kept after them is thinned
-/// ([`stored`]).
+/// (`stored`).
 pub const MAX_STORED_SAMPLES: usize = 36_001;
 
 /// What to simulate (a study's `[[scenario]]`, or one built by the optimiser).
@@ -89,11 +89,11 @@ pub struct ScenarioSpec {
     pub speed: f64,
     /// Bleed fraction β while the ALS is on [-].
     pub beta: f64,
-    /// Switch-on time t_on [s].
+    /// Switch-on time t_on \[s\].
     pub t_on: f64,
-    /// Switch-off time t_off [s], if the scenario switches off again.
+    /// Switch-off time t_off \[s\], if the scenario switches off again.
     pub t_off: Option<f64>,
-    /// End time [s].
+    /// End time \[s\].
     pub t_end: f64,
 }
 
@@ -116,7 +116,7 @@ impl ScenarioSpec {
 /// Sampled time series of a run (one entry per 0.1 s).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Series {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
     /// Engine speed [rev/s].
     pub n: Vec<f64>,
@@ -124,19 +124,19 @@ pub struct Series {
     pub n_ref: Vec<f64>,
     /// Ship speed [m/s].
     pub v_s: Vec<f64>,
-    /// Scavenge pressure [Pa].
+    /// Scavenge pressure \[Pa\].
     pub p_s: Vec<f64>,
-    /// Exhaust receiver pressure [Pa].
+    /// Exhaust receiver pressure \[Pa\].
     pub p_exh: Vec<f64>,
-    /// Exhaust receiver temperature [K].
+    /// Exhaust receiver temperature \[K\].
     pub t_exh: Vec<f64>,
-    /// Compressor power [W].
+    /// Compressor power \[W\].
     pub w_c: Vec<f64>,
-    /// Turbine power [W].
+    /// Turbine power \[W\].
     pub w_t: Vec<f64>,
-    /// Assist power [W].
+    /// Assist power \[W\].
     pub w_as: Vec<f64>,
-    /// Blower shaft power W_bl [W] (MODEL.md §7.2; 0 when the bleed supplies the air).
+    /// Blower shaft power W_bl \[W\] (MODEL.md §7.2; 0 when the bleed supplies the air).
     pub w_bl: Vec<f64>,
     /// Fuel rack [-].
     pub f_p: Vec<f64>,
@@ -155,9 +155,9 @@ pub struct Series {
     pub g_set: Vec<f64>,
     /// Air into the sea [kg/s].
     pub g_inj: Vec<f64>,
-    /// Air-layer thickness [m].
+    /// Air-layer thickness \[m\].
     pub t_a: Vec<f64>,
-    /// Brake power [W].
+    /// Brake power \[W\].
     pub p_b: Vec<f64>,
 }
 
@@ -264,7 +264,7 @@ pub enum TransientError {
     },
 }
 
-/// Longest scenario [s]: the 0.1 s output grid is kept in memory.
+/// Longest scenario \[s\]: the 0.1 s output grid is kept in memory.
 pub const MAX_T_END: f64 = 86_400.0;
 
 /// Cost of one integrator step [core-seconds]: fixed part and part per pipe node (the Radau IIA

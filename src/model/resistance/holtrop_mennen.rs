@@ -18,7 +18,7 @@
 pub use crate::params::resistance::{HmHull, Variant};
 use crate::params::Environment;
 
-/// Mean draft T = (T_F + T_A)/2 [m].
+/// Mean draft T = (T_F + T_A)/2 \[m\].
 pub fn mean_draft(h: &HmHull) -> f64 {
     0.5 * (h.t_f + h.t_a)
 }
@@ -33,7 +33,7 @@ pub fn prismatic_coefficient(h: &HmHull) -> f64 {
     block_coefficient(h) / h.c_m
 }
 
-/// Length of run L_R = L (1 − C_P + 0.06 C_P lcb/(4 C_P − 1)) [m], HM82 (3).
+/// Length of run L_R = L (1 − C_P + 0.06 C_P lcb/(4 C_P − 1)) \[m\], HM82 (3).
 pub fn length_of_run(h: &HmHull) -> f64 {
     let cp = prismatic_coefficient(h);
     h.l_wl * (1.0 - cp + 0.06 * cp * h.lcb_pct / (4.0 * cp - 1.0))
@@ -41,7 +41,7 @@ pub fn length_of_run(h: &HmHull) -> f64 {
 
 /// Wetted surface of the bare hull, HM82 (11):
 /// S = L (2T + B) √C_M (0.453 + 0.4425 C_B − 0.2862 C_M − 0.003467 B/T + 0.3696 C_WP)
-/// + 2.38 A_BT/C_B [m²]. `h.wetted` is not used.
+/// + 2.38 A_BT/C_B \[m²\]. `h.wetted` is not used.
 pub fn wetted_surface_estimate(h: &HmHull) -> f64 {
     let t = mean_draft(h);
     let cb = block_coefficient(h);
@@ -54,7 +54,7 @@ pub fn wetted_surface_estimate(h: &HmHull) -> f64 {
 
 /// Half angle of entrance, HM82 (12):
 /// i_E = 1 + 89 exp{−(L/B)^0.80856 (1 − C_WP)^0.30484 (1 − C_P − 0.0225 lcb)^0.6367
-/// (L_R/B)^0.34574 (100 ∇/L³)^0.16302} [deg]. `h.i_e_deg` is not used.
+/// (L_R/B)^0.34574 (100 ∇/L³)^0.16302} \[deg\]. `h.i_e_deg` is not used.
 pub fn entrance_angle_estimate(h: &HmHull) -> f64 {
     let cp = prismatic_coefficient(h);
     let e = (h.l_wl / h.beam).powf(0.80856)
@@ -339,20 +339,20 @@ pub struct HmResistance {
     pub c_f: f64,
     /// Form factor 1 + k₁ [-].
     pub one_plus_k1: f64,
-    /// Frictional resistance of the bare hull R_F = ½ ρ V² S C_F [N].
+    /// Frictional resistance of the bare hull R_F = ½ ρ V² S C_F \[N\].
     pub r_f: f64,
-    /// Appendage resistance R_APP = ½ ρ V² S_APP (1 + k₂) C_F [N], HM82 (2).
+    /// Appendage resistance R_APP = ½ ρ V² S_APP (1 + k₂) C_F \[N\], HM82 (2).
     pub r_app: f64,
-    /// Wave resistance R_W [N].
+    /// Wave resistance R_W \[N\].
     pub r_w: f64,
-    /// Bulb resistance R_B [N].
+    /// Bulb resistance R_B \[N\].
     pub r_b: f64,
-    /// Transom resistance R_TR [N].
+    /// Transom resistance R_TR \[N\].
     pub r_tr: f64,
-    /// Correlation resistance R_A = ½ ρ V² (S + S_APP) C_A [N]: both papers' worked examples
+    /// Correlation resistance R_A = ½ ρ V² (S + S_APP) C_A \[N\]: both papers' worked examples
     /// apply C_A to the appendages' area too.
     pub r_a: f64,
-    /// R_total = R_F (1 + k₁) + R_APP + R_W + R_B + R_TR + R_A [N], HM82 (1).
+    /// R_total = R_F (1 + k₁) + R_APP + R_W + R_B + R_TR + R_A \[N\], HM82 (1).
     pub r_total: f64,
 }
 
@@ -393,7 +393,7 @@ pub struct PropulsionFactors {
     pub eta_r: f64,
 }
 
-/// HM82 single-screw propulsion factors of `h` with a propeller of diameter `d_p` [m] and
+/// HM82 single-screw propulsion factors of `h` with a propeller of diameter `d_p` \[m\] and
 /// expanded area ratio `ear` [-], the wake at ship speed `speed` [m/s]:
 ///
 /// w = c₉ C_V (L/T_A)(0.0661875 + 1.21756 c₁₁ C_V/(1 − C_P1)) + 0.24558 √(B/(L (1 − C_P1)))

@@ -18,21 +18,21 @@ pub struct Breakdown {
     pub c_f: f64,
     /// Form factor 1 + k₁ [-] (1 + k of §1.4.1; 0 for a table).
     pub one_plus_k1: f64,
-    /// Flat-plate friction of the bare hull R_F = ½ ρ_w S V² C_F [N] (the air layer acts on it).
+    /// Flat-plate friction of the bare hull R_F = ½ ρ_w S V² C_F \[N\] (the air layer acts on it).
     pub r_f: f64,
-    /// Wave (residual) resistance R_W [N].
+    /// Wave (residual) resistance R_W \[N\].
     pub r_w: f64,
-    /// Appendage resistance R_APP [N].
+    /// Appendage resistance R_APP \[N\].
     pub r_app: f64,
-    /// Bulb resistance R_B [N].
+    /// Bulb resistance R_B \[N\].
     pub r_b: f64,
-    /// Transom resistance R_TR [N].
+    /// Transom resistance R_TR \[N\].
     pub r_tr: f64,
-    /// Correlation resistance R_A [N].
+    /// Correlation resistance R_A \[N\].
     pub r_a: f64,
-    /// Wind resistance R_wind = ½ ρ_air C_DA A_T V² [N].
+    /// Wind resistance R_wind = ½ ρ_air C_DA A_T V² \[N\].
     pub r_wind: f64,
-    /// Total calm-water resistance of the method R_total [N] (for a table: its interpolant,
+    /// Total calm-water resistance of the method R_total \[N\] (for a table: its interpolant,
     /// §7.1).
     pub r_total: f64,
 }

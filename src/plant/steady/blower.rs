@@ -52,11 +52,11 @@ pub struct BlowerPoint {
     pub beta_bl: f64,
     /// Flow set point β_bl G_nom [kg/s].
     pub G_set: f64,
-    /// Blower outlet pressure P_bl [Pa].
+    /// Blower outlet pressure P_bl \[Pa\].
     pub P_bl: f64,
     /// Blower pressure ratio P_bl/P_a [-].
     pub pressure_ratio: f64,
-    /// Blower shaft power W_bl [W].
+    /// Blower shaft power W_bl \[W\].
     pub W_bl: f64,
     /// The rating binds: the blower delivers the largest G with W_bl(G) = W_bl,max < the set
     /// point (still feasible).

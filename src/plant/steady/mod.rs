@@ -64,11 +64,11 @@ pub const V_BRACKET: (f64, f64) = (0.5, 12.0);
 pub struct EngineState {
     /// Fuel rack F_p [-].
     pub f_p: f64,
-    /// Scavenge pressure P_s [Pa].
+    /// Scavenge pressure P_s \[Pa\].
     pub p_s: f64,
-    /// Exhaust receiver pressure P_exh [Pa].
+    /// Exhaust receiver pressure P_exh \[Pa\].
     pub p_exh: f64,
-    /// Assist power W_as [W].
+    /// Assist power W_as \[W\].
     pub w_as: f64,
 }
 
@@ -441,7 +441,7 @@ fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balance
     Ok((x, state, sig, sol.iterations))
 }
 
-/// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` [W], without
+/// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` \[W\], without
 /// ALS bleed or assist (§1.12 step 2 with Q_req = P_B/(2π n) in place of the propeller torque):
 /// the same residuals, Jacobian and Newton as [`solve_point`], started from the §1.12 guess or
 /// `warm`. Returns the unknowns and the plant's signals there (G_a, G_f, P_exh, cylinder process);

@@ -32,7 +32,7 @@ pub struct SteadyPoint {
     pub G_als: f64,
     /// Ship speed [m/s].
     pub V_s: f64,
-    /// Ship speed [kn].
+    /// Ship speed \[kn\].
     pub V_kn: f64,
     /// Engine speed [rev/s].
     pub n_e: f64,
@@ -44,31 +44,31 @@ pub struct SteadyPoint {
     pub K_T: f64,
     /// Torque coefficient [-].
     pub K_Q: f64,
-    /// Thrust [N].
+    /// Thrust \[N\].
     pub T_p: f64,
     /// Propeller torque [N m].
     pub Q_p: f64,
-    /// Resistance (P19) [N].
+    /// Resistance (P19) \[N\].
     pub R_t: f64,
     /// Resistance ratio (P9) [-].
     pub C_r: f64,
-    /// Air-layer thickness (P6) [m].
+    /// Air-layer thickness (P6) \[m\].
     pub t_a: f64,
     /// Engine torque [N m].
     pub Q_e: f64,
-    /// Brake power [W].
+    /// Brake power \[W\].
     pub P_B: f64,
     /// P_B/P_MCR [-].
     pub load: f64,
     /// Fuel rack [-].
     pub F_p: f64,
-    /// Scavenge receiver pressure [Pa].
+    /// Scavenge receiver pressure \[Pa\].
     pub P_s: f64,
-    /// Compressor outlet pressure [Pa].
+    /// Compressor outlet pressure \[Pa\].
     pub P_c: f64,
-    /// Exhaust receiver pressure [Pa].
+    /// Exhaust receiver pressure \[Pa\].
     pub P_exh: f64,
-    /// Exhaust receiver temperature [K].
+    /// Exhaust receiver temperature \[K\].
     pub T_exh: f64,
     /// Cylinder air flow [kg/s].
     pub G_a: f64,
@@ -82,17 +82,17 @@ pub struct SteadyPoint {
     pub AFR: f64,
     /// Relative thermal efficiency [-].
     pub eta_c: f64,
-    /// Indicated mean effective pressure [Pa].
+    /// Indicated mean effective pressure \[Pa\].
     pub IMEP: f64,
-    /// Friction mean effective pressure [Pa].
+    /// Friction mean effective pressure \[Pa\].
     pub FMEP: f64,
-    /// Turbine power [W].
+    /// Turbine power \[W\].
     pub W_T: f64,
-    /// Compressor power [W].
+    /// Compressor power \[W\].
     pub W_c: f64,
-    /// Assist power, mechanical [W].
+    /// Assist power, mechanical \[W\].
     pub W_as: f64,
-    /// Assist power, electrical [W].
+    /// Assist power, electrical \[W\].
     pub W_el: f64,
     /// Main-engine SFOC [g/kWh].
     pub SFOC: f64,
@@ -100,11 +100,11 @@ pub struct SteadyPoint {
     pub G_gen: f64,
     /// G_f + G_gen [kg/s].
     pub FOC_total: f64,
-    /// Hydrostatic back pressure [Pa].
+    /// Hydrostatic back pressure \[Pa\].
     pub P_out: f64,
-    /// Pipe outlet node pressure [Pa].
+    /// Pipe outlet node pressure \[Pa\].
     pub P_N: f64,
-    /// Valve outlet (first pipe node) pressure [Pa].
+    /// Valve outlet (first pipe node) pressure \[Pa\].
     pub P_bp: f64,
     /// Required valve opening [-]; `None` (JSON null, "∞" in §4.1) when no opening can pass the
     /// flow; above 1 when the valve is too small.
@@ -113,7 +113,7 @@ pub struct SteadyPoint {
     pub u_pipe_max: f64,
     /// Net fuel saving against the β = 0 baseline (§4.2; per distance in mode N) [-].
     pub net_saving: f64,
-    /// Reference scavenge pressure of the assist law (baseline P_s) [Pa].
+    /// Reference scavenge pressure of the assist law (baseline P_s) \[Pa\].
     pub P_ref: f64,
     /// All §4.3 constraints hold.
     pub feasible: bool,

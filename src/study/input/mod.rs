@@ -20,7 +20,7 @@ pub use check::Checker;
 pub use parse::{deserialize, CountLimit};
 pub use read::{read_text, MAX_PROFILE_BYTES, MAX_STUDY_BYTES};
 
-/// Longest key or value text quoted in an error message [characters]; longer ones are cut and
+/// Longest key or value text quoted in an error message \[characters\]; longer ones are cut and
 /// end in `…`.
 pub const MAX_QUOTED_CHARS: usize = 80;
 
@@ -121,7 +121,7 @@ pub fn truncate(s: &str) -> String {
     }
 }
 
-/// Longest identifier ([`Checker::identifier`]) [characters].
+/// Longest identifier ([`Checker::identifier`]) \[characters\].
 pub const MAX_IDENTIFIER_CHARS: usize = 64;
 
 /// 1-based line number of `byte_offset` in `text` (offsets past the end give the last line).

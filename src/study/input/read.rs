@@ -4,11 +4,11 @@ use std::path::Path;
 
 use super::{line_of, InputError};
 
-/// Largest study file read [bytes] (16 MiB): the shipped study is 14 kB; the cap only stops a
+/// Largest study file read \[bytes\] (16 MiB): the shipped study is 14 kB; the cap only stops a
 /// device, a growing file or a mistaken argument from exhausting memory.
 pub const MAX_STUDY_BYTES: u64 = 16 * 1024 * 1024;
 
-/// Largest voyage-profile file read [bytes] (4 MiB): 10,000 bins (the profile limit) of three
+/// Largest voyage-profile file read \[bytes\] (4 MiB): 10,000 bins (the profile limit) of three
 /// numbers each, written as `12.3456789, ` (at most ~20 bytes per number) take about 0.6 MB;
 /// the rest leaves room for comments.
 pub const MAX_PROFILE_BYTES: u64 = 4 * 1024 * 1024;
