@@ -380,7 +380,8 @@ fn transient_figures_carry_their_scenarios() {
     assert!(engine.contains("droop (on_n_droop)") && engine.contains("astatic (on_n_astatic)"));
     assert!(engine.contains("set point n_ref"));
     // Every limit is drawn in its panel or named off scale, with its value and unit; the binding
-    // transient limit (the scavenge dip, P_s ≥ P_ref − ΔP_s,max,tr) is one of them; the settling
+    // transient limit (the scavenge dip, P_s ≥ P_ref − ΔP_s,max,tr) is one of them, beside the
+    // steady deficit limit the settled pressure must keep (P_ref − ΔP_s,max); the settling
     // band and deadline of §4.5 are drawn on the scavenge pressure, after switch-on and -off.
     for set in [on, off] {
         for (kind, limits) in [
@@ -391,6 +392,7 @@ fn transient_figures_carry_their_scenarios() {
                     "lower limit AFR_min,tr = 22",
                     "upper limit T_exh,max = 450 °C",
                     "lower limit P_ref − ΔP_s,max,tr = ",
+                    "steady limit P_ref − ΔP_s,max = ",
                 ][..],
             ),
         ] {

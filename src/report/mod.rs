@@ -24,6 +24,7 @@ pub mod ship_section;
 pub mod supply_section;
 pub mod table;
 pub mod transient_report;
+pub mod transient_table;
 pub mod uncertainty_figures;
 pub mod uncertainty_section;
 

@@ -1,99 +1,16 @@
-//! Outputs of transient runs (MODEL.md §4.5): time series (CSV + Parquet, units in the column
-//! names), key figures (JSON) and figures in the manner of the paper's Figs. 12–14 — constant
-//! engine speed (mode N) in the upper row, constant ship speed (mode V) in the lower, droop and
-//! astatic overlaid.
+//! Figures of transient runs (MODEL.md §4.5) in the manner of the paper's Figs. 12–14 —
+//! constant engine speed (mode N) in the upper row, constant ship speed (mode V) in the lower,
+//! droop and astatic overlaid. The runs' tables are [`super::transient_table`]'s.
 
 use std::path::Path;
 
-use serde::Serialize;
-
-use super::atomic::{json_text, write_atomic, OutputError};
+use super::atomic::OutputError;
 use super::figure::{render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke};
-use super::table::{frame_of, write_table_with_metadata};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::params::Plant;
 use crate::transient::{Run, TransientLimit};
 use crate::units::mps_to_kn;
-
-/// One sample of a run's `<scenario>_series` table, units in the column names.
-#[derive(Serialize, Default)]
-struct SeriesRow {
-    t_s: f64,
-    n_rpm: f64,
-    n_ref_rpm: f64,
-    #[serde(rename = "V_s_kn")]
-    v_s_kn: f64,
-    #[serde(rename = "P_s_pa")]
-    p_s_pa: f64,
-    #[serde(rename = "P_exh_pa")]
-    p_exh_pa: f64,
-    #[serde(rename = "T_exh_k")]
-    t_exh_k: f64,
-    #[serde(rename = "W_c_w")]
-    w_c_w: f64,
-    #[serde(rename = "W_T_w")]
-    w_t_w: f64,
-    #[serde(rename = "W_as_w")]
-    w_as_w: f64,
-    #[serde(rename = "W_bl_w")]
-    w_bl_w: f64,
-    #[serde(rename = "F_p_nd")]
-    f_p_nd: f64,
-    #[serde(rename = "G_f_kg_per_s")]
-    g_f_kg_per_s: f64,
-    #[serde(rename = "G_a_kg_per_s")]
-    g_a_kg_per_s: f64,
-    #[serde(rename = "AFR_nd")]
-    afr_nd: f64,
-    u_v_frac: f64,
-    #[serde(rename = "G_bp_kg_per_s")]
-    g_bp_kg_per_s: f64,
-    #[serde(rename = "G_set_kg_per_s")]
-    g_set_kg_per_s: f64,
-    #[serde(rename = "G_inj_kg_per_s")]
-    g_inj_kg_per_s: f64,
-    t_a_m: f64,
-    #[serde(rename = "P_B_w")]
-    p_b_w: f64,
-}
-
-/// Writes `dir/<scenario>_series.{csv,parquet}` (the Parquet file with the key-value metadata
-/// `meta`, the run's provenance) and `dir/<scenario>_figures.json`.
-pub fn write_run(run: &Run, dir: &Path, meta: &[(String, String)]) -> Result<(), OutputError> {
-    let s = &run.series;
-    let rows: Vec<SeriesRow> = (0..s.t.len())
-        .map(|i| SeriesRow {
-            t_s: s.t[i],
-            n_rpm: s.n[i] * 60.0,
-            n_ref_rpm: s.n_ref[i] * 60.0,
-            v_s_kn: mps_to_kn(s.v_s[i]),
-            p_s_pa: s.p_s[i],
-            p_exh_pa: s.p_exh[i],
-            t_exh_k: s.t_exh[i],
-            w_c_w: s.w_c[i],
-            w_t_w: s.w_t[i],
-            w_as_w: s.w_as[i],
-            w_bl_w: s.w_bl[i],
-            f_p_nd: s.f_p[i],
-            g_f_kg_per_s: s.g_f[i],
-            g_a_kg_per_s: s.g_a[i],
-            afr_nd: s.afr[i],
-            u_v_frac: s.u_v[i],
-            g_bp_kg_per_s: s.g_bp[i],
-            g_set_kg_per_s: s.g_set[i],
-            g_inj_kg_per_s: s.g_inj[i],
-            t_a_m: s.t_a[i],
-            p_b_w: s.p_b[i],
-        })
-        .collect();
-    let mut df = frame_of(&rows)?;
-    let name = &run.spec.name;
-    write_table_with_metadata(&mut df, dir, &format!("{name}_series"), meta)?;
-    let path = dir.join(format!("{name}_figures.json"));
-    let json = json_text(&path, &run.figures)?;
-    write_atomic(&path, json.as_bytes()).map_err(|source| OutputError::Io { path, source })
-}
 
 /// What the figures of a set of runs say about them beyond the runs themselves: the loading
 /// condition of each scenario, the design and the plant's limits drawn as bands.
@@ -119,6 +36,8 @@ pub struct SetInfo {
     pub t_exh_max_c: f64,
     /// Largest transient scavenge-pressure dip ΔP_s,max,tr \[bar\] (MODEL.md §4.5).
     pub dps_max_tr_bar: f64,
+    /// Largest steady scavenge-pressure deficit ΔP_s,max \[bar\] (MODEL.md §4.3).
+    pub dps_max_bar: f64,
     /// Longest settling time t_settle,max \[s\] (MODEL.md §4.5).
     pub t_settle_max: f64,
 }
@@ -139,6 +58,7 @@ impl SetInfo {
             afr_min_tr: plant.limits.afr_min_tr,
             t_exh_max_c: plant.limits.t_exh_max - 273.15,
             dps_max_tr_bar: plant.limits.dps_max_tr / 1e5,
+            dps_max_bar: plant.limits.dps_max / 1e5,
             t_settle_max: plant.limits.t_settle_max,
         }
     }
@@ -178,6 +98,10 @@ enum Limit {
     Lower(f64, &'static str),
     /// The engine-speed band n_ref(0) ± dn_max_tr·n_MCR (mode N only).
     SpeedBand,
+    /// The scavenge-pressure limits below P_ref = P_s(0) \[bar\]: the transient dip
+    /// P_ref − ΔP_s,max,tr (§4.5) and the steady deficit P_ref − ΔP_s,max (§4.3, which the
+    /// settled pressure must keep).
+    Scavenge,
 }
 
 /// A set point of a quantity, drawn as a thin dashed line.
@@ -301,47 +225,74 @@ fn limit_series(
     data: &[Series],
     note: &mut Vec<String>,
 ) -> Vec<Series> {
-    let lines: Vec<(String, Draw, f64)> = match limit {
+    let grey = Colour::Palette(7);
+    let lines: Vec<(String, Draw, f64, Colour)> = match limit {
         Limit::None => Vec::new(),
         Limit::Upper(v, name) => vec![(
             format!("upper limit {name} = {}", with_unit(v, unit)),
             Draw::UpperLimit,
             v,
+            grey,
         )],
         Limit::Lower(v, name) => vec![(
             format!("lower limit {name} = {}", with_unit(v, unit)),
             Draw::LowerLimit,
             v,
+            grey,
         )],
         Limit::SpeedBand => match runs.first().and_then(|r| r.series.n_ref.first()) {
             Some(&n0) => {
                 let d = info.dn_max_tr * info.n_mcr_rpm;
                 let n = 60.0 * n0;
                 vec![
-                    (format!("n_ref ± {d:.2} 1/min"), Draw::UpperLimit, n + d),
-                    (String::new(), Draw::LowerLimit, n - d),
+                    (
+                        format!("n_ref ± {d:.2} 1/min"),
+                        Draw::UpperLimit,
+                        n + d,
+                        grey,
+                    ),
+                    (String::new(), Draw::LowerLimit, n - d, grey),
+                ]
+            }
+            None => Vec::new(),
+        },
+        Limit::Scavenge => match runs.first().and_then(|r| r.series.p_s.first()) {
+            Some(&p_ref) => {
+                let (tr, st) = (
+                    p_ref / 1e5 - info.dps_max_tr_bar,
+                    p_ref / 1e5 - info.dps_max_bar,
+                );
+                vec![
+                    (
+                        format!("lower limit P_ref − ΔP_s,max,tr = {}", with_unit(tr, unit)),
+                        Draw::LowerLimit,
+                        tr,
+                        grey,
+                    ),
+                    (
+                        format!("steady limit P_ref − ΔP_s,max = {}", with_unit(st, unit)),
+                        Draw::LowerLimit,
+                        st,
+                        // Brown: apart from the grey limits and the purple switch-off line.
+                        Colour::Palette(5),
+                    ),
                 ]
             }
             None => Vec::new(),
         },
     };
+    let band = matches!(limit, Limit::SpeedBand);
     let Some((lo, hi)) = data_extent(data) else {
         return Vec::new();
     };
     let reach = hi - lo;
     let shown = |v: f64| v >= lo - reach && v <= hi + reach;
     // A band (n_ref ± Δn) off scale on both sides is named as such, not as above.
-    let band_hidden = lines.len() == 2 && lines.iter().all(|l| !shown(l.2));
+    let band_hidden = band && lines.iter().all(|l| !shown(l.2));
     let mut out = Vec::new();
-    for (label, draw, v) in lines {
+    for (label, draw, v, colour) in lines {
         if shown(v) {
-            out.push(reference(
-                label,
-                vec![0.0],
-                vec![v],
-                draw,
-                Colour::Palette(7),
-            ));
+            out.push(reference(label, vec![0.0], vec![v], draw, colour));
         } else if !label.is_empty() {
             let side = match (band_hidden, v > hi) {
                 (true, _) => "above and below",
@@ -758,12 +709,7 @@ fn quantity_sets() -> [Vec<Quantity>; 4] {
             Quantity {
                 label: "scavenge pressure P_s [bar]",
                 get: |r| r.series.p_s.iter().map(|p| p / 1e5).collect(),
-                limit: |i, runs| match runs.first().and_then(|r| r.series.p_s.first()) {
-                    Some(&p_ref) => {
-                        Limit::Lower(p_ref / 1e5 - i.dps_max_tr_bar, "P_ref − ΔP_s,max,tr")
-                    }
-                    None => Limit::None,
-                },
+                limit: |_, _| Limit::Scavenge,
                 set_point: SetPoint::SettlingTarget,
             },
             Quantity {
