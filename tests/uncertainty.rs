@@ -213,10 +213,25 @@ fn robust_optimum_beats_a_brute_force_grid_and_ignores_the_seed() {
 #[test]
 fn pruned_robust_search_gives_the_exhaustive_result() {
     let s = two_variable_study();
-    let p = sample_profile(&s);
-    let set = SampleSet::build(&s, &p).unwrap().unwrap();
-    let fast = optimise_on(&s, &p, &|_| {}, Some(set.clone())).unwrap();
-    let slow = optimise_on(&s, &p, &|_| {}, Some(set.exhaustive())).unwrap();
+    pruned_equals_exhaustive(&s);
+}
+
+/// The same for the P20 of the NPV: with 16 samples h = 15 × 0.2 = 3 is whole, so the quantile
+/// is an order statistic itself (the other branch of the bound).
+#[test]
+fn pruned_robust_search_of_an_npv_order_statistic_gives_the_exhaustive_result() {
+    let mut s = two_variable_study();
+    s.optimiser.quantity = Objective::NetPresentValue;
+    s.optimiser.quantile = 0.2;
+    pruned_equals_exhaustive(&s);
+}
+
+/// Runs the robust search of `s` pruned and exhaustive and compares them (see above).
+fn pruned_equals_exhaustive(s: &Study) {
+    let p = sample_profile(s);
+    let set = SampleSet::build(s, &p).unwrap().unwrap();
+    let fast = optimise_on(s, &p, &|_| {}, Some(set.clone())).unwrap();
+    let slow = optimise_on(s, &p, &|_| {}, Some(set.exhaustive())).unwrap();
     assert_eq!(fast.best, slow.best);
     assert_eq!(fast.best_eval, slow.best_eval);
     assert_eq!(fast.searches, slow.searches);
