@@ -166,7 +166,18 @@ fn optimise_report_figures() {
             .unwrap();
         assert!(svg(&dir, start_map).contains("start design"));
     }
-    assert!(svg(&dir, "saving_by_supply").contains("hybrid optimum: ALS on (achieved)"));
+    let by_supply = svg(&dir, "saving_by_supply");
+    assert!(by_supply.contains("hybrid optimum: ALS on (achieved)"));
+    // Its title names each supply's own optimum (the curves are different designs).
+    let t = texts(&by_supply);
+    for start in ["bleed: droop law", "blower, ", "hybrid, droop law"] {
+        assert!(
+            t.iter()
+                .take(6)
+                .any(|(_, s)| s.starts_with(&subscripted(start))),
+            "saving_by_supply: no title line {start:?}"
+        );
+    }
 
     for stem in ["pareto", "pareto_capital"] {
         let text = svg(&dir, stem);

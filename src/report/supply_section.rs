@@ -8,7 +8,7 @@ use std::path::Path;
 use serde_json::{json, Value};
 
 use super::atomic::OutputError;
-use super::evaluation_figures::{condition_names, saving_figure, saving_series};
+use super::evaluation_figures::{condition_names, design_tag, saving_figure, saving_series};
 use super::figure::{render, Colour, Figure, Marker, Panel, Series};
 use crate::evaluate::BinResult;
 use crate::model::blower::AirSupply;
@@ -289,12 +289,30 @@ pub fn saving_by_supply(
             panel
         })
         .collect();
+    // Each curve is a different design, sized for the whole profile: say which, so that a
+    // crossing (one supply's optimum better in some bins, another's in others) is read as such.
+    let designs: Vec<String> = outcome
+        .supplies
+        .iter()
+        .map(|s| {
+            // The tag names the blower and the hybrid itself, not the bleed.
+            let tag = design_tag(&s.best.design);
+            if tag.starts_with(s.supply.name()) {
+                tag
+            } else {
+                format!("{}: {tag}", s.supply)
+            }
+        })
+        .collect();
     render(
         &Figure {
-            title: "Net fuel saving per speed bin at each air supply's optimum".into(),
+            title: format!(
+                "Net fuel saving per speed bin at each air supply's optimum\neach curve is its supply's own optimum, sized for the whole profile (so the curves may cross):\n{}",
+                designs.join("\n")
+            ),
             layout: (panels.len().max(1), 1),
             panels,
-            size: (1300, 500 * names.len().max(1) as u32 + 100),
+            size: (1300, 500 * names.len().max(1) as u32 + 100 + 30 * designs.len() as u32),
         },
         dir,
         "saving_by_supply",
