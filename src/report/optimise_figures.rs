@@ -331,8 +331,26 @@ fn map_title(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> String {
     } else {
         ""
     };
+    // A ★ on an edge of the map that is a bound of its variable's domain says so.
+    let bounds: Vec<String> = [g.x_var, g.y_var]
+        .iter()
+        .filter(|_| optimum)
+        .filter_map(|&v| {
+            let key = VARIABLES[v].key;
+            outcome.bound_active.iter().find_map(|b| {
+                let side = b.strip_prefix(key)?.trim();
+                let side = side.strip_prefix('(')?.strip_suffix(')')?;
+                Some(format!("★ on the {side} bound of {}", SYMBOLS[v].0))
+            })
+        })
+        .collect();
+    let bound_note = if bounds.is_empty() {
+        String::new()
+    } else {
+        format!("; {}", bounds.join(", "))
+    };
     format!(
-        "Design map, {group}{}; steady evaluation{held}{own}{rating_note}",
+        "Design map, {group}{}; steady evaluation{held}{own}{rating_note}{bound_note}",
         if optimum { " (optimum's search)" } else { "" }
     )
 }
