@@ -69,6 +69,9 @@ impl Plot for BarChart {
         let xa = Axis::categories(&self.categories);
         let gw = self.slot_width();
         let bar = |i: usize, g: usize, v: f64| self.bar_rect(i, g, v, gw);
+        // A bar and its value label (above a positive bar, below a negative one) are obstacles
+        // of the legend alike.
+        let label_px = (TICK_PX * s + 4.0 * s).ceil() as i32;
         let bars = |chart: &Chart<'_, DB>| Obstacles {
             data: self
                 .groups
@@ -79,9 +82,16 @@ impl Plot for BarChart {
                         .iter()
                         .enumerate()
                         .filter(|(_, v)| v.is_finite())
-                        .map(move |(i, &v)| bar(i, g, v))
+                        .map(move |(i, &v)| (bar(i, g, v), v))
                 })
-                .map(|[a, b]| pix_rect(chart, a, b))
+                .map(|([a, b], v)| {
+                    let (x0, y0, x1, y1) = pix_rect(chart, a, b);
+                    if v < 0.0 {
+                        (x0, y0, x1, y1 + label_px)
+                    } else {
+                        (x0, y0 - label_px, x1, y1)
+                    }
+                })
                 .collect(),
             references: Vec::new(),
         };
