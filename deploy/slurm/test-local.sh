@@ -17,7 +17,8 @@
 #   logs are printed when something failed. Nothing is written into the repository.
 # * Exit status: 0 passed; 1 failed; 77 cannot run here (Slurm missing and no apt-get or not root).
 #
-# The release binary is target/release/airlube (built with `cargo build --release` if missing).
+# The release binary is target/release/airlube, or under CARGO_TARGET_DIR when that is set (built
+# with `cargo build --release` if missing).
 set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -74,7 +75,11 @@ if missing; then
   if missing; then say "slurm-wlm and munge were installed but a command is still missing"; exit 1; fi
 fi
 
-bin="$repo/target/release/airlube"
+# Cargo's target folder: CARGO_TARGET_DIR when set (relative to the clone if relative), else
+# the clone's target/.
+target="${CARGO_TARGET_DIR:-target}"
+case "$target" in /*) ;; *) target="$repo/$target" ;; esac
+bin="$target/release/airlube"
 if [ ! -x "$bin" ]; then
   say "building the release binary"
   (cd "$repo" && cargo build --release --quiet)
@@ -155,7 +160,7 @@ done
 say "cluster up: $(sinfo --version), $(munged --version 2>&1 | awk '{print $1}'), node $host, ports $ctld_port/$((ctld_port + 1))"
 
 # --- the shipped job array, 3 tasks -----------------------------------------------------------
-export PATH="$repo/target/release:$PATH" OUT_ROOT="$tmp/out/sharded" AIRLUBE_SHARDS=3
+export PATH="$target/release:$PATH" OUT_ROOT="$tmp/out/sharded" AIRLUBE_SHARDS=3
 start=$(date +%s)
 jid=$(sbatch --parsable --array=0-2 --chdir="$repo" \
   --output="$tmp/jobs/airlube-sweep-%A_%a.out" "$repo/deploy/slurm/sweep.sbatch")
