@@ -30,6 +30,9 @@
 //! * 9 — [`cli`]: the command line.
 
 #![warn(missing_docs)]
+// A failure is an error value, never a panic: no `unwrap`/`expect` outside tests (clippy.toml
+// allows them in `#[cfg(test)]` code).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 
 pub mod calibrate;
 pub mod cii;

@@ -189,7 +189,9 @@ pub struct DynamicPlant<'a> {
     pub ship: &'a Ship<'a>,
     /// Set points of this segment.
     pub set: SetPoints,
-    pattern: JacobianPattern,
+    /// Sparsity of ∂f/∂y ([`sparsity`]); `None` only if it could not be built, and then the
+    /// integrator uses a dense Jacobian.
+    pattern: Option<JacobianPattern>,
     /// The dedicated blower supplies the air (§7.2) instead of the bleed valve.
     blower: bool,
 }
@@ -428,8 +430,9 @@ pub fn blower_index(ship: &Ship) -> usize {
 /// and Q_{N−1} (air layer); pipe node i couples to its neighbouring segments, segment j to its two
 /// nodes (the last one through the injector), node 1 to the valve's P_s and u_v (and to the
 /// blower's flow G_bl, which sees only itself, when `blower`). The pipe is the pattern's band
-/// (tridiagonal), the lumped states its dense core.
-fn sparsity(ship: &Ship, dim: usize, blower: bool) -> JacobianPattern {
+/// (tridiagonal), the lumped states its dense core. `None` if an index fell outside the state
+/// (it cannot: every index is built from the state layout).
+fn sparsity(ship: &Ship, dim: usize, blower: bool) -> Option<JacobianPattern> {
     let m = ship.plant.air.nodes - 1;
     let p = |i: usize| PIPE_START + i;
     let q = |j: usize| PIPE_START + m + j;
@@ -472,7 +475,7 @@ fn sparsity(ship: &Ship, dim: usize, blower: bool) -> JacobianPattern {
     let band = (0..m).flat_map(|i| [p(i), q(i)]).collect();
     JacobianPattern::new(dim, nz)
         .and_then(|pattern| pattern.with_band(band))
-        .expect("pattern indices are inside the state vector")
+        .ok()
 }
 
 impl OdeSystem for DynamicPlant<'_> {
@@ -501,7 +504,7 @@ impl OdeSystem for DynamicPlant<'_> {
     }
 
     fn jacobian_pattern(&self) -> Option<&JacobianPattern> {
-        Some(&self.pattern)
+        self.pattern.as_ref()
     }
 }
 

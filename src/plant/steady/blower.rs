@@ -105,7 +105,11 @@ pub fn solve_blower_point(
             f64::NAN,
             Some(&baseline.engine_state),
         )?;
-        let (state, sig) = sol.core.expect("a Newton solve keeps its core signals");
+        let Some((state, sig)) = sol.core else {
+            return Err(SteadyError::NotConverged(
+                "the engine solve with the blower's flow kept no core signals".into(),
+            ));
+        };
         let mut p = record(
             ship,
             &req,

@@ -166,21 +166,28 @@ impl Legend {
         let g = self.gap;
         let hidden =
             |r: PixRect, of: &[PixRect]| -> i64 { of.iter().map(|&o| overlap(o, r)).sum() };
-        CORNERS
-            .into_iter()
-            .map(|c| {
-                let r = self.rect(c, dims);
-                let r = (r.0 - g, r.1 - g, r.2 + g, r.3 + g);
-                (
-                    c,
-                    Hidden {
-                        data: hidden(r, &obstacles.data),
-                        references: hidden(r, &obstacles.references),
-                    },
-                )
+        let score = |c: Corner| {
+            let r = self.rect(c, dims);
+            let r = (r.0 - g, r.1 - g, r.2 + g, r.3 + g);
+            (
+                c,
+                Hidden {
+                    data: hidden(r, &obstacles.data),
+                    references: hidden(r, &obstacles.references),
+                },
+            )
+        };
+        // The least hidden corner, the first in `CORNERS` order on ties.
+        CORNERS[1..]
+            .iter()
+            .map(|&c| score(c))
+            .fold(score(CORNERS[0]), |best, next| {
+                if (next.1.data, next.1.references) < (best.1.data, best.1.references) {
+                    next
+                } else {
+                    best
+                }
             })
-            .min_by_key(|&(_, h)| (h.data, h.references))
-            .expect("four corners")
     }
 
     /// The high end of a value axis over `lo..` that leaves room for the legend above `top` (the
