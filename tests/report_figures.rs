@@ -174,16 +174,18 @@ fn optimise_report_figures() {
         .iter()
         .filter_map(|b| b.as_str())
         .collect();
-    if bounds.contains(&"droop_gain_w_per_pa (lower)") {
-        let kd = svgs
-            .iter()
-            .filter(|n| n.ends_with("droop_gain_w_per_pa") && n.contains(&best_law))
-            .collect::<Vec<_>>();
-        assert!(!kd.is_empty());
-        for m in kd {
-            let note = subscripted("★ on the lower bound of K_d");
-            assert!(svg(&dir, m).contains(&note), "{m}: no {note:?}");
-        }
+    assert!(
+        bounds.contains(&"droop_gain_w_per_pa (lower)"),
+        "the shipped optimum's droop gain is on its lower bound (README): {bounds:?}"
+    );
+    let kd = svgs
+        .iter()
+        .filter(|n| n.ends_with("droop_gain_w_per_pa") && n.contains(&best_law))
+        .collect::<Vec<_>>();
+    assert!(!kd.is_empty());
+    for m in kd {
+        let note = subscripted("★ on the lower bound of K_d");
+        assert!(svg(&dir, m).contains(&note), "{m}: no {note:?}");
     }
     let by_supply = svg(&dir, "saving_by_supply");
     assert!(by_supply.contains("hybrid optimum: ALS on (achieved)"));

@@ -29,7 +29,7 @@ use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::params::Plant;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
-use crate::solve::quantile::{quantile, quantile_upper_bound};
+use crate::solve::quantile::{ascending, bound_needs, quantile, quantile_upper_bound};
 use crate::study::uncertainty::Draw;
 use crate::study::{Objective as Goal, Policy, Study};
 
@@ -139,8 +139,7 @@ pub struct Summary {
 /// The index of the sample whose value is the order statistic of rank round((n − 1) p) (ties
 /// by index); 0 if empty.
 pub fn defining_sample(values: &[f64], p: f64) -> usize {
-    let mut idx: Vec<usize> = (0..values.len()).collect();
-    idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+    let idx = ascending(values);
     let rank = ((values.len().saturating_sub(1) as f64) * p).round() as usize;
     idx.get(rank).copied().unwrap_or(0)
 }
@@ -262,24 +261,12 @@ impl SampleSet {
         }
     }
 
-    /// The fewest samples from which the quantile can be bounded above
-    /// ([`quantile_upper_bound`]): with h = (n − 1) q (as [`quantile`] computes it), ⌊h⌋ + 1
-    /// when h is whole (the quantile is that order statistic), else ⌊h⌋ + 2 (it interpolates
-    /// towards the next one).
-    pub fn bound_needs(&self) -> usize {
-        let n = self.samples.len();
-        let h = (n.saturating_sub(1) as f64) * self.quantile;
-        let lo = h.floor() as usize;
-        let need = if h - lo as f64 == 0.0 { lo + 1 } else { lo + 2 };
-        need.clamp(1, n.max(1))
-    }
-
     /// `design` on every sample, as [`SampleSet::distribution`], unless its quantile is proven
     /// not to exceed `floor` first: then `None` (the design is of no interest to a search that
     /// only asks whether it beats `floor`; a search that must know whether it ties passes the
     /// next float below). The samples are evaluated in `order` (a permutation of the sample
     /// indices; the cost depends on it, the answer does not), a chunk of
-    /// [`SampleSet::bound_needs`] at a time (each chunk in parallel); after each chunk the
+    /// [`bound_needs`] at a time (each chunk in parallel); after each chunk the
     /// proof is an upper bound of the quantile from the samples evaluated so far
     /// ([`quantile_upper_bound`], which holds bit for bit) at or below `floor`. A returned
     /// distribution is bit for bit [`SampleSet::distribution`]'s (every sample's outcome is a
@@ -297,7 +284,7 @@ impl SampleSet {
         };
         let mut outcomes: Vec<Option<SampleOutcome>> = vec![None; n];
         let mut known: Vec<f64> = Vec::with_capacity(n);
-        for chunk in order.chunks(self.bound_needs()) {
+        for chunk in order.chunks(bound_needs(n, self.quantile)) {
             let part: Vec<(usize, SampleOutcome)> = chunk
                 .par_iter()
                 .map(|&i| (i, self.outcome(i, design)))
@@ -319,10 +306,7 @@ impl SampleSet {
     /// The sample indices in ascending order of `d`'s robust quantity (ties by index): the order
     /// in which a design near `d` is most quickly proven below a floor.
     pub fn ascending(&self, d: &Distribution) -> Vec<usize> {
-        let values = self.values(&d.outcomes);
-        let mut idx: Vec<usize> = (0..values.len()).collect();
-        idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
-        idx
+        ascending(&self.values(&d.outcomes))
     }
 
     /// The distribution of per-sample `outcomes` (in sample order).
@@ -344,7 +328,8 @@ impl SampleSet {
     fn value(&self, o: &SampleOutcome) -> f64 {
         match self.quantity {
             Goal::NetPresentValue => o.npv_usd,
-            _ => o.fuel_saved_t,
+            // The quantity is fuel or NPV (validated); a robust quantity is not one.
+            Goal::FuelSaving | Goal::Robust => o.fuel_saved_t,
         }
     }
 

@@ -44,16 +44,12 @@ pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
 /// known than that rank needs (⌊h⌋ + 1, or ⌊h⌋ + 2 when h is not whole), if `known` holds more
 /// than `n` values, or if `n` is 0.
 pub fn quantile_upper_bound(known: &[f64], n: usize, p: f64) -> Option<f64> {
-    if known.len() > n {
+    if known.len() > n || known.len() < bound_needs(n, p) {
         return None;
     }
     let h = (n.checked_sub(1)? as f64) * p;
     let lo = h.floor() as usize;
     let f = h - lo as f64;
-    let need = if f == 0.0 { lo + 1 } else { lo + 2 };
-    if known.len() < need.min(n) {
-        return None;
-    }
     let mut x = known.to_vec();
     x.sort_by(f64::total_cmp);
     let hi = (lo + 1).min(n - 1);
@@ -62,6 +58,23 @@ pub fn quantile_upper_bound(known: &[f64], n: usize, p: f64) -> Option<f64> {
     } else {
         interpolate(x[lo], x[hi], f)
     })
+}
+
+/// The fewest of `n` values from which [`quantile_upper_bound`] bounds the `p`-quantile: with
+/// h = (n − 1) p, ⌊h⌋ + 1 when h is whole (the quantile is that order statistic), else ⌊h⌋ + 2
+/// (it interpolates towards the next one); at least 1, at most `n`.
+pub fn bound_needs(n: usize, p: f64) -> usize {
+    let h = (n.saturating_sub(1) as f64) * p;
+    let lo = h.floor() as usize;
+    let need = if h - lo as f64 == 0.0 { lo + 1 } else { lo + 2 };
+    need.clamp(1, n.max(1))
+}
+
+/// The indices of `values` in ascending order of value (`total_cmp`), ties by index.
+pub fn ascending(values: &[f64]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..values.len()).collect();
+    idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+    idx
 }
 
 #[cfg(test)]

@@ -1,7 +1,6 @@
 //! Multi-start phase (see [`super::multistart`]): a fixed Halton start set, basin selection,
 //! lock-step compass searches, and a polish of the best basin.
 
-use super::recorder::lexicographically_after;
 use super::rng::Rng;
 use super::{MultiStartSettings, NmSettings, Objective, Recorder, SearchError};
 
@@ -66,17 +65,6 @@ fn poll(x: &[f64], h: f64) -> Vec<Vec<f64>> {
         }
     }
     out
-}
-
-/// Best-so-far record of the multi-start search, with a seed-independent tie-break: the value,
-/// then the lexicographically smaller point.
-fn better(candidate: (&[f64], f64), incumbent: Option<(&[f64], f64)>) -> bool {
-    match incumbent {
-        None => true,
-        Some((x, v)) => {
-            candidate.1 > v || (candidate.1 == v && lexicographically_after(x, candidate.0))
-        }
-    }
 }
 
 /// Lock-step compass searches of every active basin until all have converged or `rounds` are
@@ -229,11 +217,15 @@ pub(super) fn run<O: Objective + ?Sized>(
     let no_point = |r: &Recorder<'_, O>| SearchError::NoFeasiblePoint {
         evaluations: r.evaluations,
     };
-    let (x, _) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
+    let (x, _) = recorder
+        .lexicographic_best()
+        .ok_or_else(|| no_point(recorder))?;
     if nelder_mead.max_iter > 0 {
         super::nelder_mead::run(recorder, nelder_mead, &x)?;
     }
-    let (x, v) = best_of(recorder).ok_or_else(|| no_point(recorder))?;
+    let (x, v) = recorder
+        .lexicographic_best()
+        .ok_or_else(|| no_point(recorder))?;
     let (x, v) = axis_scans(recorder, x, v, settings.scan_points, settings.scan_width)?;
     let mut last = [Basin {
         x,
@@ -249,7 +241,7 @@ pub(super) fn run<O: Objective + ?Sized>(
         "polish",
     )?;
     // The reported best: the best feasible point with the seed-independent tie-break.
-    recorder.best = best_of(recorder);
+    recorder.best = recorder.lexicographic_best();
     Ok(())
 }
 
@@ -343,17 +335,6 @@ fn basins<O: Objective + ?Sized>(
         }
     }
     basins
-}
-
-/// The best feasible point known to `recorder`, ties to the lexicographically smaller point.
-fn best_of<O: Objective + ?Sized>(recorder: &Recorder<'_, O>) -> Option<(Vec<f64>, f64)> {
-    let mut best: Option<(Vec<f64>, f64)> = None;
-    for (x, v) in &recorder.feasible {
-        if better((x, *v), best.as_ref().map(|(bx, bv)| (bx.as_slice(), *bv))) {
-            best = Some((x.clone(), *v));
-        }
-    }
-    best
 }
 
 #[cfg(test)]

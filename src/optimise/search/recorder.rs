@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use super::{Eval, HistoryEntry, Objective, SearchError, SearchResult};
 
 /// Whether `a` comes after `b` in lexicographic order (coordinates by `total_cmp`).
-pub(super) fn lexicographically_after(a: &[f64], b: &[f64]) -> bool {
+fn lexicographically_after(a: &[f64], b: &[f64]) -> bool {
     a.iter()
         .zip(b)
         .map(|(p, q)| p.total_cmp(q))
@@ -199,8 +199,9 @@ impl<'a, O: Objective + ?Sized> Recorder<'a, O> {
             .collect())
     }
 
-    /// The best feasible point so far by value, ties to the lexicographically smaller point.
-    fn lexicographic_best(&self) -> Option<(Vec<f64>, f64)> {
+    /// The best feasible point so far by value, ties to the lexicographically smaller point (a
+    /// seed-independent tie-break: the [`super::multistart`] search's best).
+    pub(super) fn lexicographic_best(&self) -> Option<(Vec<f64>, f64)> {
         let mut best: Option<(&[f64], f64)> = None;
         for (x, v) in &self.feasible {
             let wins =
