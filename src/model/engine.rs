@@ -51,9 +51,12 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
     let mut g = lhs / (cp * env.t_a * base);
     for _ in 0..60 {
         let pr = (p_s + zeta * g * g) / env.p_a;
-        let f = g * cp * env.t_a * (pr.powf(x) - 1.0) - lhs;
-        let df = cp * env.t_a * (pr.powf(x) - 1.0)
-            + g * cp * env.t_a * x * pr.powf(x - 1.0) * 2.0 * zeta * g / env.p_a;
+        // One power per iteration: π^(x−1) = π^x/π enters only the slope, which steers the
+        // iteration and not its root.
+        let pr_x = pr.powf(x);
+        let f = g * cp * env.t_a * (pr_x - 1.0) - lhs;
+        let df = cp * env.t_a * (pr_x - 1.0)
+            + g * cp * env.t_a * x * (pr_x / pr) * 2.0 * zeta * g / env.p_a;
         let step = f / df;
         let next = g - step;
         // Keep the iterate positive; the function is convex and increasing, Newton from the
