@@ -14,7 +14,7 @@ use crate::model::blower::AirSupply;
 use crate::params::air::{ASSIST_RATING_KW, DROOP_GAIN_W_PER_PA, PIPE_DIAMETER_M};
 use crate::params::blower::{BLOWER_FLOW_FRAC, BLOWER_RATING_KW};
 use crate::params::control::BLEED_LIMIT;
-use crate::params::gains::Gains;
+use crate::params::gains::{Gains, GAINS};
 use crate::params::spec::{KeySpec, ParamError};
 use crate::params::Plant;
 use crate::study::{DesignSpace, DesignVar, Study};
@@ -236,8 +236,11 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
     },
 ];
 
-/// One point of the design space (the study's `[design]` variables), SI.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// One point of the design space (the study's `[design]` variables), SI. Serialised with
+/// file-boundary units under the table column names, which carry them ([`Variable::column`],
+/// `GainVar::column`): `d_pipe_m`, `bleed_limit_frac`, `assist_rating_kw`, …, `assist_law`,
+/// `air_supply`, `speed_kp_pu`, … — the same names and values as a designs table row.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Design {
     /// ALS pipe (and valve bore) diameter d_p \[m\].
     pub d_pipe_m: f64,
@@ -252,14 +255,27 @@ pub struct Design {
     /// Blower shaft rating W_bl,max \[W\] (MODEL.md §7.2).
     pub blower_rating_w: f64,
     /// Assist law.
-    #[serde(serialize_with = "serialize_law")]
     pub assist_law: AssistLaw,
     /// Where the ALS air comes from (MODEL.md §7.2, §7.3).
-    #[serde(serialize_with = "serialize_supply")]
     pub air_supply: AirSupply,
     /// Controller gains (the study's `[controllers]` values unless the optimiser retuned them).
-    #[serde(flatten)]
     pub gains: Gains,
+}
+
+impl Serialize for Design {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(N_VARIABLES + 2 + GAINS.len()))?;
+        for v in &VARIABLES {
+            m.serialize_entry(v.column, &v.to_file((v.get)(self)))?;
+        }
+        m.serialize_entry("assist_law", self.assist_law.name())?;
+        m.serialize_entry("air_supply", self.air_supply.name())?;
+        for g in &GAINS {
+            m.serialize_entry(g.column, &(g.get)(&self.gains))?;
+        }
+        m.end()
+    }
 }
 
 /// Variable values in file units (`[f64; N_VARIABLES]`, [`VARIABLES`] order) in running text,
@@ -290,41 +306,13 @@ impl VariableColumns {
 
 impl Serialize for VariableColumns {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        serialize_named(&self.0, |v| v.column, s)
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(N_VARIABLES))?;
+        for (v, x) in VARIABLES.iter().zip(&self.0) {
+            m.serialize_entry(v.column, x)?;
+        }
+        m.end()
     }
-}
-
-/// Variable values in file units under their keys ([`Variable::key`]), in [`VARIABLES`] order;
-/// serialised as a map, so that a JSON record can `#[serde(flatten)]` them.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct VariableKeys(pub [f64; N_VARIABLES]);
-
-impl Serialize for VariableKeys {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        serialize_named(&self.0, |v| v.key, s)
-    }
-}
-
-/// `values` as a map from each variable's `name` to its value.
-fn serialize_named<S: serde::Serializer>(
-    values: &[f64; N_VARIABLES],
-    name: fn(&Variable) -> &'static str,
-    s: S,
-) -> Result<S::Ok, S::Error> {
-    use serde::ser::SerializeMap;
-    let mut m = s.serialize_map(Some(N_VARIABLES))?;
-    for (v, x) in VARIABLES.iter().zip(values) {
-        m.serialize_entry(name(v), x)?;
-    }
-    m.end()
-}
-
-fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(law.name())
-}
-
-fn serialize_supply<S: serde::Serializer>(a: &AirSupply, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(a.name())
 }
 
 impl Design {

@@ -52,16 +52,21 @@ pub struct Emissions {
     /// Distance sailed Σ h V [nm/yr].
     pub distance_nm_per_yr: f64,
     /// Reference CII [g CO₂/(t·nm)].
+    #[serde(rename = "cii_reference_g_per_t_nm")]
     pub cii_reference: f64,
     /// Reduction factor Z of the year [%].
     pub cii_reduction_factor_percent: f64,
     /// Required CII [g CO₂/(t·nm)].
+    #[serde(rename = "cii_required_g_per_t_nm")]
     pub cii_required: f64,
     /// Rating boundaries exp(d1)…exp(d4) · CII_req [g CO₂/(t·nm)].
+    #[serde(rename = "cii_boundaries_g_per_t_nm")]
     pub cii_boundaries: [f64; 4],
     /// Attained CII without the ALS [g CO₂/(t·nm)].
+    #[serde(rename = "cii_attained_baseline_g_per_t_nm")]
     pub cii_attained_baseline: f64,
     /// Attained CII with the ALS [g CO₂/(t·nm)].
+    #[serde(rename = "cii_attained_als_g_per_t_nm")]
     pub cii_attained_als: f64,
     /// Rating without the ALS.
     pub cii_rating_baseline: Rating,

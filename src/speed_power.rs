@@ -16,7 +16,8 @@ use crate::plant::Ship;
 use crate::report::table::frame_of;
 use crate::report::table::serialize::nullable_f64;
 use crate::report::{
-    render, write_table, Colour, Draw, Figure, OutputError, Panel, Series, SeriesStyle,
+    render, write_table_with_metadata, Colour, Draw, Figure, OutputError, Panel, Series,
+    SeriesStyle,
 };
 use crate::study::input::format_number;
 use crate::study::plausibility::at_speed_against;
@@ -346,22 +347,22 @@ struct TableRow<'a> {
     condition: &'a str,
     #[serde(rename = "V_kn")]
     v_kn: f64,
-    #[serde(rename = "R_total_N")]
+    #[serde(rename = "R_total_n")]
     r_total_n: f64,
-    #[serde(rename = "P_E_W")]
+    #[serde(rename = "P_E_w")]
     p_e_w: f64,
-    #[serde(rename = "P_D_W", serialize_with = "nullable_f64")]
+    #[serde(rename = "P_D_w", serialize_with = "nullable_f64")]
     p_d_w: Option<f64>,
     #[serde(serialize_with = "nullable_f64")]
     n_rpm: Option<f64>,
-    #[serde(rename = "J", serialize_with = "nullable_f64")]
+    #[serde(rename = "J_nd", serialize_with = "nullable_f64")]
     j: Option<f64>,
-    #[serde(serialize_with = "nullable_f64")]
+    #[serde(rename = "mcr_frac", serialize_with = "nullable_f64")]
     mcr_fraction: Option<f64>,
 }
 
-/// The rows as the `speed_power` table (`condition`, `V_kn`, `R_total_N`, `P_E_W`, `P_D_W`,
-/// `n_rpm`, `J`, `mcr_fraction`).
+/// The rows as the `speed_power` table (`condition`, `V_kn`, `R_total_n`, `P_E_w`, `P_D_w`,
+/// `n_rpm`, `J_nd`, `mcr_frac`: each column's unit in its name, as in every table).
 pub fn table_frame(ship: &Ship<'_>, rows: &[SpeedPower]) -> Result<DataFrame, OutputError> {
     let table: Vec<TableRow<'_>> = rows
         .iter()
@@ -449,9 +450,15 @@ pub fn figure(ship: &Ship<'_>, rows: &[SpeedPower]) -> Figure {
 }
 
 /// Writes `speed_power.csv`/`.parquet` and `speed_power.png`/`.svg` of the rows into `dir` (a
-/// staging folder of [`crate::report::OutDir::publish`]).
-pub fn write_outputs(ship: &Ship<'_>, rows: &[SpeedPower], dir: &Path) -> Result<(), OutputError> {
+/// staging folder of [`crate::report::OutDir::publish`]); the Parquet file carries `meta`, the
+/// run's provenance (`Provenance::key_values`), like every other table.
+pub fn write_outputs(
+    ship: &Ship<'_>,
+    rows: &[SpeedPower],
+    dir: &Path,
+    meta: &[(String, String)],
+) -> Result<(), OutputError> {
     let mut df = table_frame(ship, rows)?;
-    write_table(&mut df, dir, "speed_power")?;
+    write_table_with_metadata(&mut df, dir, "speed_power", meta)?;
     render(&figure(ship, rows), dir, "speed_power")
 }

@@ -244,10 +244,10 @@ fn evaluate_reports_the_start_designs_emissions() {
     let e = &v["emissions"];
     let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("emissions.{k}"));
     assert_eq!(f("distance_nm_per_yr"), 64_650.0);
-    close("CII_req", f("cii_required"), 4.50418, 1e-5);
+    close("CII_req", f("cii_required_g_per_t_nm"), 4.50418, 1e-5);
     for (cii, co2) in [
-        ("cii_attained_baseline", "co2_baseline_t_per_yr"),
-        ("cii_attained_als", "co2_als_t_per_yr"),
+        ("cii_attained_baseline_g_per_t_nm", "co2_baseline_t_per_yr"),
+        ("cii_attained_als_g_per_t_nm", "co2_als_t_per_yr"),
     ] {
         close(cii, f(cii), f(co2) * 1e6 / (60_000.0 * 64_650.0), 1e-12);
     }

@@ -7,7 +7,7 @@ mod common;
 
 use common::root;
 
-use airlube::design::{Design, VariableColumns, VariableKeys, VARIABLES};
+use airlube::design::{Design, VariableColumns, VARIABLES};
 use airlube::params::gains::GAINS;
 use airlube::report::evaluation::design_json;
 use airlube::study;
@@ -60,19 +60,28 @@ fn sweep_rows_carry_each_declared_variable() {
     assert_eq!(tail, ["transients_passed", "transient_verdict"]);
 }
 
-/// JSON records: a design (`design_json`) and a sweep's design view name each variable by its
-/// key, in file units.
+/// JSON records: a design (`design_json`, the `Serialize` of `Design`) and a sweep's design view
+/// name each variable and gain by its table column, which carries the unit, in file units.
 #[test]
-fn json_records_name_each_declared_variable_by_its_key() {
+fn json_records_name_each_declared_variable_by_its_column() {
     let d = start();
     let json = design_json(&d);
     let file = VariableColumns::of(&d).0;
     for (v, x) in VARIABLES.iter().zip(file) {
-        assert_eq!(json[v.key].as_f64(), Some(x), "{}", v.key);
+        assert_eq!(json[v.column].as_f64(), Some(x), "{}", v.column);
     }
     for g in &GAINS {
-        assert_eq!(json[g.key].as_f64(), Some((g.get)(&d.gains)), "{}", g.key);
+        assert_eq!(
+            json[g.column].as_f64(),
+            Some((g.get)(&d.gains)),
+            "{}",
+            g.column
+        );
     }
+    assert_eq!(
+        json["assist_rating_kw"].as_f64(),
+        Some(d.assist_rating_w / 1e3)
+    );
     let row = Row {
         values: VariableColumns(file),
         assist_law: "droop".into(),
@@ -80,18 +89,8 @@ fn json_records_name_each_declared_variable_by_its_key() {
     };
     let view = serde_json::to_value(&designs(&[row])[0]).unwrap();
     for (v, x) in VARIABLES.iter().zip(file) {
-        assert_eq!(view[v.key].as_f64(), Some(x), "{}", v.key);
+        assert_eq!(view[v.column].as_f64(), Some(x), "{}", v.column);
     }
-    assert_eq!(
-        serde_json::to_value(VariableKeys(file)).unwrap(),
-        serde_json::Value::Object(
-            VARIABLES
-                .iter()
-                .zip(file)
-                .map(|(v, x)| (v.key.to_string(), serde_json::json!(x)))
-                .collect()
-        )
-    );
 }
 
 /// Running text names every variable with its declared decimals and unit, in order: the

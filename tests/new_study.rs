@@ -402,7 +402,7 @@ fn resistance_out_writes_table_and_figure() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("condition,V_kn,R_total_N,P_E_W,P_D_W,n_rpm,J,mcr_fraction")
+        Some("condition,V_kn,R_total_n,P_E_w,P_D_w,n_rpm,J_nd,mcr_frac")
     );
     assert_eq!(lines.count(), 8, "8 to 15 kn in 1 kn steps");
     let (code, _, _) = airlube(&[

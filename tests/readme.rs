@@ -129,12 +129,15 @@ fn regulatory_prose_is_the_summary(readme: &str, c: &serde_json::Value) {
         ),
         format!(
             "from {:.4} to {:.4} g CO₂/(t·nm) (−{:.2} %) against a required {:.4}",
-            f(&e["attained_without"]),
-            f(&e["attained_with"]),
+            f(&e["attained_without_g_per_t_nm"]),
+            f(&e["attained_with_g_per_t_nm"]),
             f(&e["reduction_percent"]),
-            f(&e["required"])
+            f(&e["required_g_per_t_nm"])
         ),
-        format!("961.79 · DWT^−0.477 = {:.4}", f(&e["reference_line"])),
+        format!(
+            "961.79 · DWT^−0.477 = {:.4}",
+            f(&e["reference_line_g_per_t_nm"])
+        ),
         format!(
             "(sea trial, {:.3} kn) P_eff is {:.1} kW",
             f(&s["v_ref_kn"]),

@@ -77,6 +77,12 @@ fn optimise_report_has_provenance_and_emissions() {
     );
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let mut unitless = Vec::new();
+    common::numbers_without_unit(&summary, "", false, &mut unitless);
+    assert!(
+        unitless.is_empty(),
+        "numbers without a unit in their key: {unitless:?}"
+    );
     let p = &summary["provenance"];
     assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
     assert_eq!(p["seed"], 42);
@@ -95,6 +101,17 @@ fn optimise_report_has_provenance_and_emissions() {
     assert_eq!(p["inputs"][0]["sha256"], study_sha.as_str());
     assert_eq!(p["inputs"][1]["role"], "profile");
     let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    // The page's tables give pressures in bar and temperatures in °C (the JSON stays SI).
+    let cells: Vec<&str> = md
+        .lines()
+        .filter(|l| l.starts_with('|'))
+        .flat_map(|l| l.split('|').map(str::trim))
+        .collect();
+    for unit in [" Pa", " K"] {
+        let si: Vec<&&str> = cells.iter().filter(|c| c.ends_with(unit)).collect();
+        assert!(si.is_empty(), "summary.md cells in{unit}: {si:?}");
+    }
+    assert!(cells.iter().any(|c| c.ends_with(" °C")) && cells.iter().any(|c| c.ends_with(" bar")));
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     for text in [&md, &html] {
         assert!(text.contains("Provenance"));
@@ -107,10 +124,12 @@ fn optimise_report_has_provenance_and_emissions() {
     let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("emissions.{k}"));
     assert_eq!(f("distance_nm_per_yr"), 64_650.0);
     let cii = |co2: f64| co2 * 1e6 / (60_000.0 * 64_650.0);
-    assert!((f("cii_attained_baseline") - cii(f("co2_baseline_t_per_yr"))).abs() < 1e-12);
-    assert!((f("cii_attained_als") - cii(f("co2_als_t_per_yr"))).abs() < 1e-12);
+    assert!(
+        (f("cii_attained_baseline_g_per_t_nm") - cii(f("co2_baseline_t_per_yr"))).abs() < 1e-12
+    );
+    assert!((f("cii_attained_als_g_per_t_nm") - cii(f("co2_als_t_per_yr"))).abs() < 1e-12);
     // 2026, bulk carrier 60,000 DWT: 0.89 · 4745 · 60000^−0.622 = 4.50418.
-    assert!((f("cii_required") - 4.50418).abs() < 1e-5);
+    assert!((f("cii_required_g_per_t_nm") - 4.50418).abs() < 1e-5);
     assert_eq!(e["cii_year"], 2026);
     // CO₂ saved = fuel saved × 3.206; ETS: × 0.5 × 80 USD/t.
     let co2 = summary["fuel_saved_t_per_yr"].as_f64().unwrap() * 3.206;
@@ -165,10 +184,10 @@ fn optimise_report_has_provenance_and_emissions() {
          rating {} both ways (required {:.3} for 2026); the ETS saving would have to come at {:.0} \
          USD/t CO₂",
         f("co2_saved_t_per_yr"),
-        f("cii_attained_baseline"),
-        f("cii_attained_als"),
+        f("cii_attained_baseline_g_per_t_nm"),
+        f("cii_attained_als_g_per_t_nm"),
         e["cii_rating_als"].as_str().unwrap(),
-        f("cii_required"),
+        f("cii_required_g_per_t_nm"),
         f("break_even_carbon_price_usd_per_t_co2"),
     );
     assert!(readme.contains(&quote), "README lacks: {quote}");

@@ -311,6 +311,23 @@ fn tables_have_units_and_old_readers_read_the_parquet() {
         "bins, conditions, cii_path, fueleu"
     );
     assert_eq!(check_tables(&tr, true), 1, "one series");
+    let speed_power = dir.join("speed_power");
+    airlube(&[
+        "resistance",
+        "studies/bulker60k.toml",
+        "--condition",
+        "laden",
+        "--speeds",
+        "10:14:1",
+        "--out",
+        speed_power.to_str().unwrap(),
+    ]);
+    assert_eq!(check_tables(&speed_power, true), 1, "the speed–power table");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(eval.join("summary.json")).unwrap()).unwrap();
+    let mut unitless = Vec::new();
+    common::numbers_without_unit(&summary, "", false, &mut unitless);
+    assert!(unitless.is_empty(), "evaluate's summary.json: {unitless:?}");
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/shipped/bulker60k");
     assert!(
         check_tables(&shipped, false) >= 5,

@@ -9,7 +9,7 @@ use common::root;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use airlube::design::VariableKeys;
+use airlube::design::VariableColumns;
 use airlube::solve::quantile::quantile;
 use airlube::solve::sobol;
 use airlube::sweep::lhs;
@@ -124,7 +124,7 @@ fn view(design: u64, p10: f64, capital: f64, values: [f64; 4], transients: &str)
     };
     DesignView {
         design,
-        values: VariableKeys(values),
+        values: VariableColumns(values),
         assist_law: "droop".into(),
         capital_usd: capital,
         fuel_saved_t_per_yr: s,
@@ -392,6 +392,12 @@ fn merged_shards_are_the_unsharded_run() {
         serde_json::from_slice(&std::fs::read(full.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["designs"], 6);
     assert_eq!(summary["rows"], 24);
+    let mut unitless = Vec::new();
+    common::numbers_without_unit(&summary, "", false, &mut unitless);
+    assert!(
+        unitless.is_empty(),
+        "numbers without a unit in their key: {unitless:?}"
+    );
     let record: serde_json::Value =
         serde_json::from_slice(&std::fs::read(shards[1].join("shard.json")).unwrap()).unwrap();
     assert_eq!(record["spec_hash"], summary["spec_hash"]);

@@ -14,6 +14,7 @@ use crate::plant::steady::{
     solve_blower_pair, solve_pair, BlowerPoint, Limit, Mode, PointRequest, SteadyPoint,
 };
 use crate::plant::Ship;
+use crate::report::provenance::Provenance;
 use crate::report::{OutDir, Publish};
 use crate::speed_power as sp;
 use crate::study::input::format_number as num;
@@ -292,8 +293,9 @@ pub(super) fn resistance_cmd(a: &ResistanceArgs, sets: &[Override]) -> Result<Ex
     let text = if a.speeds.is_some() {
         let rows = sp::table(ship, &run.speeds_kn);
         if let Some(dir) = run.out.as_mut() {
+            let meta = Provenance::collect(None, &[("study", a.study.as_path())]).key_values();
             dir.publish(Publish::Replace, |stage| {
-                sp::write_outputs(ship, &rows, stage)
+                sp::write_outputs(ship, &rows, stage, &meta)
             })
             .map_err(CliError::Write)?;
         }

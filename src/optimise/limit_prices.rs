@@ -151,6 +151,23 @@ impl Limit {
         }
     }
 
+    /// A value of the limit (SI, [`Limit::unit`]) in the units a designer reads: pressures in
+    /// bar, the exhaust temperature in °C, the speed deviation in % of n_MCR, the injector area in
+    /// cm², velocities in m/s, times in s, the air–fuel ratio bare.
+    pub fn shown(self, v: f64) -> String {
+        match self {
+            Limit::AfrMin | Limit::AfrMinTransient => format!("{v:.2}"),
+            Limit::TExhMax => format!("{:.1} °C", v - 273.15),
+            Limit::ScavengeDeficit | Limit::ScavengeDip | Limit::ValvePressure => {
+                format!("{:.3} bar", v / 1e5)
+            }
+            Limit::PipeVelocity => format!("{v:.1} m/s"),
+            Limit::ValvePressureProxy => format!("{:.1} cm²", v * 1e4),
+            Limit::SpeedDeviation => format!("{:.2} % n_MCR", 100.0 * v),
+            Limit::SettlingTime | Limit::ValveSaturated => format!("{v:.0} s"),
+        }
+    }
+
     /// The study's value of the limit; `None` for the valve pressure (P_bp < P_s, no number).
     pub fn value(self, study: &Study) -> Option<f64> {
         let l = &study.plant.limits;
@@ -398,6 +415,7 @@ pub struct LimitPrice {
     /// The limit relaxed by 10 %; `None` if it cannot be relaxed.
     pub relaxed_to: Option<f64>,
     /// Profile net saving with the limit relaxed [-].
+    #[serde(rename = "net_saving_frac_if_relaxed")]
     pub net_saving_if_relaxed: Option<f64>,
     /// Annual fuel saved with the limit relaxed [t/yr].
     pub fuel_saved_t_per_yr_if_relaxed: Option<f64>,

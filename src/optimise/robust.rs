@@ -133,6 +133,7 @@ pub struct Summary {
     /// even.
     pub break_even_fuel_price_usd_per_t_p50: Option<f64>,
     /// Median hours per year with the ALS on \[h\].
+    #[serde(rename = "als_on_h_per_yr_p50")]
     pub als_on_hours_p50: f64,
 }
 

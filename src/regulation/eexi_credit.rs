@@ -91,12 +91,14 @@ pub struct EexiCredit {
     /// SFC_AE: the genset SFOC [g/kWh].
     pub sfc_ae_g_per_kwh: f64,
     /// C_F of main and auxiliary fuel [t CO₂/t].
+    #[serde(rename = "carbon_factor_t_co2_per_t")]
     pub carbon_factor: f64,
     /// Capacity \[t\] (§2.2.3).
     pub capacity_t: f64,
     /// Whether the policy runs the ALS at V_ref.
     pub als_on: bool,
     /// Bleed fraction of the ALS point [-].
+    #[serde(rename = "beta_frac")]
     pub beta: f64,
     /// Main-engine power with the ALS at V_ref \[kW\] (P_ME when the ALS is off).
     pub p_b_als_kw: f64,
@@ -112,16 +114,20 @@ pub struct EexiCredit {
     /// P_eff \[kW\].
     pub p_eff_kw: f64,
     /// Attained index without the ALS [g CO₂/(t·nm)].
+    #[serde(rename = "attained_without_g_per_t_nm")]
     pub attained_without: f64,
     /// Attained index with the ALS [g CO₂/(t·nm)].
+    #[serde(rename = "attained_with_g_per_t_nm")]
     pub attained_with: f64,
     /// Reduction of the attained index by the ALS [%].
     pub reduction_percent: f64,
     /// EEDI reference line value [g CO₂/(t·nm)].
+    #[serde(rename = "reference_line_g_per_t_nm")]
     pub reference_line: f64,
     /// EEXI reduction factor Y [%]; `None` below the regulation's smallest size.
     pub required_reduction_percent: Option<f64>,
     /// Required EEXI [g CO₂/(t·nm)]; `None` where no reduction factor applies.
+    #[serde(rename = "required_g_per_t_nm")]
     pub required: Option<f64>,
     /// The bin of the ALS point (for its reason when off).
     #[serde(skip)]

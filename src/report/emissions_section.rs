@@ -35,7 +35,7 @@ pub fn emissions_json(
             "carbon_price_usd_per_t_co2".into(),
             json!(reg.carbon_price_per_t_co2),
         );
-        m.insert("ets_share".into(), json!(reg.ets_share));
+        m.insert("ets_share_frac".into(), json!(reg.ets_share));
         if let Some((capital, fuel_saved)) = capital_and_fuel_saved {
             let econ = &study.economics;
             let co2 = e.co2_saved_t_per_yr;

@@ -12,7 +12,7 @@ use super::atomic::{json_text, write_atomic, OutputError};
 use super::provenance::Provenance;
 use super::table::serialize::{columns, nullable_f64};
 use super::table::{frame, write_table_with_metadata, Column};
-use crate::design::{Design, VARIABLES};
+use crate::design::Design;
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
 use crate::evaluate::{BinResult, Evaluation};
 use crate::plant::steady::{Limit, SteadyPoint};
@@ -390,18 +390,10 @@ pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
     })
 }
 
-/// A design with file-boundary units (kW for the rating).
+/// A design with file-boundary units under the table column names (the `Serialize` of
+/// [`Design`]: kW for the ratings, `_frac` for fractions).
 pub fn design_json(d: &Design) -> Value {
-    let mut m = serde_json::Map::new();
-    for v in &VARIABLES {
-        m.insert(v.key.into(), json!(v.to_file((v.get)(d))));
-    }
-    m.insert("assist_law".into(), json!(d.assist_law.name()));
-    m.insert("air_supply".into(), json!(d.air_supply.name()));
-    for g in &crate::params::gains::GAINS {
-        m.insert(g.key.into(), json!((g.get)(&d.gains)));
-    }
-    Value::Object(m)
+    serde_json::to_value(d).unwrap_or(Value::Null)
 }
 
 /// A short readable summary for the terminal.

@@ -21,7 +21,7 @@ use super::regulation_section::{
 use super::table::write_table_with_metadata;
 use crate::design::{VariableColumns, VARIABLES};
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, TransientSet};
-use crate::optimise::limit_prices::LimitPrices;
+use crate::optimise::limit_prices::{Limit, LimitPrices};
 use crate::optimise::problem::{DesignKpis, TransientChecks};
 use crate::optimise::Outcome;
 use crate::params::gains::GAINS;
@@ -177,7 +177,12 @@ fn limit_prices_md(lp: &LimitPrices) -> String {
         lp.wall_s
     );
     for p in &lp.prices {
-        let unit = |v: Option<f64>| v.map_or("–".into(), |x| format!("{x:.4} {}", p.unit));
+        let limit = Limit::from_name(&p.limit);
+        let unit = |v: Option<f64>| match (v, limit) {
+            (None, _) => "–".to_string(),
+            (Some(x), Some(l)) => l.shown(x),
+            (Some(x), None) => format!("{x:.4} {}", p.unit),
+        };
         m.push_str(&format!(
             "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
             p.limit,
@@ -606,10 +611,22 @@ fn contents(md: &str, dir: &Path) -> String {
     nav
 }
 
-/// Whether a table cell is a number (with an optional sign, a decimal part or a trailing `%`):
-/// such cells are right-aligned, text cells left-aligned.
+/// Whether a table cell is a number (with an optional sign, thousands separators, a decimal
+/// part or a trailing `%`): such cells are right-aligned, text cells left-aligned.
 fn is_number(cell: &str) -> bool {
     let c = cell.trim().trim_end_matches('%').trim();
+    // "1,214,048": every group after the first has three digits (up to a decimal point).
+    let mut groups = c.split(',');
+    let grouped = groups.next().is_some_and(|g| !g.is_empty())
+        && groups.all(|g| {
+            let int = g.split('.').next().unwrap_or("");
+            int.len() == 3 && int.bytes().all(|b| b.is_ascii_digit())
+        });
+    let c = if grouped {
+        c.replace(',', "")
+    } else {
+        c.to_string()
+    };
     !c.is_empty() && c.parse::<f64>().is_ok_and(f64::is_finite) || c == "–"
 }
 
@@ -762,4 +779,27 @@ pub fn write_report(
     let text = json_text(&dir.join("summary.json"), &json)?;
     write("summary.json", text.as_bytes())?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_number;
+
+    #[test]
+    fn numbers_with_thousands_separators_are_numbers_and_lists_are_not() {
+        for n in [
+            "1,214,048",
+            "-611,388",
+            "1,214,048.5",
+            "0.1323",
+            "2.97 %",
+            "–",
+            "-3",
+        ] {
+            assert!(is_number(n), "{n}");
+        }
+        for t in ["0.1, 0.2", "1,2", "laden 12.5 kn", ",100", "12,3456", ""] {
+            assert!(!is_number(t), "{t}");
+        }
+    }
 }

@@ -43,7 +43,7 @@ pub fn regulation_json(c: &RegulatoryCredit) -> Value {
         "cii_rating_2030_without_als": cii.map(|y| y.rating_without),
         "cii_rating_2030_with_als": cii.map(|y| y.rating_with),
         "fueleu_fuel": reg.fueleu_fuel.map(|f| f.name()),
-        "fueleu_energy_share": reg.fueleu_energy_share,
+        "fueleu_energy_share_frac": reg.fueleu_energy_share,
         "usd_per_eur": reg.usd_per_eur,
         "fueleu_penalty_in_npv": reg.fueleu_penalty_in_npv,
         "fueleu": c.fueleu,

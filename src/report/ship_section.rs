@@ -87,7 +87,7 @@ pub fn ship_json(study: &Study) -> Value {
             json!({
                 "condition": c.name,
                 "method": c.method.name(),
-                "sea_margin": c.sea_margin,
+                "sea_margin_frac": c.sea_margin,
                 "outside_method_data": crate::model::hull::outside_method_data(c)
                     .iter()
                     .map(|o| json!({

@@ -230,10 +230,10 @@ pub fn supplies_json(outcome: &Outcome, o: &OptimiserSettings) -> Value {
                 "air_supply": s.supply.name(),
                 "design": super::evaluation::design_json(&k.design),
                 "fuel_saved_t_per_yr": k.fuel_saved_t,
-                "net_saving": k.net_saving,
+                "net_saving_frac": k.net_saving,
                 "capital_usd": k.capital_usd,
-                "npv": k.npv_usd,
-                "als_on_hours": k.als_on_hours,
+                "npv_usd": k.npv_usd,
+                "als_on_h_per_yr": k.als_on_hours,
                 "bins": s.eval.bins.iter().map(|b| json!({
                     "condition": b.condition,
                     "V_kn": b.speed_kn,

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::rows::Row;
 use super::spec::SpecRecord;
-use crate::design::{variables_text, VariableColumns, VariableKeys, N_VARIABLES};
+use crate::design::{variables_text, VariableColumns, N_VARIABLES, VARIABLES};
 use crate::model::blower::AirSupply;
 use crate::report::table::serialize::nullable_bool;
 use crate::report::table::{frame_of, write_table_with_metadata};
@@ -41,9 +41,9 @@ pub fn spread(values: &[f64]) -> Option<Spread> {
 pub struct DesignView {
     /// Design index.
     pub design: u64,
-    /// Design values in file units, under their keys.
+    /// Design values in file units, under their table column names (which carry the unit).
     #[serde(flatten)]
-    pub values: VariableKeys,
+    pub values: VariableColumns,
     /// Assist law.
     pub assist_law: String,
     /// Capital cost \[USD\].
@@ -53,6 +53,7 @@ pub struct DesignView {
     /// NPV \[USD\].
     pub npv_usd: Spread,
     /// Mean profile net saving [-].
+    #[serde(rename = "net_saving_frac_mean")]
     pub net_saving_mean: f64,
     /// Whether the transient checks at the nominal inputs held (null: none were run).
     pub transients_passed: Option<bool>,
@@ -75,7 +76,7 @@ pub fn designs(rows: &[Row]) -> Vec<DesignView> {
             };
             DesignView {
                 design: r.design,
-                values: VariableKeys(r.values.0),
+                values: VariableColumns(r.values.0),
                 assist_law: r.assist_law.clone(),
                 capital_usd: r.capital_usd,
                 fuel_saved_t_per_yr: spread(&saved).unwrap_or(empty),
@@ -177,7 +178,11 @@ pub fn summary_json(spec: &SpecRecord, spec_hash: &str, rows: &[Row]) -> serde_j
         "uncertain_samples": spec.uncertain_samples,
         "rows": rows.len(),
         "feasible_designs": feasible,
-        "criterion": "largest P10 of fuel_saved_t_per_yr among designs not failing transients; ties: smaller capital_usd, then smaller design values in order d_pipe_m, bleed_limit, assist_rating_kw, droop_gain_w_per_pa",
+        "criterion": format!(
+            "largest P10 of fuel_saved_t_per_yr among designs not failing transients; ties: \
+             smaller capital_usd, then smaller design values in order {}",
+            VARIABLES.map(|v| v.column).join(", ")
+        ),
         "robust_design": robust(&views),
     })
 }

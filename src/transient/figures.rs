@@ -77,8 +77,10 @@ impl Serialize for TransientLimit {
     }
 }
 
-/// A transient limit, its value, margin and verdict.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A transient limit, its value, margin and verdict. In JSON a value that was not measured
+/// (`measured` false: a run that never settled) is `null` with its margin, and the window's
+/// length, which the settling time exceeds, is `value_at_least`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct LimitCheck {
     /// The limit.
     pub name: TransientLimit,
@@ -92,6 +94,28 @@ pub struct LimitCheck {
     pub unit: &'static str,
     /// Whether it holds.
     pub passed: bool,
+    /// Whether `value` was measured; false for the settling time of a run that never settled,
+    /// where `value` is only a lower bound (the window after the change) and `margin` an upper
+    /// bound.
+    pub measured: bool,
+}
+
+impl Serialize for LimitCheck {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("name", &self.name)?;
+        let measured = self.measured.then_some(self.value);
+        m.serialize_entry("value", &measured)?;
+        if !self.measured {
+            m.serialize_entry("value_at_least", &self.value)?;
+        }
+        m.serialize_entry("limit", &self.limit)?;
+        m.serialize_entry("margin", &self.measured.then_some(self.margin))?;
+        m.serialize_entry("unit", self.unit)?;
+        m.serialize_entry("passed", &self.passed)?;
+        m.end()
+    }
 }
 
 /// The key figures of §4.5 for one run. JSON keys carry their units (`P_s_min_pa`,
@@ -247,6 +271,7 @@ pub(super) fn key_figures(
             false,
         );
         settle.passed &= t_settle.is_some();
+        settle.measured = t_settle.is_some();
         limits.push(settle);
         t_settle
     } else {
@@ -314,6 +339,7 @@ fn check(name: TransientLimit, value: f64, limit: f64, at_least: bool) -> LimitC
         margin,
         unit: name.unit(),
         passed: margin >= 0.0,
+        measured: true,
     }
 }
 
@@ -361,8 +387,7 @@ pub fn figures_text(f: &KeyFigures) -> String {
         "limit", "value", "limit", "margin"
     ));
     for l in &f.limits {
-        let never = l.name == TransientLimit::SettlingTime && f.t_settle.is_none();
-        let (value, limit, margin) = if never {
+        let (value, limit, margin) = if !l.measured {
             // The window ended outside the band: there is no settling time to print.
             (
                 "not settled".to_string(),
@@ -387,4 +412,33 @@ pub fn figures_text(f: &KeyFigures) -> String {
         f.n_rhs, f.n_jac
     ));
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A settling time that was never reached is no number in JSON: `value` and `margin` are
+    /// null and the window it exceeds is `value_at_least`; a measured one is given as it is.
+    #[test]
+    fn an_unmeasured_settling_time_is_null_in_json_with_its_lower_bound() {
+        let mut c = check(TransientLimit::SettlingTime, 280.0, 180.0, false);
+        let measured = serde_json::to_value(&c).unwrap();
+        assert_eq!(measured["value"], 280.0);
+        assert_eq!(measured["margin"], -100.0);
+        assert!(measured.get("value_at_least").is_none());
+        c.measured = false;
+        c.passed = false;
+        let v = serde_json::to_value(&c).unwrap();
+        assert!(v["value"].is_null() && v["margin"].is_null(), "{v}");
+        assert_eq!(v["value_at_least"], 280.0);
+        assert_eq!(
+            (v["limit"].as_f64(), v["unit"].as_str()),
+            (Some(180.0), Some("s"))
+        );
+        assert_eq!(
+            (v["name"].as_str(), v["passed"].as_bool()),
+            (Some("settling_time"), Some(false))
+        );
+    }
 }

@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests: the project root, the binary, scratch folders, the
-//! JSON finiteness check and a small deterministic RNG. Each test crate uses a subset of them.
+//! JSON finiteness and unit checks and a small deterministic RNG. Each test crate uses a subset of them.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -43,7 +43,8 @@ pub fn scratch_dir(tag: &str, name: &str) -> PathBuf {
 }
 
 /// Every number in `v` finite; `null` only at the keys in `nullable` (serde_json writes NaN and
-/// ±inf as `null`).
+/// ±inf as `null`) and at `value` and `margin` of a limit check that was not measured (one that
+/// states its `value_at_least`: a run that never settled).
 pub fn assert_finite_json(v: &serde_json::Value, path: &str, nullable: &[&str], what: &str) {
     use serde_json::Value;
     match v {
@@ -64,8 +65,12 @@ pub fn assert_finite_json(v: &serde_json::Value, path: &str, nullable: &[&str], 
             }
         }
         Value::Object(map) => {
+            let unmeasured = map.get("value_at_least").is_some_and(Value::is_number);
             for (k, item) in map {
-                assert_finite_json(item, &format!("{path}.{k}"), nullable, what);
+                let open = unmeasured && (k == "value" || k == "margin") && item.is_null();
+                if !open {
+                    assert_finite_json(item, &format!("{path}.{k}"), nullable, what);
+                }
             }
         }
         Value::Bool(_) | Value::String(_) => {}
@@ -165,4 +170,77 @@ pub fn shipped_study_with(edit: &[(&str, &str)]) -> airlube::study::Study {
 /// The shipped sample profile resolved against `s`'s plant.
 pub fn sample_profile(s: &airlube::study::Study) -> airlube::profile::Profile {
     airlube::profile::load(&root().join("profiles/bulker60k_sample.toml"), &s.plant).unwrap()
+}
+
+/// Last `_`-separated words of a key that name a unit (`fuel_saved_t_per_yr`, `beta_frac`,
+/// `AFR_min_nd`, `usd_per_eur`, `cii_required_g_per_t_nm`, …).
+const UNIT_WORDS: [&str; 21] = [
+    "m", "kw", "w", "frac", "kn", "s", "pa", "t", "usd", "yr", "h", "percent", "pct", "nd", "pu",
+    "nm", "kwh", "mj", "eur", "co2", "co2e",
+];
+/// Qualifiers that may follow the unit: a statistic, the value with a limit relaxed.
+const QUALIFIERS: [&str; 6] = ["_mean", "_p10", "_p50", "_p90", "_quantile", "_if_relaxed"];
+/// Numbers that have no unit: counts and indices, calendar years, probabilities and quantile
+/// levels.
+const DIMENSIONLESS: [&str; 15] = [
+    "evaluations",
+    "samples",
+    "seed",
+    "year",
+    "cii_year",
+    "n_jacobians",
+    "n_rhs_evaluations",
+    "quantile",
+    "quantile_sample",
+    "probability_npv_positive",
+    "design",
+    "designs",
+    "rows",
+    "feasible_designs",
+    "uncertain_samples",
+];
+
+/// The paths of every number in `v` whose key names no unit: not [`DIMENSIONLESS`], no unit
+/// word at its end (after a [`QUALIFIERS`] suffix), not a value of an object that states its
+/// `unit` beside it (a limit check or limit price: `value`, `limit`, `margin`, `relaxed_to`), and
+/// not inside an object under a key that names the unit (`npv_usd: {mean, p10, p90}`:
+/// `inherited`). The rule of the JSON outputs (README, "Tables").
+pub fn numbers_without_unit(
+    v: &serde_json::Value,
+    path: &str,
+    inherited: bool,
+    out: &mut Vec<String>,
+) {
+    match v {
+        serde_json::Value::Object(m) => {
+            let has_unit = m.get("unit").is_some_and(serde_json::Value::is_string);
+            for (k, x) in m {
+                let p = format!("{path}.{k}");
+                let numeric = x.is_number()
+                    || x.as_array()
+                        .is_some_and(|a| a.iter().any(serde_json::Value::is_number));
+                let bare = QUALIFIERS
+                    .iter()
+                    .fold(k.as_str(), |k, q| k.strip_suffix(q).unwrap_or(k));
+                let last = bare.rsplit('_').next().unwrap_or(bare);
+                let unit_key = UNIT_WORDS.contains(&last.to_ascii_lowercase().as_str());
+                let named = unit_key
+                    || inherited
+                    || DIMENSIONLESS.contains(&k.as_str())
+                    || has_unit
+                        && ["value", "limit", "margin", "relaxed_to", "value_at_least"]
+                            .contains(&k.as_str());
+                if numeric && !named {
+                    out.push(p.clone());
+                }
+                numbers_without_unit(x, &p, unit_key, out);
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for x in a {
+                numbers_without_unit(x, &format!("{path}[]"), inherited, out);
+            }
+        }
+        _ => {}
+    }
 }
