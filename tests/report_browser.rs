@@ -121,6 +121,12 @@ fn the_report_loads_in_chromium_with_the_verdict_on_the_first_screen() {
     let links = check_links(&html);
     eprintln!("{links} relative links resolved");
     let Some(browser) = chromium() else {
+        // In CI (CI=true) .ci/run installs Chromium: its absence there is a failure, not a skip.
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but no Chromium at /usr/bin/chromium (nor AIRLUBE_CHROMIUM): the browser \
+             test must run in CI"
+        );
         eprintln!(
             "browser test cannot run: no Chromium at /usr/bin/chromium (set AIRLUBE_CHROMIUM, or \
              install Debian's chromium as .ci/run does); links checked only"

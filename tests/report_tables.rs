@@ -237,9 +237,14 @@ fn check_tables(dir: &Path, provenance: bool) -> usize {
 }
 
 /// pyarrow (CI installs the oldest supported version, 10.0.1) reads every Parquet file under
-/// `dir` with the CSV's columns; says so and returns false where no such Python is given.
+/// `dir` with the CSV's columns; says so and returns false where no such Python is given — except
+/// in CI (CI=true), where .ci/run provides it and its absence fails the test.
 fn pyarrow_reads(dir: &Path) -> bool {
     let Some(python) = std::env::var_os("AIRLUBE_PYARROW_PYTHON") else {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but AIRLUBE_PYARROW_PYTHON is not set: .ci/run must install pyarrow 10.0.1"
+        );
         eprintln!(
             "AIRLUBE_PYARROW_PYTHON not set: pyarrow not run, Parquet checked by its schema only"
         );
