@@ -1,12 +1,18 @@
-//! The module layers of ARCHITECTURE.md hold in the code: every `crate::…` path in `src/` (test
-//! modules excepted) names a module of a lower layer, so no module cycle exists; `lib.rs` lists
-//! exactly the modules of the table; and no source file or function exceeds the size limits.
+//! The module layers of ARCHITECTURE.md hold in the code: every path a source file names inside
+//! the crate — read from its syntax tree, whole `use` trees, `super::`, aliases and test modules
+//! included (`architecture/uses.rs`) — goes to a module of a lower layer, so no module cycle
+//! exists; no two files of the crate import each other, directly or around a circle; `lib.rs`
+//! lists exactly the modules of the table, in the layers its documentation gives; and no source
+//! file or function exceeds the size limits.
 
 mod common;
+#[path = "architecture/uses.rs"]
+mod uses;
 
 use common::root;
+use uses::{referenced_paths, ModPath, References};
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -56,76 +62,40 @@ fn sources(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// The lines of a file before its `#[cfg(test)]` module, comments removed.
-fn code_lines(text: &str) -> Vec<String> {
-    text.lines()
-        .take_while(|l| !l.starts_with("#[cfg(test)]"))
-        .map(|l| {
-            if l.trim_start().starts_with("//") {
-                String::new()
-            } else {
-                l.split("//").next().unwrap_or("").to_string()
-            }
+/// The module path of a source file: `src/a/b.rs` → `a::b`, `src/a/mod.rs` → `a`, `src/lib.rs`
+/// → the root.
+fn module_of(src: &Path, file: &Path) -> ModPath {
+    let rel = file.strip_prefix(src).expect("under src");
+    let mut parts: Vec<String> = rel
+        .components()
+        .map(|c| {
+            c.as_os_str()
+                .to_string_lossy()
+                .trim_end_matches(".rs")
+                .to_string()
+        })
+        .collect();
+    if parts.last().is_some_and(|l| l == "mod" || l == "lib") {
+        parts.pop();
+    }
+    parts
+}
+
+/// Every library source file (the binary's `main.rs` is its own crate) with its module path and
+/// the crate paths it names.
+fn library_files() -> Vec<(PathBuf, ModPath, References)> {
+    let src = root().join("src");
+    sources(&src)
+        .into_iter()
+        .filter(|f| f.file_name().is_some_and(|n| n != "main.rs"))
+        .map(|file| {
+            let module = module_of(&src, &file);
+            let text = fs::read_to_string(&file).expect("source");
+            let paths = referenced_paths(&text, &module)
+                .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+            (file, module, paths)
         })
         .collect()
-}
-
-fn is_ident(c: char) -> bool {
-    c.is_alphanumeric() || c == '_'
-}
-
-/// The top-level modules named by `crate::x` and `crate::{x, y::z}` paths in `line`.
-fn crate_paths(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut rest = line;
-    while let Some(i) = rest.find("crate::") {
-        let before = rest[..i].chars().next_back();
-        rest = &rest[i + "crate::".len()..];
-        if before.is_some_and(is_ident) {
-            continue;
-        }
-        if let Some(group) = rest.strip_prefix('{') {
-            // First identifier of every item at depth 1 of the group.
-            let (mut depth, mut item_start) = (1, true);
-            let mut chars = group.char_indices().peekable();
-            while let Some((k, c)) = chars.next() {
-                match c {
-                    '{' => depth += 1,
-                    '}' => {
-                        depth -= 1;
-                        if depth == 0 {
-                            break;
-                        }
-                    }
-                    ',' if depth == 1 => item_start = true,
-                    c if item_start && is_ident(c) && depth == 1 => {
-                        let name: String =
-                            group[k..].chars().take_while(|&c| is_ident(c)).collect();
-                        for _ in 1..name.chars().count() {
-                            chars.next();
-                        }
-                        out.push(name);
-                        item_start = false;
-                    }
-                    _ => {}
-                }
-            }
-        } else {
-            out.push(rest.chars().take_while(|&c| is_ident(c)).collect());
-        }
-    }
-    out
-}
-
-/// The top-level module a source file belongs to (`src/a.rs` and `src/a/…` → `a`).
-fn top_module(src: &Path, file: &Path) -> String {
-    let rel = file.strip_prefix(src).expect("under src");
-    let first = rel.components().next().expect("component");
-    first
-        .as_os_str()
-        .to_string_lossy()
-        .trim_end_matches(".rs")
-        .to_string()
 }
 
 #[test]
@@ -150,34 +120,37 @@ fn lib_lists_exactly_the_modules_of_the_layer_table() {
 #[test]
 fn every_crate_path_goes_to_a_lower_layer() {
     let layers = layers();
-    let src = root().join("src");
-    let mut wrong = Vec::new();
-    for file in sources(&src) {
-        let own = top_module(&src, &file);
-        if own == "lib" || own == "main" {
+    let mut wrong = BTreeSet::new();
+    for (file, module, refs) in library_files() {
+        let Some(own) = module.first() else {
             continue;
-        }
+        };
         let own_layer = *layers
-            .get(&own)
+            .get(own)
             .unwrap_or_else(|| panic!("{own} is not in ARCHITECTURE.md's table"));
-        let text = fs::read_to_string(&file).expect("source");
-        for (n, line) in code_lines(&text).iter().enumerate() {
-            for used in crate_paths(line) {
-                if used == own {
-                    continue;
+        for p in refs.code {
+            let Some(used) = p.first() else {
+                wrong.insert(format!("{}: names the crate root itself", file.display()));
+                continue;
+            };
+            if used == own {
+                continue;
+            }
+            match layers.get(used) {
+                Some(&l) if l < own_layer => {}
+                Some(&l) => {
+                    wrong.insert(format!(
+                        "{}: {own} (layer {own_layer}) uses {} (layer {l})",
+                        file.display(),
+                        p.join("::")
+                    ));
                 }
-                match layers.get(&used) {
-                    Some(&l) if l < own_layer => {}
-                    Some(&l) => wrong.push(format!(
-                        "{}:{}: {own} (layer {own_layer}) uses {used} (layer {l})",
+                None => {
+                    wrong.insert(format!(
+                        "{}: crate::{} is not a module of the table",
                         file.display(),
-                        n + 1
-                    )),
-                    None => wrong.push(format!(
-                        "{}:{}: crate::{used} is not a module of the table",
-                        file.display(),
-                        n + 1
-                    )),
+                        p.join("::")
+                    ));
                 }
             }
         }
@@ -185,23 +158,191 @@ fn every_crate_path_goes_to_a_lower_layer() {
     assert!(
         wrong.is_empty(),
         "paths against the layers:\n{}",
-        wrong.join("\n")
+        wrong.into_iter().collect::<Vec<_>>().join("\n")
     );
 }
 
-/// The parser finds paths in plain and grouped imports and ignores comments.
+/// No circle of imports between files: file A naming an item of file B (the longest file module
+/// that prefixes the path) is an edge A → B, and the graph has no cycle — a module file and its
+/// submodules included (a parent does not import from a child that imports from it).
 #[test]
-fn the_path_parser_reads_plain_and_grouped_imports() {
-    assert_eq!(crate_paths("use crate::plant::steady::Mode;"), ["plant"]);
-    assert_eq!(
-        crate_paths("use crate::{model::gas::AIR, params::{Engine, Hull}, units};"),
-        ["model", "params", "units"]
+fn no_two_files_import_each_other() {
+    let files = library_files();
+    let modules: BTreeMap<ModPath, usize> = files
+        .iter()
+        .enumerate()
+        .map(|(i, (_, m, _))| (m.clone(), i))
+        .collect();
+    let edges: Vec<BTreeSet<usize>> = files
+        .iter()
+        .enumerate()
+        .map(|(i, (_, _, refs))| {
+            refs.code
+                .iter()
+                .filter_map(|p| (0..=p.len()).rev().find_map(|n| modules.get(&p[..n])))
+                .copied()
+                .filter(|&j| j != i)
+                .filter(|&j| {
+                    let (a, b) = (&files[i].1, &files[j].1);
+                    !(a.starts_with(b) || b.starts_with(a))
+                })
+                .collect()
+        })
+        .collect();
+    let circles = circles(&edges);
+    let named: Vec<String> = circles
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|&i| {
+                    files[i]
+                        .0
+                        .strip_prefix(root())
+                        .unwrap_or(&files[i].0)
+                        .display()
+                        .to_string()
+                })
+                .collect::<Vec<_>>()
+                .join(" → ")
+        })
+        .collect();
+    assert!(
+        named.is_empty(),
+        "files importing each other:\n{}",
+        named.join("\n")
     );
-    assert_eq!(crate_paths("let x = mycrate::a + crate::b::c(1);"), ["b"]);
+}
+
+/// The strongly connected components of more than one node (Tarjan), each in index order.
+fn circles(edges: &[BTreeSet<usize>]) -> Vec<Vec<usize>> {
+    struct State<'a> {
+        edges: &'a [BTreeSet<usize>],
+        index: Vec<Option<usize>>,
+        low: Vec<usize>,
+        on_stack: Vec<bool>,
+        stack: Vec<usize>,
+        next: usize,
+        out: Vec<Vec<usize>>,
+    }
+    fn visit(s: &mut State<'_>, v: usize) {
+        s.index[v] = Some(s.next);
+        s.low[v] = s.next;
+        s.next += 1;
+        s.stack.push(v);
+        s.on_stack[v] = true;
+        for &w in s.edges[v].iter() {
+            match s.index[w] {
+                None => {
+                    visit(s, w);
+                    s.low[v] = s.low[v].min(s.low[w]);
+                }
+                Some(iw) if s.on_stack[w] => s.low[v] = s.low[v].min(iw),
+                Some(_) => {}
+            }
+        }
+        if Some(s.low[v]) == s.index[v] {
+            let mut component = Vec::new();
+            while let Some(w) = s.stack.pop() {
+                s.on_stack[w] = false;
+                component.push(w);
+                if w == v {
+                    break;
+                }
+            }
+            if component.len() > 1 {
+                component.sort();
+                s.out.push(component);
+            }
+        }
+    }
+    let n = edges.len();
+    let mut s = State {
+        edges,
+        index: vec![None; n],
+        low: vec![0; n],
+        on_stack: vec![false; n],
+        stack: Vec::new(),
+        next: 0,
+        out: Vec::new(),
+    };
+    for v in 0..n {
+        if s.index[v].is_none() {
+            visit(&mut s, v);
+        }
+    }
+    s.out
+}
+
+/// The reader cannot be fooled by the ways a path can be written: a `use` group over several
+/// lines, `super::super::`, `use crate as c;` and `extern crate self as x;` aliases, a child
+/// module's name, paths in code and macro arguments, a `use` inside a function, and code after a
+/// test module (which a line scan stopping at the first `#[cfg(test)]` missed); a `#[cfg(test)]`
+/// module's own paths are its own list.
+#[test]
+fn the_path_reader_sees_every_form_of_a_path() {
+    let m = |s: &str| -> ModPath {
+        s.split("::")
+            .filter(|x| !x.is_empty())
+            .map(String::from)
+            .collect()
+    };
+    let parse = |text: &str, module: &str| referenced_paths(text, &m(module)).unwrap();
+    let sorted = |mut p: Vec<ModPath>| {
+        p.sort();
+        p.dedup();
+        p
+    };
+    let read = |text: &str, module: &str| sorted(parse(text, module).code);
+    let grouped = "use crate::{\n    model::gas::AIR,\n    params::{Engine, Hull},\n    units,\n};";
     assert_eq!(
-        code_lines("a // crate::x\n// crate::y\n#[cfg(test)]\ncrate::z"),
-        ["a ", ""]
+        read(grouped, "plant"),
+        [
+            m("model::gas::AIR"),
+            m("params::Engine"),
+            m("params::Hull"),
+            m("units")
+        ]
     );
+    assert_eq!(
+        read(
+            "use super::super::backend::ensure;",
+            "report::figure::fonts"
+        ),
+        [m("report::backend::ensure")]
+    );
+    assert_eq!(
+        read("use crate as c;\nfn f() { c::cli::run(); }", "model"),
+        [m(""), m("cli::run")]
+    );
+    assert_eq!(
+        read(
+            "extern crate self as me;\nconst X: me::report::T = 0;",
+            "solve"
+        ),
+        [m("report::T")]
+    );
+    assert_eq!(
+        read("mod point;\nuse point::record;", "plant::steady"),
+        [m("plant::steady::point::record")]
+    );
+    assert_eq!(
+        read(
+            "fn f() { let x = mycrate::a + crate::b::c(1); println!(\"{}\", crate::d::e()); }",
+            "z"
+        ),
+        [m("b::c"), m("d::e")]
+    );
+    assert_eq!(
+        read("fn f() { use crate::{a::b, c}; }", "z"),
+        [m("a::b"), m("c")]
+    );
+    // A test module's paths are told apart by its attribute, not by where it stands: code after
+    // it is code.
+    let text = "// crate::x\n#[cfg(test)]\nmod tests { use super::*; use crate::report::Y; }\n\
+                fn after() { crate::cli::run(); }";
+    let refs = parse(text, "model::gas");
+    assert_eq!(sorted(refs.code), [m("cli::run")]);
+    assert_eq!(sorted(refs.tests), [m("model::gas"), m("report::Y")]);
 }
 
 #[test]

@@ -9,7 +9,8 @@ use super::output::{emit, CliError};
 use crate::report::outdir::resolved_path;
 use crate::report::{OutDir, Publish};
 use crate::sweep::merge::{merge, records};
-use crate::sweep::robust::{summary_json, write_results};
+use crate::sweep::robust::summary_json;
+use crate::sweep::write_results;
 
 /// Refuses an output folder that is a shard folder or lies inside one (a shard folder inside
 /// the output folder is refused by the claim, as an input inside an output).

@@ -11,7 +11,7 @@ use super::{load_study_and_profile, progress, require_sailable_bins, EXIT_LIMIT}
 use crate::design::Design;
 use crate::evaluate::evaluate;
 use crate::optimise::explore::around_optimum;
-use crate::optimise::problem::TransientChecks;
+use crate::optimise::transient_check::TransientChecks;
 use crate::optimise::Outcome;
 use crate::profile::Profile;
 use crate::report::optimise_report::{

@@ -14,8 +14,9 @@ use crate::report::{OutDir, Publish};
 use crate::study::overrides::Override;
 use crate::study::Study;
 use crate::sweep::merge::{spec_hash, write_shard, ShardRecord};
-use crate::sweep::robust::{designs, robust, summary_json, write_results, DesignView};
+use crate::sweep::robust::{designs, robust, summary_json, DesignView};
 use crate::sweep::spec::{parse_grid, parse_vary, DesignSet, SweepSpec};
+use crate::sweep::write_results;
 use crate::sweep::{check_work, cost, run, Shard};
 use crate::work::BUDGET;
 

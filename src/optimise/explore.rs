@@ -596,10 +596,10 @@ pub struct AroundOptimum {
     /// most demanding ALS-on bin, for the hybrid each source's (bleed first).
     pub transient_sets: Vec<TransientSet>,
     /// The optimum's transient checks; `None` when no bin runs the ALS.
-    pub checks: Option<super::problem::TransientChecks>,
+    pub checks: Option<super::transient_check::TransientChecks>,
     /// The optimum's transient checks with the study's `[controllers]` gains, when its gains
     /// were retuned.
-    pub study_gains_checks: Option<super::problem::TransientChecks>,
+    pub study_gains_checks: Option<super::transient_check::TransientChecks>,
     /// The price of each binding limit (relaxed by 10 %).
     pub limit_prices: super::limit_prices::LimitPrices,
 }
@@ -675,10 +675,10 @@ fn optimum_transients(
     outcome: &super::Outcome,
 ) -> (
     Vec<TransientSet>,
-    Option<super::problem::TransientChecks>,
-    Option<super::problem::TransientChecks>,
+    Option<super::transient_check::TransientChecks>,
+    Option<super::transient_check::TransientChecks>,
 ) {
-    use super::problem::{check_bins, checks_at, transient_runs};
+    use super::transient_check::{check_bins, checks_at, transient_runs};
     let best = outcome.best.design;
     let bins = check_bins(&outcome.best_eval, profile);
     if bins.is_empty() {

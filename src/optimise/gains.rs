@@ -20,8 +20,8 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
-use super::problem::TransientChecks;
 use super::search::{halton, primes};
+use super::transient_check::TransientChecks;
 use crate::design::Design;
 use crate::params::gains::GAINS;
 use crate::study::{DesignVar, Study};

@@ -25,10 +25,9 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use super::gains::GainTuner;
-use super::problem::{
-    demanding_bin, with_checks, DesignKpis, DesignMap, PlantObjective, CHECK_MARGIN,
-};
+use super::problem::{with_checks, DesignKpis, DesignMap, PlantObjective, CHECK_MARGIN};
 use super::search::{Eval, Objective};
+use super::transient_check::demanding_bin;
 use crate::design::{Design, N_VARIABLES};
 use crate::profile::Profile;
 use crate::study::Study;

@@ -35,8 +35,10 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::problem::{check_bins, checks_at, with_checks, DesignKpis, DesignMap};
-use super::problem::{PlantObjective, TransientChecks, TransientFailure};
+use super::problem::PlantObjective;
+use super::problem::{with_checks, DesignKpis, DesignMap};
+use super::transient_check::{check_bins, checks_at};
+use super::transient_check::{TransientChecks, TransientFailure};
 use super::{optimise_with, Outcome, Reach};
 use crate::design::{Design, VARIABLES};
 use crate::model::blower::AirSupply;

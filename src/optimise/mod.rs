@@ -42,6 +42,7 @@ pub mod limit_prices;
 pub mod problem;
 pub mod robust;
 pub mod search;
+pub mod transient_check;
 
 use std::time::Instant;
 
@@ -514,7 +515,7 @@ fn evaluate_start(
     )
     .with_samples(samples);
     let (start, start_eval) = start_obj.steady_kpis(start_design);
-    if problem::check_bins(&start_eval, profile).is_empty() {
+    if transient_check::check_bins(&start_eval, profile).is_empty() {
         return (start, start_eval);
     }
     let checks = start_obj.check(start_design, &start_eval, start.robust.as_ref());

@@ -22,7 +22,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::problem::{demanding_bin, transient_checks, TransientChecks, TransientFailure};
+use super::transient_check::{demanding_bin, transient_checks, TransientChecks, TransientFailure};
 use super::OptimiseError;
 use crate::design::Design;
 use crate::evaluate::aggregate::totals;

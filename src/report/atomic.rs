@@ -295,6 +295,22 @@ pub(crate) fn clip(text: &str) -> String {
     out
 }
 
+/// Turns an I/O failure on `path` into an [`OutputError::Io`] naming it.
+pub(crate) fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The refusal of the output folder `path` for `reason`.
+pub(crate) fn refused(path: &Path, reason: impl Into<String>) -> OutputError {
+    OutputError::Refused {
+        path: path.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,9 +9,8 @@ use std::path::{Component, Path};
 
 use serde::{Deserialize, Serialize};
 
-use super::atomic::OutputError;
+use super::atomic::{io_at, refused, OutputError};
 use super::held_dir::HeldDir;
-use super::outdir::{io_at, refused};
 
 /// The manifest of an airlube output folder.
 pub(crate) const MANIFEST: &str = ".airlube-manifest.json";

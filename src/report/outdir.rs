@@ -46,7 +46,7 @@ use std::io;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::atomic::{clip, OutputError};
+use super::atomic::{clip, io_at, refused, OutputError};
 use super::held_dir::{digest_of, HeldDir};
 use super::manifest::{
     is_bookkeeping_temp, is_plain_name, is_reserved, record_of, FileRecord, Manifest, Pending,
@@ -98,22 +98,6 @@ pub struct OutDir {
     previous: Manifest,
     /// The command writing.
     command: String,
-}
-
-/// Turns an I/O failure on `path` into an [`OutputError::Io`] naming it.
-pub(crate) fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
-    move |source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-/// The refusal of the output folder `path` for `reason`.
-pub(crate) fn refused(path: &Path, reason: impl Into<String>) -> OutputError {
-    OutputError::Refused {
-        path: path.to_path_buf(),
-        reason: reason.into(),
-    }
 }
 
 /// What kind of node `meta` describes, for messages.

@@ -21,16 +21,12 @@ use crate::params::ship::{
     RELATIVE_ROTATIVE_EFFICIENCY, SEA_MARGIN, THRUST_DEDUCTION, TRANSVERSE_AREA_M2, WAKE_FRACTION,
     WAVE_COEFFICIENT_REF,
 };
-pub(super) use crate::params::ship::{MAX_DRAFT_PER_LPP, MIN_DRAFT_M};
 use crate::params::{Environment, Hull, LoadingCondition, Propeller};
 use crate::units::{kn_to_mps, mps_to_kn};
 
 /// Highest ship speed of a Holtrop–Mennen speed range or a table [kn] (the CLI's `--speed-kn`
 /// limit).
 const MAX_SPEED_KN: f64 = 40.0;
-/// Highest bulb centre h_B as a fraction of T_F: H84 p. 273, "should not exceed the upper limit
-/// of 0.6 T_F".
-pub(super) const HM_MAX_BULB_HEIGHT: f64 = 0.6;
 /// Most table rows (a model test or trial has tens of speeds).
 const MAX_TABLE_ROWS: usize = 200;
 

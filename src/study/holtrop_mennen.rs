@@ -3,14 +3,18 @@
 //! refused only where a term of the method is undefined; outside the method's statistical data
 //! (C_P, L/B, B/T) it is accepted with a warning (MODEL.md §7.1).
 
-use super::condition::{HM_MAX_BULB_HEIGHT, MAX_DRAFT_PER_LPP, MIN_DRAFT_M};
 use super::input::{Bound, Checker, InputError, Interval};
 use super::raw::{Num, RawHoltropMennen};
 use crate::model::resistance::holtrop_mennen::{
     entrance_angle_estimate, mean_draft, prismatic_coefficient, undefined_term,
     wetted_surface_estimate, HmHull, Variant,
 };
+use crate::params::ship::{MAX_DRAFT_PER_LPP, MIN_DRAFT_M};
 use crate::params::Hull;
+
+/// Highest bulb centre h_B as a fraction of T_F: H84 p. 273, "should not exceed the upper limit
+/// of 0.6 T_F".
+const HM_MAX_BULB_HEIGHT: f64 = 0.6;
 
 /// Largest deviation of L_WL from L_pp, as a fraction of L_pp.
 const LWL_PER_LPP: (f64, f64) = (0.9, 1.1);

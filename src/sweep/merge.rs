@@ -1,6 +1,6 @@
 //! Shard outputs and their merge. A run of one shard K of N > 1 writes its rows as
 //! `partition.{csv,parquet}` and a record `shard.json` (the spec, its SHA-256, K and N); a run of
-//! the whole sweep (shard 0/1) writes the results ([`super::robust::write_results`]) and no shard
+//! the whole sweep (shard 0/1) writes the results ([`super::write_results`]) and no shard
 //! files. `merge` reads the partitions of shards 0..N−1 of one spec and writes the results from
 //! their rows, which are the unsharded run's rows: the same bytes.
 //!

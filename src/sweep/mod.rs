@@ -35,14 +35,14 @@ use crate::design::Design;
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{evaluate_with_baselines, Baselines, Evaluation};
 use crate::model::control::ControlMode;
-use crate::optimise::problem::{check_bins, checks_at};
+use crate::optimise::transient_check::{check_bins, checks_at};
 use crate::params::Plant;
 use crate::profile::Profile;
 use crate::study::Study;
 use crate::transient::ScenarioSpec;
 use crate::work::Estimate;
 use rows::Row;
-use spec::{InputSample, SweepSpec};
+use spec::{InputSample, SpecRecord, SweepSpec};
 
 /// Most points on one grid axis.
 pub const MAX_GRID_COUNT: usize = 10_000;
@@ -309,4 +309,17 @@ pub fn run(
         })
         .collect();
     rows.into_iter().flatten().collect()
+}
+
+/// Writes the sweep's results into `dir`: `samples.{csv,parquet}` (every row),
+/// `designs.{csv,parquet}` (the per-design view) and `summary.json` ([`robust::write_tables`]),
+/// and the figure `robust.{png,svg}` ([`figure::write_robust_figure`]).
+pub fn write_results(
+    spec: &SpecRecord,
+    spec_hash: &str,
+    rows: &[Row],
+    dir: &std::path::Path,
+) -> Result<(), crate::report::OutputError> {
+    let views = robust::write_tables(spec, spec_hash, rows, dir)?;
+    figure::write_robust_figure(&views, !spec.vary.is_empty(), dir)
 }

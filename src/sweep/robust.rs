@@ -187,24 +187,24 @@ pub fn summary_json(spec: &SpecRecord, spec_hash: &str, rows: &[Row]) -> serde_j
     })
 }
 
-/// Writes the sweep's results into `dir`: `samples.{csv,parquet}` (every row),
-/// `designs.{csv,parquet}` (the per-design view), the figure `robust.{png,svg}`
-/// ([`super::figure`]) and `summary.json`.
-pub fn write_results(
+/// Writes the sweep's tables into `dir`: `samples.{csv,parquet}` (every row),
+/// `designs.{csv,parquet}` (the per-design view) and `summary.json`; returns the per-design view
+/// for the figure (`super::write_results`).
+pub fn write_tables(
     spec: &SpecRecord,
     spec_hash: &str,
     rows: &[Row],
     dir: &Path,
-) -> Result<(), OutputError> {
+) -> Result<Vec<DesignView>, OutputError> {
     let meta = spec.key_values(spec_hash);
     super::rows::write_rows(rows, dir, "samples", &meta)?;
     let views = designs(rows);
     let table: Vec<DesignRow<'_>> = views.iter().map(DesignRow::of).collect();
     let mut df = frame_of(&table)?;
     write_table_with_metadata(&mut df, dir, "designs", &meta)?;
-    super::figure::write_robust_figure(&views, !spec.vary.is_empty(), dir)?;
     let path = crate::report::atomic::output_path(dir, "summary", "json")?;
     let text = crate::report::atomic::json_text(&path, &summary_json(spec, spec_hash, rows))?;
     crate::report::write_atomic(&path, format!("{text}\n").as_bytes())
-        .map_err(|source| OutputError::Io { path, source })
+        .map_err(|source| OutputError::Io { path, source })?;
+    Ok(views)
 }

@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::constraints::Limit;
+use super::limit::Limit;
 use super::point::{non_finite_fields, record};
 use super::{
     check_feasibility, net_saving, solve_engine_flows, solve_point, Mode, PointRequest,

@@ -9,11 +9,13 @@
 
 mod blower;
 mod constraints;
+mod limit;
 pub mod margins;
 mod point;
 
 pub use blower::{solve_blower_pair, solve_blower_point, BlowerPair, BlowerPoint, BLOWER_LIMITS};
-pub use constraints::{check_feasibility, Limit};
+pub use constraints::check_feasibility;
+pub use limit::Limit;
 pub use point::{PointStatus, SteadyPoint};
 
 use nalgebra::{Matrix4, Vector4};

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::constraints::Limit;
+use super::limit::Limit;
 use super::{EngineState, PointRequest};
 use crate::model::assist::{electrical_power, genset_fuel, AssistLaw};
 use crate::model::control::ControlMode;
