@@ -1,6 +1,7 @@
 //! Design maps resolved around the optimum: every map's axes carry the design it is drawn around
 //! exactly, so the ★ sits in a cell that is that design's own evaluation — feasible and of at
-//! least its colour (its objective) — and K_d (1–100 W/Pa) runs on a log axis.
+//! least its colour (its objective) — K_d (1–100 W/Pa) runs on a log axis, and the cells as drawn
+//! tile exactly the variables' domains.
 
 mod common;
 
@@ -11,24 +12,12 @@ use airlube::optimise::explore::{design_maps, refined_axis, spans_decades, Desig
 use airlube::optimise::optimise;
 use airlube::optimise::problem::DesignMap;
 use airlube::profile;
+use airlube::report::optimise_figures::map_figure;
 use airlube::study;
 
-/// Cell edges of centres `c` in the axis' scale (geometric means on a log axis), as drawn.
-fn edges(c: &[f64], log: bool) -> Vec<f64> {
-    let f = |v: f64| if log { v.log10() } else { v };
-    let b = |u: f64| if log { 10f64.powf(u) } else { u };
-    let u: Vec<f64> = c.iter().map(|&v| f(v)).collect();
-    let mut e = vec![b(u[0] - 0.5 * (u[1] - u[0]))];
-    e.extend(u.windows(2).map(|w| b(0.5 * (w[0] + w[1]))));
-    let k = u.len() - 1;
-    e.push(b(u[k] + 0.5 * (u[k] - u[k - 1])));
-    e
-}
-
-/// The index of the cell of `c` (drawn with `edges`) holding `v`.
-fn cell_of(c: &[f64], log: bool, v: f64) -> usize {
-    let e = edges(c, log);
-    (0..c.len())
+/// The index of the cell between drawn edges `e` holding `v`.
+fn cell_of(e: &[f64], v: f64) -> usize {
+    (0..e.len() - 1)
         .find(|&i| v >= e[i] && v <= e[i + 1])
         .unwrap_or_else(|| panic!("{v} outside the map's cells {e:?}"))
 }
@@ -98,8 +87,22 @@ fn the_star_sits_in_its_own_feasible_cell() {
                 "map_{}_{}_{}",
                 g.law, VARIABLES[g.x_var].key, VARIABLES[g.y_var].key
             );
-            let ix = cell_of(&g.x, g.log_axes.0, VARIABLES[g.x_var].display(at[g.x_var]));
-            let iy = cell_of(&g.y, g.log_axes.1, VARIABLES[g.y_var].display(at[g.y_var]));
+            // The cells as drawn tile exactly the variables' domains (the study's bounds).
+            let (fig, extras) = map_figure(&s, &o, g, None);
+            let (ex, ey) = fig.edges(&extras);
+            for (v, e) in [(g.x_var, &ex), (g.y_var, &ey)] {
+                let b = (VARIABLES[v].space)(&s.design);
+                let (lo, hi) = (VARIABLES[v].display(b.min), VARIABLES[v].display(b.max));
+                let (first, last) = (e[0], e[e.len() - 1]);
+                assert!(
+                    (first - lo).abs() <= 1e-9 * lo.abs().max(1.0)
+                        && (last - hi).abs() <= 1e-9 * hi.abs().max(1.0),
+                    "{name}: {} drawn over {first}..{last}, its domain is {lo}..{hi}",
+                    VARIABLES[v].key
+                );
+            }
+            let ix = cell_of(&ex, VARIABLES[g.x_var].display(at[g.x_var]));
+            let iy = cell_of(&ey, VARIABLES[g.y_var].display(at[g.y_var]));
             assert_eq!(
                 g.infeasible[iy][ix], None,
                 "{name}: the ★ is in a hatched cell"

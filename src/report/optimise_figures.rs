@@ -208,13 +208,7 @@ fn design_maps(
     maps: &[DesignGrid],
     dir: &Path,
 ) -> Result<Vec<(String, String)>, OutputError> {
-    // The maps are of the nominal quantity (for the robust objective too).
-    let ylab = objective_label(study.optimiser.nominal_objective());
     let range = shared_range(maps);
-    let best = (
-        outcome.best.design.air_supply,
-        outcome.best.design.assist_law,
-    );
     let mut list = Vec::new();
     for g in maps {
         let stem = format!(
@@ -223,47 +217,9 @@ fn design_maps(
             VARIABLES[g.x_var].key,
             VARIABLES[g.y_var].key
         );
-        let optimum = (g.supply, g.law) == best;
-        let marks = map_marks(outcome, g, optimum);
-        let group = group_name(outcome, g.supply, g.law);
-        let map = Heatmap {
-            title: map_title(outcome, g, optimum),
-            x_label: axis_label(VARIABLES[g.x_var].label, g.log_axes.0),
-            y_label: axis_label(VARIABLES[g.y_var].label, g.log_axes.1),
-            value_label: ylab.into(),
-            x: g.x.clone(),
-            y: g.y.clone(),
-            values: g
-                .values
-                .iter()
-                .zip(&g.infeasible)
-                .map(|(r, l)| {
-                    r.iter()
-                        .zip(l)
-                        .map(|(v, l)| l.is_none().then_some(*v))
-                        .collect()
-                })
-                .collect(),
-            labels: Some(
-                g.infeasible
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .map(|l| l.as_deref().map(short).unwrap_or("").to_string())
-                            .collect()
-                    })
-                    .collect(),
-            ),
-            missing_label: "ALS runs in no bin: limit named".into(),
-            size: (1250, 850),
-        };
-        let extras = MapExtras {
-            value_range: range,
-            marks,
-            log_axes: g.log_axes,
-            label_key: label_key(g.infeasible.iter().flatten().flatten()),
-        };
+        let (map, extras) = map_figure(study, outcome, g, range);
         render_heatmap_with(&map, &extras, dir, &stem)?;
+        let group = group_name(outcome, g.supply, g.law);
         list.push((
             stem,
             format!(
@@ -273,6 +229,70 @@ fn design_maps(
         ));
     }
     Ok(list)
+}
+
+/// The heat map of design grid `g` on the colour scale `range`: its cells tile the variables'
+/// domains (the study's bounds, in display units), so the plotted area is the design space.
+pub fn map_figure(
+    study: &Study,
+    outcome: &Outcome,
+    g: &DesignGrid,
+    range: Option<(f64, f64)>,
+) -> (Heatmap, MapExtras) {
+    // The maps are of the nominal quantity (for the robust objective too).
+    let ylab = objective_label(study.optimiser.nominal_objective());
+    let best = (
+        outcome.best.design.air_supply,
+        outcome.best.design.assist_law,
+    );
+    let optimum = (g.supply, g.law) == best;
+    let bounds = |v: usize| {
+        let b = (VARIABLES[v].space)(&study.design);
+        let (lo, hi) = (VARIABLES[v].display(b.min), VARIABLES[v].display(b.max));
+        // The centres are rounded display values: the domain holds them whatever the rounding.
+        let c = if v == g.x_var { &g.x } else { &g.y };
+        let (c0, c1) = (c.first(), c.last());
+        Some((c0.map_or(lo, |c| lo.min(*c)), c1.map_or(hi, |c| hi.max(*c))))
+    };
+    let map = Heatmap {
+        title: map_title(outcome, g, optimum),
+        x_label: axis_label(VARIABLES[g.x_var].label, g.log_axes.0),
+        y_label: axis_label(VARIABLES[g.y_var].label, g.log_axes.1),
+        value_label: ylab.into(),
+        x: g.x.clone(),
+        y: g.y.clone(),
+        values: g
+            .values
+            .iter()
+            .zip(&g.infeasible)
+            .map(|(r, l)| {
+                r.iter()
+                    .zip(l)
+                    .map(|(v, l)| l.is_none().then_some(*v))
+                    .collect()
+            })
+            .collect(),
+        labels: Some(
+            g.infeasible
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|l| l.as_deref().map(short).unwrap_or("").to_string())
+                        .collect()
+                })
+                .collect(),
+        ),
+        missing_label: "ALS runs in no bin: limit named".into(),
+        size: (1250, 850),
+    };
+    let extras = MapExtras {
+        value_range: range,
+        marks: map_marks(outcome, g, optimum),
+        log_axes: g.log_axes,
+        label_key: label_key(g.infeasible.iter().flatten().flatten()),
+        domain: (bounds(g.x_var), bounds(g.y_var)),
+    };
+    (map, extras)
 }
 
 /// One legend line per distinct cell label of these binding limits: `"<label>: <meaning>"`, in

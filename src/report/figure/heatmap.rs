@@ -14,11 +14,13 @@ use super::marks::Look;
 use super::{Heatmap, MapExtras, Stroke, MISSING_GREY};
 
 /// Cell edges for strictly increasing centres on a linear or (`log`) logarithmic axis: the
-/// midpoints in the axis' scale. On a linear axis whose first centre is not negative (a rating,
-/// a bleed limit from 0) the first cell starts at zero: the axis shows no negative values that
-/// no design can have.
-pub(super) fn axis_edges(c: &[f64], log: bool) -> Vec<f64> {
-    if log {
+/// midpoints in the axis' scale. The outer edges are the ends of `domain` where one is given (the
+/// cells tile exactly the domain, e.g. a design variable's bounds); otherwise half a spacing
+/// beyond the outer centres, except that on a linear axis whose first centre is not negative (a
+/// rating, a bleed limit from 0) the first cell starts at zero: the axis shows no negative
+/// values that no design can have.
+pub(super) fn axis_edges(c: &[f64], log: bool, domain: Option<(f64, f64)>) -> Vec<f64> {
+    let mut e = if log {
         let logs: Vec<f64> = c.iter().map(|v| v.log10()).collect();
         cell_edges(&logs)
             .into_iter()
@@ -30,7 +32,30 @@ pub(super) fn axis_edges(c: &[f64], log: bool) -> Vec<f64> {
             e[0] = e[0].max(0.0);
         }
         e
+    };
+    if let Some((lo, hi)) = domain {
+        let k = e.len() - 1;
+        e[0] = lo;
+        e[k] = hi;
     }
+    e
+}
+
+/// Checks that `domain` (if any) is a drawable range holding every centre `c` (above zero on a
+/// log axis).
+fn check_domain(name: &str, c: &[f64], log: bool, domain: Option<(f64, f64)>) -> DrawResult {
+    let Some((lo, hi)) = domain else {
+        return Ok(());
+    };
+    drawable_range(name, (lo, hi))?;
+    let inside = c.first().is_some_and(|&a| a >= lo) && c.last().is_some_and(|&b| b <= hi);
+    if !inside || (log && lo <= 0.0) {
+        return Err(format!(
+            "heat map {name} domain {lo}..{hi} must hold every centre (and be positive on a log \
+             axis)"
+        ));
+    }
+    Ok(())
 }
 
 /// Cell edges for strictly increasing centres: midpoints between neighbours, and half a
@@ -142,6 +167,18 @@ impl Plot for WithExtras<'_> {
                 ));
             }
         }
+        check_domain(
+            "x",
+            &self.map.x,
+            self.extras.log_axes.0,
+            self.extras.domain.0,
+        )?;
+        check_domain(
+            "y",
+            &self.map.y,
+            self.extras.log_axes.1,
+            self.extras.domain.1,
+        )?;
         if let Some(r) = self.extras.value_range {
             drawable_range("colour scale", r)?;
         }
@@ -181,8 +218,7 @@ impl Plot for WithExtras<'_> {
         let (main, side) = body.split_horizontally(bw as i32 - bar.side_w);
 
         let (log_x, log_y) = self.extras.log_axes;
-        let ex = axis_edges(&map.x, log_x);
-        let ey = axis_edges(&map.y, log_y);
+        let (ex, ey) = map.edges(self.extras);
         let (mw, _) = main.dim_in_pixel();
         // Round ticks over the cells' span (the cell centres are rarely round numbers).
         let axis = |e: &[f64], log: bool, n: usize| {
@@ -227,6 +263,15 @@ impl WithExtras<'_> {
 }
 
 impl Heatmap {
+    /// The cell edges `(horizontal, vertical)` as drawn with `extras` (its log axes and
+    /// domains): the plotted area runs from the first to the last edge of each.
+    pub fn edges(&self, extras: &MapExtras) -> (Vec<f64>, Vec<f64>) {
+        (
+            axis_edges(&self.x, extras.log_axes.0, extras.domain.0),
+            axis_edges(&self.y, extras.log_axes.1, extras.domain.1),
+        )
+    }
+
     /// The colour scale's `(low, high)`: the finite values' extent, padded if it is a point.
     fn value_range(&self) -> (f64, f64) {
         match extent(
@@ -350,20 +395,31 @@ pub(super) fn cells_missing(map: &Heatmap) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::axis_edges;
+    use super::{axis_edges, check_domain};
 
     /// Centres 0, 100, 200 (an assist rating from 0): midpoints 50 and 150, the last edge 250,
-    /// the first 0 rather than −50; a log axis 1, 10, 100 has edges at 10^±0.5 around each.
+    /// the first 0 rather than −50; a log axis 1, 10, 100 has edges at 10^±0.5 around each; with
+    /// a domain the outer edges are its ends (on a log axis too), the inner ones unchanged.
     #[test]
     fn map_edges_stay_in_the_domain() {
         assert_eq!(
-            axis_edges(&[0.0, 100.0, 200.0], false),
+            axis_edges(&[0.0, 100.0, 200.0], false, None),
             [0.0, 50.0, 150.0, 250.0]
         );
-        assert_eq!(axis_edges(&[-1.0, 1.0], false), [-2.0, 0.0, 2.0]);
-        let e = axis_edges(&[1.0, 10.0, 100.0], true);
+        assert_eq!(axis_edges(&[-1.0, 1.0], false, None), [-2.0, 0.0, 2.0]);
+        let e = axis_edges(&[1.0, 10.0, 100.0], true, None);
         for (got, want) in e.iter().zip([-0.5, 0.5, 1.5, 2.5]) {
             assert!((got.log10() - want).abs() < 1e-12, "{e:?}");
         }
+        assert_eq!(
+            axis_edges(&[0.15, 0.3, 0.4959], false, Some((0.15, 0.5))),
+            [0.15, 0.225, 0.39795, 0.5]
+        );
+        let e = axis_edges(&[1.0, 10.0, 100.0], true, Some((1.0, 100.0)));
+        assert_eq!((e[0], e[3]), (1.0, 100.0));
+        assert!((e[1].log10() - 0.5).abs() < 1e-12, "{e:?}");
+        assert!(check_domain("x", &[0.1, 0.6], false, Some((0.15, 0.5))).is_err());
+        assert!(check_domain("x", &[1.0, 2.0], true, Some((0.0, 2.0))).is_err());
+        assert!(check_domain("x", &[1.0, 2.0], true, Some((1.0, 2.0))).is_ok());
     }
 }

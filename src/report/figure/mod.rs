@@ -389,6 +389,11 @@ pub struct MapExtras {
     /// Legend lines under the colour bar explaining the cell labels, e.g.
     /// `"valve dp: valve pressure P_bp ≥ P_s"`; empty for none.
     pub label_key: Vec<String>,
+    /// The domains `(horizontal, vertical)` the cells tile, e.g. a design variable's bounds:
+    /// the outer cells end at the domain's ends instead of half a spacing beyond the outer
+    /// centres, so the plotted area is the domain. `None` for the centres' own span; a domain
+    /// must hold every centre.
+    pub domain: (Option<(f64, f64)>, Option<(f64, f64)>),
 }
 
 /// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
