@@ -71,6 +71,55 @@ fn texts(svg: &str) -> Vec<(f64, String)> {
     out
 }
 
+/// The value of attribute `name` in an SVG element's text.
+fn attr<'a>(element: &'a str, name: &str) -> Option<&'a str> {
+    element
+        .split(&format!(" {name}=\""))
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+}
+
+/// The legend boxes of an SVG (black-edged unfilled rectangles) as `(x0, y0, x1, y1)`, each
+/// with its element's place in drawing order.
+fn legend_boxes(svg: &str) -> Vec<(usize, (f64, f64, f64, f64))> {
+    svg.split('<')
+        .enumerate()
+        .filter_map(|(k, r)| Some((k, r.strip_prefix("rect").filter(|t| t.starts_with(' '))?)))
+        .filter(|(_, r)| attr(r, "fill") == Some("none") && attr(r, "stroke") == Some("#000000"))
+        .filter_map(|(k, r)| {
+            let v = |n: &str| attr(r, n).and_then(|s| s.parse::<f64>().ok());
+            let (x, y) = (v("x")?, v("y")?);
+            Some((k, (x, y, x + v("width")?, y + v("height")?)))
+        })
+        .collect()
+}
+
+/// The points of the vertical two-point segments of colour `stroke` (dashed event lines), each
+/// with its element's place in drawing order.
+fn vertical_dashes(svg: &str, stroke: &str) -> Vec<(usize, (f64, f64))> {
+    let mut out = Vec::new();
+    for (k, p) in svg.split('<').enumerate().filter_map(|(k, p)| {
+        Some((
+            k,
+            p.strip_prefix("polyline").filter(|t| t.starts_with(' '))?,
+        ))
+    }) {
+        if attr(p, "stroke") != Some(stroke) {
+            continue;
+        }
+        let pts: Vec<(f64, f64)> = attr(p, "points")
+            .unwrap_or("")
+            .split_whitespace()
+            .filter_map(|xy| xy.split_once(','))
+            .filter_map(|(x, y)| Some((x.parse().ok()?, y.parse().ok()?)))
+            .collect();
+        if pts.len() == 2 && pts[0].0 == pts[1].0 {
+            out.extend(pts.into_iter().map(|q| (k, q)));
+        }
+    }
+    out
+}
+
 /// The text of an HTML fragment: tags removed.
 fn strip_tags(html: &str) -> String {
     let mut out = String::new();
@@ -381,7 +430,7 @@ fn optimise_report_figures() {
 
 /// Transient figures: file names carry the scenarios (a later run of another scenario into the
 /// same folder leaves them alone); titles carry condition, speed and design, panels the mode;
-/// the switch-on and switch-off events are drawn.
+/// the switch-on and switch-off events are drawn, and no legend hides them.
 #[test]
 fn transient_figures_carry_their_scenarios() {
     let dir = scratch("tr");
@@ -407,6 +456,27 @@ fn transient_figures_carry_their_scenarios() {
             assert!(text.contains("ALS switch-on t = 20 s"), "{set}_{kind}");
         }
         assert!(svg(&dir, &format!("{off}_{kind}")).contains("ALS switch-off t = 320 s"));
+        // No legend box hides a switch-on (black), switch-off (purple) or deadline (olive)
+        // line: the line passes beside the box or is drawn over it.
+        for set in [on, off] {
+            let text = svg(&dir, &format!("{set}_{kind}"));
+            let boxes = legend_boxes(&text);
+            assert!(!boxes.is_empty(), "{set}_{kind}: no legend");
+            for colour in ["#000000", "#9467BD", "#BCBD22"] {
+                let dashes = vertical_dashes(&text, colour);
+                for &(k, (x, y)) in &dashes {
+                    for (kb, b) in &boxes {
+                        let over = |&(j, q): &(usize, (f64, f64))| j > *kb && q == (x, y);
+                        assert!(
+                            k > *kb
+                                || !(x >= b.0 && x <= b.2 && y >= b.1 && y <= b.3)
+                                || dashes.iter().any(over),
+                            "{set}_{kind}: the legend {b:?} hides the event line at ({x}, {y})"
+                        );
+                    }
+                }
+            }
+        }
     }
     let engine = svg(&dir, &format!("{on}_engine"));
     assert!(engine.contains("droop (on_n_droop)") && engine.contains("astatic (on_n_astatic)"));

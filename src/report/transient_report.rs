@@ -5,7 +5,9 @@
 use std::path::Path;
 
 use super::atomic::OutputError;
-use super::figure::{render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke};
+use super::figure::{
+    min_span_range, render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke,
+};
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
 use crate::params::Plant;
@@ -285,7 +287,8 @@ fn limit_series(
     let Some((lo, hi)) = data_extent(data) else {
         return Vec::new();
     };
-    let reach = hi - lo;
+    // Limits within the panel's minimum span of the data are drawn (the axis shows them).
+    let reach = (hi - lo).max(MIN_SPAN * (0.5 * (lo + hi)).abs());
     let shown = |v: f64| v >= lo - reach && v <= hi + reach;
     // A band (n_ref ± Δn) off scale on both sides is named as such, not as above.
     let band_hidden = band && lines.iter().all(|l| !shown(l.2));
@@ -464,7 +467,12 @@ fn settling_series(runs: &[&Run], info: &SetInfo, note: &mut Vec<String>) -> Vec
     out
 }
 
-/// One panel: the runs of `mode` overlaid, the events, the set point and the limit band.
+/// Smallest value-axis span of a panel, as a fraction of its values' mean (±1 %): the engine
+/// speed held by the governor in mode N shows as the near-constant trace it is.
+const MIN_SPAN: f64 = 0.02;
+
+/// One panel: the runs of `mode` overlaid, the events, the set point and the limit band; a
+/// near-constant quantity on an axis of at least [`MIN_SPAN`].
 fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Panel {
     let mine: Vec<&Run> = runs
         .iter()
@@ -505,8 +513,8 @@ fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Pane
         title,
         x_label: "time [s]".into(),
         y_label: q.label.into(),
+        y_range: min_span_range(&series, MIN_SPAN),
         series,
-        y_range: None,
         x_range: None,
     }
 }

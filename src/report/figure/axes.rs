@@ -11,7 +11,7 @@ use plotters::style::text_anchor::VPos;
 
 use super::backend::{de, DrawResult, Nudge};
 use super::fonts::{font, px, subscripted, text_size};
-use super::GRID_GREY;
+use super::{Draw, Series, GRID_GREY};
 
 /// `(low, high)` of the values, or `None` if there are none.
 pub(super) fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
@@ -35,6 +35,26 @@ pub(super) fn padded(ext: Option<(f64, f64)>) -> (f64, f64) {
             (v - m, v + m)
         }
     }
+}
+
+/// A value axis of at least `min_frac` of the values' mean magnitude in span, centred on them, for
+/// `series` (data, set points and limits; events are ignored) whose ordinates span less: a
+/// near-constant trace (an engine speed held by its governor) then shows as near-constant instead
+/// of as noise blown up to the panel's height. `None` (an automatic axis) for series spanning
+/// more, for values centred on zero and for no finite value.
+pub fn min_span_range(series: &[Series], min_frac: f64) -> Option<(f64, f64)> {
+    let ys = series.iter().flat_map(|se| {
+        let finite = se.y.iter().copied().filter(|v| v.is_finite());
+        match se.style.draw {
+            Draw::Events => finite.take(0),
+            Draw::UpperLimit | Draw::LowerLimit => finite.take(1),
+            _ => finite.take(usize::MAX),
+        }
+    });
+    let (lo, hi) = extent(ys)?;
+    let mid = 0.5 * (lo + hi);
+    let half = 0.5 * min_frac * mid.abs();
+    (hi - lo < 2.0 * half).then_some((mid - half, mid + half))
 }
 
 /// Checks that a range can be drawn (finite, non-empty, finite span).
@@ -335,19 +355,19 @@ impl<'t> Frame<'t> {
         )
     }
 
-    /// Lays out a chart on `area` (draws nothing), with `extra_right` more pixels of margin on
-    /// the right (room for a legend).
+    /// Lays out a chart on `area` (draws nothing), with `extra` = `(right, top)` more pixels of
+    /// margin on the right and at the top (room for a legend).
     pub(super) fn build<'a, DB: DrawingBackend>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
         x: Axis,
         y: Axis,
-        extra_right: i32,
+        (extra_right, extra_top): (i32, i32),
     ) -> DrawResult<Chart<'a, DB>> {
         let (top, bottom, left, right) = self.margins();
         let y_area = self.y_area(area, &y.labels, &self.y_desc)?;
         ChartBuilder::on(area)
-            .margin_top(top)
+            .margin_top(top + extra_top.max(0))
             .margin_bottom(bottom)
             .margin_left(left)
             .margin_right(right.max(extra_right))
@@ -428,4 +448,53 @@ pub(super) fn overlap(a: PixRect, b: PixRect) -> i64 {
     let w = i64::from(a.2.min(b.2) - a.0.max(b.0) + 1).max(0);
     let h = i64::from(a.3.min(b.3) - a.1.max(b.1) + 1).max(0);
     w * h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::min_span_range;
+    use crate::report::figure::{Colour, Draw, Series, SeriesStyle};
+
+    fn series(y: &[f64], draw: Draw) -> Series {
+        Series {
+            label: String::new(),
+            x: (0..y.len()).map(|i| i as f64).collect(),
+            y: y.to_vec(),
+            style: SeriesStyle {
+                draw,
+                colour: Colour::Palette(0),
+            },
+        }
+    }
+
+    /// A governed speed 102.92–103.07 1/min gets a ±1 % axis around its middle; a trace spanning
+    /// more than 2 %, values about zero and a flat zero keep the automatic axis; an event's
+    /// abscissa does not count, a limit does.
+    #[test]
+    fn a_near_constant_trace_gets_a_minimum_span() {
+        let held = series(&[103.07, 102.92, 103.0], Draw::Line);
+        let (lo, hi) = min_span_range(&[held.clone()], 0.02).unwrap();
+        let mid = 0.5 * (103.07 + 102.92);
+        assert!((lo - 0.99 * mid).abs() < 1e-9 && (hi - 1.01 * mid).abs() < 1e-9);
+        let event = series(&[0.0], Draw::Events);
+        assert_eq!(min_span_range(&[held.clone(), event], 0.02), Some((lo, hi)));
+        let limit = series(&[110.0, f64::NAN], Draw::UpperLimit);
+        assert_eq!(min_span_range(&[held, limit], 0.02), None);
+        assert_eq!(
+            min_span_range(&[series(&[92.0, 96.0], Draw::Line)], 0.02),
+            None
+        );
+        assert_eq!(
+            min_span_range(&[series(&[-1e-3, 1e-3], Draw::Line)], 0.02),
+            None
+        );
+        assert_eq!(
+            min_span_range(&[series(&[0.0, 0.0], Draw::Line)], 0.02),
+            None
+        );
+        assert_eq!(
+            min_span_range(&[series(&[f64::NAN], Draw::Line)], 0.02),
+            None
+        );
+    }
 }

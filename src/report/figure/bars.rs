@@ -95,11 +95,11 @@ impl Plot for BarChart {
                 .collect(),
             references: Vec::new(),
         };
-        let build = |yr: (f64, f64), extra: i32| {
+        let build = |yr: (f64, f64), extra: (i32, i32)| {
             frame.build(&body, xa.clone(), Axis::numeric(yr.0, yr.1, ny), extra)
         };
         let (mut chart, yr, place) = match &legend {
-            None => (build(yr, 0)?, yr, None),
+            None => (build(yr, (0, 0))?, yr, None),
             Some(lg) => {
                 let (chart, yr, place) = lg.fit(yr, Some(hi), build, bars)?;
                 (chart, yr, Some(place))

@@ -230,7 +230,7 @@ impl Plot for WithExtras<'_> {
         };
         let xa = axis(&ex, log_x, tick_count(mw, 90.0, s));
         let ya = axis(&ey, log_y, ny);
-        let mut chart = frame.build(&main, xa, ya, 0)?;
+        let mut chart = frame.build(&main, xa, ya, (0, 0))?;
         let edges = (ex.as_slice(), ey.as_slice());
         map.draw_cells(&chart, edges, vr, s)?;
         frame.mesh(&mut chart, false, false)?;
@@ -412,8 +412,8 @@ mod tests {
             assert!((got.log10() - want).abs() < 1e-12, "{e:?}");
         }
         assert_eq!(
-            axis_edges(&[0.15, 0.3, 0.4959], false, Some((0.15, 0.5))),
-            [0.15, 0.225, 0.39795, 0.5]
+            axis_edges(&[0.25, 0.5, 0.75], false, Some((0.125, 1.0))),
+            [0.125, 0.375, 0.625, 1.0]
         );
         let e = axis_edges(&[1.0, 10.0, 100.0], true, Some((1.0, 100.0)));
         assert_eq!((e[0], e[3]), (1.0, 100.0));

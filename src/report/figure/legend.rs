@@ -33,6 +33,8 @@ pub(super) enum Placement {
     Corner(Corner),
     /// Right of the plot, top-aligned (the chart was laid out with room for it).
     Outside,
+    /// Above the plot, right-aligned (the chart was laid out with room for it).
+    Above,
 }
 
 /// A corner of the plot.
@@ -205,10 +207,11 @@ impl Legend {
 
     /// Lays out a chart so that the legend hides nothing: in a free corner; else, for an
     /// automatic value axis (`auto_top` is the highest datum), with the axis extended upwards;
-    /// else right of the plot if the plot keeps at least half its width; else in a corner that
-    /// hides only reference lines (a full-height event line crosses every corner of a narrow
-    /// panel), of the chart as laid out or extended upwards; else in the corner hiding least.
-    /// `build(y_range, extra_right_margin)` lays out the chart.
+    /// else right of the plot if the plot keeps at least half its width; else above the plot if
+    /// the plot keeps at least half its height (a full-height event line crosses every corner of
+    /// a narrow panel); else in a corner that hides only reference lines, of the chart as laid
+    /// out or extended upwards; else in the corner hiding least. `build(y_range, (extra_right,
+    /// extra_top))` lays out the chart with that much more margin.
     pub(super) fn fit<'a, DB, B, O>(
         &self,
         yr: (f64, f64),
@@ -218,17 +221,17 @@ impl Legend {
     ) -> DrawResult<(Chart<'a, DB>, (f64, f64), Placement)>
     where
         DB: DrawingBackend + 'a,
-        B: Fn((f64, f64), i32) -> DrawResult<Chart<'a, DB>>,
+        B: Fn((f64, f64), (i32, i32)) -> DrawResult<Chart<'a, DB>>,
         O: Fn(&Chart<'a, DB>) -> Obstacles,
     {
-        let chart = build(yr, 0)?;
+        let chart = build(yr, (0, 0))?;
         let (corner, hidden) = self.best(&chart, &obstacles(&chart));
         if hidden.none() {
             return Ok((chart, yr, Placement::Corner(corner)));
         }
         let mut taller = None;
         if let Some(hi) = auto_top.and_then(|top| self.headroom(&chart, yr.0, top)) {
-            let t = build((yr.0, hi), 0)?;
+            let t = build((yr.0, hi), (0, 0))?;
             let (c, h) = self.best(&t, &obstacles(&t));
             if h.none() {
                 return Ok((t, (yr.0, hi), Placement::Corner(c)));
@@ -236,8 +239,13 @@ impl Legend {
             taller = Some((t, (yr.0, hi), c, h));
         }
         let extra = self.w + 2 * self.gap;
-        if 2 * extra <= chart.plotting_area().dim_in_pixel().0 as i32 {
-            return Ok((build(yr, extra)?, yr, Placement::Outside));
+        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+        if 2 * extra <= pw as i32 {
+            return Ok((build(yr, (extra, 0))?, yr, Placement::Outside));
+        }
+        let band = self.h + self.gap;
+        if 2 * band <= ph as i32 {
+            return Ok((build(yr, (0, band))?, yr, Placement::Above));
         }
         if hidden.data == 0 {
             return Ok((chart, yr, Placement::Corner(corner)));
@@ -268,6 +276,7 @@ impl Legend {
                 (r.0 + dx, r.1 + dy)
             }
             Placement::Outside => (dx + pw as i32 + 2 * self.gap, dy),
+            Placement::Above => (dx + pw as i32 - self.w, dy - self.h - self.gap),
         };
         self.draw_at(area, corner, nudge)
     }

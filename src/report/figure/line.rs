@@ -10,7 +10,7 @@ use super::axes::{
 };
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::fonts::{px, scale, titled, titled_block};
-use super::legend::{Legend, Obstacles, Sample, BAND_ALPHA};
+use super::legend::{Legend, Obstacles, Placement, Sample, BAND_ALPHA};
 use super::marks::{steps, Look};
 use super::{Draw, Figure, Marker, Panel, Stroke};
 
@@ -276,9 +276,9 @@ impl Resolved {
         }
     }
 
-    /// The limit lines of `panel` across the axes' box and its event lines over the data's
-    /// vertical extent `yr` (legend obstacles: a legend covers no data, no limit and no event
-    /// line beside the data; above the data, e.g. in head room made for it, it may).
+    /// The limit lines of `panel` across the axes' box and its event lines over the vertical
+    /// range `yr` of the chart (legend obstacles: a legend covers no data, no limit and no event
+    /// line, in head room made for it too).
     fn reference_lines(
         &self,
         panel: &Panel,
@@ -352,8 +352,8 @@ fn draw_panel<DB: DrawingBackend>(
         .flat_map(|se| &se.x)
         .all(|x| x.fract() == 0.0);
     let units = (xr.1 - xr.0).floor().max(1.0) as usize + 1;
-    let build = |yr: (f64, f64), extra: i32| {
-        let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 80.0, s);
+    let build = |yr: (f64, f64), extra: (i32, i32)| {
+        let nx = tick_count(bw.saturating_sub(extra.0.max(0) as u32), 80.0, s);
         let nx = if whole { nx.min(units) } else { nx };
         frame.build(
             &body,
@@ -363,21 +363,26 @@ fn draw_panel<DB: DrawingBackend>(
         )
     };
     let (mut chart, yr, place) = match &legend {
-        None => (build(yr, 0)?, yr, None),
+        None => (build(yr, (0, 0))?, yr, None),
         Some(lg) => {
             let auto_top = res.y_data.filter(|_| panel.y_range.is_none()).map(|d| d.1);
-            let data_y = res.y_data.unwrap_or(yr);
-            let refs = vec![res.reference_lines(panel, xr, data_y)];
-            let obstacles = |c: &Chart<'_, DB>| Obstacles {
-                data: series_obstacles(c, &res.lines, &res.dots, xr, yr),
-                references: series_obstacles(c, &refs, &[], xr, yr),
+            // Event lines are obstacles over the whole height they are drawn at (in head room
+            // made for the legend too).
+            let obstacles = |c: &Chart<'_, DB>| {
+                let r = c.as_coord_spec().y_spec().range();
+                let cyr = (r.start, r.end);
+                let refs = vec![res.reference_lines(panel, xr, cyr)];
+                Obstacles {
+                    data: series_obstacles(c, &res.lines, &res.dots, xr, cyr),
+                    references: series_obstacles(c, &refs, &[], xr, cyr),
+                }
             };
             let (chart, yr, place) = lg.fit(yr, auto_top, build, obstacles)?;
             (chart, yr, Some(place))
         }
     };
     frame.mesh(&mut chart, true, true)?;
-    draw_references(&chart, panel, &res.looks, xr, yr)?;
+    draw_references(&chart, panel, &res.looks, xr, yr, None)?;
     draw_data(&chart, &res, xr, yr)?;
 
     if res.y_data.is_none() {
@@ -390,17 +395,25 @@ fn draw_panel<DB: DrawingBackend>(
     }
     if let (Some(lg), Some(place)) = (legend, place) {
         lg.draw(&body, &chart, place, nudge)?;
+        // A legend that could go nowhere clear of the event lines does not hide them: those
+        // crossing it are drawn again, over it.
+        if let Placement::Corner(c) = place {
+            let r = lg.rect(c, chart.plotting_area().dim_in_pixel());
+            draw_references(&chart, panel, &res.looks, xr, yr, Some(r))?;
+        }
     }
     Ok(())
 }
 
-/// Draws the limits (band, then dashed line) and events (dashed vertical lines) of `panel`.
+/// Draws the limits (band, then dashed line) and events (dashed vertical lines) of `panel`; with
+/// `crossing` (a box in pixels of the plotting area), only the event lines crossing it.
 fn draw_references<DB: DrawingBackend>(
     chart: &Chart<'_, DB>,
     panel: &Panel,
     looks: &[Look],
     xr: (f64, f64),
     yr: (f64, f64),
+    crossing: Option<PixRect>,
 ) -> DrawResult {
     let area = chart.plotting_area();
     let dash = |l: Vec<(f64, f64)>, look: &Look| {
@@ -410,7 +423,9 @@ fn draw_references<DB: DrawingBackend>(
     for (se, look) in panel.series.iter().zip(looks) {
         let first = se.y.iter().copied().find(|v| v.is_finite());
         match (se.style.draw, first) {
-            (Draw::UpperLimit | Draw::LowerLimit, Some(y)) if y >= yr.0 && y <= yr.1 => {
+            (Draw::UpperLimit | Draw::LowerLimit, Some(y))
+                if y >= yr.0 && y <= yr.1 && crossing.is_none() =>
+            {
                 let (lo, hi) = if se.style.draw == Draw::UpperLimit {
                     (y, yr.1)
                 } else {
@@ -423,9 +438,13 @@ fn draw_references<DB: DrawingBackend>(
                     .map_err(de)?;
             }
             (Draw::Events, _) => {
+                let crosses = |x: f64| {
+                    let px = pix_rect(chart, (x, yr.0), (x, yr.0)).0;
+                    crossing.is_none_or(|r| px >= r.0 && px <= r.2)
+                };
                 for &x in
                     se.x.iter()
-                        .filter(|x| x.is_finite() && **x >= xr.0 && **x <= xr.1)
+                        .filter(|x| x.is_finite() && **x >= xr.0 && **x <= xr.1 && crosses(**x))
                 {
                     area.draw(&dash(vec![(x, yr.0), (x, yr.1)], look))
                         .map_err(de)?;

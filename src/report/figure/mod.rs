@@ -22,10 +22,12 @@
 //! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
 //!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
 //!   data outside it is clipped.
-//! * Legends (white box, black border) go where they hide no data: a free corner of the plot;
-//!   else, for an automatic value axis, a corner freed by extending the axis upwards (if the
-//!   legend takes at most half the height); else right of the plot; else (a plot too narrow
-//!   for that) the corner hiding least.
+//! * Legends (white box, black border) go where they hide no data, no limit and no event line
+//!   (over the plot's whole height): a free corner of the plot; else, for an automatic value
+//!   axis, a corner freed by extending the axis upwards (if the legend takes at most half the
+//!   height); else right of the plot; else above it; else (a plot too small for that) the corner
+//!   hiding least, with the event lines crossing it drawn again over it.
+//! * [`min_span_range`] gives a near-constant quantity a value axis of a minimum span.
 //! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
 //!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75
 //!   to ×3).
@@ -53,6 +55,7 @@ use std::path::Path;
 use plotters::style::RGBColor;
 
 use super::atomic::OutputError;
+pub use axes::min_span_range;
 use backend::write_png_svg;
 pub use fonts::subscripted;
 

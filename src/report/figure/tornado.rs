@@ -72,8 +72,8 @@ impl Plot for Tornado {
             (self.high_label.clone(), Sample::Swatch(HIGH.rgb())),
         ];
         let legend = Legend::measure(&body, entries, s)?;
-        let build = |xr: (f64, f64), extra: i32| {
-            let nx = tick_count(bw.saturating_sub(extra.max(0) as u32), 90.0, s);
+        let build = |xr: (f64, f64), extra: (i32, i32)| {
+            let nx = tick_count(bw.saturating_sub(extra.0.max(0) as u32), 90.0, s);
             frame.build(&body, Axis::numeric(xr.0, xr.1, nx), ya.clone(), extra)
         };
         let obstacles = |c: &Chart<'_, DB>| Obstacles {
@@ -84,7 +84,7 @@ impl Plot for Tornado {
             references: Vec::new(),
         };
         let (mut chart, _, place) = match &legend {
-            None => (build(xr, 0)?, xr, None),
+            None => (build(xr, (0, 0))?, xr, None),
             Some(lg) => {
                 let (chart, xr, place) = lg.fit(xr, None, build, obstacles)?;
                 (chart, xr, Some(place))
