@@ -567,7 +567,8 @@ fn evaluation_figures() {
     // The study design runs the ALS at 13–14 kn laden and breaks the valve pressure drop below.
     assert!(saving.contains("laden: ALS on (achieved)"));
     assert!(saving.contains("laden: ALS off, point breaks a limit (would-be saving)"));
-    assert!(texts(&saving)[0].1.contains(&subscripted(
+    // The design on the title's second line (the first line alone would nearly fill the width).
+    assert!(texts(&saving)[1].1.contains(&subscripted(
         "droop law, d_p 0.300 m, β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa"
     )));
     let diff = svg(&dir, "fuel_difference");

@@ -214,7 +214,7 @@ pub(crate) fn write_figures(
     render(
         &saving_figure(
             format!(
-                "Net fuel saving per speed bin ({label} policy); {}",
+                "Net fuel saving per speed bin ({label} policy)\n{}",
                 design_tag(&eval.design)
             ),
             achieved,

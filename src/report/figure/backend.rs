@@ -32,9 +32,9 @@ pub(super) struct Nudge(f64);
 
 impl Nudge {
     /// For the bitmap (PNG) backend.
-    const PNG: Nudge = Nudge(0.2);
+    pub(super) const PNG: Nudge = Nudge(0.2);
     /// For the SVG backend.
-    const SVG: Nudge = Nudge(0.0);
+    pub(super) const SVG: Nudge = Nudge(0.0);
 
     /// Pixels to move text of `size` pixels anchored at `v` down.
     pub(super) fn dy(self, size: f64, v: VPos) -> i32 {

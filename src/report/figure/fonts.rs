@@ -82,10 +82,21 @@ pub(super) fn title_height(size: f64, pad: i32, lines: usize) -> i32 {
     (size + notes).round() as i32 + 2 * pad
 }
 
+/// Side margin of a title, as a fraction of its area's width (on each side).
+pub(super) const TITLE_MARGIN: f64 = 0.03;
+
+/// Width available to a title line in an area `aw` px wide with padding `pad`: the area less
+/// [`TITLE_MARGIN`] (at least `pad`) on each side.
+pub(super) fn title_width(aw: u32, pad: i32) -> i32 {
+    let side = (TITLE_MARGIN * f64::from(aw)).ceil() as i32;
+    aw as i32 - 2 * side.max(pad)
+}
+
 /// Draws `text` centred at the top of `area` and returns the area below a block of `reserve`
 /// lines (at least the text's own), so panels of one figure keep their plots aligned. The first
 /// line is bold at `size`, each further line (a note, after `\n`) regular at 72 % of it; each
-/// line's font shrinks (to 60 %) to fit the width.
+/// line's font shrinks (to 60 %) to fit the width ([`title_width`]: a margin of 3 % each side),
+/// and a first line still too wide is wrapped (a note).
 pub(super) fn titled_block<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
@@ -98,12 +109,18 @@ pub(super) fn titled_block<DB: DrawingBackend>(
         return Ok(area.clone());
     }
     let (aw, _) = area.dim_in_pixel();
-    let width = aw as i32 - 2 * pad;
-    // The first line shrinks to fit; notes are wrapped at the width.
+    let width = title_width(aw, pad);
+    // The first line shrinks to fit (wrapped if it cannot); notes are wrapped at the width.
     let mut lines: Vec<(String, bool)> = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let line = subscripted(line);
-        if k == 0 {
+        let smallest = font(0.6 * size, true);
+        if k == 0 && text_size(area, &line, &smallest)?.0 > width {
+            let style = font(0.8 * size, true);
+            let mut parts = wrap(area, &line, &style, width)?.into_iter();
+            lines.extend(parts.next().map(|p| (p, true)));
+            lines.extend(parts.map(|p| (p, false)));
+        } else if k == 0 {
             lines.push((line, true));
         } else {
             let style = font(NOTE_SIZE * size, false);
@@ -283,5 +300,35 @@ mod tests {
         // Words that are not units wrap as before.
         let lines = wrap(&area, &format!("{head} seconds"), &style, max_w).unwrap();
         assert_eq!(lines, [head, "seconds"]);
+    }
+
+    /// A title too long for its figure (the saving figure's, with the design) keeps a margin of
+    /// 3 % of the width free of ink on each side: shrunk, then wrapped; a note too.
+    #[test]
+    fn titles_keep_their_margins() {
+        super::super::backend::ensure_fonts().expect("DejaVu Sans registers");
+        let (w, h) = (1300u32, 240u32);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        {
+            let area = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            let title = "Net fuel saving per speed bin (reference policy); droop law, d_p 0.300 m, \
+                         β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa, and again: droop law, d_p 0.300 m, \
+                         β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa\n\
+                         a note as long as the title to be wrapped at the margins, a note as long \
+                         as the title to be wrapped at the margins, a note as long as the title to be wrapped at \
+                         the margins, and longer";
+            let rest = titled_block(&area, title, 28.0, 4, Nudge::PNG, 0).unwrap();
+            // Wrapped: the title and the note take two lines each.
+            let block = h - rest.dim_in_pixel().1;
+            assert!(block >= title_height(28.0, 4, 4) as u32, "{block} px");
+        }
+        let side = (0.03 * f64::from(w)) as u32;
+        let inked = |x: u32| (0..h).any(|y| buf[((y * w + x) * 3) as usize] < 200);
+        assert!((side..w - side).any(inked), "no title drawn");
+        for x in (0..side).chain(w - side..w) {
+            assert!(!inked(x), "ink at x = {x} within the 3 % margin");
+        }
+        assert_eq!(title_width(1300, 4), 1300 - 2 * 39);
+        assert_eq!(title_width(100, 8), 100 - 16);
     }
 }
