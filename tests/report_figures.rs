@@ -8,7 +8,6 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use airlube::report::figure::subscripted;
 use airlube::report::{
     render, render_tornado, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke,
     Tornado, TornadoRow,
@@ -233,7 +232,7 @@ fn optimise_report_figures() {
         .collect::<Vec<_>>();
     assert!(!kd.is_empty());
     for m in kd {
-        let note = subscripted("★ on the lower bound of K_d");
+        let note = "★ on the lower bound of K_d";
         assert!(svg(&dir, m).contains(&note), "{m}: no {note:?}");
     }
     let by_supply = svg(&dir, "saving_by_supply");
@@ -242,9 +241,7 @@ fn optimise_report_figures() {
     let t = texts(&by_supply);
     for start in ["bleed: droop law", "blower, ", "hybrid, droop law"] {
         assert!(
-            t.iter()
-                .take(6)
-                .any(|(_, s)| s.starts_with(&subscripted(start))),
+            t.iter().take(6).any(|(_, s)| s.starts_with(start)),
             "saving_by_supply: no title line {start:?}"
         );
     }
@@ -298,7 +295,7 @@ fn optimise_report_figures() {
             .map(|r| {
                 let y = t
                     .iter()
-                    .find(|(_, s)| s.starts_with(&format!("{} = ", subscripted(&r.0))))
+                    .find(|(_, s)| s.starts_with(&format!("{} = ", r.0)))
                     .unwrap_or_else(|| panic!("{stem}: no row {:?}", r.0))
                     .0;
                 (y, if fuel { r.1 } else { r.2 }, r.0.clone())
@@ -405,7 +402,7 @@ fn optimise_report_figures() {
     // The limit is labelled to four significant digits, trailing zeros dropped (220.2, 40).
     let shown = format!("{rating:.1}");
     let shown = shown.strip_suffix(".0").unwrap_or(&shown);
-    let limit = subscripted(&format!("W_as,max = {shown} kW"));
+    let limit = format!("W_as,max = {shown} kW");
     let assist = transients
         .iter()
         .find(|n| n.ends_with("_valve_assist") && !n.contains("blower"))
@@ -416,7 +413,7 @@ fn optimise_report_figures() {
     let rating = summary["design"]["blower_rating_kw"].as_f64().unwrap();
     let shown = format!("{rating:.1}");
     let shown = shown.strip_suffix(".0").unwrap_or(&shown);
-    let limit = subscripted(&format!("W_bl,max = {shown} kW"));
+    let limit = format!("W_bl,max = {shown} kW");
     let blower = transients
         .iter()
         .find(|n| n.ends_with("_valve_assist") && n.contains("blower"))
@@ -446,7 +443,6 @@ fn transient_figures_carry_their_scenarios() {
             let title = &format!("{} {}", t[0].1, t[1].1);
             // The study's scenarios run the laden condition at 13 kn, β = 0.2.
             for part in ["laden at 13.0 kn", "β 0.200", "W_as,max 800 kW"] {
-                let part = subscripted(part);
                 assert!(
                     title.contains(&part),
                     "{set}_{kind}: title {title:?} lacks {part:?}"
@@ -500,15 +496,14 @@ fn transient_figures_carry_their_scenarios() {
         ] {
             let t = texts(&svg(&dir, &format!("{set}_{kind}")));
             for limit in limits {
-                let limit = subscripted(limit);
                 assert!(
-                    t.iter().any(|(_, s)| s.contains(&limit)),
+                    t.iter().any(|(_, s)| s.contains(*limit)),
                     "{set}_{kind}: no {limit:?} drawn or named"
                 );
             }
             for (_, s) in t.iter().filter(|(_, s)| s.contains(" limit ")) {
                 let unit = ["kW", "°C", "bar", "1/min"].iter().any(|u| s.contains(u));
-                let dimensionless = s.contains("AFR") || s.contains(&subscripted("F_max"));
+                let dimensionless = s.contains("AFR") || s.contains("F_max");
                 assert!(
                     unit || dimensionless,
                     "{set}_{kind}: limit without unit: {s:?}"
@@ -568,9 +563,9 @@ fn evaluation_figures() {
     assert!(saving.contains("laden: ALS on (achieved)"));
     assert!(saving.contains("laden: ALS off, point breaks a limit (would-be saving)"));
     // The design on the title's second line (the first line alone would nearly fill the width).
-    assert!(texts(&saving)[1].1.contains(&subscripted(
-        "droop law, d_p 0.300 m, β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa"
-    )));
+    assert!(texts(&saving)[1]
+        .1
+        .contains("droop law, d_p 0.300 m, β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa"));
     let diff = svg(&dir, "fuel_difference");
     assert!(texts(&diff)[0]
         .1
@@ -579,8 +574,7 @@ fn evaluation_figures() {
     for stem in ["fuel_difference", "fuel_breakdown"] {
         let t = texts(&svg(&dir, stem));
         assert!(
-            t[1].1
-                .contains(&subscripted("droop law, d_p 0.300 m, β_lim 0.2000")),
+            t[1].1.contains("droop law, d_p 0.300 m, β_lim 0.2000"),
             "{stem}: {:?}",
             t[1].1
         );
@@ -691,7 +685,14 @@ fn markers_strokes_and_references_render() {
         }
     }
     let text = svg(&dir, "markers");
-    for l in ["Star Steps", "Circle Solid", "upper limit", "event", "βₗᵢₘ"] {
+    for l in [
+        "Star Steps",
+        "Circle Solid",
+        "upper limit",
+        "event",
+        "β_lim",
+        "η_iT",
+    ] {
         assert!(text.contains(l), "no {l:?}");
     }
     if std::env::var("AIRLUBE_FIGS_DEMO").is_err() {
@@ -699,20 +700,44 @@ fn markers_strokes_and_references_render() {
     }
 }
 
-/// Short subscripts become Unicode subscripts; identifiers and runs without subscript letters
-/// keep their underscore.
+/// Unicode has subscript forms of only some letters (no b, c, d, f, g, q, w, y, z, T): every
+/// subscript keeps its underscore, in titles, axis labels, legends and cell labels alike, so
+/// `K_d` and `β_lim` read the same way.
 #[test]
-fn subscripts_of_labels() {
-    assert_eq!(subscripted("bleed limit β_lim [-]"), "bleed limit βₗᵢₘ [-]");
-    assert_eq!(subscripted("W_as,max [kW]"), "Wₐₛ,ₘₐₓ [kW]");
-    assert_eq!(subscripted("η_i0 = 0.535"), "ηᵢ₀ = 0.535");
-    assert_eq!(
-        subscripted("droop gain K_d [W/Pa]"),
-        "droop gain K_d [W/Pa]"
-    );
-    assert_eq!(subscripted("t_exh_max (steady)"), "t_exh_max (steady)");
-    assert_eq!(subscripted("valve_pressure"), "valve_pressure");
-    assert_eq!(subscripted("(d_p)"), "(dₚ)");
-    assert_eq!(subscripted("droop (onoff_n)"), "droop (onoff_n)");
-    assert_eq!(subscripted("DR_max = 0.6"), "DRₘₐₓ = 0.6");
+fn subscripts_keep_their_underscores() {
+    let symbols = [
+        "K_d", "β_lim", "W_as,max", "η_i0", "β_bl", "G_bp", "η_iT", "P_ref",
+    ];
+    let fig = Figure {
+        title: format!("title {}", symbols.join(", ")),
+        panels: vec![Panel {
+            title: "panel η_ic".into(),
+            x_label: "bleed limit β_lim [-]".into(),
+            y_label: "droop gain K_d [W/Pa]".into(),
+            series: vec![Series {
+                label: "legend W_bl,max".into(),
+                x: vec![0.0, 1.0],
+                y: vec![0.0, 1.0],
+                style: SeriesStyle {
+                    draw: Draw::Line,
+                    colour: Colour::Palette(0),
+                },
+            }],
+            y_range: None,
+            x_range: None,
+        }],
+        layout: (1, 1),
+        size: (1200, 800),
+    };
+    let dir = scratch("subscripts");
+    fs::create_dir_all(&dir).unwrap();
+    render(&fig, &dir, "subscripts").unwrap();
+    let text = svg(&dir, "subscripts");
+    for l in symbols.iter().chain(&["η_ic", "W_bl,max"]) {
+        assert!(text.contains(l), "no {l:?}");
+    }
+    let unicode_subscript =
+        |c: char| ('\u{2080}'..='\u{209C}').contains(&c) || ('\u{1D62}'..='\u{1D6A}').contains(&c);
+    assert!(!text.chars().any(unicode_subscript), "a Unicode subscript");
+    fs::remove_dir_all(&dir).unwrap();
 }

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::VPos;
 
 use super::backend::{de, DrawResult, Nudge};
-use super::fonts::{font, px, subscripted, text_size};
+use super::fonts::{font, px, text_size};
 use super::{Draw, Series, GRID_GREY};
 
 /// `(low, high)` of the values, or `None` if there are none.
@@ -225,7 +225,7 @@ impl Axis {
             lo: -0.5,
             hi: names.len() as f64 - 0.5,
             ticks: (0..names.len()).map(|i| i as f64).collect(),
-            labels: names.iter().map(|n| subscripted(n)).collect(),
+            labels: names.to_vec(),
             log: false,
         }
     }
@@ -304,8 +304,8 @@ impl<'t> Frame<'t> {
             x_tick_size: TICK_PX * s,
             y_tick_size: TICK_PX * s,
             desc: font(DESC_PX * s, false),
-            x_desc: subscripted(x_desc),
-            y_desc: subscripted(y_desc),
+            x_desc: x_desc.to_string(),
+            y_desc: y_desc.to_string(),
             _text: std::marker::PhantomData,
         }
     }

@@ -6,7 +6,7 @@ use plotters::style::text_anchor::VPos;
 
 use super::axes::{Axis, Chart, Frame};
 use super::backend::{de, DrawResult};
-use super::fonts::{font, px, subscripted};
+use super::fonts::{font, px};
 use super::heatmap::{cells_missing, viridis};
 use super::legend::{Legend, Sample};
 use super::marks::Look;
@@ -132,7 +132,7 @@ impl ColourBar {
             .axis_desc_style(frame.desc.clone())
             .set_all_tick_mark_size(frame.tick_len())
             .axis_style(BLACK);
-        let value_label = subscripted(&map.value_label);
+        let value_label = &map.value_label;
         if !value_label.is_empty() {
             mesh.y_desc(value_label.as_str());
         }

@@ -113,7 +113,7 @@ pub(super) fn titled_block<DB: DrawingBackend>(
     // The first line shrinks to fit (wrapped if it cannot); notes are wrapped at the width.
     let mut lines: Vec<(String, bool)> = Vec::new();
     for (k, line) in text.lines().enumerate() {
-        let line = subscripted(line);
+        let line = line.to_string();
         let smallest = font(0.6 * size, true);
         if k == 0 && text_size(area, &line, &smallest)?.0 > width {
             let style = font(0.8 * size, true);
@@ -208,66 +208,6 @@ pub(super) fn fit_box<DB: DrawingBackend>(
         }
         size = (size - 1.0).max(min);
     }
-}
-
-/// The subscript form of `c`, if Unicode has one that DejaVu Sans draws.
-fn subscript(c: char) -> Option<char> {
-    const FROM: &str = "0123456789aehijklmnoprstuvx";
-    const TO: &str = "₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ";
-    FROM.chars()
-        .position(|f| f == c)
-        .and_then(|i| TO.chars().nth(i))
-}
-
-/// `text` with each short subscript `x_run` (up to four letters or digits per comma-separated
-/// part, e.g. `β_lim`, `W_as,max`) written in Unicode subscripts where every character of the run
-/// has one (`β_lim` → `βₗᵢₘ`, `W_as,max` → `Wₐₛ,ₘₐₓ`). Other runs, words with more than one
-/// underscore (`t_exh_max`) and names (a lower-case stem of three or more letters: `onoff_n`,
-/// `afr_min`) are left alone, as is `K_d` (no subscript d). Subscripts read better than
-/// underscores in PNG and SVG alike.
-pub fn subscripted(text: &str) -> String {
-    let chars: Vec<char> = text.chars().collect();
-    let boundary = |c: char| c.is_whitespace() || "([".contains(c);
-    let mut out = String::with_capacity(text.len());
-    let mut i = 0;
-    while i < chars.len() {
-        if chars[i] == '_' {
-            let mut j = i + 1;
-            while j < chars.len()
-                && (chars[j].is_ascii_alphanumeric()
-                    || (chars[j] == ','
-                        && chars.get(j + 1).is_some_and(char::is_ascii_alphanumeric)))
-            {
-                j += 1;
-            }
-            let start = chars[..i]
-                .iter()
-                .rposition(|&c| boundary(c))
-                .map_or(0, |k| k + 1);
-            let end = chars[j..]
-                .iter()
-                .position(|&c| boundary(c))
-                .map_or(chars.len(), |k| j + k);
-            let lone = chars[start..end].iter().filter(|&&c| c == '_').count() == 1;
-            // A symbol is short or capitalised (d_p, DR_max, η_i0); `onoff_n` is a name.
-            let stem = &chars[start..i];
-            let symbol = stem.len() <= 2 || stem.iter().all(|c| !c.is_ascii_lowercase());
-            let run = &chars[i + 1..j];
-            let short = run.split(|&c| c == ',').all(|p| (1..=4).contains(&p.len()));
-            let sub: Option<String> = run
-                .iter()
-                .map(|&c| if c == ',' { Some(',') } else { subscript(c) })
-                .collect();
-            if let (true, true, true, Some(sub)) = (lone, symbol, short, sub) {
-                out.push_str(&sub);
-                i = j;
-                continue;
-            }
-        }
-        out.push(chars[i]);
-        i += 1;
-    }
-    out
 }
 
 /// `v` to three significant digits (at least no decimals above 1000), for value labels:

@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::axes::{drawable_range, extent, padded, pix_rect, tick_count, Axis, Chart, Frame};
 use super::backend::{de, DrawResult, Nudge, Plot};
 use super::colour_bar::ColourBar;
-use super::fonts::{fit_box, px, scale, subscripted, titled};
+use super::fonts::{fit_box, px, scale, titled};
 use super::legend::{hatch_lines, HATCH_INK};
 use super::marks::Look;
 use super::{Heatmap, MapExtras, Stroke, MISSING_GREY};
@@ -359,7 +359,7 @@ impl Heatmap {
         };
         let plot = chart.plotting_area().strip_coord_spec();
         for (ix, iy) in self.cells() {
-            let text = &subscripted(labels[iy][ix].trim());
+            let text = labels[iy][ix].trim();
             if text.is_empty() {
                 continue;
             }

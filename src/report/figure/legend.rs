@@ -7,7 +7,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::{overlap, Chart, PixRect};
 use super::backend::{de, DrawResult, Nudge};
-use super::fonts::{font, px, subscripted, text_size};
+use super::fonts::{font, px, text_size};
 use super::marks::Look;
 use super::{Stroke, MISSING_GREY};
 
@@ -113,11 +113,8 @@ impl Legend {
         entries: Vec<(String, Sample)>,
         s: f64,
     ) -> DrawResult<Option<Self>> {
-        let entries: Vec<(String, Sample)> = entries
-            .into_iter()
-            .filter(|(t, _)| !t.is_empty())
-            .map(|(t, s)| (subscripted(&t), s))
-            .collect();
+        let entries: Vec<(String, Sample)> =
+            entries.into_iter().filter(|(t, _)| !t.is_empty()).collect();
         if entries.is_empty() {
             return Ok(None);
         }

@@ -1,6 +1,6 @@
 //! Figures: line/point panels, grouped bar charts, tornado charts and heat maps, each written as
 //! `stem.png` and `stem.svg` from the same drawing code (generic over the plotters backend).
-//! Submodules: `backend` (PNG/SVG output), `fonts` (text, subscripts), `glyphs` (PNG glyph
+//! Submodules: `backend` (PNG/SVG output), `fonts` (text), `glyphs` (PNG glyph
 //! placement), `axes` (ticks, frame),
 //! `legend`, `marks` (markers, strokes), `line`, `bars`, `tornado`, `heatmap` and `colour_bar`.
 //!
@@ -17,8 +17,10 @@
 //!   [`Draw::LowerLimit`] a dashed limit with a light band beyond it. Markers are drawn over
 //!   every line, in series order, so the last series is on top.
 //! * Heat-map axes carry round ticks over the cells' span; [`render_heatmap_with`] adds a shared
-//!   colour scale and marked points. Short subscripts in any text (`β_lim`) are written in
-//!   Unicode subscripts ([`subscripted`]).
+//!   colour scale and marked points.
+//! * Text is drawn as given: a subscript keeps its underscore in every text (`K_d`, `β_lim`,
+//!   `W_as,max`) — Unicode has subscript forms of only some letters (none of b, c, d, f, g, q,
+//!   w, y, z or capitals), and a mix of both styles in one report reads worse than either.
 //! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
 //!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
 //!   data outside it is clipped.
@@ -57,7 +59,6 @@ use plotters::style::RGBColor;
 use super::atomic::OutputError;
 pub use axes::min_span_range;
 use backend::write_png_svg;
-pub use fonts::subscripted;
 
 /// The Tableau 10 palette, indexed by [`Colour::Palette`].
 const PALETTE: [RGBColor; 10] = [
