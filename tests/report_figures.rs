@@ -233,7 +233,7 @@ fn optimise_report_figures() {
     assert!(!kd.is_empty());
     for m in kd {
         let note = "★ on the lower bound of K_d";
-        assert!(svg(&dir, m).contains(&note), "{m}: no {note:?}");
+        assert!(svg(&dir, m).contains(note), "{m}: no {note:?}");
     }
     let by_supply = svg(&dir, "saving_by_supply");
     assert!(by_supply.contains("hybrid optimum: ALS on (achieved)"));
@@ -444,7 +444,7 @@ fn transient_figures_carry_their_scenarios() {
             // The study's scenarios run the laden condition at 13 kn, β = 0.2.
             for part in ["laden at 13.0 kn", "β 0.200", "W_as,max 800 kW"] {
                 assert!(
-                    title.contains(&part),
+                    title.contains(part),
                     "{set}_{kind}: title {title:?} lacks {part:?}"
                 );
             }

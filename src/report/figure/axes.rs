@@ -473,7 +473,7 @@ mod tests {
     #[test]
     fn a_near_constant_trace_gets_a_minimum_span() {
         let held = series(&[103.07, 102.92, 103.0], Draw::Line);
-        let (lo, hi) = min_span_range(&[held.clone()], 0.02).unwrap();
+        let (lo, hi) = min_span_range(std::slice::from_ref(&held), 0.02).unwrap();
         let mid = 0.5 * (103.07 + 102.92);
         assert!((lo - 0.99 * mid).abs() < 1e-9 && (hi - 1.01 * mid).abs() < 1e-9);
         let event = series(&[0.0], Draw::Events);

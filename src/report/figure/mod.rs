@@ -378,6 +378,9 @@ pub struct MapMark {
     pub colour: Colour,
 }
 
+/// A range `(low, high)` of an axis, in data units.
+pub type Span = (f64, f64);
+
 /// Additions to a [`Heatmap`]: a fixed colour scale (shared by a set of maps) and marked points.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MapExtras {
@@ -397,7 +400,7 @@ pub struct MapExtras {
     /// the outer cells end at the domain's ends instead of half a spacing beyond the outer
     /// centres, so the plotted area is the domain. `None` for the centres' own span; a domain
     /// must hold every centre.
-    pub domain: (Option<(f64, f64)>, Option<(f64, f64)>),
+    pub domain: (Option<Span>, Option<Span>),
 }
 
 /// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
