@@ -66,7 +66,8 @@ pub(super) fn titled<DB: DrawingBackend>(
     pad: i32,
     nudge: Nudge,
 ) -> DrawResult<DrawingArea<DB, Shift>> {
-    titled_block(area, text, size, pad, nudge, text.lines().count())
+    let lines = text.lines().count();
+    titled_block(area, text, (size, pad, TITLE_MARGIN), nudge, lines)
 }
 
 /// Size of a title's second and later lines (notes) relative to its first.
@@ -82,26 +83,26 @@ pub(super) fn title_height(size: f64, pad: i32, lines: usize) -> i32 {
     (size + notes).round() as i32 + 2 * pad
 }
 
-/// Side margin of a title, as a fraction of its area's width (on each side).
+/// Side margin of a figure's title, as a fraction of its width (on each side).
 pub(super) const TITLE_MARGIN: f64 = 0.03;
 
-/// Width available to a title line in an area `aw` px wide with padding `pad`: the area less
-/// [`TITLE_MARGIN`] (at least `pad`) on each side.
-pub(super) fn title_width(aw: u32, pad: i32) -> i32 {
-    let side = (TITLE_MARGIN * f64::from(aw)).ceil() as i32;
+/// Width available to a title line in an area `aw` px wide with padding `pad` and a side
+/// margin of `margin` of the width: the area less the margin (at least `pad`) on each side.
+pub(super) fn title_width(aw: u32, pad: i32, margin: f64) -> i32 {
+    let side = (margin * f64::from(aw)).ceil() as i32;
     aw as i32 - 2 * side.max(pad)
 }
 
 /// Draws `text` centred at the top of `area` and returns the area below a block of `reserve`
 /// lines (at least the text's own), so panels of one figure keep their plots aligned. The first
 /// line is bold at `size`, each further line (a note, after `\n`) regular at 72 % of it; each
-/// line's font shrinks (to 60 %) to fit the width ([`title_width`]: a margin of 3 % each side),
-/// and a first line still too wide is wrapped (a note).
+/// line's font shrinks (to 60 %) to fit the width ([`title_width`]: `pad` and a side margin of
+/// `margin` of the width; a figure's title keeps [`TITLE_MARGIN`]), and a first line still too
+/// wide is wrapped (a note).
 pub(super) fn titled_block<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
-    size: f64,
-    pad: i32,
+    (size, pad, margin): (f64, i32, f64),
     nudge: Nudge,
     reserve: usize,
 ) -> DrawResult<DrawingArea<DB, Shift>> {
@@ -109,7 +110,7 @@ pub(super) fn titled_block<DB: DrawingBackend>(
         return Ok(area.clone());
     }
     let (aw, _) = area.dim_in_pixel();
-    let width = title_width(aw, pad);
+    let width = title_width(aw, pad, margin);
     // The first line shrinks to fit (wrapped if it cannot); notes are wrapped at the width.
     let mut lines: Vec<(String, bool)> = Vec::new();
     for (k, line) in text.lines().enumerate() {
@@ -257,7 +258,7 @@ mod tests {
                          a note as long as the title to be wrapped at the margins, a note as long \
                          as the title to be wrapped at the margins, a note as long as the title to be wrapped at \
                          the margins, and longer";
-            let rest = titled_block(&area, title, 28.0, 4, Nudge::PNG, 0).unwrap();
+            let rest = titled(&area, title, 28.0, 4, Nudge::PNG).unwrap();
             // Wrapped: the title and the note take two lines each.
             let block = h - rest.dim_in_pixel().1;
             assert!(block >= title_height(28.0, 4, 4) as u32, "{block} px");
@@ -268,7 +269,8 @@ mod tests {
         for x in (0..side).chain(w - side..w) {
             assert!(!inked(x), "ink at x = {x} within the 3 % margin");
         }
-        assert_eq!(title_width(1300, 4), 1300 - 2 * 39);
-        assert_eq!(title_width(100, 8), 100 - 16);
+        assert_eq!(title_width(1300, 4, TITLE_MARGIN), 1300 - 2 * 39);
+        assert_eq!(title_width(100, 8, TITLE_MARGIN), 100 - 16);
+        assert_eq!(title_width(1300, 4, 0.0), 1300 - 8);
     }
 }

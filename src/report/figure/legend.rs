@@ -205,7 +205,7 @@ impl Legend {
     /// Lays out a chart so that the legend hides nothing: in a free corner; else, for an
     /// automatic value axis (`auto_top` is the highest datum), with the axis extended upwards;
     /// else right of the plot if the plot keeps at least half its width, or above it if it keeps
-    /// at least half its height (a full-height event line crosses every corner of a narrow
+    /// at least 60 % of its height (a full-height event line crosses every corner of a narrow
     /// panel), whichever takes the smaller share of the plot; else in a corner that hides only reference lines, of the chart as laid
     /// out or extended upwards; else in the corner hiding least. `build(y_range, (extra_right,
     /// extra_top))` lays out the chart with that much more margin.
@@ -238,7 +238,7 @@ impl Legend {
         // Right of or above the plot, whichever takes the smaller share of it.
         let (pw, ph) = chart.plotting_area().dim_in_pixel();
         let (extra, band) = (self.w + 2 * self.gap, self.h + self.gap);
-        let (outside, above) = (2 * extra <= pw as i32, 2 * band <= ph as i32);
+        let (outside, above) = (2 * extra <= pw as i32, 5 * band <= 2 * ph as i32);
         let wider = i64::from(extra) * i64::from(ph) > i64::from(band) * i64::from(pw);
         if outside && !(above && wider) {
             return Ok((build(yr, (extra, 0))?, yr, Placement::Outside));

@@ -314,14 +314,9 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> DrawResult {
     let pad = px(s, 8.0);
     let area = cell.margin(pad, pad, pad, pad);
-    let body = titled_block(
-        &area,
-        &panel.title,
-        24.0 * s,
-        px(s, 4.0),
-        nudge,
-        title_lines,
-    )?;
+    // A panel's title is centred in its cell: only the figure's title keeps the side margin.
+    let title = (24.0 * s, px(s, 4.0), 0.0);
+    let body = titled_block(&area, &panel.title, title, nudge, title_lines)?;
     let res = Resolved::new(panel, s);
     let xr = panel.x_range.unwrap_or_else(|| padded(res.x_data));
     let yr = panel.y_range.unwrap_or_else(|| padded(res.y_data));

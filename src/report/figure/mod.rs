@@ -32,7 +32,8 @@
 //! * [`min_span_range`] gives a near-constant quantity a value axis of a minimum span.
 //! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
 //!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75
-//!   to ×3).
+//!   to ×3). A figure's title keeps 3 % of the width free on each side (a line shrinks to fit,
+//!   down to 60 %, then wraps).
 //! * PNG text is rasterised from the embedded DejaVu Sans (registered once as "sans-serif"),
 //!   each glyph at its own outline bounds (`glyphs`: plotters' rasteriser drops side bearings);
 //!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
