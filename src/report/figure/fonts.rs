@@ -66,7 +66,8 @@ pub(super) fn titled<DB: DrawingBackend>(
     pad: i32,
     nudge: Nudge,
 ) -> DrawResult<DrawingArea<DB, Shift>> {
-    titled_block(area, text, size, pad, nudge, text.lines().count())
+    let lines = text.lines().count();
+    titled_block(area, text, (size, pad, TITLE_MARGIN), nudge, lines)
 }
 
 /// Size of a title's second and later lines (notes) relative to its first.
@@ -82,15 +83,26 @@ pub(super) fn title_height(size: f64, pad: i32, lines: usize) -> i32 {
     (size + notes).round() as i32 + 2 * pad
 }
 
+/// Side margin of a figure's title, as a fraction of its width (on each side).
+pub(super) const TITLE_MARGIN: f64 = 0.03;
+
+/// Width available to a title line in an area `aw` px wide with padding `pad` and a side
+/// margin of `margin` of the width: the area less the margin (at least `pad`) on each side.
+pub(super) fn title_width(aw: u32, pad: i32, margin: f64) -> i32 {
+    let side = (margin * f64::from(aw)).ceil() as i32;
+    aw as i32 - 2 * side.max(pad)
+}
+
 /// Draws `text` centred at the top of `area` and returns the area below a block of `reserve`
 /// lines (at least the text's own), so panels of one figure keep their plots aligned. The first
 /// line is bold at `size`, each further line (a note, after `\n`) regular at 72 % of it; each
-/// line's font shrinks (to 60 %) to fit the width.
+/// line's font shrinks (to 60 %) to fit the width ([`title_width`]: `pad` and a side margin of
+/// `margin` of the width; a figure's title keeps [`TITLE_MARGIN`]), and a first line still too
+/// wide is wrapped (a note).
 pub(super) fn titled_block<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
-    size: f64,
-    pad: i32,
+    (size, pad, margin): (f64, i32, f64),
     nudge: Nudge,
     reserve: usize,
 ) -> DrawResult<DrawingArea<DB, Shift>> {
@@ -98,12 +110,18 @@ pub(super) fn titled_block<DB: DrawingBackend>(
         return Ok(area.clone());
     }
     let (aw, _) = area.dim_in_pixel();
-    let width = aw as i32 - 2 * pad;
-    // The first line shrinks to fit; notes are wrapped at the width.
+    let width = title_width(aw, pad, margin);
+    // The first line shrinks to fit (wrapped if it cannot); notes are wrapped at the width.
     let mut lines: Vec<(String, bool)> = Vec::new();
     for (k, line) in text.lines().enumerate() {
-        let line = subscripted(line);
-        if k == 0 {
+        let line = line.to_string();
+        let smallest = font(0.6 * size, true);
+        if k == 0 && text_size(area, &line, &smallest)?.0 > width {
+            let style = font(0.8 * size, true);
+            let mut parts = wrap(area, &line, &style, width)?.into_iter();
+            lines.extend(parts.next().map(|p| (p, true)));
+            lines.extend(parts.map(|p| (p, false)));
+        } else if k == 0 {
             lines.push((line, true));
         } else {
             let style = font(NOTE_SIZE * size, false);
@@ -193,66 +211,6 @@ pub(super) fn fit_box<DB: DrawingBackend>(
     }
 }
 
-/// The subscript form of `c`, if Unicode has one that DejaVu Sans draws.
-fn subscript(c: char) -> Option<char> {
-    const FROM: &str = "0123456789aehijklmnoprstuvx";
-    const TO: &str = "₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ";
-    FROM.chars()
-        .position(|f| f == c)
-        .and_then(|i| TO.chars().nth(i))
-}
-
-/// `text` with each short subscript `x_run` (up to four letters or digits per comma-separated
-/// part, e.g. `β_lim`, `W_as,max`) written in Unicode subscripts where every character of the run
-/// has one (`β_lim` → `βₗᵢₘ`, `W_as,max` → `Wₐₛ,ₘₐₓ`). Other runs, words with more than one
-/// underscore (`t_exh_max`) and names (a lower-case stem of three or more letters: `onoff_n`,
-/// `afr_min`) are left alone, as is `K_d` (no subscript d). Subscripts read better than
-/// underscores in PNG and SVG alike.
-pub fn subscripted(text: &str) -> String {
-    let chars: Vec<char> = text.chars().collect();
-    let boundary = |c: char| c.is_whitespace() || "([".contains(c);
-    let mut out = String::with_capacity(text.len());
-    let mut i = 0;
-    while i < chars.len() {
-        if chars[i] == '_' {
-            let mut j = i + 1;
-            while j < chars.len()
-                && (chars[j].is_ascii_alphanumeric()
-                    || (chars[j] == ','
-                        && chars.get(j + 1).is_some_and(char::is_ascii_alphanumeric)))
-            {
-                j += 1;
-            }
-            let start = chars[..i]
-                .iter()
-                .rposition(|&c| boundary(c))
-                .map_or(0, |k| k + 1);
-            let end = chars[j..]
-                .iter()
-                .position(|&c| boundary(c))
-                .map_or(chars.len(), |k| j + k);
-            let lone = chars[start..end].iter().filter(|&&c| c == '_').count() == 1;
-            // A symbol is short or capitalised (d_p, DR_max, η_i0); `onoff_n` is a name.
-            let stem = &chars[start..i];
-            let symbol = stem.len() <= 2 || stem.iter().all(|c| !c.is_ascii_lowercase());
-            let run = &chars[i + 1..j];
-            let short = run.split(|&c| c == ',').all(|p| (1..=4).contains(&p.len()));
-            let sub: Option<String> = run
-                .iter()
-                .map(|&c| if c == ',' { Some(',') } else { subscript(c) })
-                .collect();
-            if let (true, true, true, Some(sub)) = (lone, symbol, short, sub) {
-                out.push_str(&sub);
-                i = j;
-                continue;
-            }
-        }
-        out.push(chars[i]);
-        i += 1;
-    }
-    out
-}
-
 /// `v` to three significant digits (at least no decimals above 1000), for value labels:
 /// `1.954` → `1.95`, `-52.37` → `-52.4`, `1234.5` → `1235`, `0` → `0`.
 pub(super) fn short_number(v: f64) -> String {
@@ -283,5 +241,36 @@ mod tests {
         // Words that are not units wrap as before.
         let lines = wrap(&area, &format!("{head} seconds"), &style, max_w).unwrap();
         assert_eq!(lines, [head, "seconds"]);
+    }
+
+    /// A title too long for its figure (the saving figure's, with the design) keeps a margin of
+    /// 3 % of the width free of ink on each side: shrunk, then wrapped; a note too.
+    #[test]
+    fn titles_keep_their_margins() {
+        super::super::backend::ensure_fonts().expect("DejaVu Sans registers");
+        let (w, h) = (1300u32, 240u32);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        {
+            let area = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            let title = "Net fuel saving per speed bin (reference policy); droop law, d_p 0.300 m, \
+                         β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa, and again: droop law, d_p 0.300 m, \
+                         β_lim 0.2000, W_as,max 800.0 kW, K_d 10.00 W/Pa\n\
+                         a note as long as the title to be wrapped at the margins, a note as long \
+                         as the title to be wrapped at the margins, a note as long as the title to be wrapped at \
+                         the margins, and longer";
+            let rest = titled(&area, title, 28.0, 4, Nudge::PNG).unwrap();
+            // Wrapped: the title and the note take two lines each.
+            let block = h - rest.dim_in_pixel().1;
+            assert!(block >= title_height(28.0, 4, 4) as u32, "{block} px");
+        }
+        let side = (0.03 * f64::from(w)) as u32;
+        let inked = |x: u32| (0..h).any(|y| buf[((y * w + x) * 3) as usize] < 200);
+        assert!((side..w - side).any(inked), "no title drawn");
+        for x in (0..side).chain(w - side..w) {
+            assert!(!inked(x), "ink at x = {x} within the 3 % margin");
+        }
+        assert_eq!(title_width(1300, 4, TITLE_MARGIN), 1300 - 2 * 39);
+        assert_eq!(title_width(100, 8, TITLE_MARGIN), 100 - 16);
+        assert_eq!(title_width(1300, 4, 0.0), 1300 - 8);
     }
 }

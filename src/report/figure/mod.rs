@@ -1,6 +1,6 @@
 //! Figures: line/point panels, grouped bar charts, tornado charts and heat maps, each written as
 //! `stem.png` and `stem.svg` from the same drawing code (generic over the plotters backend).
-//! Submodules: `backend` (PNG/SVG output), `fonts` (text, subscripts), `glyphs` (PNG glyph
+//! Submodules: `backend` (PNG/SVG output), `fonts` (text), `glyphs` (PNG glyph
 //! placement), `axes` (ticks, frame),
 //! `legend`, `marks` (markers, strokes), `line`, `bars`, `tornado`, `heatmap` and `colour_bar`.
 //!
@@ -17,18 +17,23 @@
 //!   [`Draw::LowerLimit`] a dashed limit with a light band beyond it. Markers are drawn over
 //!   every line, in series order, so the last series is on top.
 //! * Heat-map axes carry round ticks over the cells' span; [`render_heatmap_with`] adds a shared
-//!   colour scale and marked points. Short subscripts in any text (`β_lim`) are written in
-//!   Unicode subscripts ([`subscripted`]).
+//!   colour scale and marked points.
+//! * Text is drawn as given: a subscript keeps its underscore in every text (`K_d`, `β_lim`,
+//!   `W_as,max`) — Unicode has subscript forms of only some letters (none of b, c, d, f, g, q,
+//!   w, y, z or capitals), and a mix of both styles in one report reads worse than either.
 //! * Axis ranges are automatic, with a 5 % margin on each side (bar charts keep zero on the value
 //!   axis and add the margin away from it); [`Panel::y_range`] fixes a panel's value axis, and
 //!   data outside it is clipped.
-//! * Legends (white box, black border) go where they hide no data: a free corner of the plot;
-//!   else, for an automatic value axis, a corner freed by extending the axis upwards (if the
-//!   legend takes at most half the height); else right of the plot; else (a plot too narrow
-//!   for that) the corner hiding least.
+//! * Legends (white box, black border) go where they hide no data, no limit and no event line
+//!   (over the plot's whole height): a free corner of the plot; else, for an automatic value
+//!   axis, a corner freed by extending the axis upwards (if the legend takes at most half the
+//!   height); else right of the plot; else above it; else (a plot too small for that) the corner
+//!   hiding least, with the event lines crossing it drawn again over it.
+//! * [`min_span_range`] gives a near-constant quantity a value axis of a minimum span.
 //! * Text is sized for a 1200 × 800 figure (figure titles 28 px and panel titles 24 px, bold;
 //!   axis labels 19 px; tick labels and legends 16 px) and scaled with the figure's size (×0.75
-//!   to ×3).
+//!   to ×3). A figure's title keeps 3 % of the width free on each side (a line shrinks to fit,
+//!   down to 60 %, then wraps).
 //! * PNG text is rasterised from the embedded DejaVu Sans (registered once as "sans-serif"),
 //!   each glyph at its own outline bounds (`glyphs`: plotters' rasteriser drops side bearings);
 //!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
@@ -53,8 +58,8 @@ use std::path::Path;
 use plotters::style::RGBColor;
 
 use super::atomic::OutputError;
+pub use axes::min_span_range;
 use backend::write_png_svg;
-pub use fonts::subscripted;
 
 /// The Tableau 10 palette, indexed by [`Colour::Palette`].
 const PALETTE: [RGBColor; 10] = [
@@ -374,6 +379,9 @@ pub struct MapMark {
     pub colour: Colour,
 }
 
+/// A range `(low, high)` of an axis, in data units.
+pub type Span = (f64, f64);
+
 /// Additions to a [`Heatmap`]: a fixed colour scale (shared by a set of maps) and marked points.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MapExtras {
@@ -389,6 +397,11 @@ pub struct MapExtras {
     /// Legend lines under the colour bar explaining the cell labels, e.g.
     /// `"valve dp: valve pressure P_bp ≥ P_s"`; empty for none.
     pub label_key: Vec<String>,
+    /// The domains `(horizontal, vertical)` the cells tile, e.g. a design variable's bounds:
+    /// the outer cells end at the domain's ends instead of half a spacing beyond the outer
+    /// centres, so the plotted area is the domain. `None` for the centres' own span; a domain
+    /// must hold every centre.
+    pub domain: (Option<Span>, Option<Span>),
 }
 
 /// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
