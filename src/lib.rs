@@ -7,27 +7,28 @@
 //! Modules, in layers bottom up (ARCHITECTURE.md: a module uses only lower layers; docs/MODEL.md
 //! sections in brackets):
 //! * 0 — [`units`] (conversions at the file boundary), [`solve`] (pure numerics: scalar roots,
-//!   damped Newton, the stiff integrator), [`params`] (validated SI parameter types), [`cii`]
-//!   (the IMO CII data of the resolutions), [`eexi`] (the IMO EEDI/EEXI data and attained
-//!   index), [`fueleu`] (FuelEU Maritime limits, Annex II factors, balance and penalty) and
-//!   [`work`] (the work budget of one run);
-//! * 1 — [`model`]: one module per physical component, pure functions of SI values (§1);
-//! * 2 — [`plant`]: the assembled plant, the one set of balance equations (§1.12), its dynamics
+//!   damped Newton, the stiff integrator), [`cii`] (the IMO CII data of the resolutions),
+//!   [`fueleu`] (FuelEU Maritime limits, Annex II factors, balance and penalty) and [`work`] (the
+//!   work budget of one run);
+//! * 1 — [`params`] (validated SI parameter types with their declared ranges) and [`eexi`] (the
+//!   IMO EEDI/EEXI data and attained index, which use the ship types of `cii`);
+//! * 2 — [`model`]: one module per physical component, pure functions of SI values (§1);
+//! * 3 — [`plant`]: the assembled plant, the one set of balance equations (§1.12), its dynamics
 //!   (§1.11) and its steady solve with the point record and limits (§1.12, §4.1, §4.3);
-//! * 3 — [`study`]: study files, raw serde structs → validated [`params::Plant`], `--set`
+//! * 4 — [`study`]: study files, raw serde structs → validated `params::Plant`, `--set`
 //!   overrides (§3);
-//! * 4 — [`profile`] (voyage profiles, §4.4), [`design`] (a point of the design space and the
+//! * 5 — [`profile`] (voyage profiles, §4.4), [`design`] (a point of the design space and the
 //!   plant it makes), [`transient`] (transient scenarios as constraint checks, §4.5);
-//! * 5 — [`evaluate`]: a design over a profile (§4.4);
-//! * 6 — [`emissions`] (CO₂, CII and EU ETS over a profile), [`optimise`] (the design
+//! * 6 — [`evaluate`]: a design over a profile (§4.4);
+//! * 7 — [`emissions`] (CO₂, CII and EU ETS over a profile), [`optimise`] (the design
 //!   optimisation with its transient gate and limit prices), [`regulation`] (the regulatory
 //!   credit of a design: EEXI/EEDI P_eff, CII path 2026–2030, FuelEU Maritime);
-//! * 7 — [`report`]: output folders, tables, figures and reports;
-//! * 8 — [`speed_power`] (resistance breakdowns and speed–power tables, §1.4), [`sweep`] (design
+//! * 8 — [`report`]: output folders, tables, figures and reports;
+//! * 9 — [`speed_power`] (resistance breakdowns and speed–power tables, §1.4), [`sweep`] (design
 //!   and uncertainty sweeps, shards and their merge), [`calibrate`] (the engine fitted to a
 //!   shop-test table, the pitch to a design point, §1.13), [`particulars`] (a complete study from
 //!   a ship's principal particulars);
-//! * 9 — [`cli`]: the command line.
+//! * 10 — [`cli`]: the command line.
 
 #![warn(missing_docs)]
 // A failure is an error value, never a panic: no `unwrap`/`expect` outside tests (clippy.toml

@@ -117,6 +117,39 @@ fn lib_lists_exactly_the_modules_of_the_layer_table() {
     );
 }
 
+/// The layers `lib.rs`'s documentation gives (`//! * N — [`a`] …, [`b`] …` and its continuation
+/// lines) are those of ARCHITECTURE.md's table.
+#[test]
+fn lib_documents_the_layers_of_the_table() {
+    let layers = layers();
+    let lib = fs::read_to_string(root().join("src/lib.rs")).expect("lib.rs");
+    let mut documented = BTreeMap::new();
+    let mut layer = None;
+    for line in lib.lines().filter_map(|l| l.strip_prefix("//!")) {
+        if let Some(rest) = line.strip_prefix(" * ") {
+            layer = rest
+                .split_whitespace()
+                .next()
+                .and_then(|n| n.parse::<usize>().ok());
+        } else if !line.starts_with("   ") {
+            layer = None;
+        }
+        let Some(n) = layer else {
+            continue;
+        };
+        for link in line.split("[`").skip(1) {
+            let name = link.split('`').next().unwrap_or("");
+            if layers.contains_key(name) {
+                documented.insert(name.to_string(), n);
+            }
+        }
+    }
+    assert_eq!(
+        documented, layers,
+        "lib.rs's layer list and ARCHITECTURE.md's table differ"
+    );
+}
+
 #[test]
 fn every_crate_path_goes_to_a_lower_layer() {
     let layers = layers();
@@ -163,8 +196,10 @@ fn every_crate_path_goes_to_a_lower_layer() {
 }
 
 /// No circle of imports between files: file A naming an item of file B (the longest file module
-/// that prefixes the path) is an edge A → B, and the graph has no cycle — a module file and its
-/// submodules included (a parent does not import from a child that imports from it).
+/// that prefixes the path) is an edge A → B, and the graph has no cycle. A module file and its own
+/// submodules are one module in several files (the children use the parent's shared types
+/// through `super::`, the parent re-exports or calls its children), so edges between a file and
+/// its ancestors are not counted; siblings, cousins and modules of other folders are.
 #[test]
 fn no_two_files_import_each_other() {
     let files = library_files();

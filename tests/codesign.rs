@@ -8,8 +8,9 @@ use common::{bleed_only, root};
 use airlube::design::Design;
 use airlube::optimise::gains::GainTuner;
 use airlube::optimise::optimise;
-use airlube::optimise::problem::{demanding_bin, transient_checks, DesignMap, PlantObjective};
-use airlube::optimise::problem::{RunError, TransientFailure};
+use airlube::optimise::problem::{DesignMap, PlantObjective};
+use airlube::optimise::transient_check::{demanding_bin, transient_checks};
+use airlube::optimise::transient_check::{RunError, TransientFailure};
 use airlube::params::gains::GAINS;
 use airlube::profile::{self, Profile};
 use airlube::study::{self, Study};
@@ -103,7 +104,7 @@ fn candidate_gains_are_log_halton_points_after_the_studys_own() {
     // A check that fails every candidate records the order they were tried in.
     let (d, c) = tuner.first_passing(&start, |d| {
         seen.lock().unwrap().push(d.gains);
-        airlube::optimise::problem::TransientChecks {
+        airlube::optimise::transient_check::TransientChecks {
             condition: String::new(),
             speed_kn: 0.0,
             runs: Vec::new(),

@@ -13,9 +13,8 @@ use airlube::evaluate::evaluate;
 use airlube::optimise::limit_prices::{
     binding_limits, limit_prices, price, Binding, Limit, LimitPrices, RELAX,
 };
-use airlube::optimise::problem::{
-    demanding_bin, transient_checks, DesignMap, PlantObjective, TransientChecks,
-};
+use airlube::optimise::problem::{DesignMap, PlantObjective};
+use airlube::optimise::transient_check::{demanding_bin, transient_checks, TransientChecks};
 use airlube::optimise::{optimise, Outcome};
 use airlube::profile::{self, Profile};
 use airlube::study::{self, Study};

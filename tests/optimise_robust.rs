@@ -6,7 +6,8 @@ mod common;
 
 use common::{sample_profile, shipped_study_with};
 
-use airlube::optimise::problem::{self, DesignMap, PlantObjective};
+use airlube::optimise::problem::{DesignMap, PlantObjective};
+use airlube::optimise::transient_check;
 use airlube::optimise::{optimise, Outcome, TIE_TOLERANCE};
 use airlube::profile::Profile;
 use airlube::study::Study;
@@ -124,8 +125,8 @@ fn search_matches_or_beats_a_full_grid() {
         .iter()
         .find(|(_, d)| {
             let (_, eval) = obj.steady_kpis(d);
-            problem::demanding_bin(&eval, &p)
-                .is_none_or(|bin| problem::transient_checks(&s, &p, d, bin).passed)
+            transient_check::demanding_bin(&eval, &p)
+                .is_none_or(|bin| transient_check::transient_checks(&s, &p, d, bin).passed)
         })
         .expect("a grid design passes");
     eprintln!(

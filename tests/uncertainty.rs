@@ -9,8 +9,9 @@ use common::{root, sample_profile, shipped_text_with};
 
 use airlube::design::Design;
 use airlube::model::assist::AssistLaw;
-use airlube::optimise::problem::{demanding_bin, transient_checks, DesignMap};
+use airlube::optimise::problem::DesignMap;
 use airlube::optimise::robust::SampleSet;
+use airlube::optimise::transient_check::{demanding_bin, transient_checks};
 use airlube::optimise::{optimise, optimise_on, TIE_TOLERANCE};
 use airlube::solve::quantile::quantile;
 use airlube::study::{self, Objective, Study};

@@ -14,9 +14,8 @@ use crate::optimise::explore::around_optimum;
 use crate::optimise::transient_check::TransientChecks;
 use crate::optimise::Outcome;
 use crate::profile::Profile;
-use crate::report::optimise_report::{
-    codesign_sentence, summary_json, verdict, write_report, Exploration,
-};
+use crate::report::exploration::Exploration;
+use crate::report::optimise_report::{codesign_sentence, summary_json, verdict, write_report};
 use crate::report::provenance::Provenance;
 use crate::report::{OutDir, Publish};
 use crate::study::overrides::Override;

@@ -337,7 +337,7 @@ fn feasibility_maps(
             },
             &MapExtras {
                 value_range: range,
-                label_key: super::optimise_figures::label_key(key.iter()),
+                label_key: label_key(key.iter()),
                 ..MapExtras::default()
             },
             dir,
@@ -462,6 +462,19 @@ pub(crate) fn limit_meaning(name: &str) -> &'static str {
         Limit::Underspeed => "engine below n_min",
         Limit::BlowerPressureRatio => "blower above its pressure ratio",
     }
+}
+
+/// One legend line per distinct cell label of these binding limits: `"<label>: <meaning>"`, in
+/// order of first appearance.
+pub(crate) fn label_key<'a>(limits: impl Iterator<Item = &'a String>) -> Vec<String> {
+    let mut key: Vec<String> = Vec::new();
+    for l in limits {
+        let line = format!("{}: {}", short(l), limit_meaning(l));
+        if !key.contains(&line) {
+            key.push(line);
+        }
+    }
+    key
 }
 
 /// Short label of a binding constraint (MODEL.md §4.3 limit names) for a map cell.

@@ -6,9 +6,11 @@
 
 pub mod atomic;
 pub mod bins_section;
+pub mod digits;
 pub mod emissions_section;
 pub mod evaluation;
 pub mod evaluation_figures;
+pub mod exploration;
 pub mod figure;
 pub(crate) mod held_dir;
 pub mod limit_prices_figure;

@@ -5,14 +5,15 @@
 use std::path::Path;
 
 use super::atomic::OutputError;
+use super::digits::round4;
 use super::evaluation_figures::{
-    condition_names, design_tag, limit_meaning, saving_figure, saving_series, short,
+    condition_names, design_tag, label_key, saving_figure, saving_series, short,
 };
+use super::exploration::Exploration;
 use super::figure::{
     render, render_heatmap_with, render_tornado, Colour, Draw, Figure, Heatmap, MapExtras, MapMark,
     Marker, Series, SeriesStyle, Stroke, Tornado, TornadoRow,
 };
-use super::optimise_report::Exploration;
 use super::supply_section;
 use super::transient_report::{write_figures, SetInfo};
 use crate::design::{Design, N_VARIABLES, VARIABLES};
@@ -295,19 +296,6 @@ pub fn map_figure(
     (map, extras)
 }
 
-/// One legend line per distinct cell label of these binding limits: `"<label>: <meaning>"`, in
-/// order of first appearance.
-pub(crate) fn label_key<'a>(limits: impl Iterator<Item = &'a String>) -> Vec<String> {
-    let mut key: Vec<String> = Vec::new();
-    for l in limits {
-        let line = format!("{}: {}", short(l), limit_meaning(l));
-        if !key.contains(&line) {
-            key.push(line);
-        }
-    }
-    key
-}
-
 /// The title of map `g`: its search, the variables held and where, the span of its own cells
 /// (the colour scale is shared by every map, so close values look alike) and, on a blower-rating
 /// axis, that a rating below its flow set point's power caps the flow (MODEL.md §7.2).
@@ -425,20 +413,6 @@ fn map_marks(outcome: &Outcome, g: &DesignGrid, optimum: bool) -> Vec<MapMark> {
         });
     }
     marks
-}
-
-/// `v` to four significant digits, without trailing zeros.
-pub(crate) fn round4(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 /// Non-dominated designs of (fuel saved ↑, capital cost ↓), sorted by capital cost.

@@ -13,6 +13,7 @@ use super::atomic::{json_text, write_atomic, OutputError};
 use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table_with, design_json};
+use super::exploration::Exploration;
 use super::optimise_tables::{designs_table, limit_prices_table, sensitivity_table};
 use super::provenance::Provenance;
 use super::regulation_section::{
@@ -20,43 +21,14 @@ use super::regulation_section::{
 };
 use super::table::write_table_with_metadata;
 use crate::design::{VariableColumns, VARIABLES};
-use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity, TransientSet};
+use crate::optimise::explore::objective_label;
 use crate::optimise::limit_prices::{Limit, LimitPrices};
-use crate::optimise::problem::DesignKpis;
 use crate::optimise::transient_check::TransientChecks;
 use crate::optimise::Outcome;
 use crate::params::gains::GAINS;
 use crate::profile::Profile;
 use crate::regulation::RegulatoryCredit;
 use crate::study::Study;
-
-/// Exploration results that go into the report.
-#[derive(Debug, Clone)]
-pub struct Exploration {
-    /// Design maps.
-    pub maps: Vec<DesignGrid>,
-    /// Assist-rating sweep at the optimum.
-    pub rating_sweep: Vec<DesignKpis>,
-    /// Pareto front of fuel saved vs assist rating.
-    pub pareto: Vec<DesignKpis>,
-    /// Sensitivity table.
-    pub sensitivity: Vec<Sensitivity>,
-    /// Transient runs of the optimum, one set per bin checked.
-    pub transient_sets: Vec<TransientSet>,
-    /// The optimum's transient checks (key figures).
-    pub checks: Option<TransientChecks>,
-    /// When the optimum's controller gains were retuned (control co-design): its transient
-    /// checks with the study's `[controllers]` gains instead.
-    pub study_gains_checks: Option<TransientChecks>,
-    /// The price of each binding limit (relaxed by 10 %); `None` if not computed.
-    pub limit_prices: Option<LimitPrices>,
-    /// Where the report comes from (version, commit, date, command line, seed, input hashes);
-    /// `None` leaves it out of the summaries and the Parquet metadata.
-    pub provenance: Option<Provenance>,
-    /// The optimum's regulatory credit (EEXI/EEDI, CII path, FuelEU Maritime); `None` without
-    /// `[regulation]`.
-    pub regulatory: Option<RegulatoryCredit>,
-}
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io {
@@ -538,7 +510,7 @@ fn sensitivity_md(ex: &Exploration) -> String {
         m.push_str(&format!(
             "| {} | {} {} | {} | {:.1} | {:.1} | {:.0} | {:.0} |\n",
             s.parameter,
-            super::optimise_figures::round4(s.base_value),
+            super::digits::round4(s.base_value),
             if s.unit == "-" { "" } else { s.unit.as_str() },
             s.step_text(),
             s.fuel_saved_low_t,

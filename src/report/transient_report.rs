@@ -310,7 +310,7 @@ fn limit_series(
 
 /// A limit's value printed to four significant digits, without trailing zeros.
 fn level(v: f64) -> String {
-    super::optimise_figures::round4(v)
+    super::digits::round4(v)
 }
 
 /// The switch-on and switch-off times of the runs, each distinct time once, in order.

@@ -144,7 +144,7 @@ impl<'a> DesignRow<'a> {
 
 /// The robust design: among the designs whose transient checks did not fail, the largest P10 of
 /// the annual fuel saved; ties go to the smaller capital cost, then to the lexicographically
-/// smaller design values ([`VARIABLES`](crate::design::VARIABLES) order). `None` if no design is feasible.
+/// smaller design values ([`VARIABLES`] order). `None` if no design is feasible.
 pub fn robust(views: &[DesignView]) -> Option<&DesignView> {
     views
         .iter()

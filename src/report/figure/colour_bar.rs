@@ -7,7 +7,6 @@ use plotters::style::text_anchor::VPos;
 use super::axes::{Axis, Chart, Frame};
 use super::backend::{de, DrawResult};
 use super::fonts::{font, px};
-use super::heatmap::{cells_missing, viridis};
 use super::legend::{Legend, Sample};
 use super::marks::Look;
 use super::{Heatmap, MapExtras};
@@ -143,4 +142,34 @@ impl ColourBar {
         }
         Ok(())
     }
+}
+
+/// Viridis (matplotlib's samples at eighths, interpolated linearly) at `t` in 0..=1. (plotters'
+/// own colour maps need its `colormaps` feature, which this crate does not enable.)
+pub(super) fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 82, 139),
+        (44, 113, 142),
+        (33, 145, 140),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    let u = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let k = (u.floor() as usize).min(STOPS.len() - 2);
+    let f = u - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Whether any cell of `map` is drawn grey.
+pub(super) fn cells_missing(map: &Heatmap) -> bool {
+    map.values
+        .iter()
+        .flatten()
+        .any(|v| !v.is_some_and(f64::is_finite))
 }
