@@ -8,8 +8,9 @@
 //! sections in brackets):
 //! * 0 — [`units`] (conversions at the file boundary), [`solve`] (pure numerics: scalar roots,
 //!   damped Newton, the stiff integrator), [`cii`] (the IMO CII data of the resolutions),
-//!   [`fueleu`] (FuelEU Maritime limits, Annex II factors, balance and penalty) and [`work`] (the
-//!   work budget of one run);
+//!   [`fueleu`] (FuelEU Maritime limits, Annex II factors, balance and penalty), [`work`] (the
+//!   work budget of one run) and [`outdir`] (the transactional output folder: claim, atomic
+//!   writes, publish);
 //! * 1 — [`params`] (validated SI parameter types with their declared ranges) and [`eexi`] (the
 //!   IMO EEDI/EEXI data and attained index, which use the ship types of `cii`);
 //! * 2 — [`model`]: one module per physical component, pure functions of SI values (§1);
@@ -23,7 +24,7 @@
 //! * 7 — [`emissions`] (CO₂, CII and EU ETS over a profile), [`optimise`] (the design
 //!   optimisation with its transient gate and limit prices), [`regulation`] (the regulatory
 //!   credit of a design: EEXI/EEDI P_eff, CII path 2026–2030, FuelEU Maritime);
-//! * 8 — [`report`]: output folders, tables, figures and reports;
+//! * 8 — [`report`]: tables, figures and reports;
 //! * 9 — [`speed_power`] (resistance breakdowns and speed–power tables, §1.4), [`sweep`] (design
 //!   and uncertainty sweeps, shards and their merge), [`calibrate`] (the engine fitted to a
 //!   shop-test table, the pitch to a design point, §1.13), [`particulars`] (a complete study from
@@ -45,6 +46,7 @@ pub mod evaluate;
 pub mod fueleu;
 pub mod model;
 pub mod optimise;
+pub mod outdir;
 pub mod params;
 pub mod particulars;
 pub mod plant;

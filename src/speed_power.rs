@@ -12,12 +12,12 @@ use serde_json::{json, Value};
 use crate::model::hull::{breakdown, speed_range, total_resistance};
 use crate::model::resistance::holtrop_mennen::froude_number;
 use crate::model::resistance::{Breakdown, Method};
+use crate::outdir::OutputError;
 use crate::plant::Ship;
 use crate::report::table::frame_of;
 use crate::report::table::serialize::nullable_f64;
 use crate::report::{
-    render, write_table_with_metadata, Colour, Draw, Figure, OutputError, Panel, Series,
-    SeriesStyle,
+    render, write_table_with_metadata, Colour, Draw, Figure, Panel, Series, SeriesStyle,
 };
 use crate::study::input::format_number;
 use crate::study::plausibility::at_speed_against;
@@ -33,7 +33,7 @@ pub fn parse_speeds(spec: &str, max_kn: f64) -> Result<Vec<f64>, String> {
     let allowed = format!(
         "--speeds {}: allowed: a:b:step in kn with 0 < a ≤ b ≤ {max_kn} and step > 0, at most \
          {MAX_ROWS} speeds",
-        crate::report::atomic::clip(spec)
+        crate::outdir::atomic::clip(spec)
     );
     let [Some(a), Some(b), Some(step)] = parts[..] else {
         return Err(allowed);
@@ -450,7 +450,7 @@ pub fn figure(ship: &Ship<'_>, rows: &[SpeedPower]) -> Figure {
 }
 
 /// Writes `speed_power.csv`/`.parquet` and `speed_power.png`/`.svg` of the rows into `dir` (a
-/// staging folder of [`crate::report::OutDir::publish`]); the Parquet file carries `meta`, the
+/// staging folder of [`crate::outdir::OutDir::publish`]); the Parquet file carries `meta`, the
 /// run's provenance (`Provenance::key_values`), like every other table.
 pub fn write_outputs(
     ship: &Ship<'_>,

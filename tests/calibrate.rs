@@ -384,7 +384,7 @@ fn command_writes_a_new_study_and_never_replaces_one() {
         String::from_utf8_lossy(&ok.stderr)
     );
     let text = std::fs::read_to_string(&out).unwrap();
-    let (_, sha) = airlube::report::outdir::sha256_of_file(&csv).unwrap();
+    let (_, sha) = airlube::outdir::sha256_of_file(&csv).unwrap();
     assert!(text.contains(&format!("(SHA-256 {sha})")));
     assert!(text.contains("# T jacket + lube heat loss xi_w"));
     let new = study::load(&out).expect("calibrated study loads");
@@ -451,7 +451,7 @@ fn shipped_example_is_the_command_output() {
         s.plant.limits.j_max,
     )
     .expect("calibration");
-    let (_, sha) = airlube::report::outdir::sha256_of_file(&csv).unwrap();
+    let (_, sha) = airlube::outdir::sha256_of_file(&csv).unwrap();
     let text = std::fs::read_to_string(root().join("studies/bulker60k.toml")).unwrap();
     let new = airlube::calibrate::study_file::calibrated_text(
         &text,

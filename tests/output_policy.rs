@@ -1,4 +1,4 @@
-//! The output-directory policy (`src/report/outdir.rs`): airlube writes, replaces and deletes
+//! The output-directory policy (`src/outdir/`): airlube writes, replaces and deletes
 //! only files it created and recorded; anything else in an output folder is a refusal before any
 //! work. Library-level cases first (fast), then the findings reproduced through the binary:
 //! `--out` on a user's folder, on an input's folder, on `.`/`..`, on special files and links;
@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use airlube::report::{OutDir, OutputError, Publish};
+use airlube::outdir::{OutDir, OutputError, Publish};
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch_dir("output-policy", name)
@@ -709,16 +709,16 @@ fn thread_counts_are_bounded() {
 fn write_new_never_replaces() {
     let dir = scratch("write-new");
     let target = dir.join("study.toml");
-    airlube::report::write_new(&target, b"a = 1\n").unwrap();
+    airlube::outdir::write_new(&target, b"a = 1\n").unwrap();
     assert_eq!(fs::read(&target).unwrap(), b"a = 1\n");
-    let err = airlube::report::write_new(&target, b"b = 2\n").unwrap_err();
+    let err = airlube::outdir::write_new(&target, b"b = 2\n").unwrap_err();
     assert_eq!(err.kind(), std::io::ErrorKind::AlreadyExists);
     assert_eq!(fs::read(&target).unwrap(), b"a = 1\n");
     let sub = dir.join("folder");
     fs::create_dir(&sub).unwrap();
-    assert!(airlube::report::write_new(&sub, b"x").is_err());
+    assert!(airlube::outdir::write_new(&sub, b"x").is_err());
     std::os::unix::fs::symlink(dir.join("absent"), dir.join("dangling")).unwrap();
-    assert!(airlube::report::write_new(&dir.join("dangling"), b"x").is_err());
+    assert!(airlube::outdir::write_new(&dir.join("dangling"), b"x").is_err());
     assert!(!dir.join("absent").exists());
     assert_eq!(names(&dir), ["dangling", "folder", "study.toml"]);
 }

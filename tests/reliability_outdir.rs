@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use airlube::report::{OutDir, OutputError, Publish};
+use airlube::outdir::{OutDir, OutputError, Publish};
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch_dir("reliability-outdir", name)

@@ -6,9 +6,10 @@ mod common;
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use airlube::outdir::{write_atomic, OutputError};
 use airlube::report::{
-    frame, render, render_bars, render_heatmap, write_atomic, write_table, BarChart, BarGroup,
-    Colour, Column, Draw, Figure, Heatmap, OutputError, Panel, Series, SeriesStyle,
+    frame, render, render_bars, render_heatmap, write_table, BarChart, BarGroup, Colour, Column,
+    Draw, Figure, Heatmap, Panel, Series, SeriesStyle,
 };
 
 /// A fresh, empty directory under the system temp dir, unique per test and process.

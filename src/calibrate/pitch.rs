@@ -37,7 +37,7 @@ pub struct DesignPoint {
 pub fn parse_design_point(spec: &str) -> Result<DesignPoint, String> {
     let allowed = format!(
         "--design-point {}: allowed: CONDITION:SPEED_KN:PCT_MCR with {}–{} kn and {}–{} % MCR (e.g. laden:13:75)",
-        crate::report::atomic::clip(spec),
+        crate::outdir::atomic::clip(spec),
         DESIGN_SPEED_KN.0,
         DESIGN_SPEED_KN.1,
         DESIGN_LOAD_PCT.0,

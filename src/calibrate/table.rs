@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::outdir::atomic::clip;
 use crate::params::spec::format_number;
-use crate::report::atomic::clip;
 
 /// Largest table file read \[bytes\]: a load table is a few hundred bytes.
 pub const MAX_FILE_BYTES: u64 = 64 * 1024;

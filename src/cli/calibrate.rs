@@ -13,11 +13,11 @@ use crate::calibrate::pitch::{parse_design_point, DesignPoint};
 use crate::calibrate::study_file::calibrated_text;
 use crate::calibrate::table::{self, EngineTable};
 use crate::calibrate::{calibrate, Calibration, Outcome};
+use crate::outdir::atomic::OutputError;
+use crate::outdir::{resolved_path, sha256_of_file};
+use crate::outdir::{write_new, OutDir, Publish};
 use crate::profile::Profile;
-use crate::report::atomic::OutputError;
 use crate::report::figure::{self, Colour, Draw, Figure, Panel, Series, SeriesStyle};
-use crate::report::outdir::{resolved_path, sha256_of_file};
-use crate::report::{write_new, OutDir, Publish};
 use crate::study::{self, Study};
 
 /// The checked inputs of `calibrate`: the study, the load table, the design point (with the
@@ -126,7 +126,7 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> Result<ExitCode, CliError> {
         dir.publish(Publish::Replace, |stage| {
             write_report(&cal, &name, stage)?;
             let path = stage.join("calibration.json");
-            crate::report::atomic::write_atomic(&path, json.as_bytes())
+            crate::outdir::atomic::write_atomic(&path, json.as_bytes())
                 .map_err(|source| OutputError::Io { path, source })
         })
         .map_err(CliError::Write)?;

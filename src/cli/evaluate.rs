@@ -7,9 +7,9 @@ use super::output::{emit, warn_all, CliError};
 use super::{claim_out, load_study_and_profile, require_sailable_bins};
 use crate::design::Design;
 use crate::evaluate::evaluate;
+use crate::outdir::Publish;
 use crate::report::evaluation::{summary_json, summary_text, write_evaluation};
 use crate::report::provenance::Provenance;
-use crate::report::Publish;
 use crate::study::overrides::Override;
 
 /// Runs `airlube evaluate`.

@@ -6,8 +6,8 @@ use std::process::ExitCode;
 
 use super::args::MergeArgs;
 use super::output::{emit, CliError};
-use crate::report::outdir::resolved_path;
-use crate::report::{OutDir, Publish};
+use crate::outdir::resolved_path;
+use crate::outdir::{OutDir, Publish};
 use crate::sweep::merge::{merge, records};
 use crate::sweep::robust::summary_json;
 use crate::sweep::write_results;

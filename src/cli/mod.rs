@@ -33,7 +33,7 @@ use clap::Parser;
 use args::{Cli, Command};
 use output::CliError;
 
-use crate::report::OutDir;
+use crate::outdir::OutDir;
 use crate::study;
 use crate::study::overrides::Override;
 
@@ -150,7 +150,7 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
             _ => {
                 return Err(CliError::Input(format!(
                     "RAYON_NUM_THREADS={}: allowed: a whole number 0–{MAX_THREADS} (0: all cores)",
-                    crate::report::atomic::clip(&v.to_string_lossy())
+                    crate::outdir::atomic::clip(&v.to_string_lossy())
                 )))
             }
         },

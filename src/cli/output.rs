@@ -28,13 +28,13 @@ pub enum CliError {
     File(#[from] crate::study::InputError),
     /// The output folder refused before any work (exit 2).
     #[error(transparent)]
-    Refused(crate::report::OutputError),
+    Refused(crate::outdir::OutputError),
     /// An output that could not be written (exit 1).
     #[error("{0}")]
     Output(String),
     /// A report that could not be written or published (exit 1).
     #[error(transparent)]
-    Write(#[from] crate::report::OutputError),
+    Write(#[from] crate::outdir::OutputError),
     /// A computation that could not be completed (exit 3).
     #[error("{0}")]
     Compute(String),

@@ -8,6 +8,7 @@ use super::args::{ResistanceArgs, SteadyArgs, SupplyArg};
 use super::output::{emit, CliError};
 use super::{claim_out, EXIT_COMPUTE};
 use crate::model::assist::AssistLaw;
+use crate::outdir::{OutDir, Publish};
 use crate::params::blower::{BLOWER_FLOW_FRAC, BLOWER_RATING_KW};
 use crate::params::spec::Ranged;
 use crate::plant::steady::{
@@ -15,7 +16,6 @@ use crate::plant::steady::{
 };
 use crate::plant::Ship;
 use crate::report::provenance::Provenance;
-use crate::report::{OutDir, Publish};
 use crate::speed_power as sp;
 use crate::study::input::format_number as num;
 use crate::study::overrides::Override;

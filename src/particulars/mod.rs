@@ -17,7 +17,7 @@
 //!
 //! The written text is then loaded with the project's own study loader (every range and the
 //! plausibility checks of MODEL.md §4.6) before it is written, with
-//! [`crate::report::write_new`], which never replaces a file.
+//! [`crate::outdir::write_new`], which never replaces a file.
 
 pub mod derive;
 pub mod input;
@@ -192,11 +192,11 @@ pub fn from_particulars(p: &Particulars, out: &Path) -> Result<NewStudy, NewErro
 
 /// `airlube new`: derives the study from `particulars` and writes it to `out`, a new file in an
 /// existing folder (never replacing one: refused before any work if `out` exists, and at the
-/// write by [`crate::report::write_new`] if it appeared meanwhile).
+/// write by [`crate::outdir::write_new`] if it appeared meanwhile).
 pub fn new_study(particulars: &Path, out: &Path) -> Result<NewStudy, NewError> {
     check_out(out)?;
     let made = derive_study(particulars, out)?;
-    crate::report::write_new(out, made.text.as_bytes()).map_err(|e| {
+    crate::outdir::write_new(out, made.text.as_bytes()).map_err(|e| {
         if e.kind() == std::io::ErrorKind::AlreadyExists {
             NewError::Output(format!(
                 "{}: exists; airlube new never replaces a file (choose another --out)",

@@ -8,13 +8,13 @@ use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use super::atomic::{json_text, write_atomic, OutputError};
 use super::provenance::Provenance;
 use super::table::serialize::{columns, nullable_f64};
 use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::Design;
 use crate::evaluate::aggregate::{per_condition, totals, Totals};
 use crate::evaluate::{BinResult, Evaluation};
+use crate::outdir::atomic::{json_text, write_atomic, OutputError};
 use crate::plant::steady::{Limit, SteadyPoint};
 use crate::profile::Profile;
 use crate::study::Study;
@@ -482,7 +482,7 @@ pub fn summary_text(study: &Study, prof: &Profile, eval: &Evaluation) -> String 
 }
 
 /// Writes tables (CSV + Parquet), `summary.json` and the figures into `dir` (which must exist;
-/// claimed through [`super::outdir`]). Every file is replaced atomically. `provenance`, if
+/// claimed through [`crate::outdir`]). Every file is replaced atomically. `provenance`, if
 /// given, goes into `summary.json` and the Parquet files' key-value metadata.
 pub fn write_evaluation(
     study: &Study,

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use super::atomic::OutputError;
 use super::figure::{
     render, render_bars, render_heatmap_with, BarChart, BarGroup, Colour, Draw, Figure, Heatmap,
     MapExtras, Marker, Panel, Series, SeriesStyle, Stroke,
@@ -13,6 +12,7 @@ use crate::design::{Design, VariableColumns, VARIABLES};
 use crate::evaluate::aggregate::totals;
 use crate::evaluate::{feasibility_map, BinResult, Evaluation};
 use crate::model::blower::AirSupply;
+use crate::outdir::atomic::OutputError;
 use crate::plant::steady::Limit;
 use crate::profile::Profile;
 use crate::study::Study;

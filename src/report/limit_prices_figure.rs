@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use super::atomic::OutputError;
 use super::evaluation_figures::limit_meaning;
 use super::figure::{render_bars, BarChart, BarGroup, Colour};
 use crate::optimise::limit_prices::{LimitPrice, LimitPrices};
+use crate::outdir::atomic::OutputError;
 
 /// The short label of a limit-price row: the limit and, for a transient limit, its first run.
 fn limit_label(p: &LimitPrice) -> String {

@@ -1,10 +1,9 @@
 //! Report output: tables (CSV and Parquet, via polars) and figures (PNG and SVG, via plotters),
 //! every file written atomically into an output directory checked before any work starts.
 //!
-//! Typical use: [`OutDir::claim`] before any work, then [`OutDir::publish`] with a build that
+//! Typical use: [`crate::outdir::OutDir::claim`] before any work, then [`crate::outdir::OutDir::publish`] with a build that
 //! calls [`write_table`] / [`render`] / [`render_bars`] / [`render_heatmap`] for each output.
 
-pub mod atomic;
 pub mod bins_section;
 pub mod digits;
 pub mod emissions_section;
@@ -12,14 +11,11 @@ pub mod evaluation;
 pub mod evaluation_figures;
 pub mod exploration;
 pub mod figure;
-pub(crate) mod held_dir;
 pub mod limit_prices_figure;
-pub(crate) mod manifest;
 pub mod margins_section;
 pub mod optimise_figures;
 pub mod optimise_report;
 pub mod optimise_tables;
-pub mod outdir;
 pub mod provenance;
 pub mod regulation_section;
 pub mod ship_section;
@@ -30,11 +26,9 @@ pub mod transient_table;
 pub mod uncertainty_figures;
 pub mod uncertainty_section;
 
-pub use atomic::{write_atomic, write_new, OutputError};
 pub use figure::{
     render, render_bars, render_heatmap, render_heatmap_with, render_tornado, BarChart, BarGroup,
     Colour, Draw, Figure, Heatmap, MapExtras, MapMark, Marker, Panel, Series, SeriesStyle, Stroke,
     Tornado, TornadoRow,
 };
-pub use outdir::{OutDir, Publish};
 pub use table::{frame, write_table, write_table_with_metadata, Column};

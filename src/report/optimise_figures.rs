@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use super::atomic::OutputError;
 use super::digits::round4;
 use super::evaluation_figures::{
     condition_names, design_tag, label_key, saving_figure, saving_series, short,
@@ -22,6 +21,7 @@ use crate::model::blower::AirSupply;
 use crate::optimise::explore::{objective_label, DesignGrid, Sensitivity};
 use crate::optimise::problem::DesignKpis;
 use crate::optimise::{search_label, Outcome};
+use crate::outdir::atomic::OutputError;
 use crate::study::Study;
 use crate::transient::Run;
 

@@ -1,7 +1,7 @@
 //! The optimisation report (`reports/<study>/`): `index.html` (self-contained, SVG figures
 //! inline), `summary.md`, `summary.json`, tables (CSV + Parquet) and figures (PNG + SVG).
 //!
-//! The report is built in a staging folder and published by [`super::OutDir::publish`], so a
+//! The report is built in a staging folder and published by [`crate::outdir::OutDir::publish`], so a
 //! failed or interrupted run leaves the previous report intact.
 
 use std::fs;
@@ -9,7 +9,6 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 
-use super::atomic::{json_text, write_atomic, OutputError};
 use super::bins_section::{bins_md, group_thousands};
 use super::emissions_section::{emissions_json, emissions_md};
 use super::evaluation::{bin_table_with, design_json};
@@ -25,6 +24,7 @@ use crate::optimise::explore::objective_label;
 use crate::optimise::limit_prices::{Limit, LimitPrices};
 use crate::optimise::transient_check::TransientChecks;
 use crate::optimise::Outcome;
+use crate::outdir::atomic::{json_text, write_atomic, OutputError};
 use crate::params::gains::GAINS;
 use crate::profile::Profile;
 use crate::regulation::RegulatoryCredit;
@@ -703,7 +703,7 @@ fn html(md: &str, figures: &[(String, String)], dir: &Path) -> Result<String, Ou
     Ok(h)
 }
 
-/// Writes the whole report into `dir`, a staging folder of [`super::OutDir::publish`].
+/// Writes the whole report into `dir`, a staging folder of [`crate::outdir::OutDir::publish`].
 pub fn write_report(
     study: &Study,
     profile: &Profile,

@@ -5,13 +5,13 @@
 use polars::prelude::DataFrame;
 use serde::Serialize;
 
-use super::atomic::OutputError;
 use super::table::frame_of;
 use super::table::serialize::nullable_f64;
 use crate::design::VariableColumns;
 use crate::optimise::explore::Sensitivity;
 use crate::optimise::limit_prices::LimitPrices;
 use crate::optimise::Outcome;
+use crate::outdir::atomic::OutputError;
 use crate::params::gains::GainColumns;
 
 /// One row of `designs`: a design and its profile figures.

@@ -54,10 +54,10 @@ fn overrides_in(args: &[String]) -> Vec<String> {
     out
 }
 
-/// SHA-256 of the bytes of `path` in lower-case hex ([`super::outdir::sha256_of_file`], the
+/// SHA-256 of the bytes of `path` in lower-case hex ([`crate::outdir::sha256_of_file`], the
 /// hash of the output manifests), or `unreadable: <reason>`.
 pub fn sha256_file(path: &Path) -> String {
-    match super::outdir::sha256_of_file(path) {
+    match crate::outdir::sha256_of_file(path) {
         Ok((_, hex)) => hex,
         Err(e) => format!("unreadable: {e}"),
     }

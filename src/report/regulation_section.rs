@@ -7,10 +7,10 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::atomic::OutputError;
 use super::bins_section::bin_reason;
 use super::figure::{render, Colour, Draw, Figure, Marker, Series, SeriesStyle, Stroke};
 use super::table::{frame_of, write_table_with_metadata};
+use crate::outdir::atomic::OutputError;
 use crate::regulation::eexi_credit::{CreditError, EexiCredit};
 use crate::regulation::RegulatoryCredit;
 

@@ -7,12 +7,12 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::atomic::OutputError;
 use super::evaluation_figures::{condition_names, design_tag, saving_figure, saving_series};
 use super::figure::{render, Colour, Figure, Marker, Panel, Series};
 use crate::evaluate::BinResult;
 use crate::model::blower::AirSupply;
 use crate::optimise::{Outcome, SupplyBest, TIE_TOLERANCE};
+use crate::outdir::atomic::OutputError;
 use crate::plant::steady::{Limit, SteadyError, SteadyPoint};
 use crate::study::{Objective as Goal, OptimiserSettings};
 

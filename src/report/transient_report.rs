@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
-use super::atomic::OutputError;
 use super::figure::{
     min_span_range, render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke,
 };
 use crate::model::assist::AssistLaw;
 use crate::model::control::ControlMode;
+use crate::outdir::atomic::OutputError;
 use crate::params::Plant;
 use crate::transient::{Run, TransientLimit};
 use crate::units::mps_to_kn;

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::atomic::{json_text, write_atomic, OutputError};
 use super::table::{frame_of, write_table_with_metadata};
+use crate::outdir::atomic::{json_text, write_atomic, OutputError};
 use crate::transient::Run;
 use crate::units::mps_to_kn;
 

@@ -5,10 +5,10 @@
 
 use std::path::Path;
 
-use super::atomic::OutputError;
 use super::figure::{render, Colour, Draw, Figure, Marker, Panel, Series, SeriesStyle, Stroke};
 use crate::optimise::robust::Assessed;
 use crate::optimise::Outcome;
+use crate::outdir::atomic::OutputError;
 
 /// The empirical distribution function of `values` as a staircase: each sorted value x_(i)
 /// rises from i/n to (i + 1)/n.

@@ -7,11 +7,11 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::atomic::OutputError;
 use super::evaluation::design_json;
 use super::table::{frame, write_table_with_metadata, Column};
 use crate::optimise::robust::{Assessed, Assessment, Summary};
 use crate::optimise::Outcome;
+use crate::outdir::atomic::OutputError;
 use crate::params::spec::format_number;
 use crate::study::{Objective, Study};
 

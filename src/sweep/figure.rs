@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use super::robust::{robust, DesignView};
+use crate::outdir::OutputError;
 use crate::report::figure::{self, Colour, Draw, Figure, Marker, Series, SeriesStyle, Stroke};
-use crate::report::OutputError;
 
 /// Most designs drawn: beyond it the figure shows those of the largest P10 saving (and says so in
 /// its title), so that a sweep of 10⁶ designs still gives an image of a few hundred kB.

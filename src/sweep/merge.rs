@@ -18,8 +18,8 @@ use sha2::{Digest, Sha256};
 use super::rows::{rows_of, write_rows, Row, MAX_PARTITION_BYTES};
 use super::spec::SpecRecord;
 use super::{Shard, MAX_ROWS, MAX_SHARDS};
-use crate::report::manifest::RecordedFolder;
-use crate::report::OutputError;
+use crate::outdir::manifest::RecordedFolder;
+use crate::outdir::OutputError;
 
 /// File name of a shard's record.
 pub const SHARD_RECORD: &str = "shard.json";
@@ -67,9 +67,9 @@ pub fn write_shard(record: &ShardRecord, rows: &[Row], dir: &Path) -> Result<(),
         PARTITION,
         &record.spec.key_values(&record.spec_hash),
     )?;
-    let path = crate::report::atomic::output_path(dir, "shard", "json")?;
-    let text = crate::report::atomic::json_text(&path, record)?;
-    crate::report::write_atomic(&path, format!("{text}\n").as_bytes())
+    let path = crate::outdir::atomic::output_path(dir, "shard", "json")?;
+    let text = crate::outdir::atomic::json_text(&path, record)?;
+    crate::outdir::write_atomic(&path, format!("{text}\n").as_bytes())
         .map_err(|source| OutputError::Io { path, source })
 }
 

@@ -319,7 +319,7 @@ pub fn write_results(
     spec_hash: &str,
     rows: &[Row],
     dir: &std::path::Path,
-) -> Result<(), crate::report::OutputError> {
+) -> Result<(), crate::outdir::OutputError> {
     let views = robust::write_tables(spec, spec_hash, rows, dir)?;
     figure::write_robust_figure(&views, !spec.vary.is_empty(), dir)
 }

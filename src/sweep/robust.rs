@@ -11,9 +11,9 @@ use super::rows::Row;
 use super::spec::SpecRecord;
 use crate::design::{variables_text, VariableColumns, N_VARIABLES, VARIABLES};
 use crate::model::blower::AirSupply;
+use crate::outdir::OutputError;
 use crate::report::table::serialize::nullable_bool;
 use crate::report::table::{frame_of, write_table_with_metadata};
-use crate::report::OutputError;
 use crate::solve::quantile::quantile;
 
 /// Mean, P10 and P90 of one quantity over the uncertain samples.
@@ -202,9 +202,9 @@ pub fn write_tables(
     let table: Vec<DesignRow<'_>> = views.iter().map(DesignRow::of).collect();
     let mut df = frame_of(&table)?;
     write_table_with_metadata(&mut df, dir, "designs", &meta)?;
-    let path = crate::report::atomic::output_path(dir, "summary", "json")?;
-    let text = crate::report::atomic::json_text(&path, &summary_json(spec, spec_hash, rows))?;
-    crate::report::write_atomic(&path, format!("{text}\n").as_bytes())
+    let path = crate::outdir::atomic::output_path(dir, "summary", "json")?;
+    let text = crate::outdir::atomic::json_text(&path, &summary_json(spec, spec_hash, rows))?;
+    crate::outdir::write_atomic(&path, format!("{text}\n").as_bytes())
         .map_err(|source| OutputError::Io { path, source })?;
     Ok(views)
 }

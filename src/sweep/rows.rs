@@ -7,9 +7,9 @@ use polars::prelude::{DataFrame, ParquetReader, SerReader};
 use serde::Serialize;
 
 use crate::design::{VariableColumns, VARIABLES};
+use crate::outdir::OutputError;
 use crate::report::table::serialize::nullable_bool;
 use crate::report::table::{frame_of, write_table_with_metadata};
-use crate::report::OutputError;
 
 /// One design under one sample of the uncertain inputs, declared once for the table: its fields
 /// are the table's columns, under their serde names. Design values in file units.

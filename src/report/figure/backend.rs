@@ -9,8 +9,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::VPos;
 use plotters::style::{register_font, FontStyle};
 
-use super::super::atomic::{one_line, output_path, replace_with, write_atomic, OutputError};
 use super::glyphs::GlyphText;
+use crate::outdir::atomic::{one_line, output_path, replace_with, write_atomic, OutputError};
 
 /// Something drawable on any plotters backend.
 pub(super) trait Plot {

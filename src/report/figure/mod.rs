@@ -39,7 +39,7 @@
 //!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
 //! * PNG files are encoded by plotters' bitmap encoder from an in-memory RGB buffer into a
 //!   temporary `.png` file beside the target, then renamed over it; SVG is built in memory and
-//!   written with [`write_atomic`](super::write_atomic).
+//!   written with [`write_atomic`](crate::outdir::write_atomic).
 
 mod axes;
 mod backend;
@@ -57,7 +57,7 @@ use std::path::Path;
 
 use plotters::style::RGBColor;
 
-use super::atomic::OutputError;
+use crate::outdir::atomic::OutputError;
 pub use axes::min_span_range;
 use backend::write_png_svg;
 

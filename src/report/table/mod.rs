@@ -12,7 +12,7 @@ use polars::prelude::{
     PlSmallStr, SchemaExt, SerWriter,
 };
 
-use super::atomic::{one_line, output_path, write_atomic, OutputError};
+use crate::outdir::atomic::{one_line, output_path, write_atomic, OutputError};
 
 /// One named column of a report table.
 #[derive(Debug, Clone, PartialEq)]

@@ -25,7 +25,7 @@ use std::fmt;
 use serde::ser::{self, Impossible, Serialize, SerializeMap, SerializeSeq, SerializeStruct};
 
 use super::Column;
-use crate::report::atomic::OutputError;
+use crate::outdir::atomic::OutputError;
 
 /// Newtype-struct name by which [`nullable_f64`] tells the table serializer its column type.
 const NULLABLE_F64: &str = "airlube::table::NullableF64";

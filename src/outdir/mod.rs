@@ -7,7 +7,7 @@
 //!   link to a directory (followed: the link itself is never replaced). FIFOs, sockets, devices,
 //!   regular files and dangling links are refused. The current directory and its ancestors, and
 //!   any ancestor of an input file (the study, the profile), are refused. The folder is then
-//!   opened and **held by its handle until the run ends** (`super::held_dir`): every later
+//!   opened and **held by its handle until the run ends** (`held_dir`): every later
 //!   look-up, write, rename and removal is relative to the handle, so a folder moved away or
 //!   replaced by a link during the run is not followed. Its contents are checked before anything
 //!   is written into it: it must be empty or hold only what its manifest
@@ -46,9 +46,15 @@ use std::io;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::atomic::{clip, io_at, refused, OutputError};
-use super::held_dir::{digest_of, HeldDir};
-use super::manifest::{
+pub mod atomic;
+pub(crate) mod held_dir;
+pub(crate) mod manifest;
+
+pub use atomic::{write_atomic, write_new, OutputError};
+
+use atomic::{clip, io_at, refused};
+use held_dir::{digest_of, HeldDir};
+use manifest::{
     is_bookkeeping_temp, is_plain_name, is_reserved, record_of, FileRecord, Manifest, Pending,
     LOCK, MANIFEST, STAGE_MARKER, STAGE_PREFIX,
 };

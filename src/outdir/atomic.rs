@@ -103,7 +103,7 @@ pub enum OutputError {
 
 impl OutputError {
     /// The same error with every path under `from` moved under `to`: a build writes through the
-    /// held folder's `/proc/self/fd/N` path ([`super::outdir::OutDir::publish`]), and messages
+    /// held folder's `/proc/self/fd/N` path ([`super::OutDir::publish`]), and messages
     /// name the folder the user gave.
     pub(crate) fn rebased(self, from: &Path, to: &Path) -> Self {
         let moved = |p: PathBuf| match p.strip_prefix(from) {

@@ -45,8 +45,8 @@ pub(crate) struct Pending {
     pub(crate) command: String,
     /// The staged files moving in, with what they hold.
     pub(crate) incoming: BTreeMap<String, FileRecord>,
-    /// Whether the incoming files replace the recorded ones ([`super::outdir::Publish::Replace`]: the recorded
-    /// files not incoming are removed) or are added to them ([`super::outdir::Publish::Merge`]).
+    /// Whether the incoming files replace the recorded ones ([`super::Publish::Replace`]: the recorded
+    /// files not incoming are removed) or are added to them ([`super::Publish::Merge`]).
     pub(crate) replace: bool,
 }
 
