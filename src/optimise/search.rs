@@ -32,8 +32,8 @@
 //! # Determinism
 //! Every method is a deterministic function of its inputs and seed. The swarm draws its random
 //! numbers from rand's `StdRng` seeded by `StdRng::seed_from_u64` (the stream is fixed by the
-//! locked rand version, 0.9); the surrogate's design of experiments draws from a private
-//! xoshiro256** generator seeded by SplitMix64 (Nelder–Mead uses none). All of the search's own
+//! locked rand version, 0.9); the surrogate's design of experiments draws from the xoshiro256**
+//! stream seeded by SplitMix64 of `solve::rng` (Nelder–Mead uses none). All of the search's own
 //! arithmetic, argmin's included, runs sequentially on the calling thread (argmin's per-particle
 //! rayon evaluation is replaced by one batch per generation); ties are broken by evaluation order.
 //! The objective's values are read back in batch order, so evaluating a batch in parallel (rayon)
@@ -55,7 +55,6 @@ mod nelder_mead;
 mod pso;
 mod recorder;
 use recorder::{point_key, Recorder};
-pub(crate) mod rng;
 mod surrogate;
 
 /// Cost given to an infeasible point inside the argmin solvers (particle swarm, Nelder–Mead),

@@ -1,8 +1,8 @@
 //! Latin hypercube samples (McKay, Beckman & Conover 1979) from the project's seeded generator
-//! (xoshiro256**, `optimise::search::rng`): each coordinate of the n points falls once in each of
+//! (xoshiro256**, `solve::rng`): each coordinate of the n points falls once in each of
 //! its n strata [k/n, (k+1)/n), uniformly within the stratum.
 
-use crate::optimise::search::rng::Rng;
+use crate::solve::rng::Rng;
 
 /// 2^53: a uniform draw in [0, 1) is a 53-bit integer over 2^53 (exact in an f64).
 const UNIT: usize = 1 << 53;

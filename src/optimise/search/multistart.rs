@@ -1,8 +1,8 @@
 //! Multi-start phase (see [`super::multistart`]): a fixed Halton start set, basin selection,
 //! lock-step compass searches, and a polish of the best basin.
 
-use super::rng::Rng;
 use super::{MultiStartSettings, NmSettings, Objective, Recorder, SearchError};
+use crate::solve::rng::Rng;
 
 /// The first `d` prime numbers (the Halton bases).
 pub(crate) fn primes(d: usize) -> Vec<u64> {

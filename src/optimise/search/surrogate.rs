@@ -4,8 +4,8 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector, SymmetricEigen, SVD};
 
-use super::rng::Rng;
 use super::{point_key, Objective, Recorder, SearchError, SurrogateSettings};
+use crate::solve::rng::Rng;
 
 const PHASE: &str = "surrogate";
 /// A fit is well poised if its smallest singular value is at least this fraction of the largest.
