@@ -56,7 +56,7 @@ impl ShipType {
     pub fn capacity_t(self, deadweight_t: f64) -> f64 {
         match self {
             ShipType::BulkCarrier => deadweight_t.min(279_000.0),
-            _ => deadweight_t,
+            ShipType::Tanker | ShipType::ContainerShip | ShipType::GeneralCargo => deadweight_t,
         }
     }
 

@@ -40,7 +40,7 @@ pub fn auxiliary_power(mcr_w: f64) -> f64 {
 pub fn capacity_t(ship: ShipType, deadweight_t: f64) -> f64 {
     match ship {
         ShipType::ContainerShip => 0.7 * deadweight_t,
-        _ => deadweight_t,
+        ShipType::BulkCarrier | ShipType::Tanker | ShipType::GeneralCargo => deadweight_t,
     }
 }
 

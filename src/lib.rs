@@ -33,8 +33,14 @@
 
 #![warn(missing_docs)]
 // A failure is an error value, never a panic: no `unwrap`/`expect` outside tests (clippy.toml
-// allows them in `#[cfg(test)]` code).
-#![deny(clippy::unwrap_used, clippy::expect_used)]
+// allows them in `#[cfg(test)]` code). A match on one of the crate's enums names every variant
+// (no `_ =>`), so a new variant is handled wherever the enum is matched; the few wildcard arms
+// left are on other crates' enums and say so.
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::wildcard_enum_match_arm
+)]
 
 pub mod calibrate;
 pub mod cii;

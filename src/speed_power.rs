@@ -93,7 +93,7 @@ pub fn method_range(ship: &Ship<'_>, v: f64) -> Result<(), String> {
 fn method_label(ship: &Ship<'_>) -> String {
     match &ship.cond.method {
         Method::HoltropMennen { hull, .. } => format!("holtrop_mennen {}", hull.variant.name()),
-        m => m.name().to_string(),
+        m @ Method::Regression | m @ Method::Table { .. } => m.name().to_string(),
     }
 }
 
@@ -175,7 +175,7 @@ pub fn breakdown_text(ship: &Ship<'_>, b: &Breakdown, v: f64) -> String {
         (
             match ship.cond.method {
                 Method::Regression => "plant R_t (P19, with m_sea)",
-                _ => "plant R_t (with m_sea)",
+                Method::HoltropMennen { .. } | Method::Table { .. } => "plant R_t (with m_sea)",
             },
             kn(plant_resistance(ship, v)),
         ),

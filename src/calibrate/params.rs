@@ -56,7 +56,11 @@ impl Param {
     pub fn file_factor(self) -> f64 {
         match self {
             Param::FmepConstant | Param::FmepSpeed | Param::FmepRack => 1e-5,
-            _ => 1.0,
+            Param::CylinderFlowArea
+            | Param::TurbineFlowArea
+            | Param::TurbineEfficiency
+            | Param::IndicatedEfficiency
+            | Param::EfficiencyCurvature => 1.0,
         }
     }
 

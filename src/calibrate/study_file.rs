@@ -111,7 +111,7 @@ pub fn calibrated_text(
         for est in &cal.estimates {
             match &est.outcome {
                 Outcome::Held { .. } => held.push(est.key),
-                outcome => {
+                outcome @ Outcome::Fitted | outcome @ Outcome::AtBound => {
                     let se = match (outcome, est.standard_error) {
                         (_, Some(se)) => format!("± {:.3e}", se),
                         (Outcome::AtBound, _) => "at the bound of its range".into(),

@@ -136,7 +136,13 @@ impl Command {
         match self {
             Command::Optimise(a) => a.threads,
             Command::Sweep(a) => a.threads,
-            _ => None,
+            Command::Merge(_)
+            | Command::Calibrate(_)
+            | Command::Simulate(_)
+            | Command::Evaluate(_)
+            | Command::Resistance(_)
+            | Command::New(_)
+            | Command::Steady(_) => None,
         }
     }
 }

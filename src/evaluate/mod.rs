@@ -404,7 +404,7 @@ fn solve_bin(
         beta: 0.0,
         source: match design.air_supply {
             AirSupply::Blower => AirSupply::Blower,
-            _ => AirSupply::Bleed,
+            AirSupply::Bleed | AirSupply::Hybrid => AirSupply::Bleed,
         },
         blower_saturated: false,
         other: None,

@@ -393,7 +393,7 @@ impl<'a> GatedObjective<'a> {
                 Gate::Checked(false) if other.tuned == tuning && harder(map, e, other) => {
                     return Some(false)
                 }
-                _ => {}
+                Gate::Unknown | Gate::Checked(_) | Gate::Inferred(_) => {}
             }
         }
         None

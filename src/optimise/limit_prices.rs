@@ -137,7 +137,11 @@ impl Limit {
             | Limit::PipeVelocity
             | Limit::ValvePressure
             | Limit::ValvePressureProxy => "steady",
-            _ => "transient",
+            Limit::AfrMinTransient
+            | Limit::ScavengeDip
+            | Limit::SpeedDeviation
+            | Limit::SettlingTime
+            | Limit::ValveSaturated => "transient",
         }
     }
 
@@ -213,7 +217,15 @@ impl Limit {
         let (lo, hi) = self.accepted()?;
         match self {
             Limit::AfrMin | Limit::AfrMinTransient => Some((v * (1.0 - RELAX)).clamp(lo, hi)),
-            _ => Some((v * (1.0 + RELAX)).clamp(lo, hi)),
+            Limit::TExhMax
+            | Limit::ScavengeDeficit
+            | Limit::PipeVelocity
+            | Limit::ValvePressure
+            | Limit::ValvePressureProxy
+            | Limit::ScavengeDip
+            | Limit::SpeedDeviation
+            | Limit::SettlingTime
+            | Limit::ValveSaturated => Some((v * (1.0 + RELAX)).clamp(lo, hi)),
         }
     }
 
@@ -251,7 +263,7 @@ impl Limit {
             Limit::ValveSaturated => {
                 Some("fixed at 10 s by MODEL.md §4.5, not a study limit; not relaxed")
             }
-            _ => None,
+            Limit::AfrMin | Limit::TExhMax | Limit::ScavengeDeficit | Limit::PipeVelocity | Limit::ValvePressureProxy | Limit::AfrMinTransient | Limit::ScavengeDip | Limit::SpeedDeviation | Limit::SettlingTime => None,
         }
     }
 }
@@ -568,7 +580,7 @@ fn row(
             Limit::ValvePressureProxy => format!(
                 "proxy for valve_pressure: effective injector area (C_d A)_inj × 1.1 lowers the back pressure P_bp; {how}"
             ),
-            _ => how.into(),
+            Limit::AfrMin | Limit::TExhMax | Limit::ScavengeDeficit | Limit::PipeVelocity | Limit::ValvePressure | Limit::AfrMinTransient | Limit::ScavengeDip | Limit::SpeedDeviation | Limit::SettlingTime | Limit::ValveSaturated => how.into(),
         };
     }
     row

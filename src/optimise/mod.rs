@@ -132,7 +132,7 @@ pub fn searches_of(study: &Study) -> Vec<(AirSupply, AssistLaw)> {
         .iter()
         .flat_map(|&supply| match supply {
             AirSupply::Blower => vec![(supply, AssistLaw::None)],
-            _ => laws.iter().map(|&law| (supply, law)).collect(),
+            AirSupply::Bleed | AirSupply::Hybrid => laws.iter().map(|&law| (supply, law)).collect(),
         })
         .collect()
 }
@@ -545,7 +545,7 @@ fn search(
     for (supply, law) in searches_of(study) {
         let from = match supply {
             AirSupply::Hybrid => hybrid_start(&start_design, &searches, law),
-            _ => start_design,
+            AirSupply::Bleed | AirSupply::Blower => start_design,
         };
         let (entry, obj) = search_law(
             (study, profile, samples),

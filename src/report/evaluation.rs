@@ -91,6 +91,8 @@ fn point_column_name(key: &str) -> Result<&'static str, OutputError> {
 /// Columns of §4.1 fields for a list of points, prefixed (`base_`, `als_`) and named with their
 /// units ([`POINT_COLUMNS`]); a missing point gives nulls. The field list and order come from
 /// the point record itself; numbers are `f64`, flags booleans, lists `;`-joined text.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn point_columns(
     prefix: &str,
     points: &[Option<&SteadyPoint>],

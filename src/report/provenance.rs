@@ -88,6 +88,8 @@ pub fn rfc3339_utc(secs: u64) -> String {
 /// `path` as shown in a report: lexically cleaned — `.` components dropped, each `name/..`
 /// pair removed (`studies/../profiles/p.toml` → `profiles/p.toml`) — so the reader sees where
 /// the file is; a leading `..` stays. The file hashed is the one at the given path.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 pub fn clean_path(path: &Path) -> String {
     use std::path::Component;
     let mut parts: Vec<Component<'_>> = Vec::new();

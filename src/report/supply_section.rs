@@ -40,7 +40,7 @@ fn ranked(outcome: &Outcome, goal: Goal) -> Vec<&SupplyBest> {
 fn objective_text(o: &OptimiserSettings, v: f64) -> String {
     let text = match o.nominal_objective() {
         Goal::NetPresentValue => format!("{} USD", thousands(v)),
-        _ => format!("{v:.1} t/yr"),
+        Goal::FuelSaving | Goal::Robust => format!("{v:.1} t/yr"),
     };
     if o.objective == Goal::Robust {
         format!("{text} at P{:.0}", 100.0 * o.quantile)

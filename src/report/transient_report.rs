@@ -494,7 +494,11 @@ fn panel(runs: &[&Run], mode: ControlMode, q: &Quantity, info: &SetInfo) -> Pane
         .collect();
     let limit = match (q.limit)(info, &mine) {
         Limit::SpeedBand if mode != ControlMode::EngineSpeed => Limit::None,
-        l => l,
+        l @ Limit::None
+        | l @ Limit::Upper(..)
+        | l @ Limit::Lower(..)
+        | l @ Limit::SpeedBand
+        | l @ Limit::Scavenge => l,
     };
     let mut note = Vec::new();
     let mut series = limit_series(limit, q.unit(), &mine, info, &data, &mut note);

@@ -374,7 +374,7 @@ impl OptimiserSettings {
     pub fn nominal_objective(&self) -> Objective {
         match self.objective {
             Objective::Robust => self.quantity,
-            o => o,
+            o @ Objective::FuelSaving | o @ Objective::NetPresentValue => o,
         }
     }
 }

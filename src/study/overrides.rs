@@ -103,6 +103,8 @@ enum Edit {
 }
 
 /// The element of an array of tables chosen by `segment`: its `name` or its 0-based index.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn element<'t, 'i>(
     items: &'t [Spanned<DeValue<'i>>],
     segment: &str,
@@ -135,6 +137,8 @@ fn header_end(text: &str, name: &str) -> Option<usize> {
 }
 
 /// Finds where `key` goes in `text` (module docs), or says why it cannot.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn locate(text: &str, key: &str) -> Result<Edit, String> {
     let doc = DeTable::parse(text).map_err(|e| format!("the study is not TOML: {e}"))?;
     let segments: Vec<&str> = key.split('.').collect();

@@ -176,7 +176,7 @@ impl<'a, O: Objective + ?Sized> Recorder<'a, O> {
                 self.below.remove(&key);
                 let value = match eval {
                     Eval::Feasible(v) if v.is_finite() => Some(v),
-                    _ => None,
+                    Eval::Feasible(_) | Eval::Infeasible { .. } => None,
                 };
                 self.memo.insert(key, value);
                 if let Some(v) = value {

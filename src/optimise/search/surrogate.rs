@@ -173,6 +173,8 @@ fn design(centre: &[f64], radius: f64, rng: &mut Rng) -> Vec<Vec<f64>> {
 /// Maximiser of the concave part of `model` over the box `lower ≤ u ≤ upper`, by a clarabel QP:
 /// minimise `½uᵀPu − gᵀu` with `P` the projection of `−H` onto the PSD cone (negative
 /// eigenvalues clipped to zero). `None` if the eigen-decomposition or the QP fails.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn maximise(model: &Quadratic, lower: &[f64], upper: &[f64]) -> Option<Vec<f64>> {
     let d = lower.len();
     let eigen = SymmetricEigen::try_new(-&model.h, f64::EPSILON, 10_000)?;

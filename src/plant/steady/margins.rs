@@ -58,7 +58,14 @@ pub fn margin(p: &SteadyPoint, plant: &Plant, limit: Limit) -> Option<f64> {
         Limit::PipeVelocity if air => frac(lim.u_pipe_max, lim.u_pipe_max - p.u_pipe_max),
         Limit::AssistRating => frac(plant.assist.w_as_max, plant.assist.w_as_max - p.W_as),
         Limit::FuelRack => frac(e.f_max, e.f_max - p.F_p),
-        _ => None,
+        Limit::ValvePressure
+        | Limit::ValveOpening
+        | Limit::PipeVelocity
+        | Limit::BleedLimit
+        | Limit::AssistNegative
+        | Limit::Converged
+        | Limit::AdvanceRatio
+        | Limit::BlowerPressureRatio => None,
     }
 }
 

@@ -130,7 +130,7 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
             let (a, b) = speed_range(ship.cond);
             (V_BRACKET.0.max(a), V_BRACKET.1.min(b))
         }
-        _ => V_BRACKET,
+        Method::Regression | Method::HoltropMennen { .. } => V_BRACKET,
     };
     let (lo, hi, what) = match mode {
         Mode::ShipSpeed(v) => (N_BRACKET.0.max(ratio * v / j0), N_BRACKET.1, "engine speed"),
@@ -437,7 +437,9 @@ fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balance
         newton::NewtonError::NotFinite { .. } => {
             SteadyError::NonFinite(format!("engine balance residuals: {err}"))
         }
-        _ => SteadyError::NotConverged(err.to_string()),
+        newton::NewtonError::Singular { .. }
+        | newton::NewtonError::LineSearch { .. }
+        | newton::NewtonError::MaxIterations { .. } => SteadyError::NotConverged(err.to_string()),
     })?;
     let (x, state, sig) = sol.aux;
     Ok((x, state, sig, sol.iterations))
@@ -675,7 +677,11 @@ fn continue_branch(
                         SteadyError::NotConverged(m) => SteadyError::NotConverged(format!(
                             "continuation from the baseline stopped at β = {beta:.5}: {m}"
                         )),
-                        other => other,
+                        other @ SteadyError::NoBalance(_)
+                        | other @ SteadyError::Input(_)
+                        | other @ SteadyError::Ship(_)
+                        | other @ SteadyError::NonFinite(_)
+                        | other @ SteadyError::Parameter(_) => other,
                     });
                 }
             }

@@ -48,7 +48,9 @@ pub fn min_span_range(series: &[Series], min_frac: f64) -> Option<(f64, f64)> {
         match se.style.draw {
             Draw::Events => finite.take(0),
             Draw::UpperLimit | Draw::LowerLimit => finite.take(1),
-            _ => finite.take(usize::MAX),
+            Draw::Line | Draw::Points | Draw::LineAndPoints | Draw::Styled(..) => {
+                finite.take(usize::MAX)
+            }
         }
     });
     let (lo, hi) = extent(ys)?;

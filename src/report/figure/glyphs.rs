@@ -150,6 +150,8 @@ impl<B: DrawingBackend> DrawingBackend for GlyphText<B> {
     }
 
     /// The figure font drawn glyph by glyph at its bounds; other families as plotters draws them.
+    // Matches another crate's enum: its other variants are all handled alike.
+    #[allow(clippy::wildcard_enum_match_arm)]
     fn draw_text<S: BackendTextStyle>(
         &mut self,
         text: &str,

@@ -244,7 +244,7 @@ impl Resolved {
                     dots.push(Vec::new());
                     continue;
                 }
-                _ => {}
+                Draw::Line | Draw::Points | Draw::LineAndPoints | Draw::Styled(..) => {}
             }
             for p in runs.iter().flatten() {
                 xs.push(p.0);
@@ -333,7 +333,11 @@ fn draw_panel<DB: DrawingBackend>(
         .map(|(se, &look)| {
             let sample = match se.style.draw {
                 Draw::UpperLimit | Draw::LowerLimit => Sample::Band(look),
-                _ => Sample::Series(look),
+                Draw::Line
+                | Draw::Points
+                | Draw::LineAndPoints
+                | Draw::Styled(..)
+                | Draw::Events => Sample::Series(look),
             };
             (se.label.clone(), sample)
         })

@@ -37,7 +37,13 @@ impl Look {
     {
         let r = match self.marker {
             Marker::Star => (2.2 * f64::from(self.radius)).round() as i32,
-            _ => self.radius,
+            Marker::None
+            | Marker::Circle
+            | Marker::Square
+            | Marker::Triangle
+            | Marker::Diamond
+            | Marker::Ring
+            | Marker::Cross => self.radius,
         };
         let fill = self.colour.filled();
         // A star (an optimum) is always outlined so it stands out over other markers.

@@ -200,7 +200,10 @@ impl SerializeMap for RowFields {
                 self.key = Some(k);
                 Ok(())
             }
-            other => Err(TableError(format!("map key {other:?} is not text"))),
+            other @ Cell::F64(_)
+            | other @ Cell::U64(_)
+            | other @ Cell::Bool(_)
+            | other @ Cell::Null(_) => Err(TableError(format!("map key {other:?} is not text"))),
         }
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), TableError> {
@@ -227,7 +230,10 @@ impl SerializeSeq for TextSeq {
                 self.0.push(s);
                 Ok(())
             }
-            other => Err(TableError(format!(
+            other @ Cell::F64(_)
+            | other @ Cell::U64(_)
+            | other @ Cell::Bool(_)
+            | other @ Cell::Null(_) => Err(TableError(format!(
                 "a sequence element {other:?} is not text"
             ))),
         }

@@ -39,6 +39,8 @@ fn lookup<'t, 'i>(table: &'t DeTable<'i>, key: &str) -> Option<&'t Spanned<DeVal
 }
 
 /// Refuses `doc` if an array or table named by `limits` has more entries than allowed.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn check_counts(
     doc: &DeTable<'_>,
     text: &str,
@@ -134,6 +136,8 @@ fn locate(table: &DeTable<'_>, offset: usize, prefix: &str) -> Option<Located> {
 }
 
 /// [`locate`] inside a value (a table or an array); `None` for scalars.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
 fn locate_value(value: &Spanned<DeValue<'_>>, offset: usize, path: &str) -> Option<Located> {
     match value.get_ref() {
         DeValue::Table(inner) => locate(inner, offset, path),
