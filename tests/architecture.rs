@@ -378,6 +378,15 @@ fn the_path_reader_sees_every_form_of_a_path() {
     let refs = parse(text, "model::gas");
     assert_eq!(sorted(refs.code), [m("cli::run")]);
     assert_eq!(sorted(refs.tests), [m("model::gas"), m("report::Y")]);
+    // Only `cfg(test)` itself marks a test module: `cfg(not(test))` code is library code.
+    let refs = parse(
+        "#[cfg(not(test))]\nmod real { use crate::report::Y; }",
+        "model",
+    );
+    assert_eq!(
+        (sorted(refs.code), refs.tests.len()),
+        (vec![m("report::Y")], 0)
+    );
 }
 
 #[test]

@@ -112,6 +112,8 @@ fn optimise_report_has_provenance_and_emissions() {
         assert!(si.is_empty(), "summary.md cells in{unit}: {si:?}");
     }
     assert!(cells.iter().any(|c| c.ends_with(" °C")) && cells.iter().any(|c| c.ends_with(" bar")));
+    // The injector-area proxy of the valve pressure in cm²: the study's 0.015 m² is 150.0 cm².
+    assert!(cells.contains(&"150.0 cm²"), "no injector area in cm²");
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     for text in [&md, &html] {
         assert!(text.contains("Provenance"));

@@ -123,9 +123,13 @@ impl Limit {
         }
     }
 
-    /// The limit of that name.
+    /// The limit of that name: one of [`LIMITS`] or the valve pressure's injector-area proxy
+    /// (priced in its place).
     pub fn from_name(name: &str) -> Option<Limit> {
-        LIMITS.into_iter().find(|l| l.name() == name)
+        LIMITS
+            .into_iter()
+            .chain([Limit::ValvePressureProxy])
+            .find(|l| l.name() == name)
     }
 
     /// "steady" or "transient".

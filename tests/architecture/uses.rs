@@ -35,14 +35,11 @@ pub fn referenced_paths(text: &str, file_module: &ModPath) -> Result<References,
     Ok(refs)
 }
 
-/// Whether an inline module is a test module (`#[cfg(test)]`).
+/// Whether an inline module is a test module: exactly `#[cfg(test)]` (not `cfg(not(test))` nor
+/// any other condition that mentions `test`).
 fn is_test_module(m: &syn::ItemMod) -> bool {
     m.attrs.iter().any(|a| {
-        a.path().is_ident("cfg")
-            && a.to_token_stream()
-                .to_string()
-                .replace(' ', "")
-                .contains("(test)")
+        matches!(&a.meta, syn::Meta::List(l) if l.path.is_ident("cfg") && l.tokens.to_string() == "test")
     })
 }
 
