@@ -2,8 +2,9 @@
 //! the crate — read from its syntax tree, whole `use` trees, `super::`, aliases and test modules
 //! included (`architecture/uses.rs`) — goes to a module of a lower layer, so no module cycle
 //! exists; no two files of the crate import each other, directly or around a circle; `lib.rs`
-//! lists exactly the modules of the table, in the layers its documentation gives; and no source
-//! file or function exceeds the size limits.
+//! lists exactly the modules of the table, in the layers its documentation gives; the leaf crates
+//! of the workspace (`crates/`) depend on no crate of the workspace, and their files import no
+//! circle either; and no source file or function of any crate exceeds the size limits.
 
 mod common;
 #[path = "architecture/uses.rs"]
@@ -81,15 +82,33 @@ fn module_of(src: &Path, file: &Path) -> ModPath {
     parts
 }
 
-/// Every library source file (the binary's `main.rs` is its own crate) with its module path and
-/// the crate paths it names.
+/// The source folders of the workspace's leaf crates (`crates/*/src`), sorted.
+fn leaf_sources() -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = fs::read_dir(root().join("crates"))
+        .expect("crates/")
+        .map(|e| e.expect("dir entry").path().join("src"))
+        .collect();
+    dirs.sort();
+    assert!(
+        dirs.len() >= 2,
+        "the numerics and figure crates are missing"
+    );
+    dirs
+}
+
+/// Every library source file of the domain crate (the binary's `main.rs` is its own crate) with
+/// its module path and the crate paths it names.
 fn library_files() -> Vec<(PathBuf, ModPath, References)> {
-    let src = root().join("src");
-    sources(&src)
+    files_of(&root().join("src"))
+}
+
+/// Every library source file under `src` with its module path and the crate paths it names.
+fn files_of(src: &Path) -> Vec<(PathBuf, ModPath, References)> {
+    sources(src)
         .into_iter()
         .filter(|f| f.file_name().is_some_and(|n| n != "main.rs"))
         .map(|file| {
-            let module = module_of(&src, &file);
+            let module = module_of(src, &file);
             let text = fs::read_to_string(&file).expect("source");
             let paths = referenced_paths(&text, &module)
                 .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
@@ -202,7 +221,38 @@ fn every_crate_path_goes_to_a_lower_layer() {
 /// its ancestors are not counted; siblings, cousins and modules of other folders are.
 #[test]
 fn no_two_files_import_each_other() {
-    let files = library_files();
+    no_circle_in(&library_files());
+    for src in leaf_sources() {
+        no_circle_in(&files_of(&src));
+    }
+}
+
+/// The leaf crates (`crates/*`) name no crate of the workspace among their dependencies: the
+/// compiler then keeps them free of the domain (a path into `airlube` cannot compile there).
+#[test]
+fn leaf_crates_depend_on_no_crate_of_the_workspace() {
+    for src in leaf_sources() {
+        let manifest = src.with_file_name("Cargo.toml");
+        let text = fs::read_to_string(&manifest).expect("leaf manifest");
+        let table: toml::Table = toml::from_str(&text).expect("leaf manifest is TOML");
+        for section in ["dependencies", "dev-dependencies", "build-dependencies"] {
+            let Some(deps) = table.get(section).and_then(|d| d.as_table()) else {
+                continue;
+            };
+            for (name, spec) in deps {
+                let local = spec.as_table().is_some_and(|t| t.contains_key("path"));
+                assert!(
+                    !name.starts_with("airlube") && !local,
+                    "{}: [{section}] {name} is a crate of the workspace",
+                    manifest.display()
+                );
+            }
+        }
+    }
+}
+
+/// Asserts that the import graph of `files` has no circle (see `no_two_files_import_each_other`).
+fn no_circle_in(files: &[(PathBuf, ModPath, References)]) {
     let modules: BTreeMap<ModPath, usize> = files
         .iter()
         .enumerate()
@@ -391,9 +441,9 @@ fn the_path_reader_sees_every_form_of_a_path() {
 
 #[test]
 fn no_source_file_or_function_is_over_the_limits() {
-    let src = root().join("src");
     let mut over = Vec::new();
-    for file in sources(&src) {
+    let every = std::iter::once(root().join("src")).chain(leaf_sources());
+    for file in every.flat_map(|src| sources(&src)) {
         let text = fs::read_to_string(&file).expect("source");
         let lines: Vec<&str> = text
             .lines()

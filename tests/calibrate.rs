@@ -304,6 +304,21 @@ fn bad_tables_are_refused() {
         ),
         "{e}"
     );
+    // Quoted cells: not a number, or (a comma inside) a row of the wrong width, with the line.
+    let e = refused(&format!(
+        "{HEADER}\n25,66.1,1710,178\n50,\"83.3\",3420,170\n100,105,6840,169\n"
+    ));
+    assert!(
+        e.contains("t.csv: line 3, column `speed_rpm`: `\"83.3\"` is not a number"),
+        "{e}"
+    );
+    let e = refused(&format!(
+        "{HEADER}\n25,66.1,1710,178\n50,\"83,3\",3420,170\n100,105,6840,169\n"
+    ));
+    assert!(
+        e.contains("t.csv: line 3: 5 cells, the header has 4 columns"),
+        "{e}"
+    );
     let e = refused(&format!(
         "{HEADER}\n25,66.1,1710,400\n50,83.3,3420,170\n100,105,6840,169\n"
     ));
@@ -434,10 +449,14 @@ fn documented_constants() {
     assert_eq!(data.rows[k].load_pct, 75.0);
 }
 
-/// The shipped calibrated example is exactly what `calibrate` writes for the example table (so the
-/// file in the repository is the command's output, not a hand edit).
+/// Regression snapshot: the shipped calibrated example is exactly what `calibrate` writes for
+/// the example table (so the file in the repository is the command's output, not a hand edit).
+/// It is never the check of a value: the fit is checked against a known truth
+/// (`round_trip_without_noise_recovers_the_parameters`, `…_with_noise_…`), the example's
+/// residuals against the stated uncertainties (`example_table_fits_within_three_sigma`) and the
+/// pitch against the shipped propeller (`pitch_fit_recovers_the_shipped_propeller`).
 #[test]
-fn shipped_example_is_the_command_output() {
+fn regression_snapshot_shipped_example_is_the_command_output() {
     let s = shipped();
     let csv = root().join("studies/examples/engine_6s50mec.csv");
     let data = table::load(&csv).expect("table");

@@ -153,10 +153,12 @@ fn derived_values_are_the_stated_relations() {
     assert_eq!(value(&t, "regulation.deadweight_t"), 82000.0);
 }
 
-/// The shipped study is byte for byte what `airlube new` writes from the shipped particulars,
-/// so the two cannot drift apart.
+/// Regression snapshot: the shipped study is byte for byte what `airlube new` writes from the
+/// shipped particulars, so the two cannot drift apart. It is never the check of a value: the
+/// derived values are checked against their stated relations by hand
+/// (`derived_values_are_the_stated_relations`, `the_shipped_study_has_a_plausible_design_point`).
 #[test]
-fn the_shipped_kamsarmax_study_is_what_new_writes() {
+fn regression_snapshot_the_shipped_kamsarmax_study_is_what_new_writes() {
     let (text, _) = derived();
     let shipped = fs::read_to_string(manifest("studies/kamsarmax82k.toml")).unwrap();
     assert!(

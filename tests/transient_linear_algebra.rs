@@ -1,5 +1,5 @@
 //! The plant's Jacobian structure, on which the integrator's banded/Schur factorisation of the
-//! iteration matrices rests (`src/solve/ode/linear.rs`): the pattern of `DynamicPlant` holds every
+//! iteration matrices rests (`crates/numerics/src/ode/linear.rs`): the pattern of `DynamicPlant` holds every
 //! non-zero of the Jacobian, and the structured factorisation gives the dense one's answers.
 
 use std::path::PathBuf;

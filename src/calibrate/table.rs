@@ -1,6 +1,14 @@
 //! The engine-maker / shop-test load table read by `airlube calibrate` (MODEL.md §1.13): a strict
 //! CSV parser that refuses anything it cannot use with the file, row, column, value and what is
 //! allowed.
+//!
+//! The table is read here, not by polars' CSV reader (which reads the report's tables back in
+//! the tests): a refusal must name the file's line, and polars reports neither the line of a bad
+//! cell nor that of a skipped comment or blank line; it infers a column's type from its cells
+//! (a typo turns a numeric column into text instead of a refusal at its cell); and a table of at
+//! most [`MAX_ROWS`] rows of plain numbers needs none of its quoting or type machinery. A quoted
+//! cell is refused with its line: as not a number, or, with a comma inside, as a row of the
+//! wrong width.
 
 use std::path::{Path, PathBuf};
 

@@ -41,7 +41,7 @@ pub mod gate;
 pub mod limit_prices;
 pub mod problem;
 pub mod robust;
-pub mod search;
+pub use airlube_numerics::search;
 pub mod transient_check;
 
 use std::time::Instant;

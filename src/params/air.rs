@@ -8,7 +8,7 @@ use crate::units::{G_PER_KWH_PER_KG_PER_J, W_PER_KW};
 
 /// Range of the number of pipe nodes N of the method of lines (MODEL.md §1.8.4). The upper limit
 /// bounds the run time of a transient, whose work grows with N: the Radau IIA integrator factors
-/// the banded pipe block and the Schur complement of the 11 lumped states (src/solve/ode/linear.rs),
+/// the banded pipe block and the Schur complement of the 11 lumped states (crates/numerics/src/ode/linear.rs),
 /// O(N) per factorisation, and each finite-difference Jacobian costs a fixed number of right-hand
 /// sides of O(N) each. Measured on a 2-core CI-class machine (`cargo bench --bench transient --
 /// pipe_nodes`), the reference study's 600 s switch-on and switch-off in mode N takes 23 ms at

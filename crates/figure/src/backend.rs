@@ -1,6 +1,7 @@
-//! Rendering to PNG and SVG: the drawable trait, the backends' text correction and the
-//! atomic file output.
+//! Drawing to PNG and SVG: the drawable trait, the backends' text correction, the drawn figure
+//! and its errors.
 
+use std::fmt;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -10,7 +11,6 @@ use plotters::style::text_anchor::VPos;
 use plotters::style::{register_font, FontStyle};
 
 use super::glyphs::GlyphText;
-use crate::outdir::atomic::{one_line, output_path, replace_with, write_atomic, OutputError};
 
 /// Something drawable on any plotters backend.
 pub(super) trait Plot {
@@ -50,9 +50,14 @@ impl Nudge {
 /// Result of drawing code; the error is plotters' message.
 pub(super) type DrawResult<T = ()> = Result<T, String>;
 
-/// Formats a plotters error as one line.
-pub(super) fn de<E: std::fmt::Display>(e: E) -> String {
-    one_line(&e.to_string())
+/// Formats a plotters error as one line (some of its messages span several).
+pub(super) fn de<E: fmt::Display>(e: E) -> String {
+    e.to_string()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Largest image side accepted, in pixels.
@@ -61,30 +66,93 @@ pub(super) const MAX_SIDE: u32 = 8_192;
 /// Smallest image side accepted, in pixels.
 pub(super) const MIN_SIDE: u32 = 100;
 
-/// Draws `plot` into an in-memory RGB buffer and an SVG string, then writes both files.
-pub(super) fn write_png_svg<P: Plot>(plot: &P, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    let png_path = output_path(dir, stem, "png")?;
-    let svg_path = output_path(dir, stem, "svg")?;
-    let invalid = |message: String| OutputError::InvalidData {
-        path: dir.join(stem),
-        message,
-    };
+/// The two images a figure is drawn as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// The bitmap, encoded as PNG.
+    Png,
+    /// The vector image.
+    Svg,
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Format::Png => "PNG",
+            Format::Svg => "SVG",
+        })
+    }
+}
+
+/// Why a figure could not be drawn, in one line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FigureError {
+    /// The data cannot be drawn as asked (an image size out of range, mismatched lengths, …).
+    #[error("{0}")]
+    InvalidData(String),
+    /// plotters failed to draw one of the images.
+    #[error("{format}: {message}")]
+    Draw {
+        /// The image being drawn.
+        format: Format,
+        /// plotters' message, as one line.
+        message: String,
+    },
+    /// The embedded fonts could not be registered with plotters.
+    #[error("{0}")]
+    Font(String),
+}
+
+/// A figure drawn in memory: the PNG's RGB pixels and the SVG text, of the same size.
+#[derive(Debug, Clone)]
+pub struct Drawn {
+    /// Width and height in pixels.
+    size: (u32, u32),
+    /// Row-major RGB pixels of the bitmap, 3 bytes each.
+    rgb: Vec<u8>,
+    /// The SVG document.
+    svg: String,
+}
+
+impl Drawn {
+    /// The SVG document.
+    pub fn svg(&self) -> &str {
+        &self.svg
+    }
+
+    /// Width and height in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// Encodes the bitmap as PNG into the file `path`, which must end in `.png` (plotters
+    /// encodes only to a path and picks the format from its extension; its `image` dependency
+    /// is not re-exported). The message is plotters' or the file system's, as one line.
+    pub fn encode_png(&self, path: &Path) -> Result<(), String> {
+        let mut file = BitMapBackend::new(path, self.size);
+        file.blit_bitmap((0, 0), self.size, &self.rgb)
+            .and_then(|()| file.present())
+            .map_err(de)
+    }
+}
+
+/// Draws `plot` into an in-memory RGB buffer and an SVG string.
+pub(super) fn draw_png_svg<P: Plot>(plot: &P) -> Result<Drawn, FigureError> {
     let (w, h) = plot.size();
     if !(MIN_SIDE..=MAX_SIDE).contains(&w) || !(MIN_SIDE..=MAX_SIDE).contains(&h) {
-        return Err(invalid(format!(
+        return Err(FigureError::InvalidData(format!(
             "image size {w}×{h} px is outside {MIN_SIDE}..={MAX_SIDE} px per side"
         )));
     }
-    plot.check().map_err(invalid)?;
+    plot.check().map_err(FigureError::InvalidData)?;
     ensure_fonts()?;
-
     let mut rgb = vec![0u8; 3 * w as usize * h as usize];
     {
         let root = GlyphText(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
         plot.draw(&root, Nudge::PNG)
             .and_then(|()| root.present().map_err(de))
-            .map_err(|message| OutputError::Draw {
-                path: png_path.clone(),
+            .map_err(|message| FigureError::Draw {
+                format: Format::Png,
                 message,
             })?;
     }
@@ -93,40 +161,20 @@ pub(super) fn write_png_svg<P: Plot>(plot: &P, dir: &Path, stem: &str) -> Result
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
         plot.draw(&root, Nudge::SVG)
             .and_then(|()| root.present().map_err(de))
-            .map_err(|message| OutputError::Draw {
-                path: svg_path.clone(),
+            .map_err(|message| FigureError::Draw {
+                format: Format::Svg,
                 message,
             })?;
     }
-
-    // plotters encodes PNG only to a file path (its `image` dependency is not re-exported), and
-    // picks the format from the extension: encode to a `.png` temporary file beside the target
-    // and rename it over the target.
-    replace_with(
-        &png_path,
-        ".png",
-        |source| OutputError::Io {
-            path: png_path.clone(),
-            source,
-        },
-        |tmp| {
-            let mut file = BitMapBackend::new(tmp, (w, h));
-            file.blit_bitmap((0, 0), (w, h), &rgb)
-                .and_then(|()| file.present())
-                .map_err(|e| OutputError::Draw {
-                    path: png_path.clone(),
-                    message: de(e),
-                })
-        },
-    )?;
-    write_atomic(&svg_path, svg.as_bytes()).map_err(|source| OutputError::Io {
-        path: svg_path.clone(),
-        source,
+    Ok(Drawn {
+        size: (w, h),
+        rgb,
+        svg,
     })
 }
 
 /// Registers DejaVu Sans (regular and bold) as plotters' "sans-serif", once per process.
-pub(super) fn ensure_fonts() -> Result<(), OutputError> {
+pub(super) fn ensure_fonts() -> Result<(), FigureError> {
     static FONTS: OnceLock<Result<(), String>> = OnceLock::new();
     FONTS
         .get_or_init(|| {
@@ -137,5 +185,5 @@ pub(super) fn ensure_fonts() -> Result<(), OutputError> {
                 .map_err(|_| "DejaVu Sans Bold is not a valid font".to_string())
         })
         .clone()
-        .map_err(|message| OutputError::Font { message })
+        .map_err(FigureError::Font)
 }

@@ -2,10 +2,10 @@
 //! lock-step compass searches, and a polish of the best basin.
 
 use super::{MultiStartSettings, NmSettings, Objective, Recorder, SearchError};
-use crate::solve::rng::Rng;
+use crate::rng::Rng;
 
 /// The first `d` prime numbers (the Halton bases).
-pub(crate) fn primes(d: usize) -> Vec<u64> {
+pub fn primes(d: usize) -> Vec<u64> {
     let mut out = Vec::with_capacity(d);
     let mut n = 2u64;
     while out.len() < d {
@@ -31,7 +31,7 @@ fn radical_inverse(mut i: u64, b: u64) -> f64 {
 }
 
 /// Point `i` (1-based) of the Halton sequence in `d` dimensions.
-pub(crate) fn halton(i: u64, bases: &[u64]) -> Vec<f64> {
+pub fn halton(i: u64, bases: &[u64]) -> Vec<f64> {
     bases.iter().map(|&b| radical_inverse(i, b)).collect()
 }
 

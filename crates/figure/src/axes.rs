@@ -455,7 +455,7 @@ pub(super) fn overlap(a: PixRect, b: PixRect) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::min_span_range;
-    use crate::report::figure::{Colour, Draw, Series, SeriesStyle};
+    use crate::{Colour, Draw, Series, SeriesStyle};
 
     fn series(y: &[f64], draw: Draw) -> Series {
         Series {

@@ -33,7 +33,7 @@
 //! Every method is a deterministic function of its inputs and seed. The swarm draws its random
 //! numbers from rand's `StdRng` seeded by `StdRng::seed_from_u64` (the stream is fixed by the
 //! locked rand version, 0.9); the surrogate's design of experiments draws from the xoshiro256**
-//! stream seeded by SplitMix64 of `solve::rng` (Nelder–Mead uses none). All of the search's own
+//! stream seeded by SplitMix64 of [`crate::rng`] (Nelder–Mead uses none). All of the search's own
 //! arithmetic, argmin's included, runs sequentially on the calling thread (argmin's per-particle
 //! rayon evaluation is replaced by one batch per generation); ties are broken by evaluation order.
 //! The objective's values are read back in batch order, so evaluating a batch in parallel (rayon)
@@ -50,7 +50,7 @@
 use serde::{Deserialize, Serialize};
 
 mod multistart;
-pub(crate) use multistart::{halton, primes};
+pub use multistart::{halton, primes};
 mod nelder_mead;
 mod pso;
 mod recorder;

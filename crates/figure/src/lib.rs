@@ -1,11 +1,14 @@
-//! Figures: line/point panels, grouped bar charts, tornado charts and heat maps, each written as
-//! `stem.png` and `stem.svg` from the same drawing code (generic over the plotters backend).
-//! Submodules: `backend` (PNG/SVG output), `fonts` (text), `glyphs` (PNG glyph
-//! placement), `axes` (ticks, frame),
-//! `legend`, `marks` (markers, strokes), `line`, `bars`, `tornado`, `heatmap` and `colour_bar`.
+//! airlube's figure toolkit, a leaf crate of the workspace: line/point panels, grouped bar
+//! charts, tornado charts and heat maps, each drawn as a PNG image and an SVG text from the same
+//! drawing code (generic over the plotters backend). Submodules: `backend` (PNG/SVG drawing),
+//! `fonts` (text), `glyphs` (PNG glyph placement), `axes` (ticks, frame), `legend`, `marks`
+//! (markers, strokes), `line`, `bars`, `tornado`, `heatmap` and `colour_bar`.
 //!
 //! Everything here is data-driven: callers hand over numbers, labels (axis labels carry their
-//! units, e.g. `"ship speed [kn]"`) and colours; nothing knows about the plant.
+//! units, e.g. `"ship speed [kn]"`) and colours; nothing knows about the plant, and the compiler
+//! keeps it so (this crate cannot name `airlube`, which depends on it). Nothing here writes a
+//! file either: a figure is drawn into memory ([`Drawn`]) and the caller stores it (airlube's
+//! report writes both files atomically into its output folder).
 //!
 //! * Non-finite values never fail a render. A NaN or infinite point of a [`Series`] is skipped
 //!   and breaks its line (so a point whose neighbours are both non-finite draws nothing in
@@ -16,7 +19,7 @@
 //!   ([`Draw::Styled`]); [`Draw::Events`] draws dashed vertical lines, [`Draw::UpperLimit`] and
 //!   [`Draw::LowerLimit`] a dashed limit with a light band beyond it. Markers are drawn over
 //!   every line, in series order, so the last series is on top.
-//! * Heat-map axes carry round ticks over the cells' span; [`render_heatmap_with`] adds a shared
+//! * Heat-map axes carry round ticks over the cells' span; [`draw_heatmap_with`] adds a shared
 //!   colour scale and marked points.
 //! * Text is drawn as given: a subscript keeps its underscore in every text (`K_d`, `β_lim`,
 //!   `W_as,max`) — Unicode has subscript forms of only some letters (none of b, c, d, f, g, q,
@@ -37,9 +40,19 @@
 //! * PNG text is rasterised from the embedded DejaVu Sans (registered once as "sans-serif"),
 //!   each glyph at its own outline bounds (`glyphs`: plotters' rasteriser drops side bearings);
 //!   SVG text is drawn by the viewer's own sans-serif font, so its widths can differ slightly.
-//! * PNG files are encoded by plotters' bitmap encoder from an in-memory RGB buffer into a
-//!   temporary `.png` file beside the target, then renamed over it; SVG is built in memory and
-//!   written with [`write_atomic`](crate::outdir::write_atomic).
+//! * The PNG is drawn into an in-memory RGB buffer and encoded by plotters' bitmap encoder into
+//!   the file the caller names ([`Drawn::encode_png`]: plotters encodes only to a path, whose
+//!   extension picks the format); the SVG is built in memory ([`Drawn::svg`]).
+
+#![warn(missing_docs)]
+// A failure is an error value, never a panic: no `unwrap`/`expect` outside tests (the
+// workspace's clippy.toml allows them in `#[cfg(test)]` code), and a match on one of the crate's
+// enums names every variant.
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::wildcard_enum_match_arm
+)]
 
 mod axes;
 mod backend;
@@ -53,13 +66,11 @@ mod line;
 mod marks;
 mod tornado;
 
-use std::path::Path;
-
 use plotters::style::RGBColor;
 
-use crate::outdir::atomic::OutputError;
 pub use axes::min_span_range;
-use backend::write_png_svg;
+use backend::draw_png_svg;
+pub use backend::{Drawn, FigureError, Format};
 
 /// The Tableau 10 palette, indexed by [`Colour::Palette`].
 const PALETTE: [RGBColor; 10] = [
@@ -404,33 +415,27 @@ pub struct MapExtras {
     pub domain: (Option<Span>, Option<Span>),
 }
 
-/// Renders `fig` to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
-pub fn render(fig: &Figure, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    write_png_svg(fig, dir, stem)
+/// Draws `fig` as a PNG image and an SVG text.
+pub fn draw(fig: &Figure) -> Result<Drawn, FigureError> {
+    draw_png_svg(fig)
 }
 
-/// Renders a grouped bar chart to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
-pub fn render_bars(chart: &BarChart, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    write_png_svg(chart, dir, stem)
+/// Draws a grouped bar chart as a PNG image and an SVG text.
+pub fn draw_bars(chart: &BarChart) -> Result<Drawn, FigureError> {
+    draw_png_svg(chart)
 }
 
-/// Renders a tornado chart to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
-pub fn render_tornado(chart: &Tornado, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    write_png_svg(chart, dir, stem)
+/// Draws a tornado chart as a PNG image and an SVG text.
+pub fn draw_tornado(chart: &Tornado) -> Result<Drawn, FigureError> {
+    draw_png_svg(chart)
 }
 
-/// Renders a heat map to `dir/stem.png` and `dir/stem.svg`, each replaced atomically.
-pub fn render_heatmap(map: &Heatmap, dir: &Path, stem: &str) -> Result<(), OutputError> {
-    render_heatmap_with(map, &MapExtras::default(), dir, stem)
+/// Draws a heat map as a PNG image and an SVG text.
+pub fn draw_heatmap(map: &Heatmap) -> Result<Drawn, FigureError> {
+    draw_heatmap_with(map, &MapExtras::default())
 }
 
-/// Renders a heat map with a fixed colour scale and marked points to `dir/stem.png` and
-/// `dir/stem.svg`, each replaced atomically.
-pub fn render_heatmap_with(
-    map: &Heatmap,
-    extras: &MapExtras,
-    dir: &Path,
-    stem: &str,
-) -> Result<(), OutputError> {
-    write_png_svg(&heatmap::WithExtras { map, extras }, dir, stem)
+/// Draws a heat map with a fixed colour scale and marked points as a PNG image and an SVG text.
+pub fn draw_heatmap_with(map: &Heatmap, extras: &MapExtras) -> Result<Drawn, FigureError> {
+    draw_png_svg(&heatmap::WithExtras { map, extras })
 }

@@ -5,7 +5,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 use nalgebra::{DMatrix, DVector, SymmetricEigen, SVD};
 
 use super::{point_key, Objective, Recorder, SearchError, SurrogateSettings};
-use crate::solve::rng::Rng;
+use crate::rng::Rng;
 
 const PHASE: &str = "surrogate";
 /// A fit is well poised if its smallest singular value is at least this fraction of the largest.
