@@ -7,7 +7,6 @@ use std::path::Path;
 
 use polars::prelude::DataFrame;
 use serde::Serialize;
-use serde_json::{json, Value};
 
 use crate::model::hull::{breakdown, speed_range, total_resistance};
 use crate::model::resistance::holtrop_mennen::froude_number;
@@ -109,33 +108,59 @@ pub fn plant_resistance(ship: &Ship<'_>, v: f64) -> f64 {
     total_resistance(&ship.plant.env, &ship.plant.hull, ship.cond, v)
 }
 
+/// The JSON object of a resistance breakdown ([`breakdown_json`]), SI.
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct BreakdownJson<'a> {
+    sea_margin: f64,
+    R_t: f64,
+    cond: &'a str,
+    method: String,
+    V_kn: f64,
+    V: f64,
+    R_total: f64,
+    R_F: f64,
+    one_plus_k1: f64,
+    R_W: f64,
+    R_APP: f64,
+    R_B: f64,
+    R_TR: f64,
+    R_A: f64,
+    R_wind: f64,
+    C_F: f64,
+    P_E: f64,
+    w: f64,
+    t: f64,
+    eta_R: f64,
+}
+
 /// The breakdown `b` at `v` [m/s] as one JSON object, SI: `R_total`, `R_F`, `one_plus_k1`,
 /// `R_W`, `R_APP`, `R_B`, `R_TR`, `R_A`, `R_wind` \[N\], `C_F` [-], with the condition, method,
 /// speed (`V_kn`, `V` m/s), effective power `P_E` \[W\], the condition's `w`, `t`, `eta_R`, its
 /// `sea_margin` [-] and the plant's resistance `R_t` \[N\] ([`plant_resistance`]).
-pub fn breakdown_json(ship: &Ship<'_>, b: &Breakdown, v: f64) -> Value {
-    json!({
-        "sea_margin": ship.cond.sea_margin,
-        "R_t": plant_resistance(ship, v),
-        "cond": ship.cond.name,
-        "method": method_label(ship),
-        "V_kn": mps_to_kn(v),
-        "V": v,
-        "R_total": b.r_total,
-        "R_F": b.r_f,
-        "one_plus_k1": b.one_plus_k1,
-        "R_W": b.r_w,
-        "R_APP": b.r_app,
-        "R_B": b.r_b,
-        "R_TR": b.r_tr,
-        "R_A": b.r_a,
-        "R_wind": b.r_wind,
-        "C_F": b.c_f,
-        "P_E": b.r_total * v,
-        "w": ship.cond.wake,
-        "t": ship.cond.thrust_deduction,
-        "eta_R": ship.cond.eta_r,
-    })
+pub fn breakdown_json<'a>(ship: &Ship<'a>, b: &Breakdown, v: f64) -> BreakdownJson<'a> {
+    BreakdownJson {
+        sea_margin: ship.cond.sea_margin,
+        R_t: plant_resistance(ship, v),
+        cond: &ship.cond.name,
+        method: method_label(ship),
+        V_kn: mps_to_kn(v),
+        V: v,
+        R_total: b.r_total,
+        R_F: b.r_f,
+        one_plus_k1: b.one_plus_k1,
+        R_W: b.r_w,
+        R_APP: b.r_app,
+        R_B: b.r_b,
+        R_TR: b.r_tr,
+        R_A: b.r_a,
+        R_wind: b.r_wind,
+        C_F: b.c_f,
+        P_E: b.r_total * v,
+        w: ship.cond.wake,
+        t: ship.cond.thrust_deduction,
+        eta_R: ship.cond.eta_r,
+    }
 }
 
 /// The breakdown `b` at `v` [m/s] as a table, forces in kN.
@@ -227,24 +252,36 @@ pub fn comparison_text(ship: &Ship<'_>, other: &Ship<'_>, speeds_kn: &[f64]) -> 
     out
 }
 
+/// One speed of [`comparison_json`], SI.
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct ComparisonJson<'a> {
+    cond: &'a str,
+    compare: &'a str,
+    V_kn: f64,
+    R_total: f64,
+    R_total_compare: f64,
+    difference: f64,
+}
+
 /// [`comparison`] as a JSON array of objects, SI (`V_kn`, `R_total`, `R_total_compare` \[N\],
 /// `difference` [-]).
-pub fn comparison_json(ship: &Ship<'_>, other: &Ship<'_>, speeds_kn: &[f64]) -> Value {
-    Value::Array(
-        comparison(ship, other, speeds_kn)
-            .into_iter()
-            .map(|(kn, a, b, d)| {
-                json!({
-                    "cond": ship.cond.name,
-                    "compare": other.cond.name,
-                    "V_kn": kn,
-                    "R_total": a,
-                    "R_total_compare": b,
-                    "difference": d,
-                })
-            })
-            .collect(),
-    )
+pub fn comparison_json<'a>(
+    ship: &Ship<'a>,
+    other: &Ship<'a>,
+    speeds_kn: &[f64],
+) -> Vec<ComparisonJson<'a>> {
+    comparison(ship, other, speeds_kn)
+        .into_iter()
+        .map(|(kn, a, b, d)| ComparisonJson {
+            cond: &ship.cond.name,
+            compare: &other.cond.name,
+            V_kn: kn,
+            R_total: a,
+            R_total_compare: b,
+            difference: d,
+        })
+        .collect()
 }
 
 /// One row of the calm-water speed–power table (β = 0, MODEL.md §4.6).
@@ -319,25 +356,35 @@ pub fn table_text(ship: &Ship<'_>, rows: &[SpeedPower]) -> String {
     out
 }
 
+/// One row of [`table_json`], SI (`null` where no self-propulsion point exists).
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct SpeedPowerJson {
+    V_kn: f64,
+    V: f64,
+    R_total: f64,
+    P_E: f64,
+    P_D: Option<f64>,
+    n: Option<f64>,
+    J: Option<f64>,
+    mcr_fraction: Option<f64>,
+}
+
 /// The rows as a JSON array of objects, SI (`V_kn`, `V`, `R_total`, `P_E`, `P_D`, `n`, `J`,
 /// `mcr_fraction`; `null` where no self-propulsion point exists).
-pub fn table_json(rows: &[SpeedPower]) -> Value {
-    Value::Array(
-        rows.iter()
-            .map(|r| {
-                json!({
-                    "V_kn": mps_to_kn(r.speed),
-                    "V": r.speed,
-                    "R_total": r.r_total,
-                    "P_E": r.p_e,
-                    "P_D": r.propeller.map(|p| p.2),
-                    "n": r.propeller.map(|p| p.0),
-                    "J": r.propeller.map(|p| p.1),
-                    "mcr_fraction": r.mcr_fraction,
-                })
-            })
-            .collect(),
-    )
+pub fn table_json(rows: &[SpeedPower]) -> Vec<SpeedPowerJson> {
+    rows.iter()
+        .map(|r| SpeedPowerJson {
+            V_kn: mps_to_kn(r.speed),
+            V: r.speed,
+            R_total: r.r_total,
+            P_E: r.p_e,
+            P_D: r.propeller.map(|p| p.2),
+            n: r.propeller.map(|p| p.0),
+            J: r.propeller.map(|p| p.1),
+            mcr_fraction: r.mcr_fraction,
+        })
+        .collect()
 }
 
 /// One row of the `speed_power` table (SI except the named units; empty where no

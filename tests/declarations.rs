@@ -9,7 +9,6 @@ use common::root;
 
 use airlube::design::{Design, VariableColumns, VARIABLES};
 use airlube::params::gains::GAINS;
-use airlube::report::evaluation::design_json;
 use airlube::study;
 use airlube::sweep::robust::designs;
 use airlube::sweep::rows::{frame, Row};
@@ -60,12 +59,12 @@ fn sweep_rows_carry_each_declared_variable() {
     assert_eq!(tail, ["transients_passed", "transient_verdict"]);
 }
 
-/// JSON records: a design (`design_json`, the `Serialize` of `Design`) and a sweep's design view
+/// JSON records: a design (the `Serialize` of `Design`, embedded as is in every summary.json) and a sweep's design view
 /// name each variable and gain by its table column, which carries the unit, in file units.
 #[test]
 fn json_records_name_each_declared_variable_by_its_column() {
     let d = start();
-    let json = design_json(&d);
+    let json = serde_json::to_value(d).unwrap();
     let file = VariableColumns::of(&d).0;
     for (v, x) in VARIABLES.iter().zip(file) {
         assert_eq!(json[v.column].as_f64(), Some(x), "{}", v.column);

@@ -119,7 +119,8 @@ pub(super) fn calibrate_cmd(a: &CalibrateArgs) -> Result<ExitCode, CliError> {
     study::parse(&new_text, &a.out)
         .map_err(|e| CliError::Compute(format!("the calibrated study would not load: {e}")))?;
     // Serialised before anything is written, so a failure leaves no new study behind.
-    let json = serde_json::to_string_pretty(&cal).map_err(CliError::output)?;
+    let json = crate::outdir::atomic::json_text(Path::new("calibration.json"), &cal)
+        .map_err(CliError::Write)?;
     write_new(&a.out, new_text.as_bytes())
         .map_err(|e| CliError::Output(format!("{}: {e}", a.out.display())))?;
     if let Some(dir) = run.report.as_mut() {

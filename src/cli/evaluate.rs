@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use super::args::EvaluateArgs;
-use super::output::{emit, warn_all, CliError};
+use super::output::{emit, json_out, warn_all, CliError};
 use super::{claim_out, load_study_and_profile, require_sailable_bins};
 use crate::design::Design;
 use crate::evaluate::evaluate;
@@ -30,7 +30,7 @@ pub(super) fn evaluate_cmd(a: &EvaluateArgs, sets: &[Override]) -> Result<ExitCo
         .map_err(CliError::Write)?;
     }
     let text = if a.json {
-        format!("{}\n", summary_json(&study, &prof, &eval))
+        json_out(&summary_json(&study, &prof, &eval))?
     } else {
         summary_text(&study, &prof, &eval)
     };

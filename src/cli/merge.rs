@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::args::MergeArgs;
-use super::output::{emit, CliError};
+use super::output::{emit, json_out, CliError};
 use crate::outdir::resolved_path;
 use crate::outdir::{OutDir, Publish};
 use crate::sweep::merge::{merge, records};
@@ -46,10 +46,7 @@ pub(super) fn merge_cmd(args: &MergeArgs) -> Result<ExitCode, CliError> {
         })
         .map_err(CliError::Write)?;
     let text = if args.json {
-        format!(
-            "{}\n",
-            summary_json(&merged.spec, &merged.spec_hash, &merged.rows)
-        )
+        json_out(&summary_json(&merged.spec, &merged.spec_hash, &merged.rows))?
     } else {
         format!(
             "merged {} shards.\n{}",

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::args::OptimiseArgs;
-use super::output::{emit, message, printable, warn_all, CliError};
+use super::output::{emit, json_out, message, printable, warn_all, CliError};
 use super::{load_study_and_profile, progress, require_sailable_bins, EXIT_LIMIT};
 use crate::design::Design;
 use crate::evaluate::evaluate;
@@ -102,8 +102,10 @@ pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCo
         Err(e) => {
             bar.finish_and_clear();
             if a.json {
-                let obj = serde_json::json!({ "status": e.to_string(), "design": null });
-                emit(&format!("{obj}\n"))?;
+                emit(&json_out(&Failed {
+                    status: e.to_string(),
+                    design: None,
+                })?)?;
             }
             if a.strict {
                 message(format!("--strict: {e}"));
@@ -145,13 +147,20 @@ pub(super) fn optimise_cmd(a: &OptimiseArgs, sets: &[Override]) -> Result<ExitCo
     bar.finish_and_clear();
     written.map_err(CliError::Write)?;
     let text = if a.json {
-        format!("{}\n", summary_json(study, prof, &outcome, &ex))
+        json_out(&summary_json(study, prof, &outcome, &ex))?
     } else {
         optimise_text(study, prof, &outcome, &ex, &run.out)
     };
     let code = strict_code(a.strict, ex.checks.as_ref());
     emit(&text)?;
     Ok(code)
+}
+
+/// The `--json` output of an optimisation that found no design: why, and no design (`null`).
+#[derive(serde::Serialize)]
+struct Failed {
+    status: String,
+    design: Option<Design>,
 }
 
 /// The exit code of `optimise`: [`EXIT_LIMIT`] under `--strict` when the optimum's transient
@@ -315,4 +324,24 @@ fn optimise_text(
         out.display()
     );
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The `--json` object of an optimisation without a design writes what the `json!` object it
+    /// replaces wrote, byte for byte.
+    #[test]
+    fn failed_object_keeps_its_keys() {
+        let failed = Failed {
+            status: "no feasible design".into(),
+            design: None,
+        };
+        let was = serde_json::json!({ "status": "no feasible design", "design": null });
+        assert_eq!(
+            super::super::output::json_out(&failed).unwrap(),
+            format!("{was}\n")
+        );
+    }
 }

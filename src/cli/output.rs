@@ -96,11 +96,6 @@ impl CliError {
         Self::Input(e.to_string())
     }
 
-    /// [`CliError::Output`] of a displayable error.
-    pub fn output(e: impl Display) -> Self {
-        Self::Output(e.to_string())
-    }
-
     /// [`CliError::Compute`] of a displayable error.
     pub fn compute(e: impl Display) -> Self {
         Self::Compute(e.to_string())
@@ -127,6 +122,15 @@ pub fn printable(text: &str, layout: bool) -> String {
 pub fn message(msg: impl Display) {
     let text = printable(&msg.to_string(), false);
     let _ = writeln!(std::io::stderr().lock(), "airlube: {text}");
+}
+
+/// `value` as one line of JSON for standard output (the `--json` outputs), newline included,
+/// checked to hold finite numbers only ([`crate::outdir::atomic::json_line`]): a NaN or an
+/// infinite number is [`CliError::Write`] naming its key, never a `null`.
+pub fn json_out<T: serde::Serialize + ?Sized>(value: &T) -> Result<String, CliError> {
+    crate::outdir::atomic::json_line(std::path::Path::new("standard output"), value)
+        .map(|line| line + "\n")
+        .map_err(CliError::Write)
 }
 
 /// Writes `text` to standard output, its control characters other than newlines and tabs

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use rayon::prelude::*;
 
 use super::args::SimulateArgs;
-use super::output::{emit, message, CliError};
+use super::output::{emit, json_out, message, CliError};
 use super::{claim_out, progress, EXIT_COMPUTE, EXIT_LIMIT};
 use crate::outdir::{OutDir, OutputError, Publish};
 use crate::plant::Ship;
@@ -121,16 +121,10 @@ pub(super) fn simulate_cmd(a: &SimulateArgs, sets: &[Override]) -> Result<ExitCo
     let mut checked = check(a, &study)?;
     let chosen = &checked.chosen;
     let mut failed = false;
-    let mut figures = Vec::new();
     let mut runs = Vec::new();
     for r in run_scenarios(&study, chosen, a.json) {
         match r {
-            Ok(run) => {
-                let v = serde_json::to_value(&run.figures)
-                    .map_err(|e| CliError::Output(format!("{}: {e}", run.spec.name)))?;
-                figures.push(v);
-                runs.push(run);
-            }
+            Ok(run) => runs.push(run),
             Err(e) => {
                 message(format!("scenario {e}"));
                 failed = true;
@@ -146,12 +140,11 @@ pub(super) fn simulate_cmd(a: &SimulateArgs, sets: &[Override]) -> Result<ExitCo
     let text = if !a.json {
         runs.iter().map(|run| figures_text(&run.figures)).collect()
     } else if a.all {
-        format!("{}\n", serde_json::Value::Array(figures))
+        let figures: Vec<_> = runs.iter().map(|run| &run.figures).collect();
+        json_out(&figures)?
     } else {
-        figures
-            .into_iter()
-            .next()
-            .map_or(String::new(), |f| format!("{f}\n"))
+        runs.first()
+            .map_or(Ok(String::new()), |run| json_out(&run.figures))?
     };
     let code = verdict(&runs, failed, a.strict);
     emit(&text)?;

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::args::{ResistanceArgs, SteadyArgs, SupplyArg};
-use super::output::{emit, CliError};
+use super::output::{emit, json_out, CliError};
 use super::{claim_out, EXIT_COMPUTE};
 use crate::model::assist::AssistLaw;
 use crate::outdir::{OutDir, Publish};
@@ -135,6 +135,39 @@ fn with_blower_args(a: &SteadyArgs, mut study: Study) -> Result<Study, CliError>
     Ok(study)
 }
 
+/// The `--json` output of a solved steady point: its §4.1 fields, then the condition's sea
+/// margin [-] (in `R_t`).
+#[derive(serde::Serialize)]
+struct PointJson<'a> {
+    #[serde(flatten)]
+    point: &'a SteadyPoint,
+    sea_margin: f64,
+}
+
+/// The `--json` output of a steady point that did not solve: what was asked and why.
+#[derive(serde::Serialize)]
+struct Unsolved<'a> {
+    cond: &'a str,
+    mode: &'static str,
+    assist: &'static str,
+    beta: f64,
+    feasible: bool,
+    violated: [Limit; 1],
+    status: String,
+}
+
+/// The `--json` output of a blower point that did not solve: what was asked and why.
+#[derive(serde::Serialize)]
+struct BlowerUnsolved<'a> {
+    cond: &'a str,
+    mode: &'static str,
+    air_supply: &'static str,
+    beta_bl: f64,
+    feasible: bool,
+    violated: [Limit; 1],
+    status: String,
+}
+
 /// Runs `airlube steady`. A point that does not solve is exit 3: with `--json`, after printing
 /// an object that says so.
 pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, CliError> {
@@ -147,11 +180,10 @@ pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, 
         Ok(pair) => {
             let margin = run.ship.cond.sea_margin;
             let text = if a.json {
-                let mut v = serde_json::to_value(&pair.point).map_err(CliError::output)?;
-                if let Some(m) = v.as_object_mut() {
-                    m.insert("sea_margin".into(), serde_json::json!(margin));
-                }
-                format!("{v}\n")
+                json_out(&PointJson {
+                    point: &pair.point,
+                    sea_margin: margin,
+                })?
             } else if margin > 0.0 {
                 // R_t above is the margined resistance (MODEL.md §7.1): say so.
                 steady_table(&pair.point).replacen(
@@ -170,16 +202,15 @@ pub(super) fn steady_cmd(a: &SteadyArgs, sets: &[Override]) -> Result<ExitCode, 
             Ok(ExitCode::SUCCESS)
         }
         Err(e) if a.json => {
-            let obj = serde_json::json!({
-                "cond": a.condition,
-                "mode": run.req.mode.label(),
-                "assist": run.req.law.name(),
-                "beta": run.req.beta,
-                "feasible": false,
-                "violated": [Limit::Converged],
-                "status": e.to_string(),
-            });
-            emit(&format!("{obj}\n"))?;
+            emit(&json_out(&Unsolved {
+                cond: &a.condition,
+                mode: run.req.mode.label(),
+                assist: run.req.law.name(),
+                beta: run.req.beta,
+                feasible: false,
+                violated: [Limit::Converged],
+                status: e.to_string(),
+            })?)?;
             Ok(ExitCode::from(EXIT_COMPUTE))
         }
         Err(e) => Err(CliError::Point(e)),
@@ -191,7 +222,7 @@ fn blower_cmd(a: &SteadyArgs, run: &SteadyRun<'_>, beta_bl: f64) -> Result<ExitC
     match solve_blower_pair(&run.ship, run.req.mode, beta_bl) {
         Ok(pair) => {
             let text = if a.json {
-                serde_json::to_string(&pair.point).map_err(CliError::output)? + "\n"
+                json_out(&pair.point)?
             } else {
                 blower_table(&pair.point)
             };
@@ -199,16 +230,15 @@ fn blower_cmd(a: &SteadyArgs, run: &SteadyRun<'_>, beta_bl: f64) -> Result<ExitC
             Ok(ExitCode::SUCCESS)
         }
         Err(e) if a.json => {
-            let obj = serde_json::json!({
-                "cond": a.condition,
-                "mode": run.req.mode.label(),
-                "air_supply": "blower",
-                "beta_bl": beta_bl,
-                "feasible": false,
-                "violated": [Limit::Converged],
-                "status": e.to_string(),
-            });
-            emit(&format!("{obj}\n"))?;
+            emit(&json_out(&BlowerUnsolved {
+                cond: &a.condition,
+                mode: run.req.mode.label(),
+                air_supply: "blower",
+                beta_bl,
+                feasible: false,
+                violated: [Limit::Converged],
+                status: e.to_string(),
+            })?)?;
             Ok(ExitCode::from(EXIT_COMPUTE))
         }
         Err(e) => Err(CliError::Point(e)),
@@ -300,18 +330,16 @@ pub(super) fn resistance_cmd(a: &ResistanceArgs, sets: &[Override]) -> Result<Ex
             .map_err(CliError::Write)?;
         }
         match (&run.compare, a.json) {
-            (Some(other), true) => {
-                format!("{}\n", sp::comparison_json(ship, other, &run.speeds_kn))
-            }
+            (Some(other), true) => json_out(&sp::comparison_json(ship, other, &run.speeds_kn))?,
             (Some(other), false) => sp::comparison_text(ship, other, &run.speeds_kn),
-            (None, true) => format!("{}\n", sp::table_json(&rows)),
+            (None, true) => json_out(&sp::table_json(&rows))?,
             (None, false) => sp::table_text(ship, &rows),
         }
     } else {
         let v = kn_to_mps(run.speeds_kn[0]);
         let b = sp::at(ship, v);
         if a.json {
-            format!("{}\n", sp::breakdown_json(ship, &b, v))
+            json_out(&sp::breakdown_json(ship, &b, v))?
         } else {
             sp::breakdown_text(ship, &b, v)
         }
@@ -487,4 +515,63 @@ fn table_text(rows: Vec<(&str, String, &str)>) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The typed `--json` objects of an unsolved point write what the `json!` objects they
+    /// replace wrote, byte for byte.
+    #[test]
+    fn unsolved_objects_keep_their_keys_and_order() {
+        let bleed = Unsolved {
+            cond: "laden",
+            mode: Mode::ShipSpeed(6.0).label(),
+            assist: AssistLaw::Droop.name(),
+            beta: 0.1,
+            feasible: false,
+            violated: [Limit::Converged],
+            status: "no root".into(),
+        };
+        let was = serde_json::json!({
+            "cond": "laden",
+            "mode": Mode::ShipSpeed(6.0).label(),
+            "assist": AssistLaw::Droop.name(),
+            "beta": 0.1,
+            "feasible": false,
+            "violated": [Limit::Converged],
+            "status": "no root",
+        });
+        assert_eq!(json_out(&bleed).unwrap(), format!("{was}\n"));
+        let blower = BlowerUnsolved {
+            cond: "ballast",
+            mode: Mode::EngineSpeed(1.5).label(),
+            air_supply: "blower",
+            beta_bl: 0.25,
+            feasible: false,
+            violated: [Limit::Converged],
+            status: "no root".into(),
+        };
+        let was = serde_json::json!({
+            "cond": "ballast",
+            "mode": Mode::EngineSpeed(1.5).label(),
+            "air_supply": "blower",
+            "beta_bl": 0.25,
+            "feasible": false,
+            "violated": [Limit::Converged],
+            "status": "no root",
+        });
+        assert_eq!(json_out(&blower).unwrap(), format!("{was}\n"));
+        let nan = Unsolved {
+            beta: f64::NAN,
+            ..bleed
+        };
+        let e = json_out(&nan).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("standard output: key beta is NaN"),
+            "{e}"
+        );
+    }
 }

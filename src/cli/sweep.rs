@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::args::{MethodArg, SweepArgs};
-use super::output::{emit, CliError};
+use super::output::{emit, json_out, CliError};
 use super::{load_study_and_profile, require_sailable_bins};
 use crate::design::Design;
 use crate::evaluate::evaluate;
@@ -190,11 +190,9 @@ pub(super) fn sweep_cmd(args: &SweepArgs, sets: &[Override]) -> Result<ExitCode,
         })
         .map_err(CliError::Write)?;
     let text = match (whole, args.json) {
-        (true, true) => format!("{}\n", summary_json(&record, &hash, &rows)),
+        (true, true) => json_out(&summary_json(&record, &hash, &rows))?,
         (true, false) => summary_text(&rows, &args.out),
-        (false, true) => {
-            format!("{}\n", serde_json::to_string(&shard_record).map_err(CliError::output)?)
-        }
+        (false, true) => json_out(&shard_record)?,
         (false, false) => format!(
             "shard {}/{}: {} designs written to {}; combine the shards with `airlube merge --out DIR SHARD_DIR...`\n",
             shard.index,

@@ -85,6 +85,18 @@ pub enum OutputError {
         /// serde_json's error.
         source: serde_json::Error,
     },
+    /// A JSON output would hold a number that is NaN or infinite (serde_json would write it as
+    /// `null`): outputs hold finite numbers only ([`super::finite`]).
+    #[error("{}: key {} is {value}; outputs hold finite numbers only", .path.display(), super::finite::shown(key))]
+    NonFinite {
+        /// The file being produced.
+        path: PathBuf,
+        /// The JSON path of the number (`emissions.cii_attained_g_per_t_nm`,
+        /// `supplies[1].npv_usd`; empty for the value itself).
+        key: String,
+        /// The number (NaN, `inf` or `-inf`).
+        value: f64,
+    },
     /// plotters failed while drawing a figure.
     #[error("{}: cannot draw figure: {message}", .path.display())]
     Draw {
@@ -143,6 +155,11 @@ impl OutputError {
                 path: moved(path),
                 source,
             },
+            OutputError::NonFinite { path, key, value } => OutputError::NonFinite {
+                path: moved(path),
+                key,
+                value,
+            },
             OutputError::Draw { path, message } => OutputError::Draw {
                 path: moved(path),
                 message,
@@ -152,13 +169,63 @@ impl OutputError {
     }
 }
 
-/// `value` as pretty-printed JSON for the file `path`; [`OutputError::Json`] if it cannot be
-/// serialised (a map with non-string keys, a failing `Serialize`).
+/// Checks that `value`, to be written as JSON to `path`, holds finite numbers only
+/// ([`super::finite::check`]): [`OutputError::NonFinite`] names the first that is not. A value
+/// the check cannot walk (a failing `Serialize`, a map key JSON cannot hold) is the error
+/// serde_json gives it, [`OutputError::Json`].
+fn check_finite<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Result<(), OutputError> {
+    match super::finite::check(value) {
+        Ok(()) => Ok(()),
+        Err(super::finite::FiniteError::NonFinite { path: key, value }) => {
+            Err(OutputError::NonFinite {
+                path: path.to_path_buf(),
+                key,
+                value,
+            })
+        }
+        Err(super::finite::FiniteError::Unserialisable { path: key, message }) => {
+            match serde_json::to_string(value) {
+                Err(source) => Err(OutputError::Json {
+                    path: path.to_path_buf(),
+                    source,
+                }),
+                // serde_json wrote what the check could not walk: refused all the same, as it
+                // was not checked.
+                Ok(_) => Err(OutputError::InvalidData {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "cannot be checked for finite numbers at {}: {message}",
+                        super::finite::shown(&key)
+                    ),
+                }),
+            }
+        }
+    }
+}
+
+/// `value` as pretty-printed JSON for the file `path`, after checking that it holds finite
+/// numbers only: [`OutputError::NonFinite`] names the first NaN or infinite number (never
+/// written as `null`); [`OutputError::Json`] if it cannot be serialised (a map with non-string
+/// keys, a failing `Serialize`).
 pub fn json_text<T: serde::Serialize + ?Sized>(
     path: &Path,
     value: &T,
 ) -> Result<String, OutputError> {
+    check_finite(path, value)?;
     serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// `value` as compact JSON on one line (no newline) for the output `path` (a file, or a name
+/// such as `standard output` for the `--json` outputs), checked like [`json_text`].
+pub fn json_line<T: serde::Serialize + ?Sized>(
+    path: &Path,
+    value: &T,
+) -> Result<String, OutputError> {
+    check_finite(path, value)?;
+    serde_json::to_string(value).map_err(|source| OutputError::Json {
         path: path.to_path_buf(),
         source,
     })

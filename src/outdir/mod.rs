@@ -47,6 +47,7 @@ use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 pub mod atomic;
+pub mod finite;
 pub(crate) mod held_dir;
 pub(crate) mod manifest;
 

@@ -1,7 +1,7 @@
 //! The "Emissions and regulation" section of the reports: annual CO₂, the IMO CII and its
 //! rating with and without the ALS, and the EU ETS cost saved ([`crate::emissions`]).
 
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use crate::emissions::{break_even_carbon_price, npv_with_carbon, Emissions};
 use crate::evaluate::aggregate::totals;
@@ -17,41 +17,56 @@ pub fn emissions(study: &Study, eval: &Evaluation) -> Option<(Regulation, Emissi
     Some((reg, e))
 }
 
+/// The `emissions` object of a `summary.json` ([`emissions_json`]): every [`Emissions`] field,
+/// then the ship's data and the carbon price, then the NPV with the ETS saving when a capital
+/// cost is given.
+#[derive(Debug, Serialize)]
+pub struct EmissionsJson {
+    #[serde(flatten)]
+    emissions: Emissions,
+    ship_type: &'static str,
+    deadweight_t: f64,
+    carbon_price_usd_per_t_co2: f64,
+    ets_share_frac: f64,
+    #[serde(flatten)]
+    with_capital: Option<CarbonNpv>,
+}
+
+/// The NPV with the ETS saving and the break-even carbon price (`null` if none) of a design of
+/// known capital cost.
+#[derive(Debug, Serialize)]
+struct CarbonNpv {
+    npv_with_ets_usd: f64,
+    break_even_carbon_price_usd_per_t_co2: Option<f64>,
+}
+
 /// The `emissions` object of a `summary.json`: every [`Emissions`] field, the ship's data and,
-/// when a capital cost is given, the NPV with the ETS saving and the break-even carbon price.
+/// when a capital cost is given, the NPV with the ETS saving and the break-even carbon price;
+/// `None` (`null`) without `[regulation]`.
 pub fn emissions_json(
     study: &Study,
     eval: &Evaluation,
     capital_and_fuel_saved: Option<(f64, f64)>,
-) -> Value {
-    let Some((reg, e)) = emissions(study, eval) else {
-        return Value::Null;
-    };
-    let mut v = serde_json::to_value(e).unwrap_or(Value::Null);
-    if let Value::Object(m) = &mut v {
-        m.insert("ship_type".into(), json!(reg.ship_type.name()));
-        m.insert("deadweight_t".into(), json!(reg.deadweight_t));
-        m.insert(
-            "carbon_price_usd_per_t_co2".into(),
-            json!(reg.carbon_price_per_t_co2),
-        );
-        m.insert("ets_share_frac".into(), json!(reg.ets_share));
-        if let Some((capital, fuel_saved)) = capital_and_fuel_saved {
-            let econ = &study.economics;
-            let co2 = e.co2_saved_t_per_yr;
-            m.insert(
-                "npv_with_ets_usd".into(),
-                json!(npv_with_carbon(econ, &reg, capital, fuel_saved, co2)),
-            );
-            m.insert(
-                "break_even_carbon_price_usd_per_t_co2".into(),
-                json!(break_even_carbon_price(
-                    econ, &reg, capital, fuel_saved, co2
-                )),
-            );
+) -> Option<EmissionsJson> {
+    let (reg, e) = emissions(study, eval)?;
+    let with_capital = capital_and_fuel_saved.map(|(capital, fuel_saved)| {
+        let econ = &study.economics;
+        let co2 = e.co2_saved_t_per_yr;
+        CarbonNpv {
+            npv_with_ets_usd: npv_with_carbon(econ, &reg, capital, fuel_saved, co2),
+            break_even_carbon_price_usd_per_t_co2: break_even_carbon_price(
+                econ, &reg, capital, fuel_saved, co2,
+            ),
         }
-    }
-    v
+    });
+    Some(EmissionsJson {
+        emissions: e,
+        ship_type: reg.ship_type.name(),
+        deadweight_t: reg.deadweight_t,
+        carbon_price_usd_per_t_co2: reg.carbon_price_per_t_co2,
+        ets_share_frac: reg.ets_share,
+        with_capital,
+    })
 }
 
 /// The summary.md section "Emissions and regulation" of the optimum (empty without

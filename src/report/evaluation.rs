@@ -6,9 +6,11 @@ use std::path::Path;
 
 use polars::prelude::{DataFrame, NamedFrom, Series as PlSeries};
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 
+use super::emissions_section::EmissionsJson;
 use super::provenance::Provenance;
+use super::ship_section::ShipJson;
 use super::table::serialize::{columns, nullable_f64};
 use super::table::{frame, write_table_with_metadata, Column};
 use crate::design::Design;
@@ -331,71 +333,123 @@ pub fn condition_table(bins: &DataFrame) -> Result<DataFrame, OutputError> {
     Ok(out)
 }
 
-fn totals_json(t: &Totals) -> Value {
-    serde_json::to_value(t).unwrap_or(Value::Null)
+/// The per-condition totals of an evaluation as one JSON object keyed by condition, in the
+/// profile's order.
+#[derive(Debug)]
+struct PerCondition(Vec<(String, Totals)>);
+
+impl Serialize for PerCondition {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|(name, t)| (name, t)))
+    }
 }
 
-/// The JSON summary of an evaluation (the `--json` output and `summary.json`).
-pub fn summary_json(study: &Study, prof: &Profile, eval: &Evaluation) -> Value {
+/// One profile bin in the JSON summary of an evaluation: as operated (`beta_frac` 0 when the
+/// ALS is off), what its ALS point would do, and its status.
+#[derive(Debug, Serialize)]
+struct BinJson<'a> {
+    condition: &'a str,
+    #[serde(rename = "V_kn")]
+    v_kn: f64,
+    hours_h_per_yr: f64,
+    beta_frac: f64,
+    als_beta_frac: Option<f64>,
+    als_on: bool,
+    net_saving_frac: f64,
+    als_saving_frac: Option<f64>,
+    status: String,
+    outside_envelope: &'a [Limit],
+    violated: Vec<Limit>,
+    binding: Option<Limit>,
+}
+
+/// The JSON summary of an evaluation ([`summary_json`]; `provenance` only in `summary.json`).
+#[derive(Debug, Serialize)]
+pub struct EvaluationJson<'a> {
+    study: &'a str,
+    profile: &'a str,
+    policy: &'static str,
+    assist: &'static str,
+    design: &'a Design,
+    net_saving_frac: f64,
+    fuel_base_t_per_yr: f64,
+    fuel_als_t_per_yr: f64,
+    engine_fuel_als_t_per_yr: f64,
+    genset_fuel_t_per_yr: f64,
+    fuel_saved_t_per_yr: f64,
+    co2_saved_t_per_yr: f64,
+    als_on_h_per_yr: f64,
+    total_h_per_yr: f64,
+    outside_envelope_h_per_yr: f64,
+    unsolved_h_per_yr: f64,
+    excluded: Option<String>,
+    warnings: Vec<String>,
+    resistance: ShipJson<'a>,
+    emissions: Option<EmissionsJson>,
+    #[serde(serialize_with = "super::regulation_section::serialize_credit")]
+    regulatory_credit: Option<crate::regulation::RegulatoryCredit>,
+    per_condition: PerCondition,
+    bins: Vec<BinJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    provenance: Option<&'a Provenance>,
+}
+
+/// The JSON summary of an evaluation (the `--json` output and, with the provenance,
+/// `summary.json`).
+pub fn summary_json<'a>(
+    study: &'a Study,
+    prof: &'a Profile,
+    eval: &'a Evaluation,
+) -> EvaluationJson<'a> {
     let cf = study.fuel.carbon_factor;
     let t = totals(eval, cf);
-    let per: serde_json::Map<String, Value> = per_condition(eval, cf)
-        .into_iter()
-        .map(|(n, t)| (n, totals_json(&t)))
-        .collect();
-    let bins: Vec<Value> = eval
+    let bins = eval
         .bins
         .iter()
         .map(|b| {
-            json!({
-                "condition": b.condition,
-                "V_kn": b.speed_kn,
-                "hours_h_per_yr": b.hours,
-                "beta_frac": operated_beta(b),
-                "als_beta_frac": b.als.as_ref().map(|_| b.beta),
-                "als_on": b.als_on,
-                "net_saving_frac": b.net_saving(),
-                "als_saving_frac": b.als_saving(),
-                "status": b.status(),
-                "outside_envelope": b.outside_envelope,
-                "violated": b.violated(),
-                "binding": b.violated().first(),
-            })
+            let violated = b.violated();
+            BinJson {
+                condition: &b.condition,
+                v_kn: b.speed_kn,
+                hours_h_per_yr: b.hours,
+                beta_frac: operated_beta(b),
+                als_beta_frac: b.als.as_ref().map(|_| b.beta),
+                als_on: b.als_on,
+                net_saving_frac: b.net_saving(),
+                als_saving_frac: b.als_saving(),
+                status: b.status(),
+                outside_envelope: &b.outside_envelope,
+                binding: violated.first().copied(),
+                violated,
+            }
         })
         .collect();
-    json!({
-        "study": study.name,
-        "profile": prof.name,
-        "policy": eval.policy.label(),
-        "assist": eval.design.assist_law.name(),
-        "design": design_json(&eval.design),
-        "net_saving_frac": t.net_saving,
-        "fuel_base_t_per_yr": t.fuel_base_t,
-        "fuel_als_t_per_yr": t.fuel_als_t,
-        "engine_fuel_als_t_per_yr": t.engine_fuel_als_t,
-        "genset_fuel_t_per_yr": t.genset_fuel_t,
-        "fuel_saved_t_per_yr": t.fuel_saved_t,
-        "co2_saved_t_per_yr": t.co2_saved_t,
-        "als_on_h_per_yr": t.als_on_hours,
-        "total_h_per_yr": t.total_hours,
-        "outside_envelope_h_per_yr": t.outside_envelope_hours,
-        "unsolved_h_per_yr": t.unsolved_hours,
-        "excluded": eval.exclusions(),
-        "warnings": eval.warnings(),
-        "resistance": super::ship_section::ship_json(study),
-        "emissions": super::emissions_section::emissions_json(study, eval, None),
-        "regulatory_credit": crate::regulation::RegulatoryCredit::of(study, eval)
-            .as_ref()
-            .map(super::regulation_section::regulation_json),
-        "per_condition": per,
-        "bins": bins,
-    })
-}
-
-/// A design with file-boundary units under the table column names (the `Serialize` of
-/// [`Design`]: kW for the ratings, `_frac` for fractions).
-pub fn design_json(d: &Design) -> Value {
-    serde_json::to_value(d).unwrap_or(Value::Null)
+    EvaluationJson {
+        study: &study.name,
+        profile: &prof.name,
+        policy: eval.policy.label(),
+        assist: eval.design.assist_law.name(),
+        design: &eval.design,
+        net_saving_frac: t.net_saving,
+        fuel_base_t_per_yr: t.fuel_base_t,
+        fuel_als_t_per_yr: t.fuel_als_t,
+        engine_fuel_als_t_per_yr: t.engine_fuel_als_t,
+        genset_fuel_t_per_yr: t.genset_fuel_t,
+        fuel_saved_t_per_yr: t.fuel_saved_t,
+        co2_saved_t_per_yr: t.co2_saved_t,
+        als_on_h_per_yr: t.als_on_hours,
+        total_h_per_yr: t.total_hours,
+        outside_envelope_h_per_yr: t.outside_envelope_hours,
+        unsolved_h_per_yr: t.unsolved_hours,
+        excluded: eval.exclusions(),
+        warnings: eval.warnings(),
+        resistance: super::ship_section::ship_json(study),
+        emissions: super::emissions_section::emissions_json(study, eval, None),
+        regulatory_credit: crate::regulation::RegulatoryCredit::of(study, eval),
+        per_condition: PerCondition(per_condition(eval, cf)),
+        bins,
+        provenance: None,
+    }
 }
 
 /// A short readable summary for the terminal.
@@ -498,10 +552,10 @@ pub fn write_evaluation(
     let mut conds = condition_table(&bins)?;
     write_table_with_metadata(&mut bins, dir, "bins", &meta)?;
     write_table_with_metadata(&mut conds, dir, "conditions", &meta)?;
-    let mut summary = summary_json(study, prof, eval);
-    if let (Some(p), Value::Object(m)) = (provenance, &mut summary) {
-        m.insert("provenance".into(), json!(p));
-    }
+    let summary = EvaluationJson {
+        provenance,
+        ..summary_json(study, prof, eval)
+    };
     let path = dir.join("summary.json");
     let text = json_text(&path, &summary)?;
     write_atomic(&path, text.as_bytes()).map_err(|source| OutputError::Io { path, source })?;

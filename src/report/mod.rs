@@ -14,6 +14,7 @@ pub mod figure;
 pub mod limit_prices_figure;
 pub mod margins_section;
 pub mod optimise_figures;
+pub mod optimise_json;
 pub mod optimise_report;
 pub mod optimise_tables;
 pub mod provenance;

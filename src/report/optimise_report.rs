@@ -7,17 +7,14 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use serde_json::{json, Value};
-
 use super::bins_section::{bins_md, group_thousands};
-use super::emissions_section::{emissions_json, emissions_md};
-use super::evaluation::{bin_table_with, design_json};
+use super::emissions_section::emissions_md;
+use super::evaluation::bin_table_with;
 use super::exploration::Exploration;
+use super::optimise_json::{optimise_json, OptimiseJson};
 use super::optimise_tables::{designs_table, limit_prices_table, sensitivity_table};
 use super::provenance::Provenance;
-use super::regulation_section::{
-    regulation_json, regulation_md, verdict_sentence, write_regulation,
-};
+use super::regulation_section::{regulation_md, verdict_sentence, write_regulation};
 use super::table::write_table_with_metadata;
 use crate::design::{VariableColumns, VARIABLES};
 use crate::optimise::explore::objective_label;
@@ -48,97 +45,14 @@ pub fn codesign_sentence(c: &TransientChecks) -> String {
 }
 
 /// The `--json` summary and `summary.json` (with the limit prices when they were computed).
-pub fn summary_json(
-    study: &Study,
-    profile: &Profile,
-    outcome: &Outcome,
-    ex: &Exploration,
-) -> Value {
-    let mut json = summary_core(study, profile, outcome, ex);
-    if let Some(obj) = json.as_object_mut() {
-        if let Some(lp) = &ex.limit_prices {
-            obj.insert("limit_prices".into(), json!(lp.prices));
-        }
-        if let Some(c) = &ex.study_gains_checks {
-            obj.insert(
-                "study_gains_transients".into(),
-                json!({ "passed": c.passed, "violated": c.violated }),
-            );
-        }
-        if let Some(p) = &ex.provenance {
-            obj.insert("provenance".into(), json!(p));
-        }
-        obj.insert("resistance".into(), super::ship_section::ship_json(study));
-        obj.insert("excluded".into(), json!(outcome.best_eval.exclusions()));
-        if super::supply_section::compares(outcome) {
-            obj.insert(
-                "air_supplies".into(),
-                super::supply_section::supplies_json(outcome, &study.optimiser),
-            );
-        }
-        if let Some(r) = super::uncertainty_section::robust_json(study, outcome) {
-            obj.insert("robust".into(), r);
-        }
-    }
-    json
-}
-
-fn summary_core(study: &Study, profile: &Profile, outcome: &Outcome, ex: &Exploration) -> Value {
-    let b = &outcome.best;
-    let checks = ex.checks.as_ref();
-    json!({
-        "study": study.name,
-        "profile": profile.name,
-        "design": design_json(&b.design),
-        "objective": study.optimiser.objective.name(),
-        "policy": study.optimiser.policy.label(),
-        "net_saving_frac": b.net_saving,
-        "fuel_saved_t_per_yr": b.fuel_saved_t,
-        "npv_usd": b.npv_usd,
-        "payback_yr": b.payback_yr,
-        "capital_usd": b.capital_usd,
-        "economic": b.npv_usd >= 0.0 && b.fuel_saved_t > 0.0,
-        "break_even_fuel_price_usd_per_t": study
-            .economics
-            .break_even_fuel_price(b.capital_usd, b.fuel_saved_t),
-        "verdict": verdict(study, outcome, ex.regulatory.as_ref()),
-        "als_on_h_per_yr": b.als_on_hours,
-        "bound_active": outcome.bound_active,
-        "transient_checks": checks.map(|c| json!({
-            "condition": c.condition,
-            "V_kn": c.speed_kn,
-            "run_bins": c.runs.iter().zip(&c.run_bins).map(|(f, b)| json!({
-                "run": f.scenario,
-                "condition": b.0,
-                "V_kn": b.1,
-            })).collect::<Vec<_>>(),
-            "passed": c.passed,
-            "violated": c.violated,
-            "runs": c.runs,
-        })),
-        "start": {
-            "design": design_json(&outcome.start.design),
-            "net_saving_frac": outcome.start.net_saving,
-            "fuel_saved_t_per_yr": outcome.start.fuel_saved_t,
-            "npv_usd": outcome.start.npv_usd,
-        },
-        "searches": outcome.searches.iter().map(|s| json!({
-            "air_supply": s.air_supply.name(),
-            "assist_law": s.law.name(),
-            "free": s.free,
-            "evaluations": s.evaluations,
-            "best_fuel_saved_t_per_yr": s.best.as_ref().map(|b| b.fuel_saved_t),
-            "failure": s.failure,
-        })).collect::<Vec<_>>(),
-        "emissions": emissions_json(
-            study,
-            &outcome.best_eval,
-            Some((b.capital_usd, b.fuel_saved_t)),
-        ),
-        "regulatory_credit": ex.regulatory.as_ref().map(regulation_json),
-        "evaluations": outcome.evaluations,
-        "wall_s": outcome.wall_s,
-    })
+pub fn summary_json<'a>(
+    study: &'a Study,
+    profile: &'a Profile,
+    outcome: &'a Outcome,
+    ex: &'a Exploration,
+) -> OptimiseJson<'a> {
+    let verdict = verdict(study, outcome, ex.regulatory.as_ref());
+    optimise_json(study, profile, outcome, ex, verdict)
 }
 
 /// The summary.md section on the limit prices.

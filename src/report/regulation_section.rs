@@ -5,49 +5,98 @@
 
 use std::path::Path;
 
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use super::bins_section::bin_reason;
 use super::figure::{render, Colour, Draw, Figure, Marker, Series, SeriesStyle, Stroke};
 use super::table::{frame_of, write_table_with_metadata};
 use crate::outdir::atomic::OutputError;
 use crate::regulation::eexi_credit::{CreditError, EexiCredit};
-use crate::regulation::RegulatoryCredit;
+use crate::regulation::{CiiYear, FuelEuYear, RegulatoryCredit};
 
 /// The year of the CII rating the verdict and summary.json name.
 pub const CII_VERDICT_YEAR: u16 = 2030;
 
+/// One condition's credit as JSON: its fields and why the ALS runs or not there, or
+/// `{"error": why}`.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+enum CreditJson<'a> {
+    /// The credit's fields, then `als_reason`.
+    Credit(CreditFields<'a>),
+    /// Why there is no credit.
+    Failure(CreditFailure),
+}
+
+/// The fields of a computed credit, then why the ALS runs or not at its reference point.
+#[derive(Debug, Serialize)]
+struct CreditFields<'a> {
+    #[serde(flatten)]
+    credit: &'a EexiCredit,
+    als_reason: String,
+}
+
+/// Why a condition has no credit.
+#[derive(Debug, Serialize)]
+struct CreditFailure {
+    error: String,
+}
+
 /// One condition's credit as JSON: its fields, or `{"error": why}`.
-fn credit_json(c: &Result<EexiCredit, CreditError>) -> Value {
+fn credit_json(c: &Result<EexiCredit, CreditError>) -> CreditJson<'_> {
     match c {
-        Ok(c) => {
-            let mut v = serde_json::to_value(c).unwrap_or(Value::Null);
-            if let Value::Object(m) = &mut v {
-                m.insert("als_reason".into(), json!(bin_reason(&c.bin)));
-            }
-            v
-        }
-        Err(e) => json!({ "error": e.to_string() }),
+        Ok(c) => CreditJson::Credit(CreditFields {
+            credit: c,
+            als_reason: bin_reason(&c.bin),
+        }),
+        Err(e) => CreditJson::Failure(CreditFailure {
+            error: e.to_string(),
+        }),
     }
 }
 
+/// The `regulatory_credit` object of a summary.json ([`regulation_json`]).
+#[derive(Debug, Serialize)]
+pub struct RegulationJson<'a> {
+    eexi: CreditJson<'a>,
+    eexi_sea_trial: Option<CreditJson<'a>>,
+    eexi_reduction_percent: Option<f64>,
+    cii_path: &'a [CiiYear],
+    cii_rating_2030_without_als: Option<&'static str>,
+    cii_rating_2030_with_als: Option<&'static str>,
+    fueleu_fuel: Option<&'static str>,
+    fueleu_energy_share_frac: f64,
+    usd_per_eur: f64,
+    fueleu_penalty_in_npv: bool,
+    fueleu: &'a [FuelEuYear],
+}
+
 /// The `regulatory_credit` object of a summary.json.
-pub fn regulation_json(c: &RegulatoryCredit) -> Value {
+pub fn regulation_json(c: &RegulatoryCredit) -> RegulationJson<'_> {
     let reg = &c.regulation;
     let cii = c.cii_year(CII_VERDICT_YEAR);
-    json!({
-        "eexi": credit_json(&c.eexi.capacity),
-        "eexi_sea_trial": c.eexi.sea_trial.as_ref().map(credit_json),
-        "eexi_reduction_percent": c.eexi.capacity.as_ref().ok().map(|e| e.reduction_percent),
-        "cii_path": c.cii,
-        "cii_rating_2030_without_als": cii.map(|y| y.rating_without),
-        "cii_rating_2030_with_als": cii.map(|y| y.rating_with),
-        "fueleu_fuel": reg.fueleu_fuel.map(|f| f.name()),
-        "fueleu_energy_share_frac": reg.fueleu_energy_share,
-        "usd_per_eur": reg.usd_per_eur,
-        "fueleu_penalty_in_npv": reg.fueleu_penalty_in_npv,
-        "fueleu": c.fueleu,
-    })
+    RegulationJson {
+        eexi: credit_json(&c.eexi.capacity),
+        eexi_sea_trial: c.eexi.sea_trial.as_ref().map(credit_json),
+        eexi_reduction_percent: c.eexi.capacity.as_ref().ok().map(|e| e.reduction_percent),
+        cii_path: &c.cii,
+        cii_rating_2030_without_als: cii.map(|y| y.rating_without),
+        cii_rating_2030_with_als: cii.map(|y| y.rating_with),
+        fueleu_fuel: reg.fueleu_fuel.map(|f| f.name()),
+        fueleu_energy_share_frac: reg.fueleu_energy_share,
+        usd_per_eur: reg.usd_per_eur,
+        fueleu_penalty_in_npv: reg.fueleu_penalty_in_npv,
+        fueleu: &c.fueleu,
+    }
+}
+
+/// Serialises an optional credit as its [`regulation_json`] (`null` when `None`): for a JSON
+/// summary that owns the credit it computed (`#[serde(serialize_with)]`).
+pub fn serialize_credit<S: serde::Serializer>(
+    c: &Option<RegulatoryCredit>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    c.as_ref().map(regulation_json).serialize(s)
 }
 
 /// The verdict's sentence on the credit: EEXI reduction, CII rating of 2030 both ways, FuelEU

@@ -3,7 +3,7 @@
 //! the margins of the profile's bins, and every particular outside the method's statistical
 //! data ("outside the method's data", §7.1).
 
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use crate::model::resistance::Method;
 use crate::params::LoadingCondition;
@@ -76,29 +76,56 @@ pub fn ship_md(study: &Study, profile: &Profile) -> String {
     m
 }
 
+/// The section as JSON (`summary.json` `resistance`, [`ship_json`]).
+#[derive(Debug, Serialize)]
+pub struct ShipJson<'a> {
+    conditions: Vec<ConditionJson<'a>>,
+    warnings: Vec<String>,
+}
+
+/// One condition of [`ShipJson`]: its method, sea margin and particulars outside the method's
+/// data.
+#[derive(Debug, Serialize)]
+struct ConditionJson<'a> {
+    condition: &'a str,
+    method: &'static str,
+    sea_margin_frac: f64,
+    outside_method_data: Vec<OutsideJson>,
+}
+
+/// A particular outside the method's data, with the data's range.
+#[derive(Debug, Serialize)]
+struct OutsideJson {
+    particular: &'static str,
+    value: f64,
+    data_min: f64,
+    data_max: f64,
+}
+
 /// The section as JSON (`summary.json` `resistance`): per condition its method, sea margin
 /// [-] and the particulars outside the method's data.
-pub fn ship_json(study: &Study) -> Value {
-    let conditions: Vec<Value> = study
+pub fn ship_json(study: &Study) -> ShipJson<'_> {
+    let conditions = study
         .plant
         .conditions
         .iter()
-        .map(|c| {
-            json!({
-                "condition": c.name,
-                "method": c.method.name(),
-                "sea_margin_frac": c.sea_margin,
-                "outside_method_data": crate::model::hull::outside_method_data(c)
-                    .iter()
-                    .map(|o| json!({
-                        "particular": o.particular,
-                        "value": o.value,
-                        "data_min": o.range.0,
-                        "data_max": o.range.1,
-                    }))
-                    .collect::<Vec<_>>(),
-            })
+        .map(|c| ConditionJson {
+            condition: &c.name,
+            method: c.method.name(),
+            sea_margin_frac: c.sea_margin,
+            outside_method_data: crate::model::hull::outside_method_data(c)
+                .iter()
+                .map(|o| OutsideJson {
+                    particular: o.particular,
+                    value: o.value,
+                    data_min: o.range.0,
+                    data_max: o.range.1,
+                })
+                .collect(),
         })
         .collect();
-    json!({ "conditions": conditions, "warnings": study.warnings() })
+    ShipJson {
+        conditions,
+        warnings: study.warnings(),
+    }
 }

@@ -5,10 +5,11 @@
 
 use std::path::Path;
 
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use super::evaluation_figures::{condition_names, design_tag, saving_figure, saving_series};
 use super::figure::{render, Colour, Figure, Marker, Panel, Series};
+use crate::design::Design;
 use crate::evaluate::BinResult;
 use crate::model::blower::AirSupply;
 use crate::optimise::{Outcome, SupplyBest, TIE_TOLERANCE};
@@ -216,38 +217,78 @@ pub fn supplies_md(outcome: &Outcome, o: &OptimiserSettings) -> String {
     m
 }
 
-/// The comparison for summary.json: one object per supply, with its per-bin sources.
-pub fn supplies_json(outcome: &Outcome, o: &OptimiserSettings) -> Value {
+/// The comparison for summary.json (`air_supplies`, [`supplies_json`]): one object per
+/// supply, the best supply and the verdict's sentence.
+#[derive(Debug, Serialize)]
+pub struct SuppliesJson<'a> {
+    supplies: Vec<SupplyJson<'a>>,
+    best: &'static str,
+    verdict: Option<String>,
+}
+
+/// One supply's best design and its figures, with its per-bin sources.
+#[derive(Debug, Serialize)]
+struct SupplyJson<'a> {
+    air_supply: &'static str,
+    design: &'a Design,
+    fuel_saved_t_per_yr: f64,
+    net_saving_frac: f64,
+    capital_usd: f64,
+    npv_usd: f64,
+    als_on_h_per_yr: f64,
+    bins: Vec<SupplyBinJson<'a>>,
+}
+
+/// Which source runs in one bin of a supply's best design (`null` when the ALS is off), and
+/// why.
+#[derive(Debug, Serialize)]
+struct SupplyBinJson<'a> {
+    condition: &'a str,
+    #[serde(rename = "V_kn")]
+    v_kn: f64,
+    als_on: bool,
+    source: Option<&'static str>,
+    why: String,
+}
+
+/// The comparison for summary.json: one object per supply, with its per-bin sources; `None`
+/// when the study searched one supply.
+pub fn supplies_json<'a>(outcome: &'a Outcome, o: &OptimiserSettings) -> Option<SuppliesJson<'a>> {
     if !compares(outcome) {
-        return Value::Null;
+        return None;
     }
-    let rows: Vec<Value> = outcome
+    let supplies = outcome
         .supplies
         .iter()
         .map(|s| {
             let k = &s.best;
-            json!({
-                "air_supply": s.supply.name(),
-                "design": super::evaluation::design_json(&k.design),
-                "fuel_saved_t_per_yr": k.fuel_saved_t,
-                "net_saving_frac": k.net_saving,
-                "capital_usd": k.capital_usd,
-                "npv_usd": k.npv_usd,
-                "als_on_h_per_yr": k.als_on_hours,
-                "bins": s.eval.bins.iter().map(|b| json!({
-                    "condition": b.condition,
-                    "V_kn": b.speed_kn,
-                    "als_on": b.als_on,
-                    "source": b.als_on.then(|| b.source.name()),
-                    "why": bin_source_text(s.supply, b),
-                })).collect::<Vec<_>>(),
-            })
+            SupplyJson {
+                air_supply: s.supply.name(),
+                design: &k.design,
+                fuel_saved_t_per_yr: k.fuel_saved_t,
+                net_saving_frac: k.net_saving,
+                capital_usd: k.capital_usd,
+                npv_usd: k.npv_usd,
+                als_on_h_per_yr: k.als_on_hours,
+                bins: s
+                    .eval
+                    .bins
+                    .iter()
+                    .map(|b| SupplyBinJson {
+                        condition: &b.condition,
+                        v_kn: b.speed_kn,
+                        als_on: b.als_on,
+                        source: b.als_on.then(|| b.source.name()),
+                        why: bin_source_text(s.supply, b),
+                    })
+                    .collect(),
+            }
         })
         .collect();
-    json!({
-        "supplies": rows,
-        "best": ranked(outcome, o.objective)[0].supply.name(),
-        "verdict": verdict_sentence(outcome, o),
+    Some(SuppliesJson {
+        supplies,
+        best: ranked(outcome, o.objective)[0].supply.name(),
+        verdict: verdict_sentence(outcome, o),
     })
 }
 

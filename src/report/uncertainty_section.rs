@@ -5,10 +5,10 @@
 
 use std::path::Path;
 
-use serde_json::{json, Value};
+use serde::Serialize;
 
-use super::evaluation::design_json;
 use super::table::{frame, write_table_with_metadata, Column};
+use crate::design::Design;
 use crate::optimise::robust::{Assessed, Assessment, Summary};
 use crate::optimise::Outcome;
 use crate::outdir::atomic::OutputError;
@@ -44,14 +44,41 @@ pub fn odds(outcome: &Outcome) -> Option<String> {
     ))
 }
 
+/// One design's figures on the samples, the design and the sample defining its quantile.
+#[derive(Debug, Serialize)]
+struct AssessedJson<'a> {
+    #[serde(flatten)]
+    summary: &'a Summary,
+    design: &'a Design,
+    quantile_sample: usize,
+}
+
 /// One design's figures and design as JSON.
-fn assessed_json(a: &Assessed) -> Value {
-    let mut v = json!(a.summary);
-    if let Some(o) = v.as_object_mut() {
-        o.insert("design".into(), design_json(&a.design));
-        o.insert("quantile_sample".into(), json!(a.distribution.defining));
+fn assessed_json(a: &Assessed) -> AssessedJson<'_> {
+    AssessedJson {
+        summary: &a.summary,
+        design: &a.design,
+        quantile_sample: a.distribution.defining,
     }
-    v
+}
+
+/// One uncertain input: its name, study key and distribution.
+#[derive(Debug, Serialize)]
+struct InputJson<'a> {
+    name: &'a str,
+    key: &'a str,
+    distribution: &'a str,
+}
+
+/// The JSON `robust` object ([`robust_json`]).
+#[derive(Debug, Serialize)]
+pub struct RobustJson<'a> {
+    #[serde(flatten)]
+    optimum: AssessedJson<'a>,
+    objective: &'static str,
+    quantity: &'static str,
+    inputs: Vec<InputJson<'a>>,
+    nominal_optimum: AssessedJson<'a>,
 }
 
 /// The JSON `robust` object: the optimum's figures on the samples (`quantile`, `samples`,
@@ -59,28 +86,27 @@ fn assessed_json(a: &Assessed) -> Value {
 /// …), the inputs, and `nominal_optimum` — the optimum of the quantity at the nominal inputs on
 /// the same samples (the optimum itself unless the objective is robust); `None` without
 /// `[uncertainty]`.
-pub fn robust_json(study: &Study, outcome: &Outcome) -> Option<Value> {
+pub fn robust_json<'a>(study: &Study, outcome: &'a Outcome) -> Option<RobustJson<'a>> {
     let a = outcome.uncertainty.as_ref()?;
-    let mut v = assessed_json(&a.optimum);
-    let o = v.as_object_mut()?;
-    o.insert("objective".into(), json!(study.optimiser.objective.name()));
-    o.insert("quantity".into(), json!(a.samples.quantity.name()));
-    o.insert(
-        "inputs".into(),
-        json!(a
-            .samples
-            .names
-            .iter()
-            .zip(&a.samples.keys)
-            .zip(&a.samples.distributions)
-            .map(|((n, k), d)| json!({ "name": n, "key": k, "distribution": d }))
-            .collect::<Vec<_>>()),
-    );
-    o.insert(
-        "nominal_optimum".into(),
-        assessed_json(a.nominal_optimum.as_ref().unwrap_or(&a.optimum)),
-    );
-    Some(v)
+    let inputs = a
+        .samples
+        .names
+        .iter()
+        .zip(&a.samples.keys)
+        .zip(&a.samples.distributions)
+        .map(|((name, key), distribution)| InputJson {
+            name,
+            key,
+            distribution,
+        })
+        .collect();
+    Some(RobustJson {
+        optimum: assessed_json(&a.optimum),
+        objective: study.optimiser.objective.name(),
+        quantity: a.samples.quantity.name(),
+        inputs,
+        nominal_optimum: assessed_json(a.nominal_optimum.as_ref().unwrap_or(&a.optimum)),
+    })
 }
 
 /// A row of the side-by-side table.

@@ -164,27 +164,44 @@ pub fn robust(views: &[DesignView]) -> Option<&DesignView> {
         })
 }
 
+/// The summary object of a sweep ([`summary_json`]).
+#[derive(Debug, Serialize)]
+pub struct SweepSummary<'a> {
+    spec_hash: &'a str,
+    spec: &'a SpecRecord,
+    designs: usize,
+    uncertain_samples: usize,
+    rows: usize,
+    feasible_designs: usize,
+    criterion: String,
+    robust_design: Option<DesignView>,
+}
+
 /// The summary object (`summary.json`): the spec and its hash, the counts, and the robust design.
-pub fn summary_json(spec: &SpecRecord, spec_hash: &str, rows: &[Row]) -> serde_json::Value {
+pub fn summary_json<'a>(
+    spec: &'a SpecRecord,
+    spec_hash: &'a str,
+    rows: &[Row],
+) -> SweepSummary<'a> {
     let views = designs(rows);
     let feasible = views
         .iter()
         .filter(|v| v.transients_passed != Some(false))
         .count();
-    serde_json::json!({
-        "spec_hash": spec_hash,
-        "spec": spec,
-        "designs": views.len(),
-        "uncertain_samples": spec.uncertain_samples,
-        "rows": rows.len(),
-        "feasible_designs": feasible,
-        "criterion": format!(
+    SweepSummary {
+        spec_hash,
+        spec,
+        designs: views.len(),
+        uncertain_samples: spec.uncertain_samples,
+        rows: rows.len(),
+        feasible_designs: feasible,
+        criterion: format!(
             "largest P10 of fuel_saved_t_per_yr among designs not failing transients; ties: \
              smaller capital_usd, then smaller design values in order {}",
             VARIABLES.map(|v| v.column).join(", ")
         ),
-        "robust_design": robust(&views),
-    })
+        robust_design: robust(&views).cloned(),
+    }
 }
 
 /// Writes the sweep's tables into `dir`: `samples.{csv,parquet}` (every row),
