@@ -11,17 +11,11 @@ use serde::Serialize;
 
 use crate::model::assist::AssistLaw;
 use crate::model::blower::AirSupply;
-use crate::params::air::{ASSIST_RATING_KW, DROOP_GAIN_W_PER_PA, PIPE_DIAMETER_M};
-use crate::params::blower::{BLOWER_FLOW_FRAC, BLOWER_RATING_KW};
-use crate::params::control::BLEED_LIMIT;
 use crate::params::gains::{Gains, GAINS};
 use crate::params::spec::{KeySpec, ParamError};
 use crate::params::Plant;
-use crate::study::{DesignSpace, DesignVar, Study};
+use crate::study::{for_each_design_variable, DesignSpace, DesignVar, Study};
 use crate::units::W_PER_KW;
-
-/// Number of continuous design variables ([`VARIABLES`]).
-pub const N_VARIABLES: usize = 6;
 
 /// Which air source a design variable belongs to (MODEL.md §7.2, §7.3): a design of a supply
 /// without that source keeps the variable at its start value.
@@ -136,131 +130,99 @@ impl Variable {
     }
 }
 
-/// The continuous design variables, in [`Design`] order (MODEL.md §1.8, §4.3, §1.9.4).
-pub const VARIABLES: [Variable; N_VARIABLES] = [
-    Variable {
-        key: "d_pipe_m",
-        column: "d_pipe_m",
-        label: "pipe diameter d_p [m]",
-        name: "pipe diameter",
-        symbol: "d_p",
-        domain: &PIPE_DIAMETER_M,
-        decimals: 3,
-        get: |d| d.d_pipe_m,
-        set: |d, v| d.d_pipe_m = v,
-        space: |s| &s.d_pipe,
-        space_mut: |s| &mut s.d_pipe,
-        apply: |p, v| p.air.diameter = v,
-        law: None,
-        source: Source::Any,
-    },
-    Variable {
-        key: "bleed_limit",
-        column: "bleed_limit_frac",
-        label: "bleed limit β_lim [-]",
-        name: "bleed limit",
-        symbol: "β_lim",
-        domain: &BLEED_LIMIT,
-        decimals: 4,
-        get: |d| d.bleed_limit,
-        set: |d, v| d.bleed_limit = v,
-        space: |s| &s.bleed_limit,
-        space_mut: |s| &mut s.bleed_limit,
-        apply: |p, v| p.limits.beta_lim = v,
-        law: None,
-        source: Source::Bleed,
-    },
-    Variable {
-        key: "assist_rating_kw",
-        column: "assist_rating_kw",
-        label: "assist rating W_as,max [kW]",
-        name: "assist rating",
-        symbol: "W_as,max",
-        domain: &ASSIST_RATING_KW,
-        decimals: 1,
-        get: |d| d.assist_rating_w,
-        set: |d, v| d.assist_rating_w = v,
-        space: |s| &s.assist_rating,
-        space_mut: |s| &mut s.assist_rating,
-        apply: |p, v| p.assist.w_as_max = v,
-        law: None,
-        source: Source::Bleed,
-    },
-    Variable {
-        key: "droop_gain_w_per_pa",
-        column: "droop_gain_w_per_pa",
-        label: "droop gain K_d [W/Pa]",
-        name: "droop gain",
-        symbol: "K_d",
-        domain: &DROOP_GAIN_W_PER_PA,
-        decimals: 2,
-        get: |d| d.droop_gain_w_per_pa,
-        set: |d, v| d.droop_gain_w_per_pa = v,
-        space: |s| &s.droop_gain,
-        space_mut: |s| &mut s.droop_gain,
-        apply: |p, v| p.assist.k_d = v,
-        law: Some(AssistLaw::Droop),
-        source: Source::Bleed,
-    },
-    Variable {
-        key: "blower_flow_frac",
-        column: "blower_flow_frac",
-        label: "blower flow β_bl [-]",
-        name: "blower flow",
-        symbol: "β_bl",
-        domain: &BLOWER_FLOW_FRAC,
-        decimals: 4,
-        get: |d| d.blower_flow_frac,
-        set: |d, v| d.blower_flow_frac = v,
-        space: |s| &s.blower_flow,
-        space_mut: |s| &mut s.blower_flow,
-        apply: |p, v| p.blower.flow_frac = v,
-        law: None,
-        source: Source::Blower,
-    },
-    Variable {
-        key: "blower_rating_kw",
-        column: "blower_rating_kw",
-        label: "blower rating W_bl,max [kW]",
-        name: "blower rating",
-        symbol: "W_bl,max",
-        domain: &BLOWER_RATING_KW,
-        decimals: 1,
-        get: |d| d.blower_rating_w,
-        set: |d, v| d.blower_rating_w = v,
-        space: |s| &s.blower_rating,
-        space_mut: |s| &mut s.blower_rating,
-        apply: |p, v| p.blower.rating = v,
-        law: None,
-        source: Source::Blower,
-    },
-];
+/// Generates [`N_VARIABLES`], [`VARIABLES`], [`Design`] and [`Design::from_values`] from the
+/// declarations of [`for_each_design_variable!`], in declaration order.
+macro_rules! design_variables {
+    (required: [$($required:tt)*] optional: [$($optional:tt)*]) => {
+        design_variables! { $($required)* $($optional)* }
+    };
+    ($({
+        raw: $raw:ident,
+        $(default: $default:expr,)?
+        space: $space:ident,
+        space_doc: $space_doc:literal,
+        domain: $domain:path,
+        resolution: $resolution:expr,
+        design: $design:ident,
+        design_doc: $design_doc:literal,
+        column: $column:literal,
+        label: $label:literal,
+        name: $name:literal,
+        symbol: $symbol:literal,
+        decimals: $decimals:literal,
+        apply: $apply:expr,
+        law: $law:expr,
+        source: $source:ident,
+    })*) => {
+        /// Number of continuous design variables ([`VARIABLES`]).
+        pub const N_VARIABLES: usize = [$(stringify!($raw)),*].len();
 
-/// One point of the design space (the study's `[design]` variables), SI. Serialised with
-/// file-boundary units under the table column names, which carry them ([`Variable::column`],
-/// `GainVar::column`): `d_pipe_m`, `bleed_limit_frac`, `assist_rating_kw`, …, `assist_law`,
-/// `air_supply`, `speed_kp_pu`, … — the same names and values as a designs table row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Design {
-    /// ALS pipe (and valve bore) diameter d_p \[m\].
-    pub d_pipe_m: f64,
-    /// Bleed limit β_lim [-]: the bleed fraction of G_nom the ALS runs at (MODEL.md §4.4).
-    pub bleed_limit: f64,
-    /// Turbocharger assist rating W_as,max \[W\].
-    pub assist_rating_w: f64,
-    /// Droop gain K_d [W/Pa].
-    pub droop_gain_w_per_pa: f64,
-    /// Blower flow set point β_bl, fraction of G_nom [-] (MODEL.md §7.2).
-    pub blower_flow_frac: f64,
-    /// Blower shaft rating W_bl,max \[W\] (MODEL.md §7.2).
-    pub blower_rating_w: f64,
-    /// Assist law.
-    pub assist_law: AssistLaw,
-    /// Where the ALS air comes from (MODEL.md §7.2, §7.3).
-    pub air_supply: AirSupply,
-    /// Controller gains (the study's `[controllers]` values unless the optimiser retuned them).
-    pub gains: Gains,
+        /// The continuous design variables, in [`Design`] order (MODEL.md §1.8, §4.3, §1.9.4,
+        /// §7.2).
+        pub const VARIABLES: [Variable; N_VARIABLES] = [$(
+            Variable {
+                key: stringify!($raw),
+                column: $column,
+                label: $label,
+                name: $name,
+                symbol: $symbol,
+                domain: &$domain,
+                decimals: $decimals,
+                get: |d| d.$design,
+                set: |d, v| d.$design = v,
+                space: |s| &s.$space,
+                space_mut: |s| &mut s.$space,
+                apply: $apply,
+                law: $law,
+                source: Source::$source,
+            },
+        )*];
+
+        /// One point of the design space (the study's `[design]` variables), SI. Serialised
+        /// with file-boundary units under the table column names, which carry them
+        /// ([`Variable::column`], `GainVar::column`): `d_pipe_m`, `bleed_limit_frac`,
+        /// `assist_rating_kw`, …, `assist_law`, `air_supply`, `speed_kp_pu`, … — the same names
+        /// and values as a designs table row.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Design {
+            $(
+                #[doc = $design_doc]
+                pub $design: f64,
+            )*
+            /// Assist law.
+            pub assist_law: AssistLaw,
+            /// Where the ALS air comes from (MODEL.md §7.2, §7.3).
+            pub air_supply: AirSupply,
+            /// Controller gains (the study's `[controllers]` values unless the optimiser
+            /// retuned them).
+            pub gains: Gains,
+        }
+
+        impl Design {
+            /// The design of variable values `v` \[SI\], assist law `law`, air supply
+            /// `air_supply` and controller gains `gains`.
+            pub fn from_values(
+                v: [f64; N_VARIABLES],
+                assist_law: AssistLaw,
+                air_supply: AirSupply,
+                gains: Gains,
+            ) -> Design {
+                let mut d = Design {
+                    $($design: 0.0,)*
+                    assist_law,
+                    air_supply,
+                    gains,
+                };
+                for (var, x) in VARIABLES.iter().zip(v) {
+                    (var.set)(&mut d, x);
+                }
+                d
+            }
+        }
+    };
 }
+
+for_each_design_variable!(design_variables);
 
 impl Serialize for Design {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -319,31 +281,6 @@ impl Design {
     /// The continuous variables in running text ([`variables_text`]).
     pub fn variables_text(&self) -> String {
         variables_text(&VariableColumns::of(self).0, self.air_supply)
-    }
-
-    /// The design of variable values `v` \[SI\], assist law `law`, air supply `air_supply` and
-    /// controller gains `gains`.
-    pub fn from_values(
-        v: [f64; N_VARIABLES],
-        assist_law: AssistLaw,
-        air_supply: AirSupply,
-        gains: Gains,
-    ) -> Design {
-        let mut d = Design {
-            d_pipe_m: 0.0,
-            bleed_limit: 0.0,
-            assist_rating_w: 0.0,
-            droop_gain_w_per_pa: 0.0,
-            blower_flow_frac: 0.0,
-            blower_rating_w: 0.0,
-            assist_law,
-            air_supply,
-            gains,
-        };
-        for (var, x) in VARIABLES.iter().zip(v) {
-            (var.set)(&mut d, x);
-        }
-        d
     }
 
     /// The values of the continuous variables \[SI\], in [`VARIABLES`] order.

@@ -1,7 +1,12 @@
-//! Every use of the design variables and controller gains follows from their declarations
-//! (`design::VARIABLES`, `params::gains::GAINS`): the tables, the JSON records and the running
-//! text name each declared variable, in declaration order, and nothing else in its place. A
-//! variable added to the declarations reaches all of them without further edits.
+//! Every use of the design variables and controller gains follows from their declarations. A
+//! continuous design variable is one entry of `for_each_design_variable!`
+//! (`src/study/variables.rs`), from which the study file's `[design]` key (`RawDesign`), the
+//! study's `DesignSpace` field, its validation in its domain, the `Design` field and its
+//! `design::VARIABLES` entry are generated; the gains are `params::gains::GAINS`. The tables,
+//! the JSON records and the running text name each declared variable, in declaration order, and
+//! nothing else in its place; a variable's study key reaches its design-space bounds, its
+//! design value and its plant parameter. A variable added to the list reaches all of them
+//! without further edits, which the source checks at the end hold the files to.
 
 mod common;
 
@@ -154,4 +159,157 @@ fn each_variable_is_keyed_by_its_domain() {
     for v in &VARIABLES {
         assert_eq!(v.key, v.domain.key);
     }
+}
+
+/// `[design]` of the shipped study with the start of variable `key` at `file` (file unit).
+fn with_start(key: &str, file: f64) -> study::Study {
+    use airlube::study::overrides::Override;
+    let set = Override::parse(&format!("design.{key}.start={file}")).unwrap();
+    study::load_with(&root().join("studies/bulker60k.toml"), &[set]).unwrap()
+}
+
+/// Each declared variable's study key reaches its bounds in the design space, the start design
+/// and the plant: the start of each key moved to the middle of its bounds moves the variable's
+/// design-space start and start-design value to it (in SI), changes the plant, and the
+/// variable's `apply` of the start design gives back exactly the plant the study built.
+#[test]
+fn each_declared_key_reaches_the_design_space_the_design_and_the_plant() {
+    let s = study::load(&root().join("studies/bulker60k.toml")).unwrap();
+    assert_eq!(Design::start(&s).apply(&s.plant), Ok(s.plant.clone()));
+    for v in &VARIABLES {
+        let space = (v.space)(&s.design);
+        let mid = 0.5 * (v.to_file(space.min) + v.to_file(space.max));
+        assert_ne!(
+            v.domain.to_si(mid),
+            space.start,
+            "{}: a start that moves",
+            v.key
+        );
+        let moved = with_start(v.key, mid);
+        let start = (v.space)(&moved.design).start;
+        assert_eq!(start, v.domain.to_si(mid), "{}", v.key);
+        let design = Design::start(&moved);
+        assert_eq!((v.get)(&design), start, "{}", v.key);
+        assert_ne!(
+            moved.plant, s.plant,
+            "{}: the plant follows the start",
+            v.key
+        );
+        assert_eq!(
+            design.apply(&moved.plant),
+            Ok(moved.plant.clone()),
+            "{}",
+            v.key
+        );
+        let mut back = moved.plant.clone();
+        (v.apply)(&mut back, (v.space)(&s.design).start);
+        assert_eq!(
+            back, s.plant,
+            "{}: apply sets the parameter the study set",
+            v.key
+        );
+    }
+}
+
+/// The `[design]` table accepts each declared variable's key, in declaration order, and
+/// besides them only the discrete variables and the retunable gains: the keys an unknown key's
+/// refusal lists, in the order of the shipped study's `[design]` table (the required variables,
+/// the assist law, the optional variables, the air supply, the gains).
+#[test]
+fn the_design_table_accepts_each_declared_key_in_order() {
+    let path = root().join("studies/bulker60k.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text: Vec<&str> = text
+        .lines()
+        .flat_map(|l| {
+            if l.starts_with("[design]") {
+                vec![l, "d_pipe_mm = 300.0"]
+            } else {
+                vec![l]
+            }
+        })
+        .collect();
+    let text = text.join("\n");
+    let e = study::parse(&text, &path).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("design.d_pipe_mm"), "{e}");
+    let listed: Vec<&str> = e
+        .allowed
+        .strip_prefix("a key of [design]: ")
+        .unwrap_or_else(|| panic!("{e}"))
+        .split(", ")
+        .collect();
+    // The shipped study's `[design]` keys, in its order: the refusal lists them in that order.
+    let shipped: Vec<&str> = text
+        .split("\n[design]")
+        .nth(1)
+        .and_then(|t| t.split("\n[").next())
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_once(" = ").map(|(k, _)| k.trim()))
+        .filter(|k| !k.starts_with('#') && *k != "d_pipe_mm")
+        .collect();
+    let in_file: Vec<&str> = listed
+        .iter()
+        .copied()
+        .filter(|k| shipped.contains(k))
+        .collect();
+    assert!(shipped.len() > VARIABLES.len(), "{shipped:?}");
+    assert_eq!(in_file, shipped);
+    let (declared, other): (Vec<&str>, Vec<&str>) = listed
+        .iter()
+        .partition(|k| VARIABLES.iter().any(|v| v.key == **k));
+    let keys: Vec<&str> = VARIABLES.iter().map(|v| v.key).collect();
+    assert_eq!(declared, keys);
+    assert_eq!(
+        other,
+        [
+            "assist_law",
+            "air_supply",
+            "speed_kp",
+            "speed_ki_per_s",
+            "valve_kp",
+            "valve_ki_per_s"
+        ]
+    );
+}
+
+/// The declare-once property in the sources: each variable's key is declared in exactly one
+/// entry of the list, the list has an entry per variable, and the files generated from it
+/// (`RawDesign`, the `[design]` validation, `Design` and `VARIABLES`) name no variable and
+/// hold no hand-written entry.
+#[test]
+fn each_variable_is_declared_in_one_entry_of_the_list() {
+    let read = |p: &str| std::fs::read_to_string(root().join(p)).unwrap();
+    let list = read("src/study/variables.rs");
+    let entries = list.lines().filter(|l| l.trim_start().starts_with("raw: "));
+    assert_eq!(entries.count(), VARIABLES.len(), "one entry each");
+    let words = |text: &str, word: &str| {
+        text.match_indices(word)
+            .filter(|(i, _)| {
+                let ident = |c: char| c.is_alphanumeric() || c == '_';
+                let before = text[..*i].chars().next_back().is_none_or(|c| !ident(c));
+                let after = text[i + word.len()..]
+                    .chars()
+                    .next()
+                    .is_none_or(|c| !ident(c));
+                before && after
+            })
+            .count()
+    };
+    for v in &VARIABLES {
+        assert_eq!(
+            list.matches(&format!("raw: {},", v.key)).count(),
+            1,
+            "{}",
+            v.key
+        );
+        for file in ["src/study/raw.rs", "src/study/validate/design.rs"] {
+            assert_eq!(words(&read(file), v.key), 0, "{file} names {}", v.key);
+        }
+    }
+    let design = read("src/design.rs");
+    assert!(
+        !design.contains("key: \""),
+        "a hand-written Variable in src/design.rs"
+    );
 }

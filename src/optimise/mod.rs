@@ -48,7 +48,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::design::{Design, VARIABLES};
+use crate::design::{Design, Source, VARIABLES};
 use crate::evaluate::Evaluation;
 use crate::model::assist::AssistLaw;
 use crate::model::blower::AirSupply;
@@ -680,20 +680,26 @@ fn hybrid_start(start: &Design, searches: &[LawSearch], law: AssistLaw) -> Desig
             .filter(|s| s.air_supply == supply && law.is_none_or(|l| s.law == l))
             .find_map(|s| s.best.as_ref().map(|k| k.design))
     };
+    let bleed = best_of(AirSupply::Bleed, Some(law));
+    let blower = best_of(AirSupply::Blower, None);
     let mut d = *start;
-    if let Some(b) = best_of(AirSupply::Bleed, Some(law)) {
-        d.d_pipe_m = b.d_pipe_m;
-        d.bleed_limit = b.bleed_limit;
-        d.assist_rating_w = b.assist_rating_w;
-        d.droop_gain_w_per_pa = b.droop_gain_w_per_pa;
+    for v in &VARIABLES {
+        let of = |best: Option<Design>| best.map(|b| (v.get)(&b));
+        let value = match v.source {
+            Source::Bleed => of(bleed),
+            Source::Blower => of(blower),
+            // Shared by both sources (the pipe): the bleed optimum's, widened to the blower's.
+            Source::Any => {
+                let shared = of(bleed).unwrap_or((v.get)(start));
+                Some(of(blower).map_or(shared, |x| shared.max(x)))
+            }
+        };
+        if let Some(x) = value {
+            (v.set)(&mut d, x);
+        }
     }
-    let bleed_gains = best_of(AirSupply::Bleed, Some(law)).map(|b| b.gains);
-    if let Some(b) = best_of(AirSupply::Blower, None) {
-        d.d_pipe_m = d.d_pipe_m.max(b.d_pipe_m);
-        d.blower_flow_frac = b.blower_flow_frac;
-        d.blower_rating_w = b.blower_rating_w;
-    }
-    let blower_gains = best_of(AirSupply::Blower, None).map(|b| b.gains);
+    let bleed_gains = bleed.map(|b| b.gains);
+    let blower_gains = blower.map(|b| b.gains);
     d.gains = [blower_gains, bleed_gains]
         .into_iter()
         .flatten()

@@ -21,10 +21,12 @@ mod raw;
 mod regulation;
 pub mod uncertainty;
 mod validate;
+mod variables;
 
 use std::path::{Path, PathBuf};
 
 pub use input::InputError;
+pub(crate) use variables::for_each_design_variable;
 
 use serde::Serialize;
 
@@ -107,33 +109,49 @@ impl Study {
     }
 }
 
-/// The optimiser's design variables (MODEL.md §3, "Design variables of the optimiser and
-/// bounds"). The plant of a [`Study`] is built with their `start` values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DesignSpace {
-    /// Pipe (and valve bore) diameter d_p \[m\] (MODEL.md §1.8).
-    pub d_pipe: DesignVar,
-    /// Bleed limit β_lim [-] (MODEL.md §4.3 item 8, §4.4).
-    pub bleed_limit: DesignVar,
-    /// Assist rating W_as,max \[W\] (MODEL.md §1.9.4).
-    pub assist_rating: DesignVar,
-    /// Droop gain K_d [W/Pa] (MODEL.md §1.9.4).
-    pub droop_gain: DesignVar,
-    /// Assist law (MODEL.md §1.9.4).
-    pub assist_law: LawChoice,
-    /// Blower flow set point β_bl, fraction of G_nom [-] (MODEL.md §7.2); fixed at
-    /// [`crate::params::blower::DEFAULT_FLOW_FRAC`] when the study does not declare it.
-    pub blower_flow: DesignVar,
-    /// Blower shaft rating W_bl,max \[W\] (MODEL.md §7.2); fixed at
-    /// [`crate::params::blower::DEFAULT_RATING_KW`] when the study does not declare it.
-    pub blower_rating: DesignVar,
-    /// Air supplies (MODEL.md §7.2, §7.3); bleed only when the study does not declare it.
-    pub air_supply: SupplyChoice,
-    /// Bounds of the controller gains the optimiser may retune, in [`crate::params::gains::GAINS`]
-    /// order (start: the `[controllers]` value); `None` keeps that gain at its `[controllers]`
-    /// value.
-    pub gains: [Option<DesignVar>; 4],
+/// Generates [`DesignSpace`] from the declarations of [`for_each_design_variable!`]: a
+/// [`DesignVar`] per continuous variable, the assist-law choice after the required ones.
+macro_rules! design_space {
+    (
+        required: [$({
+            raw: $raw:ident,
+            space: $space:ident,
+            space_doc: $space_doc:literal,
+            $($rest:tt)*
+        })*]
+        optional: [$({
+            raw: $optional_raw:ident,
+            default: $default:expr,
+            space: $optional:ident,
+            space_doc: $optional_doc:literal,
+            $($more:tt)*
+        })*]
+    ) => {
+        /// The optimiser's design variables (MODEL.md §3, "Design variables of the optimiser and
+        /// bounds"). The plant of a [`Study`] is built with their `start` values.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct DesignSpace {
+            $(
+                #[doc = $space_doc]
+                pub $space: DesignVar,
+            )*
+            /// Assist law (MODEL.md §1.9.4).
+            pub assist_law: LawChoice,
+            $(
+                #[doc = $optional_doc]
+                pub $optional: DesignVar,
+            )*
+            /// Air supplies (MODEL.md §7.2, §7.3); bleed only when the study does not declare it.
+            pub air_supply: SupplyChoice,
+            /// Bounds of the controller gains the optimiser may retune, in
+            /// [`crate::params::gains::GAINS`] order (start: the `[controllers]` value); `None`
+            /// keeps that gain at its `[controllers]` value.
+            pub gains: [Option<DesignVar>; 4],
+        }
+    };
 }
+
+for_each_design_variable!(design_space);
 
 /// A continuous design variable, SI: start value and bounds, min ≤ start ≤ max.
 #[derive(Debug, Clone, Copy, PartialEq)]

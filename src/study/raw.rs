@@ -8,6 +8,8 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::variables::for_each_design_variable;
+
 /// A number with its span in the file.
 pub(super) type Num = Spanned<f64>;
 /// A string with its span in the file.
@@ -311,26 +313,35 @@ pub(super) struct RawRegulation {
     pub fueleu_penalty_in_npv: Option<bool>,
 }
 
-/// `[design]`: the optimiser variables.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawDesign {
-    pub d_pipe_m: RawVar,
-    pub bleed_limit: RawVar,
-    pub assist_rating_kw: RawVar,
-    pub droop_gain_w_per_pa: RawVar,
-    pub assist_law: RawLaw,
-    #[serde(default)]
-    pub blower_flow_frac: Option<RawVar>,
-    #[serde(default)]
-    pub blower_rating_kw: Option<RawVar>,
-    #[serde(default)]
-    pub air_supply: Option<RawLaw>,
-    pub speed_kp: Option<RawGainRange>,
-    pub speed_ki_per_s: Option<RawGainRange>,
-    pub valve_kp: Option<RawGainRange>,
-    pub valve_ki_per_s: Option<RawGainRange>,
+/// Generates [`RawDesign`] from the declarations of [`for_each_design_variable!`]: a required
+/// `RawVar` per required variable, then `assist_law`, then an `Option<RawVar>` per optional
+/// variable, under the variables' study keys, in the file's key order.
+macro_rules! raw_design {
+    (
+        required: [$({ raw: $raw:ident, $($rest:tt)* })*]
+        optional: [$({ raw: $optional:ident, $($more:tt)* })*]
+    ) => {
+        /// `[design]`: the optimiser variables.
+        #[derive(Debug, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub(super) struct RawDesign {
+            $(pub $raw: RawVar,)*
+            pub assist_law: RawLaw,
+            $(
+                #[serde(default)]
+                pub $optional: Option<RawVar>,
+            )*
+            #[serde(default)]
+            pub air_supply: Option<RawLaw>,
+            pub speed_kp: Option<RawGainRange>,
+            pub speed_ki_per_s: Option<RawGainRange>,
+            pub valve_kp: Option<RawGainRange>,
+            pub valve_ki_per_s: Option<RawGainRange>,
+        }
+    };
 }
+
+for_each_design_variable!(raw_design);
 
 /// Bounds `{ min, max }` of a retunable controller gain (its start is the `[controllers]` value).
 #[derive(Debug, Deserialize)]

@@ -1,40 +1,73 @@
 //! `[design]`: the design space, the assist-law choice and the retunable controller gains.
 
 use super::*;
+use crate::study::variables::for_each_design_variable;
 
-/// `[design]`: bounds inside each variable's physical domain, min ≤ start ≤ max, and a width
-/// max − min that is either 0 or at least the variable's resolution (see [`DesignDomain`]).
-pub(super) fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
-    Ok(DesignSpace {
-        d_pipe: design_var(&r.d_pipe_m, &c.table("d_pipe_m"), &D_PIPE)?,
-        bleed_limit: design_var(&r.bleed_limit, &c.table("bleed_limit"), &BLEED)?,
-        assist_rating: design_var(
-            &r.assist_rating_kw,
-            &c.table("assist_rating_kw"),
-            &ASSIST_RATING,
-        )?,
-        droop_gain: design_var(
-            &r.droop_gain_w_per_pa,
-            &c.table("droop_gain_w_per_pa"),
-            &DROOP_GAIN,
-        )?,
-        assist_law: law_choice(&r.assist_law, &c.table("assist_law"))?,
-        blower_flow: optional_var(
-            r.blower_flow_frac.as_ref(),
-            &c.table("blower_flow_frac"),
-            &BLOWER_FLOW,
-            DEFAULT_FLOW_FRAC,
-        )?,
-        blower_rating: optional_var(
-            r.blower_rating_kw.as_ref(),
-            &c.table("blower_rating_kw"),
-            &BLOWER_RATING,
-            DEFAULT_RATING_KW,
-        )?,
-        air_supply: supply_choice(r.air_supply.as_ref(), &c.table("air_supply"))?,
-        gains: [None; 4],
-    })
+/// Generates [`design`] and [`DOMAINS`] from the declarations of [`for_each_design_variable!`]:
+/// each variable validated in its domain, in the file's key order (the required variables, the
+/// assist law, the optional variables, the air supply).
+macro_rules! design_space {
+    (
+        required: [$({
+            raw: $raw:ident,
+            space: $space:ident,
+            space_doc: $space_doc:literal,
+            domain: $domain:path,
+            resolution: $resolution:expr,
+            $($rest:tt)*
+        })*]
+        optional: [$({
+            raw: $optional_raw:ident,
+            default: $default:expr,
+            space: $optional:ident,
+            space_doc: $optional_doc:literal,
+            domain: $optional_domain:path,
+            resolution: $optional_resolution:expr,
+            $($more:tt)*
+        })*]
+    ) => {
+        /// `[design]`: bounds inside each variable's physical domain, min ≤ start ≤ max, and a
+        /// width max − min that is either 0 or at least the variable's resolution (see
+        /// [`DesignDomain`]).
+        pub(super) fn design(r: &RawDesign, c: &Checker<'_>) -> Result<DesignSpace, InputError> {
+            $(
+                let $space = design_var(
+                    &r.$raw,
+                    &c.table(stringify!($raw)),
+                    &DesignDomain {
+                        spec: &$domain,
+                        resolution: $resolution,
+                    },
+                )?;
+            )*
+            let assist_law = law_choice(&r.assist_law, &c.table("assist_law"))?;
+            $(
+                let $optional = optional_var(
+                    r.$optional_raw.as_ref(),
+                    &c.table(stringify!($optional_raw)),
+                    &DesignDomain {
+                        spec: &$optional_domain,
+                        resolution: $optional_resolution,
+                    },
+                    $default,
+                )?;
+            )*
+            Ok(DesignSpace {
+                $($space,)*
+                assist_law,
+                $($optional,)*
+                air_supply: supply_choice(r.air_supply.as_ref(), &c.table("air_supply"))?,
+                gains: [None; 4],
+            })
+        }
+
+        /// The domains of the continuous design variables, in declaration order: the `[design]`
+        /// table of the study-key reference.
+        pub(super) const DOMAINS: &[&KeySpec] = &[$(&$domain,)* $(&$optional_domain,)*];
+    };
 }
+
+for_each_design_variable!(design_space);
 
 /// An optional continuous design variable: [`design_var`] when the study declares it, else fixed
 /// at `default` (in the file's unit).
@@ -198,42 +231,6 @@ struct DesignDomain {
     /// not equal are refused.
     resolution: f64,
 }
-
-/// Pipe (and valve bore) diameter ([`PIPE_DIAMETER_M`]), resolution 1 mm.
-const D_PIPE: DesignDomain = DesignDomain {
-    spec: &PIPE_DIAMETER_M,
-    resolution: 1e-3,
-};
-
-/// Bleed limit ([`BLEED_LIMIT`]), resolution 0.001.
-const BLEED: DesignDomain = DesignDomain {
-    spec: &BLEED_LIMIT,
-    resolution: 1e-3,
-};
-
-/// Assist rating ([`ASSIST_RATING_KW`]), resolution 1 kW.
-const ASSIST_RATING: DesignDomain = DesignDomain {
-    spec: &ASSIST_RATING_KW,
-    resolution: 1.0,
-};
-
-/// Droop gain ([`DROOP_GAIN_W_PER_PA`]), resolution 0.01 W/Pa.
-const DROOP_GAIN: DesignDomain = DesignDomain {
-    spec: &DROOP_GAIN_W_PER_PA,
-    resolution: 0.01,
-};
-
-/// Blower flow set point ([`BLOWER_FLOW_FRAC`]), resolution 0.001.
-const BLOWER_FLOW: DesignDomain = DesignDomain {
-    spec: &BLOWER_FLOW_FRAC,
-    resolution: 1e-3,
-};
-
-/// Blower rating ([`BLOWER_RATING_KW`]), resolution 1 kW.
-const BLOWER_RATING: DesignDomain = DesignDomain {
-    spec: &BLOWER_RATING_KW,
-    resolution: 1.0,
-};
 
 /// One continuous design variable in its domain `d`.
 fn design_var(r: &RawVar, c: &Checker<'_>, d: &DesignDomain) -> Result<DesignVar, InputError> {

@@ -200,18 +200,7 @@ pub(super) fn declared_keys() -> Vec<(&'static str, &'static str, Vec<&'static K
         of::<Blower>("blower"),
         of::<Controllers>("controllers"),
         of::<Limits>("limits"),
-        (
-            "design",
-            ".min",
-            vec![
-                &PIPE_DIAMETER_M,
-                &BLEED_LIMIT,
-                &ASSIST_RATING_KW,
-                &DROOP_GAIN_W_PER_PA,
-                &BLOWER_FLOW_FRAC,
-                &BLOWER_RATING_KW,
-            ],
-        ),
+        ("design", ".min", design::DOMAINS.to_vec()),
         (
             "economics",
             "",
