@@ -17,6 +17,7 @@ use crate::params::spec::ParamError;
 use crate::plant::steady::Limit;
 use crate::profile::{Profile, MAX_HOURS_PER_YEAR};
 use crate::study::{ranges, Objective as Goal, Study};
+use crate::units::kg_per_j_to_g_per_kwh;
 
 /// A grid sweep of two variables, the others at the optimum.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -438,11 +439,11 @@ const KNOBS: [Knob; 10] = [
     Knob {
         name: "genset SFOC_gen",
         unit: "g/kWh",
-        value: |s, _| s.plant.assist.sfoc_gen * 3.6e9,
+        value: |s, _| kg_per_j_to_g_per_kwh(s.plant.assist.sfoc_gen),
         step: 0.2,
         range: |s, _| {
             let (lo, hi) = ranges::genset_sfoc(s.plant.engine.lhv);
-            (lo * 3.6e9, hi * 3.6e9)
+            (kg_per_j_to_g_per_kwh(lo), kg_per_j_to_g_per_kwh(hi))
         },
         apply: |s, _, f| s.plant.assist.sfoc_gen *= f,
     },

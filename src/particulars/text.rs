@@ -3,6 +3,13 @@
 //! D = derived by the stated relation, R = the reference study's value (`R ×k`: scaled by the
 //! stated law), C = a choice. Tables the new ship shares with the reference study
 //! (environment, limits, fuel, economics, optimiser) are copied from it line by line.
+//!
+//! The text is written here line by line rather than built as a `toml_edit` document: what it
+//! adds to the values is the layout of the reference study (each key's source comment at
+//! column 48, section comments, blank lines), which `toml_edit` would need set key by key as
+//! decor strings — the same lines, written less directly. Values go through the TOML crate's own
+//! formatting where it matters (strings by [`toml::Value`], floats always with a point), and
+//! the tests read every written study back with the study loader.
 
 use std::fmt::Write as _;
 

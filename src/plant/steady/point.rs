@@ -13,121 +13,155 @@ use crate::model::valve::{required_opening, ValveLimit};
 use crate::plant::{CoreSignals, CoreState, Ship};
 use crate::units::{kg_per_j_to_g_per_kwh, mps_to_kn};
 
-/// One steady operating point with every field of MODEL.md §4.1 (SI; `V_kn`, `rpm`, `SFOC` in kn,
-/// 1/min, g/kWh as named there). Serialised with exactly the §4.1 names.
-#[allow(non_snake_case)]
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SteadyPoint {
-    /// Loading condition.
-    pub cond: String,
-    /// Which speed is given: serialised "V" (ship speed) or "N" (engine speed).
-    #[serde(serialize_with = "serialize_mode")]
-    pub mode: ControlMode,
-    /// Assist law, serialised by name.
-    #[serde(serialize_with = "serialize_law")]
-    pub assist: AssistLaw,
-    /// Bleed fraction β of G_nom [-].
-    pub beta: f64,
-    /// ALS air flow G_als = β G_nom [kg/s].
-    pub G_als: f64,
-    /// Ship speed [m/s].
-    pub V_s: f64,
-    /// Ship speed \[kn\].
-    pub V_kn: f64,
-    /// Engine speed [rev/s].
-    pub n_e: f64,
-    /// Engine speed [1/min].
-    pub rpm: f64,
-    /// Advance ratio [-].
-    pub J: f64,
-    /// Thrust coefficient [-].
-    pub K_T: f64,
-    /// Torque coefficient [-].
-    pub K_Q: f64,
-    /// Thrust \[N\].
-    pub T_p: f64,
-    /// Propeller torque [N m].
-    pub Q_p: f64,
-    /// Resistance (P19) \[N\].
-    pub R_t: f64,
-    /// Resistance ratio (P9) [-].
-    pub C_r: f64,
-    /// Air-layer thickness (P6) \[m\].
-    pub t_a: f64,
-    /// Engine torque [N m].
-    pub Q_e: f64,
-    /// Brake power \[W\].
-    pub P_B: f64,
-    /// P_B/P_MCR [-].
-    pub load: f64,
-    /// Fuel rack [-].
-    pub F_p: f64,
-    /// Scavenge receiver pressure \[Pa\].
-    pub P_s: f64,
-    /// Compressor outlet pressure \[Pa\].
-    pub P_c: f64,
-    /// Exhaust receiver pressure \[Pa\].
-    pub P_exh: f64,
-    /// Exhaust receiver temperature \[K\].
-    pub T_exh: f64,
-    /// Cylinder air flow [kg/s].
-    pub G_a: f64,
-    /// Compressor flow [kg/s].
-    pub G_c: f64,
-    /// Fuel flow [kg/s].
-    pub G_f: f64,
-    /// Turbine flow [kg/s].
-    pub G_exh: f64,
-    /// Air–fuel ratio [-].
-    pub AFR: f64,
-    /// Relative thermal efficiency [-].
-    pub eta_c: f64,
-    /// Indicated mean effective pressure \[Pa\].
-    pub IMEP: f64,
-    /// Friction mean effective pressure \[Pa\].
-    pub FMEP: f64,
-    /// Turbine power \[W\].
-    pub W_T: f64,
-    /// Compressor power \[W\].
-    pub W_c: f64,
-    /// Assist power, mechanical \[W\].
-    pub W_as: f64,
-    /// Assist power, electrical \[W\].
-    pub W_el: f64,
-    /// Main-engine SFOC [g/kWh].
-    pub SFOC: f64,
-    /// Genset fuel [kg/s].
-    pub G_gen: f64,
-    /// G_f + G_gen [kg/s].
-    pub FOC_total: f64,
-    /// Hydrostatic back pressure \[Pa\].
-    pub P_out: f64,
-    /// Pipe outlet node pressure \[Pa\].
-    pub P_N: f64,
-    /// Valve outlet (first pipe node) pressure \[Pa\].
-    pub P_bp: f64,
-    /// Required valve opening [-]; `None` (JSON null, "∞" in §4.1) when no opening can pass the
-    /// flow; above 1 when the valve is too small.
-    pub u_v: Option<f64>,
-    /// Air velocity at the pipe outlet [m/s].
-    pub u_pipe_max: f64,
-    /// Net fuel saving against the β = 0 baseline (§4.2; per distance in mode N) [-].
-    pub net_saving: f64,
-    /// Reference scavenge pressure of the assist law (baseline P_s) \[Pa\].
-    pub P_ref: f64,
-    /// All §4.3 constraints hold.
-    pub feasible: bool,
-    /// The violated §4.3 limits, in the order they are checked.
-    pub violated: Vec<Limit>,
-    /// Converged, or why the point is outside the model's validity.
-    pub status: PointStatus,
-    /// Newton iterations of the engine balance.
-    #[serde(skip)]
-    pub iterations: usize,
-    /// The engine unknowns, for warm starts.
-    #[serde(skip)]
-    pub engine_state: EngineState,
+/// Declares [`SteadyPoint`] and its list of numeric fields ([`numeric_fields`]) from one list of
+/// its numeric §4.1 fields, so that a field is named once: the f64 fields before the valve
+/// opening `u_v`, and those after it (the serialised order, MODEL.md §4.1). `numeric_fields`
+/// stays a plain array (no serialisation walk): it runs on every steady point.
+macro_rules! steady_point {
+    (
+        before_u_v: [$($(#[$a:meta])* $f:ident,)*]
+        after_u_v: [$($(#[$b:meta])* $g:ident,)*]
+    ) => {
+        /// One steady operating point with every field of MODEL.md §4.1 (SI; `V_kn`, `rpm`, `SFOC`
+        /// in kn, 1/min, g/kWh as named there). Serialised with exactly the §4.1 names.
+        #[allow(non_snake_case)]
+        #[derive(Debug, Clone, PartialEq, Serialize)]
+        pub struct SteadyPoint {
+            /// Loading condition.
+            pub cond: String,
+            /// Which speed is given: serialised "V" (ship speed) or "N" (engine speed).
+            #[serde(serialize_with = "serialize_mode")]
+            pub mode: ControlMode,
+            /// Assist law, serialised by name.
+            #[serde(serialize_with = "serialize_law")]
+            pub assist: AssistLaw,
+            $($(#[$a])* pub $f: f64,)*
+            /// Required valve opening [-]; `None` (JSON null, "∞" in §4.1) when no opening can
+            /// pass the flow; above 1 when the valve is too small.
+            pub u_v: Option<f64>,
+            $($(#[$b])* pub $g: f64,)*
+            /// All §4.3 constraints hold.
+            pub feasible: bool,
+            /// The violated §4.3 limits, in the order they are checked.
+            pub violated: Vec<Limit>,
+            /// Converged, or why the point is outside the model's validity.
+            pub status: PointStatus,
+            /// Newton iterations of the engine balance.
+            #[serde(skip)]
+            pub iterations: usize,
+            /// The engine unknowns, for warm starts.
+            #[serde(skip)]
+            pub engine_state: EngineState,
+        }
+
+        /// Number of numeric §4.1 fields ([`numeric_fields`]): the f64 fields and `u_v`.
+        const NUMERIC_FIELDS: usize = 1 + [$(stringify!($f),)* $(stringify!($g),)*].len();
+
+        /// The numeric §4.1 fields of a point with their names, in the serialised order with
+        /// `u_v` last (`None`, "∞", shown as 0: a point that no opening serves is not an error).
+        pub(super) fn numeric_fields(p: &SteadyPoint) -> [(&'static str, f64); NUMERIC_FIELDS] {
+            [
+                $((stringify!($f), p.$f),)*
+                $((stringify!($g), p.$g),)*
+                ("u_v", p.u_v.unwrap_or(0.0)),
+            ]
+        }
+    };
 }
+
+steady_point! {
+    before_u_v: [
+        /// Bleed fraction β of G_nom [-].
+        beta,
+        /// ALS air flow G_als = β G_nom [kg/s].
+        G_als,
+        /// Ship speed [m/s].
+        V_s,
+        /// Ship speed \[kn\].
+        V_kn,
+        /// Engine speed [rev/s].
+        n_e,
+        /// Engine speed [1/min].
+        rpm,
+        /// Advance ratio [-].
+        J,
+        /// Thrust coefficient [-].
+        K_T,
+        /// Torque coefficient [-].
+        K_Q,
+        /// Thrust \[N\].
+        T_p,
+        /// Propeller torque [N m].
+        Q_p,
+        /// Resistance (P19) \[N\].
+        R_t,
+        /// Resistance ratio (P9) [-].
+        C_r,
+        /// Air-layer thickness (P6) \[m\].
+        t_a,
+        /// Engine torque [N m].
+        Q_e,
+        /// Brake power \[W\].
+        P_B,
+        /// P_B/P_MCR [-].
+        load,
+        /// Fuel rack [-].
+        F_p,
+        /// Scavenge receiver pressure \[Pa\].
+        P_s,
+        /// Compressor outlet pressure \[Pa\].
+        P_c,
+        /// Exhaust receiver pressure \[Pa\].
+        P_exh,
+        /// Exhaust receiver temperature \[K\].
+        T_exh,
+        /// Cylinder air flow [kg/s].
+        G_a,
+        /// Compressor flow [kg/s].
+        G_c,
+        /// Fuel flow [kg/s].
+        G_f,
+        /// Turbine flow [kg/s].
+        G_exh,
+        /// Air–fuel ratio [-].
+        AFR,
+        /// Relative thermal efficiency [-].
+        eta_c,
+        /// Indicated mean effective pressure \[Pa\].
+        IMEP,
+        /// Friction mean effective pressure \[Pa\].
+        FMEP,
+        /// Turbine power \[W\].
+        W_T,
+        /// Compressor power \[W\].
+        W_c,
+        /// Assist power, mechanical \[W\].
+        W_as,
+        /// Assist power, electrical \[W\].
+        W_el,
+        /// Main-engine SFOC [g/kWh].
+        SFOC,
+        /// Genset fuel [kg/s].
+        G_gen,
+        /// G_f + G_gen [kg/s].
+        FOC_total,
+        /// Hydrostatic back pressure \[Pa\].
+        P_out,
+        /// Pipe outlet node pressure \[Pa\].
+        P_N,
+        /// Valve outlet (first pipe node) pressure \[Pa\].
+        P_bp,
+    ]
+    after_u_v: [
+        /// Air velocity at the pipe outlet [m/s].
+        u_pipe_max,
+        /// Net fuel saving against the β = 0 baseline (§4.2; per distance in mode N) [-].
+        net_saving,
+        /// Reference scavenge pressure of the assist law (baseline P_s) \[Pa\].
+        P_ref,
+    ]
+}
+
 /// The status of a solved point: converged inside the model's validity, or converged outside it
 /// (serialised as the text shown to users).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,56 +223,6 @@ fn serialize_mode<S: serde::Serializer>(m: &ControlMode, s: S) -> Result<S::Ok, 
 
 fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(law.name())
-}
-
-/// The numeric §4.1 fields of a point with their names (all but `u_v`, which may be "∞").
-pub(super) fn numeric_fields(p: &SteadyPoint) -> [(&'static str, f64); 44] {
-    [
-        ("beta", p.beta),
-        ("G_als", p.G_als),
-        ("V_s", p.V_s),
-        ("V_kn", p.V_kn),
-        ("n_e", p.n_e),
-        ("rpm", p.rpm),
-        ("J", p.J),
-        ("K_T", p.K_T),
-        ("K_Q", p.K_Q),
-        ("T_p", p.T_p),
-        ("Q_p", p.Q_p),
-        ("R_t", p.R_t),
-        ("C_r", p.C_r),
-        ("t_a", p.t_a),
-        ("Q_e", p.Q_e),
-        ("P_B", p.P_B),
-        ("load", p.load),
-        ("F_p", p.F_p),
-        ("P_s", p.P_s),
-        ("P_c", p.P_c),
-        ("P_exh", p.P_exh),
-        ("T_exh", p.T_exh),
-        ("G_a", p.G_a),
-        ("G_c", p.G_c),
-        ("G_f", p.G_f),
-        ("G_exh", p.G_exh),
-        ("AFR", p.AFR),
-        ("eta_c", p.eta_c),
-        ("IMEP", p.IMEP),
-        ("FMEP", p.FMEP),
-        ("W_T", p.W_T),
-        ("W_c", p.W_c),
-        ("W_as", p.W_as),
-        ("W_el", p.W_el),
-        ("SFOC", p.SFOC),
-        ("G_gen", p.G_gen),
-        ("FOC_total", p.FOC_total),
-        ("P_out", p.P_out),
-        ("P_N", p.P_N),
-        ("P_bp", p.P_bp),
-        ("u_pipe_max", p.u_pipe_max),
-        ("net_saving", p.net_saving),
-        ("P_ref", p.P_ref),
-        ("u_v", p.u_v.unwrap_or(0.0)),
-    ]
 }
 
 /// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
