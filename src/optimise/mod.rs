@@ -26,7 +26,10 @@
 //!    mostly through its constraints, so the saving is flat in both above what the ON bins need
 //!    and any rating above that was arbitrary. From the cheapest design within the tolerance
 //!    ([`lowest_capital`]) the pipe is reduced by bisection while the saving stays within the
-//!    tolerance, then the rating is set to the largest assist power of the bins the ALS runs
+//!    tolerance, then the blower flow (when free) to the smallest set point with the same
+//!    objective (a blower saturated at its rating delivers the same flow above it, so any set
+//!    point on that plateau was arbitrary), then the rating is set to the largest assist power
+//!    of the bins the ALS runs
 //!    in (the smallest that keeps every one of them on). The result is checked in transients
 //!    (where the rating clips the assist command); if it fails, ratings between it and the
 //!    law's best are tried in ascending order.
@@ -65,7 +68,8 @@ use search::{
 /// fraction (0.05 %) of the best are treated as equal, and the cheapest is reported.
 pub const TIE_TOLERANCE: f64 = 5e-4;
 
-/// Bisection steps of the pipe-diameter reduction of the tie-break (range / 2¹⁰).
+/// Bisection steps of each reduction of the tie-break, the pipe diameter's and the blower flow's
+/// (range / 2¹⁰).
 pub const PIPE_BISECTIONS: usize = 10;
 
 /// The search of one assist law and air supply.
@@ -315,23 +319,16 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
     if good(&x) {
         // Pipe: the smallest diameter (by bisection) that keeps the saving within the tolerance.
         if let Some(k) = map.free.iter().position(|&i| i == 0) {
-            let mut lo_x = x.clone();
-            lo_x[k] = 0.0;
-            if good(&lo_x) {
-                x = lo_x;
-            } else {
-                let (mut lo, mut hi) = (0.0, x[k]);
-                for _ in 0..PIPE_BISECTIONS {
-                    let mut m = x.clone();
-                    m[k] = 0.5 * (lo + hi);
-                    if good(&m) {
-                        hi = m[k];
-                    } else {
-                        lo = m[k];
-                    }
-                }
-                x[k] = hi;
-            }
+            x[k] = smallest_where(&x, k, good);
+        }
+        // Blower flow: the smallest set point with the same objective (to 1e-12 relative). Above
+        // the flow its rating can deliver the blower is saturated (MODEL.md §7.2): the set point
+        // then changes nothing and costs nothing, so where on that plateau a search stopped was
+        // chance, and a designer states the flow the blower delivers.
+        let flow = |i: &usize| VARIABLES[*i].key == "blower_flow_frac";
+        if let (Some(k), Some(v)) = (map.free.iter().position(flow), value_at(obj, &x)) {
+            let same = |y: &[f64]| value_at(obj, y).is_some_and(|w| w >= v - 1e-12 * v.abs());
+            x[k] = smallest_where(&x, k, same);
         }
         // Rating: the largest assist power of the ON bins, then ratings up to the current one
         // until one passes the transient checks.
@@ -364,6 +361,27 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
         .filter(|k| k.transient.as_ref().is_some_and(|t| t.passed))
         .collect();
     lowest_capital(&passed, threshold, goal).cloned()
+}
+
+/// The smallest unit coordinate `x[k]` in [0, x[k]] at which `good` holds (`good(x)` holds): 0 if
+/// it holds there, else the upper end of a bisection of [`PIPE_BISECTIONS`] steps (range/2¹⁰),
+/// which holds by construction.
+fn smallest_where(x: &[f64], k: usize, good: impl Fn(&[f64]) -> bool) -> f64 {
+    let mut y = x.to_vec();
+    y[k] = 0.0;
+    if good(&y) {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, x[k]);
+    for _ in 0..PIPE_BISECTIONS {
+        y[k] = 0.5 * (lo + hi);
+        if good(&y) {
+            hi = y[k];
+        } else {
+            lo = y[k];
+        }
+    }
+    hi
 }
 
 /// The local search of the control co-design: one compass search from `r`'s best with the
