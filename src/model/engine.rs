@@ -3,8 +3,11 @@
 
 use std::f64::consts::PI;
 
-use crate::model::gas::{orifice_flow, orifice_flow_gradient, AIR, EXHAUST};
+use crate::model::gas::{
+    orifice_flow, orifice_flow_gradient, orifice_flow_with_root, AIR, EXHAUST,
+};
 use crate::params::{Engine, Environment, Propeller};
+use crate::solve::scalar::newton_converged;
 
 /// Swept volume per cylinder V_c = (π/4) bore² stroke \[m³\] (§1.7.1).
 pub fn swept_volume(e: &Engine) -> f64 {
@@ -39,6 +42,12 @@ pub fn compressor_outlet_pressure(e: &Engine, p_s: f64, g_c: f64) -> f64 {
 /// Compressor flow G_c from its power W_c and the receiver pressure P_s (P14, §1.7.5): the root of
 /// η_ic W_c = G_c c_pa T_a [((P_s + ζ G_c²)/P_a)^((k−1)/k) − 1], by Newton to 1e-12 relative. The
 /// right side is strictly increasing in G_c, so the root is unique; W_c ≤ 0 gives G_c = 0.
+///
+/// The start is the root without the cooler loss (ζ = 0), an upper bound. The first step needs no
+/// power of its own: with π₀ = P_s/P_a and π = π₀(1 + ε), ε = ζ G²/P_s (about 1 % at MCR),
+/// π^x = π₀^x (1 + ε)^x takes (1 + ε)^x from its cubic Taylor polynomial (error below
+/// 0.04 ε⁴ for |ε| ≤ 0.05; a larger ε takes the power). That step only steers the iteration:
+/// every later step, and so the root, uses the power itself.
 pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64 {
     if w_c <= 0.0 {
         return 0.0;
@@ -47,13 +56,22 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
     let x = (AIR.k - 1.0) / AIR.k;
     let zeta = cooler_loss(e);
     let lhs = e.eta_ic * w_c;
-    let base = ((p_s.max(env.p_a * (1.0 + 1e-9))) / env.p_a).powf(x) - 1.0;
-    let mut g = lhs / (cp * env.t_a * base);
-    for _ in 0..60 {
+    let pr_0 = (p_s.max(env.p_a * (1.0 + 1e-9))) / env.p_a;
+    let pr_0_x = pr_0.powf(x);
+    let mut g = lhs / (cp * env.t_a * (pr_0_x - 1.0));
+    let mut previous = None;
+    for iteration in 0..60 {
         let pr = (p_s + zeta * g * g) / env.p_a;
-        // One power per iteration: π^(x−1) = π^x/π enters only the slope, which steers the
-        // iteration and not its root.
-        let pr_x = pr.powf(x);
+        let eps = pr / pr_0 - 1.0;
+        // One power per iteration, none at the first: π^(x−1) = π^x/π enters only the slope,
+        // which steers the iteration and not its root.
+        let pr_x = if iteration == 0 && eps.abs() <= 0.05 {
+            let taylor =
+                1.0 + eps * x * (1.0 + eps * (x - 1.0) / 2.0 * (1.0 + eps * (x - 2.0) / 3.0));
+            pr_0_x * taylor
+        } else {
+            pr.powf(x)
+        };
         let f = g * cp * env.t_a * (pr_x - 1.0) - lhs;
         let df = cp * env.t_a * (pr_x - 1.0)
             + g * cp * env.t_a * x * (pr_x / pr) * 2.0 * zeta * g / env.p_a;
@@ -62,9 +80,10 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
         // Keep the iterate positive; the function is convex and increasing, Newton from the
         // ζ = 0 estimate (an upper bound) approaches the root from above.
         g = if next > 0.0 { next } else { 0.5 * g };
-        if step.abs() <= 1e-13 * g.abs() {
+        if newton_converged(step, previous, g, 1e-12) {
             break;
         }
+        previous = Some(step);
     }
     g
 }
@@ -134,7 +153,29 @@ pub fn turbine_power(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64, g_ex
     } else {
         0.0
     };
+    turbine_power_of(e, t_exh, g_exh, expansion)
+}
+
+/// W_T = c_pe T_exh G_exh η_iT · `expansion` \[W\], the expansion term 1 − (P_a/P_exh)^((k_e−1)/k_e)
+/// given (P16).
+fn turbine_power_of(e: &Engine, t_exh: f64, g_exh: f64, expansion: f64) -> f64 {
     EXHAUST.cp() * t_exh * g_exh * e.eta_it * expansion
+}
+
+/// The turbine's flow and power together, (G_exh [kg/s], W_T \[W\]) (§1.7.7, P16): the values of
+/// [`turbine_flow`] and [`turbine_power`], except that when the nozzle is subsonic the
+/// expansion's power (P_a/P_exh)^((k_e−1)/k_e) is r/r^(1/k_e), r = P_a/P_exh, from the flow
+/// function's own power — one `powf` for both, within a few units in the last place of the
+/// direct one. The plant's gas path uses this.
+pub fn turbine(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> (f64, f64) {
+    let (g_exh, root) = orifice_flow_with_root(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST);
+    match root {
+        Some(s) => {
+            let expansion = 1.0 - env.p_a / p_exh / s;
+            (g_exh, turbine_power_of(e, t_exh, g_exh, expansion))
+        }
+        None => (g_exh, turbine_power(e, env, p_exh, t_exh, g_exh)),
+    }
 }
 
 /// Partial derivatives [∂W_T/∂P_exh, ∂W_T/∂T_exh, ∂W_T/∂G_exh] of [`turbine_power`] (P16).
@@ -365,6 +406,67 @@ mod tests {
             (analytic - numeric).abs() < 1e-5 * scale,
             "{what}: analytic {analytic}, difference {numeric}"
         );
+    }
+
+    /// The compressor flow is the root of P14 to its stated 1e-12 relative, against a bisection
+    /// of the same equation to the last bit (an independent solve): below and above ambient
+    /// receiver pressure, from part load to overload, with the study's cooler loss and with ten
+    /// times it (ε = ζ G²/P_s beyond the 5 % where the first step takes the power).
+    #[test]
+    fn compressor_flow_is_the_root() {
+        let pl = plant();
+        let env = &pl.env;
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        for loss in [1.0, 10.0] {
+            let mut e = pl.engine.clone();
+            e.dp_cool_mcr *= loss;
+            let zeta = cooler_loss(&e);
+            let x = (AIR.k - 1.0) / AIR.k;
+            for w_c in [5e4, 1e6, 2.3e6, 4e6] {
+                for p_s in [0.95e5, 1.05e5, 2.6e5, 3.6e5] {
+                    let f = |g: f64| {
+                        g * AIR.cp() * env.t_a * (((p_s + zeta * g * g) / env.p_a).powf(x) - 1.0)
+                            - e.eta_ic * w_c
+                    };
+                    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+                    while f(hi) < 0.0 {
+                        hi *= 2.0;
+                    }
+                    for _ in 0..200 {
+                        let mid = 0.5 * (lo + hi);
+                        if f(mid) < 0.0 {
+                            lo = mid
+                        } else {
+                            hi = mid
+                        }
+                    }
+                    let g = compressor_flow(&e, env, w_c, p_s);
+                    assert!(
+                        rel(g, hi) <= 1e-12,
+                        "ζ×{loss} W_c {w_c} P_s {p_s}: {g} vs {hi}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The turbine's flow and power together equal the two component equations: the flow bit
+    /// for bit, the power to a few units in the last place (4e-16 relative; its expansion power
+    /// comes from the flow function's r^(1/k_e) on the subsonic branch), on every branch of the
+    /// nozzle: choked, subsonic, linear near r = 1, and reverse flow.
+    #[test]
+    fn turbine_flow_and_power_together() {
+        let pl = plant();
+        let (e, env) = (&pl.engine, &pl.env);
+        for p_exh in [3.4e5, 1.6e5, 1.2e5, env.p_a * 1.0005, env.p_a * 0.99] {
+            let (g, w) = turbine(e, env, p_exh, 600.0);
+            assert_eq!(g, turbine_flow(e, env, p_exh, 600.0), "P_exh {p_exh}");
+            let want = turbine_power(e, env, p_exh, 600.0, g);
+            assert!(
+                (w - want).abs() <= 4e-16 * want.abs(),
+                "P_exh {p_exh}: {w} vs {want}"
+            );
+        }
     }
 
     /// The component derivatives match central differences of the component equations

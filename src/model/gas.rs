@@ -50,7 +50,7 @@ pub fn psi_with_slope(r: f64, gas: Gas) -> (f64, f64) {
     if r <= c.r_c {
         (c.choked, 0.0)
     } else if r <= 1.0 - PSI_DELTA {
-        let (a, b) = (r.powf(2.0 / k), r.powf((k + 1.0) / k));
+        let (a, b) = subsonic_powers(r, k);
         let value = (2.0 * k / (k - 1.0) * (a - b)).sqrt();
         let slope = k / (k - 1.0) * (2.0 / k * a - (k + 1.0) / k * b) / (r * value);
         (value, slope)
@@ -96,7 +96,33 @@ fn psi_constants(gas: Gas) -> PsiConstants {
 }
 
 fn subsonic_psi(r: f64, k: f64) -> f64 {
-    (2.0 * k / (k - 1.0) * (r.powf(2.0 / k) - r.powf((k + 1.0) / k))).sqrt()
+    let (a, b) = subsonic_powers(r, k);
+    (2.0 * k / (k - 1.0) * (a - b)).sqrt()
+}
+
+/// The two powers of the subsonic branch, (r^(2/k), r^((k+1)/k)), from one power s = r^(1/k):
+/// s² and r s. One `powf` instead of two (most of an orifice flow's cost); each power is within a
+/// few units in the last place of the directly computed one.
+#[inline]
+fn subsonic_powers(r: f64, k: f64) -> (f64, f64) {
+    let s = r.powf(1.0 / k);
+    (s * s, r * s)
+}
+
+/// Ψ(r, k), bit-identical to [`psi`], with the power r^(1/k) when its subsonic branch computed
+/// it (`None` on the other branches). A caller that also needs r^((k−1)/k) = r/r^(1/k) — the
+/// turbine's expansion (P16) at the nozzle's own pressure ratio — takes it from there instead
+/// of computing a second power.
+pub fn psi_with_root(r: f64, gas: Gas) -> (f64, Option<f64>) {
+    let c = psi_constants(gas);
+    if r > c.r_c && r <= 1.0 - PSI_DELTA {
+        let k = gas.k;
+        let s = r.powf(1.0 / k);
+        let (a, b) = (s * s, r * s);
+        ((2.0 * k / (k - 1.0) * (a - b)).sqrt(), Some(s))
+    } else {
+        (psi(r, gas), None)
+    }
 }
 
 /// Mass flow through an orifice of effective area `mu_a` \[m²\] (P12, §1.6) [kg/s]:
@@ -112,6 +138,23 @@ pub fn orifice_flow(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> f6
     } else {
         -mu_a * p_out / root_rt * psi(p_in / p_out, gas)
     }
+}
+
+/// [`orifice_flow`] (the same value) with the power (P_out/P_in)^(1/k) of the flow function's
+/// subsonic branch in forward flow ([`psi_with_root`]); `None` on the other branches and in
+/// reverse flow.
+pub fn orifice_flow_with_root(
+    mu_a: f64,
+    p_in: f64,
+    t_in: f64,
+    p_out: f64,
+    gas: Gas,
+) -> (f64, Option<f64>) {
+    if p_in <= 0.0 || p_out <= 0.0 || t_in <= 0.0 || p_out > p_in {
+        return (orifice_flow(mu_a, p_in, t_in, p_out, gas), None);
+    }
+    let (psi, root) = psi_with_root(p_out / p_in, gas);
+    (mu_a * p_in / (gas.r * t_in).sqrt() * psi, root)
 }
 
 /// Partial derivatives [∂G/∂P_in, ∂G/∂T_in, ∂G/∂P_out] of [`orifice_flow`] (P12, §1.6), branch
@@ -176,6 +219,26 @@ mod tests {
         assert!(rel(EXHAUST.critical_ratio(), 0.5386014) < 1e-6);
         assert!(rel(AIR.cp(), 1004.675) < 1e-12);
         assert!(rel(EXHAUST.cp(), 1131.1176) < 1e-7);
+    }
+
+    /// The one-power form of the subsonic branch: r^(2/k) and r^((k+1)/k) from s = r^(1/k) are
+    /// within 4e-16 relative of the directly computed powers; [`psi_with_root`] gives Ψ bit for
+    /// bit and that s on the subsonic branch only.
+    #[test]
+    fn subsonic_branch_from_one_power() {
+        for gas in [AIR, EXHAUST] {
+            let k = gas.k;
+            for r in [0.55, 0.6, 0.75, 0.9, 0.99, 0.998] {
+                let (a, b) = subsonic_powers(r, k);
+                assert!(rel(a, r.powf(2.0 / k)) <= 4e-16 && rel(b, r.powf((k + 1.0) / k)) <= 4e-16);
+            }
+            for r in [0.3, 0.6, 0.9, 0.9995, 1.0] {
+                let (value, root) = psi_with_root(r, gas);
+                assert_eq!(value, psi(r, gas));
+                let subsonic = r > gas.critical_ratio() && r <= 1.0 - PSI_DELTA;
+                assert_eq!(root, subsonic.then(|| r.powf(1.0 / k)));
+            }
+        }
     }
 
     /// Ψ is continuous at both branch points (the stiff solvers rely on it).

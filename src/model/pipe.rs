@@ -7,7 +7,7 @@
 
 use std::f64::consts::PI;
 
-use crate::model::friction::friction_product;
+use crate::model::friction::{friction_product, Wall};
 use crate::model::gas::{AIR, MU_AIR};
 use crate::model::injector::last_node_pressure;
 use crate::params::AirDistribution;
@@ -24,18 +24,22 @@ pub fn segment_length(air: &AirDistribution) -> f64 {
 
 /// Friction term of the segment momentum balance, f Q|Q| R_a T_s/(2 d_p A) [Pa kg/s²·m⁻¹·Pa]: the
 /// momentum rate is (A/Δx)(P_j − P_{j+1}) − this/P̄_j (§1.8.4). Multiplied by 2Δx/A it is the
-/// drop of P² over one segment at steady state (§1.8.5).
-pub fn segment_friction_drop(air: &AirDistribution, t_s: f64, q: f64) -> f64 {
+/// drop of P² over one segment at steady state (§1.8.5). `wall` is the pipe's ([`pipe_wall`]).
+pub fn segment_friction_drop(air: &AirDistribution, wall: &Wall, t_s: f64, q: f64) -> f64 {
     let a = flow_area(air);
-    friction_product(q, air.diameter, air.roughness, MU_AIR) * AIR.r * t_s
-        / (2.0 * air.diameter * a)
+    friction_product(q, air.diameter, wall, MU_AIR) * AIR.r * t_s / (2.0 * air.diameter * a)
+}
+
+/// The pipe's wall for its friction factor, ε/d of the air distribution (§1.8.6).
+pub fn pipe_wall(air: &AirDistribution) -> Wall {
+    Wall::of_pipe(air.roughness, air.diameter)
 }
 
 /// Steady inlet pressure P_1 from the outlet node pressure P_N at steady mass flow G (§1.8.5):
 /// P_1² − P_N² = f L_p R_a T_s G²/(d_p A²), exact for any N and for the continuous PDE.
 pub fn steady_inlet_pressure(air: &AirDistribution, t_s: f64, p_n: f64, g: f64) -> f64 {
     let a = flow_area(air);
-    let drop_sq = 2.0 * air.length / a * segment_friction_drop(air, t_s, g);
+    let drop_sq = 2.0 * air.length / a * segment_friction_drop(air, &pipe_wall(air), t_s, g);
     (p_n * p_n + drop_sq).max(0.0).sqrt()
 }
 
@@ -64,6 +68,7 @@ pub fn mol_rates(
     let a = flow_area(air);
     let dx = segment_length(air);
     let cap = AIR.r * t_s / a;
+    let wall = pipe_wall(air);
     dp[0] = cap / (0.5 * dx) * (g_bp - q[0]);
     for i in 1..m {
         dp[i] = cap / dx * (q[i - 1] - q[i]);
@@ -72,7 +77,7 @@ pub fn mol_rates(
     for j in 0..m {
         let p_next = if j + 1 < m { p[j + 1] } else { p_n };
         let p_mean = 0.5 * (p[j] + p_next);
-        dq[j] = a / dx * (p[j] - p_next) - segment_friction_drop(air, t_s, q[j]) / p_mean;
+        dq[j] = a / dx * (p[j] - p_next) - segment_friction_drop(air, &wall, t_s, q[j]) / p_mean;
     }
 }
 
@@ -93,7 +98,7 @@ mod tests {
         let p_out: f64 = 101325.0 + 1025.0 * 9.80665 * 13.0;
         let re = reynolds(g, a.diameter, MU_AIR);
         assert!((re / 6.35080e5 - 1.0).abs() < 1e-5);
-        let f = darcy_friction(re, a.roughness / a.diameter);
+        let f = darcy_friction(re, &pipe_wall(&a));
         assert!((f / 0.01479626 - 1.0).abs() < 1e-6);
         assert!((p_out - 231998.61).abs() < 0.01);
         assert!((injector_drop(&a, p_out, t_s, g) - 7296.02).abs() < 0.01);
@@ -113,8 +118,8 @@ mod tests {
             let p_out = 231998.61;
             let p_n = last_node_pressure(&a, p_out, t_s, g);
             let m = nodes - 1;
-            let drop_seg =
-                2.0 * segment_length(&a) / flow_area(&a) * segment_friction_drop(&a, t_s, g);
+            let drop_seg = 2.0 * segment_length(&a) / flow_area(&a)
+                * segment_friction_drop(&a, &pipe_wall(&a), t_s, g);
             let p: Vec<f64> = (0..m)
                 .map(|i| (p_n * p_n + drop_seg * (m - i) as f64).sqrt())
                 .collect();

@@ -240,8 +240,7 @@ impl<'a> Ship<'a> {
         let env = &self.plant.env;
         let g_a = engine::cylinder_air_flow(e, p_s, p_exh);
         let cyl = engine::cylinders(e, n, f_p, g_a);
-        let g_exh = engine::turbine_flow(e, env, p_exh, t_exh);
-        let w_t = engine::turbine_power(e, env, p_exh, t_exh, g_exh);
+        let (g_exh, w_t) = engine::turbine(e, env, p_exh, t_exh);
         (g_a, cyl, g_exh, w_t)
     }
 

@@ -1,4 +1,5 @@
-//! Bracketed scalar root finding (Brent's method), for the propeller–hull balance (§1.12 step 1).
+//! Bracketed scalar root finding (Brent's method), for the propeller–hull balance (§1.12 step 1),
+//! and the stopping test of the model's scalar Newton iterations.
 
 /// Why a bracketed solve failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -116,9 +117,65 @@ pub fn brent<F: FnMut(f64) -> f64>(
     Err(BracketError::MaxIterations(MAX_ITER))
 }
 
+/// Whether a scalar Newton iteration has converged to `rtol` after `step` led to the iterate
+/// `x`, given the step before it (`None` at the first). Either the step itself is within
+/// `rtol` |x| (the plain test, which bounds the error before the step), or the iteration is
+/// plainly in its quadratic regime — |step| ≤ 1e-4 |x| and at most a hundredth of the step
+/// before — and the next step that quadratic convergence predicts, K step² with
+/// K = |step|/|previous|², is within `rtol` |x|: the error left after this step is then within
+/// the tolerance, and the iteration that would only confirm it is saved. (The root is simple in
+/// every use, f′ ≠ 0, so Newton converges quadratically near it.)
+pub fn newton_converged(step: f64, previous: Option<f64>, x: f64, rtol: f64) -> bool {
+    let (size, scale) = (step.abs(), x.abs());
+    if size <= rtol * scale {
+        return true;
+    }
+    match previous {
+        Some(before) if size <= 1e-4 * scale && size <= 1e-2 * before.abs() => {
+            let ratio = size / before.abs();
+            ratio * ratio * size <= rtol * scale
+        }
+        _ => false,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The stopping test. Newton on x² = 2 from 1.5 takes the steps 8.3e-2, 2.5e-3, 2.1e-6,
+    /// 1.6e-12, 1.6e-16 (hand computed). At rtol 1e-10 the prediction after the third step,
+    /// (2.1e-6/2.5e-3)² 2.1e-6 ≈ 1.6e-12, is within the tolerance: it stops there, with the
+    /// error 1.6e-12 that was predicted, one step before the plain test. At rtol 1e-13 it stops
+    /// after the fourth with x = √2 to the last place, one step before the plain test. The
+    /// prediction is not used at the first step, outside the quadratic regime, or for a linear
+    /// convergence.
+    #[test]
+    fn newton_stopping_test() {
+        assert!(newton_converged(1e-14, None, 1.0, 1e-13));
+        assert!(!newton_converged(1e-9, None, 1.0, 1e-13));
+        assert!(!newton_converged(1e-7, Some(2e-7), 1.0, 1e-13));
+        assert!(!newton_converged(1e-3, Some(1.0), 1.0, 1e-13));
+        let newton = |rtol: f64| {
+            let (mut x, mut previous, mut iterations) = (1.5_f64, None, 0);
+            loop {
+                let step = (x * x - 2.0) / (2.0 * x);
+                x -= step;
+                iterations += 1;
+                if newton_converged(step, previous, x, rtol) {
+                    return (x, iterations);
+                }
+                previous = Some(step);
+            }
+        };
+        let root = std::f64::consts::SQRT_2;
+        let (x, iterations) = newton(1e-10);
+        assert_eq!(iterations, 3);
+        assert!((x - root).abs() <= 1e-10 * root && (x - root).abs() > 1e-12);
+        let (x, iterations) = newton(1e-13);
+        assert_eq!(iterations, 4);
+        assert!((x - root).abs() <= f64::EPSILON * root);
+    }
 
     #[test]
     fn finds_known_roots() {

@@ -211,8 +211,7 @@ fn steady_gas(
     let g_a = engine::cylinder_air_flow(e, x.p_s, x.p_exh);
     let cyl = engine::cylinders(e, n, x.f_p, g_a);
     let t_exh = cyl.t_eo;
-    let g_exh = engine::turbine_flow(e, env, x.p_exh, t_exh);
-    let w_t = engine::turbine_power(e, env, x.p_exh, t_exh, g_exh);
+    let (g_exh, w_t) = engine::turbine(e, env, x.p_exh, t_exh);
     let state = CoreState {
         n,
         v_s,
@@ -765,7 +764,7 @@ pub fn solve_pair(
 
 #[cfg(test)]
 mod tests {
-    use super::point::numeric_fields;
+    use super::point::{all_finite, non_finite_fields, numeric_fields};
     use super::*;
     use crate::units::kn_to_mps;
 
@@ -887,5 +886,27 @@ mod tests {
         serialised.sort_unstable();
         listed.sort_unstable();
         assert_eq!(serialised, listed);
+        // The fast check of every point agrees with the named list: the first field, the last
+        // before u_v and the last are each caught by name (u_v "∞" is not an error).
+        assert!(all_finite(&p) && non_finite_fields(&p).is_empty());
+        for (name, bad) in [
+            ("beta", f64::NAN),
+            ("P_bp", f64::NEG_INFINITY),
+            ("P_ref", f64::INFINITY),
+        ] {
+            let mut q = p.clone();
+            match name {
+                "beta" => q.beta = bad,
+                "P_bp" => q.P_bp = bad,
+                _ => q.P_ref = bad,
+            }
+            assert!(!all_finite(&q));
+            assert_eq!(non_finite_fields(&q), [name]);
+        }
+        let open = SteadyPoint {
+            u_v: None,
+            ..p.clone()
+        };
+        assert!(all_finite(&open));
     }
 }

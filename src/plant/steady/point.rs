@@ -66,6 +66,12 @@ macro_rules! steady_point {
                 ("u_v", p.u_v.unwrap_or(0.0)),
             ]
         }
+
+        /// Whether every numeric §4.1 field of a point is finite: the check of every solved
+        /// point, without building the named list of [`numeric_fields`].
+        pub(super) fn all_finite(p: &SteadyPoint) -> bool {
+            $(p.$f.is_finite() &&)* $(p.$g.is_finite() &&)* p.u_v.unwrap_or(0.0).is_finite()
+        }
     };
 }
 
@@ -227,6 +233,9 @@ fn serialize_law<S: serde::Serializer>(law: &AssistLaw, s: S) -> Result<S::Ok, S
 
 /// Names of the numeric §4.1 fields of `p` that are NaN or infinite (`u_v` may be "∞": `None`).
 pub(super) fn non_finite_fields(p: &SteadyPoint) -> Vec<String> {
+    if all_finite(p) {
+        return Vec::new();
+    }
     numeric_fields(p)
         .iter()
         .filter(|(_, v)| !v.is_finite())
