@@ -69,7 +69,7 @@ fn hybrid_saves_at_least_the_better_single_source() {
     // saturated at its rating and saves the same; 1/1024 of the study's range below it (at least
     // the tie-break bisection's last step) saves less.
     let saved = |flow: f64| {
-        let mut d = hybrid.best.design.clone();
+        let mut d = hybrid.best.design;
         d.blower_flow_frac = flow;
         let e = evaluate(&s.plant, &p, &d, s.optimiser.policy);
         totals(&e, s.fuel.carbon_factor).fuel_saved_t

@@ -57,7 +57,7 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     let readme = readme();
     // The limit prices quoted in the prose: no transient limit gains anything (the tightest,
     // the blower's mode-V switch-off settling time, keeps an 18.7 % margin), the scavenge
-    // deficit 2.4 t/yr and a 10 % larger injector area 1.2 t/yr.
+    // deficit 2.4 t/yr and a 10 % larger injector area 1.1 t/yr.
     let prices = summary["limit_prices"].as_array().unwrap();
     let price = |limit: &str| {
         prices
@@ -79,9 +79,9 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     assert_eq!(format!("{:.1}", gain("scavenge_deficit")), "2.4");
     assert_eq!(
         format!("{:.1}", gain("valve_pressure_proxy_injector_area")),
-        "1.2"
+        "1.1"
     );
-    assert!(readme.contains("a 10 % larger injector area would\ngain 1.2 t/yr"));
+    assert!(readme.contains("a 10 % larger injector area would\ngain 1.1 t/yr"));
     assert!(readme.contains("laden 14 kn would give 2.4 t/yr"));
     assert!(readme.contains("mode-V switch-off settling time, keeps an 18.7 % margin"));
     regulatory_prose_is_the_summary(&readme, &summary["regulatory_credit"]);

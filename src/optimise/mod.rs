@@ -321,10 +321,9 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
         if let Some(k) = map.free.iter().position(|&i| i == 0) {
             x[k] = smallest_where(&x, k, good);
         }
-        // Blower flow: the smallest set point with the same objective (to 1e-12 relative). Above
-        // the flow its rating can deliver the blower is saturated (MODEL.md §7.2): the set point
-        // then changes nothing and costs nothing, so where on that plateau a search stopped was
-        // chance, and a designer states the flow the blower delivers.
+        // Blower flow: the smallest set point with the same objective (1e-12 relative). Above what
+        // its rating delivers the blower is saturated (MODEL.md §7.2) and the set point changes
+        // nothing and costs nothing: where on that plateau a search stopped was chance.
         let flow = |i: &usize| VARIABLES[*i].key == "blower_flow_frac";
         if let (Some(k), Some(v)) = (map.free.iter().position(flow), value_at(obj, &x)) {
             let same = |y: &[f64]| value_at(obj, y).is_some_and(|w| w >= v - 1e-12 * v.abs());
