@@ -91,7 +91,7 @@ fn hybrid_saves_at_least_the_better_single_source() {
 /// stated tolerances and Ψ and the turbine share one power (each point's figures move by about
 /// 1e-12 relative, MODEL.md §5 asks 1e-6), it is compared to 1e-10 relative, the per-point
 /// change summed over a profile with margin; the search's path, its evaluation counts, is
-/// unchanged.
+/// unchanged. Bit for bit it equals the study that names the bleed as its only supply.
 #[test]
 fn study_without_air_supply_is_bleed_only_as_before() {
     let line = "air_supply = { start = \"bleed\", choices = [\"bleed\", \"blower\", \"hybrid\"] }";
@@ -110,4 +110,14 @@ fn study_without_air_supply_is_bleed_only_as_before() {
     assert_eq!(format!("{:.1}", o.best.fuel_saved_t), "100.0");
     let evals: Vec<usize> = o.searches.iter().map(|s| s.evaluations).collect();
     assert_eq!(evals, vec![1178, 790]);
+    // Bit for bit, today: the study without the line is the study that names the bleed as its
+    // only supply.
+    let only = "air_supply = { start = \"bleed\", choices = [\"bleed\"] }";
+    let named = shipped_study_with(&[(line, only)]);
+    let o_named = optimise(&named, &sample_profile(&named), &|_| {}).unwrap();
+    assert_eq!(
+        o_named.best.net_saving.to_bits(),
+        o.best.net_saving.to_bits()
+    );
+    assert_eq!(o_named.best.design, o.best.design);
 }

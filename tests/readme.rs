@@ -82,6 +82,11 @@ fn the_quoted_optimum_is_what_optimise_prints() {
         "1.1"
     );
     assert!(readme.contains("a 10 % larger injector area would\ngain 1.1 t/yr"));
+    // A price is good to the capital tie-break's tolerance of the optimum's saving.
+    let tie = airlube::optimise::TIE_TOLERANCE * summary["fuel_saved_t_per_yr"].as_f64().unwrap();
+    assert_eq!(format!("{tie:.2}"), "0.08");
+    assert!(readme.contains("the capital tie-break's 0.05 % of the saving, 0.08 t/yr here"));
+    assert_eq!(airlube::optimise::TIE_TOLERANCE, 5e-4);
     assert!(readme.contains("laden 14 kn would give 2.4 t/yr"));
     assert!(readme.contains("mode-V switch-off settling time, keeps an 18.7 % margin"));
     regulatory_prose_is_the_summary(&readme, &summary["regulatory_credit"]);

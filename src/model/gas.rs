@@ -50,8 +50,7 @@ pub fn psi_with_slope(r: f64, gas: Gas) -> (f64, f64) {
     if r <= c.r_c {
         (c.choked, 0.0)
     } else if r <= 1.0 - PSI_DELTA {
-        let (a, b) = subsonic_powers(r, k);
-        let value = (2.0 * k / (k - 1.0) * (a - b)).sqrt();
+        let (value, a, b) = subsonic_from_root(r, r.powf(1.0 / k), k);
         let slope = k / (k - 1.0) * (2.0 / k * a - (k + 1.0) / k * b) / (r * value);
         (value, slope)
     } else if r < 1.0 {
@@ -96,17 +95,16 @@ fn psi_constants(gas: Gas) -> PsiConstants {
 }
 
 fn subsonic_psi(r: f64, k: f64) -> f64 {
-    let (a, b) = subsonic_powers(r, k);
-    (2.0 * k / (k - 1.0) * (a - b)).sqrt()
+    subsonic_from_root(r, r.powf(1.0 / k), k).0
 }
 
-/// The two powers of the subsonic branch, (r^(2/k), r^((k+1)/k)), from one power s = r^(1/k):
-/// s² and r s. One `powf` instead of two (most of an orifice flow's cost); each power is within a
-/// few units in the last place of the directly computed one.
+/// The subsonic branch from its one power s = r^(1/k): (Ψ, r^(2/k), r^((k+1)/k)) with the two
+/// powers as s² and r s. One `powf` instead of two (most of an orifice flow's cost); each power
+/// is within a few units in the last place of the directly computed one.
 #[inline]
-fn subsonic_powers(r: f64, k: f64) -> (f64, f64) {
-    let s = r.powf(1.0 / k);
-    (s * s, r * s)
+fn subsonic_from_root(r: f64, s: f64, k: f64) -> (f64, f64, f64) {
+    let (a, b) = (s * s, r * s);
+    ((2.0 * k / (k - 1.0) * (a - b)).sqrt(), a, b)
 }
 
 /// Ψ(r, k), bit-identical to [`psi`], with the power r^(1/k) when its subsonic branch computed
@@ -116,10 +114,8 @@ fn subsonic_powers(r: f64, k: f64) -> (f64, f64) {
 pub fn psi_with_root(r: f64, gas: Gas) -> (f64, Option<f64>) {
     let c = psi_constants(gas);
     if r > c.r_c && r <= 1.0 - PSI_DELTA {
-        let k = gas.k;
-        let s = r.powf(1.0 / k);
-        let (a, b) = (s * s, r * s);
-        ((2.0 * k / (k - 1.0) * (a - b)).sqrt(), Some(s))
+        let s = r.powf(1.0 / gas.k);
+        (subsonic_from_root(r, s, gas.k).0, Some(s))
     } else {
         (psi(r, gas), None)
     }
@@ -229,7 +225,7 @@ mod tests {
         for gas in [AIR, EXHAUST] {
             let k = gas.k;
             for r in [0.55, 0.6, 0.75, 0.9, 0.99, 0.998] {
-                let (a, b) = subsonic_powers(r, k);
+                let (_, a, b) = subsonic_from_root(r, r.powf(1.0 / k), k);
                 assert!(rel(a, r.powf(2.0 / k)) <= 4e-16 && rel(b, r.powf((k + 1.0) / k)) <= 4e-16);
             }
             for r in [0.3, 0.6, 0.9, 0.9995, 1.0] {

@@ -211,11 +211,7 @@ pub fn json_text<T: serde::Serialize + ?Sized>(
     path: &Path,
     value: &T,
 ) -> Result<String, OutputError> {
-    check_finite(path, value)?;
-    serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
-        path: path.to_path_buf(),
-        source,
-    })
+    checked_json(path, value, serde_json::to_string_pretty)
 }
 
 /// `value` as compact JSON on one line (no newline) for the output `path` (a file, or a name
@@ -224,8 +220,17 @@ pub fn json_line<T: serde::Serialize + ?Sized>(
     path: &Path,
     value: &T,
 ) -> Result<String, OutputError> {
+    checked_json(path, value, serde_json::to_string)
+}
+
+/// `value` written by `write` (pretty or compact) after the finiteness check of [`json_text`].
+fn checked_json<T: serde::Serialize + ?Sized>(
+    path: &Path,
+    value: &T,
+    write: fn(&T) -> serde_json::Result<String>,
+) -> Result<String, OutputError> {
     check_finite(path, value)?;
-    serde_json::to_string(value).map_err(|source| OutputError::Json {
+    write(value).map_err(|source| OutputError::Json {
         path: path.to_path_buf(),
         source,
     })
