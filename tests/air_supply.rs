@@ -65,9 +65,11 @@ fn hybrid_saves_at_least_the_better_single_source() {
     // The blower's bins are the slow-steaming bins the bleed cannot serve: the blower runs the
     // ALS for more hours than the bleed.
     assert!(blower.best.als_on_hours > bleed.best.als_on_hours);
-    // The hybrid's blower flow is the smallest set point with its saving: above it the blower is
-    // saturated at its rating and saves the same; 1/1024 of the study's range below it (at least
-    // the tie-break bisection's last step) saves less.
+    // The hybrid's blower flow is the smallest set point of the tie-break's lattice (1/1024 of the
+    // study's range) with its saving: above it the blower is saturated at its rating and saves
+    // the same to the tie-break's 1e-12 relative (the blower's operating point at its rating is
+    // solved from the set point, so its last bits may follow it); one lattice step below saves
+    // less.
     let saved = |flow: f64| {
         let mut d = hybrid.best.design;
         d.blower_flow_frac = flow;
@@ -79,14 +81,17 @@ fn hybrid_saves_at_least_the_better_single_source() {
         s.design.blower_flow.max - s.design.blower_flow.min,
     );
     assert_eq!(saved(flow), hybrid.best.fuel_saved_t);
-    assert_eq!(saved(flow + 0.05 * range), saved(flow));
+    let above = saved(flow + 0.05 * range);
+    assert!((above - saved(flow)).abs() <= 1e-12 * above, "{above} vs {}", saved(flow));
     assert!(saved(flow - range / 1024.0) < saved(flow));
 }
 
 /// Without `air_supply` in `[design]` the study searches the bleed only, as before the supplies
 /// were compared (the requirement): the net saving 0.029670758732223246 (2.967 % =
 /// 100.0 t/yr, the README's bleed-only figure) and 1178 + 790 designs evaluated by the droop and
-/// astatic searches, as the bleed-only optimisation printed them before the comparison existed.
+/// astatic searches, as the bleed-only optimisation printed them before the comparison existed,
+/// plus the one lattice point the capital tie-break now probes above the droop search's pipe
+/// (1179).
 /// The saving was equal bit for bit then; since the plant's scalar iterations stop at their
 /// stated tolerances and Ψ and the turbine share one power (each point's figures move by about
 /// 1e-12 relative, MODEL.md §5 asks 1e-6), it is compared to 1e-10 relative, the per-point
@@ -109,7 +114,7 @@ fn study_without_air_supply_is_bleed_only_as_before() {
     );
     assert_eq!(format!("{:.1}", o.best.fuel_saved_t), "100.0");
     let evals: Vec<usize> = o.searches.iter().map(|s| s.evaluations).collect();
-    assert_eq!(evals, vec![1178, 790]);
+    assert_eq!(evals, vec![1179, 790]);
     // Bit for bit, today: the study without the line is the study that names the bleed as its
     // only supply.
     let only = "air_supply = { start = \"bleed\", choices = [\"bleed\"] }";

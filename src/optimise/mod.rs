@@ -45,6 +45,7 @@ pub mod limit_prices;
 pub mod problem;
 pub mod robust;
 pub use airlube_numerics::search;
+mod tie_break;
 pub mod transient_check;
 
 use std::time::Instant;
@@ -63,6 +64,7 @@ use search::{
     Eval, HistoryEntry, MultiStartSettings, NmSettings, Objective, PsoSettings, SearchError,
     SearchSettings, SurrogateSettings,
 };
+use tie_break::smallest_where;
 
 /// Relative tolerance of the capital tie-break: designs whose annual saving is within this
 /// fraction (0.05 %) of the best are treated as equal, and the cheapest is reported.
@@ -360,27 +362,6 @@ fn cheapest_within(obj: &GatedObjective, threshold: f64) -> Option<DesignKpis> {
         .filter(|k| k.transient.as_ref().is_some_and(|t| t.passed))
         .collect();
     lowest_capital(&passed, threshold, goal).cloned()
-}
-
-/// The smallest unit coordinate `x[k]` in [0, x[k]] at which `good` holds (`good(x)` holds): 0 if
-/// it holds there, else the upper end of a bisection of [`PIPE_BISECTIONS`] steps (range/2¹⁰),
-/// which holds by construction.
-fn smallest_where(x: &[f64], k: usize, good: impl Fn(&[f64]) -> bool) -> f64 {
-    let mut y = x.to_vec();
-    y[k] = 0.0;
-    if good(&y) {
-        return 0.0;
-    }
-    let (mut lo, mut hi) = (0.0, x[k]);
-    for _ in 0..PIPE_BISECTIONS {
-        y[k] = 0.5 * (lo + hi);
-        if good(&y) {
-            hi = y[k];
-        } else {
-            lo = y[k];
-        }
-    }
-    hi
 }
 
 /// The local search of the control co-design: one compass search from `r`'s best with the
