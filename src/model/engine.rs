@@ -39,36 +39,61 @@ pub fn compressor_outlet_pressure(e: &Engine, p_s: f64, g_c: f64) -> f64 {
     p_s + cooler_loss(e) * g_c * g_c
 }
 
+/// Exponent x = (k_a − 1)/k_a of the compressor's pressure ratio in P14.
+const COMPRESSOR_EXPONENT: f64 = (AIR.k - 1.0) / AIR.k;
+
+/// Terms of the binomial series of (1 + ε)^x in [`compressor_flow`].
+const SERIES_TERMS: usize = 10;
+
+/// Largest |ε| for which [`compressor_flow`] takes (1 + ε)^x from its series: the first term
+/// left out, |C(x, 10)| ε^10 < 0.02 × 0.02^10 ≈ 2e-19, is far below rounding (1.1e-16).
+const SERIES_EPS: f64 = 0.02;
+
+/// Binomial coefficients C(x, j) = x (x − 1) ⋯ (x − j + 1)/j!, j = 0..[`SERIES_TERMS`].
+const fn binomial_coefficients(x: f64) -> [f64; SERIES_TERMS] {
+    let mut c = [1.0; SERIES_TERMS];
+    let mut j = 1;
+    while j < SERIES_TERMS {
+        c[j] = c[j - 1] * (x - (j - 1) as f64) / j as f64;
+        j += 1;
+    }
+    c
+}
+
+/// C(x, j) of [`COMPRESSOR_EXPONENT`], computed at compile time.
+const BINOMIAL: [f64; SERIES_TERMS] = binomial_coefficients(COMPRESSOR_EXPONENT);
+
+/// (1 + ε)^x, x = (k_a − 1)/k_a, by its binomial series Σ C(x, j) ε^j (Horner) for
+/// |ε| ≤ [`SERIES_EPS`]: within two units in the last place of the power (tested).
+fn power_near_one(eps: f64) -> f64 {
+    BINOMIAL.iter().rev().fold(0.0, |acc, &c| acc * eps + c)
+}
+
 /// Compressor flow G_c from its power W_c and the receiver pressure P_s (P14, §1.7.5): the root of
 /// η_ic W_c = G_c c_pa T_a [((P_s + ζ G_c²)/P_a)^((k−1)/k) − 1], by Newton to 1e-12 relative. The
 /// right side is strictly increasing in G_c, so the root is unique; W_c ≤ 0 gives G_c = 0.
 ///
-/// The start is the root without the cooler loss (ζ = 0), an upper bound. The first step needs no
-/// power of its own: with π₀ = P_s/P_a and π = π₀(1 + ε), ε = ζ G²/P_s (about 1 % at MCR),
-/// π^x = π₀^x (1 + ε)^x takes (1 + ε)^x from its cubic Taylor polynomial (error below
-/// 0.04 ε⁴ for |ε| ≤ 0.05; a larger ε takes the power). That step only steers the iteration:
-/// every later step, and so the root, uses the power itself.
+/// The start is the root without the cooler loss (ζ = 0), an upper bound. One power per solve:
+/// with π₀ = P_s/P_a and π = π₀(1 + ε), ε = ζ G²/P_s (about 1 % at MCR), every iteration takes
+/// π^x = π₀^x (1 + ε)^x with (1 + ε)^x from its binomial series (`power_near_one`, to
+/// rounding); an ε beyond 2 % (a cooler loss far above the study's) takes the power itself.
 pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64 {
     if w_c <= 0.0 {
         return 0.0;
     }
     let cp = AIR.cp();
-    let x = (AIR.k - 1.0) / AIR.k;
+    let x = COMPRESSOR_EXPONENT;
     let zeta = cooler_loss(e);
     let lhs = e.eta_ic * w_c;
     let pr_0 = (p_s.max(env.p_a * (1.0 + 1e-9))) / env.p_a;
     let pr_0_x = pr_0.powf(x);
     let mut g = lhs / (cp * env.t_a * (pr_0_x - 1.0));
     let mut previous = None;
-    for iteration in 0..60 {
+    for _ in 0..60 {
         let pr = (p_s + zeta * g * g) / env.p_a;
         let eps = pr / pr_0 - 1.0;
-        // One power per iteration, none at the first: π^(x−1) = π^x/π enters only the slope,
-        // which steers the iteration and not its root.
-        let pr_x = if iteration == 0 && eps.abs() <= 0.05 {
-            let taylor =
-                1.0 + eps * x * (1.0 + eps * (x - 1.0) / 2.0 * (1.0 + eps * (x - 2.0) / 3.0));
-            pr_0_x * taylor
+        let pr_x = if eps.abs() <= SERIES_EPS {
+            pr_0_x * power_near_one(eps)
         } else {
             pr.powf(x)
         };
@@ -132,6 +157,29 @@ pub fn exhaust_pressure(e: &Engine, m_er: f64, t_exh: f64) -> f64 {
 /// Exhaust receiver gas mass at pressure and temperature, m_er = P_exh V_er/(R_e T_exh) \[kg\].
 pub fn exhaust_mass(e: &Engine, p_exh: f64, t_exh: f64) -> f64 {
     p_exh * e.v_er / (EXHAUST.r * t_exh)
+}
+
+/// [`exhaust_mass`] chosen so that [`exhaust_pressure`] gives `p_exh` back exactly: the mass
+/// itself, or the float next to it when the mass rounds to a pressure one unit off (P11). The
+/// steady balance takes P_exh as its unknown and the core sees it through m_er; with this mass
+/// both see the same pressure. A pressure that no float mass reproduces (possible where the
+/// masses are coarser than the pressures) keeps the nearest mass.
+pub fn exhaust_mass_exact(e: &Engine, p_exh: f64, t_exh: f64) -> f64 {
+    let m = exhaust_mass(e, p_exh, t_exh);
+    let p = exhaust_pressure(e, m, t_exh);
+    if p == p_exh {
+        return m;
+    }
+    let next = if p < p_exh {
+        m.next_up()
+    } else {
+        m.next_down()
+    };
+    if exhaust_pressure(e, next, t_exh) == p_exh {
+        next
+    } else {
+        m
+    }
 }
 
 /// Turbine flow G_exh = orifice(μA_T; P_exh, T_exh → P_a) [kg/s] (single nozzle, §1.7.7).
@@ -446,6 +494,43 @@ mod tests {
                         "ζ×{loss} W_c {w_c} P_s {p_s}: {g} vs {hi}"
                     );
                 }
+            }
+        }
+    }
+
+    /// The binomial series of (1 + ε)^x equals the power to two units in the last place over
+    /// the whole range where the compressor uses it, |ε| ≤ 2 % (1 + ε is exact for these ε,
+    /// multiples of 2^-20, so the comparison sees the series' own error alone).
+    #[test]
+    fn binomial_series_is_the_power() {
+        let x = (AIR.k - 1.0) / AIR.k;
+        for i in -20_971..=20_971 {
+            let eps = f64::from(i) / f64::from(1 << 20);
+            let want = (1.0 + eps).powf(x);
+            let got = power_near_one(eps);
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want,
+                "ε = {eps}: {got} vs {want}"
+            );
+        }
+    }
+
+    /// The exact-round-trip mass gives its pressure back bit for bit whenever the ideal-gas mass
+    /// or a float next to it does (every pressure of a dense grid over the engine's range, three
+    /// temperatures), and is within one unit in the last place of the ideal-gas mass.
+    #[test]
+    fn exhaust_mass_round_trips() {
+        let e = plant().engine;
+        for i in 0..20_000 {
+            let p = 1.0e5 + 17.3 * f64::from(i);
+            for t in [520.0, 610.7, 733.3] {
+                let m = exhaust_mass_exact(&e, p, t);
+                let plain = exhaust_mass(&e, p, t);
+                assert!((m - plain).abs() <= f64::EPSILON * plain, "P {p} T {t}");
+                let reachable = [plain.next_down(), plain, plain.next_up()]
+                    .iter()
+                    .any(|&c| exhaust_pressure(&e, c, t) == p);
+                assert_eq!(exhaust_pressure(&e, m, t) == p, reachable, "P {p} T {t}");
             }
         }
     }

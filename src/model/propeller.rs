@@ -11,6 +11,8 @@
 
 use std::sync::OnceLock;
 
+use crate::solve::scalar::newton_converged;
+
 pub use crate::params::ship::{EAR_RANGE, PD_RANGE, Z_RANGE};
 
 /// Number of coefficients of the collapsed polynomials in J: the table's largest exponent of J
@@ -298,6 +300,53 @@ impl BSeries {
     pub fn j_zero_thrust(&self) -> f64 {
         self.j0
     }
+
+    /// The advance ratio J ∈ (0, J₀] at which the thrust coefficient meets the thrust loading
+    /// `tau` τ = K_T/J² = T_p/(ρ_w D_p² V_a²) (P20 with n = V_a/(J D_p)): the propeller's
+    /// operating point for a given thrust at a given advance speed. `None` for τ not finite
+    /// and positive.
+    ///
+    /// g(J) = K_T(J) − τ J² falls from K_T(0) > 0 to −τ J₀² < 0 on [0, J₀], so a root is
+    /// bracketed; Newton with the closed-form slope, bisecting whenever a step would leave the
+    /// bracket, to 1e-15 relative ([`newton_converged`]). The start is the root of the quadratic
+    /// part, a₀ + a₁ J + (a₂ − τ) J² = 0, which the small cubic term moves little.
+    pub fn advance_ratio_at_loading(&self, tau: f64) -> Option<f64> {
+        if !(tau.is_finite() && tau > 0.0) {
+            return None;
+        }
+        let [a0, a1, a2, _] = self.kt;
+        let disc = a1 * a1 - 4.0 * (a2 - tau) * a0;
+        let quadratic = 2.0 * a0 / (disc.sqrt() - a1);
+        let (mut lo, mut hi) = (0.0, self.j0);
+        let mut j = if quadratic > lo && quadratic < hi {
+            quadratic
+        } else {
+            0.5 * hi
+        };
+        let mut previous = None;
+        for _ in 0..BISECTION_STEPS {
+            let f = poly(&self.kt, j) - tau * j * j;
+            if f == 0.0 {
+                break;
+            }
+            if f > 0.0 {
+                lo = j;
+            } else {
+                hi = j;
+            }
+            let newton = j - f / (poly_derivative(&self.kt, j) - 2.0 * tau * j);
+            let inside = newton > lo && newton < hi;
+            let next = if inside { newton } else { 0.5 * (lo + hi) };
+            let step = next - j;
+            j = next;
+            if (inside && newton_converged(step, previous, j, 1e-15)) || hi - lo <= f64::EPSILON * j
+            {
+                break;
+            }
+            previous = inside.then_some(step);
+        }
+        Some(j)
+    }
 }
 
 /// The first zero of the thrust cubic `kt` on (0, 2.5] (P20): scan and bisection, see
@@ -524,6 +573,41 @@ mod tests {
                     assert!(p.kq(0.0) > 0.0 && p.kq(j0) > 0.0, "K_Q sign for {p:?}");
                 }
             }
+        }
+    }
+
+    /// The advance ratio at a thrust loading is the root of K_T(J) = τ J² to 2e-15 relative,
+    /// against a 200-step bisection of the same equation on [0, J₀] (an independent solve),
+    /// over the propellers of the validity range's corners and centre and loadings from a
+    /// lightly loaded screw (τ = 0.05) to a heavily loaded one (τ = 20); no loading for τ ≤ 0
+    /// or not finite.
+    #[test]
+    fn advance_ratio_at_loading_is_the_root() {
+        let corners = |(lo, hi): (f64, f64)| [lo, 0.5 * (lo + hi), hi];
+        for z in corners(Z_RANGE) {
+            for ear in corners(EAR_RANGE) {
+                for pd in corners(PD_RANGE) {
+                    let p = BSeries::new(z, ear, pd).unwrap();
+                    for tau in [0.05, 0.2, 0.5, 1.0, 2.5, 7.0, 20.0] {
+                        let g = |j: f64| p.kt(j) - tau * j * j;
+                        let (mut lo, mut hi) = (0.0, p.j_zero_thrust());
+                        for _ in 0..200 {
+                            let mid = 0.5 * (lo + hi);
+                            if g(mid) > 0.0 {
+                                lo = mid
+                            } else {
+                                hi = mid
+                            }
+                        }
+                        let j = p.advance_ratio_at_loading(tau).unwrap();
+                        assert!((j - hi).abs() <= 2e-15 * hi, "{p:?} τ = {tau}: {j} vs {hi}");
+                    }
+                }
+            }
+        }
+        let p = b4_55();
+        for tau in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(p.advance_ratio_at_loading(tau), None, "τ = {tau}");
         }
     }
 

@@ -78,53 +78,86 @@ fn finite<const R: usize, const C: usize>(v: &SMatrix<f64, R, C>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// The Newton step −J⁻¹ r (Gaussian elimination with partial pivoting; an exactly zero pivot is a
-/// singular Jacobian).
-fn newton_step<const N: usize>(
-    mut jac: SMatrix<f64, N, N>,
-    r: &SVector<f64, N>,
-    iteration: usize,
-) -> Result<SVector<f64, N>, NewtonError> {
-    if !finite(&jac) {
-        return Err(NewtonError::NotFinite { iteration });
-    }
-    let mut b = -r;
-    for k in 0..N {
-        let p = (k..N)
-            .max_by(|&i, &j| jac[(i, k)].abs().total_cmp(&jac[(j, k)].abs()))
-            .unwrap_or(k);
-        if jac[(p, k)] == 0.0 {
-            return Err(NewtonError::Singular { iteration });
+/// A Jacobian factorised by Gaussian elimination with partial pivoting: the eliminated upper
+/// triangle, the multipliers below it (each where its step left it) and the row swaps, so that
+/// the same matrix can solve for a second right-hand side (the chord polish of [`solve`]).
+struct Factored<const N: usize> {
+    lu: SMatrix<f64, N, N>,
+    pivots: [usize; N],
+}
+
+impl<const N: usize> Factored<N> {
+    /// An empty factorisation, to be overwritten by [`Factored::factor`].
+    fn empty() -> Self {
+        Factored {
+            lu: SMatrix::zeros(),
+            pivots: [0; N],
         }
-        jac.swap_rows(k, p);
-        b.swap_rows(k, p);
-        for i in k + 1..N {
-            let f = jac[(i, k)] / jac[(k, k)];
-            for j in k + 1..N {
-                jac[(i, j)] -= f * jac[(k, j)];
+    }
+
+    /// Factorises `jac` in place of the factorisation held; an exactly zero pivot is a singular
+    /// Jacobian.
+    fn factor(&mut self, jac: SMatrix<f64, N, N>, iteration: usize) -> Result<(), NewtonError> {
+        if !finite(&jac) {
+            return Err(NewtonError::NotFinite { iteration });
+        }
+        self.lu = jac;
+        let (jac, pivots) = (&mut self.lu, &mut self.pivots);
+        for k in 0..N {
+            let p = (k..N)
+                .max_by(|&i, &j| jac[(i, k)].abs().total_cmp(&jac[(j, k)].abs()))
+                .unwrap_or(k);
+            if jac[(p, k)] == 0.0 {
+                return Err(NewtonError::Singular { iteration });
             }
-            b[i] -= f * b[k];
+            pivots[k] = p;
+            for j in k..N {
+                jac.swap((k, j), (p, j));
+            }
+            for i in k + 1..N {
+                let f = jac[(i, k)] / jac[(k, k)];
+                for j in k + 1..N {
+                    jac[(i, j)] -= f * jac[(k, j)];
+                }
+                jac[(i, k)] = f;
+            }
         }
+        Ok(())
     }
-    for k in (0..N).rev() {
-        let s: f64 = (k + 1..N).map(|j| jac[(k, j)] * b[j]).sum();
-        b[k] = (b[k] - s) / jac[(k, k)];
-    }
-    if finite(&b) {
-        Ok(b)
-    } else {
-        Err(NewtonError::Singular { iteration })
+
+    /// The Newton step −J⁻¹ r.
+    fn step(&self, r: &SVector<f64, N>, iteration: usize) -> Result<SVector<f64, N>, NewtonError> {
+        let lu = &self.lu;
+        let mut b = -r;
+        for k in 0..N {
+            b.swap_rows(k, self.pivots[k]);
+            for i in k + 1..N {
+                b[i] -= lu[(i, k)] * b[k];
+            }
+        }
+        for k in (0..N).rev() {
+            let s: f64 = (k + 1..N).map(|j| lu[(k, j)] * b[j]).sum();
+            b[k] = (b[k] - s) / lu[(k, k)];
+        }
+        if finite(&b) {
+            Ok(b)
+        } else {
+            Err(NewtonError::Singular { iteration })
+        }
     }
 }
 
 /// Solves r(x) = 0 from `x0`.
 ///
 /// `residual` returns r(x) and any by-products `A` of its evaluation; `jacobian` gets x and those
-/// by-products and returns ∂r/∂x; the solution holds the by-products at the root. Each iteration takes the Newton step and halves it (up to 30
-/// times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more Newton step is
-/// taken, unless max |r_i| ≤ `polish_above` already, and kept if it does not increase ‖r‖₂:
-/// Newton converges quadratically, so the returned root is then accurate to rounding rather than
-/// to `tol`, whatever the starting point.
+/// by-products and returns ∂r/∂x; the solution holds the by-products at the root. Each iteration
+/// takes the Newton step and halves it (up to 30 times) until ‖r‖₂ decreases (Armijo,
+/// c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
+/// already, and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the
+/// returned root is then accurate to rounding rather than to `tol`, whatever the starting point.
+/// That polishing step reuses the factorised Jacobian of the last iteration (a chord step) when
+/// the last iteration was a full step whose contraction predicts a residual far below rounding
+/// after it (see `polish_step`), and evaluates a fresh Jacobian otherwise.
 pub fn solve<const N: usize, A, R, J>(
     mut residual: R,
     mut jacobian: J,
@@ -141,11 +174,17 @@ where
     if !finite(&r) {
         return Err(NewtonError::NotFinite { iteration: 0 });
     }
+    // The factorisation of the last iteration's Jacobian, and max |r_i| before that iteration
+    // when it took the full step.
+    let mut factored = Factored::empty();
+    let mut full_from = None;
     for iteration in 0..opts.max_iter {
         let rmax = r.amax();
         if rmax <= opts.tol {
-            let polish =
-                (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, iteration));
+            let polish = (rmax > opts.polish_above).then(|| {
+                let last = (&mut factored, full_from);
+                polish_step(&mut jacobian, (&x, &r, &aux), last, opts, iteration)
+            });
             return Ok(polished(
                 &mut residual,
                 (x, r, aux),
@@ -154,7 +193,8 @@ where
                 evaluations,
             ));
         }
-        let step = newton_step(jacobian(&x, &aux), &r, iteration)?;
+        factored.factor(jacobian(&x, &aux), iteration)?;
+        let step = factored.step(&r, iteration)?;
         let norm0 = r.norm_squared();
         let mut lambda = 1.0;
         let mut accepted = false;
@@ -175,11 +215,14 @@ where
                 residual: rmax,
             });
         }
+        full_from = (lambda == 1.0).then_some(rmax);
     }
     let rmax = r.amax();
     if rmax <= opts.tol {
-        let polish =
-            (rmax > opts.polish_above).then(|| newton_step(jacobian(&x, &aux), &r, opts.max_iter));
+        let polish = (rmax > opts.polish_above).then(|| {
+            let last = (&mut factored, full_from);
+            polish_step(&mut jacobian, (&x, &r, &aux), last, opts, opts.max_iter)
+        });
         return Ok(polished(
             &mut residual,
             (x, r, aux),
@@ -192,6 +235,37 @@ where
         iterations: opts.max_iter,
         residual: rmax,
     })
+}
+
+/// Largest residual r_k²/r_{k−1} predicted after a chord polish for it to be taken (scaled
+/// residuals, rounding about 1e-16): a root then independent of the path to it, as with a
+/// fresh Newton step.
+const CHORD_RESIDUAL: f64 = 1e-20;
+
+/// The polishing step at the converged point `(x, r, aux)`. `factored` holds the factorised
+/// Jacobian of the iteration that led there, and `full_from` max |r_i| before it if that
+/// iteration took the full step.
+/// Near the root the step with that Jacobian (a chord step) contracts the residual by about as
+/// much as the last step did, r_k/r_{k−1} (the Jacobian's change is of the size of the step), so
+/// it leaves about r_k²/r_{k−1}; when that is below [`CHORD_RESIDUAL`], four orders below the
+/// rounding of an order-one residual, the chord step lands on the same rounded root as a Newton
+/// step would and is taken, otherwise a Newton step with a fresh Jacobian.
+fn polish_step<const N: usize, A, J>(
+    jacobian: &mut J,
+    (x, r, aux): (&SVector<f64, N>, &SVector<f64, N>, &A),
+    (factored, full_from): (&mut Factored<N>, Option<f64>),
+    opts: &NewtonOptions,
+    iteration: usize,
+) -> Result<SVector<f64, N>, NewtonError>
+where
+    J: FnMut(&SVector<f64, N>, &A) -> SMatrix<f64, N, N>,
+{
+    let rmax = r.amax();
+    let chord = full_from.is_some_and(|before| rmax * rmax <= CHORD_RESIDUAL * before);
+    if !chord {
+        factored.factor(jacobian(x, aux), iteration)?;
+    }
+    factored.step(r, iteration)
 }
 
 /// The converged solution `(x, r, aux)` after the polishing step `step`, if any (kept only if it
@@ -255,6 +329,79 @@ mod tests {
         assert!((sol.x[1] - (1.0 - 2f64.ln()).cbrt()).abs() < 1e-15);
         // The by-products are those of the evaluation at the root returned.
         assert_eq!(sol.aux, sol.x[0].exp());
+    }
+
+    /// The factorisation solves J s = −r to rounding for a matrix that needs row swaps (a zero
+    /// leading entry), and solves a second right-hand side with the same factors.
+    #[test]
+    fn factorisation_solves_and_is_reused() {
+        let jac = nalgebra::Matrix4::new(
+            0.0, 2.0, 1.0, -1.0, //
+            3.0, 1.0, 0.0, 2.0, //
+            1.0, -1.0, 4.0, 0.5, //
+            2.0, 0.5, -2.0, 1.0,
+        );
+        let mut factored = Factored::empty();
+        factored.factor(jac, 0).unwrap();
+        for r in [
+            nalgebra::Vector4::new(1.0, -2.0, 0.5, 3.0),
+            nalgebra::Vector4::new(-0.3, 0.7, 2.0, -1.1),
+        ] {
+            let step = factored.step(&r, 0).unwrap();
+            assert!((jac * step + r).amax() <= 1e-14, "{:?}", jac * step + r);
+        }
+        let singular = nalgebra::Matrix2::new(1.0, 2.0, 2.0, 4.0);
+        let mut f2 = Factored::empty();
+        assert!(matches!(
+            f2.factor(singular, 3),
+            Err(NewtonError::Singular { iteration: 3 })
+        ));
+    }
+
+    /// After a full step that contracted the residual far enough, the polishing step reuses that
+    /// step's factorised Jacobian (no Jacobian is evaluated for it) and still leaves the root
+    /// accurate to rounding: x³ + x = 3 from 200 starts on [0.5, 3], among which some converge
+    /// with a residual above `polish_above` (so they polish), and every one ends with a residual
+    /// within `polish_above` and as close to the root (a 200-step bisection) as that implies.
+    #[test]
+    fn polish_reuses_the_last_factorisation() {
+        let f = |x: f64| x * x * x + x - 3.0;
+        let (mut lo, mut hi) = (1.0, 2.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let mut chord_polishes = 0;
+        for i in 0..200 {
+            let start = 0.5 + 2.5 * f64::from(i) / 200.0;
+            let mut jacobians = 0;
+            let sol = solve(
+                |x: &Vector1<f64>| (Vector1::new(f(x[0])), ()),
+                |x, _| {
+                    jacobians += 1;
+                    Matrix1::new(3.0 * x[0] * x[0] + 1.0)
+                },
+                Vector1::new(start),
+                &NewtonOptions::default(),
+            )
+            .unwrap();
+            let polished = sol.evaluations == sol.iterations + 2;
+            chord_polishes += usize::from(polished && jacobians == sol.iterations);
+            // |r| ≤ polish_above, and the slope is above 5 at the root.
+            assert!(sol.residual <= 1e-14, "start {start}: {sol:?}");
+            assert!(
+                5.0 * (sol.x[0] - hi).abs() <= 1e-14,
+                "start {start}: {sol:?}"
+            );
+        }
+        assert!(
+            chord_polishes > 0,
+            "no start polished with the last factorisation"
+        );
     }
 
     #[test]

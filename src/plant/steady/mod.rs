@@ -121,6 +121,14 @@ pub struct PointRequest {
 /// are physical, 0 ≤ J ≤ J(K_T = 0): beyond it the B-series cubic turns up again and would give
 /// spurious roots; in mode N also with a resistance table's speeds (§7.1). An empty
 /// intersection is reported as no balance.
+///
+/// Mode N solves the surge force for V_s by Brent's method (MODEL.md §0.4's brentq). In mode V
+/// the thrust the hull needs is known before n, so the root is the advance ratio at the thrust
+/// loading K_T/J² = T_p/(ρ_w D_p² V_a²) ([`BSeries::advance_ratio_at_loading`], to 1e-15, within
+/// §0.4's 1e-12), n = V_a/(J D_p); Brent's method on the bracket remains the fallback when that
+/// root falls outside it.
+///
+/// [`BSeries::advance_ratio_at_loading`]: crate::model::propeller::BSeries::advance_ratio_at_loading
 pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f64), SteadyError> {
     let j0 = ship.screw.j_zero_thrust();
     let ratio = (1.0 - ship.cond.wake) / ship.plant.propeller.diameter; // J = ratio V/n
@@ -148,16 +156,32 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
             given()
         )));
     }
-    // The surge force's root; in mode V the hull side is fixed by the given speed, evaluated once.
+    // The surge force's root. In mode V the hull side is fixed by the given speed, evaluated
+    // once, and the thrust it needs fixes the propeller's loading K_T/J², so the root is the
+    // advance ratio at that loading (n = V_a/(J D)); in mode N the resistance varies with the
+    // unknown speed, and Brent's method finds it.
     let root = match mode {
         Mode::ShipSpeed(v) => {
             let hull = ship.hull_resistance(v, g_als);
-            brent(
-                |n| ship.hull_propeller_with(n, v, &hull).surge_force,
-                lo,
-                hi,
-                1e-13,
-            )
+            let pl = ship.plant;
+            let thrust = hull.c_r * hull.r_t / (1.0 - ship.cond.thrust_deduction);
+            let d = pl.propeller.diameter;
+            let tau = thrust / (pl.env.rho_w * d.powi(4) * (ratio * v).powi(2));
+            match ship
+                .screw
+                .advance_ratio_at_loading(tau)
+                .map(|j| ratio * v / j)
+            {
+                Some(n) if n >= lo && n <= hi => Ok(n),
+                // Outside the bracket (or no loading): Brent's method on the bracket itself
+                // finds a root the loading missed or reports why there is none.
+                _ => brent(
+                    |n| ship.hull_propeller_with(n, v, &hull).surge_force,
+                    lo,
+                    hi,
+                    1e-13,
+                ),
+            }
         }
         Mode::EngineSpeed(n) => brent(
             |v| ship.hull_propeller(n, v, g_als).surge_force,
@@ -195,8 +219,8 @@ type GasPath = (f64, Cylinders, f64, f64);
 
 /// Steady core state and inputs for engine unknowns at (n, V_s) with bleed `g_bp` leaving the
 /// receiver and `g_inj` entering the sea (both G_als for the bleed; 0 and the blower's flow for
-/// the blower, MODEL.md §7.2): T_exh = T_eo, W_c = W_T + W_as, m_er from the ideal gas law; with
-/// the gas path at P_exh and that T_exh.
+/// the blower, MODEL.md §7.2): T_exh = T_eo, W_c = W_T + W_as, m_er from the ideal gas law (the
+/// mass that gives P_exh back exactly); with the gas path at P_exh and that T_exh.
 #[inline]
 fn steady_gas(
     ship: &Ship,
@@ -216,7 +240,7 @@ fn steady_gas(
         n,
         v_s,
         p_s: x.p_s,
-        m_er: engine::exhaust_mass(e, x.p_exh, t_exh),
+        m_er: engine::exhaust_mass_exact(e, x.p_exh, t_exh),
         t_exh,
         w_c: w_t + x.w_as,
     };
@@ -276,8 +300,9 @@ impl Balance<'_, '_> {
         let e = &pl.engine;
         let flows = (self.g_als, self.g_inj);
         let (state, inputs, gas) = steady_gas(self.ship, self.n, self.v_s, flows, x);
-        // Ship::core at that state: it sees P_exh through m_er, so its gas path is the one above
-        // unless that round trip rounds; the propeller–hull balance is fixed at (n, V_s).
+        // Ship::core at that state: it sees P_exh through m_er, which reproduces it exactly
+        // (`exhaust_mass_exact`), so its gas path is the one above unless no float mass does;
+        // the propeller–hull balance is fixed at (n, V_s).
         let p_exh = engine::exhaust_pressure(e, state.m_er, state.t_exh);
         let gas = if p_exh == x.p_exh {
             gas
