@@ -18,11 +18,15 @@ const EVENT_TOL: f64 = 1e-9;
 const SWITCHING_NOISE: f64 = 1e-9;
 
 /// Index of the first switching function whose sign differs between `a` and `b` and which is
-/// outside the round-off band `noise` at one of them at least: a clamp that engages and releases
-/// within round-off of its limit changes the right-hand side by round-off, and locating such
-/// "events" would only stall the run on a rest point.
+/// outside the round-off band `noise` at both: a clamp that engages and releases within
+/// round-off of its limit changes the right-hand side by round-off, and locating such "events"
+/// would only stall the run on a rest point. Nor is a crossing an event when the function is
+/// within round-off of its limit at either end of the step: the clamped and the unclamped
+/// right-hand sides then differ by round-off on one side of the crossing, which lies within the
+/// step's end (a droop command of ±1e-9 of its scale at a switch-on, from the round-off of
+/// P_ref − P_s at the rest point, crossing zero 0.1 ms later).
 fn sign_change(a: &[f64; 6], b: &[f64; 6], noise: &[f64; 6]) -> Option<usize> {
-    (0..6).position(|i| (a[i] > 0.0) != (b[i] > 0.0) && a[i].abs().max(b[i].abs()) > noise[i])
+    (0..6).position(|i| (a[i] > 0.0) != (b[i] > 0.0) && a[i].abs().min(b[i].abs()) > noise[i])
 }
 
 /// Integrates one segment of constant set points like [`integrate`], but restarts the integrator
