@@ -82,7 +82,11 @@ fn hybrid_saves_at_least_the_better_single_source() {
     );
     assert_eq!(saved(flow), hybrid.best.fuel_saved_t);
     let above = saved(flow + 0.05 * range);
-    assert!((above - saved(flow)).abs() <= 1e-12 * above, "{above} vs {}", saved(flow));
+    assert!(
+        (above - saved(flow)).abs() <= 1e-12 * above,
+        "{above} vs {}",
+        saved(flow)
+    );
     assert!(saved(flow - range / 1024.0) < saved(flow));
 }
 

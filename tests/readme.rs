@@ -91,8 +91,8 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     assert!(readme.contains("mode-V switch-off settling time, keeps an 18.7 % margin"));
     regulatory_prose_is_the_summary(&readme, &summary["regulatory_credit"]);
     // The prose's blower flow of the hybrid is the printed optimum's.
-    assert!(text.contains("blower flow 0.1621, blower rating 175.0 kW"));
-    assert!(readme.contains("(the hybrid's 0.1621)"));
+    assert!(text.contains("blower flow 0.1622, blower rating 175.0 kW"));
+    assert!(readme.contains("(the hybrid's 0.1622)"));
     let quoted = block(&readme, "optimum (");
     let printed: Vec<&str> = text.lines().collect();
     assert_eq!(quoted.len(), printed.len(), "{printed:#?}");
