@@ -476,18 +476,11 @@ mod tests {
                         g * AIR.cp() * env.t_a * (((p_s + zeta * g * g) / env.p_a).powf(x) - 1.0)
                             - e.eta_ic * w_c
                     };
-                    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+                    let mut hi = 1.0_f64;
                     while f(hi) < 0.0 {
                         hi *= 2.0;
                     }
-                    for _ in 0..200 {
-                        let mid = 0.5 * (lo + hi);
-                        if f(mid) < 0.0 {
-                            lo = mid
-                        } else {
-                            hi = mid
-                        }
-                    }
+                    let hi = crate::solve::bisection(f, 0.0, hi);
                     let g = compressor_flow(&e, env, w_c, p_s);
                     assert!(
                         rel(g, hi) <= 1e-12,

@@ -590,15 +590,7 @@ mod tests {
                     let p = BSeries::new(z, ear, pd).unwrap();
                     for tau in [0.05, 0.2, 0.5, 1.0, 2.5, 7.0, 20.0] {
                         let g = |j: f64| p.kt(j) - tau * j * j;
-                        let (mut lo, mut hi) = (0.0, p.j_zero_thrust());
-                        for _ in 0..200 {
-                            let mid = 0.5 * (lo + hi);
-                            if g(mid) > 0.0 {
-                                lo = mid
-                            } else {
-                                hi = mid
-                            }
-                        }
+                        let hi = crate::solve::bisection(g, 0.0, p.j_zero_thrust());
                         let j = p.advance_ratio_at_loading(tau).unwrap();
                         assert!((j - hi).abs() <= 2e-15 * hi, "{p:?} τ = {tau}: {j} vs {hi}");
                     }

@@ -183,7 +183,7 @@ where
         if rmax <= opts.tol {
             let polish = (rmax > opts.polish_above).then(|| {
                 let last = (&mut factored, full_from);
-                polish_step(&mut jacobian, (&x, &r, &aux), last, opts, iteration)
+                polish_step(&mut jacobian, (&x, &r, &aux), last, iteration)
             });
             return Ok(polished(
                 &mut residual,
@@ -221,7 +221,7 @@ where
     if rmax <= opts.tol {
         let polish = (rmax > opts.polish_above).then(|| {
             let last = (&mut factored, full_from);
-            polish_step(&mut jacobian, (&x, &r, &aux), last, opts, opts.max_iter)
+            polish_step(&mut jacobian, (&x, &r, &aux), last, opts.max_iter)
         });
         return Ok(polished(
             &mut residual,
@@ -254,7 +254,6 @@ fn polish_step<const N: usize, A, J>(
     jacobian: &mut J,
     (x, r, aux): (&SVector<f64, N>, &SVector<f64, N>, &A),
     (factored, full_from): (&mut Factored<N>, Option<f64>),
-    opts: &NewtonOptions,
     iteration: usize,
 ) -> Result<SVector<f64, N>, NewtonError>
 where
@@ -362,19 +361,11 @@ mod tests {
     /// step's factorised Jacobian (no Jacobian is evaluated for it) and still leaves the root
     /// accurate to rounding: x³ + x = 3 from 200 starts on [0.5, 3], among which some converge
     /// with a residual above `polish_above` (so they polish), and every one ends with a residual
-    /// within `polish_above` and as close to the root (a 200-step bisection) as that implies.
+    /// within `polish_above` and as close to the root (Brent's method to 4 ε) as that implies.
     #[test]
     fn polish_reuses_the_last_factorisation() {
         let f = |x: f64| x * x * x + x - 3.0;
-        let (mut lo, mut hi) = (1.0, 2.0);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) < 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
+        let hi = crate::scalar::brent(f, 1.0, 2.0, 0.0).unwrap();
         let mut chord_polishes = 0;
         for i in 0..200 {
             let start = 0.5 + 2.5 * f64::from(i) / 200.0;
