@@ -128,7 +128,7 @@ pub fn compressor_flow_gradient(
         return (0.0, 0.0);
     }
     let cp_t = AIR.cp() * env.t_a;
-    let x = (AIR.k - 1.0) / AIR.k;
+    let x = COMPRESSOR_EXPONENT;
     let zeta = cooler_loss(e);
     let pr = (p_s + zeta * g_c * g_c) / env.p_a;
     let pr_x = 1.0 + e.eta_ic * w_c / (g_c * cp_t);

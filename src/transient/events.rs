@@ -192,3 +192,27 @@ impl Samples<'_, '_> {
         Ok((b, yb))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A crossing is an event only outside the round-off band at both ends of the step: not when
+    /// the function starts within round-off of its limit (a droop command at ±1e-9 of its scale
+    /// at a switch-on) or ends there, nor within the band throughout, nor without a sign change.
+    #[test]
+    fn only_crossings_outside_round_off_are_events() {
+        let noise = [1e-3; 6];
+        let at = |i: usize, v: f64| {
+            let mut g = [1.0; 6];
+            g[i] = v;
+            g
+        };
+        assert_eq!(sign_change(&at(2, 0.5), &at(2, -0.5), &noise), Some(2));
+        assert_eq!(sign_change(&at(4, -0.5), &at(4, 0.5), &noise), Some(4));
+        assert_eq!(sign_change(&at(1, -1e-4), &at(1, 0.5), &noise), None);
+        assert_eq!(sign_change(&at(1, 0.5), &at(1, -1e-4), &noise), None);
+        assert_eq!(sign_change(&at(3, 1e-4), &at(3, -1e-4), &noise), None);
+        assert_eq!(sign_change(&at(0, 0.5), &at(0, 0.7), &noise), None);
+    }
+}
