@@ -6,6 +6,20 @@ use std::f64::consts::PI;
 use crate::model::gas::{
     orifice_flow, orifice_flow_gradient, orifice_flow_with_root, AIR, EXHAUST,
 };
+
+/// The powers one evaluation of the gas path computed (P12, P16), kept for its derivatives: the
+/// steady balance's Jacobian takes them instead of computing them again (the same values, so the
+/// same derivatives). `None` where that branch computed none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GasPowers {
+    /// (P_exh/P_s)^(1/k_a), the cylinders' flow function on its subsonic branch.
+    pub cylinders: Option<f64>,
+    /// (P_a/P_exh)^(1/k_e), the turbine nozzle's flow function on its subsonic branch.
+    pub turbine: Option<f64>,
+    /// (P_a/P_exh)^((k_e − 1)/k_e), the turbine's expansion where it is a power of its own (a
+    /// choked nozzle).
+    pub expansion: Option<f64>,
+}
 use crate::params::{Engine, Environment, Propeller};
 use crate::solve::scalar::newton_converged;
 
@@ -137,10 +151,18 @@ pub fn compressor_flow_gradient(
     (e.eta_ic / f_g, -d_pr / f_g)
 }
 
-/// Partial derivatives [∂G_a/∂P_s, ∂G_a/∂P_exh] of [`cylinder_air_flow`] (P12, §1.7.4).
-pub fn cylinder_air_flow_gradient(e: &Engine, p_s: f64, p_exh: f64) -> [f64; 2] {
-    let [d_in, _, d_out] = orifice_flow_gradient(e.mu_a_e, p_s, e.t_s, p_exh, AIR);
+/// Partial derivatives [∂G_a/∂P_s, ∂G_a/∂P_exh] of [`cylinder_air_flow`] (P12, §1.7.4), with
+/// the flow function's power `root` of [`cylinder_air_flow_with_root`] at the same pressures if
+/// the caller holds it.
+pub fn cylinder_air_flow_gradient(e: &Engine, p_s: f64, p_exh: f64, root: Option<f64>) -> [f64; 2] {
+    let [d_in, _, d_out] = orifice_flow_gradient(e.mu_a_e, (p_s, e.t_s, p_exh), AIR, root);
     [d_in, d_out]
+}
+
+/// [`cylinder_air_flow`] (the same value) with the flow function's power (P_exh/P_s)^(1/k_a) on
+/// its subsonic branch (P12, [`orifice_flow_with_root`]).
+pub fn cylinder_air_flow_with_root(e: &Engine, p_s: f64, p_exh: f64) -> (f64, Option<f64>) {
+    orifice_flow_with_root(e.mu_a_e, p_s, e.t_s, p_exh, AIR)
 }
 
 /// Air flow through the cylinders (scavenging + trapped) G_a = orifice(μA_e; P_s, T_s → P_exh)
@@ -187,21 +209,30 @@ pub fn turbine_flow(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> f6
     orifice_flow(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST)
 }
 
-/// Partial derivatives [∂G_exh/∂P_exh, ∂G_exh/∂T_exh] of [`turbine_flow`] (§1.7.7).
-pub fn turbine_flow_gradient(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> [f64; 2] {
-    let [d_in, d_t, _] = orifice_flow_gradient(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST);
+/// Partial derivatives [∂G_exh/∂P_exh, ∂G_exh/∂T_exh] of [`turbine_flow`] (§1.7.7), with the
+/// nozzle's power `root` ([`GasPowers::turbine`] of [`turbine`] at the same state) if the caller
+/// holds it.
+pub fn turbine_flow_gradient(
+    e: &Engine,
+    env: &Environment,
+    p_exh: f64,
+    t_exh: f64,
+    root: Option<f64>,
+) -> [f64; 2] {
+    let [d_in, d_t, _] = orifice_flow_gradient(e.mu_a_t, (p_exh, t_exh, env.p_a), EXHAUST, root);
     [d_in, d_t]
 }
 
 /// Turbine power W_T = c_pe T_exh G_exh η_iT [1 − (P_a/P_exh)^((k_e−1)/k_e)] \[W\] (P16).
 pub fn turbine_power(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64, g_exh: f64) -> f64 {
-    let x = (EXHAUST.k - 1.0) / EXHAUST.k;
-    let expansion = if p_exh > env.p_a {
-        1.0 - (env.p_a / p_exh).powf(x)
-    } else {
-        0.0
-    };
+    let expansion = expansion_power(env, p_exh).map_or(0.0, |q| 1.0 - q);
     turbine_power_of(e, t_exh, g_exh, expansion)
+}
+
+/// The expansion's power (P_a/P_exh)^((k_e−1)/k_e) of (P16) for P_exh > P_a (`None` below,
+/// where the turbine gives no power).
+fn expansion_power(env: &Environment, p_exh: f64) -> Option<f64> {
+    (p_exh > env.p_a).then(|| (env.p_a / p_exh).powf((EXHAUST.k - 1.0) / EXHAUST.k))
 }
 
 /// W_T = c_pe T_exh G_exh η_iT · `expansion` \[W\], the expansion term 1 − (P_a/P_exh)^((k_e−1)/k_e)
@@ -215,31 +246,42 @@ fn turbine_power_of(e: &Engine, t_exh: f64, g_exh: f64, expansion: f64) -> f64 {
 /// expansion's power (P_a/P_exh)^((k_e−1)/k_e) is r/r^(1/k_e), r = P_a/P_exh, from the flow
 /// function's own power — one `powf` for both, within a few units in the last place of the
 /// direct one. The plant's gas path uses this.
-pub fn turbine(e: &Engine, env: &Environment, p_exh: f64, t_exh: f64) -> (f64, f64) {
-    let (g_exh, root) = orifice_flow_with_root(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST);
-    match root {
-        Some(s) => {
-            let expansion = 1.0 - env.p_a / p_exh / s;
-            (g_exh, turbine_power_of(e, t_exh, g_exh, expansion))
-        }
-        None => (g_exh, turbine_power(e, env, p_exh, t_exh, g_exh)),
-    }
-}
-
-/// Partial derivatives [∂W_T/∂P_exh, ∂W_T/∂T_exh, ∂W_T/∂G_exh] of [`turbine_power`] (P16).
-pub fn turbine_power_gradient(
+/// Also returns the powers it computed: the nozzle's r^(1/k_e) on the subsonic branch, the
+/// expansion's own power otherwise ([`GasPowers::turbine`], [`GasPowers::expansion`]).
+pub fn turbine(
     e: &Engine,
     env: &Environment,
     p_exh: f64,
     t_exh: f64,
-    g_exh: f64,
+) -> (f64, f64, (Option<f64>, Option<f64>)) {
+    let (g_exh, root) = orifice_flow_with_root(e.mu_a_t, p_exh, t_exh, env.p_a, EXHAUST);
+    match root {
+        Some(s) => {
+            let expansion = 1.0 - env.p_a / p_exh / s;
+            let w_t = turbine_power_of(e, t_exh, g_exh, expansion);
+            (g_exh, w_t, (root, None))
+        }
+        None => {
+            let q = expansion_power(env, p_exh);
+            let w_t = turbine_power_of(e, t_exh, g_exh, q.map_or(0.0, |q| 1.0 - q));
+            (g_exh, w_t, (None, q))
+        }
+    }
+}
+
+/// Partial derivatives [∂W_T/∂P_exh, ∂W_T/∂T_exh, ∂W_T/∂G_exh] of [`turbine_power`] (P16),
+/// with the expansion's power `q` ([`GasPowers::expansion`] of [`turbine`] at the same P_exh) if
+/// the caller holds it.
+pub fn turbine_power_gradient(
+    e: &Engine,
+    env: &Environment,
+    (p_exh, t_exh, g_exh): (f64, f64, f64),
+    q: Option<f64>,
 ) -> [f64; 3] {
     let x = (EXHAUST.k - 1.0) / EXHAUST.k;
-    let (expansion, slope) = if p_exh > env.p_a {
-        let q = (env.p_a / p_exh).powf(x);
-        (1.0 - q, x * q / p_exh)
-    } else {
-        (0.0, 0.0)
+    let (expansion, slope) = match q.or_else(|| expansion_power(env, p_exh)) {
+        Some(q) if p_exh > env.p_a => (1.0 - q, x * q / p_exh),
+        _ => (0.0, 0.0),
     };
     let c = EXHAUST.cp() * e.eta_it;
     [
@@ -287,7 +329,7 @@ pub fn friction_mep(e: &Engine, n: f64, f_p: f64) -> f64 {
 }
 
 /// Everything the cylinders produce at one instant (P13, P17, P18 and the §1.7.8 closures).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Cylinders {
     /// Fuel flow G_f [kg/s].
     pub g_f: f64,
@@ -537,8 +579,18 @@ mod tests {
         let pl = plant();
         let (e, env) = (&pl.engine, &pl.env);
         for p_exh in [3.4e5, 1.6e5, 1.2e5, env.p_a * 1.0005, env.p_a * 0.99] {
-            let (g, w) = turbine(e, env, p_exh, 600.0);
+            let (g, w, (root, q)) = turbine(e, env, p_exh, 600.0);
             assert_eq!(g, turbine_flow(e, env, p_exh, 600.0), "P_exh {p_exh}");
+            // Its powers give the derivatives computed without them, bit for bit.
+            let t = 600.0;
+            assert_eq!(
+                turbine_flow_gradient(e, env, p_exh, t, root),
+                turbine_flow_gradient(e, env, p_exh, t, None)
+            );
+            assert_eq!(
+                turbine_power_gradient(e, env, (p_exh, t, g), q),
+                turbine_power_gradient(e, env, (p_exh, t, g), None)
+            );
             let want = turbine_power(e, env, p_exh, 600.0, g);
             assert!(
                 (w - want).abs() <= 4e-16 * want.abs(),
@@ -566,7 +618,10 @@ mod tests {
             (1.3e5, 1.2e5, 520.0),
             (3.5e5, 3.4e5, 700.0),
         ] {
-            let ga = cylinder_air_flow_gradient(e, p_s, p_exh);
+            let ga = cylinder_air_flow_gradient(e, p_s, p_exh, None);
+            let (g_a, root) = cylinder_air_flow_with_root(e, p_s, p_exh);
+            assert_eq!(g_a, cylinder_air_flow(e, p_s, p_exh));
+            assert_eq!(cylinder_air_flow_gradient(e, p_s, p_exh, root), ga);
             close(
                 ga[0],
                 fd(|p| cylinder_air_flow(e, p, p_exh), p_s),
@@ -577,7 +632,7 @@ mod tests {
                 fd(|p| cylinder_air_flow(e, p_s, p), p_exh),
                 "dG_a/dP_exh",
             );
-            let gt = turbine_flow_gradient(e, env, p_exh, t_exh);
+            let gt = turbine_flow_gradient(e, env, p_exh, t_exh, None);
             close(
                 gt[0],
                 fd(|p| turbine_flow(e, env, p, t_exh), p_exh),
@@ -589,7 +644,7 @@ mod tests {
                 "dG_exh/dT",
             );
             let g = turbine_flow(e, env, p_exh, t_exh);
-            let wt = turbine_power_gradient(e, env, p_exh, t_exh, g);
+            let wt = turbine_power_gradient(e, env, (p_exh, t_exh, g), None);
             close(
                 wt[0],
                 fd(|p| turbine_power(e, env, p, t_exh, g), p_exh),

@@ -45,12 +45,19 @@ pub fn psi(r: f64, gas: Gas) -> f64 {
 /// (k/(k − 1)) ((2/k) r^(2/k − 1) − ((k + 1)/k) r^(1/k))/Ψ on the subsonic branch, −Ψ(1 − δ)/δ on
 /// the linear one and 0 for r ≥ 1. The value is bit-identical to [`psi`].
 pub fn psi_with_slope(r: f64, gas: Gas) -> (f64, f64) {
+    psi_with_slope_from(r, gas, None)
+}
+
+/// [`psi_with_slope`] with the subsonic branch's power r^(1/k) given by `root` when its caller
+/// already holds it ([`psi_with_root`] at the same r, so the same values), computed otherwise.
+fn psi_with_slope_from(r: f64, gas: Gas, root: Option<f64>) -> (f64, f64) {
     let k = gas.k;
     let c = psi_constants(gas);
     if r <= c.r_c {
         (c.choked, 0.0)
     } else if r <= 1.0 - PSI_DELTA {
-        let (value, a, b) = subsonic_from_root(r, r.powf(1.0 / k), k);
+        let s = root.unwrap_or_else(|| r.powf(1.0 / k));
+        let (value, a, b) = subsonic_from_root(r, s, k);
         let slope = k / (k - 1.0) * (2.0 / k * a - (k + 1.0) / k * b) / (r * value);
         (value, slope)
     } else if r < 1.0 {
@@ -156,14 +163,22 @@ pub fn orifice_flow_with_root(
 /// Partial derivatives [∂G/∂P_in, ∂G/∂T_in, ∂G/∂P_out] of [`orifice_flow`] (P12, §1.6), branch
 /// by branch: forward flow ∂G/∂P_in = μA/√(R T_in) (Ψ − r Ψ'), ∂G/∂P_out = μA/√(R T_in) Ψ',
 /// mirrored for reverse flow; ∂G/∂T_in = −G/(2 T_in). Zero where the flow is clamped to zero.
-pub fn orifice_flow_gradient(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> [f64; 3] {
+/// `root` is the power (P_out/P_in)^(1/k) that [`orifice_flow_with_root`] returned at the same
+/// arguments, if the caller holds it: the same derivatives without computing that power again
+/// (`None` computes it where the branch needs it).
+pub fn orifice_flow_gradient(
+    mu_a: f64,
+    (p_in, t_in, p_out): (f64, f64, f64),
+    gas: Gas,
+    root: Option<f64>,
+) -> [f64; 3] {
     if p_in <= 0.0 || p_out <= 0.0 || t_in <= 0.0 {
         return [0.0; 3];
     }
     let c = mu_a / (gas.r * t_in).sqrt();
     if p_out <= p_in {
         let r = p_out / p_in;
-        let (psi, slope) = psi_with_slope(r, gas);
+        let (psi, slope) = psi_with_slope_from(r, gas, root);
         [
             c * (psi - r * slope),
             -0.5 * c * p_in * psi / t_in,
@@ -266,7 +281,11 @@ mod tests {
             for (p_in, t_in, p_out) in [(3e5, 318.0, 2.7e5), (3e5, 600.0, 1e5), (2.7e5, 318.0, 3e5)]
             {
                 let x = [p_in, t_in, p_out];
-                let grad = orifice_flow_gradient(0.01, p_in, t_in, p_out, gas);
+                let grad = orifice_flow_gradient(0.01, (p_in, t_in, p_out), gas, None);
+                // With the power the flow returned: the same derivatives, bit for bit.
+                let (_, root) = orifice_flow_with_root(0.01, p_in, t_in, p_out, gas);
+                let from_root = orifice_flow_gradient(0.01, (p_in, t_in, p_out), gas, root);
+                assert_eq!(from_root, grad, "{p_in} {t_in} {p_out}");
                 for i in 0..3 {
                     let h = 1e-6 * x[i];
                     let (mut up, mut dn) = (x, x);

@@ -9,7 +9,7 @@
 pub mod dynamics;
 pub mod steady;
 
-use crate::model::engine::{self, Cylinders};
+use crate::model::engine::{self, Cylinders, GasPowers};
 use crate::model::hull;
 use crate::model::injector::outlet_pressure;
 use crate::model::propeller::{self, BSeries};
@@ -49,7 +49,7 @@ pub enum ShipError {
 }
 
 /// The propeller–hull balance at one instant (P6, P8, P9, P19, P20).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HullPropeller {
     /// Advance ratio J [-].
     pub j: f64,
@@ -83,7 +83,7 @@ pub struct HullResistance {
 }
 
 /// The physical (non-controller, non-pipe) states of the plant (§1.11).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CoreState {
     /// Engine (= propeller) speed n [rev/s].
     pub n: f64,
@@ -113,7 +113,7 @@ pub struct CoreInputs {
 }
 
 /// Algebraic quantities of the core at one instant (§1.11 steps 2–5).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CoreSignals {
     /// Exhaust receiver pressure P_exh \[Pa\].
     pub p_exh: f64,
@@ -131,6 +131,21 @@ pub struct CoreSignals {
     pub cyl: Cylinders,
     /// Propeller–hull balance.
     pub hp: HullPropeller,
+}
+
+/// The gas path at one state (§1.11 step 2, [`Ship::gas_path`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasPath {
+    /// Cylinder air flow G_a [kg/s] (P12).
+    pub g_a: f64,
+    /// Cylinder process (P13, P17, P18).
+    pub cyl: Cylinders,
+    /// Turbine flow G_exh [kg/s] (§1.7.7).
+    pub g_exh: f64,
+    /// Turbine power W_T \[W\] (P16).
+    pub w_t: f64,
+    /// The powers computed on the way, for the derivatives of the same path.
+    pub powers: GasPowers,
 }
 
 /// Time derivatives of the core states.
@@ -227,21 +242,24 @@ impl<'a> Ship<'a> {
     }
 
     /// Engine air flow, cylinder process and turbine at receiver pressures and exhaust temperature
-    /// (§1.11 step 2): returns (G_a, cylinders, G_exh, W_T).
-    pub fn gas_path(
-        &self,
-        n: f64,
-        f_p: f64,
-        p_s: f64,
-        p_exh: f64,
-        t_exh: f64,
-    ) -> (f64, Cylinders, f64, f64) {
+    /// (§1.11 step 2).
+    pub fn gas_path(&self, n: f64, f_p: f64, p_s: f64, p_exh: f64, t_exh: f64) -> GasPath {
         let e = &self.plant.engine;
         let env = &self.plant.env;
-        let g_a = engine::cylinder_air_flow(e, p_s, p_exh);
+        let (g_a, cylinders) = engine::cylinder_air_flow_with_root(e, p_s, p_exh);
         let cyl = engine::cylinders(e, n, f_p, g_a);
-        let (g_exh, w_t) = engine::turbine(e, env, p_exh, t_exh);
-        (g_a, cyl, g_exh, w_t)
+        let (g_exh, w_t, (turbine, expansion)) = engine::turbine(e, env, p_exh, t_exh);
+        GasPath {
+            g_a,
+            cyl,
+            g_exh,
+            w_t,
+            powers: GasPowers {
+                cylinders,
+                turbine,
+                expansion,
+            },
+        }
     }
 
     /// The core balance equations (§1.11 steps 2–6): rates of the six physical states and the
@@ -251,7 +269,7 @@ impl<'a> Ship<'a> {
         let p_exh = engine::exhaust_pressure(e, x.m_er, x.t_exh);
         let gas = self.gas_path(x.n, u.f_p, x.p_s, p_exh, x.t_exh);
         let hp = self.hull_propeller(x.n, x.v_s, u.g_inj);
-        self.core_from(x, u, p_exh, gas, hp)
+        self.core_from(x, u, p_exh, &gas, hp)
     }
 
     /// [`Ship::core`] with its first steps already done: `p_exh` = P_exh(m_er, T_exh) (P11),
@@ -265,11 +283,17 @@ impl<'a> Ship<'a> {
         x: &CoreState,
         u: &CoreInputs,
         p_exh: f64,
-        gas: (f64, Cylinders, f64, f64),
+        gas: &GasPath,
         hp: HullPropeller,
     ) -> (CoreRates, CoreSignals) {
         let e = &self.plant.engine;
-        let (g_a, cyl, g_exh, w_t) = gas;
+        let GasPath {
+            g_a,
+            cyl,
+            g_exh,
+            w_t,
+            ..
+        } = *gas;
         let g_c = engine::compressor_flow(e, &self.plant.env, x.w_c, x.p_s);
         let p_c = engine::compressor_outlet_pressure(e, x.p_s, g_c);
         let (dm, dt) =

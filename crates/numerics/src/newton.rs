@@ -78,6 +78,50 @@ fn finite<const R: usize, const C: usize>(v: &SMatrix<f64, R, C>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// The by-products of the current point and of a trial point: accepting the trial swaps their
+/// roles instead of moving them.
+struct Slots<A> {
+    slots: [A; 2],
+    cur: usize,
+}
+
+impl<A: Default> Slots<A> {
+    fn new() -> Self {
+        Slots {
+            slots: [A::default(), A::default()],
+            cur: 0,
+        }
+    }
+}
+
+impl<A> Slots<A> {
+    fn current(&self) -> &A {
+        &self.slots[self.cur]
+    }
+
+    fn current_mut(&mut self) -> &mut A {
+        &mut self.slots[self.cur]
+    }
+
+    fn trial_mut(&mut self) -> &mut A {
+        &mut self.slots[1 - self.cur]
+    }
+
+    /// The trial point becomes the current one.
+    fn accept(&mut self) {
+        self.cur = 1 - self.cur;
+    }
+
+    fn into_current(self) -> A {
+        let [a, b] = self.slots;
+        if self.cur == 0 {
+            a
+        } else {
+            b
+        }
+    }
+}
+
 /// A Jacobian factorised by Gaussian elimination with partial pivoting: the eliminated upper
 /// triangle, the multipliers below it (each where its step left it) and the row swaps, so that
 /// the same matrix can solve for a second right-hand side (the chord polish of [`solve`]).
@@ -149,8 +193,10 @@ impl<const N: usize> Factored<N> {
 
 /// Solves r(x) = 0 from `x0`.
 ///
-/// `residual` returns r(x) and any by-products `A` of its evaluation; `jacobian` gets x and those
-/// by-products and returns ∂r/∂x; the solution holds the by-products at the root. Each iteration
+/// `residual` returns r(x) and writes any by-products `A` of its evaluation into the slot it is
+/// given; `jacobian` gets x and those by-products and returns ∂r/∂x; the solution holds the
+/// by-products at the root. Two slots alternate between the current point and the trial one, so
+/// accepting a step moves no by-products. Each iteration
 /// takes the Newton step and halves it (up to 30 times) until ‖r‖₂ decreases (Armijo,
 /// c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
 /// already, and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the
@@ -165,11 +211,14 @@ pub fn solve<const N: usize, A, R, J>(
     opts: &NewtonOptions,
 ) -> Result<NewtonSolution<N, A>, NewtonError>
 where
-    R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
+    A: Default,
+    R: FnMut(&SVector<f64, N>, &mut A) -> SVector<f64, N>,
     J: FnMut(&SVector<f64, N>, &A) -> SMatrix<f64, N, N>,
 {
     let mut x = x0;
-    let (mut r, mut aux) = residual(&x);
+    // By-products of the current point in slot `cur`, of a trial point in the other.
+    let mut slots = Slots::new();
+    let mut r = residual(&x, slots.current_mut());
     let mut evaluations = 1;
     if !finite(&r) {
         return Err(NewtonError::NotFinite { iteration: 0 });
@@ -183,27 +232,28 @@ where
         if rmax <= opts.tol {
             let polish = (rmax > opts.polish_above).then(|| {
                 let last = (&mut factored, full_from);
-                polish_step(&mut jacobian, (&x, &r, &aux), last, iteration)
+                polish_step(&mut jacobian, (&x, &r, slots.current()), last, iteration)
             });
             return Ok(polished(
                 &mut residual,
-                (x, r, aux),
+                (x, r, slots),
                 polish,
                 iteration,
                 evaluations,
             ));
         }
-        factored.factor(jacobian(&x, &aux), iteration)?;
+        factored.factor(jacobian(&x, slots.current()), iteration)?;
         let step = factored.step(&r, iteration)?;
         let norm0 = r.norm_squared();
         let mut lambda = 1.0;
         let mut accepted = false;
         for _ in 0..30 {
             let xt = x + step * lambda;
-            let (rt, at) = residual(&xt);
+            let rt = residual(&xt, slots.trial_mut());
             evaluations += 1;
             if finite(&rt) && rt.norm_squared() <= (1.0 - 2e-4 * lambda) * norm0 {
-                (x, r, aux) = (xt, rt, at);
+                (x, r) = (xt, rt);
+                slots.accept();
                 accepted = true;
                 break;
             }
@@ -221,11 +271,16 @@ where
     if rmax <= opts.tol {
         let polish = (rmax > opts.polish_above).then(|| {
             let last = (&mut factored, full_from);
-            polish_step(&mut jacobian, (&x, &r, &aux), last, opts.max_iter)
+            polish_step(
+                &mut jacobian,
+                (&x, &r, slots.current()),
+                last,
+                opts.max_iter,
+            )
         });
         return Ok(polished(
             &mut residual,
-            (x, r, aux),
+            (x, r, slots),
             polish,
             opts.max_iter,
             evaluations,
@@ -271,26 +326,27 @@ where
 /// does not increase ‖r‖₂; a failed step leaves the converged point).
 fn polished<const N: usize, A, R>(
     residual: &mut R,
-    converged: (SVector<f64, N>, SVector<f64, N>, A),
+    converged: (SVector<f64, N>, SVector<f64, N>, Slots<A>),
     step: Option<Result<SVector<f64, N>, NewtonError>>,
     iterations: usize,
     evaluations: usize,
 ) -> NewtonSolution<N, A>
 where
-    R: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, A),
+    R: FnMut(&SVector<f64, N>, &mut A) -> SVector<f64, N>,
 {
-    let ((mut x, mut r, mut aux), mut evaluations) = (converged, evaluations);
+    let ((mut x, mut r, mut slots), mut evaluations) = (converged, evaluations);
     if let Some(Ok(step)) = step {
         let xt = x + step;
-        let (rt, at) = residual(&xt);
+        let rt = residual(&xt, slots.trial_mut());
         evaluations += 1;
         if finite(&rt) && rt.norm_squared() <= r.norm_squared() {
-            (x, r, aux) = (xt, rt, at);
+            (x, r) = (xt, rt);
+            slots.accept();
         }
     }
     NewtonSolution {
         x,
-        aux,
+        aux: slots.into_current(),
         residual: r.amax(),
         iterations,
         evaluations,
@@ -306,7 +362,7 @@ mod tests {
     #[test]
     fn converges_on_known_systems() {
         let sol = solve(
-            |x: &Vector2<f64>| (Vector2::new(10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]), ()),
+            |x: &Vector2<f64>, _: &mut ()| Vector2::new(10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]),
             |x, _| Matrix2::new(-20.0 * x[0], 10.0, -1.0, 0.0),
             Vector2::new(-1.2, 1.0),
             &NewtonOptions::default(),
@@ -314,9 +370,9 @@ mod tests {
         .unwrap();
         assert!((sol.x[0] - 1.0).abs() < 1e-10 && (sol.x[1] - 1.0).abs() < 1e-10);
         let sol = solve(
-            |x: &Vector2<f64>| {
-                let r = Vector2::new(x[0].exp() - 2.0, x[0] + x[1] * x[1] * x[1] - 1.0);
-                (r, x[0].exp())
+            |x: &Vector2<f64>, ex: &mut f64| {
+                *ex = x[0].exp();
+                Vector2::new(*ex - 2.0, x[0] + x[1] * x[1] * x[1] - 1.0)
             },
             |x, ex: &f64| Matrix2::new(*ex, 0.0, 1.0, 3.0 * x[1] * x[1]),
             Vector2::new(0.0, 0.5),
@@ -371,7 +427,7 @@ mod tests {
             let start = 0.5 + 2.5 * f64::from(i) / 200.0;
             let mut jacobians = 0;
             let sol = solve(
-                |x: &Vector1<f64>| (Vector1::new(f(x[0])), ()),
+                |x: &Vector1<f64>, _: &mut ()| Vector1::new(f(x[0])),
                 |x, _| {
                     jacobians += 1;
                     Matrix1::new(3.0 * x[0] * x[0] + 1.0)
@@ -398,7 +454,7 @@ mod tests {
     #[test]
     fn reports_failure() {
         let err = solve(
-            |x: &Vector1<f64>| (Vector1::new(x[0] * x[0] + 1.0), ()),
+            |x: &Vector1<f64>, _: &mut ()| Vector1::new(x[0] * x[0] + 1.0),
             |x, _| Matrix1::new(2.0 * x[0]),
             Vector1::new(0.5),
             &NewtonOptions::default(),

@@ -22,11 +22,11 @@ use nalgebra::{Matrix4, Vector4};
 
 use crate::model::assist::{droop_command, droop_command_slope, AssistLaw};
 use crate::model::control::ControlMode;
-use crate::model::engine::{self, Cylinders};
+use crate::model::engine::{self, GasPowers};
 use crate::model::gas::AIR;
 use crate::model::hull::speed_range;
 use crate::model::resistance::Method;
-use crate::plant::{CoreInputs, CoreSignals, CoreState, HullPropeller, Ship};
+use crate::plant::{CoreInputs, CoreSignals, CoreState, GasPath, HullPropeller, Ship};
 use crate::solve::newton::{self, NewtonOptions};
 use crate::solve::scalar::brent;
 use point::{non_finite_fields, record};
@@ -62,7 +62,7 @@ pub const V_BRACKET: (f64, f64) = (0.5, 12.0);
 
 /// The engine-side unknowns x = [F_p, P_s/1e5, P_exh/1e5, W_as/1e5] of §1.12 step 2, in SI; also
 /// the warm start of a neighbouring point.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EngineState {
     /// Fuel rack F_p [-].
     pub f_p: f64,
@@ -214,9 +214,6 @@ pub fn propeller_balance(ship: &Ship, mode: Mode, g_als: f64) -> Result<(f64, f6
     })
 }
 
-/// The gas path of Ship::gas_path at steady state, (G_a, cylinders, G_exh, W_T).
-type GasPath = (f64, Cylinders, f64, f64);
-
 /// Steady core state and inputs for engine unknowns at (n, V_s) with bleed `g_bp` leaving the
 /// receiver and `g_inj` entering the sea (both G_als for the bleed; 0 and the blower's flow for
 /// the blower, MODEL.md §7.2): T_exh = T_eo, W_c = W_T + W_as, m_er from the ideal gas law (the
@@ -232,10 +229,10 @@ fn steady_gas(
     let e = &ship.plant.engine;
     let env = &ship.plant.env;
     // T_exh follows from the cylinder balance, which itself needs no exhaust temperature.
-    let g_a = engine::cylinder_air_flow(e, x.p_s, x.p_exh);
+    let (g_a, cylinders) = engine::cylinder_air_flow_with_root(e, x.p_s, x.p_exh);
     let cyl = engine::cylinders(e, n, x.f_p, g_a);
     let t_exh = cyl.t_eo;
-    let (g_exh, w_t) = engine::turbine(e, env, x.p_exh, t_exh);
+    let (g_exh, w_t, (turbine, expansion)) = engine::turbine(e, env, x.p_exh, t_exh);
     let state = CoreState {
         n,
         v_s,
@@ -250,7 +247,19 @@ fn steady_gas(
         g_bp,
         g_inj,
     };
-    (state, inputs, (g_a, cyl, g_exh, w_t))
+    let powers = GasPowers {
+        cylinders,
+        turbine,
+        expansion,
+    };
+    let gas = GasPath {
+        g_a,
+        cyl,
+        g_exh,
+        w_t,
+        powers,
+    };
+    (state, inputs, gas)
 }
 
 /// Steady core state and inputs for engine unknowns at (n, V_s) with bleed and injected flows
@@ -283,6 +292,17 @@ struct Balance<'s, 'a> {
     hp: HullPropeller,
 }
 
+/// One evaluation of the engine balance's residuals: the unknowns, the steady core state and
+/// signals there and the gas path's powers (what the Jacobian needs, and at the root what the
+/// point's record needs).
+#[derive(Debug, Clone, Copy, Default)]
+struct Evaluation {
+    x: EngineState,
+    state: CoreState,
+    sig: CoreSignals,
+    powers: GasPowers,
+}
+
 /// The gradient [∂q/∂x_j] of a quantity q from its components.
 fn grad(dq: impl FnMut(usize) -> f64) -> [f64; 4] {
     std::array::from_fn(dq)
@@ -292,10 +312,10 @@ fn grad(dq: impl FnMut(usize) -> f64) -> [f64; 4] {
 const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
 
 impl Balance<'_, '_> {
-    /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates, with the steady core
-    /// state and signals they were computed from.
+    /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates; `out` receives the
+    /// steady core state and signals they were computed from and the gas path's powers.
     #[inline]
-    fn residuals(&self, x: &EngineState) -> ([f64; 4], CoreState, CoreSignals) {
+    fn residuals(&self, x: &EngineState, out: &mut Evaluation) -> [f64; 4] {
         let pl = self.ship.plant;
         let e = &pl.engine;
         let flows = (self.g_als, self.g_inj);
@@ -310,7 +330,7 @@ impl Balance<'_, '_> {
             let ship = self.ship;
             ship.gas_path(self.n, x.f_p, x.p_s, p_exh, state.t_exh)
         };
-        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, gas, self.hp);
+        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, &gas, self.hp);
         let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
         let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
         let r3 = rates.m_er / e.g_nom;
@@ -321,28 +341,42 @@ impl Balance<'_, '_> {
             (AssistLaw::Astatic, true) => (x.p_s - self.p_ref) / 1e5,
             _ => x.w_as / 1e5,
         };
-        ([r1, r2, r3, r4], state, sig)
+        *out = Evaluation {
+            x: *x,
+            state,
+            sig,
+            powers: gas.powers,
+        };
+        [r1, r2, r3, r4]
     }
 
     /// ∂r/∂x of [`Balance::residuals`] in the scaled unknowns, by the chain rule through the
     /// component derivatives (P12, P13–P18): G_a(P_s, P_exh); G_f, Q_e, T_eo(F_p, G_a); T_exh = T_eo;
-    /// G_exh, W_T(P_exh, T_exh); G_c(W_T + W_as, P_s). `state` and `sig` are those of the residual
-    /// evaluation at `x`.
-    fn jacobian(&self, x: &EngineState, state: &CoreState, sig: &CoreSignals) -> Matrix4<f64> {
+    /// G_exh, W_T(P_exh, T_exh); G_c(W_T + W_as, P_s), at the residual evaluation `ev`: its gas
+    /// path's powers give the same derivatives as computing them again.
+    fn jacobian(&self, ev: &Evaluation) -> Matrix4<f64> {
+        let Evaluation {
+            x,
+            state,
+            sig,
+            powers,
+        } = ev;
         let pl = self.ship.plant;
         let (e, env) = (&pl.engine, &pl.env);
         // Component k of the j-th unit vector.
         let unit = |k: usize, j: usize| f64::from(u8::from(k == j));
-        let [ga_ps, ga_pexh] = engine::cylinder_air_flow_gradient(e, x.p_s, sig.p_exh);
+        let [ga_ps, ga_pexh] =
+            engine::cylinder_air_flow_gradient(e, x.p_s, sig.p_exh, powers.cylinders);
         let d_ga = [0.0, ga_ps, ga_pexh, 0.0];
         let cyl = engine::cylinders_gradient(e, self.n, x.f_p, sig.g_a, &sig.cyl);
         // d/dx of a cylinder output h(F_p, G_a(x)).
         let via_cyl = |h: [f64; 2]| grad(|j| h[0] * unit(0, j) + h[1] * d_ga[j]);
         let d_t = via_cyl(cyl.t_eo);
-        let [ge_p, ge_t] = engine::turbine_flow_gradient(e, env, sig.p_exh, state.t_exh);
+        let [ge_p, ge_t] =
+            engine::turbine_flow_gradient(e, env, sig.p_exh, state.t_exh, powers.turbine);
         let d_ge = grad(|j| ge_p * unit(2, j) + ge_t * d_t[j]);
-        let [wt_p, wt_t, wt_g] =
-            engine::turbine_power_gradient(e, env, sig.p_exh, state.t_exh, sig.g_exh);
+        let wt = (sig.p_exh, state.t_exh, sig.g_exh);
+        let [wt_p, wt_t, wt_g] = engine::turbine_power_gradient(e, env, wt, powers.expansion);
         let d_wc = grad(|j| wt_p * unit(2, j) + wt_t * d_t[j] + wt_g * d_ge[j] + unit(3, j));
         let (gc_w, gc_p) = engine::compressor_flow_gradient(e, env, state.w_c, x.p_s, sig.g_c);
         let d_gc = grad(|j| gc_w * d_wc[j] + gc_p * unit(1, j));
@@ -448,12 +482,10 @@ fn solve_engine_flows(
 /// state and signals of the residual evaluation there, and the iterations.
 fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balanced, SteadyError> {
     let sol = newton::solve(
-        |v: &Vector4<f64>| {
-            let x = from_vec(v);
-            let (r, state, sig) = balance.residuals(&x);
-            (Vector4::from(r), (x, state, sig))
+        |v: &Vector4<f64>, out: &mut Evaluation| {
+            Vector4::from(balance.residuals(&from_vec(v), out))
         },
-        |_, (x, state, sig)| balance.jacobian(x, state, sig),
+        |_, ev: &Evaluation| balance.jacobian(ev),
         to_vec(x0),
         &NewtonOptions::default(),
     )
@@ -465,7 +497,7 @@ fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balance
         | newton::NewtonError::LineSearch { .. }
         | newton::NewtonError::MaxIterations { .. } => SteadyError::NotConverged(err.to_string()),
     })?;
-    let (x, state, sig) = sol.aux;
+    let Evaluation { x, state, sig, .. } = sol.aux;
     Ok((x, state, sig, sol.iterations))
 }
 
@@ -510,7 +542,9 @@ pub fn solve_engine_at_power(
     };
     let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
     let (x, _, _, _) = newton_balance(&balance, &x0)?;
-    let (r, _, sig) = balance.residuals(&x);
+    let mut ev = Evaluation::default();
+    let r = balance.residuals(&x, &mut ev);
+    let sig = ev.sig;
     let values = [x.f_p, x.p_s, x.p_exh, sig.g_a, sig.cyl.g_f, sig.cyl.t_eo];
     if r.iter().chain(values.iter()).any(|v| !v.is_finite()) {
         return Err(SteadyError::NonFinite(format!(
@@ -828,15 +862,22 @@ mod tests {
             };
             for x in states {
                 let x = from_vec(&Vector4::new(x[0], x[1] / 1e5, x[2] / 1e5, x[3] / 1e5));
-                let (_, state, sig) = b.residuals(&x);
-                let jac = b.jacobian(&x, &state, &sig);
+                let mut ev = Evaluation::default();
+                b.residuals(&x, &mut ev);
+                let jac = b.jacobian(&ev);
+                // The residual's powers give the Jacobian computed without them, bit for bit.
+                let without = Evaluation {
+                    powers: GasPowers::default(),
+                    ..ev
+                };
+                assert_eq!(b.jacobian(&without), jac, "{x:?}");
                 for j in 0..4 {
                     let h = 1e-6;
                     let (mut up, mut dn) = (to_vec(&x), to_vec(&x));
                     up[j] += h;
                     dn[j] -= h;
-                    let (ru, _, _) = b.residuals(&from_vec(&up));
-                    let (rd, _, _) = b.residuals(&from_vec(&dn));
+                    let ru = b.residuals(&from_vec(&up), &mut Evaluation::default());
+                    let rd = b.residuals(&from_vec(&dn), &mut Evaluation::default());
                     for i in 0..4 {
                         let fd = (ru[i] - rd[i]) / (2.0 * h);
                         assert!(
@@ -876,7 +917,9 @@ mod tests {
                     p_exh: 1.2e5 + 1.7e5 * t + 3e3 * (11.0 * t).cos(),
                     w_as: 1e5 * t,
                 };
-                let (r, state, sig) = b.residuals(&x);
+                let mut ev = Evaluation::default();
+                let r = b.residuals(&x, &mut ev);
+                let (state, sig) = (ev.state, ev.sig);
                 let (state_ref, inputs) = steady_core(&ship, n, v_s, (g_als, g_als), &x);
                 let (rates, sig_ref) = ship.core(&state_ref, &inputs);
                 assert_eq!((state, sig), (state_ref, sig_ref));
