@@ -92,6 +92,11 @@ impl<A: Default> Slots<A> {
             cur: 0,
         }
     }
+
+    /// The current point's by-products, moved out (the slot left at its default).
+    fn take_current(&mut self) -> A {
+        std::mem::take(&mut self.slots[self.cur])
+    }
 }
 
 impl<A> Slots<A> {
@@ -110,15 +115,6 @@ impl<A> Slots<A> {
     /// The trial point becomes the current one.
     fn accept(&mut self) {
         self.cur = 1 - self.cur;
-    }
-
-    fn into_current(self) -> A {
-        let [a, b] = self.slots;
-        if self.cur == 0 {
-            a
-        } else {
-            b
-        }
     }
 }
 
@@ -196,9 +192,8 @@ impl<const N: usize> Factored<N> {
 /// `residual` returns r(x) and writes any by-products `A` of its evaluation into the slot it is
 /// given; `jacobian` gets x and those by-products and returns ∂r/∂x; the solution holds the
 /// by-products at the root. Two slots alternate between the current point and the trial one, so
-/// accepting a step moves no by-products. Each iteration
-/// takes the Newton step and halves it (up to 30 times) until ‖r‖₂ decreases (Armijo,
-/// c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
+/// accepting a step moves no by-products. Each iteration takes the Newton step and halves it (up
+/// to 30 times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
 /// already, and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the
 /// returned root is then accurate to rounding rather than to `tol`, whatever the starting point.
 /// That polishing step reuses the factorised Jacobian of the last iteration (a chord step) when
@@ -236,7 +231,7 @@ where
             });
             return Ok(polished(
                 &mut residual,
-                (x, r, slots),
+                (x, r, &mut slots),
                 polish,
                 iteration,
                 evaluations,
@@ -280,7 +275,7 @@ where
         });
         return Ok(polished(
             &mut residual,
-            (x, r, slots),
+            (x, r, &mut slots),
             polish,
             opts.max_iter,
             evaluations,
@@ -326,15 +321,16 @@ where
 /// does not increase ‖r‖₂; a failed step leaves the converged point).
 fn polished<const N: usize, A, R>(
     residual: &mut R,
-    converged: (SVector<f64, N>, SVector<f64, N>, Slots<A>),
+    converged: (SVector<f64, N>, SVector<f64, N>, &mut Slots<A>),
     step: Option<Result<SVector<f64, N>, NewtonError>>,
     iterations: usize,
     evaluations: usize,
 ) -> NewtonSolution<N, A>
 where
+    A: Default,
     R: FnMut(&SVector<f64, N>, &mut A) -> SVector<f64, N>,
 {
-    let ((mut x, mut r, mut slots), mut evaluations) = (converged, evaluations);
+    let ((mut x, mut r, slots), mut evaluations) = (converged, evaluations);
     if let Some(Ok(step)) = step {
         let xt = x + step;
         let rt = residual(&xt, slots.trial_mut());
@@ -346,7 +342,7 @@ where
     }
     NewtonSolution {
         x,
-        aux: slots.into_current(),
+        aux: slots.take_current(),
         residual: r.amax(),
         iterations,
         evaluations,
