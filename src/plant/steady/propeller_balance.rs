@@ -17,7 +17,7 @@ use crate::solve::scalar::brent;
 /// In mode V the thrust the hull needs is known before n, so the root is the advance ratio at the
 /// thrust loading K_T/J² = T_p/(ρ_w D_p² V_a²) ([`BSeries::advance_ratio_at_loading`], to 1e-15,
 /// within §0.4's 1e-12), n = V_a/(J D_p). Mode N solves the surge force for V_s by Newton's
-/// method ([`speed_at_engine_speed`], to about 2e-15). Brent's method on the bracket (MODEL.md
+/// method (`speed_at_engine_speed`, to about 2e-15). Brent's method on the bracket (MODEL.md
 /// §0.4's brentq, to 1e-13) remains the fallback of both when their root falls outside it.
 ///
 /// [`BSeries::advance_ratio_at_loading`]: crate::model::propeller::BSeries::advance_ratio_at_loading
