@@ -6,6 +6,8 @@ use std::f64::consts::PI;
 use crate::model::gas::{
     orifice_flow, orifice_flow_gradient, orifice_flow_with_root, AIR, EXHAUST,
 };
+use crate::params::{Engine, Environment, Propeller};
+use crate::solve::scalar::newton_converged;
 
 /// The powers one evaluation of the gas path computed (P12, P16), kept for its derivatives: the
 /// steady balance's Jacobian takes them instead of computing them again (the same values, so the
@@ -20,8 +22,6 @@ pub struct GasPowers {
     /// choked nozzle).
     pub expansion: Option<f64>,
 }
-use crate::params::{Engine, Environment, Propeller};
-use crate::solve::scalar::newton_converged;
 
 /// Swept volume per cylinder V_c = (π/4) bore² stroke \[m³\] (§1.7.1).
 pub fn swept_volume(e: &Engine) -> f64 {

@@ -144,6 +144,9 @@ const SPEED_MAX_ITER: usize = 40;
 /// not a number, the speeds below and above the root cross (F not monotone) or the iterations
 /// run out.
 fn speed_at_engine_speed(ship: &Ship, n: f64, g_inj: f64, (lo, hi): (f64, f64)) -> Option<f64> {
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
+        return None;
+    }
     let pl = ship.plant;
     let d = pl.propeller.diameter;
     let ratio = (1.0 - ship.cond.wake) / d; // J = ratio V/n
