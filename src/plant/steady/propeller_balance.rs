@@ -123,7 +123,8 @@ fn speed_bracket(ship: &Ship, n: f64) -> (f64, f64) {
 /// a propeller driving its hull works at about 0.4–0.7 of it.
 const START_ADVANCE_FRACTION: f64 = 0.5;
 
-/// Largest number of iterations of [`speed_at_engine_speed`] (it takes 6–9).
+/// Largest number of iterations of [`speed_at_engine_speed`] (its test takes 5–9 surge-force
+/// evaluations per root).
 const SPEED_MAX_ITER: usize = 40;
 
 /// Ship speed at engine speed `n` with injected air `g_inj` (§1.12 step 1, mode N): the root in
