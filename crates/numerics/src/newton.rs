@@ -26,13 +26,14 @@ impl Default for NewtonOptions {
 }
 
 /// A converged Newton solve.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NewtonSolution<const N: usize, A> {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSolution<const N: usize> {
     /// The root.
     pub x: SVector<f64, N>,
-    /// The by-products of the residual evaluation at the root (a caller that needs the quantities
-    /// the residuals were computed from need not evaluate them again).
-    pub aux: A,
+    /// Which of the caller's two slots holds the by-products of the residual evaluation at the
+    /// root (a caller that needs the quantities the residuals were computed from need not
+    /// evaluate them again, nor move them).
+    pub root: usize,
     /// max |r_i| at the root.
     pub residual: f64,
     /// Newton iterations taken (the polishing step not counted).
@@ -78,28 +79,14 @@ fn finite<const R: usize, const C: usize>(v: &SMatrix<f64, R, C>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// The by-products of the current point and of a trial point: accepting the trial swaps their
-/// roles instead of moving them.
-struct Slots<A> {
-    slots: [A; 2],
+/// The caller's two slots of by-products, one for the current point and one for a trial point:
+/// accepting the trial swaps their roles instead of moving them.
+struct Slots<'s, A> {
+    slots: &'s mut [A; 2],
     cur: usize,
 }
 
-impl<A: Default> Slots<A> {
-    fn new() -> Self {
-        Slots {
-            slots: [A::default(), A::default()],
-            cur: 0,
-        }
-    }
-
-    /// The current point's by-products, moved out (the slot left at its default).
-    fn take_current(&mut self) -> A {
-        std::mem::take(&mut self.slots[self.cur])
-    }
-}
-
-impl<A> Slots<A> {
+impl<A> Slots<'_, A> {
     fn current(&self) -> &A {
         &self.slots[self.cur]
     }
@@ -190,9 +177,10 @@ impl<const N: usize> Factored<N> {
 /// Solves r(x) = 0 from `x0`.
 ///
 /// `residual` returns r(x) and writes any by-products `A` of its evaluation into the slot it is
-/// given; `jacobian` gets x and those by-products and returns ∂r/∂x; the solution holds the
-/// by-products at the root. Two slots alternate between the current point and the trial one, so
-/// accepting a step moves no by-products. Each iteration takes the Newton step and halves it (up
+/// given; `jacobian` gets x and those by-products and returns ∂r/∂x. The caller's two `slots`
+/// alternate between the current point and the trial one, so accepting a step moves no
+/// by-products, and the solution names the slot that holds those of the root (the other holds
+/// those of an evaluation elsewhere). Each iteration takes the Newton step and halves it (up
 /// to 30 times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
 /// already, and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the
 /// returned root is then accurate to rounding rather than to `tol`, whatever the starting point.
@@ -204,15 +192,15 @@ pub fn solve<const N: usize, A, R, J>(
     mut jacobian: J,
     x0: SVector<f64, N>,
     opts: &NewtonOptions,
-) -> Result<NewtonSolution<N, A>, NewtonError>
+    slots: &mut [A; 2],
+) -> Result<NewtonSolution<N>, NewtonError>
 where
-    A: Default,
     R: FnMut(&SVector<f64, N>, &mut A) -> SVector<f64, N>,
     J: FnMut(&SVector<f64, N>, &A) -> SMatrix<f64, N, N>,
 {
     let mut x = x0;
     // By-products of the current point in slot `cur`, of a trial point in the other.
-    let mut slots = Slots::new();
+    let mut slots = Slots { slots, cur: 0 };
     let mut r = residual(&x, slots.current_mut());
     let mut evaluations = 1;
     if !finite(&r) {
@@ -321,13 +309,12 @@ where
 /// does not increase ‖r‖₂; a failed step leaves the converged point).
 fn polished<const N: usize, A, R>(
     residual: &mut R,
-    converged: (SVector<f64, N>, SVector<f64, N>, &mut Slots<A>),
+    converged: (SVector<f64, N>, SVector<f64, N>, &mut Slots<'_, A>),
     step: Option<Result<SVector<f64, N>, NewtonError>>,
     iterations: usize,
     evaluations: usize,
-) -> NewtonSolution<N, A>
+) -> NewtonSolution<N>
 where
-    A: Default,
     R: FnMut(&SVector<f64, N>, &mut A) -> SVector<f64, N>,
 {
     let ((mut x, mut r, slots), mut evaluations) = (converged, evaluations);
@@ -342,7 +329,7 @@ where
     }
     NewtonSolution {
         x,
-        aux: slots.take_current(),
+        root: slots.cur,
         residual: r.amax(),
         iterations,
         evaluations,
@@ -362,9 +349,11 @@ mod tests {
             |x, _| Matrix2::new(-20.0 * x[0], 10.0, -1.0, 0.0),
             Vector2::new(-1.2, 1.0),
             &NewtonOptions::default(),
+            &mut [(); 2],
         )
         .unwrap();
         assert!((sol.x[0] - 1.0).abs() < 1e-10 && (sol.x[1] - 1.0).abs() < 1e-10);
+        let mut exps = [f64::NAN; 2];
         let sol = solve(
             |x: &Vector2<f64>, ex: &mut f64| {
                 *ex = x[0].exp();
@@ -373,13 +362,14 @@ mod tests {
             |x, ex: &f64| Matrix2::new(*ex, 0.0, 1.0, 3.0 * x[1] * x[1]),
             Vector2::new(0.0, 0.5),
             &NewtonOptions::default(),
+            &mut exps,
         )
         .unwrap();
         // The polishing step leaves the root accurate to rounding, not to the tolerance.
         assert!((sol.x[0] - 2f64.ln()).abs() < 1e-15);
         assert!((sol.x[1] - (1.0 - 2f64.ln()).cbrt()).abs() < 1e-15);
-        // The by-products are those of the evaluation at the root returned.
-        assert_eq!(sol.aux, sol.x[0].exp());
+        // The slot named holds the by-products of the evaluation at the root returned.
+        assert_eq!(exps[sol.root], sol.x[0].exp());
     }
 
     /// The factorisation solves J s = −r to rounding for a matrix that needs row swaps (a zero
@@ -430,6 +420,7 @@ mod tests {
                 },
                 Vector1::new(start),
                 &NewtonOptions::default(),
+                &mut [(); 2],
             )
             .unwrap();
             let polished = sol.evaluations == sol.iterations + 2;
@@ -454,6 +445,7 @@ mod tests {
             |x, _| Matrix1::new(2.0 * x[0]),
             Vector1::new(0.5),
             &NewtonOptions::default(),
+            &mut [(); 2],
         )
         .unwrap_err();
         assert!(matches!(

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::limit::Limit;
 use super::point::{non_finite_fields, record};
 use super::{
-    check_feasibility, net_saving, solve_engine_flows, solve_point, Mode, PointRequest,
+    check_feasibility, net_saving, solve_engine_flows, solve_point, Mode, PointRequest, Slots,
     SteadyError, SteadyPoint,
 };
 use crate::model::assist::AssistLaw;
@@ -97,6 +97,7 @@ pub fn solve_blower_point(
         law: AssistLaw::None,
     };
     let mut point = if duty.g > 0.0 {
+        let mut slots = Slots::default();
         let sol = solve_engine_flows(
             ship,
             mode,
@@ -104,8 +105,9 @@ pub fn solve_blower_point(
             AssistLaw::None,
             f64::NAN,
             Some(&baseline.engine_state),
+            &mut slots,
         )?;
-        let Some((state, sig)) = sol.core else {
+        let Some(root) = sol.root.map(|k| &slots[k]) else {
             return Err(SteadyError::NotConverged(
                 "the engine solve with the blower's flow kept no core signals".into(),
             ));
@@ -115,9 +117,9 @@ pub fn solve_blower_point(
             &req,
             AssistLaw::None,
             0.0,
-            &state,
+            &root.state,
             &sol.x,
-            &sig,
+            &root.sig,
             f64::NAN,
         );
         p.iterations = sol.iterations;

@@ -241,12 +241,10 @@ impl Balance<'_, '_> {
             (AssistLaw::Astatic, true) => (x.p_s - self.p_ref) / 1e5,
             _ => x.w_as / 1e5,
         };
-        *out = Evaluation {
-            x: *x,
-            state,
-            sig,
-            powers: gas.powers,
-        };
+        out.x = *x;
+        out.state = state;
+        out.sig = sig;
+        out.powers = gas.powers;
         [r1, r2, r3, r4]
     }
 
@@ -312,20 +310,21 @@ fn cold_guess(ship: &Ship, q_p: f64) -> EngineState {
     }
 }
 
-/// The converged engine side of one (mode, β) point: speeds, unknowns and Newton iterations, with
-/// the steady core state and the plant's signals at the unknowns (those of [`Ship::core`] there)
-/// when the solve evaluated them.
+/// The converged engine side of one (mode, β) point: speeds, unknowns and Newton iterations, and
+/// which of the solve's two evaluation slots holds the steady core state and the plant's signals
+/// at the unknowns (those of [`Ship::core`] there) when the last Newton solve into those slots
+/// was this one.
+#[derive(Clone, Copy)]
 struct EngineSolve {
     n: f64,
     v_s: f64,
     x: EngineState,
     iterations: usize,
-    core: Option<(CoreState, CoreSignals)>,
+    root: Option<usize>,
 }
 
-/// An engine balance solved by Newton: the unknowns, the steady core state and signals there, and
-/// the iterations.
-type Balanced = (EngineState, CoreState, CoreSignals, usize);
+/// The two evaluation slots of the engine balance's Newton solves (see [`newton::solve`]).
+type Slots = [Evaluation; 2];
 
 /// Solves §1.12 steps 1–2 at one bleed fraction from the starting point `x0`.
 fn solve_engine(
@@ -335,8 +334,9 @@ fn solve_engine(
     law: AssistLaw,
     p_ref: f64,
     x0: Option<&EngineState>,
+    slots: &mut Slots,
 ) -> Result<EngineSolve, SteadyError> {
-    solve_engine_flows(ship, mode, (g_als, g_als), law, p_ref, x0)
+    solve_engine_flows(ship, mode, (g_als, g_als), law, p_ref, x0, slots)
 }
 
 /// [`solve_engine`] with the bleed G_bp and the injected air G_inj given apart, `(g_bp, g_inj)`:
@@ -348,6 +348,7 @@ fn solve_engine_flows(
     law: AssistLaw,
     p_ref: f64,
     x0: Option<&EngineState>,
+    slots: &mut Slots,
 ) -> Result<EngineSolve, SteadyError> {
     let (n, v_s) = propeller_balance(ship, mode, g_inj)?;
     let hp = ship.hull_propeller(n, v_s, g_inj);
@@ -368,19 +369,24 @@ fn solve_engine_flows(
         p_ref,
         hp,
     };
-    let (x, state, sig, iterations) = newton_balance(&balance, &x0)?;
+    let (root, iterations) = newton_balance(&balance, &x0, slots)?;
     Ok(EngineSolve {
         n,
         v_s,
-        x,
+        x: slots[root].x,
         iterations,
-        core: Some((state, sig)),
+        root: Some(root),
     })
 }
 
-/// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: the unknowns, the steady core
-/// state and signals of the residual evaluation there, and the iterations.
-fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balanced, SteadyError> {
+/// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: which of `slots` holds the
+/// residual evaluation at the root (its unknowns, steady core state and signals), and the
+/// iterations.
+fn newton_balance(
+    balance: &Balance<'_, '_>,
+    x0: &EngineState,
+    slots: &mut Slots,
+) -> Result<(usize, usize), SteadyError> {
     let sol = newton::solve(
         |v: &Vector4<f64>, out: &mut Evaluation| {
             Vector4::from(balance.residuals(&from_vec(v), out))
@@ -388,6 +394,7 @@ fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balance
         |_, ev: &Evaluation| balance.jacobian(ev),
         to_vec(x0),
         &NewtonOptions::default(),
+        slots,
     )
     .map_err(|err| match err {
         newton::NewtonError::NotFinite { .. } => {
@@ -397,8 +404,7 @@ fn newton_balance(balance: &Balance<'_, '_>, x0: &EngineState) -> Result<Balance
         | newton::NewtonError::LineSearch { .. }
         | newton::NewtonError::MaxIterations { .. } => SteadyError::NotConverged(err.to_string()),
     })?;
-    let Evaluation { x, state, sig, .. } = sol.aux;
-    Ok((x, state, sig, sol.iterations))
+    Ok((sol.root, sol.iterations))
 }
 
 /// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` \[W\], without
@@ -441,7 +447,9 @@ pub fn solve_engine_at_power(
         hp,
     };
     let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let (x, _, _, _) = newton_balance(&balance, &x0)?;
+    let mut slots = Slots::default();
+    let (root, _) = newton_balance(&balance, &x0, &mut slots)?;
+    let x = slots[root].x;
     let mut ev = Evaluation::default();
     let r = balance.residuals(&x, &mut ev);
     let sig = ev.sig;
@@ -506,10 +514,11 @@ pub fn solve_point(
     warm: Option<&EngineState>,
 ) -> Result<SteadyPoint, SteadyError> {
     let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
+    let mut slots = Slots::default();
     // β = 0 baseline (also the start of the continuation).
-    let sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm)?;
-    let sol = continue_branch(ship, req, law, p_ref, 0.0, sol)?;
-    finish_point(ship, req, law, g_als, p_ref, sol)
+    let mut sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm, &mut slots)?;
+    continue_branch(ship, req, (law, p_ref), 0.0, &mut sol, &mut slots)?;
+    finish_point(ship, req, law, g_als, p_ref, &sol, &slots)
 }
 
 /// As [`solve_point`], continuing in β from `from`, a point of the same condition, mode and
@@ -534,15 +543,16 @@ pub fn solve_point_from(
             from.beta
         )));
     }
-    let sol = EngineSolve {
+    let mut sol = EngineSolve {
         n: from.n_e,
         v_s: from.V_s,
         x: from.engine_state,
         iterations: 0,
-        core: None,
+        root: None,
     };
-    let sol = continue_branch(ship, req, law, p_ref, from.beta, sol)?;
-    finish_point(ship, req, law, g_als, p_ref, sol)
+    let mut slots = Slots::default();
+    continue_branch(ship, req, (law, p_ref), from.beta, &mut sol, &mut slots)?;
+    finish_point(ship, req, law, g_als, p_ref, &sol, &slots)
 }
 
 /// The ALS flow, the law in force and P_ref of a request (§4.3 item 3), or why it is refused.
@@ -582,16 +592,18 @@ fn point_inputs(
 }
 
 /// Continuation in β from the solved point `sol` at `beta0` to `req.beta` (steps of at most
-/// [`CONTINUATION_STEP`], secant predictor, halving a step that fails or jumps branch); the
-/// iterations of every step are added to `sol.iterations`.
+/// [`CONTINUATION_STEP`], secant predictor, halving a step that fails or jumps branch), with the
+/// assist law and its reference pressure `(law, p_law)`; `sol` becomes the point at `req.beta`
+/// with the iterations of every step added. Every step solves into `slots`, and the last one is
+/// the step that reached `req.beta`, so `sol.root` names its evaluation there.
 fn continue_branch(
     ship: &Ship,
     req: &PointRequest,
-    law: AssistLaw,
-    p_law: f64,
+    (law, p_law): (AssistLaw, f64),
     beta0: f64,
-    mut sol: EngineSolve,
-) -> Result<EngineSolve, SteadyError> {
+    sol: &mut EngineSolve,
+    slots: &mut Slots,
+) -> Result<(), SteadyError> {
     let g_nom = ship.plant.engine.g_nom;
     let (mut beta, mut step) = (beta0, CONTINUATION_STEP.min(req.beta - beta0));
     let mut prev: Option<(f64, EngineState)> = None;
@@ -610,7 +622,8 @@ fn continue_branch(
             }
             _ => sol.x,
         };
-        let step_result = solve_engine(ship, req.mode, next * g_nom, law, p_law, Some(&guess))
+        let step_result =
+            solve_engine(ship, req.mode, next * g_nom, law, p_law, Some(&guess), slots)
             .and_then(|s| {
                 if branch_jump(&sol.x, &s.x) {
                     Err(SteadyError::NotConverged(format!(
@@ -625,7 +638,7 @@ fn continue_branch(
                 let iterations = sol.iterations + s.iterations;
                 prev = Some((beta, sol.x));
                 beta = next;
-                sol = EngineSolve { iterations, ..s };
+                *sol = EngineSolve { iterations, ..s };
                 step = (2.0 * step).min(CONTINUATION_STEP);
             }
             Err(err) => {
@@ -645,10 +658,11 @@ fn continue_branch(
             }
         }
     }
-    Ok(sol)
+    Ok(())
 }
 
-/// The §4.1 record of the solved point `sol`, checked for finiteness and feasibility (§4.3).
+/// The §4.1 record of the solved point `sol`, checked for finiteness and feasibility (§4.3):
+/// from the evaluation in `slots` that `sol.root` names, or else from the plant core at `sol.x`.
 #[allow(clippy::too_many_arguments)]
 fn finish_point(
     ship: &Ship,
@@ -656,14 +670,20 @@ fn finish_point(
     law: AssistLaw,
     g_als: f64,
     p_ref: f64,
-    sol: EngineSolve,
+    sol: &EngineSolve,
+    slots: &Slots,
 ) -> Result<SteadyPoint, SteadyError> {
     let x = sol.x;
-    let (state, sig) = sol.core.unwrap_or_else(|| {
-        let (state, inputs) = steady_core(ship, sol.n, sol.v_s, (g_als, g_als), &x);
-        (state, ship.core(&state, &inputs).1)
-    });
-    let mut point = record(ship, req, law, g_als, &state, &x, &sig, p_ref);
+    let computed;
+    let (state, sig) = match sol.root {
+        Some(k) => (&slots[k].state, &slots[k].sig),
+        None => {
+            let (state, inputs) = steady_core(ship, sol.n, sol.v_s, (g_als, g_als), &x);
+            computed = (state, ship.core(&state, &inputs).1);
+            (&computed.0, &computed.1)
+        }
+    };
+    let mut point = record(ship, req, law, g_als, state, &x, sig, p_ref);
     point.iterations = sol.iterations;
     let bad = non_finite_fields(&point);
     if !bad.is_empty() {
