@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::limit::Limit;
 use super::point::{non_finite_fields, record};
 use super::{
-    check_feasibility, net_saving, solve_engine_flows, solve_point, Mode, PointRequest, Slots,
+    check_feasibility, net_saving, solve_engine_flows, solve_point, Evaluation, Mode, PointRequest,
     SteadyError, SteadyPoint,
 };
 use crate::model::assist::AssistLaw;
@@ -97,7 +97,7 @@ pub fn solve_blower_point(
         law: AssistLaw::None,
     };
     let mut point = if duty.g > 0.0 {
-        let mut slots = Slots::default();
+        let mut slots = [Evaluation::default(); 2];
         let sol = solve_engine_flows(
             ship,
             mode,

@@ -224,13 +224,14 @@ impl Balance<'_, '_> {
         // (`exhaust_mass_exact`), so its gas path is the one above unless no float mass does;
         // the propeller–hull balance is fixed at (n, V_s).
         let p_exh = engine::exhaust_pressure(e, state.m_er, state.t_exh);
+        let again;
         let gas = if p_exh == x.p_exh {
-            gas
+            &gas
         } else {
-            let ship = self.ship;
-            ship.gas_path(self.n, x.f_p, x.p_s, p_exh, state.t_exh)
+            again = (self.ship).gas_path(self.n, x.f_p, x.p_s, p_exh, state.t_exh);
+            &again
         };
-        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, &gas, self.hp);
+        let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, gas, self.hp);
         let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
         let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
         let r3 = rates.m_er / e.g_nom;
@@ -447,7 +448,7 @@ pub fn solve_engine_at_power(
         hp,
     };
     let x0 = warm.copied().unwrap_or_else(|| cold_guess(ship, hp.q_p));
-    let mut slots = Slots::default();
+    let mut slots = [Evaluation::default(); 2];
     let (root, _) = newton_balance(&balance, &x0, &mut slots)?;
     let x = slots[root].x;
     let mut ev = Evaluation::default();
@@ -514,7 +515,7 @@ pub fn solve_point(
     warm: Option<&EngineState>,
 ) -> Result<SteadyPoint, SteadyError> {
     let (g_als, law, p_ref) = point_inputs(ship, req, p_ref)?;
-    let mut slots = Slots::default();
+    let mut slots = [Evaluation::default(); 2];
     // β = 0 baseline (also the start of the continuation).
     let mut sol = solve_engine(ship, req.mode, 0.0, AssistLaw::None, 0.0, warm, &mut slots)?;
     continue_branch(ship, req, (law, p_ref), 0.0, &mut sol, &mut slots)?;
@@ -550,7 +551,7 @@ pub fn solve_point_from(
         iterations: 0,
         root: None,
     };
-    let mut slots = Slots::default();
+    let mut slots = [Evaluation::default(); 2];
     continue_branch(ship, req, (law, p_ref), from.beta, &mut sol, &mut slots)?;
     finish_point(ship, req, law, g_als, p_ref, &sol, &slots)
 }
