@@ -87,14 +87,15 @@ impl PsiConstants {
     }
 }
 
-/// [`PsiConstants`] of `gas`, computed once for [`AIR`] and [`EXHAUST`] (the same `powf` calls,
-/// so the same values as computing them each time).
+/// [`PsiConstants`] of `gas`, computed once for the heat-capacity ratios of [`AIR`] and
+/// [`EXHAUST`] (they depend on k alone; the same `powf` calls, so the same values as computing
+/// them each time).
 fn psi_constants(gas: Gas) -> PsiConstants {
     static AIR_PSI: OnceLock<PsiConstants> = OnceLock::new();
     static EXHAUST_PSI: OnceLock<PsiConstants> = OnceLock::new();
-    if gas == AIR {
+    if gas.k == AIR.k {
         *AIR_PSI.get_or_init(|| PsiConstants::of(AIR))
-    } else if gas == EXHAUST {
+    } else if gas.k == EXHAUST.k {
         *EXHAUST_PSI.get_or_init(|| PsiConstants::of(EXHAUST))
     } else {
         PsiConstants::of(gas)

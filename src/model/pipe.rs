@@ -36,8 +36,12 @@ pub fn pipe_wall(air: &AirDistribution) -> Wall {
 }
 
 /// Steady inlet pressure P_1 from the outlet node pressure P_N at steady mass flow G (§1.8.5):
-/// P_1² − P_N² = f L_p R_a T_s G²/(d_p A²), exact for any N and for the continuous PDE.
+/// P_1² − P_N² = f L_p R_a T_s G²/(d_p A²), exact for any N and for the continuous PDE. Without
+/// flow there is no friction drop, P_1 = P_N, and the wall's friction constants are not needed.
 pub fn steady_inlet_pressure(air: &AirDistribution, t_s: f64, p_n: f64, g: f64) -> f64 {
+    if g == 0.0 {
+        return p_n.abs();
+    }
     let a = flow_area(air);
     let drop_sq = 2.0 * air.length / a * segment_friction_drop(air, &pipe_wall(air), t_s, g);
     (p_n * p_n + drop_sq).max(0.0).sqrt()

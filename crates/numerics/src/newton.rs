@@ -131,15 +131,22 @@ impl<const N: usize> Factored<N> {
         self.lu = jac;
         let (jac, pivots) = (&mut self.lu, &mut self.pivots);
         for k in 0..N {
-            let p = (k..N)
-                .max_by(|&i, &j| jac[(i, k)].abs().total_cmp(&jac[(j, k)].abs()))
-                .unwrap_or(k);
+            // The largest |entry| of the column on or below the diagonal, the last of equals
+            // (the entries are finite, checked above).
+            let mut p = k;
+            for i in k + 1..N {
+                if jac[(i, k)].abs() >= jac[(p, k)].abs() {
+                    p = i;
+                }
+            }
             if jac[(p, k)] == 0.0 {
                 return Err(NewtonError::Singular { iteration });
             }
             pivots[k] = p;
-            for j in k..N {
-                jac.swap((k, j), (p, j));
+            if p != k {
+                for j in k..N {
+                    jac.swap((k, j), (p, j));
+                }
             }
             for i in k + 1..N {
                 let f = jac[(i, k)] / jac[(k, k)];
