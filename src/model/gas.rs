@@ -147,6 +147,7 @@ pub fn orifice_flow(mu_a: f64, p_in: f64, t_in: f64, p_out: f64, gas: Gas) -> f6
 /// [`orifice_flow`] (the same value) with the power (P_out/P_in)^(1/k) of the flow function's
 /// subsonic branch in forward flow ([`psi_with_root`]); `None` on the other branches and in
 /// reverse flow.
+#[inline]
 pub fn orifice_flow_with_root(
     mu_a: f64,
     p_in: f64,
