@@ -244,11 +244,25 @@ impl<'a> Ship<'a> {
     /// Engine air flow, cylinder process and turbine at receiver pressures and exhaust temperature
     /// (§1.11 step 2).
     pub fn gas_path(&self, n: f64, f_p: f64, p_s: f64, p_exh: f64, t_exh: f64) -> GasPath {
+        self.gas_path_with(n, f_p, (p_s, p_exh), |_| t_exh)
+    }
+
+    /// [`Ship::gas_path`] with the exhaust temperature the turbine sees given by `t_exh` from the
+    /// cylinder process (the steady point's T_exh = T_eo, which the cylinders determine without
+    /// it), at receiver pressures `(p_s, p_exh)`.
+    #[inline]
+    pub fn gas_path_with(
+        &self,
+        n: f64,
+        f_p: f64,
+        (p_s, p_exh): (f64, f64),
+        t_exh: impl FnOnce(&Cylinders) -> f64,
+    ) -> GasPath {
         let e = &self.plant.engine;
         let env = &self.plant.env;
         let (g_a, cylinders) = engine::cylinder_air_flow_with_root(e, p_s, p_exh);
         let cyl = engine::cylinders(e, n, f_p, g_a);
-        let (g_exh, w_t, (turbine, expansion)) = engine::turbine(e, env, p_exh, t_exh);
+        let (g_exh, w_t, (turbine, expansion)) = engine::turbine(e, env, p_exh, t_exh(&cyl));
         GasPath {
             g_a,
             cyl,

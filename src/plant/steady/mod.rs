@@ -127,37 +127,22 @@ fn steady_gas(
     x: &EngineState,
 ) -> (CoreState, CoreInputs, GasPath) {
     let e = &ship.plant.engine;
-    let env = &ship.plant.env;
     // T_exh follows from the cylinder balance, which itself needs no exhaust temperature.
-    let (g_a, cylinders) = engine::cylinder_air_flow_with_root(e, x.p_s, x.p_exh);
-    let cyl = engine::cylinders(e, n, x.f_p, g_a);
-    let t_exh = cyl.t_eo;
-    let (g_exh, w_t, (turbine, expansion)) = engine::turbine(e, env, x.p_exh, t_exh);
+    let gas = ship.gas_path_with(n, x.f_p, (x.p_s, x.p_exh), |cyl| cyl.t_eo);
+    let t_exh = gas.cyl.t_eo;
     let state = CoreState {
         n,
         v_s,
         p_s: x.p_s,
         m_er: engine::exhaust_mass_exact(e, x.p_exh, t_exh),
         t_exh,
-        w_c: w_t + x.w_as,
+        w_c: gas.w_t + x.w_as,
     };
     let inputs = CoreInputs {
         f_p: x.f_p,
         w_as: x.w_as,
         g_bp,
         g_inj,
-    };
-    let powers = GasPowers {
-        cylinders,
-        turbine,
-        expansion,
-    };
-    let gas = GasPath {
-        g_a,
-        cyl,
-        g_exh,
-        w_t,
-        powers,
     };
     (state, inputs, gas)
 }
