@@ -20,7 +20,7 @@ pub use limit::Limit;
 pub use point::{PointStatus, SteadyPoint};
 pub use propeller_balance::propeller_balance;
 
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::{Matrix4, Vector3, Vector4};
 
 use crate::model::assist::{droop_command, droop_command_slope, AssistLaw};
 use crate::model::control::ControlMode;
@@ -197,6 +197,15 @@ fn grad(dq: impl FnMut(usize) -> f64) -> [f64; 4] {
 const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
 
 impl Balance<'_, '_> {
+    /// Whether r4 is W_as/1e5 (no assist law acting: none chosen, or no bleed), which pins the
+    /// assist power at zero (§1.12 step 2).
+    fn assist_pinned(&self) -> bool {
+        !matches!(
+            (self.law, self.g_als > 0.0),
+            (AssistLaw::Droop | AssistLaw::Astatic, true)
+        )
+    }
+
     /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates; `out` receives the
     /// steady core state and signals they were computed from and the gas path's powers.
     #[inline]
@@ -238,6 +247,9 @@ impl Balance<'_, '_> {
     /// component derivatives (P12, P13–P18): G_a(P_s, P_exh); G_f, Q_e, T_eo(F_p, G_a); T_exh = T_eo;
     /// G_exh, W_T(P_exh, T_exh); G_c(W_T + W_as, P_s), at the residual evaluation `ev`: its gas
     /// path's powers give the same derivatives as computing them again.
+    // Inlined into each solve of [`newton_balance`], so that the three-unknown one does not
+    // compute the fourth column it drops.
+    #[inline(always)]
     fn jacobian(&self, ev: &Evaluation) -> Matrix4<f64> {
         let Evaluation {
             x,
@@ -367,30 +379,50 @@ fn solve_engine_flows(
 
 /// Newton on the engine balance r1..r4 of §1.12 step 2 from `x0`: which of `slots` holds the
 /// residual evaluation at the root (its unknowns, steady core state and signals), and the
-/// iterations.
+/// iterations. Where no assist law acts (every β = 0 baseline) and `x0` has W_as = 0, Newton
+/// runs on the three unknowns F_p, P_s, P_exh: the same root and iterations, bit for bit, for a
+/// smaller factorisation and Jacobian.
 fn newton_balance(
     balance: &Balance<'_, '_>,
     x0: &EngineState,
     slots: &mut Slots,
 ) -> Result<(usize, usize), SteadyError> {
-    let sol = newton::solve(
-        |v: &Vector4<f64>, out: &mut Evaluation| {
-            Vector4::from(balance.residuals(&from_vec(v), out))
-        },
-        |_, ev: &Evaluation| balance.jacobian(ev),
-        to_vec(x0),
-        &NewtonOptions::default(),
-        slots,
-    )
-    .map_err(|err| match err {
+    let opts = NewtonOptions::default();
+    let sol = if balance.assist_pinned() && x0.w_as == 0.0 {
+        // r4 = W_as/1e5 pins W_as at zero: Newton on F_p, P_s, P_exh alone, with W_as = 0 in
+        // every evaluation. The full solve from W_as = 0 takes the same steps: r4 and the fourth
+        // step component stay exactly zero, and the Jacobian's fourth row is [0, 0, 0, 1].
+        newton::solve(
+            |v: &Vector3<f64>, out: &mut Evaluation| {
+                let [r1, r2, r3, _] = balance.residuals(&from_vec(&v.push(0.0)), out);
+                Vector3::new(r1, r2, r3)
+            },
+            |_, ev: &Evaluation| balance.jacobian(ev).fixed_view::<3, 3>(0, 0).into_owned(),
+            to_vec(x0).fixed_rows::<3>(0).into_owned(),
+            &opts,
+            slots,
+        )
+        .map(|sol| (sol.root, sol.iterations))
+    } else {
+        newton::solve(
+            |v: &Vector4<f64>, out: &mut Evaluation| {
+                Vector4::from(balance.residuals(&from_vec(v), out))
+            },
+            |_, ev: &Evaluation| balance.jacobian(ev),
+            to_vec(x0),
+            &opts,
+            slots,
+        )
+        .map(|sol| (sol.root, sol.iterations))
+    };
+    sol.map_err(|err| match err {
         newton::NewtonError::NotFinite { .. } => {
             SteadyError::NonFinite(format!("engine balance residuals: {err}"))
         }
         newton::NewtonError::Singular { .. }
         | newton::NewtonError::LineSearch { .. }
         | newton::NewtonError::MaxIterations { .. } => SteadyError::NotConverged(err.to_string()),
-    })?;
-    Ok((sol.root, sol.iterations))
+    })
 }
 
 /// The engine alone on a test bed at speed `n` [rev/s] delivering brake power `p_b` \[W\], without
@@ -795,6 +827,65 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// With the assist pinned at zero (no law acting), Newton on F_p, P_s, P_exh alone takes the
+    /// steps of Newton on all four unknowns from W_as = 0: the same root to the bit, the same
+    /// iterations and signals, from the §1.12 guess and from the neighbouring point's root, in
+    /// modes V and N, laden and ballast.
+    #[test]
+    fn pinned_assist_solve_is_the_full_solve() {
+        let s = study();
+        let bits = |x: &EngineState| [x.f_p, x.p_s, x.p_exh, x.w_as].map(f64::to_bits);
+        let mut compared = 0;
+        for cond in ["laden", "ballast"] {
+            let ship = Ship::new(&s.plant, cond).unwrap();
+            let speeds = (0..6).map(|i| Mode::ShipSpeed(kn_to_mps(9.0 + f64::from(i))));
+            let revs = (0..6).map(|i| Mode::EngineSpeed(1.05 + 0.1 * f64::from(i)));
+            for modes in [speeds.collect::<Vec<_>>(), revs.collect()] {
+                let mut neighbour = None;
+                for mode in modes {
+                    let (n, v_s) = propeller_balance(&ship, mode, 0.0).unwrap();
+                    let hp = ship.hull_propeller(n, v_s, 0.0);
+                    let cold = cold_guess(&ship, hp.q_p);
+                    let starts = [(AssistLaw::None, cold), (AssistLaw::Droop, cold)];
+                    let warm = neighbour.map(|x| (AssistLaw::None, x));
+                    for (law, x0) in starts.into_iter().chain(warm) {
+                        let b = Balance {
+                            ship: &ship,
+                            n,
+                            v_s,
+                            g_als: 0.0,
+                            g_inj: 0.0,
+                            law,
+                            p_ref: 2.9e5,
+                            hp,
+                        };
+                        assert!(b.assist_pinned());
+                        let mut slots = [Evaluation::default(); 2];
+                        let (root, iterations) = newton_balance(&b, &x0, &mut slots).unwrap();
+                        let mut full_slots = [Evaluation::default(); 2];
+                        let full = newton::solve(
+                            |v: &Vector4<f64>, out: &mut Evaluation| {
+                                Vector4::from(b.residuals(&from_vec(v), out))
+                            },
+                            |_, ev: &Evaluation| b.jacobian(ev),
+                            to_vec(&x0),
+                            &NewtonOptions::default(),
+                            &mut full_slots,
+                        )
+                        .unwrap();
+                        let (x, x_full) = (slots[root].x, full_slots[full.root].x);
+                        assert_eq!(bits(&x), bits(&x_full), "{cond} {mode:?} {law:?}");
+                        assert_eq!(iterations, full.iterations, "{cond} {mode:?} {law:?}");
+                        assert_eq!(slots[root].sig, full_slots[full.root].sig);
+                        neighbour = Some(x);
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 68);
     }
 
     /// The residuals are Ship::core's rates at the steady state, bit for bit (the shortcut that
