@@ -197,13 +197,19 @@ fn grad(dq: impl FnMut(usize) -> f64) -> [f64; 4] {
 const X_SCALE: [f64; 4] = [1.0, 1e5, 1e5, 1e5];
 
 impl Balance<'_, '_> {
-    /// Whether r4 is W_as/1e5 (no assist law acting: none chosen, or no bleed), which pins the
-    /// assist power at zero (§1.12 step 2).
+    /// The assist law that sets r4 (§1.12 step 2): the point's law when air is bled, none
+    /// otherwise (W_as = 0 without bleed).
+    fn acting_law(&self) -> AssistLaw {
+        if self.g_als > 0.0 {
+            self.law
+        } else {
+            AssistLaw::None
+        }
+    }
+
+    /// Whether r4 is W_as/1e5 (no assist law acting), which pins the assist power at zero.
     fn assist_pinned(&self) -> bool {
-        !matches!(
-            (self.law, self.g_als > 0.0),
-            (AssistLaw::Droop | AssistLaw::Astatic, true)
-        )
+        self.acting_law() == AssistLaw::None
     }
 
     /// Scaled steady residuals r1..r4 of §1.12 step 2, from the plant rates; `out` receives the
@@ -229,12 +235,10 @@ impl Balance<'_, '_> {
         let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
         let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
         let r3 = rates.m_er / e.g_nom;
-        let r4 = match (self.law, self.g_als > 0.0) {
-            (AssistLaw::Droop, true) => {
-                (x.w_as - droop_command(&pl.assist, self.p_ref, x.p_s)) / 1e5
-            }
-            (AssistLaw::Astatic, true) => (x.p_s - self.p_ref) / 1e5,
-            _ => x.w_as / 1e5,
+        let r4 = match self.acting_law() {
+            AssistLaw::Droop => (x.w_as - droop_command(&pl.assist, self.p_ref, x.p_s)) / 1e5,
+            AssistLaw::Astatic => (x.p_s - self.p_ref) / 1e5,
+            AssistLaw::None => x.w_as / 1e5,
         };
         out.x = *x;
         out.state = state;
@@ -277,13 +281,13 @@ impl Balance<'_, '_> {
         let (gc_w, gc_p) = engine::compressor_flow_gradient(e, env, state.w_c, x.p_s, sig.g_c);
         let d_gc = grad(|j| gc_w * d_wc[j] + gc_p * unit(1, j));
         let (d_qe, d_gf) = (via_cyl(cyl.q_e), via_cyl(cyl.g_f));
-        let d_r4 = match (self.law, self.g_als > 0.0) {
-            (AssistLaw::Droop, true) => {
+        let d_r4 = match self.acting_law() {
+            AssistLaw::Droop => {
                 let slope = droop_command_slope(&pl.assist);
                 [0.0, -slope / 1e5, 0.0, 1e-5]
             }
-            (AssistLaw::Astatic, true) => [0.0, 1e-5, 0.0, 0.0],
-            _ => [0.0, 0.0, 0.0, 1e-5],
+            AssistLaw::Astatic => [0.0, 1e-5, 0.0, 0.0],
+            AssistLaw::None => [0.0, 0.0, 0.0, 1e-5],
         };
         Matrix4::from_fn(|i, j| {
             let d = match i {
@@ -862,6 +866,16 @@ mod tests {
                             hp,
                         };
                         assert!(b.assist_pinned());
+                        let lifted = EngineState { w_as: 3e4, ..x0 };
+                        let r = b.residuals(&lifted, &mut Evaluation::default());
+                        assert_eq!(r[3], 0.3, "r4 = W_as/1e5 where the assist is pinned");
+                        let bleeding = |law| Balance {
+                            law,
+                            g_als: 1.0,
+                            ..b
+                        };
+                        assert!(!bleeding(AssistLaw::Droop).assist_pinned());
+                        assert!(!bleeding(AssistLaw::Astatic).assist_pinned());
                         let mut slots = [Evaluation::default(); 2];
                         let (root, iterations) = newton_balance(&b, &x0, &mut slots).unwrap();
                         let mut full_slots = [Evaluation::default(); 2];
