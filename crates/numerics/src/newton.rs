@@ -187,10 +187,13 @@ impl<const N: usize> Factored<N> {
 /// given; `jacobian` gets x and those by-products and returns ∂r/∂x. The caller's two `slots`
 /// alternate between the current point and the trial one, so accepting a step moves no
 /// by-products, and the solution names the slot that holds those of the root (the other holds
-/// those of another evaluation, or what the caller left there if there was none). Each iteration takes the Newton step and halves it (up
-/// to 30 times) until ‖r‖₂ decreases (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤ `polish_above`
-/// already, and kept if it does not increase ‖r‖₂: Newton converges quadratically, so the
-/// returned root is then accurate to rounding rather than to `tol`, whatever the starting point.
+/// those of another evaluation, or what the caller left there if there was none).
+///
+/// Each iteration takes the Newton step and halves it (up to 30 times) until ‖r‖₂ decreases
+/// (Armijo, c = 1e-4). Once max |r_i| ≤ `tol`, one more step is taken, unless max |r_i| ≤
+/// `polish_above` already, and kept if it does not increase ‖r‖₂: Newton converges
+/// quadratically, so the returned root is then accurate to rounding rather than to `tol`,
+/// whatever the starting point.
 /// That polishing step reuses the factorised Jacobian of the last iteration (a chord step) when
 /// the last iteration was a full step whose contraction predicts a residual far below rounding
 /// after it (see `polish_step`), and evaluates a fresh Jacobian otherwise.
