@@ -198,17 +198,19 @@ impl Balance<'_, '_> {
     }
 }
 
-/// The scaled unknowns of an engine state.
+/// The scaled unknowns of an engine state, each divided by its [`X_SCALE`].
 pub(super) fn to_vec(x: &EngineState) -> Vector4<f64> {
-    Vector4::new(x.f_p, x.p_s / 1e5, x.p_exh / 1e5, x.w_as / 1e5)
+    let [f_p, p_s, p_exh, w_as] = X_SCALE;
+    Vector4::new(x.f_p / f_p, x.p_s / p_s, x.p_exh / p_exh, x.w_as / w_as)
 }
 
-/// The engine state of scaled unknowns.
+/// The engine state of scaled unknowns, each multiplied by its [`X_SCALE`].
 pub(super) fn from_vec(v: &Vector4<f64>) -> EngineState {
+    let [f_p, p_s, p_exh, w_as] = X_SCALE;
     EngineState {
-        f_p: v[0],
-        p_s: v[1] * 1e5,
-        p_exh: v[2] * 1e5,
-        w_as: v[3] * 1e5,
+        f_p: v[0] * f_p,
+        p_s: v[1] * p_s,
+        p_exh: v[2] * p_exh,
+        w_as: v[3] * w_as,
     }
 }
