@@ -106,6 +106,14 @@ fn overrides_are_validated_like_the_file() {
     assert!(e.to_string().contains("condition.laden"), "{e}");
     let e = load_with(&path, &[set("condition.tropical.draft_m=3")]).unwrap_err();
     assert!(e.line.is_none(), "{e}");
+    // A misspelt loading condition is refused with the conditions there are (in the file's
+    // order), not built as a new condition that lacks every other key.
+    let e = load_with(&path, &[set("condition.Laden.draft_m=12.5")]).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("condition has no Laden (it has laden, ballast)"),
+        "{e}"
+    );
     let many: Vec<Override> = (0..65).map(|_| set("engine.cylinders=6")).collect();
     assert!(load_with(&path, &many).is_err());
 }
@@ -122,6 +130,15 @@ fn added_lines_are_mapped_to_the_file() {
     assert_eq!(shift_line(2, &added), None);
     assert_eq!(shift_line(5, &added), Some(4));
     assert_eq!(shift_line(8, &added), None);
+    // A table with values of its own gets a new sub-table; one whose entries are all tables
+    // (named elements, as the loading conditions) refuses a new name with the names it has.
+    let (out, _) = apply(text, Path::new("t.toml"), &[set("a.s.v=1")]).unwrap();
+    assert_eq!(out, "[a]\nx = 1\n[b]\ny = 2\n\n[a.s]\nv = 1\n");
+    let named = "[m.q]\nx = 1\n[m.p]\ny = 2\n";
+    let e = apply(named, Path::new("t.toml"), &[set("m.r.x=1")]).unwrap_err();
+    assert!(e.to_string().contains("m has no r (it has q, p)"), "{e}");
+    let (out, _) = apply(named, Path::new("t.toml"), &[set("m.p.z=3")]).unwrap();
+    assert_eq!(out, "[m.q]\nx = 1\n[m.p]\nz = 3\ny = 2\n");
     // A string value is quoted, a literal kept.
     assert_eq!(set("a.s=npv").value, "\"npv\"");
     assert_eq!(set("a.s=\"npv\"").value, "\"npv\"");

@@ -1,9 +1,10 @@
 //! `--set KEY=VALUE`: changing study keys on the command line without editing the file, so that a
 //! trade point is one command. An override edits the study text itself — the value's bytes are
-//! replaced in place, or a missing key is added to its table (a new table is appended) — and the result is then
-//! validated exactly like the file (every range, every unknown-key check), so an override can
-//! never reach the model unchecked. Everything else in the text, comments included, is kept; the
-//! line numbers of later errors are those of the file.
+//! replaced in place, or a missing key is added to its table (a new table is appended, but not a
+//! new name among named tables such as the loading conditions: that is refused with the names the
+//! file has) — and the result is then validated exactly like the file (every range, every
+//! unknown-key check), so an override can never reach the model unchecked. Everything else in the
+//! text, comments included, is kept; the line numbers of later errors are those of the file.
 //!
 //! Keys are dotted paths of bare TOML keys (`engine.mcr_power_kw`, `design.d_pipe_m.max`); an
 //! element of an array of tables is chosen by its `name` (`condition.laden.draft_m`) or by its
@@ -136,6 +137,31 @@ fn header_end(text: &str, name: &str) -> Option<usize> {
     None
 }
 
+/// Refuses a new table `segment` inside `parent` when every entry of `parent` is a table of
+/// its own (`[condition.laden]`, `[condition.ballast]`; the design variables): such a table is
+/// a named element (a loading condition) that one key cannot make whole, so a new name is most
+/// likely a misspelt one, and the names there are are the answer. A table `parent` with values
+/// of its own gets the new table (an optional sub-table), and so does the top level (an
+/// optional table the study leaves out).
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
+fn named_tables_only(table: &DeTable<'_>, parent: &str, segment: &str) -> Result<(), String> {
+    let named = !table.is_empty()
+        && table
+            .iter()
+            .all(|(_, v)| matches!(v.get_ref(), DeValue::Table(_)));
+    if !named {
+        return Ok(());
+    }
+    let mut keys: Vec<_> = table.iter().map(|(k, _)| k).collect();
+    keys.sort_by_key(|k| k.span().start);
+    let names: Vec<&str> = keys.iter().map(|k| k.get_ref().as_ref()).collect();
+    Err(format!(
+        "{parent} has no {segment} (it has {}); a new one is written in the file",
+        names.join(", ")
+    ))
+}
+
 /// Finds where `key` goes in `text` (module docs), or says why it cannot.
 // Matches another crate's enum: its other variants are all handled alike.
 #[allow(clippy::wildcard_enum_match_arm)]
@@ -152,6 +178,9 @@ fn locate(text: &str, key: &str) -> Result<Edit, String> {
                     format!("{parent} is not a [{parent}] table of the file (an inline table or an array element): --set changes its existing keys only")
                 })
             } else if i + 2 == segments.len() {
+                if i > 0 {
+                    named_tables_only(table, &parent, segment)?;
+                }
                 Ok(Edit::AppendTable)
             } else {
                 Err(format!(
