@@ -139,6 +139,21 @@ fn added_lines_are_mapped_to_the_file() {
     assert!(e.to_string().contains("m has no r (it has q, p)"), "{e}");
     let (out, _) = apply(named, Path::new("t.toml"), &[set("m.p.z=3")]).unwrap();
     assert_eq!(out, "[m.q]\nx = 1\n[m.p]\nz = 3\ny = 2\n");
+    // An element of an array of tables that is not there: the names and indices there are.
+    let runs = "[[r]]\nname = \"b\"\nx = 1\n[[r]]\nname = \"a\"\nx = 2\n";
+    let e = apply(runs, Path::new("t.toml"), &[set("r.c.x=3")]).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("r has no element named or numbered c (it has b, a, or 0–1)"),
+        "{e}"
+    );
+    let e = apply("[[r]]\nx = 1\n", Path::new("t.toml"), &[set("r.1.x=3")]).unwrap_err();
+    assert!(e.to_string().contains("numbered 1 (it has 0–0)"), "{e}");
+    // At most twelve names are quoted, with how many more there are.
+    let many: String = (0..20).map(|i| format!("[m.t{i}]\nx = 1\n")).collect();
+    let e = apply(&many, Path::new("t.toml"), &[set("m.u.x=1")]).unwrap_err();
+    assert!(e.to_string().contains("t10, t11, … 8 more)"), "{e}");
+    assert!(!e.to_string().contains("t12"), "{e}");
     // A string value is quoted, a literal kept.
     assert_eq!(set("a.s=npv").value, "\"npv\"");
     assert_eq!(set("a.s=\"npv\"").value, "\"npv\"");

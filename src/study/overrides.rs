@@ -119,6 +119,44 @@ fn element<'t, 'i>(
     by_name.or_else(|| segment.parse::<usize>().ok().and_then(|i| items.get(i)))
 }
 
+/// The elements of an array of tables as [`element`] chooses them: their names in the file's
+/// order, or their indices 0..n when some element has no name.
+// Matches another crate's enum: its other variants are all handled alike.
+#[allow(clippy::wildcard_enum_match_arm)]
+fn elements(items: &[Spanned<DeValue<'_>>]) -> String {
+    let names: Option<Vec<&str>> = items
+        .iter()
+        .map(|item| match item.get_ref() {
+            DeValue::Table(t) => t.iter().find_map(|(k, v)| match v.get_ref() {
+                DeValue::String(s) if k.get_ref() == "name" => Some(s.as_ref()),
+                _ => None,
+            }),
+            _ => None,
+        })
+        .collect();
+    match names {
+        Some(names) => format!("{}, or 0–{}", listed(&names), items.len() - 1),
+        None => format!("0–{}", items.len() - 1),
+    }
+}
+
+/// Most names [`listed`] quotes.
+const MAX_LISTED: usize = 12;
+
+/// `names` joined by commas for a refusal: at most [`MAX_LISTED`] of them, each cut to
+/// [`super::input::MAX_QUOTED_CHARS`], and how many more there are.
+fn listed(names: &[&str]) -> String {
+    let mut text: Vec<String> = names
+        .iter()
+        .take(MAX_LISTED)
+        .map(|n| super::input::truncate(n))
+        .collect();
+    if names.len() > MAX_LISTED {
+        text.push(format!("… {} more", names.len() - MAX_LISTED));
+    }
+    text.join(", ")
+}
+
 /// The byte just past the header line `[name]` of the top-level table `name` in `text`.
 fn header_end(text: &str, name: &str) -> Option<usize> {
     let mut offset = 0;
@@ -158,7 +196,7 @@ fn named_tables_only(table: &DeTable<'_>, parent: &str, segment: &str) -> Result
     let names: Vec<&str> = keys.iter().map(|k| k.get_ref().as_ref()).collect();
     Err(format!(
         "{parent} has no {segment} (it has {}); a new one is written in the file",
-        names.join(", ")
+        listed(&names)
     ))
 }
 
@@ -191,8 +229,12 @@ fn locate(text: &str, key: &str) -> Result<Edit, String> {
         };
         if let (DeValue::Array(items), Some(next)) = (value.get_ref(), segments.get(i + 1)) {
             if matches!(items.first().map(Spanned::get_ref), Some(DeValue::Table(_))) {
-                let chosen = element(items, next)
-                    .ok_or_else(|| format!("{segment} has no element named or numbered {next}"))?;
+                let chosen = element(items, next).ok_or_else(|| {
+                    format!(
+                        "{segment} has no element named or numbered {next} (it has {})",
+                        elements(items)
+                    )
+                })?;
                 if i + 2 == segments.len() {
                     return Err(format!(
                         "{segment}.{next} is a whole table: give one of its keys, e.g. {segment}.{next}.KEY"
