@@ -148,7 +148,7 @@ fn added_lines_are_mapped_to_the_file() {
         "{e}"
     );
     let e = apply("[[r]]\nx = 1\n", Path::new("t.toml"), &[set("r.1.x=3")]).unwrap_err();
-    assert!(e.to_string().contains("numbered 1 (it has 0–0)"), "{e}");
+    assert!(e.to_string().contains("numbered 1 (it has 0)"), "{e}");
     // At most twelve names are quoted, with how many more there are.
     let many: String = (0..20).map(|i| format!("[m.t{i}]\nx = 1\n")).collect();
     let e = apply(&many, Path::new("t.toml"), &[set("m.u.x=1")]).unwrap_err();

@@ -120,7 +120,7 @@ fn element<'t, 'i>(
 }
 
 /// The elements of an array of tables as [`element`] chooses them: their names in the file's
-/// order, or their indices 0..n when some element has no name.
+/// order and their indices (only the indices when some element has no name).
 // Matches another crate's enum: its other variants are all handled alike.
 #[allow(clippy::wildcard_enum_match_arm)]
 fn elements(items: &[Spanned<DeValue<'_>>]) -> String {
@@ -134,9 +134,13 @@ fn elements(items: &[Spanned<DeValue<'_>>]) -> String {
             _ => None,
         })
         .collect();
+    let indices = match items.len() {
+        1 => "0".to_string(),
+        n => format!("0–{}", n - 1),
+    };
     match names {
-        Some(names) => format!("{}, or 0–{}", listed(&names), items.len() - 1),
-        None => format!("0–{}", items.len() - 1),
+        Some(names) => format!("{}, or {indices}", listed(&names)),
+        None => indices,
     }
 }
 
@@ -178,7 +182,7 @@ fn header_end(text: &str, name: &str) -> Option<usize> {
 /// Refuses a new table `segment` inside `parent` when every entry of `parent` is a table of
 /// its own (`[condition.laden]`, `[condition.ballast]`; the design variables): such a table is
 /// a named element (a loading condition) that one key cannot make whole, so a new name is most
-/// likely a misspelt one, and the names there are are the answer. A table `parent` with values
+/// likely a misspelt one, and the names it has are the answer. A table `parent` with values
 /// of its own gets the new table (an optional sub-table), and so does the top level (an
 /// optional table the study leaves out).
 // Matches another crate's enum: its other variants are all handled alike.
