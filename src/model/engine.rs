@@ -77,10 +77,18 @@ const fn binomial_coefficients(x: f64) -> [f64; SERIES_TERMS] {
 /// C(x, j) of [`COMPRESSOR_EXPONENT`], computed at compile time.
 const BINOMIAL: [f64; SERIES_TERMS] = binomial_coefficients(COMPRESSOR_EXPONENT);
 
-/// (1 + ε)^x, x = (k_a − 1)/k_a, by its binomial series Σ C(x, j) ε^j (Horner) for
-/// |ε| ≤ [`SERIES_EPS`]: within two units in the last place of the power (tested).
+/// (1 + ε)^x, x = (k_a − 1)/k_a, by its binomial series Σ C(x, j) ε^j for |ε| ≤
+/// [`SERIES_EPS`]: within two units in the last place of the power (tested). Estrin's scheme
+/// (pairs c_j + c_(j+1) ε, combined with ε² and ε⁴) rather than Horner's: the same terms, in four
+/// dependent multiply–add levels instead of nine, which is what an iteration's latency waits on.
 fn power_near_one(eps: f64) -> f64 {
-    BINOMIAL.iter().rev().fold(0.0, |acc, &c| acc * eps + c)
+    let c = &BINOMIAL;
+    let e2 = eps * eps;
+    let e4 = e2 * e2;
+    let pair = |j: usize| c[j] + c[j + 1] * eps;
+    let low = pair(0) + pair(2) * e2;
+    let high = pair(4) + pair(6) * e2;
+    low + (high + pair(8) * e4) * e4
 }
 
 /// Compressor flow G_c from its power W_c and the receiver pressure P_s (P14, §1.7.5): the root of
@@ -88,33 +96,39 @@ fn power_near_one(eps: f64) -> f64 {
 /// right side is strictly increasing in G_c, so the root is unique; W_c ≤ 0 gives G_c = 0.
 ///
 /// The start is the root without the cooler loss (ζ = 0), an upper bound. One power per solve:
-/// with π₀ = P_s/P_a and π = π₀(1 + ε), ε = ζ G²/P_s (about 1 % at MCR), every iteration takes
-/// π^x = π₀^x (1 + ε)^x with (1 + ε)^x from its binomial series (`power_near_one`, to
-/// rounding); an ε beyond 2 % (a cooler loss far above the study's) takes the power itself.
+/// with π₀ = P₀/P_a (P₀ = P_s, kept above P_a) and π = π₀(1 + ε), ε = (ζ G² + P_s − P₀)/P₀
+/// (ζ G²/P_s, about 1 % at MCR), every iteration takes π^x = π₀^x (1 + ε)^x with (1 + ε)^x from
+/// its binomial series (`power_near_one`, to rounding); an ε beyond 2 % (a cooler loss far above
+/// the study's) takes the power itself. ε is formed from ζ G² directly rather than as π/π₀ − 1,
+/// and the Newton step F/F′ with one division: an iteration waits on one division instead of
+/// four.
 pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64 {
     if w_c <= 0.0 {
         return 0.0;
     }
-    let cp = AIR.cp();
+    let cp_t = AIR.cp() * env.t_a;
     let x = COMPRESSOR_EXPONENT;
     let zeta = cooler_loss(e);
     let lhs = e.eta_ic * w_c;
-    let pr_0 = (p_s.max(env.p_a * (1.0 + 1e-9))) / env.p_a;
+    let p_0 = p_s.max(env.p_a * (1.0 + 1e-9));
+    let pr_0 = p_0 / env.p_a;
     let pr_0_x = pr_0.powf(x);
-    let mut g = lhs / (cp * env.t_a * (pr_0_x - 1.0));
+    // ε = k G² + d: k = ζ/P₀, d = (P_s − P₀)/P₀ (zero unless P_s is held above P_a).
+    let (k, d) = (zeta / p_0, (p_s - p_0) / p_0);
+    let mut g = lhs / (cp_t * (pr_0_x - 1.0));
     let mut previous = None;
     for _ in 0..60 {
-        let pr = (p_s + zeta * g * g) / env.p_a;
-        let eps = pr / pr_0 - 1.0;
+        let kg2 = k * g * g;
+        let eps = kg2 + d;
         let pr_x = if eps.abs() <= SERIES_EPS {
             pr_0_x * power_near_one(eps)
         } else {
-            pr.powf(x)
+            (pr_0 * (1.0 + eps)).powf(x)
         };
-        let f = g * cp * env.t_a * (pr_x - 1.0) - lhs;
-        let df = cp * env.t_a * (pr_x - 1.0)
-            + g * cp * env.t_a * x * (pr_x / pr) * 2.0 * zeta * g / env.p_a;
-        let step = f / df;
+        let f = g * cp_t * (pr_x - 1.0) - lhs;
+        // F/F′ with F′ = c_pa T_a [(π^x − 1) + 2x π^x ζG²/(P_a π)] and P_a π = P₀ (1 + ε):
+        // numerator and denominator times 1 + ε, one division.
+        let step = f * (1.0 + eps) / (cp_t * ((pr_x - 1.0) * (1.0 + eps) + 2.0 * x * pr_x * kg2));
         let next = g - step;
         // Keep the iterate positive; the function is convex and increasing, Newton from the
         // ζ = 0 estimate (an upper bound) approaches the root from above.

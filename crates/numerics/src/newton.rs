@@ -106,10 +106,13 @@ impl<A> Slots<'_, A> {
 }
 
 /// A Jacobian factorised by Gaussian elimination with partial pivoting: the eliminated upper
-/// triangle, the multipliers below it (each where its step left it) and the row swaps, so that
-/// the same matrix can solve for a second right-hand side (the chord polish of [`solve`]).
+/// triangle, the multipliers below it (each where its step left it), the reciprocals of the
+/// pivots and the row swaps, so that the same matrix can solve for a second right-hand side (the
+/// chord polish of [`solve`]). The back substitution multiplies by the reciprocals: a step then
+/// waits on no division, the factorisation on one per column.
 struct Factored<const N: usize> {
     lu: SMatrix<f64, N, N>,
+    inverse_pivots: [f64; N],
     pivots: [usize; N],
 }
 
@@ -118,6 +121,7 @@ impl<const N: usize> Factored<N> {
     fn empty() -> Self {
         Factored {
             lu: SMatrix::zeros(),
+            inverse_pivots: [0.0; N],
             pivots: [0; N],
         }
     }
@@ -129,7 +133,7 @@ impl<const N: usize> Factored<N> {
             return Err(NewtonError::NotFinite { iteration });
         }
         self.lu = jac;
-        let (jac, pivots) = (&mut self.lu, &mut self.pivots);
+        let (jac, pivots, inverse) = (&mut self.lu, &mut self.pivots, &mut self.inverse_pivots);
         for k in 0..N {
             // The largest |entry| of the column on or below the diagonal, the last of equals
             // (the entries are finite, checked above).
@@ -148,8 +152,9 @@ impl<const N: usize> Factored<N> {
                     jac.swap((k, j), (p, j));
                 }
             }
+            inverse[k] = 1.0 / jac[(k, k)];
             for i in k + 1..N {
-                let f = jac[(i, k)] / jac[(k, k)];
+                let f = jac[(i, k)] * inverse[k];
                 for j in k + 1..N {
                     jac[(i, j)] -= f * jac[(k, j)];
                 }
@@ -171,7 +176,7 @@ impl<const N: usize> Factored<N> {
         }
         for k in (0..N).rev() {
             let s: f64 = (k + 1..N).map(|j| lu[(k, j)] * b[j]).sum();
-            b[k] = (b[k] - s) / lu[(k, k)];
+            b[k] = (b[k] - s) * self.inverse_pivots[k];
         }
         if finite(&b) {
             Ok(b)
