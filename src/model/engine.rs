@@ -115,7 +115,8 @@ pub fn compressor_flow(e: &Engine, env: &Environment, w_c: f64, p_s: f64) -> f64
     let pr_0_x = pr_0.powf(x);
     // ε = k G² + d: k = ζ/P₀, d = (P_s − P₀)/P₀ (zero unless P_s is held above P_a).
     let (k, d) = (zeta / p_0, (p_s - p_0) / p_0);
-    let mut g = lhs / (cp_t * (pr_0_x - 1.0));
+    // The start's divisor depends on P_s alone, so its reciprocal is ready before W_c is.
+    let mut g = lhs * (1.0 / (cp_t * (pr_0_x - 1.0)));
     let mut previous = None;
     for _ in 0..60 {
         let kg2 = k * g * g;
@@ -305,18 +306,21 @@ pub fn turbine_power_gradient(
     ]
 }
 
-/// Global air–fuel ratio AFR = G_a/G_f, 1e3 when there is no fuel (§1.7.8).
+/// Global air–fuel ratio AFR = G_a/G_f, 1e3 when there is no fuel (§1.7.8). Formed as G_a times
+/// 1/G_f (within an ulp of the quotient): the fuel flow is known from the rack before the air flow
+/// is, so the processor divides while the air flow is still being computed.
 pub fn air_fuel_ratio(g_a: f64, g_f: f64) -> f64 {
     if g_f < 1e-9 {
         1e3
     } else {
-        g_a / g_f
+        g_a * (1.0 / g_f)
     }
 }
 
-/// Relative thermal efficiency η_c = max(η_c,min, 1 − exp(−(AFR − AFR_0)/AFR_s)) (P18 closure).
+/// Relative thermal efficiency η_c = max(η_c,min, 1 − exp(−(AFR − AFR_0)/AFR_s)) (P18 closure),
+/// with the division by AFR_s as a product with its reciprocal (a constant, formed ahead of AFR).
 pub fn relative_efficiency(e: &Engine, afr: f64) -> f64 {
-    (1.0 - (-(afr - e.afr_0) / e.afr_s).exp()).max(e.eta_c_min)
+    (1.0 - ((e.afr_0 - afr) * (1.0 / e.afr_s)).exp()).max(e.eta_c_min)
 }
 
 pub use crate::params::engine::EFFICIENCY_CURVATURE;
@@ -389,7 +393,9 @@ pub fn cylinders(e: &Engine, n: f64, f_p: f64, g_a: f64) -> Cylinders {
         q_e,
         p_ind,
         p_b: 2.0 * PI * n * q_e,
-        t_eo: e.t_ref + heat / (g_out * EXHAUST.cp()),
+        // The reciprocal of the gas flow's heat capacity is formed while the heat, which waits
+        // on η_c, is still being computed.
+        t_eo: e.t_ref + heat * (1.0 / (g_out * EXHAUST.cp())),
     }
 }
 

@@ -129,9 +129,11 @@ impl Balance<'_, '_> {
             &again
         };
         let (rates, sig) = self.ship.core_from(&state, &inputs, p_exh, gas, self.hp);
-        let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr;
-        let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
-        let r3 = rates.m_er / e.g_nom;
+        // Each rate times its scale, a constant the processor forms while the rates are computed
+        // (the scale as one factor keeps the divisions off the path from the unknowns to r).
+        let r1 = rates.n * (2.0 * std::f64::consts::PI * pl.propeller.inertia / self.ship.q_mcr);
+        let r2 = rates.p_s * (e.v_ar / (AIR.r * e.t_s) / e.g_nom);
+        let r3 = rates.m_er * (1.0 / e.g_nom);
         let r4 = match self.acting_law() {
             AssistLaw::Droop => (x.w_as - droop_command(&pl.assist, self.p_ref, x.p_s)) / 1e5,
             AssistLaw::Astatic => (x.p_s - self.p_ref) / 1e5,
