@@ -734,9 +734,10 @@ mod tests {
                 let (state_ref, inputs) = steady_core(&ship, n, v_s, (g_als, g_als), &x);
                 let (rates, sig_ref) = ship.core(&state_ref, &inputs);
                 assert_eq!((state, sig), (state_ref, sig_ref));
-                let r1 = rates.n * 2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr;
-                let r2 = rates.p_s * e.v_ar / (AIR.r * e.t_s) / e.g_nom;
-                assert_eq!([r[0], r[1], r[2]], [r1, r2, rates.m_er / e.g_nom]);
+                // Each rate times its scale (§1.12 step 2), formed as one factor.
+                let r1 = rates.n * (2.0 * std::f64::consts::PI * pl.propeller.inertia / ship.q_mcr);
+                let r2 = rates.p_s * (e.v_ar / (AIR.r * e.t_s) / e.g_nom);
+                assert_eq!([r[0], r[1], r[2]], [r1, r2, rates.m_er * (1.0 / e.g_nom)]);
             }
         }
     }
