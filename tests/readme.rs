@@ -104,6 +104,20 @@ fn the_quoted_optimum_is_what_optimise_prints() {
     let head = |l: &str| l.split(" evaluated in ").next().unwrap().to_string();
     assert_eq!(head(quoted[n - 1]), head(printed[n - 1]));
     assert!(quoted[n - 1].ends_with("report in reports/bulker60k"));
+    // The Benchmarks section's prose quotes the same count, with a thousands separator.
+    let count: usize = head(printed[n - 1])
+        .trim()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let prose = format!(
+        "evaluates {},{:03}\ndesigns over the profile",
+        count / 1000,
+        count % 1000
+    );
+    assert!(readme.contains(&prose), "README lacks {prose:?}");
 }
 
 /// The figures of the README's "The regulatory credit" are those of the optimum's
